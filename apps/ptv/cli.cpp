@@ -1,0 +1,36 @@
+#include "cli.hpp"
+
+namespace ptv::cli {
+
+std::vector<Command>& commands() {
+  static std::vector<Command> list;
+  return list;
+}
+
+Registrar::Registrar(Command c) { commands().push_back(std::move(c)); }
+
+void add_calibration_flags(CLI::App& sub, CalibrationFlags& f) {
+  sub.add_option("--config", f.config_path, "TOML config (camera, cell, detection, linking)")->check(CLI::ExistingFile);
+  sub.add_option("--mm-per-px", f.mm_per_px, "image scale, mm per pixel (default 0.26)");
+  sub.add_option("--fps", f.fps, "frame rate, frames per second (default 500)");
+  sub.add_option("--diameter-mm", f.diameter_mm, "bead diameter, mm (default 6.35)");
+  sub.add_option("--exit-px", f.exit_px, "exit centre in pixels, X,Y (default: bottom centre of the frame)");
+}
+
+Calibration CalibrationFlags::calibration(Config& config_out) const {
+  config_out = config_path.empty() ? Config() : Config::load(config_path);
+  calib::CalibrationOverrides o;
+  o.mm_per_px = mm_per_px;
+  o.fps = fps;
+  o.diameter_mm = diameter_mm;
+  if (!exit_px.empty()) o.exit_px = calib::parse_point(exit_px, "--exit-px");
+  return calib::apply(calib::load_calibration(config_out), o);
+}
+
+void add_output_flags(CLI::App& sub, OutputFlags& f) {
+  sub.add_option("-o,--output", f.outdir, "output folder (refused if it exists, unless --overwrite)")->required();
+  sub.add_flag("--overwrite", f.overwrite, "replace an existing output folder");
+  sub.add_flag("-q,--quiet", f.quiet, "no progress lines");
+}
+
+}  // namespace ptv::cli

@@ -1,0 +1,213 @@
+#include "ptv/calib/calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "ptv/core/error.hpp"
+
+namespace ptv::calib {
+
+namespace {
+
+bool inside_polygon(const std::vector<double>& poly, double x, double y) {
+  // Even-odd rule; poly is x0, y0, x1, y1, ...
+  const std::size_t n = poly.size() / 2;
+  bool in = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double xi = poly[2 * i], yi = poly[2 * i + 1], xj = poly[2 * j], yj = poly[2 * j + 1];
+    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
+  }
+  return in;
+}
+
+std::vector<double> numbers(const toml::array& a, const std::string& where) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const auto& e = a[i];
+    if (e.is_floating_point()) out.push_back(e.as_floating_point()->get());
+    else if (e.is_integer()) out.push_back(static_cast<double>(e.as_integer()->get()));
+    else throw ConfigError(describe(where, "element " + std::to_string(i) + " must be a number"));
+    if (!std::isfinite(out.back())) throw ConfigError(describe(where, "element " + std::to_string(i) + " is not finite"));
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> nested_numbers(const Config& config, std::string_view key) {
+  std::vector<std::vector<double>> out;
+  const auto* n = config.table().at_path(key).node();
+  if (!n) return out;
+  const auto* outer = n->as_array();
+  if (!outer) throw ConfigError(describe(config.where(key), "must be an array of arrays of numbers"));
+  for (std::size_t i = 0; i < outer->size(); ++i) {
+    const auto* inner = (*outer)[i].as_array();
+    const std::string where = config.where(key) + " element " + std::to_string(i);
+    if (!inner) throw ConfigError(describe(where, "must be an array of numbers"));
+    out.push_back(numbers(*inner, where));
+  }
+  return out;
+}
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+}  // namespace
+
+bool Masks::allows(double x, double y) const {
+  if (!cell_polygon_px.empty() && !inside_polygon(cell_polygon_px, x, y)) return false;
+  for (const auto& c : exclude_circles_px)
+    if ((x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) <= c[2] * c[2]) return false;
+  for (const auto& p : exclude_polygons_px)
+    if (inside_polygon(p, x, y)) return false;
+  return true;
+}
+
+std::array<double, 2> Calibration::radius_range_px() const {
+  if (diameter_range_mm) return {(*diameter_range_mm)[0] / 2 / mm_per_px, (*diameter_range_mm)[1] / 2 / mm_per_px};
+  const double r = diameter_mm / 2 / mm_per_px;
+  return {r, r};
+}
+
+void Calibration::validate(const std::string& where) const {
+  require_positive(mm_per_px, describe(where, "mm_per_px"));
+  require_positive(fps, describe(where, "fps"));
+  require_positive(diameter_mm, describe(where, "diameter_mm"));
+  if (diameter_range_mm) {
+    const auto& r = *diameter_range_mm;
+    require_positive(r[0], describe(where, "diameter_range_mm[0]"));
+    require_positive(r[1], describe(where, "diameter_range_mm[1]"));
+    if (r[0] > r[1])
+      throw ConfigError(describe(where, "diameter_range_mm = [" + fmt(r[0]) + ", " + fmt(r[1]) + "]: lower bound exceeds upper"));
+  }
+  if (exit_px) {
+    require_finite((*exit_px)[0], describe(where, "exit_px x"));
+    require_finite((*exit_px)[1], describe(where, "exit_px y"));
+  }
+  if (!masks.cell_polygon_px.empty() && (masks.cell_polygon_px.size() < 6 || masks.cell_polygon_px.size() % 2))
+    throw ConfigError(describe(where, "cell polygon needs at least 3 (x, y) vertices"));
+  for (const auto& p : masks.exclude_polygons_px)
+    if (p.size() < 6 || p.size() % 2) throw ConfigError(describe(where, "exclusion polygon needs at least 3 (x, y) vertices"));
+  for (const auto& c : masks.exclude_circles_px) require_positive(c[2], describe(where, "exclusion circle radius"));
+}
+
+Calibration load_calibration(const Config& config) {
+  Calibration c;
+  c.mm_per_px = config.get_positive("camera.mm_per_px", c.mm_per_px);
+  c.fps = config.get_positive("camera.fps", c.fps);
+  c.diameter_mm = config.get_positive("particles.diameter_mm", c.diameter_mm);
+  if (auto r = config.get_doubles("particles.diameter_range_mm")) {
+    if (r->size() != 2) throw ConfigError(describe(config.where("particles.diameter_range_mm"), "needs [min, max]"));
+    c.diameter_range_mm = std::array<double, 2>{(*r)[0], (*r)[1]};
+  }
+  if (auto e = config.get_doubles("cell.exit_px")) {
+    if (e->size() != 2) throw ConfigError(describe(config.where("cell.exit_px"), "needs [x, y] in pixels"));
+    c.exit_px = std::array<double, 2>{(*e)[0], (*e)[1]};
+  }
+  if (auto p = config.get_doubles("cell.polygon_px")) c.masks.cell_polygon_px = *p;
+  for (auto& v : nested_numbers(config, "mask.exclude_circles_px")) {
+    if (v.size() != 3) throw ConfigError(describe(config.where("mask.exclude_circles_px"), "each circle needs [cx, cy, r]"));
+    c.masks.exclude_circles_px.push_back({v[0], v[1], v[2]});
+  }
+  c.masks.exclude_polygons_px = nested_numbers(config, "mask.exclude_polygons_px");
+  c.validate(config.name());
+  return c;
+}
+
+Calibration apply(Calibration c, const CalibrationOverrides& o) {
+  if (o.mm_per_px) c.mm_per_px = require_positive(*o.mm_per_px, "--mm-per-px");
+  if (o.fps) c.fps = require_positive(*o.fps, "--fps");
+  if (o.diameter_mm) {
+    c.diameter_mm = require_positive(*o.diameter_mm, "--diameter-mm");
+    c.diameter_range_mm.reset();
+  }
+  if (o.exit_px) c.exit_px = o.exit_px;
+  return c;
+}
+
+std::array<double, 2> parse_point(const std::string& text, const std::string& flag) {
+  std::array<double, 2> p{};
+  char comma = 0;
+  std::istringstream s(text);
+  if (!(s >> p[0] >> comma >> p[1]) || comma != ',' || !(s >> std::ws).eof() || !std::isfinite(p[0]) ||
+      !std::isfinite(p[1]))
+    throw ConfigError(describe(flag, "expected X,Y in pixels, got '" + text + "'"));
+  return p;
+}
+
+std::array<double, 2> resolve_exit_px(const Calibration& c, int frame_width, int frame_height) {
+  if (c.exit_px) return *c.exit_px;
+  return {(frame_width - 1) / 2.0, frame_height - 0.5};
+}
+
+Trajectories to_physical(const PixelTracks& tracks, const Calibration& c, int frame_width, int frame_height,
+                         RunInfo info) {
+  c.validate("calibration");
+  const auto exit = resolve_exit_px(c, frame_width, frame_height);
+  Trajectories t;
+  t.frame_interval_s = 1.0 / c.fps;
+  t.points.reserve(tracks.size());
+  for (const auto& p : tracks) {
+    t.points.push_back({p.frame, static_cast<double>(p.frame) / c.fps, p.particle, (p.x - exit[0]) * c.mm_per_px,
+                        (p.y - exit[1]) * c.mm_per_px, p.r * c.mm_per_px});
+  }
+  info.extra["calibration"] = to_json(c, frame_width, frame_height);
+  t.info = std::move(info);
+  sort_canonical(t);
+  return t;
+}
+
+nlohmann::json to_json(const Calibration& c, int frame_width, int frame_height) {
+  nlohmann::json j;
+  j["mm_per_px"] = c.mm_per_px;
+  j["fps"] = c.fps;
+  j["diameter_mm"] = c.diameter_mm;
+  if (c.diameter_range_mm) j["diameter_range_mm"] = {(*c.diameter_range_mm)[0], (*c.diameter_range_mm)[1]};
+  const auto e = resolve_exit_px(c, frame_width, frame_height);
+  j["exit_px"] = {e[0], e[1]};
+  j["exit_px_source"] = c.exit_px ? "config" : "bottom-centre default";
+  j["frame_size_px"] = {frame_width, frame_height};
+  return j;
+}
+
+Calibration calibration_from_json(const nlohmann::json& j, const std::string& where) {
+  Calibration c;
+  auto num = [&](const char* key, double fallback) {
+    if (!j.contains(key)) return fallback;
+    if (!j[key].is_number()) throw InputError(describe(where, std::string("calibration field '") + key + "' is not a number"));
+    return j[key].get<double>();
+  };
+  c.mm_per_px = num("mm_per_px", c.mm_per_px);
+  c.fps = num("fps", c.fps);
+  c.diameter_mm = num("diameter_mm", c.diameter_mm);
+  if (j.contains("diameter_range_mm"))
+    c.diameter_range_mm = std::array<double, 2>{j["diameter_range_mm"][0].get<double>(), j["diameter_range_mm"][1].get<double>()};
+  if (j.contains("exit_px")) c.exit_px = std::array<double, 2>{j["exit_px"][0].get<double>(), j["exit_px"][1].get<double>()};
+  c.validate(where);
+  return c;
+}
+
+double auto_scale_mm_per_px(const std::vector<double>& radii_px, double diameter_mm) {
+  if (radii_px.empty()) throw InputError("auto-scale: no detections to measure the bead diameter from");
+  require_positive(diameter_mm, "auto-scale: diameter_mm");
+  std::vector<double> r = radii_px;
+  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  double median = *mid;
+  if (r.size() % 2 == 0) median = 0.5 * (median + *std::max_element(r.begin(), mid));
+  require_positive(median, "auto-scale: median radius (px)");
+  return diameter_mm / (2.0 * median);
+}
+
+std::string summary(const Calibration& c, int frame_width, int frame_height) {
+  const auto e = resolve_exit_px(c, frame_width, frame_height);
+  std::string s = "scale " + fmt(c.mm_per_px) + " mm/px, " + fmt(c.fps) + " fps, bead " + fmt(c.diameter_mm) +
+                  " mm (" + fmt(c.diameter_mm / c.mm_per_px) + " px), exit at (" + fmt(e[0]) + ", " + fmt(e[1]) + ") px";
+  if (!c.exit_px) s += " [bottom-centre default: no exit position given]";
+  return s;
+}
+
+}  // namespace ptv::calib

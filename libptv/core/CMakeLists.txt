@@ -1,0 +1,11 @@
+add_library(ptv_core
+  src/error.cpp
+  src/tables.cpp
+  src/output_dir.cpp
+  src/progress.cpp
+  src/config.cpp
+)
+add_library(ptv::core ALIAS ptv_core)
+target_include_directories(ptv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ptv_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus
+                               PRIVATE ptv_warnings)

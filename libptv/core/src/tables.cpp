@@ -1,0 +1,102 @@
+#include "ptv/core/tables.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "ptv/core/error.hpp"
+
+namespace ptv {
+
+nlohmann::json to_json(const RunInfo& info) {
+  nlohmann::json j;
+  j["source_kind"] = info.source_kind;
+  j["source"] = info.source;
+  j["obstacle_shape"] = info.obstacle_shape;
+  j["exit_width_mm"] = info.exit_width_mm ? nlohmann::json(*info.exit_width_mm) : nlohmann::json(nullptr);
+  j["obstacle_height_mm"] =
+      info.obstacle_height_mm ? nlohmann::json(*info.obstacle_height_mm) : nlohmann::json(nullptr);
+  j["seed"] = info.seed ? nlohmann::json(*info.seed) : nlohmann::json(nullptr);
+  j["extra"] = info.extra;
+  return j;
+}
+
+RunInfo run_info_from_json(const nlohmann::json& j, const std::string& where) {
+  RunInfo info;
+  if (!j.is_object()) throw InputError(describe(where, "run metadata is not a JSON object"));
+  auto get_string = [&](const char* key, std::string& out) {
+    if (!j.contains(key) || j[key].is_null()) return;
+    if (!j[key].is_string()) throw InputError(describe(where, std::string("field '") + key + "' must be a string"));
+    out = j[key].get<std::string>();
+  };
+  auto get_number = [&](const char* key, std::optional<double>& out) {
+    if (!j.contains(key) || j[key].is_null()) return;
+    if (!j[key].is_number()) throw InputError(describe(where, std::string("field '") + key + "' must be a number"));
+    out = j[key].get<double>();
+    if (!std::isfinite(*out)) throw InputError(describe(where, std::string("field '") + key + "' is not finite"));
+  };
+  get_string("source_kind", info.source_kind);
+  get_string("source", info.source);
+  get_string("obstacle_shape", info.obstacle_shape);
+  get_number("exit_width_mm", info.exit_width_mm);
+  get_number("obstacle_height_mm", info.obstacle_height_mm);
+  if (j.contains("seed") && !j["seed"].is_null()) {
+    if (!j["seed"].is_number_integer()) throw InputError(describe(where, "field 'seed' must be an integer"));
+    info.seed = j["seed"].get<std::uint64_t>();
+  }
+  if (j.contains("extra")) info.extra = j["extra"];
+  return info;
+}
+
+void sort_canonical(Trajectories& t) {
+  const auto n = t.points.size();
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const auto& pa = t.points[a];
+    const auto& pb = t.points[b];
+    return pa.frame != pb.frame ? pa.frame < pb.frame : pa.id < pb.id;
+  });
+  auto permute = [&](auto& v) {
+    if (v.size() != n) return;
+    auto copy = v;
+    for (std::size_t i = 0; i < n; ++i) v[i] = copy[order[i]];
+  };
+  permute(t.points);
+  permute(t.vx_instantaneous_mm_s);
+  permute(t.vy_instantaneous_mm_s);
+}
+
+void validate(const Trajectories& t, const std::string& where) {
+  if (!(t.frame_interval_s > 0) || !std::isfinite(t.frame_interval_s)) {
+    std::ostringstream s;
+    s << "frame interval must be a positive number of seconds, got " << t.frame_interval_s;
+    throw InputError(describe(where, s.str()));
+  }
+  for (std::size_t i = 0; i < t.points.size(); ++i) {
+    const auto& p = t.points[i];
+    auto bad = [&](const std::string& what) {
+      std::ostringstream s;
+      s << "row " << i << " (frame " << p.frame << ", id " << p.id << "): " << what;
+      throw InputError(describe(where, s.str()));
+    };
+    if (!std::isfinite(p.time_s)) bad("time_s is not finite");
+    if (!std::isfinite(p.x_mm) || !std::isfinite(p.y_mm)) bad("position is not finite");
+    if (!std::isfinite(p.r_mm) || p.r_mm < 0) bad("radius is negative or not finite");
+    if (p.id < 0) bad("negative id");
+    if (i > 0) {
+      const auto& q = t.points[i - 1];
+      if (q.frame > p.frame || (q.frame == p.frame && q.id >= p.id))
+        bad(q.frame == p.frame && q.id == p.id ? "duplicate (frame, id)" : "rows not sorted by (frame, id)");
+      if (q.frame == p.frame && q.time_s != p.time_s) bad("time_s differs within one frame");
+      if (q.frame < p.frame && !(q.time_s < p.time_s)) bad("time_s does not increase with frame");
+    }
+  }
+  const auto n = t.points.size();
+  if ((!t.vx_instantaneous_mm_s.empty() && t.vx_instantaneous_mm_s.size() != n) ||
+      (!t.vy_instantaneous_mm_s.empty() && t.vy_instantaneous_mm_s.size() != n))
+    throw InputError(describe(where, "instantaneous velocity columns do not match the number of rows"));
+}
+
+}  // namespace ptv
