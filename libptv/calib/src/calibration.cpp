@@ -160,6 +160,16 @@ Trajectories to_physical(const PixelTracks& tracks, const Calibration& c, int fr
   return t;
 }
 
+PixelTracks to_pixels(const Trajectories& t, const Calibration& c, int frame_width, int frame_height) {
+  c.validate("calibration");
+  const auto exit = resolve_exit_px(c, frame_width, frame_height);
+  PixelTracks out;
+  out.reserve(t.points.size());
+  for (const auto& p : t.points)
+    out.push_back({p.frame, p.id, p.x_mm / c.mm_per_px + exit[0], p.y_mm / c.mm_per_px + exit[1], p.r_mm / c.mm_per_px, 1.0});
+  return out;
+}
+
 nlohmann::json to_json(const Calibration& c, int frame_width, int frame_height) {
   nlohmann::json j;
   j["mm_per_px"] = c.mm_per_px;

@@ -69,6 +69,10 @@ std::array<double, 2> resolve_exit_px(const Calibration& c, int frame_width, int
 Trajectories to_physical(const PixelTracks& tracks, const Calibration& c, int frame_width, int frame_height,
                          RunInfo info);
 
+/// Physical trajectories -> pixel tracks (inverse of to_physical; frame numbers
+/// kept, ids become particle numbers). Used to render DEM runs as footage.
+PixelTracks to_pixels(const Trajectories& t, const Calibration& c, int frame_width, int frame_height);
+
 /// Calibration as JSON (for /parameters and run.json); `exit_px` resolved and
 /// flagged "exit_px_source": "config" or "bottom-centre default".
 nlohmann::json to_json(const Calibration& c, int frame_width, int frame_height);
