@@ -1,0 +1,99 @@
+#pragma once
+// Synthetic footage: renders disks with known centres into grey-level frames.
+//
+// Coverage is exact-by-supersampling: each pixel is split into
+// `supersample` x `supersample` subpixels and a subpixel counts as inside a
+// disk when its centre is; the pixel value blends disk and background by the
+// covered fraction. With supersample >= 4 the intensity centroid of an isolated
+// disk equals its true centre to well under 0.005 px (tests/synth).
+//
+// Pixel convention (core/tables.hpp): pixel (row i, col j) has its centre at
+// x = j, y = i, so the pixel covers [j-0.5, j+0.5] x [i-0.5, i+0.5].
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ptv/core/tables.hpp"
+
+namespace ptv::synth {
+
+enum class Lighting {
+  BackLit,           ///< dark disks on a bright background (shadowgraph)
+  FrontLitSpecular,  ///< grey steel disks with a dark rim and a specular highlight on a dark-ish background
+};
+
+/// Grey levels and optics. Intensities are in [0, 1] (scaled to the bit depth on output).
+struct Appearance {
+  Lighting lighting = Lighting::BackLit;
+  double background = 0.85;  ///< background intensity, [0,1]
+  double disk = 0.15;        ///< disk body intensity, [0,1] (back-lit: darker than background)
+  double rim = 0.05;         ///< front-lit: intensity of the dark rim at the outline, [0,1]
+  double rim_width_px = 2.0; ///< front-lit: rim width inward from the outline, px
+  double highlight = 1.0;    ///< front-lit: peak intensity of the specular highlight, [0,1]
+  double highlight_radius_frac = 0.25;  ///< front-lit: highlight radius as a fraction of the disk radius
+  /// front-lit: highlight centre offset (x, y) as a fraction of the disk radius
+  /// (off-centre when the light is off-axis).
+  std::array<double, 2> highlight_offset_frac{0.25, -0.2};
+  double gradient = 0.0;            ///< illumination gradient: relative change across the frame (0.2 = 20%)
+  double gradient_angle_rad = 0.0;  ///< direction of increasing illumination (0 = +x, pi/2 = +y down), rad
+  double noise_sigma = 0.0;         ///< additive Gaussian noise sigma, intensity units [0,1]
+  double blur_sigma_px = 0.0;       ///< optical blur: Gaussian PSF sigma, px (0 = none)
+  /// Motion blur: the shutter is open for this fraction of a frame interval,
+  /// centred on the frame time (so the truth position is the mid-exposure
+  /// position); disks are smeared along their velocity. 0 = instantaneous.
+  double exposure_frames = 0.0;
+  int bit_depth = 8;  ///< 8 (CV_8U) or 16 (CV_16U)
+};
+
+/// A static obstacle drawn over the background (under the disks): a filled
+/// polygon or a filled circle, in pixels.
+struct Obstacle {
+  std::vector<double> polygon_px;                 ///< x0,y0,x1,y1,... (px), filled; empty if circle
+  std::optional<std::array<double, 3>> circle_px; ///< (x, y, r) in px
+  double intensity = 0.3;                         ///< fill intensity, [0,1]
+};
+
+struct RenderOptions {
+  int width = 832;   ///< frame width, px
+  int height = 880;  ///< frame height, px
+  Appearance appearance;
+  std::vector<Obstacle> obstacles;
+  int supersample = 4;    ///< subpixels per axis for area coverage (>= 1; >= 4 for accurate centres)
+  std::uint64_t seed = 1; ///< noise seed (combined with the frame index)
+};
+
+/// One disk in one frame, pixels. vx, vy in px/frame (used only for motion blur).
+struct Disk {
+  double x = 0, y = 0, r = 0;
+  double vx = 0, vy = 0;
+};
+
+/// Throws ConfigError naming the field when an option is out of range.
+void validate(const RenderOptions& options);
+
+/// Renders one frame. Returns a single-channel CV_8U or CV_16U image
+/// (height x width). frame_index seeds the noise together with options.seed,
+/// so a frame is reproducible on its own.
+cv::Mat render_frame(const std::vector<Disk>& disks, const RenderOptions& options,
+                     std::int64_t frame_index);
+
+/// The disks of one frame of a track table, with velocities (px/frame) from
+/// central differences of neighbouring frames of the same particle (one-sided
+/// at track ends, zero for a single point). Frame gaps are divided out.
+std::vector<std::vector<Disk>> disks_by_frame(const PixelTracks& truth,
+                                              std::vector<std::int64_t>* frames_out = nullptr);
+
+/// Renders every frame of a pixel track table into folder/frame_NNNNNN.png
+/// (NNNNNN = the frame number) and folder/truth.csv (frame,particle,x,y,r).
+/// The folder is created if missing; existing files are overwritten.
+void render_sequence(const PixelTracks& truth, const RenderOptions& options,
+                     const std::filesystem::path& folder);
+
+/// Writes frame,particle,x,y,r (full double precision) to path.
+void write_truth_csv(const PixelTracks& truth, const std::filesystem::path& path);
+
+}  // namespace ptv::synth
