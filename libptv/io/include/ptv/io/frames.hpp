@@ -1,0 +1,67 @@
+#pragma once
+// Frame sources: a folder of images, a video file, or a Photron .cih/.cihx +
+// .mraw recording, all read one frame at a time (memory stays flat).
+//
+// Frames are single channel, at the depth they were stored with (CV_8U or
+// CV_16U). Colour input is reduced to one channel chosen by the caller
+// (OpenCV stores colour as BGR: "red" is channel 2).
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace ptv::io {
+
+/// One frame of a sequence.
+struct Frame {
+  std::int64_t index = 0;  ///< frame number in the source sequence (0-based, before selection)
+  cv::Mat image;           ///< single channel CV_8U or CV_16U, as stored
+  std::string origin;      ///< file name, or "video.mp4#12" / "run.mraw#12"
+};
+
+/// What a source holds, known when it is opened.
+struct FrameSourceInfo {
+  int width = 0, height = 0;    ///< px
+  int bit_depth = 8;            ///< significant bits per pixel (8, 12, 16...); CV_16U holds 9..16
+  std::optional<double> fps;    ///< frames per second from the file (video, Photron), if known
+  std::int64_t frame_count = -1;  ///< frames after selection; -1 unknown
+  std::string kind;             ///< "image-folder", "video", "photron"
+  std::string description;      ///< one human-readable line (path, counts, header facts)
+};
+
+/// Which frames to read: first, first+step, ... up to last (inclusive).
+struct FrameSelection {
+  std::int64_t first = 0;             ///< index of the first frame read, >= 0
+  std::optional<std::int64_t> last;   ///< inclusive; none = to the end
+  std::int64_t step = 1;              ///< >= 1
+};
+
+struct FrameSourceOptions {
+  std::string channel = "grey";  ///< grey|red|green|blue, used for colour input only
+  FrameSelection selection;
+};
+
+/// A stream of frames. next() fills `out` and returns true, or returns false at the end.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual const FrameSourceInfo& info() const = 0;
+  /// false at end
+  virtual bool next(Frame& out) = 0;
+};
+
+/// Opens a folder of images (png,tif,tiff,bmp,jpg,jpeg; natural numeric order:
+/// f2 < f10; other files ignored), a video file (OpenCV videoio), or a Photron
+/// .cih/.cihx (the .mraw beside it, same stem). Streaming: one frame in memory at
+/// a time. Throws InputError (bad or inconsistent data, naming the file) or
+/// ConfigError (bad options: channel, selection).
+std::unique_ptr<FrameSource> open_frames(const std::filesystem::path& input, const FrameSourceOptions& options = {});
+
+/// Natural order of names: digit runs compare as numbers ("f2" < "f10"), other
+/// characters as themselves. Exposed for tests and for other listings.
+bool natural_less(const std::string& a, const std::string& b);
+
+}  // namespace ptv::io
