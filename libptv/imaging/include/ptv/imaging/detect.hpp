@@ -1,0 +1,101 @@
+#pragma once
+// Particle detection: OpenCV HoughCircles seeds, then sub-pixel refinement.
+//
+//   image -> grey [0,1] -> polarity (Auto: decided from the image)
+//         -> HoughCircles seeds (radius bounds from the calibration)
+//         -> non-maximum suppression (seeds closer than min_dist)
+//         -> refinement (None | Centroid | Outline | Model) + quality score
+//         -> optional second pass for misses, on the image with found disks painted out
+//         -> masks, min_quality
+//
+// Units: pixels. Pixel convention of core/tables.hpp: pixel (row i, col j) has
+// its centre at x = j, y = i (origin top-left, y down). See docs/imaging.md.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ptv/calib/calibration.hpp"
+#include "ptv/core/config.hpp"
+#include "ptv/core/tables.hpp"
+
+namespace ptv::imaging {
+
+enum class Refinement {
+  None,      ///< Hough centre and radius as they are (0.5-2 px off)
+  Centroid,  ///< intensity-weighted centroid in a disk window (biased by highlights on front-lit footage)
+  Outline,   ///< radial edge crossings + robust least-squares circle fit (the default)
+  Model,     ///< least-squares fit of a blurred-disk intensity model, started from the outline fit
+};
+
+enum class Polarity {
+  Auto,          ///< decided per frame from the image (see estimate_polarity)
+  DarkOnBright,  ///< disks darker than the background (back-lit shadowgraph)
+  BrightOnDark,  ///< disks brighter than the background (front-lit steel)
+};
+
+struct DetectParams {
+  double r_min_px = 11;  ///< smallest disk radius searched, px
+  double r_max_px = 14;  ///< largest disk radius searched, px
+  Refinement refinement = Refinement::Outline;
+  Polarity polarity = Polarity::Auto;
+  /// Minimum distance between two centres as a fraction of 2 * r_min_px
+  /// (< 1 so that touching disks, 2 r apart, are both kept). Also the
+  /// non-maximum-suppression distance after refinement.
+  double min_dist_frac = 0.7;
+  /// HoughCircles (HOUGH_GRADIENT) upper Canny threshold, on the image
+  /// stretched to 0..255 (1st-99th percentile).
+  double hough_param1 = 100;
+  /// HoughCircles accumulator threshold (votes); lower finds more (and more false) seeds.
+  double hough_param2 = 15;
+  /// Detections with quality below this are dropped, [0,1].
+  double min_quality = 0.3;
+  /// Gaussian smoothing before Hough and before edge search, px (0 = none).
+  double smooth_sigma_px = 1.0;
+  /// Divide out a slowly varying illumination (large-scale background estimate)
+  /// before detection; removes gradients across the frame.
+  bool normalise_background = true;
+  /// Run Hough a second time on the image with the found disks painted with
+  /// the background level, to recover seeds that the first pass missed.
+  bool second_pass = true;
+  /// Outline: number of rays cast from the seed centre.
+  int n_rays = 64;
+  /// Outline: a ray's edge is searched from (1 - f) * r_min to (1 + f) * r_max, px.
+  double edge_search_frac = 0.3;
+  /// Outline: rays whose edge radius deviates from the robust fit by more than
+  /// this (px) are dropped before the final fit (neighbours, contacts, highlights).
+  double edge_outlier_px = 1.5;
+};
+
+/// Detect disks in one frame (CV_8U or CV_16U, single channel). Detections
+/// outside the mask (calib::Masks::allows, nullptr: no mask) are dropped.
+/// Pixel convention of core/tables.hpp; quality in [0,1]. Throws InputError on
+/// an empty/multi-channel/unsupported image and ConfigError on bad params.
+FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectParams& params,
+                       const calib::Masks* masks = nullptr);
+
+/// Keys under [detect] (all optional):
+///   method = "outline"|"centroid"|"none"|"model", polarity = "auto"|"dark-on-bright"|"bright-on-dark",
+///   min_quality, min_dist_frac, hough_param1, hough_param2, smooth_sigma_px,
+///   normalise_background, second_pass, n_rays, edge_search_frac, edge_outlier_px,
+///   radius_tolerance (fraction, default 0.15), radius_px = [min, max] (overrides the calibration).
+/// Radius range otherwise from the calibration (diameter_mm / mm_per_px / 2,
+/// or its diameter_range_mm), widened by +-radius_tolerance.
+DetectParams detect_params(const Config& config, const calib::Calibration& calibration);
+
+/// Throws ConfigError naming the field and value when a parameter is impossible.
+void validate(const DetectParams& params);
+
+/// Decides whether disks are darker or brighter than the background, from the
+/// grey-level distribution (see detect.cpp). Never returns Auto.
+Polarity estimate_polarity(const cv::Mat& image);
+
+/// "outline", "centroid", "none", "model"; parse throws ConfigError naming `where`.
+std::string to_string(Refinement r);
+Refinement parse_refinement(const std::string& text, const std::string& where);
+/// "auto", "dark-on-bright", "bright-on-dark"
+std::string to_string(Polarity p);
+Polarity parse_polarity(const std::string& text, const std::string& where);
+
+}  // namespace ptv::imaging

@@ -1,0 +1,99 @@
+// DetectParams: config keys, validation, enum names.
+#include <cmath>
+
+#include "ptv/core/error.hpp"
+#include "ptv/imaging/detect.hpp"
+
+namespace ptv::imaging {
+
+std::string to_string(Refinement r) {
+  switch (r) {
+    case Refinement::None: return "none";
+    case Refinement::Centroid: return "centroid";
+    case Refinement::Outline: return "outline";
+    case Refinement::Model: return "model";
+  }
+  return "?";
+}
+
+Refinement parse_refinement(const std::string& text, const std::string& where) {
+  if (text == "none" || text == "hough") return Refinement::None;
+  if (text == "centroid") return Refinement::Centroid;
+  if (text == "outline") return Refinement::Outline;
+  if (text == "model") return Refinement::Model;
+  throw ConfigError(describe(where, "'" + text + "': expected outline, centroid, none or model"));
+}
+
+std::string to_string(Polarity p) {
+  switch (p) {
+    case Polarity::Auto: return "auto";
+    case Polarity::DarkOnBright: return "dark-on-bright";
+    case Polarity::BrightOnDark: return "bright-on-dark";
+  }
+  return "?";
+}
+
+Polarity parse_polarity(const std::string& text, const std::string& where) {
+  if (text == "auto") return Polarity::Auto;
+  if (text == "dark-on-bright" || text == "dark" || text == "backlit") return Polarity::DarkOnBright;
+  if (text == "bright-on-dark" || text == "bright" || text == "frontlit") return Polarity::BrightOnDark;
+  throw ConfigError(describe(where, "'" + text + "': expected auto, dark-on-bright or bright-on-dark"));
+}
+
+void validate(const DetectParams& p) {
+  const std::string w = "detect";
+  require_positive(p.r_min_px, w + ".r_min_px");
+  require_positive(p.r_max_px, w + ".r_max_px");
+  if (p.r_min_px > p.r_max_px)
+    throw ConfigError(describe(w, "radius range [" + std::to_string(p.r_min_px) + ", " + std::to_string(p.r_max_px) +
+                                      "] px: minimum exceeds maximum"));
+  require_positive(p.min_dist_frac, w + ".min_dist_frac");
+  require_positive(p.hough_param1, w + ".hough_param1");
+  require_positive(p.hough_param2, w + ".hough_param2");
+  require_non_negative(p.min_quality, w + ".min_quality");
+  if (p.min_quality > 1) throw ConfigError(describe(w + ".min_quality", std::to_string(p.min_quality) + ": must be in [0, 1]"));
+  require_non_negative(p.smooth_sigma_px, w + ".smooth_sigma_px");
+  if (p.n_rays < 8) throw ConfigError(describe(w + ".n_rays", std::to_string(p.n_rays) + ": must be >= 8"));
+  require_positive(p.edge_search_frac, w + ".edge_search_frac");
+  if (p.edge_search_frac >= 0.9)
+    throw ConfigError(describe(w + ".edge_search_frac", std::to_string(p.edge_search_frac) + ": must be < 0.9"));
+  require_positive(p.edge_outlier_px, w + ".edge_outlier_px");
+}
+
+DetectParams detect_params(const Config& config, const calib::Calibration& calibration) {
+  DetectParams p;
+  const double tol = config.get_double("detect.radius_tolerance", 0.15);
+  if (!(tol >= 0 && tol < 1))
+    throw ConfigError(describe(config.where("detect.radius_tolerance"), std::to_string(tol) + ": must be in [0, 1)"));
+  if (auto r = config.get_doubles("detect.radius_px")) {
+    if (r->size() != 2 || !((*r)[0] > 0) || !((*r)[1] >= (*r)[0]))
+      throw ConfigError(describe(config.where("detect.radius_px"), "expected [min, max] with 0 < min <= max (px)"));
+    p.r_min_px = (*r)[0];
+    p.r_max_px = (*r)[1];
+  } else {
+    calibration.validate("calibration");
+    const auto range = calibration.radius_range_px();
+    p.r_min_px = range[0] * (1 - tol);
+    p.r_max_px = range[1] * (1 + tol);
+  }
+  if (auto m = config.get_string("detect.method")) p.refinement = parse_refinement(*m, config.where("detect.method"));
+  if (auto s = config.get_string("detect.polarity")) p.polarity = parse_polarity(*s, config.where("detect.polarity"));
+  p.min_quality = config.get_double("detect.min_quality", p.min_quality);
+  p.min_dist_frac = config.get_positive("detect.min_dist_frac", p.min_dist_frac);
+  p.hough_param1 = config.get_positive("detect.hough_param1", p.hough_param1);
+  p.hough_param2 = config.get_positive("detect.hough_param2", p.hough_param2);
+  p.smooth_sigma_px = config.get_double("detect.smooth_sigma_px", p.smooth_sigma_px);
+  p.normalise_background = config.get_bool("detect.normalise_background", p.normalise_background);
+  p.second_pass = config.get_bool("detect.second_pass", p.second_pass);
+  p.n_rays = static_cast<int>(config.get_int("detect.n_rays", p.n_rays));
+  p.edge_search_frac = config.get_positive("detect.edge_search_frac", p.edge_search_frac);
+  p.edge_outlier_px = config.get_positive("detect.edge_outlier_px", p.edge_outlier_px);
+  try {
+    validate(p);
+  } catch (const ConfigError& e) {
+    throw ConfigError(config.name() + ": [detect]: " + e.what());
+  }
+  return p;
+}
+
+}  // namespace ptv::imaging
