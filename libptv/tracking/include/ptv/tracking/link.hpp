@@ -1,0 +1,86 @@
+#pragma once
+// Nearest-neighbour linking of per-frame detections into pixel tracks.
+//
+// Units: pixels and frames (DESIGN.md). See docs/tracking.md for the algorithm:
+// uniform grid candidate search around each track's (predicted) position,
+// global greedy assignment by increasing distance, small conflict subnetworks
+// solved exactly, memory for short gaps.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "ptv/calib/calibration.hpp"
+#include "ptv/core/config.hpp"
+#include "ptv/core/tables.hpp"
+
+namespace ptv::tracking {
+
+struct LinkParams {
+  double search_radius_px = 6.0;  ///< max displacement between consecutive frames (after prediction), px
+  bool predict = true;            ///< constant-velocity prediction from the track's last two points
+  int memory = 2;                 ///< input frames a particle may be missing and still be relinked (0 = none)
+  int min_track_length = 1;       ///< tracks shorter than this (points) are dropped by finish()
+  /// Conflict subnetworks (connected sets of tracks and detections sharing
+  /// candidates) with at most this many tracks are solved exactly (minimum
+  /// total squared displacement, an unlinked track costing radius^2); larger
+  /// ones keep the greedy result. 0 = greedy only.
+  int max_subnet_tracks = 8;
+
+  /// Throws ConfigError naming `where` and the field on impossible values.
+  void validate(const std::string& where) const;
+};
+
+/// Reads [link] keys (all optional):
+///   link.max_speed_mm_s    physical maximum speed, mm/s; gives
+///                          search_radius_px = max_speed / fps / mm_per_px + 1 px noise margin
+///   link.search_radius_px  px, overrides max_speed_mm_s (default 6)
+///   link.predict           bool (default true)
+///   link.memory            input frames, >= 0 (default 2)
+///   link.min_track_length  points, >= 1 (default 1)
+///   link.max_subnet_tracks tracks, >= 0 (default 8)
+/// Unknown link.* keys and bad values throw ConfigError naming key and value.
+LinkParams link_params(const Config& config, const calib::Calibration& calibration);
+
+/// The noise margin added to max_speed / fps / mm_per_px by link_params, px.
+inline constexpr double kSpeedRadiusMarginPx = 1.0;
+
+/// Streaming linker. Frames must arrive in strictly increasing frame order (a
+/// frame step > 1 in the source is fine: prediction uses frame numbers; memory
+/// counts input frames). Memory stays proportional to the particles in view:
+/// ended tracks can be drained with drain_finished().
+class Linker {
+ public:
+  explicit Linker(LinkParams params);
+  ~Linker();
+  Linker(Linker&&) noexcept;
+  Linker& operator=(Linker&&) noexcept;
+
+  /// Links one frame's detections; returns the rows assigned in this frame
+  /// (frame, particle, x, y, r, quality), in detection order. Rows are
+  /// provisional with respect to min_track_length. Throws InputError on a
+  /// frame number not greater than the previous one or non-finite coordinates.
+  std::vector<PixelTrackPoint> add_frame(const FrameDetections& frame);
+
+  /// Rows of tracks that have ended (can no longer be extended) and were not
+  /// drained before, sorted by (frame, particle); applies min_track_length.
+  PixelTracks drain_finished();
+
+  /// Ends every track; returns all rows not drained before, sorted by
+  /// (frame, particle); applies min_track_length. The linker is then empty
+  /// (further frames start new tracks, ids keep increasing).
+  PixelTracks finish();
+
+  /// Number of track ids handed out so far (ids are 0, 1, 2, ... in order of appearance).
+  std::int64_t tracks_started() const;
+  /// Tracks currently able to be extended (in view or within memory).
+  std::size_t active_tracks() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+/// Links a whole sequence (frames in increasing frame order).
+PixelTracks link(const std::vector<FrameDetections>& frames, const LinkParams& params);
+
+}  // namespace ptv::tracking
