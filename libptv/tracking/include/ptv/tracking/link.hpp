@@ -25,6 +25,12 @@ struct LinkParams {
   /// total squared displacement, an unlinked track costing radius^2); larger
   /// ones keep the greedy result. 0 = greedy only.
   int max_subnet_tracks = 8;
+  /// How candidates are found. `grid` (uniform grid, cell >= search radius) is
+  /// the production path; `brute_force` checks every (track, detection) pair,
+  /// O(N*M): the reference for tests and the baseline for benchmarks. Both
+  /// give identical links.
+  enum class CandidateSearch { grid, brute_force };
+  CandidateSearch candidate_search = CandidateSearch::grid;
 
   /// Throws ConfigError naming `where` and the field on impossible values.
   void validate(const std::string& where) const;
