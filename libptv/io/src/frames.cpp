@@ -1,9 +1,79 @@
 #include "ptv/io/frames.hpp"
 
+#include <algorithm>
+#include <cctype>
+
+#include <opencv2/imgproc.hpp>
+
+#include "frame_sources.hpp"
 #include "ptv/core/error.hpp"
 
 namespace ptv::io {
-std::unique_ptr<FrameSource> open_frames(const std::filesystem::path& input, const FrameSourceOptions&) {
-  throw Error(input.string() + ": open_frames not implemented yet");
+namespace detail {
+
+SelectionPlan plan_selection(const FrameSelection& s, std::int64_t total, const std::string& where) {
+  const std::string w = where + ": frame selection";
+  if (s.first < 0) throw ConfigError(describe(w, "first frame must be >= 0, got " + std::to_string(s.first)));
+  if (s.step < 1) throw ConfigError(describe(w, "step must be >= 1, got " + std::to_string(s.step)));
+  if (s.last && *s.last < s.first)
+    throw ConfigError(describe(w, "last frame " + std::to_string(*s.last) + " is before first frame " +
+                                      std::to_string(s.first)));
+  SelectionPlan p{s.first, s.step, s.last, -1};
+  if (total >= 0) {
+    if (s.first >= total)
+      throw ConfigError(describe(w, "first frame " + std::to_string(s.first) + " is past the end (the source has " +
+                                        std::to_string(total) + " frames, 0.." + std::to_string(total - 1) + ")"));
+    if (s.last && *s.last >= total)
+      throw ConfigError(describe(w, "last frame " + std::to_string(*s.last) + " is past the end (the source has " +
+                                        std::to_string(total) + " frames, 0.." + std::to_string(total - 1) + ")"));
+    const std::int64_t end = s.last ? *s.last : total - 1;
+    p.last = end;
+    p.count = (end - s.first) / s.step + 1;
+  }
+  return p;
 }
+
+std::string check_channel(const std::string& channel) {
+  if (channel == "grey" || channel == "gray") return "grey";
+  if (channel == "red" || channel == "green" || channel == "blue") return channel;
+  throw ConfigError("frame channel: must be grey, red, green or blue, got '" + channel + "'");
+}
+
+cv::Mat to_single_channel(const cv::Mat& image, const std::string& channel) {
+  if (image.channels() == 1) return image;
+  if (image.channels() != 3 && image.channels() != 4)
+    throw InputError("image has " + std::to_string(image.channels()) + " channels (expected 1, 3 or 4)");
+  if (channel == "grey") {
+    cv::Mat out;
+    cv::cvtColor(image, out, image.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+    return out;
+  }
+  // OpenCV keeps colour as BGR(A).
+  const int index = channel == "blue" ? 0 : channel == "green" ? 1 : 2;
+  cv::Mat out;
+  cv::extractChannel(image, out, index);
+  return out;
+}
+
+}  // namespace detail
+
+std::unique_ptr<FrameSource> open_frames(const std::filesystem::path& input, const FrameSourceOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(input, ec)) throw InputError(describe(input.string(), "no such file or folder"));
+  if (fs::is_directory(input, ec)) return detail::open_image_folder(input, options);
+  std::string ext = input.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".cih" || ext == ".cihx") return detail::open_photron(input, options);
+  if (ext == ".mraw") {
+    // Accept the data file too: its header is beside it with the same stem.
+    for (const char* e : {".cihx", ".cih", ".CIHX", ".CIH"}) {
+      auto header = fs::path(input).replace_extension(e);
+      if (fs::exists(header, ec)) return detail::open_photron(header, options);
+    }
+    throw InputError(describe(input.string(), "no .cih or .cihx header beside this .mraw file (same name expected)"));
+  }
+  return detail::open_video(input, options);
+}
+
 }  // namespace ptv::io

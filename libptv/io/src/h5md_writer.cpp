@@ -1,29 +1,366 @@
+// Streaming H5MD 1.1 writer with slot reuse (see h5md.hpp and docs/io.md).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <unordered_map>
+
+#include "h5_util.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/io/h5md.hpp"
 
 namespace ptv::io {
-struct H5mdWriter::Impl {};
-H5mdWriter::H5mdWriter(const std::filesystem::path& path, const H5mdOptions&) {
-  throw Error(path.string() + ": H5mdWriter not implemented yet");
+
+namespace {
+
+constexpr hsize_t kChunkFrames = 32;   // rows per chunk: one chunk holds 32 frames
+constexpr hsize_t kChunkSlots = 128;   // slots per chunk
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// One time-dependent element value dataset [frames, slots(, 2)], extensible
+/// in frames and slots, chunked, with a fill value for absent slots.
+struct Element {
+  h5::Handle group, value;
+  int components = 1;  // 1 or 2 (x, y)
+  bool integer = false;
+};
+
+}  // namespace
+
+struct H5mdWriter::Impl {
+  std::string final_path, temp_path;
+  H5mdOptions options;
+  h5::Handle file;
+  h5::Handle step, time;  // shared by all elements (hard links)
+  std::map<std::string, Element> elements;  // name under /particles/grains
+  hsize_t frames = 0, slots = 0;
+  std::int64_t last_frame = std::numeric_limits<std::int64_t>::min();
+  std::unordered_map<std::int64_t, hsize_t> slot_of;  // id in view -> slot
+  std::set<hsize_t> free_slots;
+  bool parameters_written = false, closed = false;
+
+  const std::string& where() const { return final_path; }
+
+  h5::Handle chunked(hid_t loc, const char* name, int rank, const hsize_t* chunk, hid_t type, const void* fill) {
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank), 0), max(static_cast<std::size_t>(rank), H5S_UNLIMITED);
+    for (int k = 2; k < rank; ++k) dims[static_cast<std::size_t>(k)] = max[static_cast<std::size_t>(k)] = 2;
+    h5::Handle space(H5Screate_simple(rank, dims.data(), max.data()));
+    h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+    H5Pset_chunk(dcpl.get(), rank, chunk);
+    if (fill) H5Pset_fill_value(dcpl.get(), type, fill);
+    H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC);
+    if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+      H5Pset_shuffle(dcpl.get());
+      H5Pset_deflate(dcpl.get(), 4);
+    }
+    return h5::Handle(h5::check(H5Dcreate2(loc, name, type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT), where(),
+                                std::string("cannot create dataset '") + name + "'"));
+  }
+
+  void add_element(const std::string& name, int components, bool integer, const std::string& unit) {
+    Element e;
+    e.components = components;
+    e.integer = integer;
+    e.group = h5::create_groups(file.get(), "particles/grains/" + name, where());
+    const hsize_t chunk[3] = {kChunkFrames, kChunkSlots, 2};
+    const std::int64_t fill_id = -1;
+    e.value = integer ? chunked(e.group.get(), "value", 2, chunk, H5T_NATIVE_INT64, &fill_id)
+                      : chunked(e.group.get(), "value", components == 2 ? 3 : 2, chunk, H5T_NATIVE_DOUBLE, &kNaN);
+    if (!unit.empty()) h5::write_string_attribute(e.value.get(), "unit", unit, where());
+    if (!step) {  // the first element owns step and time; the others link to them
+      const hsize_t c1[1] = {1024};
+      step = chunked(e.group.get(), "step", 1, c1, H5T_NATIVE_INT64, nullptr);
+      time = chunked(e.group.get(), "time", 1, c1, H5T_NATIVE_DOUBLE, nullptr);
+      h5::write_string_attribute(time.get(), "unit", "s", where());
+    } else {
+      const std::string owner = "/particles/grains/position/";
+      h5::check_status(H5Lcreate_hard(file.get(), (owner + "step").c_str(), e.group.get(), "step", H5P_DEFAULT, H5P_DEFAULT),
+                       where(), "cannot link step into " + name);
+      h5::check_status(H5Lcreate_hard(file.get(), (owner + "time").c_str(), e.group.get(), "time", H5P_DEFAULT, H5P_DEFAULT),
+                       where(), "cannot link time into " + name);
+    }
+    elements.emplace(name, std::move(e));
+  }
+
+  /// Writes one row (frame `frames`) of an element, `row` sized slots*components.
+  void write_row(Element& e, const void* row) {
+    const int rank = e.components == 2 ? 3 : 2;
+    hsize_t dims[3] = {frames + 1, slots, 2};
+    h5::check_status(H5Dset_extent(e.value.get(), dims), where(), "cannot extend a value dataset");
+    if (slots == 0) return;
+    h5::Handle space(H5Dget_space(e.value.get()));
+    hsize_t start[3] = {frames, 0, 0}, count[3] = {1, slots, 2};
+    H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+    h5::Handle mem(H5Screate_simple(rank, count, nullptr));
+    h5::check_status(H5Dwrite(e.value.get(), e.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE, mem.get(), space.get(),
+                              H5P_DEFAULT, row),
+                     where(), "cannot write a value row");
+  }
+
+  void append_scalar(h5::Handle& d, hid_t type, const void* v) {
+    hsize_t dims[1] = {frames + 1};
+    h5::check_status(H5Dset_extent(d.get(), dims), where(), "cannot extend step/time");
+    h5::Handle space(H5Dget_space(d.get()));
+    hsize_t start[1] = {frames}, count[1] = {1};
+    H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+    h5::Handle mem(H5Screate_simple(1, count, nullptr));
+    h5::check_status(H5Dwrite(d.get(), type, mem.get(), space.get(), H5P_DEFAULT, v), where(), "cannot write step/time");
+  }
+
+  void abandon() noexcept {
+    elements.clear();
+    step.reset();
+    time.reset();
+    file.reset();
+    std::error_code ec;
+    std::filesystem::remove(temp_path, ec);
+  }
+};
+
+H5mdWriter::H5mdWriter(const std::filesystem::path& path, const H5mdOptions& options) : impl_(std::make_unique<Impl>()) {
+  h5::quiet_errors();
+  auto& m = *impl_;
+  m.final_path = path.string();
+  m.options = options;
+  require_positive(options.frame_interval_s, m.final_path + ": H5MD frame_interval_s");
+  m.temp_path = h5::temporary_name(m.final_path);
+  m.file = h5::Handle(h5::check(H5Fcreate(m.temp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), m.final_path,
+                                "cannot create file (" + m.temp_path + ")"));
+  try {
+    auto h5md = h5::create_groups(m.file.get(), "h5md", m.final_path);
+    h5::write_int_array_attribute(h5md.get(), "version", {1, 1}, m.final_path);
+    auto author = h5::create_groups(h5md.get(), "author", m.final_path);
+    h5::write_string_attribute(author.get(), "name", options.author, m.final_path);
+    auto creator = h5::create_groups(h5md.get(), "creator", m.final_path);
+    h5::write_string_attribute(creator.get(), "name", options.creator, m.final_path);
+    h5::write_string_attribute(creator.get(), "version", options.creator_version, m.final_path);
+
+    auto grains = h5::create_groups(m.file.get(), "particles/grains", m.final_path);
+    h5::write_double_attribute(grains.get(), "frame_interval_s", options.frame_interval_s, m.final_path);
+    auto box = h5::create_groups(grains.get(), "box", m.final_path);
+    h5::write_int_array_attribute(box.get(), "dimension", {2}, m.final_path);
+    h5::write_string_array_attribute(box.get(), "boundary", {"none", "none"}, m.final_path);
+    auto edges = h5::write_doubles(box.get(), "edges", {options.box_mm[0], options.box_mm[1]}, {2}, m.final_path);
+    h5::write_string_attribute(edges.get(), "unit", "mm", m.final_path);
+
+    m.add_element("position", 2, false, "mm");
+    m.add_element("radius", 1, false, "mm");
+    m.add_element("id", 1, true, "");
+    if (options.with_pixels) {
+      m.add_element("position_px", 2, false, "px");
+      m.add_element("radius_px", 1, false, "px");
+      m.add_element("quality", 1, false, "");
+    }
+    if (options.with_instantaneous_velocity) {
+      m.add_element("velocity_instantaneous", 2, false, "mm s-1");
+      h5::write_string_attribute(m.elements.at("velocity_instantaneous").value.get(), "description",
+                                 "instantaneous simulation velocity; not comparable with camera (displacement) velocities",
+                                 m.final_path);
+    }
+  } catch (...) {
+    m.abandon();
+    throw;
+  }
 }
-H5mdWriter::~H5mdWriter() = default;
-void H5mdWriter::set_parameters(const nlohmann::json&) {}
-void H5mdWriter::append_frame(std::int64_t, double, const std::vector<TrajectoryPoint>&, const std::vector<PixelTrackPoint>*,
-                              const std::vector<double>*, const std::vector<double>*) {}
-void H5mdWriter::write_observable(const std::string&, const std::vector<double>&, const std::vector<std::size_t>&,
-                                  const std::string&) {}
-void H5mdWriter::close() {}
-void write_trajectories_h5(const std::filesystem::path& path, const Trajectories&, const PixelTracks*, const nlohmann::json&,
-                           const H5mdOptions&) {
-  throw Error(path.string() + ": write_trajectories_h5 not implemented yet");
+
+H5mdWriter::~H5mdWriter() {
+  if (impl_ && !impl_->closed) impl_->abandon();
 }
-H5Trajectories read_trajectories_h5(const std::filesystem::path& path) {
-  throw Error(path.string() + ": read_trajectories_h5 not implemented yet");
+
+void H5mdWriter::set_parameters(const nlohmann::json& parameters) {
+  auto& m = *impl_;
+  if (m.closed) throw Error(describe(m.final_path, "set_parameters after close()"));
+  if (m.parameters_written) throw Error(describe(m.final_path, "set_parameters called twice"));
+  h5::write_parameters(m.file.get(), parameters, m.final_path);
+  m.parameters_written = true;
 }
-void write_results_h5(const std::filesystem::path& path, const nlohmann::json&, const std::vector<H5Dataset>&) {
-  throw Error(path.string() + ": write_results_h5 not implemented yet");
+
+void H5mdWriter::append_frame(std::int64_t frame, double time_s, const std::vector<TrajectoryPoint>& points,
+                              const std::vector<PixelTrackPoint>* px, const std::vector<double>* vx,
+                              const std::vector<double>* vy) {
+  auto& m = *impl_;
+  const std::string where = m.final_path + ": frame " + std::to_string(frame);
+  if (m.closed) throw Error(describe(m.final_path, "append_frame after close()"));
+  if (frame <= m.last_frame)
+    throw InputError(describe(where, "frames must increase (previous frame " + std::to_string(m.last_frame) + ")"));
+  if (!std::isfinite(time_s)) throw InputError(describe(where, "time_s is not finite"));
+  const auto n = points.size();
+  if (px && px->size() != n) throw InputError(describe(where, "pixel rows are not parallel to the points"));
+  const bool with_v = m.options.with_instantaneous_velocity;
+  if (with_v && (!vx || !vy || vx->size() != n || vy->size() != n))
+    throw InputError(describe(where, "instantaneous velocities missing or not parallel to the points"));
+  if (m.options.with_pixels && !px) throw InputError(describe(where, "the writer was opened with pixels but none were given"));
+
+  // Slots: ids still in view keep theirs; ids gone free theirs; new ids take
+  // the lowest free slot, or a new one.
+  std::unordered_map<std::int64_t, std::size_t> row_of;
+  row_of.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = points[i];
+    if (p.frame != frame || p.time_s != time_s)
+      throw InputError(describe(where, "point " + std::to_string(i) + " has frame " + std::to_string(p.frame) +
+                                           " / time_s differing from the frame's"));
+    if (p.id < 0) throw InputError(describe(where, "negative id " + std::to_string(p.id)));
+    if (px && ((*px)[i].frame != frame || (*px)[i].particle != p.id))
+      throw InputError(describe(where, "pixel row " + std::to_string(i) + " does not match point (id " + std::to_string(p.id) + ")"));
+    if (!row_of.emplace(p.id, i).second) throw InputError(describe(where, "duplicate id " + std::to_string(p.id)));
+  }
+  for (auto it = m.slot_of.begin(); it != m.slot_of.end();) {
+    if (!row_of.count(it->first)) {
+      m.free_slots.insert(it->second);
+      it = m.slot_of.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  // New ids in increasing id order, so the slot layout does not depend on row order.
+  std::vector<std::int64_t> arrivals;
+  for (const auto& p : points)
+    if (!m.slot_of.count(p.id)) arrivals.push_back(p.id);
+  std::sort(arrivals.begin(), arrivals.end());
+  for (auto id : arrivals) {
+    if (!m.free_slots.empty()) {
+      m.slot_of[id] = *m.free_slots.begin();
+      m.free_slots.erase(m.free_slots.begin());
+    } else {
+      m.slot_of[id] = m.slots++;
+    }
+  }
+
+  const std::size_t S = m.slots;
+  std::vector<double> pos(2 * S, kNaN), rad(S, kNaN);
+  std::vector<std::int64_t> ids(S, -1);
+  std::vector<double> pos_px, rad_px, quality, vel;
+  if (m.options.with_pixels) pos_px.assign(2 * S, kNaN), rad_px.assign(S, kNaN), quality.assign(S, kNaN);
+  if (with_v) vel.assign(2 * S, kNaN);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = points[i];
+    const auto s = m.slot_of.at(p.id);
+    ids[s] = p.id;
+    pos[2 * s] = p.x_mm;
+    pos[2 * s + 1] = p.y_mm;
+    rad[s] = p.r_mm;
+    if (m.options.with_pixels) {
+      pos_px[2 * s] = (*px)[i].x;
+      pos_px[2 * s + 1] = (*px)[i].y;
+      rad_px[s] = (*px)[i].r;
+      quality[s] = (*px)[i].quality;
+    }
+    if (with_v) {
+      vel[2 * s] = (*vx)[i];
+      vel[2 * s + 1] = (*vy)[i];
+    }
+  }
+  m.write_row(m.elements.at("position"), pos.data());
+  m.write_row(m.elements.at("radius"), rad.data());
+  m.write_row(m.elements.at("id"), ids.data());
+  if (m.options.with_pixels) {
+    m.write_row(m.elements.at("position_px"), pos_px.data());
+    m.write_row(m.elements.at("radius_px"), rad_px.data());
+    m.write_row(m.elements.at("quality"), quality.data());
+  }
+  if (with_v) m.write_row(m.elements.at("velocity_instantaneous"), vel.data());
+  m.append_scalar(m.step, H5T_NATIVE_INT64, &frame);
+  m.append_scalar(m.time, H5T_NATIVE_DOUBLE, &time_s);
+  ++m.frames;
+  m.last_frame = frame;
 }
-std::vector<H5Dataset> read_results_h5(const std::filesystem::path& path, nlohmann::json*) {
-  throw Error(path.string() + ": read_results_h5 not implemented yet");
+
+void H5mdWriter::write_observable(const std::string& name, const std::vector<double>& values,
+                                  const std::vector<std::size_t>& shape, const std::string& unit) {
+  auto& m = *impl_;
+  if (m.closed) throw Error(describe(m.final_path, "write_observable after close()"));
+  if (name.empty() || name.front() == '/' || name.back() == '/')
+    throw ConfigError(describe(m.final_path, "observable name '" + name + "' must be a relative path like 'exit/count'"));
+  auto d = h5::write_doubles(m.file.get(), "observables/" + name, values, shape, m.final_path);
+  if (!unit.empty()) h5::write_string_attribute(d.get(), "unit", unit, m.final_path);
 }
+
+void H5mdWriter::close() {
+  auto& m = *impl_;
+  if (m.closed) return;
+  try {
+    if (!m.parameters_written) set_parameters(nlohmann::json::object());
+    m.elements.clear();
+    m.step.reset();
+    m.time.reset();
+    h5::check_status(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.final_path, "cannot flush");
+    // Close explicitly so a failure is seen (Handle::reset ignores it).
+    h5::check_status(H5Fclose(m.file.release()), m.final_path, "cannot close");
+  } catch (...) {
+    m.abandon();
+    m.closed = true;
+    throw;
+  }
+  std::error_code ec;
+  std::filesystem::rename(m.temp_path, m.final_path, ec);
+  m.closed = true;
+  if (ec) {
+    std::filesystem::remove(m.temp_path, ec);
+    throw InputError(describe(m.final_path, "cannot move the finished file into place: " + ec.message()));
+  }
+}
+
+void write_trajectories_h5(const std::filesystem::path& path, const Trajectories& t, const PixelTracks* pixels,
+                           const nlohmann::json& parameters, const H5mdOptions& options) {
+  validate(t, path.string());
+  if (pixels && pixels->size() != t.points.size())
+    throw InputError(describe(path.string(), "pixel table has " + std::to_string(pixels->size()) +
+                                                 " rows but the trajectories have " + std::to_string(t.points.size())));
+  H5mdOptions o = options;
+  o.frame_interval_s = t.frame_interval_s;  // the table's own interval is the truth
+  o.with_pixels = pixels != nullptr;
+  o.with_instantaneous_velocity = options.with_instantaneous_velocity && !t.vx_instantaneous_mm_s.empty();
+  H5mdWriter w(path, o);
+  w.set_parameters(parameters);
+  std::vector<TrajectoryPoint> frame_points;
+  std::vector<PixelTrackPoint> frame_px;
+  std::vector<double> vx, vy;
+  for (std::size_t i = 0; i < t.points.size();) {
+    std::size_t j = i;
+    while (j < t.points.size() && t.points[j].frame == t.points[i].frame) ++j;
+    frame_points.assign(t.points.begin() + static_cast<std::ptrdiff_t>(i), t.points.begin() + static_cast<std::ptrdiff_t>(j));
+    if (pixels) frame_px.assign(pixels->begin() + static_cast<std::ptrdiff_t>(i), pixels->begin() + static_cast<std::ptrdiff_t>(j));
+    if (o.with_instantaneous_velocity) {
+      vx.assign(t.vx_instantaneous_mm_s.begin() + static_cast<std::ptrdiff_t>(i), t.vx_instantaneous_mm_s.begin() + static_cast<std::ptrdiff_t>(j));
+      vy.assign(t.vy_instantaneous_mm_s.begin() + static_cast<std::ptrdiff_t>(i), t.vy_instantaneous_mm_s.begin() + static_cast<std::ptrdiff_t>(j));
+    }
+    w.append_frame(t.points[i].frame, t.points[i].time_s, frame_points, pixels ? &frame_px : nullptr,
+                   o.with_instantaneous_velocity ? &vx : nullptr, o.with_instantaneous_velocity ? &vy : nullptr);
+    i = j;
+  }
+  w.close();
+}
+
+void write_results_h5(const std::filesystem::path& path, const nlohmann::json& parameters,
+                      const std::vector<H5Dataset>& datasets) {
+  h5::quiet_errors();
+  const std::string where = path.string();
+  const std::string temp = h5::temporary_name(where);
+  try {
+    {
+      h5::Handle file(h5::check(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), where,
+                                "cannot create file (" + temp + ")"));
+      h5::write_parameters(file.get(), parameters, where);
+      for (const auto& d : datasets) {
+        if (d.path.empty() || d.path.front() == '/' || d.path == "parameters" || d.path.rfind("parameters/", 0) == 0)
+          throw ConfigError(describe(where, "dataset path '" + d.path + "' must be relative and outside /parameters"));
+        auto ds = h5::write_doubles(file.get(), d.path, d.values, d.shape, where);
+        if (!d.unit.empty()) h5::write_string_attribute(ds.get(), "unit", d.unit, where);
+      }
+      h5::check_status(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), where, "cannot flush");
+    }
+    std::filesystem::rename(temp, path);
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::error_code ec;
+    std::filesystem::remove(temp, ec);
+    throw InputError(describe(where, std::string("cannot move the finished file into place: ") + e.what()));
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(temp, ec);
+    throw;
+  }
+}
+
 }  // namespace ptv::io

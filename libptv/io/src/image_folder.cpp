@@ -1,1 +1,121 @@
-// stub
+// A folder of image files read in natural numeric order, one at a time.
+#include <algorithm>
+#include <cctype>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "frame_sources.hpp"
+#include "ptv/core/error.hpp"
+
+namespace ptv::io::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool is_image_name(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  static const char* kinds[] = {".png", ".tif", ".tiff", ".bmp", ".jpg", ".jpeg"};
+  return std::any_of(std::begin(kinds), std::end(kinds), [&](const char* k) { return ext == k; });
+}
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+int bits_of(int depth) { return depth == CV_8U ? 8 : 16; }
+
+class ImageFolder final : public FrameSource {
+ public:
+  ImageFolder(const fs::path& folder, const FrameSourceOptions& o) : channel_(check_channel(o.channel)) {
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+      const auto name = it->path().filename().string();
+      if (name.empty() || name[0] == '.') continue;  // hidden files (editor, OS droppings)
+      if (!it->is_regular_file(ec) || !is_image_name(it->path())) continue;
+      files_.push_back(it->path());
+    }
+    if (ec) throw InputError(describe(folder.string(), "cannot list folder: " + ec.message()));
+    if (files_.empty())
+      throw InputError(describe(folder.string(), "no image files (png, tif, tiff, bmp, jpg, jpeg) in this folder"));
+    std::sort(files_.begin(), files_.end(),
+              [](const fs::path& a, const fs::path& b) { return natural_less(a.filename().string(), b.filename().string()); });
+
+    plan_ = plan_selection(o.selection, static_cast<std::int64_t>(files_.size()), folder.string());
+    next_index_ = plan_.first;
+    // The first selected image fixes size and depth for the whole sequence.
+    first_ = load(files_[static_cast<std::size_t>(plan_.first)]);
+    first_name_ = files_[static_cast<std::size_t>(plan_.first)].filename().string();
+    info_.kind = "image-folder";
+    info_.width = first_.cols;
+    info_.height = first_.rows;
+    info_.bit_depth = bits_of(first_.depth());
+    info_.frame_count = plan_.count;
+    info_.description = folder.string() + ": " + std::to_string(files_.size()) + " images, " +
+                        size_text(first_.cols, first_.rows) + ", " + std::to_string(info_.bit_depth) + "-bit, first " +
+                        files_.front().filename().string() + ", last " + files_.back().filename().string();
+    have_first_ = true;
+  }
+
+  const FrameSourceInfo& info() const override { return info_; }
+
+  bool next(Frame& out) override {
+    if (next_index_ > *plan_.last) return false;
+    const auto& file = files_[static_cast<std::size_t>(next_index_)];
+    cv::Mat image;
+    if (have_first_) {
+      image = first_;
+      have_first_ = false;
+      first_.release();
+    } else {
+      image = load(file);
+      if (image.cols != info_.width || image.rows != info_.height)
+        throw InputError(describe(file.string(), "image is " + size_text(image.cols, image.rows) +
+                                                     " but the first image (" + first_name_ + ") is " +
+                                                     size_text(info_.width, info_.height)));
+      if (bits_of(image.depth()) != info_.bit_depth)
+        throw InputError(describe(file.string(), "image is " + std::to_string(bits_of(image.depth())) +
+                                                     "-bit but the first image (" + first_name_ + ") is " +
+                                                     std::to_string(info_.bit_depth) + "-bit (mixed bit depth)"));
+    }
+    out.index = next_index_;
+    out.image = image;
+    out.origin = file.filename().string();
+    next_index_ += plan_.step;
+    return true;
+  }
+
+ private:
+  cv::Mat load(const fs::path& file) const {
+    cv::Mat raw;
+    try {
+      raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+    } catch (const cv::Exception& e) {
+      throw InputError(describe(file.string(), std::string("cannot read image: ") + e.what()));
+    }
+    if (raw.empty()) throw InputError(describe(file.string(), "cannot read image (corrupt or unsupported format)"));
+    if (raw.depth() != CV_8U && raw.depth() != CV_16U)
+      throw InputError(describe(file.string(), "unsupported pixel type (only 8-bit and 16-bit unsigned images)"));
+    try {
+      return to_single_channel(raw, channel_);
+    } catch (const InputError& e) {
+      throw InputError(describe(file.string(), e.what()));
+    }
+  }
+
+  std::string channel_;
+  std::vector<fs::path> files_;
+  SelectionPlan plan_;
+  std::int64_t next_index_ = 0;
+  cv::Mat first_;
+  std::string first_name_;
+  bool have_first_ = false;
+  FrameSourceInfo info_;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> open_image_folder(const std::filesystem::path& folder, const FrameSourceOptions& o) {
+  return std::make_unique<ImageFolder>(folder, o);
+}
+
+}  // namespace ptv::io::detail

@@ -1,1 +1,269 @@
-// stub
+// Photron recordings: a .cih (Key : Value text) or .cihx (XML in a <cih>
+// block) header beside a headerless .mraw of frames, 8-bit, 16-bit
+// little-endian, or 12-bit packed MSB-first (3 bytes -> 2 pixels).
+#include <algorithm>
+#include <cmath>
+#include <cctype>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include "frame_sources.hpp"
+#include "photron_header.hpp"
+#include "ptv/core/error.hpp"
+
+namespace ptv::io::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw InputError(describe(p.string(), "cannot open file"));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+long long to_integer(const std::string& value, const std::string& where, const std::string& key) {
+  try {
+    std::size_t used = 0;
+    const long long v = std::stoll(value, &used);
+    if (trim(value.substr(used)).empty()) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(describe(where, "field '" + key + "' is not an integer: '" + value + "'"));
+}
+
+double to_number(const std::string& value, const std::string& where, const std::string& key) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(value, &used);
+    if (trim(value.substr(used)).empty() && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  throw InputError(describe(where, "field '" + key + "' is not a number: '" + value + "'"));
+}
+
+/// Inner text of the element reached by following `path` of tag names, or none.
+std::optional<std::string> xml_text(const std::string& xml, std::initializer_list<const char*> path) {
+  std::size_t begin = 0, end = xml.size();
+  for (const char* tag : path) {
+    const std::string open = std::string("<") + tag, close = std::string("</") + tag + ">";
+    std::size_t at = begin;
+    for (;;) {  // "<tag>" or "<tag attr=...>", not "<tagLonger>"
+      at = xml.find(open, at);
+      if (at == std::string::npos || at >= end) return std::nullopt;
+      const char next = at + open.size() < xml.size() ? xml[at + open.size()] : '\0';
+      if (next == '>' || next == ' ' || next == '\t' || next == '\r' || next == '\n') break;
+      at += open.size();
+    }
+    const auto content = xml.find('>', at);
+    const auto stop = xml.find(close, content);
+    if (content == std::string::npos || stop == std::string::npos || stop > end) return std::nullopt;
+    begin = content + 1;
+    end = stop;
+  }
+  return trim(xml.substr(begin, end - begin));
+}
+
+}  // namespace
+
+PhotronHeader parse_cih(const std::string& text, const std::string& where) {
+  std::map<std::string, std::string> fields;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto colon = line.find(" : ");
+    if (colon == std::string::npos) continue;
+    fields.emplace(trim(line.substr(0, colon)), trim(line.substr(colon + 3)));
+  }
+  auto need = [&](const char* key) -> const std::string& {
+    auto it = fields.find(key);
+    if (it == fields.end()) throw InputError(describe(where, std::string("missing field '") + key + "'"));
+    return it->second;
+  };
+  auto opt = [&](const char* key) -> std::optional<std::string> {
+    auto it = fields.find(key);
+    return it == fields.end() ? std::nullopt : std::optional<std::string>(it->second);
+  };
+  PhotronHeader h;
+  h.width = to_integer(need("Image Width"), where, "Image Width");
+  h.height = to_integer(need("Image Height"), where, "Image Height");
+  h.color_bit = static_cast<int>(to_integer(need("Color Bit"), where, "Color Bit"));
+  h.total_frames = to_integer(need("Total Frame"), where, "Total Frame");
+  if (auto v = opt("Record Rate(fps)")) h.fps = to_number(*v, where, "Record Rate(fps)");
+  if (auto v = opt("EffectiveBit Depth")) h.effective_bits = static_cast<int>(to_integer(*v, where, "EffectiveBit Depth"));
+  if (auto v = opt("EffectiveBit Side")) h.effective_side = lower(*v);
+  if (auto v = opt("Start Frame")) h.start_frame = to_integer(*v, where, "Start Frame");
+  if (auto v = opt("File Format")) h.file_format = *v;
+  if (auto v = opt("Color Type")) h.color_type = *v;
+  return h;
+}
+
+PhotronHeader parse_cihx(const std::string& text, const std::string& where) {
+  // A .cihx starts with a non-XML line, then an XML document whose root is <cih>.
+  const auto root = text.find("<cih>");
+  if (root == std::string::npos) throw InputError(describe(where, "no <cih> block found (not a .cihx header?)"));
+  const std::string xml = text.substr(root);
+  auto need = [&](std::initializer_list<const char*> path, const char* name) {
+    auto v = xml_text(xml, path);
+    if (!v || v->empty()) throw InputError(describe(where, std::string("missing tag <") + name + ">"));
+    return *v;
+  };
+  PhotronHeader h;
+  h.width = to_integer(need({"cih", "imageDataInfo", "resolution", "width"}, "imageDataInfo/resolution/width"), where, "width");
+  h.height = to_integer(need({"cih", "imageDataInfo", "resolution", "height"}, "imageDataInfo/resolution/height"), where, "height");
+  h.color_bit = static_cast<int>(to_integer(need({"cih", "imageDataInfo", "colorInfo", "bit"}, "imageDataInfo/colorInfo/bit"), where, "colorInfo/bit"));
+  h.total_frames = to_integer(need({"cih", "frameInfo", "totalFrame"}, "frameInfo/totalFrame"), where, "totalFrame");
+  if (auto v = xml_text(xml, {"cih", "recordInfo", "recordRate"}); v && !v->empty()) h.fps = to_number(*v, where, "recordRate");
+  if (auto v = xml_text(xml, {"cih", "imageDataInfo", "effectiveBit", "depth"}); v && !v->empty())
+    h.effective_bits = static_cast<int>(to_integer(*v, where, "effectiveBit/depth"));
+  if (auto v = xml_text(xml, {"cih", "imageDataInfo", "effectiveBit", "side"}); v && !v->empty()) h.effective_side = lower(*v);
+  if (auto v = xml_text(xml, {"cih", "frameInfo", "startFrame"}); v && !v->empty()) h.start_frame = to_integer(*v, where, "startFrame");
+  if (auto v = xml_text(xml, {"cih", "imageFileInfo", "fileFormat"}); v && !v->empty()) h.file_format = *v;
+  if (auto v = xml_text(xml, {"cih", "imageDataInfo", "colorInfo", "type"}); v && !v->empty()) h.color_type = *v;
+  return h;
+}
+
+PhotronHeader read_photron_header(const fs::path& header) {
+  const std::string text = read_all(header);
+  const std::string where = header.string();
+  PhotronHeader h = lower(header.extension().string()) == ".cihx" ? parse_cihx(text, where) : parse_cih(text, where);
+  if (h.width <= 0 || h.height <= 0)
+    throw InputError(describe(where, "image size must be positive, got " + std::to_string(h.width) + "x" + std::to_string(h.height)));
+  if (h.total_frames <= 0) throw InputError(describe(where, "Total Frame must be positive, got " + std::to_string(h.total_frames)));
+  if (h.color_bit != 8 && h.color_bit != 12 && h.color_bit != 16)
+    throw InputError(describe(where, "Color Bit " + std::to_string(h.color_bit) +
+                                         " is not supported (8, 12 packed, or 16; colour recordings are not)"));
+  if (h.color_bit == 12 && (h.width * h.height) % 2 != 0)
+    throw InputError(describe(where, "12-bit packed frames need an even number of pixels per frame"));
+  if (!h.file_format.empty() && lower(h.file_format) != "mraw")
+    throw InputError(describe(where, "File Format '" + h.file_format + "' is not supported (only MRaw)"));
+  return h;
+}
+
+std::int64_t frame_bytes(const PhotronHeader& h) {
+  const std::int64_t pixels = h.width * h.height;
+  return h.color_bit == 8 ? pixels : h.color_bit == 16 ? 2 * pixels : pixels / 2 * 3;
+}
+
+void unpack_frame(const std::uint8_t* data, const PhotronHeader& h, cv::Mat& out) {
+  const std::int64_t pixels = h.width * h.height;
+  if (h.color_bit == 8) {
+    out.create(static_cast<int>(h.height), static_cast<int>(h.width), CV_8U);
+    std::copy(data, data + pixels, out.ptr<std::uint8_t>());
+    return;
+  }
+  out.create(static_cast<int>(h.height), static_cast<int>(h.width), CV_16U);
+  auto* p = out.ptr<std::uint16_t>();  // freshly created: continuous
+  if (h.color_bit == 16) {
+    for (std::int64_t i = 0; i < pixels; ++i)  // little-endian, whatever the host order
+      p[i] = static_cast<std::uint16_t>(data[2 * i] | (data[2 * i + 1] << 8));
+    return;
+  }
+  for (std::int64_t k = 0; k < pixels / 2; ++k) {  // 12-bit packed, MSB first
+    const std::uint8_t b0 = data[3 * k], b1 = data[3 * k + 1], b2 = data[3 * k + 2];
+    p[2 * k] = static_cast<std::uint16_t>((b0 << 4) | (b1 >> 4));
+    p[2 * k + 1] = static_cast<std::uint16_t>(((b1 & 0x0F) << 8) | b2);
+  }
+}
+
+namespace {
+
+class Photron final : public FrameSource {
+ public:
+  Photron(const fs::path& header, const FrameSourceOptions& o) : header_(read_photron_header(header)) {
+    check_channel(o.channel);  // validated for consistency; Photron input is monochrome
+    mraw_ = fs::path(header).replace_extension(".mraw");
+    std::error_code ec;
+    if (!fs::exists(mraw_, ec)) {
+      auto upper = fs::path(header).replace_extension(".MRAW");
+      if (fs::exists(upper, ec)) mraw_ = upper;
+      else throw InputError(describe(header.string(), "data file " + mraw_.filename().string() + " not found beside the header"));
+    }
+    const auto actual = static_cast<std::int64_t>(fs::file_size(mraw_, ec));
+    if (ec) throw InputError(describe(mraw_.string(), "cannot get file size: " + ec.message()));
+    bytes_per_frame_ = frame_bytes(header_);
+    const std::int64_t expected = bytes_per_frame_ * header_.total_frames;
+    const std::string geometry = std::to_string(header_.total_frames) + " frames of " + std::to_string(header_.width) + "x" +
+                                 std::to_string(header_.height) + " at " + std::to_string(header_.color_bit) + " bits";
+    // Any mismatch means the header does not describe this file (a truncated
+    // copy, or the wrong width/depth): refuse rather than decode garbage.
+    if (actual < expected)
+      throw InputError(describe(mraw_.string(), "file is truncated: expected " + std::to_string(expected) + " bytes (" +
+                                                    geometry + " from " + header.filename().string() + "), found " +
+                                                    std::to_string(actual)));
+    if (actual > expected)
+      throw InputError(describe(mraw_.string(), "file is larger than its header says: expected " + std::to_string(expected) +
+                                                    " bytes (" + geometry + " from " + header.filename().string() +
+                                                    "), found " + std::to_string(actual) + "; check the header"));
+    plan_ = plan_selection(o.selection, header_.total_frames, header.string());
+    next_index_ = plan_.first;
+    in_.open(mraw_, std::ios::binary);
+    if (!in_) throw InputError(describe(mraw_.string(), "cannot open file"));
+    buffer_.resize(static_cast<std::size_t>(bytes_per_frame_));
+    name_ = mraw_.filename().string();
+
+    info_.kind = "photron";
+    info_.width = static_cast<int>(header_.width);
+    info_.height = static_cast<int>(header_.height);
+    // 16-bit words holding fewer significant bits in the low end report those bits.
+    info_.bit_depth = header_.color_bit;
+    if (header_.color_bit == 16 && header_.effective_bits && *header_.effective_bits < 16 &&
+        header_.effective_side != "higher")
+      info_.bit_depth = *header_.effective_bits;
+    info_.fps = header_.fps;
+    info_.frame_count = plan_.count;
+    info_.description = header.string() + ": Photron " + geometry + (header_.fps ? ", " + std::to_string(*header_.fps) + " fps" : "") +
+                        (header_.start_frame ? ", start frame " + std::to_string(*header_.start_frame) : "");
+  }
+
+  const FrameSourceInfo& info() const override { return info_; }
+
+  bool next(Frame& out) override {
+    if (next_index_ > *plan_.last) return false;
+    in_.seekg(next_index_ * bytes_per_frame_);
+    in_.read(reinterpret_cast<char*>(buffer_.data()), static_cast<std::streamsize>(buffer_.size()));
+    if (!in_) throw InputError(describe(mraw_.string(), "read failed at frame " + std::to_string(next_index_)));
+    cv::Mat image;  // a fresh Mat per frame: callers may keep the previous one
+    unpack_frame(buffer_.data(), header_, image);
+    out.index = next_index_;
+    out.image = image;
+    out.origin = name_ + "#" + std::to_string(next_index_);
+    next_index_ += plan_.step;
+    return true;
+  }
+
+ private:
+  PhotronHeader header_;
+  fs::path mraw_;
+  std::string name_;
+  std::int64_t bytes_per_frame_ = 0;
+  SelectionPlan plan_;
+  std::int64_t next_index_ = 0;
+  std::ifstream in_;
+  std::vector<std::uint8_t> buffer_;
+  FrameSourceInfo info_;
+};
+
+}  // namespace
+
+std::unique_ptr<FrameSource> open_photron(const std::filesystem::path& header, const FrameSourceOptions& o) {
+  return std::make_unique<Photron>(header, o);
+}
+
+}  // namespace ptv::io::detail
