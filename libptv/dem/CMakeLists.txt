@@ -1,0 +1,9 @@
+# Embedded 2D DEM of the paper's silo (core + Eigen only; no io/analysis).
+add_library(ptv_dem
+  src/world.cpp
+  src/integrator.cpp
+  src/collision.cpp
+)
+add_library(ptv::dem ALIAS ptv_dem)
+target_include_directories(ptv_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ptv_dem PUBLIC ptv::core PRIVATE ptv_warnings)

@@ -1,0 +1,513 @@
+// The pair loop (written once) and velocity Verlet, instantiated per Law x Friction.
+#include "ptv/dem/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <istream>
+#include <ostream>
+
+#include "cell_grid.hpp"
+#include "ptv/core/error.hpp"
+#include "serialize.hpp"
+
+namespace ptv::dem {
+namespace {
+
+/// CSR neighbour list with an optional 2-vector history per entry.
+struct NeighborList {
+  std::vector<std::int32_t> start{0};  ///< entries of grain i: [start[i], start[i+1])
+  std::vector<std::int32_t> partner;
+  std::vector<double> shear;           ///< 2 per entry (friction only)
+
+  void save(std::ostream& o) const { write_vec(o, start); write_vec(o, partner); write_vec(o, shear); }
+  void load(std::istream& in) { read_vec(in, start); read_vec(in, partner); read_vec(in, shear); }
+};
+
+/// Copies the history of pairs present in both lists (both segments sorted by partner).
+void carry_history(const NeighborList& old_list, NeighborList& new_list, std::size_t n_old) {
+  const std::size_t n = new_list.start.size() - 1;
+  for (std::size_t i = 0; i < n && i < n_old; ++i) {
+    std::int32_t a = old_list.start[i], a_end = old_list.start[i + 1];
+    for (std::int32_t b = new_list.start[i]; b < new_list.start[i + 1]; ++b) {
+      while (a < a_end && old_list.partner[a] < new_list.partner[b]) ++a;
+      if (a < a_end && old_list.partner[a] == new_list.partner[b]) {
+        new_list.shear[2 * b] = old_list.shear[2 * a];
+        new_list.shear[2 * b + 1] = old_list.shear[2 * a + 1];
+      }
+    }
+  }
+}
+
+template <class Normal, class Friction>
+class Engine final : public Integrator {
+ public:
+  static constexpr bool kFriction = Friction::enabled;
+
+  Engine(World& w, const ContactParams& p, const IntegratorOptions& o) : Integrator(w, p, o) {
+    auto& g = world_.grains;
+    if constexpr (kFriction) {
+      g.omega.assign(g.size(), 0.0);
+      g.torque.assign(g.size(), 0.0);
+      wall_shear_.assign(4 * g.size(), 0.0);
+    } else {
+      g.omega.clear();
+      g.torque.clear();
+    }
+  }
+
+  const char* law_name() const override { return Normal::name; }
+  bool has_friction() const override { return kFriction; }
+  std::size_t history_size() const override {
+    return kFriction ? (grain_list_.shear.size() + fixed_list_.shear.size() + wall_shear_.size()) / 2 : 0;
+  }
+  std::int64_t rebuilds() const override { return rebuilds_; }
+  void invalidate() override { need_rebuild_ = true; }
+
+  void refresh() override {
+    if (need_rebuild_ || !built_) rebuild();
+    compute_forces(/*update_history=*/false);
+  }
+
+  void run(std::int64_t steps) override {
+    if (!built_ || need_rebuild_) {
+      rebuild();
+      if (!forces_valid_) compute_forces(false);
+    }
+    auto& g = world_.grains;
+    const double dt = options_.dt;
+    const std::size_t n = g.size();
+    const double half_skin_sq = 0.25 * options_.skin * options_.skin;
+    for (std::int64_t s = 0; s < steps; ++s) {
+      // First half kick and drift.
+      bool moved_far = false;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double h = 0.5 * dt / g.mass[i];
+        g.vx[i] += h * g.fx[i];
+        g.vy[i] += h * g.fy[i];
+        g.x[i] += dt * g.vx[i];
+        g.y[i] += dt * g.vy[i];
+        const double ddx = g.x[i] - x0_[i], ddy = g.y[i] - y0_[i];
+        // NaN compares false, so a NaN position also triggers the rebuild that reports it.
+        if (!(ddx * ddx + ddy * ddy <= half_skin_sq)) moved_far = true;
+      }
+      if constexpr (kFriction) {
+        for (std::size_t i = 0; i < n; ++i) g.omega[i] += 0.5 * dt * g.torque[i] * inv_inertia(i);
+      }
+      world_.time += dt;
+      ++world_.step;
+      if (moved_far || need_rebuild_) rebuild();
+      compute_forces(true);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double h = 0.5 * dt / g.mass[i];
+        g.vx[i] += h * g.fx[i];
+        g.vy[i] += h * g.fy[i];
+      }
+      if constexpr (kFriction) {
+        for (std::size_t i = 0; i < n; ++i) g.omega[i] += 0.5 * dt * g.torque[i] * inv_inertia(i);
+      }
+      if (options_.check_every > 0 && world_.step % options_.check_every == 0) check_velocities();
+    }
+  }
+
+  void remove_grains(const std::vector<std::uint8_t>& remove) override {
+    auto& g = world_.grains;
+    const std::size_t n = g.size();
+    std::vector<std::int32_t> new_index(n, -1);
+    std::int32_t k = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!remove[i]) new_index[i] = k++;
+    if (static_cast<std::size_t>(k) == n) return;
+    auto compact = [&](auto& v, std::size_t stride) {
+      if (v.empty()) return;
+      std::size_t out = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (!remove[i])
+          for (std::size_t c = 0; c < stride; ++c) v[out++] = v[stride * i + c];
+      v.resize(out);
+    };
+    compact(g.x, 1); compact(g.y, 1); compact(g.vx, 1); compact(g.vy, 1); compact(g.omega, 1);
+    compact(g.fx, 1); compact(g.fy, 1); compact(g.torque, 1); compact(g.radius, 1); compact(g.mass, 1);
+    compact(g.id, 1); compact(x0_, 1); compact(y0_, 1); compact(wall_shear_, 4);
+    if (built_) {
+      compact_list(grain_list_, remove, new_index, true);
+      compact_list(fixed_list_, remove, new_index, false);
+    }
+  }
+
+  std::vector<Pair> touching_grain_pairs() const override { return touching(grain_list_, true); }
+  std::vector<Pair> touching_fixed_pairs() const override { return touching(fixed_list_, false); }
+
+  std::array<double, 2> shear_of(std::int32_t i, std::int32_t j) const override {
+    if constexpr (kFriction) {
+      if (built_ && static_cast<std::size_t>(i) + 1 < grain_list_.start.size())
+        for (std::int32_t e = grain_list_.start[i]; e < grain_list_.start[i + 1]; ++e)
+          if (grain_list_.partner[e] == j) return {grain_list_.shear[2 * e], grain_list_.shear[2 * e + 1]};
+    }
+    return {0, 0};
+  }
+
+  double kinetic_energy() const override {
+    const auto& g = world_.grains;
+    double e = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      e += 0.5 * g.mass[i] * (g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i]);
+      if constexpr (kFriction) e += 0.5 * g.omega[i] * g.omega[i] / inv_inertia(i);
+    }
+    return e;
+  }
+
+  void save(std::ostream& o) const override {
+    write_pod(o, static_cast<std::uint8_t>(built_));
+    write_pod(o, static_cast<std::uint8_t>(need_rebuild_));
+    write_pod(o, static_cast<std::uint8_t>(forces_valid_));
+    write_pod(o, rebuilds_);
+    grain_list_.save(o);
+    fixed_list_.save(o);
+    write_vec(o, wall_shear_);
+    write_vec(o, x0_);
+    write_vec(o, y0_);
+  }
+  void load(std::istream& in) override {
+    built_ = read_pod<std::uint8_t>(in) != 0;
+    need_rebuild_ = read_pod<std::uint8_t>(in) != 0;
+    forces_valid_ = read_pod<std::uint8_t>(in) != 0;
+    rebuilds_ = read_pod<std::int64_t>(in);
+    grain_list_.load(in);
+    fixed_list_.load(in);
+    read_vec(in, wall_shear_);
+    read_vec(in, x0_);
+    read_vec(in, y0_);
+  }
+
+ private:
+  double inv_inertia(std::size_t i) const {
+    const auto& g = world_.grains;
+    return 1.0 / (0.4 * g.mass[i] * g.radius[i] * g.radius[i]);
+  }
+
+  [[noreturn]] void fail(const std::string& what, std::size_t i, double value) const {
+    char buf[512];
+    const double ratio = options_.t_c > 0 ? options_.t_c / options_.dt : 0;
+    std::snprintf(buf, sizeof buf,
+                  "dem: instability at step %lld (t = %.6g sqrt(d/g)): %s, grain id %lld, value %.6g. "
+                  "Remedy: reduce dt (now %.4g; t_c/dt = %.3g) or soften kn in stages (now %.4g)",
+                  static_cast<long long>(world_.step), world_.time, what.c_str(),
+                  static_cast<long long>(i < world_.grains.size() ? world_.grains.id[i] : -1), value, options_.dt,
+                  ratio, params_.kn);
+    throw NumericalError(buf);
+  }
+
+  void check_velocities() const {
+    const auto& g = world_.grains;
+    const double lim2 = options_.max_speed * options_.max_speed;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double v2 = g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i];
+      if (!(v2 <= lim2)) {
+        if (!std::isfinite(v2)) fail("non-finite velocity", i, v2);
+        fail("speed above stability.max_speed (energy blow-up)", i, std::sqrt(v2));
+      }
+    }
+  }
+
+  void rebuild() {
+    auto& g = world_.grains;
+    const std::size_t n = g.size();
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(g.x[i]) || !std::isfinite(g.y[i])) fail("non-finite position", i, g.x[i] + g.y[i]);
+    const double skin = options_.skin;
+    double rmax = 0;
+    for (double r : g.radius) rmax = std::max(rmax, r);
+    // Grain pairs: half list, partners sorted.
+    NeighborList list;
+    list.start.assign(n + 1, 0);
+    if (n > 0) {
+      grid_.build(g.x, g.y, 2 * rmax + skin);
+      std::vector<std::int32_t> buf;
+      for (std::size_t i = 0; i < n; ++i) {
+        buf.clear();
+        grid_.for_each_near(g.x[i], g.y[i], [&](std::int32_t j) {
+          if (j <= static_cast<std::int32_t>(i)) return;
+          const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
+          const double cut = g.radius[i] + g.radius[j] + skin;
+          if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
+        });
+        std::sort(buf.begin(), buf.end());
+        list.partner.insert(list.partner.end(), buf.begin(), buf.end());
+        list.start[i + 1] = static_cast<std::int32_t>(list.partner.size());
+      }
+    }
+    // Grain / fixed-sphere pairs.
+    NeighborList flist;
+    flist.start.assign(n + 1, 0);
+    const auto& f = world_.fixed;
+    if (f.size() > 0 && n > 0) {
+      double fmax = 0;
+      for (double r : f.radius) fmax = std::max(fmax, r);
+      fixed_grid_.build(f.x, f.y, rmax + fmax + skin, &f.active);
+      std::vector<std::int32_t> buf;
+      for (std::size_t i = 0; i < n; ++i) {
+        buf.clear();
+        fixed_grid_.for_each_near(g.x[i], g.y[i], [&](std::int32_t j) {
+          const double dx = g.x[i] - f.x[j], dy = g.y[i] - f.y[j];
+          const double cut = g.radius[i] + f.radius[j] + skin;
+          if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
+        });
+        std::sort(buf.begin(), buf.end());
+        flist.partner.insert(flist.partner.end(), buf.begin(), buf.end());
+        flist.start[i + 1] = static_cast<std::int32_t>(flist.partner.size());
+      }
+    }
+    if constexpr (kFriction) {
+      list.shear.assign(2 * list.partner.size(), 0.0);
+      flist.shear.assign(2 * flist.partner.size(), 0.0);
+      if (built_) {
+        carry_history(grain_list_, list, grain_list_.start.size() - 1);
+        carry_history(fixed_list_, flist, fixed_list_.start.size() - 1);
+      }
+      if (wall_shear_.size() != 4 * n) wall_shear_.resize(4 * n, 0.0);
+    }
+    grain_list_ = std::move(list);
+    fixed_list_ = std::move(flist);
+    x0_ = g.x;
+    y0_ = g.y;
+    built_ = true;
+    need_rebuild_ = false;
+    ++rebuilds_;
+  }
+
+  void compact_list(NeighborList& l, const std::vector<std::uint8_t>& remove, const std::vector<std::int32_t>& map,
+                    bool partner_is_grain) {
+    NeighborList out;
+    out.start.push_back(0);
+    for (std::size_t i = 0; i + 1 < l.start.size(); ++i) {
+      if (remove[i]) continue;
+      for (std::int32_t e = l.start[i]; e < l.start[i + 1]; ++e) {
+        std::int32_t j = l.partner[e];
+        if (partner_is_grain) {
+          if (remove[j]) continue;
+          j = map[j];
+        }
+        out.partner.push_back(j);
+        if constexpr (kFriction) {
+          out.shear.push_back(l.shear[2 * e]);
+          out.shear.push_back(l.shear[2 * e + 1]);
+        }
+      }
+      out.start.push_back(static_cast<std::int32_t>(out.partner.size()));
+    }
+    l = std::move(out);
+  }
+
+  std::vector<Pair> touching(const NeighborList& l, bool grain) const {
+    std::vector<Pair> out;
+    if (!built_) return out;
+    const auto& g = world_.grains;
+    const auto& f = world_.fixed;
+    for (std::size_t i = 0; i + 1 < l.start.size(); ++i)
+      for (std::int32_t e = l.start[i]; e < l.start[i + 1]; ++e) {
+        const std::int32_t j = l.partner[e];
+        const double xj = grain ? g.x[j] : f.x[j], yj = grain ? g.y[j] : f.y[j];
+        const double rj = grain ? g.radius[j] : f.radius[j];
+        if (!grain && !f.active[j]) continue;
+        const double dx = g.x[i] - xj, dy = g.y[i] - yj, rs = g.radius[i] + rj;
+        if (dx * dx + dy * dy < rs * rs) out.push_back({static_cast<std::int32_t>(i), j});
+      }
+    return out;
+  }
+
+  void check_overlap(double delta, std::size_t i) const {
+    if (delta > options_.max_overlap) fail("overlap above stability.max_overlap (d)", i, delta);
+  }
+
+  void compute_forces(bool update_history) {
+    auto& g = world_.grains;
+    const auto& f = world_.fixed;
+    const std::size_t n = g.size();
+    const double dt = update_history ? options_.dt : 0.0;
+    const double gravity = world_.gravity;
+    for (std::size_t i = 0; i < n; ++i) {
+      g.fx[i] = 0;
+      g.fy[i] = -g.mass[i] * gravity;
+    }
+    if constexpr (kFriction) std::fill(g.torque.begin(), g.torque.end(), 0.0);
+    // Saved history when only refreshing, so a refresh never changes the state.
+    double scratch[2];
+    ContactGeometry c;
+    // Grain-grain.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = g.x[i], yi = g.y[i], ri = g.radius[i], mi = g.mass[i];
+      for (std::int32_t e = grain_list_.start[i]; e < grain_list_.start[i + 1]; ++e) {
+        const std::int32_t j = grain_list_.partner[e];
+        c.dx = xi - g.x[j];
+        c.dy = yi - g.y[j];
+        c.rsq = c.dx * c.dx + c.dy * c.dy;
+        c.radsum = ri + g.radius[j];
+        double* shear = kFriction ? &grain_list_.shear[2 * e] : nullptr;
+        if (c.rsq >= c.radsum * c.radsum) {
+          if constexpr (kFriction) shear[0] = shear[1] = 0.0;  // history starts from zero at the next contact
+          continue;
+        }
+        c.vrx = g.vx[i] - g.vx[j];
+        c.vry = g.vy[i] - g.vy[j];
+        const double mj = g.mass[j];
+        c.meff = mi * mj / (mi + mj);
+        c.reff = ri * g.radius[j] / c.radsum;
+        c.mu = params_.mu_grain;
+        if constexpr (kFriction) {
+          c.wsum = ri * g.omega[i] + g.radius[j] * g.omega[j];
+          if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
+        }
+        const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
+        check_overlap(c.radsum - std::sqrt(c.rsq), i);
+        g.fx[i] += cf.fx; g.fy[i] += cf.fy;
+        g.fx[j] -= cf.fx; g.fy[j] -= cf.fy;
+        if constexpr (kFriction) {
+          g.torque[i] -= ri * cf.tor;
+          g.torque[j] -= g.radius[j] * cf.tor;
+        }
+      }
+    }
+    // Grain-fixed sphere: m_eff = m_i, fixed sphere at rest.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = g.x[i], yi = g.y[i], ri = g.radius[i];
+      for (std::int32_t e = fixed_list_.start[i]; e < fixed_list_.start[i + 1]; ++e) {
+        const std::int32_t j = fixed_list_.partner[e];
+        c.dx = xi - f.x[j];
+        c.dy = yi - f.y[j];
+        c.rsq = c.dx * c.dx + c.dy * c.dy;
+        c.radsum = ri + f.radius[j];
+        double* shear = kFriction ? &fixed_list_.shear[2 * e] : nullptr;
+        if (c.rsq >= c.radsum * c.radsum || !f.active[j]) {
+          if constexpr (kFriction) shear[0] = shear[1] = 0.0;
+          continue;
+        }
+        c.vrx = g.vx[i];
+        c.vry = g.vy[i];
+        c.meff = g.mass[i];
+        c.reff = ri * f.radius[j] / c.radsum;
+        c.mu = params_.mu_fixed;
+        if constexpr (kFriction) {
+          c.wsum = ri * g.omega[i];
+          if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
+        }
+        const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
+        check_overlap(c.radsum - std::sqrt(c.rsq), i);
+        g.fx[i] += cf.fx; g.fy[i] += cf.fy;
+        if constexpr (kFriction) g.torque[i] -= ri * cf.tor;
+      }
+    }
+    // Flat side walls (LAMMPS fix wall/gran: R_eff = R_i, m_eff = m_i).
+    if (world_.walls.enabled) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ri = g.radius[i];
+        for (int side = 0; side < 2; ++side) {
+          const double dx = side == 0 ? g.x[i] - world_.walls.x_left : g.x[i] - world_.walls.x_right;
+          double* shear = kFriction ? &wall_shear_[4 * i + 2 * side] : nullptr;
+          if (std::fabs(dx) >= ri) {
+            if constexpr (kFriction) shear[0] = shear[1] = 0.0;
+            continue;
+          }
+          c.dx = dx; c.dy = 0; c.rsq = dx * dx; c.radsum = ri;
+          c.vrx = g.vx[i]; c.vry = g.vy[i];
+          c.meff = g.mass[i]; c.reff = ri; c.mu = params_.mu_wall;
+          if constexpr (kFriction) {
+            c.wsum = ri * g.omega[i];
+            if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
+          }
+          const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
+          check_overlap(ri - std::fabs(dx), i);
+          g.fx[i] += cf.fx; g.fy[i] += cf.fy;
+          if constexpr (kFriction) g.torque[i] -= ri * cf.tor;
+        }
+      }
+    }
+    forces_valid_ = true;
+  }
+
+  NeighborList grain_list_, fixed_list_;
+  std::vector<double> wall_shear_;  ///< 4 per grain: left (2), right (2)
+  std::vector<double> x0_, y0_;     ///< positions at the last rebuild
+  detail::CellGrid grid_, fixed_grid_;
+  bool built_ = false, need_rebuild_ = true, forces_valid_ = false;
+  std::int64_t rebuilds_ = 0;
+};
+
+void pairs_by_cells(const World& w, double extra, bool fixed, std::vector<Pair>& out) {
+  const auto& g = w.grains;
+  const auto& f = w.fixed;
+  double rmax = 0, fmax = 0;
+  for (double r : g.radius) rmax = std::max(rmax, r);
+  for (double r : f.radius) fmax = std::max(fmax, r);
+  detail::CellGrid grid;
+  if (fixed) {
+    if (f.size() == 0) return;
+    grid.build(f.x, f.y, rmax + fmax + extra, &f.active);
+  } else {
+    if (g.size() == 0) return;
+    grid.build(g.x, g.y, 2 * rmax + extra);
+  }
+  for (std::size_t i = 0; i < g.size(); ++i)
+    grid.for_each_near(g.x[i], g.y[i], [&](std::int32_t j) {
+      if (!fixed && j <= static_cast<std::int32_t>(i)) return;
+      const double xj = fixed ? f.x[j] : g.x[j], yj = fixed ? f.y[j] : g.y[j];
+      const double rj = fixed ? f.radius[j] : g.radius[j];
+      const double dx = g.x[i] - xj, dy = g.y[i] - yj, cut = g.radius[i] + rj + extra;
+      if (dx * dx + dy * dy < cut * cut) out.push_back({static_cast<std::int32_t>(i), j});
+    });
+  std::sort(out.begin(), out.end());
+}
+
+}  // namespace
+
+std::unique_ptr<Integrator> make_integrator(World& world, const ContactParams& params,
+                                            const IntegratorOptions& options) {
+  require_positive(options.dt, "dem integrator: dt");
+  require_positive(options.skin, "dem integrator: skin");
+  auto& g = world.grains;
+  g.fx.assign(g.size(), 0.0);
+  g.fy.assign(g.size(), 0.0);
+  if (params.law == Law::hooke) {
+    if (params.friction) return std::make_unique<Engine<HookeNormal, CoulombHistory>>(world, params, options);
+    return std::make_unique<Engine<HookeNormal, Frictionless>>(world, params, options);
+  }
+  if (params.friction) return std::make_unique<Engine<HertzNormal, CoulombHistory>>(world, params, options);
+  return std::make_unique<Engine<HertzNormal, Frictionless>>(world, params, options);
+}
+
+std::vector<Pair> brute_force_grain_pairs(const World& w, double extra) {
+  std::vector<Pair> out;
+  const auto& g = w.grains;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (std::size_t j = i + 1; j < g.size(); ++j) {
+      const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j], cut = g.radius[i] + g.radius[j] + extra;
+      if (dx * dx + dy * dy < cut * cut) out.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
+    }
+  return out;
+}
+
+std::vector<Pair> brute_force_fixed_pairs(const World& w, double extra) {
+  std::vector<Pair> out;
+  const auto& g = w.grains;
+  const auto& f = w.fixed;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (std::size_t j = 0; j < f.size(); ++j) {
+      if (!f.active[j]) continue;
+      const double dx = g.x[i] - f.x[j], dy = g.y[i] - f.y[j], cut = g.radius[i] + f.radius[j] + extra;
+      if (dx * dx + dy * dy < cut * cut) out.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
+    }
+  return out;
+}
+
+std::vector<Pair> cell_grain_pairs(const World& w, double extra) {
+  std::vector<Pair> out;
+  pairs_by_cells(w, extra, false, out);
+  return out;
+}
+std::vector<Pair> cell_fixed_pairs(const World& w, double extra) {
+  std::vector<Pair> out;
+  pairs_by_cells(w, extra, true, out);
+  return out;
+}
+
+}  // namespace ptv::dem
