@@ -1,0 +1,44 @@
+#pragma once
+// Series over runs (the paper's Tgx(L), phi(L) and phi-vs-Tgx figures): one
+// row per run from its stats.json, grouped by obstacle shape; runs without an
+// obstacle (shape "none" or L absent) give the no-obstacle level.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ptv/core/tables.hpp"
+
+namespace ptv::analysis {
+
+struct SeriesRun {
+  std::string name;  ///< run folder name
+  RunInfo run;
+  std::optional<double> phi, phi_stderr;
+  std::optional<double> tgx_mm2_s2, tgx_stderr_mm2_s2, tgy_mm2_s2, tgy_stderr_mm2_s2;
+  std::int64_t n_samples = 0, n_frames = 0;
+  /// No obstacle: shape "none" or L absent.
+  bool no_obstacle() const { return run.obstacle_shape == "none" || !run.obstacle_height_mm; }
+};
+
+/// Reads one run from a stats.json object (as written by stats_json);
+/// InputError names `where` and the field.
+SeriesRun series_run_from_json(const nlohmann::json& stats, const std::string& name, const std::string& where);
+
+/// series.csv: name,shape,W_mm,L_mm,phi,phi_stderr,tgx_mm2_s2,tgx_stderr_mm2_s2,
+/// tgy_mm2_s2,tgy_stderr_mm2_s2,n_samples,n_frames; rows sorted by shape, W, L;
+/// absent values are empty cells.
+std::string series_csv(std::vector<SeriesRun> runs);
+
+/// Mean of a quantity over the no-obstacle runs that have it (absent if none).
+std::optional<double> no_obstacle_level(const std::vector<SeriesRun>& runs, bool tgx);
+
+/// tgx_vs_L.png, phi_vs_L.png, phi_vs_tgx.png in `dir`: one symbol per shape,
+/// error bars (standard errors), the no-obstacle level as a dashed line.
+std::vector<std::filesystem::path> write_series_figures(const std::filesystem::path& dir,
+                                                        const std::vector<SeriesRun>& runs);
+
+}  // namespace ptv::analysis

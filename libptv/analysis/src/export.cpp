@@ -1,0 +1,66 @@
+#include "ptv/analysis/export.hpp"
+
+namespace ptv::analysis {
+namespace {
+
+void scalar(std::vector<NamedArray>& out, const std::string& name, const std::optional<double>& v,
+            const std::string& unit) {
+  if (v) out.push_back({"observables/" + name, {*v}, {}, unit});
+}
+
+template <class T>
+std::vector<double> as_doubles(const std::vector<T>& v) {
+  return std::vector<double>(v.begin(), v.end());
+}
+
+void histogram(std::vector<NamedArray>& out, const std::string& name, const Histogram& h) {
+  const std::string base = "observables/" + name + "/";
+  out.push_back({base + "edges_mm_s", h.edges_mm_s, {h.edges_mm_s.size()}, "mm s-1"});
+  out.push_back({base + "counts", as_doubles(h.counts), {h.counts.size()}, "1"});
+  if (!h.density.empty()) out.push_back({base + "density", h.density, {h.density.size()}, "s mm-1"});
+}
+
+}  // namespace
+
+std::vector<NamedArray> region_arrays(const RegionStats& s) {
+  std::vector<NamedArray> out;
+  scalar(out, "phi", s.phi, "1");
+  scalar(out, "phi_stderr", s.phi_stderr, "1");
+  scalar(out, "tgx_mm2_s2", s.tgx_mm2_s2, "mm2 s-2");
+  scalar(out, "tgx_stderr_mm2_s2", s.tgx_stderr_mm2_s2, "mm2 s-2");
+  scalar(out, "tgy_mm2_s2", s.tgy_mm2_s2, "mm2 s-2");
+  scalar(out, "tgy_stderr_mm2_s2", s.tgy_stderr_mm2_s2, "mm2 s-2");
+  scalar(out, "mean_vx_mm_s", s.mean_vx_mm_s, "mm s-1");
+  scalar(out, "mean_vy_mm_s", s.mean_vy_mm_s, "mm s-1");
+  scalar(out, "n_samples", static_cast<double>(s.n_samples), "1");
+  scalar(out, "n_frames", static_cast<double>(s.n_frames), "1");
+  scalar(out, "region_mm/x0", s.region_mm.x0, "mm");
+  scalar(out, "region_mm/x1", s.region_mm.x1, "mm");
+  scalar(out, "region_mm/y0", s.region_mm.y0, "mm");
+  scalar(out, "region_mm/y1", s.region_mm.y1, "mm");
+  histogram(out, "pdf_vx", s.pdf_vx);
+  histogram(out, "pdf_vy", s.pdf_vy);
+  out.push_back({"observables/frames", as_doubles(s.frames), {s.frames.size()}, "1"});
+  out.push_back({"observables/phi_per_frame", s.phi_per_frame, {s.phi_per_frame.size()}, "1"});
+  return out;
+}
+
+std::vector<NamedArray> field_arrays(const VelocityField& f) {
+  std::vector<NamedArray> out;
+  const std::string base = "observables/field/";
+  std::vector<double> xe, ye;
+  for (std::size_t i = 0; i <= f.nx; ++i) xe.push_back(f.x0_mm + static_cast<double>(i) * f.bin_mm);
+  for (std::size_t i = 0; i <= f.ny; ++i) ye.push_back(f.y0_mm + static_cast<double>(i) * f.bin_mm);
+  out.push_back({base + "x_edges_mm", xe, {xe.size()}, "mm"});
+  out.push_back({base + "y_edges_mm", ye, {ye.size()}, "mm"});
+  const std::vector<std::size_t> shape{f.ny, f.nx};
+  out.push_back({base + "count", as_doubles(f.count), shape, "1"});
+  out.push_back({base + "mean_vx_mm_s", f.mean_vx_mm_s, shape, "mm s-1"});
+  out.push_back({base + "mean_vy_mm_s", f.mean_vy_mm_s, shape, "mm s-1"});
+  out.push_back({base + "tgx_mm2_s2", f.tgx_mm2_s2, shape, "mm2 s-2"});
+  out.push_back({base + "tgy_mm2_s2", f.tgy_mm2_s2, shape, "mm2 s-2"});
+  out.push_back({base + "phi", f.phi, shape, "1"});
+  return out;
+}
+
+}  // namespace ptv::analysis

@@ -1,0 +1,240 @@
+#include "ptv/analysis/region_stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ptv/analysis/accumulate.hpp"
+#include "ptv/core/error.hpp"
+
+namespace ptv::analysis {
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+nlohmann::json opt(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json histogram_json(const Histogram& h) {
+  return {{"edges_mm_s", h.edges_mm_s},
+          {"density", h.density},
+          {"counts", h.counts},
+          {"n_outside_range", h.n_outside_range},
+          {"density_unit", "s/mm"}};
+}
+
+}  // namespace
+
+double packing_fraction(const std::vector<TrajectoryPoint>& frame_points, const Rect& region,
+                        std::optional<double> disk_diameter_mm) {
+  if (!(region.area() > 0)) throw InputError(describe("packing_fraction", "region has zero area"));
+  double area = 0;
+  for (const auto& q : frame_points) {
+    const double r = disk_diameter_mm ? 0.5 * *disk_diameter_mm : q.r_mm;
+    if (!disk_diameter_mm && !(r > 0)) {
+      throw InputError(describe("packing_fraction", "frame " + std::to_string(q.frame) + ", id " +
+                                                        std::to_string(q.id) +
+                                                        ": radius r_mm is 0 and no nominal disk diameter is set "
+                                                        "(set stats.disk_radius = \"nominal\")"));
+    }
+    area += disk_rect_intersection_area(q.x_mm, q.y_mm, r, region);
+  }
+  return area / region.area();
+}
+
+Histogram histogram(const std::vector<double>& values, double bin, std::optional<std::array<double, 2>> range) {
+  require_positive(bin, "stats.pdf_bin_mm_s");
+  Histogram h;
+  if (values.empty() && !range) return h;
+  double lo, hi;
+  if (range) {
+    lo = (*range)[0];
+    hi = (*range)[1];
+    if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi))
+      throw ConfigError(describe("stats.pdf_range_mm_s", "needs lo < hi, got [" + fmt(lo) + ", " + fmt(hi) + "]"));
+  } else {
+    lo = *std::min_element(values.begin(), values.end());
+    hi = *std::max_element(values.begin(), values.end());
+  }
+  // Bin k covers [(k - 1/2) bin, (k + 1/2) bin): bin 0 is centred on 0.
+  const double kmin = std::floor(lo / bin + 0.5), kmax = std::floor(hi / bin + 0.5);
+  const double nbins = kmax - kmin + 1;
+  if (nbins > 1e6)
+    throw ConfigError(describe("stats.pdf_bin_mm_s", "bin " + fmt(bin) + " mm/s gives " + fmt(nbins) +
+                                                         " bins over [" + fmt(lo) + ", " + fmt(hi) + "] mm/s"));
+  const auto n = static_cast<std::size_t>(nbins);
+  for (std::size_t i = 0; i <= n; ++i) h.edges_mm_s.push_back((kmin + static_cast<double>(i) - 0.5) * bin);
+  h.counts.assign(n, 0);
+  std::int64_t inside = 0;
+  for (double v : values) {
+    const double k = std::floor(v / bin + 0.5) - kmin;
+    if (k < 0 || k >= nbins) {
+      ++h.n_outside_range;
+      continue;
+    }
+    ++h.counts[static_cast<std::size_t>(k)];
+    ++inside;
+  }
+  if (inside > 0)
+    for (auto c : h.counts) h.density.push_back(static_cast<double>(c) / (static_cast<double>(inside) * bin));
+  return h;
+}
+
+RegionStats region_stats(const Trajectories& t, const StatsParams& p) {
+  return region_stats(t, compute_velocities(t, p.velocity), p);
+}
+
+RegionStats region_stats(const Trajectories& t, const std::vector<VelocitySample>& samples, const StatsParams& p) {
+  validate(t, "region_stats");
+  p.validate();
+  RegionStats s;
+  s.region_mm = p.region_mm;
+  s.velocity_noise_gain = velocity_noise_gain(p.velocity);
+  s.frame_interval_s = t.frame_interval_s;
+  s.n_velocity_samples_total = static_cast<std::int64_t>(samples.size());
+  const Rect& A = p.region_mm;
+
+  // Packing fraction per frame (points are sorted by frame).
+  std::vector<TrajectoryPoint> frame_points;
+  for (std::size_t i = 0; i < t.points.size();) {
+    std::size_t j = i;
+    frame_points.clear();
+    while (j < t.points.size() && t.points[j].frame == t.points[i].frame) frame_points.push_back(t.points[j++]);
+    s.frames.push_back(t.points[i].frame);
+    s.phi_per_frame.push_back(packing_fraction(frame_points, A, p.disk_diameter_mm));
+    i = j;
+  }
+  s.n_frames = static_cast<std::int64_t>(s.frames.size());
+  const std::size_t F = s.frames.size();
+  s.block_frames = p.block_frames ? *p.block_frames
+                                  : static_cast<std::int64_t>(block_length_for(F, static_cast<std::size_t>(p.n_blocks)));
+  const auto L = static_cast<std::size_t>(s.block_frames);
+  s.n_blocks = static_cast<std::int64_t>(F == 0 ? 0 : (F + L - 1) / L);
+
+  if (F == 0) {
+    s.warnings.push_back("no frames: phi undefined");
+  } else {
+    Welford phi_acc;
+    for (double v : s.phi_per_frame) phi_acc.add(v);
+    s.phi = phi_acc.mean();
+    s.phi_stderr = block_standard_error_series(s.phi_per_frame, L);
+    if (!s.phi_stderr) s.warnings.push_back("fewer than 2 blocks of frames: phi_stderr undefined");
+  }
+
+  // Velocity samples inside A.
+  std::vector<double> vx, vy;
+  std::vector<std::size_t> block_of;
+  Welford wx, wy;
+  std::int64_t foreign = 0;
+  std::vector<char> frame_has_sample(F, 0);
+  for (const auto& v : samples) {
+    if (!A.contains(v.x_mm, v.y_mm)) continue;
+    const auto it = std::lower_bound(s.frames.begin(), s.frames.end(), v.frame);
+    if (it == s.frames.end() || *it != v.frame) {
+      ++foreign;
+      continue;
+    }
+    if (!std::isfinite(v.vx_mm_s) || !std::isfinite(v.vy_mm_s))
+      throw NumericalError(describe("region_stats", "non-finite velocity at frame " + std::to_string(v.frame) +
+                                                        ", id " + std::to_string(v.id)));
+    const auto fi = static_cast<std::int64_t>(it - s.frames.begin());
+    frame_has_sample[static_cast<std::size_t>(fi)] = 1;
+    vx.push_back(v.vx_mm_s);
+    vy.push_back(v.vy_mm_s);
+    block_of.push_back(static_cast<std::size_t>(fi) / L);
+    wx.add(v.vx_mm_s);
+    wy.add(v.vy_mm_s);
+  }
+  if (foreign > 0)
+    s.warnings.push_back(std::to_string(foreign) + " velocity samples at frames not in the table were ignored");
+  s.n_samples = static_cast<std::int64_t>(vx.size());
+  s.n_frames_with_samples = std::count(frame_has_sample.begin(), frame_has_sample.end(), 1);
+  s.mean_vx_mm_s = wx.mean();
+  s.mean_vy_mm_s = wy.mean();
+  s.tgx_mm2_s2 = wx.variance_population();
+  s.tgy_mm2_s2 = wy.variance_population();
+  if (s.n_samples == 0) {
+    s.warnings.push_back(s.n_velocity_samples_total == 0
+                             ? "no velocity samples at all (tracks shorter than the velocity stencil?): "
+                               "Tgx, Tgy and PDFs undefined"
+                             : "no velocity samples inside region A: Tgx, Tgy and PDFs undefined");
+  } else if (s.n_samples == 1) {
+    s.warnings.push_back("a single velocity sample in region A: Tgx and Tgy undefined");
+  }
+
+  // Block standard errors of Tgx, Tgy: per-sample squared deviations from the
+  // global mean, summed per block of frames.
+  auto variance_se = [&](const std::vector<double>& v, const std::optional<double>& mean) -> std::optional<double> {
+    if (!mean || v.size() < 2) return std::nullopt;
+    std::vector<double> sums(static_cast<std::size_t>(s.n_blocks), 0.0), counts(sums.size(), 0.0);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const double d = v[i] - *mean;
+      sums[block_of[i]] += d * d;
+      counts[block_of[i]] += 1.0;
+    }
+    return block_standard_error(sums, counts);
+  };
+  s.tgx_stderr_mm2_s2 = variance_se(vx, s.mean_vx_mm_s);
+  s.tgy_stderr_mm2_s2 = variance_se(vy, s.mean_vy_mm_s);
+  if (s.tgx_mm2_s2 && !s.tgx_stderr_mm2_s2)
+    s.warnings.push_back("samples in fewer than 2 blocks of frames: Tgx/Tgy standard errors undefined");
+
+  s.pdf_vx = histogram(vx, p.pdf_bin_mm_s, p.pdf_range_mm_s);
+  s.pdf_vy = histogram(vy, p.pdf_bin_mm_s, p.pdf_range_mm_s);
+  if (s.pdf_vx.n_outside_range + s.pdf_vy.n_outside_range > 0)
+    s.warnings.push_back("some velocity samples lie outside stats.pdf_range_mm_s (densities use the samples inside)");
+  return s;
+}
+
+nlohmann::json stats_json(const RegionStats& s, const StatsParams& p, const RunInfo& run) {
+  nlohmann::json j;
+  j["phi"] = opt(s.phi);
+  j["phi_stderr"] = opt(s.phi_stderr);
+  j["tgx_mm2_s2"] = opt(s.tgx_mm2_s2);
+  j["tgx_stderr_mm2_s2"] = opt(s.tgx_stderr_mm2_s2);
+  j["tgy_mm2_s2"] = opt(s.tgy_mm2_s2);
+  j["tgy_stderr_mm2_s2"] = opt(s.tgy_stderr_mm2_s2);
+  j["mean_vx_mm_s"] = opt(s.mean_vx_mm_s);
+  j["mean_vy_mm_s"] = opt(s.mean_vy_mm_s);
+  j["n_samples"] = s.n_samples;
+  j["n_frames"] = s.n_frames;
+  j["n_frames_with_samples"] = s.n_frames_with_samples;
+  j["n_velocity_samples_total"] = s.n_velocity_samples_total;
+  j["region_mm"] = {{"x0", s.region_mm.x0}, {"x1", s.region_mm.x1}, {"y0", s.region_mm.y0}, {"y1", s.region_mm.y1}};
+  j["pdf_vx"] = histogram_json(s.pdf_vx);
+  j["pdf_vy"] = histogram_json(s.pdf_vy);
+  nlohmann::json method;
+  if (p.velocity.smoothing) {
+    method["velocity"] = "savitzky_golay";
+    method["sg_window"] = p.velocity.smoothing->window;
+    method["sg_order"] = p.velocity.smoothing->order;
+  } else {
+    method["velocity"] = "central_difference";
+  }
+  method["max_gap_frames"] = p.velocity.max_gap_frames;
+  method["frame_interval_s"] = s.frame_interval_s;
+  method["velocity_noise_gain"] = s.velocity_noise_gain;
+  // Tgx bias per unit position-noise variance: Tgx_bias = this * sigma_mm^2.
+  method["tgx_bias_per_position_variance_s-2"] =
+      s.frame_interval_s > 0 ? nlohmann::json(s.velocity_noise_gain / (s.frame_interval_s * s.frame_interval_s))
+                             : nlohmann::json(nullptr);
+  method["variance"] = "Welford (shifted), divide by N";
+  method["stderr"] = "block averaging over consecutive frames";
+  method["block_frames"] = s.block_frames;
+  method["n_blocks"] = s.n_blocks;
+  method["disk_diameter_mm"] = p.disk_diameter_mm ? nlohmann::json(*p.disk_diameter_mm) : nlohmann::json("measured r_mm");
+  method["pdf_bin_mm_s"] = p.pdf_bin_mm_s;
+  method["phi"] = "exact disk/rectangle intersection area, mean over frames";
+  j["method"] = method;
+  j["notes"] = p.notes;
+  j["warnings"] = s.warnings;
+  j["run"] = to_json(run);
+  return j;
+}
+
+}  // namespace ptv::analysis

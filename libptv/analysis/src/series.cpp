@@ -1,0 +1,175 @@
+#include "ptv/analysis/series.hpp"
+
+#include <algorithm>
+#include <map>
+#include <sstream>
+
+#include "ptv/analysis/accumulate.hpp"
+#include "ptv/core/error.hpp"
+#include "ptv/plot/gnuplot.hpp"
+
+namespace ptv::analysis {
+namespace fs = std::filesystem;
+using plot::num;
+using plot::quote;
+
+namespace {
+
+std::optional<double> number_or_null(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+  if (!j[key].is_number()) throw InputError(describe(where, std::string("field '") + key + "' must be a number or null"));
+  return j[key].get<double>();
+}
+
+std::string cell(const std::optional<double>& v) { return v ? num(*v) : ""; }
+
+// Points of one shape, sorted by x; columns x y dy [dx].
+struct Group {
+  std::string shape;
+  std::vector<std::array<double, 4>> rows;
+};
+
+std::vector<Group> groups(const std::vector<SeriesRun>& runs, bool phi_vs_tgx, bool tgx_on_y) {
+  std::map<std::string, Group> by_shape;
+  for (const auto& r : runs) {
+    if (r.no_obstacle()) continue;
+    std::array<double, 4> row{};
+    if (phi_vs_tgx) {
+      if (!r.tgx_mm2_s2 || !r.phi) continue;
+      row = {*r.tgx_mm2_s2, *r.phi, r.phi_stderr.value_or(0.0), r.tgx_stderr_mm2_s2.value_or(0.0)};
+    } else {
+      const auto& v = tgx_on_y ? r.tgx_mm2_s2 : r.phi;
+      const auto& e = tgx_on_y ? r.tgx_stderr_mm2_s2 : r.phi_stderr;
+      if (!v) continue;
+      row = {*r.run.obstacle_height_mm, *v, e.value_or(0.0), 0.0};
+    }
+    auto& g = by_shape[r.run.obstacle_shape];
+    g.shape = r.run.obstacle_shape;
+    g.rows.push_back(row);
+  }
+  std::vector<Group> out;
+  for (auto& [shape, g] : by_shape) {
+    std::sort(g.rows.begin(), g.rows.end());
+    out.push_back(std::move(g));
+  }
+  return out;
+}
+
+bool series_figure(const fs::path& dir, const std::string& name, const std::vector<Group>& gs,
+                   std::optional<double> level, bool level_on_x, const std::string& xlabel,
+                   const std::string& ylabel, const std::string& title, bool xy_errors) {
+  std::ostringstream data;
+  data << "# one block per shape (gnuplot index); x y dy dx\n";
+  for (const auto& g : gs) {
+    data << "# shape " << g.shape << "\n";
+    for (const auto& r : g.rows) data << num(r[0]) << " " << num(r[1]) << " " << num(r[2]) << " " << num(r[3]) << "\n";
+    data << "\n\n";
+  }
+  std::ostringstream b;
+  b << "set title " << quote(title) << "\nset xlabel " << quote(xlabel) << "\nset ylabel " << quote(ylabel)
+    << "\nset grid\nset key outside right top\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
+  if (level) {
+    // A dashed line at the no-obstacle level (vertical when it is an x quantity).
+    if (level_on_x)
+      b << "set arrow 1 from first " << num(*level) << ", graph 0 to first " << num(*level)
+        << ", graph 1 nohead dt 2 lw 1.5 lc rgb 'black'\n";
+    else
+      b << "set arrow 1 from graph 0, first " << num(*level) << " to graph 1, first " << num(*level)
+        << " nohead dt 2 lw 1.5 lc rgb 'black'\n";
+  }
+  b << "plot ";
+  bool first = true;
+  int i = 0;
+  for (const auto& g : gs) {
+    if (!first) b << ", \\\n  ";
+    first = false;
+    b << quote(name + ".dat") << " index " << i << " using 1:2:" << (xy_errors ? "4:3 with xyerrorbars" : "3 with yerrorlines")
+      << " pt " << (4 + 2 * i) << " ps 1.3 lw 1.5 title " << quote(g.shape);
+    ++i;
+  }
+  if (level) {
+    if (!first) b << ", \\\n  ";
+    first = false;
+    b << "NaN with lines dt 2 lw 1.5 lc rgb 'black' title 'no obstacle'";
+  }
+  if (first) return false;  // nothing to draw
+  b << "\n";
+  plot::Figure fig;
+  fig.png = dir / (name + ".png");
+  fig.body = b.str();
+  fig.data.push_back({name + ".dat", data.str()});
+  return plot::render(fig);
+}
+
+}  // namespace
+
+SeriesRun series_run_from_json(const nlohmann::json& j, const std::string& name, const std::string& where) {
+  if (!j.is_object()) throw InputError(describe(where, "stats.json is not a JSON object"));
+  if (!j.contains("run")) throw InputError(describe(where, "no 'run' metadata (shape, W, L)"));
+  SeriesRun r;
+  r.name = name;
+  r.run = run_info_from_json(j["run"], where + ": run");
+  r.phi = number_or_null(j, "phi", where);
+  r.phi_stderr = number_or_null(j, "phi_stderr", where);
+  r.tgx_mm2_s2 = number_or_null(j, "tgx_mm2_s2", where);
+  r.tgx_stderr_mm2_s2 = number_or_null(j, "tgx_stderr_mm2_s2", where);
+  r.tgy_mm2_s2 = number_or_null(j, "tgy_mm2_s2", where);
+  r.tgy_stderr_mm2_s2 = number_or_null(j, "tgy_stderr_mm2_s2", where);
+  r.n_samples = static_cast<std::int64_t>(number_or_null(j, "n_samples", where).value_or(0));
+  r.n_frames = static_cast<std::int64_t>(number_or_null(j, "n_frames", where).value_or(0));
+  return r;
+}
+
+std::string series_csv(std::vector<SeriesRun> runs) {
+  std::sort(runs.begin(), runs.end(), [](const SeriesRun& a, const SeriesRun& b) {
+    const auto ka = std::make_tuple(a.run.obstacle_shape, a.run.exit_width_mm.value_or(-1),
+                                    a.run.obstacle_height_mm.value_or(1e300), a.name);
+    const auto kb = std::make_tuple(b.run.obstacle_shape, b.run.exit_width_mm.value_or(-1),
+                                    b.run.obstacle_height_mm.value_or(1e300), b.name);
+    return ka < kb;
+  });
+  std::ostringstream s;
+  s << "name,shape,W_mm,L_mm,phi,phi_stderr,tgx_mm2_s2,tgx_stderr_mm2_s2,tgy_mm2_s2,tgy_stderr_mm2_s2,n_samples,"
+       "n_frames\n";
+  for (const auto& r : runs) {
+    s << r.name << "," << r.run.obstacle_shape << "," << cell(r.run.exit_width_mm) << ","
+      << cell(r.run.obstacle_height_mm) << "," << cell(r.phi) << "," << cell(r.phi_stderr) << ","
+      << cell(r.tgx_mm2_s2) << "," << cell(r.tgx_stderr_mm2_s2) << "," << cell(r.tgy_mm2_s2) << ","
+      << cell(r.tgy_stderr_mm2_s2) << "," << r.n_samples << "," << r.n_frames << "\n";
+  }
+  return s.str();
+}
+
+std::optional<double> no_obstacle_level(const std::vector<SeriesRun>& runs, bool tgx) {
+  Welford w;
+  for (const auto& r : runs) {
+    if (!r.no_obstacle()) continue;
+    const auto& v = tgx ? r.tgx_mm2_s2 : r.phi;
+    if (v) w.add(*v);
+  }
+  return w.mean();
+}
+
+std::vector<fs::path> write_series_figures(const fs::path& dir, const std::vector<SeriesRun>& runs) {
+  std::vector<fs::path> out;
+  std::string w_note;
+  {
+    std::map<double, int> widths;
+    for (const auto& r : runs)
+      if (r.run.exit_width_mm) ++widths[*r.run.exit_width_mm];
+    if (widths.size() == 1) w_note = " at W = " + num(widths.begin()->first) + " mm";
+  }
+  const auto tgx0 = no_obstacle_level(runs, true), phi0 = no_obstacle_level(runs, false);
+  if (series_figure(dir, "tgx_vs_L", groups(runs, false, true), tgx0, false, "L (mm)", "T_{gx} (mm^2/s^2)",
+                    "Horizontal granular temperature in region A" + w_note, false))
+    out.push_back(dir / "tgx_vs_L.png");
+  if (series_figure(dir, "phi_vs_L", groups(runs, false, false), phi0, false, "L (mm)", "packing fraction {/Symbol f}",
+                    "Packing fraction in region A" + w_note, false))
+    out.push_back(dir / "phi_vs_L.png");
+  if (series_figure(dir, "phi_vs_tgx", groups(runs, true, false), phi0, false, "T_{gx} (mm^2/s^2)",
+                    "packing fraction {/Symbol f}", "{/Symbol f} against T_{gx}" + w_note, true))
+    out.push_back(dir / "phi_vs_tgx.png");
+  return out;
+}
+
+}  // namespace ptv::analysis
