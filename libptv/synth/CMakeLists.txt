@@ -1,4 +1,5 @@
 add_library(ptv_synth
+  src/coverage.cpp
   src/render.cpp
   src/scenes.cpp
   src/score.cpp

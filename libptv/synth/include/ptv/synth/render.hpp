@@ -1,11 +1,12 @@
 #pragma once
 // Synthetic footage: renders disks with known centres into grey-level frames.
 //
-// Coverage is exact-by-supersampling: each pixel is split into
-// `supersample` x `supersample` subpixels and a subpixel counts as inside a
-// disk when its centre is; the pixel value blends disk and background by the
-// covered fraction. With supersample >= 4 the intensity centroid of an isolated
-// disk equals its true centre to well under 0.005 px (tests/synth).
+// Anti-aliasing: each pixel value blends disk and background by the exact
+// fraction of the pixel's square the disk covers (closed-form disk/rectangle
+// area, coverage.hpp), i.e. an ideal sensor with 100% fill factor. Optionally
+// (supersample = n > 0) the fraction is counted on n x n subpixel centres
+// instead. With exact coverage the intensity centroid of an isolated disk
+// equals its true centre to ~1e-3 px or better (tests/synth, docs/synth.md).
 //
 // Pixel convention (core/tables.hpp): pixel (row i, col j) has its centre at
 // x = j, y = i, so the pixel covers [j-0.5, j+0.5] x [i-0.5, i+0.5].
@@ -13,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -62,7 +64,10 @@ struct RenderOptions {
   int height = 880;  ///< frame height, px
   Appearance appearance;
   std::vector<Obstacle> obstacles;
-  int supersample = 4;    ///< subpixels per axis for area coverage (>= 1; >= 4 for accurate centres)
+  /// 0 (default): exact analytic area coverage; n > 0: n x n subpixel samples
+  /// per pixel instead (n >= 4 for accurate centres). Polygon obstacles always
+  /// use max(n, 8) x max(n, 8) subpixels.
+  int supersample = 0;
   std::uint64_t seed = 1; ///< noise seed (combined with the frame index)
 };
 
@@ -92,6 +97,9 @@ std::vector<std::vector<Disk>> disks_by_frame(const PixelTracks& truth,
 /// The folder is created if missing; existing files are overwritten.
 void render_sequence(const PixelTracks& truth, const RenderOptions& options,
                      const std::filesystem::path& folder);
+
+/// "frame_NNNNNN.png" (six digits, zero-padded) for a frame number.
+std::string frame_file_name(std::int64_t frame);
 
 /// Writes frame,particle,x,y,r (full double precision) to path.
 void write_truth_csv(const PixelTracks& truth, const std::filesystem::path& path);

@@ -1,0 +1,112 @@
+// Ground-truth generators: geometry checked by brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "ptv/core/error.hpp"
+#include "ptv/synth/coverage.hpp"
+#include "ptv/synth/scenes.hpp"
+
+using namespace ptv::synth;
+
+namespace {
+
+/// Smallest gap (distance - ri - rj) over all pairs, brute force.
+double min_gap(const std::vector<Disk>& d) {
+  double g = 1e300;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = i + 1; j < d.size(); ++j)
+      g = std::min(g, std::hypot(d[i].x - d[j].x, d[i].y - d[j].y) - d[i].r - d[j].r);
+  return g;
+}
+
+/// Exact area fraction of the frame covered by the disks (independent sum of clipped areas).
+double phi_of(const std::vector<Disk>& d, int w, int h) {
+  double a = 0;
+  for (const auto& k : d) a += disk_rect_area(k.x, k.y, k.r, -0.5, w - 0.5, -0.5, h - 0.5);
+  return a / (double(w) * h);
+}
+
+}  // namespace
+
+TEST(DensePacking, NoOverlapAndRequestedPhi) {
+  const double r = 6.35 / 2 / 0.26;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const auto d = dense_packing(416, 440, r, 0.80, seed);
+    EXPECT_GE(min_gap(d), -1e-9) << seed;
+    EXPECT_NEAR(phi_of(d, 416, 440), 0.80, 0.02) << seed;
+  }
+}
+
+TEST(DensePacking, PolydisperseAndDeterministic) {
+  // Lattice spacing follows the largest radius: the hexagonal maximum is
+  // 0.9069 <r^2> / r_max^2 = 0.823 here.
+  const auto d = dense_packing(300, 200, 10.0, 0.78, 7, 0.5);
+  EXPECT_GE(min_gap(d), -1e-9);
+  EXPECT_NEAR(phi_of(d, 300, 200), 0.78, 0.02);
+  double rmin = 1e9, rmax = 0;
+  for (const auto& k : d) rmin = std::min(rmin, k.r), rmax = std::max(rmax, k.r);
+  EXPECT_GE(rmin, 9.5);
+  EXPECT_LE(rmax, 10.5);
+  EXPECT_GT(rmax - rmin, 0.8);
+  EXPECT_THROW(dense_packing(300, 200, 10.0, 0.75, 7, 1.5), ptv::ConfigError);  // max 0.691
+  const auto again = dense_packing(300, 200, 10.0, 0.78, 7, 0.5);
+  ASSERT_EQ(again.size(), d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_EQ(d[i].x, again[i].x);
+}
+
+TEST(DensePacking, ImpossiblePhiIsRefused) {
+  EXPECT_THROW(dense_packing(200, 200, 10.0, 0.95, 1), ptv::ConfigError);
+  EXPECT_THROW(dense_packing(200, 200, -1.0, 0.5, 1), ptv::ConfigError);
+}
+
+TEST(FlowTracks, NoOverlapSpeedCapStableIdsAndOutflow) {
+  const double r = 12.21, vmax = 8.0;
+  const int w = 300, h = 320, n = 30;
+  const auto tracks = flow_tracks(w, h, r, 0.80, n, vmax, 5);
+  std::map<std::int64_t, std::vector<Disk>> frames;
+  std::map<std::pair<std::int64_t, std::int64_t>, const ptv::PixelTrackPoint*> at;
+  for (const auto& p : tracks) {
+    frames[p.frame].push_back({p.x, p.y, p.r});
+    EXPECT_TRUE(at.emplace(std::make_pair(p.particle, p.frame), &p).second) << "duplicate id in a frame";
+  }
+  ASSERT_EQ(frames.size(), std::size_t(n));
+  double max_step = 0, sum_speed = 0;
+  std::size_t steps = 0;
+  std::set<std::int64_t> gone_then_back;
+  for (const auto& [key, p] : at) {
+    EXPECT_DOUBLE_EQ(p->r, r);
+    auto next = at.find({key.first, key.second + 1});
+    if (next == at.end()) {
+      // Once out of view a particle never returns with the same id.
+      for (auto f = key.second + 2; f < n; ++f)
+        if (at.count({key.first, f})) gone_then_back.insert(key.first);
+      continue;
+    }
+    const double s = std::hypot(next->second->x - p->x, next->second->y - p->y);
+    max_step = std::max(max_step, s), sum_speed += s, ++steps;
+  }
+  EXPECT_TRUE(gone_then_back.empty());
+  EXPECT_LE(max_step, vmax + 1e-9);
+  EXPECT_GT(max_step, 0.5 * vmax);        // the flow does reach high speed near the exit
+  EXPECT_GT(sum_speed / steps, 0.1 * vmax);  // and the bulk moves
+  for (const auto& [f, d] : frames) {
+    EXPECT_GE(min_gap(d), -1e-9) << "frame " << f;
+    EXPECT_NEAR(phi_of(d, w, h), 0.80, 0.05) << "frame " << f;  // density kept as grains flow in
+  }
+  // Particles leave at the bottom and enter from above: the sets of ids differ.
+  std::set<std::int64_t> first, last;
+  for (const auto& p : tracks) {
+    if (p.frame == 0) first.insert(p.particle);
+    if (p.frame == n - 1) last.insert(p.particle);
+  }
+  std::size_t new_ids = 0;
+  for (auto id : last) new_ids += !first.count(id);
+  EXPECT_GT(new_ids, 0u);
+  // Sorted by (frame, particle).
+  for (std::size_t i = 1; i < tracks.size(); ++i)
+    EXPECT_TRUE(tracks[i - 1].frame < tracks[i].frame ||
+                (tracks[i - 1].frame == tracks[i].frame && tracks[i - 1].particle < tracks[i].particle));
+}
