@@ -1,0 +1,180 @@
+#include "ptv/flow/robust_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "ptv/core/error.hpp"
+#include "stats.hpp"
+
+namespace ptv::flow {
+
+namespace {
+
+struct Line {
+  double a = 0, b = 0;
+};
+
+// Weighted least squares for m = a + b x (x centred). False if singular.
+bool wls(const std::vector<double>& x, std::span<const double> m, const std::vector<double>& w, Line& out) {
+  double sw = 0, swx = 0, swxx = 0, swm = 0, swxm = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sw += w[i];
+    swx += w[i] * x[i];
+    swxx += w[i] * x[i] * x[i];
+    swm += w[i] * m[i];
+    swxm += w[i] * x[i] * m[i];
+  }
+  const double det = sw * swxx - swx * swx;
+  if (!(det > 0) || !(sw > 0)) return false;
+  out.b = (sw * swxm - swx * swm) / det;
+  out.a = (swm - out.b * swx) / sw;
+  return true;
+}
+
+// Slope between the medians of the first and last thirds: a start that
+// ignores spikes.
+Line median_line(const std::vector<double>& x, std::span<const double> m) {
+  const std::size_t n = x.size(), k = std::max<std::size_t>(1, n / 3);
+  std::vector<double> x1(x.begin(), x.begin() + k), x2(x.end() - k, x.end());
+  std::vector<double> m1(m.begin(), m.begin() + k), m2(m.end() - k, m.end());
+  Line l;
+  const double dx = detail::median(x2) - detail::median(x1);
+  l.b = dx > 0 ? (detail::median(m2) - detail::median(m1)) / dx : 0.0;
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i) r[i] = m[i] - l.b * x[i];
+  l.a = detail::median(std::move(r));
+  return l;
+}
+
+double lag1(const std::vector<double>& u) {
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    den += u[i] * u[i];
+    if (i > 0) num += u[i] * u[i - 1];
+  }
+  return den > 0 ? num / den : 0.0;
+}
+
+}  // namespace
+
+LineFit fit_line_robust(std::span<const double> t, std::span<const double> m, const LineFitOptions& o) {
+  const std::size_t n = t.size();
+  if (m.size() != n) throw InputError("fit_line_robust: time and mass differ in length");
+  if (n < 3) throw InputError("fit_line_robust: need at least 3 samples, got " + std::to_string(n));
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(t[i]) || !std::isfinite(m[i])) throw NumericalError("fit_line_robust: non-finite sample");
+  LineFit f;
+  f.n = n;
+  f.t_start_s = t.front();
+  f.t_end_s = t.back();
+  // Centre time (pairwise-free: values are bounded, n moderate; subtract t[0] first).
+  double tm = 0;
+  for (double v : t) tm += v - t[0];
+  f.t_ref_s = t[0] + tm / static_cast<double>(n);
+  std::vector<double> x(n), r(n), w(n, 1.0);
+  for (std::size_t i = 0; i < n; ++i) x[i] = t[i] - f.t_ref_s;
+  double sxx = 0;
+  for (double v : x) sxx += v * v;
+  if (!(sxx > 0)) throw InputError("fit_line_robust: all times are equal");
+
+  Line line = median_line(x, m);
+  double scale = 0;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    for (std::size_t i = 0; i < n; ++i) r[i] = m[i] - line.a - line.b * x[i];
+    std::vector<double> ar(n);
+    for (std::size_t i = 0; i < n; ++i) ar[i] = std::fabs(r[i]);
+    scale = 1.4826 * detail::median(ar);
+    const double c = o.huber_k * scale;
+    for (std::size_t i = 0; i < n; ++i) w[i] = (c > 0 && std::fabs(r[i]) > c) ? c / std::fabs(r[i]) : 1.0;
+    Line next;
+    if (!wls(x, m, w, next)) break;
+    const bool done = std::fabs(next.b - line.b) <= 1e-12 * (1 + std::fabs(line.b)) &&
+                      std::fabs(next.a - line.a) <= 1e-12 * (1 + std::fabs(line.a));
+    line = next;
+    if (done) break;
+  }
+  for (std::size_t i = 0; i < n; ++i) r[i] = m[i] - line.a - line.b * x[i];
+  f.intercept_g = line.a;
+  f.slope_g_s = line.b;
+  f.residual_scale_g = scale;
+
+  // Huber scores psi = w r; bread uses psi' (1 inside the Huber band).
+  const double c = o.huber_k * scale;
+  std::vector<double> psi(n);
+  double b00 = 0, b01 = 0, b11 = 0, ss = 0;
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool in = !(c > 0) || std::fabs(r[i]) <= c;
+    psi[i] = in ? r[i] : std::copysign(c, r[i]);
+    if (!in) ++f.n_downweighted;
+    ss += r[i] * r[i];
+    if (in) {
+      ++inside;
+      b00 += 1;
+      b01 += x[i];
+      b11 += x[i] * x[i];
+    }
+  }
+  if (inside < 3 || !(b00 * b11 - b01 * b01 > 0)) {  // degenerate band: fall back to OLS bread
+    b00 = static_cast<double>(n);
+    b01 = 0;
+    for (double v : x) b01 += v;
+    b11 = sxx;
+  }
+  f.residual_rms_g = std::sqrt(ss / static_cast<double>(n));
+  const double dof = n > 2 ? static_cast<double>(n - 2) : 1.0;
+  double spsi = 0;
+  for (double p : psi) spsi += p * p;
+  f.slope_stderr_white_g_s = std::sqrt(spsi / dof / sxx);
+
+  // AR(1) prewhitening of the scores, then Bartlett HAC, then recolouring.
+  const double rho = std::clamp(lag1(psi), -0.97, 0.97);
+  f.rho1 = rho;
+  std::vector<double> z0(n - 1), z1(n - 1), u(n - 1);
+  for (std::size_t i = 1; i < n; ++i) {
+    u[i - 1] = psi[i] - rho * psi[i - 1];
+    z0[i - 1] = u[i - 1];
+    z1[i - 1] = psi[i] * x[i] - rho * psi[i - 1] * x[i - 1];
+  }
+  const double rs = std::clamp(lag1(u), -0.97, 0.97);
+  const double alpha = 4 * rs * rs / ((1 - rs) * (1 - rs) * (1 + rs) * (1 + rs));
+  const std::size_t nz = z0.size();
+  auto L = static_cast<std::size_t>(std::ceil(1.1447 * std::cbrt(alpha * static_cast<double>(nz))));
+  L = std::clamp<std::size_t>(L, 1, std::max<std::size_t>(1, nz / 4));
+  f.bandwidth = L;
+  double o00 = 0, o01 = 0, o11 = 0;
+  for (std::size_t i = 0; i < nz; ++i) {
+    o00 += z0[i] * z0[i];
+    o01 += z0[i] * z1[i];
+    o11 += z1[i] * z1[i];
+  }
+  for (std::size_t l = 1; l <= L && l < nz; ++l) {
+    const double wl = 1.0 - static_cast<double>(l) / static_cast<double>(L + 1);
+    double g00 = 0, g01 = 0, g10 = 0, g11 = 0;
+    for (std::size_t i = l; i < nz; ++i) {
+      g00 += z0[i] * z0[i - l];
+      g01 += z0[i] * z1[i - l];
+      g10 += z1[i] * z0[i - l];
+      g11 += z1[i] * z1[i - l];
+    }
+    o00 += wl * 2 * g00;
+    o01 += wl * (g01 + g10);
+    o11 += wl * 2 * g11;
+  }
+  const double recolour = 1.0 / ((1 - rho) * (1 - rho));
+  const double scale_n = static_cast<double>(n) / dof * recolour;
+  o00 *= scale_n;
+  o01 *= scale_n;
+  o11 *= scale_n;
+  // V = B^-1 Omega B^-1 for the 2x2 bread B.
+  const double det = b00 * b11 - b01 * b01;
+  const double i00 = b11 / det, i01 = -b01 / det, i11 = b00 / det;
+  const double v00 = i00 * (i00 * o00 + i01 * o01) + i01 * (i00 * o01 + i01 * o11);
+  const double v11 = i01 * (i01 * o00 + i11 * o01) + i11 * (i01 * o01 + i11 * o11);
+  f.slope_stderr_g_s = std::sqrt(std::max(0.0, v11));
+  f.intercept_stderr_g = std::sqrt(std::max(0.0, v00));
+  return f;
+}
+
+}  // namespace ptv::flow
