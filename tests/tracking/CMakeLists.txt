@@ -1,1 +1,2 @@
 ptv_add_test(test_tracking_unit SOURCES test_link_unit.cpp LIBS ptv::tracking LABELS unit TIMEOUT 60)
+ptv_add_test(test_tracking_accuracy SOURCES test_link_accuracy.cpp LIBS ptv::tracking LABELS accuracy TIMEOUT 120)

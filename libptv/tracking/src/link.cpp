@@ -32,6 +32,9 @@ detail::Point predicted_position(const Track& t, std::int64_t frame, bool predic
 }
 
 void append_sorted_rows(std::vector<Track>& tracks, int min_track_length, PixelTracks& out) {
+  std::size_t n = out.size();
+  for (const Track& t : tracks) n += t.rows.size();
+  out.reserve(n);
   for (Track& t : tracks)
     if (static_cast<int>(t.rows.size()) >= min_track_length) out.insert(out.end(), t.rows.begin(), t.rows.end());
   tracks.clear();
