@@ -20,7 +20,12 @@ class Video final : public FrameSource {
  public:
   Video(const std::filesystem::path& file, const FrameSourceOptions& o)
       : file_(file), name_(file.filename().string()), channel_(check_channel(o.channel)) {
-    if (!cap_.open(file.string(), cv::CAP_ANY) || !cap_.isOpened())
+    // FFmpeg first (Debian's videoio has it; it reads mp4/avi frame-exactly and
+    // quietly), then whatever other backend is built in.
+    bool opened = false;
+    if (cv::videoio_registry::hasBackend(cv::CAP_FFMPEG)) opened = cap_.open(file.string(), cv::CAP_FFMPEG) && cap_.isOpened();
+    if (!opened) opened = cap_.open(file.string(), cv::CAP_ANY) && cap_.isOpened();
+    if (!opened)
       throw InputError(describe(file.string(), "cannot open as a video (not an image folder, .cih/.cihx or a format "
                                                "the OpenCV video backends read; backends: " + backend_list() + ")"));
     // The container's frame count is an estimate for some formats, so the
