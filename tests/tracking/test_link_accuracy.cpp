@@ -24,13 +24,13 @@ struct Case {
   bool predict;
 };
 
-class LinkAccuracy : public ::testing::TestWithParam<Case> {};
+class TrackingAccuracy : public ::testing::TestWithParam<Case> {};
 
 }  // namespace
 
 // phi ~0.8 of 24.4 px disks (neighbour spacing ~26 px), 50 frames, speeds up
 // to 4 px/frame; 0.5% of detections dropped, 3 false detections per frame.
-TEST_P(LinkAccuracy, DenseFlowFourPxPerFrame) {
+TEST_P(TrackingAccuracy, DenseFlowFourPxPerFrame) {
   const Case c = GetParam();
   const PixelTracks truth = test::simple_flow_truth(kWidth, kHeight, 12.2, 0.8, 50, 4.0, 11);
   const test::NoisyDetections det = test::make_noisy_detections(truth, c.noise_px, 0.005, 3, kWidth, kHeight, 5);
@@ -51,7 +51,7 @@ TEST_P(LinkAccuracy, DenseFlowFourPxPerFrame) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(NoiseLevels, LinkAccuracy,
+INSTANTIATE_TEST_SUITE_P(NoiseLevels, TrackingAccuracy,
                          ::testing::Values(Case{0.05, true}, Case{0.15, true}, Case{0.05, false},
                                            Case{0.15, false}),
                          [](const auto& param_info) {

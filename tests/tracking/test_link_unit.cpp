@@ -47,7 +47,7 @@ std::vector<FrameDetections> crossing_frames() {
 
 }  // namespace
 
-TEST(LinkUnit, CrossingPathsKeepIdentityWithPrediction) {
+TEST(TrackingLink, CrossingPathsKeepIdentityWithPrediction) {
   LinkParams p;
   p.search_radius_px = 6;
   const PixelTracks t = link(crossing_frames(), p);
@@ -59,7 +59,7 @@ TEST(LinkUnit, CrossingPathsKeepIdentityWithPrediction) {
   }
 }
 
-TEST(LinkUnit, CrossingPathsSwapWithoutPrediction) {
+TEST(TrackingLink, CrossingPathsSwapWithoutPrediction) {
   // The same case without prediction: the swap the previous test avoids.
   LinkParams p;
   p.search_radius_px = 6;
@@ -89,7 +89,7 @@ std::vector<int> naive_first_come(const std::vector<std::pair<double, double>>& 
 }
 }  // namespace
 
-TEST(LinkUnit, ConflictResolvedByDistanceNotByOrder) {
+TEST(TrackingLink, ConflictResolvedByDistanceNotByOrder) {
   // Tracks A (0,0) id 0 and B (5,0) id 1. Next frame: p (3, 0.5) is 3.04 px
   // from A but 2.06 from B; q (-3.5, 0) is 3.5 px from A and 8.5 from B.
   // First-come gives p to A and leaves B unlinked; the right answer (greedy by
@@ -109,7 +109,7 @@ TEST(LinkUnit, ConflictResolvedByDistanceNotByOrder) {
   }
 }
 
-TEST(LinkUnit, SubnetSolvedExactlyWhereGreedyIsWorse) {
+TEST(TrackingLink, SubnetSolvedExactlyWhereGreedyIsWorse) {
   // 1D: tracks A at 0, B at 4; detections p at 3, q at 8; radius 6.
   // Greedy takes B->p (1 px) first and leaves A with nothing (q is 8 px away):
   // cost 1 + 36 (unlinked A = radius^2). Exact: A->p (9) + B->q (16) = 25.
@@ -127,7 +127,7 @@ TEST(LinkUnit, SubnetSolvedExactlyWhereGreedyIsWorse) {
   EXPECT_EQ(id_at(t, 1, 8, 0), 1);
 }
 
-TEST(LinkUnit, MemoryClosesGapsWithSameId) {
+TEST(TrackingLink, MemoryClosesGapsWithSameId) {
   // One particle moving +2 px/frame, missing in frame 3 (1-frame gap) and in
   // frames 6 and 7 (2-frame gap).
   std::vector<FrameDetections> frames;
@@ -144,7 +144,7 @@ TEST(LinkUnit, MemoryClosesGapsWithSameId) {
   EXPECT_EQ(n_ids(0), 3u);
 }
 
-TEST(LinkUnit, ParticlesEnterAndLeaveWithFreshIncreasingIds) {
+TEST(TrackingLink, ParticlesEnterAndLeaveWithFreshIncreasingIds) {
   LinkParams p;
   p.search_radius_px = 5;
   p.memory = 2;
@@ -178,7 +178,7 @@ TEST(LinkUnit, ParticlesEnterAndLeaveWithFreshIncreasingIds) {
   }));
 }
 
-TEST(LinkUnit, PredictionUsesFrameNumbers) {
+TEST(TrackingLink, PredictionUsesFrameNumbers) {
   // x = 2.5 px per frame NUMBER, source frames 0, 2, 4, 5, 6, 8. At frame 5
   // the true position is 12.5; a prediction per input step would say 15, where
   // a decoy sits at 16 (1 px off). Predicting per frame number (12.5) keeps the
@@ -198,7 +198,7 @@ TEST(LinkUnit, PredictionUsesFrameNumbers) {
   for (const auto& r : tracks.at(0)) EXPECT_DOUBLE_EQ(r.x, 2.5 * static_cast<double>(r.frame));
 }
 
-TEST(LinkUnit, GridAndBruteForceGiveIdenticalLinks) {
+TEST(TrackingLink, GridAndBruteForceGiveIdenticalLinks) {
   // Random walkers at random density (with a few far outliers that force the
   // grid's cell to grow): the grid search must find exactly the same pairs.
   std::mt19937_64 rng(7);
@@ -230,7 +230,7 @@ TEST(LinkUnit, GridAndBruteForceGiveIdenticalLinks) {
   }
 }
 
-TEST(LinkUnit, MinTrackLengthDropsShortTracks) {
+TEST(TrackingLink, MinTrackLengthDropsShortTracks) {
   LinkParams p;
   p.min_track_length = 3;
   std::vector<FrameDetections> frames;
@@ -244,7 +244,7 @@ TEST(LinkUnit, MinTrackLengthDropsShortTracks) {
   for (const auto& r : t) EXPECT_EQ(r.particle, 0);
 }
 
-TEST(LinkUnit, BadInputThrowsNamingTheFrame) {
+TEST(TrackingLink, BadInputThrowsNamingTheFrame) {
   Linker linker(LinkParams{});
   linker.add_frame(frame_of(5, {{1, 1}}));
   try {
@@ -259,7 +259,7 @@ TEST(LinkUnit, BadInputThrowsNamingTheFrame) {
   EXPECT_THROW(Linker{bad}, ConfigError);
 }
 
-TEST(LinkParamsTest, RadiusFromMaxSpeed) {
+TEST(TrackingLinkParams, RadiusFromMaxSpeed) {
   calib::Calibration c;  // 0.26 mm/px, 500 fps
   const Config cfg = Config::parse("[link]\nmax_speed_mm_s = 520\nmemory = 1\npredict = false\n", "t.toml");
   const LinkParams p = link_params(cfg, c);
@@ -275,7 +275,7 @@ TEST(LinkParamsTest, RadiusFromMaxSpeed) {
   EXPECT_EQ(d.memory, 2);
 }
 
-TEST(LinkParamsTest, ErrorsNameKeyAndValue) {
+TEST(TrackingLinkParams, ErrorsNameKeyAndValue) {
   calib::Calibration c;
   auto message = [&](const std::string& toml) {
     try {
@@ -297,7 +297,7 @@ TEST(LinkParamsTest, ErrorsNameKeyAndValue) {
   EXPECT_NE(m4.find("link.predict"), std::string::npos) << m4;
 }
 
-TEST(FilterTest, MinLengthAndJumpSplit) {
+TEST(TrackingFilter, MinLengthAndJumpSplit) {
   // Track 0: steady 2 px/frame, then a 10 px jump at frame 4 (a wrong link).
   PixelTracks t;
   for (int f = 0; f < 7; ++f) {
