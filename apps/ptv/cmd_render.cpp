@@ -1,0 +1,236 @@
+// ptv render: synthetic footage with ground truth, from a track table, a DEM
+// trajectories.h5, or a generated scene (--scene dense|flow).
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli.hpp"
+#include "ptv/calib/calibration.hpp"
+#include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
+#include "ptv/core/progress.hpp"
+#include "ptv/io/h5md.hpp"
+#include "ptv/io/tracks_csv.hpp"
+#include "ptv/synth/render.hpp"
+#include "ptv/synth/scenes.hpp"
+
+namespace {
+
+struct Options {
+  std::string input, scene, lighting = "backlit", frames;
+  ptv::cli::CalibrationFlags cal;
+  ptv::cli::OutputFlags out;
+  int width = 832, height = 880, n_frames = 40, bit_depth = 8, supersample = 0;
+  std::uint64_t seed = 1;
+  double noise = 0, blur = 0, gradient = 0, gradient_angle_deg = 0, exposure = 0;
+  double background = -1, disk = -1;  // < 0: the lighting's default
+  double phi = 0.80, max_speed = 4.0, radius_px = 0;
+  std::vector<std::string> obstacle_circles;
+} opt;
+
+/// first:last:step, last inclusive; "first:last" uses step 1.
+struct FrameRange {
+  std::int64_t first = 0, last = -1, step = 1;
+  bool all = true;
+  bool contains(std::int64_t f) const { return all || (f >= first && f <= last && (f - first) % step == 0); }
+};
+
+FrameRange parse_frames(const std::string& text) {
+  FrameRange r;
+  if (text.empty()) return r;
+  std::vector<std::int64_t> parts;
+  std::size_t pos = 0;
+  try {
+    while (pos <= text.size()) {
+      const auto next = text.find(':', pos);
+      const std::string piece = text.substr(pos, next == std::string::npos ? std::string::npos : next - pos);
+      std::size_t used = 0;
+      parts.push_back(std::stoll(piece, &used));
+      if (used != piece.size()) throw std::invalid_argument(piece);
+      if (next == std::string::npos) break;
+      pos = next + 1;
+    }
+  } catch (const std::exception&) {
+    throw ptv::ConfigError(ptv::describe("--frames", "expected first:last[:step] integers (" + text + ")"));
+  }
+  if (parts.size() < 2 || parts.size() > 3 || parts[1] < parts[0] || (parts.size() == 3 && parts[2] <= 0))
+    throw ptv::ConfigError(ptv::describe("--frames", "expected first:last[:step] with last >= first, step > 0 (" + text + ")"));
+  r.first = parts[0], r.last = parts[1], r.step = parts.size() == 3 ? parts[2] : 1, r.all = false;
+  return r;
+}
+
+std::array<double, 3> parse_circle(const std::string& text) {
+  std::array<double, 3> c{};
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &c[0], &c[1], &c[2], &tail) != 3 || !(c[2] > 0))
+    throw ptv::ConfigError(ptv::describe("--obstacle-circle", "expected X,Y,R in px with R > 0 (" + text + ")"));
+  return c;
+}
+
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+ptv::synth::RenderOptions render_options() {
+  ptv::synth::RenderOptions o;
+  o.width = opt.width, o.height = opt.height, o.seed = opt.seed, o.supersample = opt.supersample;
+  auto& a = o.appearance;
+  if (opt.lighting == "frontlit") {
+    a.lighting = ptv::synth::Lighting::FrontLitSpecular;
+    a.background = 0.25, a.disk = 0.55, a.rim = 0.08, a.highlight = 0.95;
+  } else if (opt.lighting != "backlit") {
+    throw ptv::ConfigError(ptv::describe("--lighting", "expected backlit or frontlit (" + opt.lighting + ")"));
+  }
+  if (opt.background >= 0) a.background = opt.background;
+  if (opt.disk >= 0) a.disk = opt.disk;
+  a.noise_sigma = opt.noise, a.blur_sigma_px = opt.blur, a.gradient = opt.gradient;
+  a.gradient_angle_rad = opt.gradient_angle_deg * std::numbers::pi / 180.0;
+  a.exposure_frames = opt.exposure, a.bit_depth = opt.bit_depth;
+  for (const auto& text : opt.obstacle_circles) {
+    ptv::synth::Obstacle ob;
+    ob.circle_px = parse_circle(text);
+    ob.intensity = a.lighting == ptv::synth::Lighting::BackLit ? 0.3 : 0.1;
+    o.obstacles.push_back(ob);
+  }
+  ptv::synth::validate(o);
+  return o;
+}
+
+nlohmann::json appearance_json(const ptv::synth::RenderOptions& o) {
+  const auto& a = o.appearance;
+  nlohmann::json j = {{"lighting", a.lighting == ptv::synth::Lighting::BackLit ? "backlit" : "frontlit"},
+                      {"background", a.background},
+                      {"disk", a.disk},
+                      {"noise_sigma", a.noise_sigma},
+                      {"blur_sigma_px", a.blur_sigma_px},
+                      {"gradient", a.gradient},
+                      {"gradient_angle_rad", a.gradient_angle_rad},
+                      {"exposure_frames", a.exposure_frames},
+                      {"bit_depth", a.bit_depth}};
+  if (a.lighting == ptv::synth::Lighting::FrontLitSpecular) {
+    j["rim"] = a.rim, j["rim_width_px"] = a.rim_width_px, j["highlight"] = a.highlight;
+    j["highlight_radius_frac"] = a.highlight_radius_frac;
+    j["highlight_offset_frac"] = {a.highlight_offset_frac[0], a.highlight_offset_frac[1]};
+  }
+  return j;
+}
+
+void run() {
+  if (opt.input.empty() == opt.scene.empty())
+    throw ptv::ConfigError(ptv::describe("ptv render", "give either TRAJECTORIES or --scene dense|flow"));
+  ptv::Config config;
+  const auto cal = opt.cal.calibration(config);
+  const auto options = render_options();
+  const FrameRange range = parse_frames(opt.frames);
+
+  nlohmann::json source;
+  ptv::PixelTracks truth;
+  if (!opt.scene.empty()) {
+    const double r = opt.radius_px > 0 ? opt.radius_px : cal.diameter_mm / 2.0 / cal.mm_per_px;
+    if (opt.scene == "dense") {
+      // Independent packings, one per frame (no motion): detection tests.
+      for (int f = 0; f < opt.n_frames; ++f) {
+        const auto disks = ptv::synth::dense_packing(opt.width, opt.height, r, opt.phi, opt.seed + f);
+        for (std::size_t i = 0; i < disks.size(); ++i)
+          truth.push_back({f, static_cast<std::int64_t>(f) * 1000000 + static_cast<std::int64_t>(i), disks[i].x, disks[i].y, disks[i].r, 1});
+      }
+    } else if (opt.scene == "flow") {
+      truth = ptv::synth::flow_tracks(opt.width, opt.height, r, opt.phi, opt.n_frames, opt.max_speed, opt.seed);
+    } else {
+      throw ptv::ConfigError(ptv::describe("--scene", "expected dense or flow (" + opt.scene + ")"));
+    }
+    source = {{"kind", "scene"}, {"scene", opt.scene}, {"n_frames", opt.n_frames}, {"seed", opt.seed},
+              {"phi", opt.phi},  {"radius_px", r},     {"max_speed_px_per_frame", opt.max_speed}};
+  } else if (ends_with(opt.input, ".h5") || ends_with(opt.input, ".hdf5")) {
+    const auto h5 = ptv::io::read_trajectories_h5(opt.input);
+    truth = ptv::calib::to_pixels(h5.trajectories, cal, opt.width, opt.height);
+    source = {{"kind", "trajectories_h5"}, {"path", opt.input}, {"run", ptv::to_json(h5.trajectories.info)}};
+  } else {
+    truth = ptv::io::read_tracks_csv(opt.input).pixels;
+    source = {{"kind", "tracks_csv"}, {"path", opt.input}};
+  }
+  if (truth.empty()) throw ptv::InputError(ptv::describe(opt.input.empty() ? "scene" : opt.input, "no particles to render"));
+
+  // Velocities (for motion blur) come from all frames, before the frame selection.
+  std::vector<std::int64_t> frames;
+  const auto disks = ptv::synth::disks_by_frame(truth, &frames);
+  std::vector<std::size_t> selected;
+  for (std::size_t k = 0; k < frames.size(); ++k)
+    if (range.contains(frames[k])) selected.push_back(k);
+  if (selected.empty()) throw ptv::ConfigError(ptv::describe("--frames", "selects no frame of the input (" + opt.frames + ")"));
+  std::set<std::int64_t> chosen;
+  for (auto k : selected) chosen.insert(frames[k]);
+  ptv::PixelTracks kept;
+  for (const auto& p : truth)
+    if (chosen.count(p.frame)) kept.push_back(p);
+
+  std::printf("%s\n", ptv::calib::summary(cal, opt.width, opt.height).c_str());
+  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+  std::filesystem::create_directories(out.file("frames"));
+  ptv::Progress progress("render", static_cast<std::int64_t>(selected.size()), "frames", !opt.out.quiet);
+  for (std::size_t n = 0; n < selected.size(); ++n) {
+    const auto k = selected[n];
+    const auto img = ptv::synth::render_frame(disks[k], options, frames[k]);
+    const auto path = out.file("frames") / ptv::synth::frame_file_name(frames[k]);
+    if (!cv::imwrite(path.string(), img)) throw ptv::InputError(ptv::describe(path.string(), "cannot write PNG"));
+    progress.update(static_cast<std::int64_t>(n + 1));
+  }
+  progress.finish();
+  ptv::synth::write_truth_csv(kept, out.file("truth.csv"));
+  nlohmann::json meta = {{"command", "render"},
+                         {"source", source},
+                         {"width", opt.width},
+                         {"height", opt.height},
+                         {"frames", {{"first", frames[selected.front()]}, {"last", frames[selected.back()]},
+                                     {"count", selected.size()}, {"step", range.all ? 1 : range.step}}},
+                         {"n_truth_rows", kept.size()},
+                         {"noise_seed", opt.seed},
+                         {"coverage", options.supersample == 0 ? "exact" : std::to_string(options.supersample) + "x" +
+                                                                                 std::to_string(options.supersample) + " subpixels"},
+                         {"appearance", appearance_json(options)},
+                         {"obstacle_circles_px", opt.obstacle_circles},
+                         {"truth_position", "frame time = mid-exposure"},
+                         {"calibration", ptv::calib::to_json(cal, opt.width, opt.height)}};
+  ptv::write_text_atomic(out.file("render.json"), meta.dump(2) + "\n");
+  out.commit();
+  std::printf("rendered %zu frames (%zu particles-frames) into %s\n", selected.size(), kept.size(),
+              opt.out.outdir.c_str());
+}
+
+ptv::cli::Registrar reg{{"render", "Render synthetic frames with ground truth (tracks CSV, DEM .h5, or --scene)", [](CLI::App& sub) {
+  sub.add_option("TRAJECTORIES", opt.input, "tracks CSV (frame,particle,x,y,r px) or DEM trajectories .h5 (mm)");
+  sub.add_option("--scene", opt.scene, "generate the truth instead: dense (static packings) or flow (silo-like sink flow)");
+  sub.add_option("--n-frames", opt.n_frames, "frames of a generated scene")->default_val(40)->check(CLI::PositiveNumber);
+  sub.add_option("--seed", opt.seed, "seed of the scene and of the noise")->default_val(1);
+  sub.add_option("--phi", opt.phi, "packing fraction of a generated scene")->default_val(0.80);
+  sub.add_option("--max-speed", opt.max_speed, "flow scene: largest speed, px/frame")->default_val(4.0);
+  sub.add_option("--radius-px", opt.radius_px, "scene disk radius, px (default diameter_mm / 2 / mm_per_px)");
+  sub.add_option("--lighting", opt.lighting, "backlit (dark disks on bright) or frontlit (steel disks with rim and highlight)")
+      ->default_val("backlit");
+  sub.add_option("--background", opt.background, "background intensity in [0,1] (default 0.85 backlit, 0.25 frontlit)");
+  sub.add_option("--disk", opt.disk, "disk intensity in [0,1] (default 0.15 backlit, 0.55 frontlit)");
+  sub.add_option("--noise", opt.noise, "Gaussian noise sigma, intensity units [0,1]")->default_val(0.0);
+  sub.add_option("--blur", opt.blur, "optical blur (Gaussian PSF) sigma, px")->default_val(0.0);
+  sub.add_option("--gradient", opt.gradient, "illumination change across the frame (0.2 = 20%)")->default_val(0.0);
+  sub.add_option("--gradient-angle", opt.gradient_angle_deg, "direction of increasing illumination, degrees (0 = +x, 90 = down)")
+      ->default_val(0.0);
+  sub.add_option("--exposure", opt.exposure, "motion blur: shutter open fraction of a frame interval, centred on the frame time")
+      ->default_val(0.0);
+  sub.add_option("--bit-depth", opt.bit_depth, "8 or 16")->default_val(8);
+  sub.add_option("--supersample", opt.supersample, "0 = exact area coverage; n = n x n subpixels")->default_val(0);
+  sub.add_option("--frames", opt.frames, "first:last[:step] frames to render (last inclusive; default all)");
+  sub.add_option("--width", opt.width, "frame width, px")->default_val(832)->check(CLI::PositiveNumber);
+  sub.add_option("--height", opt.height, "frame height, px")->default_val(880)->check(CLI::PositiveNumber);
+  sub.add_option("--obstacle-circle", opt.obstacle_circles, "draw a circular obstacle X,Y,R (px); repeatable");
+  ptv::cli::add_calibration_flags(sub, opt.cal);
+  ptv::cli::add_output_flags(sub, opt.out);
+  sub.callback(run);
+}}};
+
+}  // namespace
