@@ -1,0 +1,4 @@
+ptv_add_test(test_analysis_geometry SOURCES test_geometry.cpp LIBS ptv::core LABELS unit TIMEOUT 60)
+ptv_add_test(test_analysis_unit
+  SOURCES test_accumulate.cpp test_velocity.cpp test_region_stats.cpp test_field.cpp test_series.cpp
+  LIBS ptv::analysis LABELS unit TIMEOUT 120)
