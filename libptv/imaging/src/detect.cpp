@@ -1,9 +1,171 @@
+// detect(): composes the stages in internal.hpp (see detect.hpp for the pipeline).
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "internal.hpp"
 #include "ptv/core/error.hpp"
-#include "ptv/imaging/detect.hpp"
+
 namespace ptv::imaging {
-FrameDetections detect(const cv::Mat&, std::int64_t frame, const DetectParams&, const calib::Masks*) {
-  (void)frame;
-  throw Error("imaging::detect: not implemented yet");
+
+namespace {
+using detail::Candidate;
+
+struct Prepared {
+  cv::Mat hough;  // illumination-flattened, ~[0,1], smoothed for Hough
+  cv::Mat edges;  // the same, lightly smoothed, for edges and centroids
+};
+
+cv::Mat blurred(const cv::Mat& m, double sigma) {
+  if (sigma <= 0) return m;
+  cv::Mat out;
+  cv::GaussianBlur(m, out, cv::Size(), sigma);
+  return out;
 }
-Polarity estimate_polarity(const cv::Mat&) { return Polarity::DarkOnBright; }
+
+Prepared prepare(const cv::Mat& image, const DetectParams& p) {
+  Prepared out;
+  cv::Mat unit = detail::to_unit_float(image);
+  if (p.normalise_background) unit = detail::flatten_illumination(unit, 0.5 * (p.r_min_px + p.r_max_px));
+  out.hough = blurred(unit, p.hough_smooth_sigma_px);
+  out.edges = blurred(unit, p.edge_smooth_sigma_px);
+  return out;
+}
+
+// Refines seeds with the chosen method; quality always from the outline check
+// except for None (Hough's own accept decision, quality 1).
+std::vector<Candidate> refine_all(const std::vector<Candidate>& seeds, const cv::Mat& smooth, const cv::Mat& weights,
+                                  int edge_sign, const DetectParams& p) {
+  std::vector<Candidate> out;
+  out.reserve(seeds.size());
+  for (const auto& s : seeds) {
+    if (p.refinement == Refinement::None) {
+      Candidate c = s;
+      c.quality = 1.0;
+      c.contrast = 1.0;
+      out.push_back(c);
+      continue;
+    }
+    Candidate c = detail::refine_outline(smooth, s, edge_sign, p);
+    if (!c.ok) continue;
+    if (p.refinement == Refinement::Centroid) {
+      const Candidate m = detail::refine_centroid(weights, s);
+      c.x = m.x;
+      c.y = m.y;
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+// Greedy non-maximum suppression: best quality first, drop any candidate
+// closer than min_dist to one already kept. Grid buckets keep it O(N).
+std::vector<Candidate> suppress(std::vector<Candidate> cands, double min_dist) {
+  std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.quality > b.quality; });
+  std::vector<Candidate> kept;
+  const double cell = std::max(min_dist, 1.0);
+  std::vector<std::vector<std::size_t>> grid;
+  auto key = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
+  std::vector<std::pair<long, long>> keys;
+  for (const auto& c : cands) {
+    const long gx = key(c.x), gy = key(c.y);
+    bool clash = false;
+    for (std::size_t k = 0; k < kept.size() && !clash; ++k) {
+      if (std::abs(keys[k].first - gx) > 1 || std::abs(keys[k].second - gy) > 1) continue;
+      clash = std::hypot(kept[k].x - c.x, kept[k].y - c.y) < min_dist;
+    }
+    if (!clash) {
+      kept.push_back(c);
+      keys.emplace_back(gx, gy);
+    }
+  }
+  return kept;
+}
+
+// The frame with found disks painted with the background level, for a second Hough pass.
+cv::Mat paint_out(const cv::Mat& smooth, const std::vector<Candidate>& found) {
+  cv::Mat covered(smooth.size(), CV_8U, cv::Scalar(0));
+  constexpr int kShift = 4;  // sub-pixel circle drawing
+  auto fixed = [](double v) { return static_cast<int>(std::lround(v * (1 << kShift))); };
+  for (const auto& c : found)
+    cv::circle(covered, cv::Point(fixed(c.x), fixed(c.y)), fixed(c.r + 2.0), cv::Scalar(255), cv::FILLED, cv::LINE_8,
+               kShift);
+  cv::Mat free_px;
+  cv::bitwise_not(covered, free_px);
+  if (cv::countNonZero(free_px) < 50) return {};
+  const double bg = cv::mean(smooth, free_px)[0];
+  cv::Mat painted = smooth.clone();
+  painted.setTo(cv::Scalar(bg), covered);
+  return painted;
+}
+
+}  // namespace
+
+Polarity estimate_polarity(const cv::Mat& image, const DetectParams& params) {
+  validate(params);
+  const Prepared prep = prepare(image, params);
+  return detail::polarity_from_seeds(prep.edges, detail::hough_seeds(prep.hough, params));
+}
+
+FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks) {
+  validate(p);
+  FrameDetections result;
+  result.frame = frame;
+  const Prepared prep = prepare(image, p);
+  std::vector<Candidate> seeds = detail::hough_seeds(prep.hough, p);
+  if (seeds.empty()) return result;
+
+  const Polarity polarity = p.polarity == Polarity::Auto ? detail::polarity_from_seeds(prep.edges, seeds) : p.polarity;
+  const int edge_sign = p.refinement == Refinement::None ? 1 : detail::outer_edge_sign(prep.edges, seeds, p);
+  cv::Mat weights;  // centroid weights: ~1 inside disks, ~0 on the background
+  if (p.refinement == Refinement::Centroid) {
+    if (polarity == Polarity::DarkOnBright)
+      cv::subtract(cv::Scalar(1.0), prep.edges, weights);
+    else
+      weights = prep.edges.clone();
+    cv::max(weights, 0.0, weights);
+    cv::min(weights, 1.0, weights);
+  }
+
+  const double min_dist = p.min_dist_frac * 2.0 * p.r_min_px;
+  std::vector<Candidate> found = suppress(refine_all(seeds, prep.edges, weights, edge_sign, p), min_dist);
+
+  if (p.second_pass && !found.empty()) {
+    const cv::Mat painted = paint_out(prep.hough, found);
+    if (!painted.empty()) {
+      std::vector<Candidate> extra;
+      // Found disks are gone from the painted image, so a lower accumulator
+      // threshold finds the misses without flooding the frame with false seeds.
+      for (const auto& s : detail::hough_seeds(painted, p, 2.0 / 3.0)) {
+        const bool near = std::any_of(found.begin(), found.end(), [&](const Candidate& c) {
+          return std::hypot(c.x - s.x, c.y - s.y) < min_dist;
+        });
+        if (!near) extra.push_back(s);
+      }
+      std::vector<Candidate> refined = refine_all(extra, prep.edges, weights, edge_sign, p);
+      found.insert(found.end(), refined.begin(), refined.end());
+      found = suppress(std::move(found), min_dist);
+    }
+  }
+
+  // Weak-contrast candidates are texture or gaps, not disks.
+  std::vector<double> contrasts;
+  for (const auto& c : found) contrasts.push_back(c.contrast);
+  double median_contrast = 0;
+  if (!contrasts.empty()) {
+    std::nth_element(contrasts.begin(), contrasts.begin() + contrasts.size() / 2, contrasts.end());
+    median_contrast = contrasts[contrasts.size() / 2];
+  }
+  for (const auto& c : found) {
+    if (!(c.quality >= p.min_quality) || c.contrast < 0.25 * median_contrast) continue;
+    if (masks && !masks->allows(c.x, c.y)) continue;
+    result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});
+  }
+  // Deterministic order: by row, then column.
+  std::sort(result.detections.begin(), result.detections.end(),
+            [](const Detection& a, const Detection& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  return result;
+}
+
 }  // namespace ptv::imaging

@@ -52,12 +52,18 @@ void validate(const DetectParams& p) {
   require_positive(p.hough_param2, w + ".hough_param2");
   require_non_negative(p.min_quality, w + ".min_quality");
   if (p.min_quality > 1) throw ConfigError(describe(w + ".min_quality", std::to_string(p.min_quality) + ": must be in [0, 1]"));
-  require_non_negative(p.smooth_sigma_px, w + ".smooth_sigma_px");
+  require_non_negative(p.hough_smooth_sigma_px, w + ".hough_smooth_sigma_px");
+  require_non_negative(p.edge_smooth_sigma_px, w + ".edge_smooth_sigma_px");
+  require_positive(p.edge_min_strength_frac, w + ".edge_min_strength_frac");
+  if (p.edge_min_strength_frac >= 1)
+    throw ConfigError(describe(w + ".edge_min_strength_frac", std::to_string(p.edge_min_strength_frac) + ": must be < 1"));
   if (p.n_rays < 8) throw ConfigError(describe(w + ".n_rays", std::to_string(p.n_rays) + ": must be >= 8"));
   require_positive(p.edge_search_frac, w + ".edge_search_frac");
   if (p.edge_search_frac >= 0.9)
     throw ConfigError(describe(w + ".edge_search_frac", std::to_string(p.edge_search_frac) + ": must be < 0.9"));
   require_positive(p.edge_outlier_px, w + ".edge_outlier_px");
+  if (p.refinement == Refinement::Model)
+    throw ConfigError(describe(w + ".method", "'model' (blurred-disk intensity fit) is not implemented; use outline"));
 }
 
 DetectParams detect_params(const Config& config, const calib::Calibration& calibration) {
@@ -82,7 +88,9 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
   p.min_dist_frac = config.get_positive("detect.min_dist_frac", p.min_dist_frac);
   p.hough_param1 = config.get_positive("detect.hough_param1", p.hough_param1);
   p.hough_param2 = config.get_positive("detect.hough_param2", p.hough_param2);
-  p.smooth_sigma_px = config.get_double("detect.smooth_sigma_px", p.smooth_sigma_px);
+  p.hough_smooth_sigma_px = config.get_double("detect.hough_smooth_sigma_px", p.hough_smooth_sigma_px);
+  p.edge_smooth_sigma_px = config.get_double("detect.edge_smooth_sigma_px", p.edge_smooth_sigma_px);
+  p.edge_min_strength_frac = config.get_positive("detect.edge_min_strength_frac", p.edge_min_strength_frac);
   p.normalise_background = config.get_bool("detect.normalise_background", p.normalise_background);
   p.second_pass = config.get_bool("detect.second_pass", p.second_pass);
   p.n_rays = static_cast<int>(config.get_int("detect.n_rays", p.n_rays));

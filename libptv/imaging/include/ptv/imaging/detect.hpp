@@ -51,8 +51,11 @@ struct DetectParams {
   double hough_param2 = 15;
   /// Detections with quality below this are dropped, [0,1].
   double min_quality = 0.3;
-  /// Gaussian smoothing before Hough and before edge search, px (0 = none).
-  double smooth_sigma_px = 1.0;
+  /// Gaussian smoothing of the image Hough sees, px (0 = none).
+  double hough_smooth_sigma_px = 1.0;
+  /// Gaussian smoothing of the image edges are searched in, px (0 = none).
+  /// Light: more blur merges an edge with a neighbour's across narrow gaps.
+  double edge_smooth_sigma_px = 0.5;
   /// Divide out a slowly varying illumination (large-scale background estimate)
   /// before detection; removes gradients across the frame.
   bool normalise_background = true;
@@ -66,6 +69,9 @@ struct DetectParams {
   /// Outline: rays whose edge radius deviates from the robust fit by more than
   /// this (px) are dropped before the final fit (neighbours, contacts, highlights).
   double edge_outlier_px = 1.5;
+  /// Outline: rays whose edge strength is below this fraction of the disk's
+  /// typical (75th percentile) ray edge strength are not used (contacts, narrow gaps).
+  double edge_min_strength_frac = 0.7;
 };
 
 /// Detect disks in one frame (CV_8U or CV_16U, single channel). Detections
@@ -77,8 +83,9 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
 
 /// Keys under [detect] (all optional):
 ///   method = "outline"|"centroid"|"none"|"model", polarity = "auto"|"dark-on-bright"|"bright-on-dark",
-///   min_quality, min_dist_frac, hough_param1, hough_param2, smooth_sigma_px,
-///   normalise_background, second_pass, n_rays, edge_search_frac, edge_outlier_px,
+///   min_quality, min_dist_frac, hough_param1, hough_param2, hough_smooth_sigma_px,
+///   edge_smooth_sigma_px, normalise_background, second_pass, n_rays, edge_search_frac,
+///   edge_outlier_px, edge_min_strength_frac,
 ///   radius_tolerance (fraction, default 0.15), radius_px = [min, max] (overrides the calibration).
 /// Radius range otherwise from the calibration (diameter_mm / mm_per_px / 2,
 /// or its diameter_range_mm), widened by +-radius_tolerance.
@@ -87,9 +94,11 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
 /// Throws ConfigError naming the field and value when a parameter is impossible.
 void validate(const DetectParams& params);
 
-/// Decides whether disks are darker or brighter than the background, from the
-/// grey-level distribution (see detect.cpp). Never returns Auto.
-Polarity estimate_polarity(const cv::Mat& image);
+/// Decides whether disks are darker or brighter than the background: Hough
+/// seeds (polarity-blind) are found with `params`, and the mean grey level inside
+/// each seed is compared with a ring just outside it; majority vote. Never
+/// returns Auto. `params.polarity` is ignored.
+Polarity estimate_polarity(const cv::Mat& image, const DetectParams& params);
 
 /// "outline", "centroid", "none", "model"; parse throws ConfigError naming `where`.
 std::string to_string(Refinement r);

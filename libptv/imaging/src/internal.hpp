@@ -1,0 +1,51 @@
+#pragma once
+// Stages of detect(), exposed to the module's own sources (and white-box tests).
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "ptv/imaging/detect.hpp"
+
+namespace ptv::imaging::detail {
+
+/// A candidate circle, px. `contrast` is the typical edge strength (intensity per px).
+struct Candidate {
+  double x = 0, y = 0, r = 0;
+  double quality = 0;
+  double contrast = 0;
+  bool ok = false;
+};
+
+/// Input checks + conversion to CV_32F, stretched so the 1st percentile maps
+/// to 0 and the 99th to 1 (independent of bit depth and exposure).
+cv::Mat to_unit_float(const cv::Mat& image);
+
+/// Divides out a slowly varying illumination: the upper envelope of the image
+/// (grey dilation over ~3 radii, then a wide blur) is the local brightest level
+/// (background when back-lit, highlights when front-lit). Result re-stretched.
+cv::Mat flatten_illumination(const cv::Mat& unit, double r_px);
+
+/// Bilinear sample at (x, y) (pixel convention x = column); false outside.
+bool sample(const cv::Mat& f32, double x, double y, float& value);
+
+/// HoughCircles seeds on an 8-bit version of `unit` (float [0,1]);
+/// accumulator threshold hough_param2 * param2_scale.
+std::vector<Candidate> hough_seeds(const cv::Mat& unit, const DetectParams& p, double param2_scale = 1.0);
+
+/// Disk polarity from the seeds: mean inside (rho < 0.6 r) vs a ring outside
+/// (1.1 r .. 1.4 r), majority over seeds.
+Polarity polarity_from_seeds(const cv::Mat& unit, const std::vector<Candidate>& seeds);
+
+/// Sign (+1 / -1) of the intensity change going outward across the outer edge
+/// of the disks: for each seed the strongest extremum of the azimuthally
+/// averaged radial derivative in the search window, majority over seeds.
+int outer_edge_sign(const cv::Mat& smooth, const std::vector<Candidate>& seeds, const DetectParams& p);
+
+/// Outline refinement: edges along rays + robust circle fit (see outline.cpp).
+Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_sign, const DetectParams& p);
+
+/// Intensity-weighted centroid in a disk window of radius r + 1 (iterated).
+/// `weights`: float image, large inside disks, ~0 on the background.
+Candidate refine_centroid(const cv::Mat& weights, const Candidate& seed);
+
+}  // namespace ptv::imaging::detail

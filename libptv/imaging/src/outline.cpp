@@ -1,0 +1,237 @@
+// Outline refinement: the disk's outer edge along rays, then a robust circle fit.
+//
+// Rays are cast from the current centre. Along each ray the radial profile of
+// the smoothed image is sampled every 0.5 px; the edge is the strongest local
+// maximum of (edge_sign * d I / d rho) in the search window, located to
+// sub-sample precision by a parabola. edge_sign is the frame's sign of the
+// intensity change going outward across the outline (+1: darker inside), so a
+// neighbour's near edge (opposite sign) is never taken for ours. Rays into a
+// contact with a touching neighbour have no (or a weak) edge: weak edges are
+// dropped, and the circle fit trims rays whose edge is far from the fitted
+// circle (neighbour edges, highlights, contacts). Two more rounds re-cast the
+// rays from the fitted centre with a narrower window, so rays cross the edge
+// at right angles.
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "internal.hpp"
+
+namespace ptv::imaging::detail {
+
+namespace {
+
+constexpr double kStep = 0.5;  // px between profile samples
+
+struct RayEdge {
+  double rho = 0;       // px from the ray origin
+  double strength = 0;  // signed derivative at the edge (intensity / px), > 0
+  bool found = false;
+  bool inside = false;  // whole window inside the image
+};
+
+RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, double lo, double hi, int sign) {
+  RayEdge e;
+  const int n = static_cast<int>(std::ceil((hi - lo) / kStep)) + 5;  // 2 extra samples each side
+  float prof[256];
+  if (n > 256) return e;
+  for (int i = 0; i < n; ++i) {
+    const double rho = lo + (i - 2) * kStep;
+    if (!sample(f, cx + rho * c, cy + rho * s, prof[i])) return e;
+  }
+  e.inside = true;
+  float d[256];
+  for (int i = 1; i + 1 < n; ++i) d[i] = sign * (prof[i + 1] - prof[i - 1]) / static_cast<float>(2 * kStep);
+  int best = -1;
+  for (int i = 2; i + 2 < n; ++i)
+    if (d[i] > 0 && d[i] >= d[i - 1] && d[i] > d[i + 1] && (best < 0 || d[i] > d[best])) best = i;
+  if (best < 0) return e;
+  const double a = d[best - 1], b = d[best], cc = d[best + 1];
+  const double den = a - 2 * b + cc;
+  const double off = den < 0 ? std::clamp(0.5 * (a - cc) / den, -0.5, 0.5) : 0.0;
+  e.rho = lo + (best - 2 + off) * kStep;
+  e.strength = b;
+  e.found = true;
+  return e;
+}
+
+struct Fit {
+  double x = 0, y = 0, r = 0;
+  bool ok = false;
+};
+
+// Algebraic (Kasa) fit, then Gauss-Newton on the geometric distances.
+Fit fit_circle(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>& w, const std::vector<char>& use,
+               const Fit& start) {
+  Fit f = start;
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!use[i]) continue;
+    const double x = pts[i].x() - start.x, y = pts[i].y() - start.y;  // centred for conditioning
+    const Eigen::Vector3d row(x, y, 1.0);
+    A += w[i] * row * row.transpose();
+    b += w[i] * row * (-(x * x + y * y));
+    ++n;
+  }
+  if (n < 6) return f;
+  const Eigen::Vector3d sol = A.ldlt().solve(b);
+  double cx = -sol[0] / 2, cy = -sol[1] / 2;
+  const double r2 = cx * cx + cy * cy - sol[2];
+  if (!(r2 > 0) || !std::isfinite(r2)) return f;
+  double r = std::sqrt(r2);
+  for (int it = 0; it < 5; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!use[i]) continue;
+      const double dx = pts[i].x() - start.x - cx, dy = pts[i].y() - start.y - cy;
+      const double dist = std::hypot(dx, dy);
+      if (dist <= 1e-9) continue;
+      const Eigen::Vector3d J(-dx / dist, -dy / dist, -1.0);
+      const double res = dist - r;
+      JtJ += w[i] * J * J.transpose();
+      Jtr += w[i] * J * res;
+    }
+    const Eigen::Vector3d step = JtJ.ldlt().solve(-Jtr);
+    if (!step.allFinite()) return f;
+    cx += step[0];
+    cy += step[1];
+    r += step[2];
+    if (step.norm() < 1e-6) break;
+  }
+  f.x = start.x + cx;
+  f.y = start.y + cy;
+  f.r = r;
+  f.ok = std::isfinite(f.x) && std::isfinite(f.y) && r > 0;
+  return f;
+}
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+}  // namespace
+
+Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_sign, const DetectParams& p) {
+  const double rho_a = (1 - p.edge_search_frac) * p.r_min_px, rho_b = (1 + p.edge_search_frac) * p.r_max_px;
+  const int n_rays = p.n_rays;
+  std::vector<double> cs(n_rays), sn(n_rays);
+  for (int k = 0; k < n_rays; ++k) {
+    cs[k] = std::cos(2 * M_PI * k / n_rays);
+    sn[k] = std::sin(2 * M_PI * k / n_rays);
+  }
+  Fit cur{seed.x, seed.y, seed.r, true};
+  Candidate out = seed;
+  out.ok = false;
+  std::vector<Eigen::Vector2d> pts(n_rays);
+  std::vector<double> w(n_rays), strength(n_rays);
+  std::vector<char> use(n_rays);
+  const double half_windows[3] = {0, 2.5, 1.5};  // 0: the full search range
+  for (int round = 0; round < 3; ++round) {
+    const double lo = round == 0 ? rho_a : std::max(rho_a, cur.r - half_windows[round]);
+    const double hi = round == 0 ? rho_b : std::min(rho_b, cur.r + half_windows[round]);
+    if (!(hi > lo + 1.0)) return out;
+    int n_inside = 0;
+    std::vector<double> found_strengths;
+    for (int k = 0; k < n_rays; ++k) {
+      const RayEdge e = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, edge_sign);
+      n_inside += e.inside;
+      use[k] = e.found;
+      strength[k] = e.found ? e.strength : 0;
+      if (e.found) {
+        pts[k] = {cur.x + e.rho * cs[k], cur.y + e.rho * sn[k]};
+        found_strengths.push_back(e.strength);
+      }
+    }
+    if (n_inside < n_rays / 2 || found_strengths.size() < 6) return out;
+    // Weak edges are not the outline: rays into a contact or a narrow gap
+    // see an edge squeezed (and shifted inward) by the neighbour's edge.
+    // Fit weights strength^2 favour rays that cross into open background.
+    std::sort(found_strengths.begin(), found_strengths.end());
+    const double typical = found_strengths[found_strengths.size() * 3 / 4];
+    for (int k = 0; k < n_rays; ++k) {
+      if (use[k] && strength[k] < p.edge_min_strength_frac * typical) use[k] = 0;
+      w[k] = strength[k] * strength[k];
+    }
+    Fit f = fit_circle(pts, w, use, cur);
+    if (!f.ok) return out;
+    // Trim rays far from the circle (neighbours, highlights), twice.
+    double rms = 0;
+    int n_in = 0;
+    for (int trim = 0; trim < 3; ++trim) {
+      std::vector<double> res;
+      for (int k = 0; k < n_rays; ++k)
+        if (use[k]) res.push_back(std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r));
+      const double mad = median_of(res);
+      const double thr = std::clamp(3.5 * 1.4826 * mad, 0.3, p.edge_outlier_px);
+      n_in = 0;
+      rms = 0;
+      for (int k = 0; k < n_rays; ++k) {
+        if (!use[k]) continue;
+        const double r = std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r);
+        if (r > thr) {
+          use[k] = 0;
+        } else {
+          ++n_in;
+          rms += r * r;
+        }
+      }
+      if (n_in < 6) return out;
+      Fit g = fit_circle(pts, w, use, f);
+      if (!g.ok) return out;
+      f = g;
+    }
+    rms = std::sqrt(rms / n_in);
+    // The centre may not wander off the seed's disk, and the radius stays in range.
+    if (std::hypot(f.x - seed.x, f.y - seed.y) > seed.r || f.r < rho_a || f.r > rho_b) return out;
+    cur = f;
+    std::vector<double> in_strengths;
+    for (int k = 0; k < n_rays; ++k)
+      if (use[k]) in_strengths.push_back(strength[k]);
+    out.x = f.x;
+    out.y = f.y;
+    out.r = f.r;
+    out.contrast = median_of(in_strengths);
+    out.quality = (static_cast<double>(n_in) / n_inside) * std::exp(-0.5 * (rms / 0.5) * (rms / 0.5));
+    out.ok = true;
+  }
+  return out;
+}
+
+Candidate refine_centroid(const cv::Mat& weights, const Candidate& seed) {
+  Candidate c = seed;
+  for (int it = 0; it < 10; ++it) {
+    const double rw = c.r + 1.0;
+    const int i0 = std::max(0, static_cast<int>(std::floor(c.y - rw - 1))),
+              i1 = std::min(weights.rows - 1, static_cast<int>(std::ceil(c.y + rw + 1)));
+    const int j0 = std::max(0, static_cast<int>(std::floor(c.x - rw - 1))),
+              j1 = std::min(weights.cols - 1, static_cast<int>(std::ceil(c.x + rw + 1)));
+    double sw = 0, sx = 0, sy = 0;
+    for (int i = i0; i <= i1; ++i) {
+      const float* row = weights.ptr<float>(i);
+      for (int j = j0; j <= j1; ++j) {
+        // Soft window edge: pixels straddling the window count partially.
+        const double win = std::clamp(rw + 0.5 - std::hypot(j - c.x, i - c.y), 0.0, 1.0);
+        const double v = win * row[j];
+        sw += v;
+        sx += v * j;
+        sy += v * i;
+      }
+    }
+    if (!(sw > 0)) return c;
+    const double nx = sx / sw, ny = sy / sw;
+    const double shift = std::hypot(nx - c.x, ny - c.y);
+    c.x = nx;
+    c.y = ny;
+    if (shift < 1e-3) break;
+  }
+  return c;
+}
+
+}  // namespace ptv::imaging::detail
