@@ -25,11 +25,13 @@ struct OracleScore {
   double fraction() const { return true_links ? static_cast<double>(reproduced) / static_cast<double>(true_links) : 0; }
 };
 
-inline bool inside(double x, double y) {
-  return x >= kBorder && x <= kWidth - 1 - kBorder && y >= kBorder && y <= kHeight - 1 - kBorder;
+inline bool inside(double x, double y, int width, int height) {
+  return x >= kBorder && x <= width - 1 - kBorder && y >= kBorder && y <= height - 1 - kBorder;
 }
 
-inline OracleScore link_and_score(const PixelTracks& truth, const NoisyDetections& det, const tracking::LinkParams& params) {
+inline OracleScore link_and_score(const PixelTracks& truth, const NoisyDetections& det, const tracking::LinkParams& params,
+                                  int width = kWidth, int height = kHeight) {
+  auto inside = [&](double x, double y) { return test::inside(x, y, width, height); };
   tracking::Linker linker(params);
   // found[k][i]: track id given to detection i of frame k.
   std::vector<std::vector<std::int64_t>> found;

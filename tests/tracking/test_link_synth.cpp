@@ -1,0 +1,76 @@
+// Linking accuracy on the synth module's flow truth (non-overlapping dense
+// packing converging to an exit), scored by synth::score_links and, as a
+// second independent oracle, link by link against the true ids.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <memory>
+
+#include "link_oracle.hpp"
+#include "noisy_detections.hpp"
+#include "ptv/core/error.hpp"
+#include "ptv/synth/scenes.hpp"
+#include "ptv/synth/score.hpp"
+#include "ptv/tracking/link.hpp"
+
+using namespace ptv;
+
+namespace {
+
+constexpr int kSide = 600;  // px; see truth() for why not the full 832 x 880 frame
+
+// synth::flow_tracks at phi 0.8 and 4 px/frame sometimes cannot keep the disks
+// apart under its speed cap and throws (seen for 832 x 880 with seeds 1, 5, 21;
+// reported to synth). The first seed that works is used, once for all cases.
+const PixelTracks* truth() {
+  static const std::unique_ptr<PixelTracks> cached = []() -> std::unique_ptr<PixelTracks> {
+    for (std::uint64_t seed : {21, 1, 5, 7, 9}) {
+      try {
+        auto t = std::make_unique<PixelTracks>(synth::flow_tracks(kSide, kSide, 12.2, 0.8, 50, 4.0, seed));
+        std::cout << "synth::flow_tracks " << kSide << " x " << kSide << " px, seed " << seed << "\n";
+        return t;
+      } catch (const NumericalError& e) {
+        std::cout << "synth::flow_tracks seed " << seed << " failed: " << e.what() << "\n";
+      }
+    }
+    return nullptr;
+  }();
+  return cached.get();
+}
+
+class TrackingSynthFlow : public ::testing::TestWithParam<double> {};
+
+}  // namespace
+
+// phi 0.8, 24.4 px disks, 50 frames, speeds up to 4 px/frame, Gaussian noise,
+// 0.5% of detections dropped, 3 false detections per frame.
+TEST_P(TrackingSynthFlow, ReproducesLinksWithoutIdentitySwitches) {
+  const double noise = GetParam();
+  if (!truth()) GTEST_SKIP() << "synth::flow_tracks could not produce the scene (synth bug, see above)";
+  const PixelTracks& truth = *::truth();
+  const test::NoisyDetections det = test::make_noisy_detections(truth, noise, 0.005, 3, kSide, kSide, 8);
+  const tracking::LinkParams params;  // defaults: radius 6 px, prediction, memory 2
+
+  // A dropped detection makes its two true links impossible for any linker, so
+  // the linker is scored against the truth that was detected; the score against
+  // the full truth (which also counts the drop-outs) is printed beside it.
+  const PixelTracks found = tracking::link(det.frames, params);
+  const synth::LinkScore s = synth::score_links(found, det.detected_truth, kSide, kSide);
+  const synth::LinkScore all = synth::score_links(found, truth, kSide, kSide);
+  const test::OracleScore o = test::link_and_score(truth, det, params, kSide, kSide);
+  std::cout << "synth flow, noise " << noise << " px: score_links vs detected truth: " << s.reproduced << "/"
+            << s.true_links << " = " << s.fraction_reproduced << ", wrong " << s.wrong_links << ", switches "
+            << s.identity_switches << "; vs full truth " << all.fraction_reproduced << "; oracle " << o.reproduced
+            << "/" << o.true_links << " = " << o.fraction() << ", switches " << o.identity_switches << ", gaps closed "
+            << o.gaps_closed << "/" << o.gaps << "\n";
+  ASSERT_GT(s.true_links, 20000u);  // ~650 particles in view x 49 frame pairs
+  EXPECT_GE(s.fraction_reproduced, 0.995);
+  EXPECT_EQ(s.identity_switches, 0u);
+  EXPECT_GE(o.fraction(), 0.995);
+  EXPECT_EQ(o.identity_switches, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(NoiseLevels, TrackingSynthFlow, ::testing::Values(0.05, 0.15),
+                         [](const auto& param_info) {
+                           return "noise" + std::to_string(static_cast<int>(param_info.param * 100 + 0.5)) + "cpx";
+                         });
