@@ -3,6 +3,10 @@ add_library(ptv_dem
   src/world.cpp
   src/integrator.cpp
   src/collision.cpp
+  src/scene.cpp
+  src/silo.cpp
+  src/recorder.cpp
+  src/run.cpp
 )
 add_library(ptv::dem ALIAS ptv_dem)
 target_include_directories(ptv_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

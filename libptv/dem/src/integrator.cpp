@@ -278,8 +278,7 @@ class Engine final : public Integrator {
 
   void compact_list(NeighborList& l, const std::vector<std::uint8_t>& remove, const std::vector<std::int32_t>& map,
                     bool partner_is_grain) {
-    NeighborList out;
-    out.start.push_back(0);
+    NeighborList out;  // start = {0}
     for (std::size_t i = 0; i + 1 < l.start.size(); ++i) {
       if (remove[i]) continue;
       for (std::int32_t e = l.start[i]; e < l.start[i + 1]; ++e) {

@@ -1,0 +1,110 @@
+#pragma once
+// A DEM scene: the silo, its grains and the effects a run asks for.
+//
+// Scene files are TOML with lengths in grain diameters d (mm where the key
+// says so); every key, unit and default is listed in docs/dem.md. Deep checks
+// happen once, in validate_scene(), with messages naming file, key and value.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ptv/core/config.hpp"
+#include "ptv/dem/contact.hpp"
+
+namespace ptv::dem {
+
+enum class ObstacleShape { none, circle, triangle, inverted_triangle, bar };
+const char* to_string(ObstacleShape s);
+
+struct Scene {
+  std::string source = "(built in)";  ///< scene file path or name
+  std::uint64_t seed = 1;
+
+  // [box]
+  double box_width = 34;   ///< d, between the flat side walls
+  double box_height = 76;  ///< d, above the floor surface; the settled bed must fit
+
+  // [grains]
+  int n_grains = 1900;
+  double diameter_mm = 6.35;       ///< physical size of d (mm)
+  double density_kg_m3 = 8000;     ///< for the load-cell mass (g)
+
+  // [exit]
+  double exit_width_mm = 25;       ///< W; round(W / d_mm) floor spheres removed
+  int exit_spheres = 0;            ///< derived (or given as exit.spheres_removed)
+
+  // [obstacle]
+  ObstacleShape obstacle = ObstacleShape::none;
+  double obstacle_height_mm = 45;  ///< L: floor surface -> obstacle's lowest point, mm
+  double obstacle_size = 8;        ///< d (circle diameter, triangle side, bar length)
+
+  // [contact]
+  ContactParams contact;           ///< law, kn, kt, gn, gt, friction, mu's
+  double kn_reference = 2e8;       ///< the paper's stiff kn (softening reference)
+  double gn_reference = 1850;      ///< the paper's stiff gn
+  bool gn_from_softening = false;  ///< gn was derived from the softening rule
+
+  // [time]
+  double dt = 0;                   ///< sqrt(d/g); 0 -> t_c / steps_per_collision
+  double steps_per_collision = 50; ///< N in dt = t_c / N
+  double reference_speed = 3;      ///< impact speed (sqrt(g d)) at which the Hertz t_c is taken
+  double t_c = 0;                  ///< derived: collision time at reference_speed, grain-grain
+
+  // [fill]
+  double lattice_spacing = 1.05;   ///< d, of the initial loose lattice
+  double jitter = 0.02;            ///< d, uniform random offset of each lattice site
+  double settle_ke_per_grain = 1e-4;  ///< m g d: settled when mean kinetic energy drops below
+  double fill_min_time = 10;       ///< sqrt(d/g)
+  double fill_max_time = 400;      ///< sqrt(d/g); open anyway after this (reported)
+
+  // [discharge]
+  double max_time_s = 120;         ///< physical seconds after opening
+  double removal_depth = 1;        ///< d below the floor spheres' bottom: grain removed and counted
+  double skip_initial_s = 0.5;     ///< s after opening (and after a kick) excluded from flow windows
+  double min_grains_fraction = 0.3;///< flow window closes when fewer grains than this fraction remain
+
+  // [clog]
+  double clog_no_outflow_s = 0.5;  ///< s without an exit ...
+  double clog_ke_per_grain = 1e-4; ///< ... and mean kinetic energy below this (m g d) -> clog
+
+  // [unclog]
+  bool unclog = false;             ///< false: the run ends at the first clog (paper's protocol)
+  double kick_radius = 5;          ///< d around the exit centre
+  double kick_speed = 1.5;         ///< sqrt(g d), upward
+  int max_kicks = 200;
+
+  // [output]
+  double fps = 500;                ///< camera frame rate; sampling every round(T_frame/dt) steps
+  bool instantaneous_velocity = true;
+  double view_height_mm = 0;       ///< record grains up to this height above the floor (0: all)
+  std::int64_t checkpoint_every_steps = 1000000;
+
+  // [stability]
+  double skin = 0.3;               ///< d, Verlet skin
+  double max_overlap = 0.2;        ///< d
+  double max_speed = 50;           ///< sqrt(g d)
+
+  nlohmann::json as_json;          ///< the scene as read (echoed in outputs)
+
+  // Derived helpers.
+  double t_unit_s() const;         ///< sqrt(d/g) in s
+  double v_unit_mm_s() const;      ///< sqrt(g d) in mm/s
+  double grain_mass_g() const;
+  double exit_width_d() const { return exit_spheres; }
+  double obstacle_height_d() const { return obstacle_height_mm / diameter_mm; }
+};
+
+/// Reads and validates a scene file. ConfigError names the file, key, value.
+Scene load_scene(const std::filesystem::path& path);
+/// Same from a parsed config (tests use Config::parse).
+Scene scene_from_config(const Config& config);
+/// Derives exit_spheres, gn (softening), t_c and dt; checks ranges and that the
+/// box can hold the grains. Throws ConfigError.
+void finalize_scene(Scene& scene, const std::string& where);
+
+/// "law hertz, friction on (mu 0.36, wall 0.5), rotation on, obstacle bar ..." lines.
+std::string describe_effects(const Scene& scene);
+
+}  // namespace ptv::dem

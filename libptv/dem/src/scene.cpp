@@ -1,0 +1,231 @@
+#include "ptv/dem/scene.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "ptv/core/error.hpp"
+#include "ptv/core/units.hpp"
+#include "ptv/dem/collision.hpp"
+#include "ptv/dem/silo.hpp"
+
+namespace ptv::dem {
+
+const char* to_string(ObstacleShape s) {
+  switch (s) {
+    case ObstacleShape::none: return "none";
+    case ObstacleShape::circle: return "circle";
+    case ObstacleShape::triangle: return "triangle";
+    case ObstacleShape::inverted_triangle: return "inverted_triangle";
+    case ObstacleShape::bar: return "bar";
+  }
+  return "none";
+}
+
+double Scene::t_unit_s() const { return std::sqrt(diameter_mm / units::g_mm_s2); }
+double Scene::v_unit_mm_s() const { return std::sqrt(diameter_mm * units::g_mm_s2); }
+double Scene::grain_mass_g() const { return units::sphere_mass_g(diameter_mm, density_kg_m3); }
+
+namespace {
+
+const std::vector<std::string> kKnownKeys = {
+    "seed", "box.width", "box.height", "grains.count", "grains.diameter_mm", "grains.density_kg_m3",
+    "exit.width_mm", "exit.spheres_removed", "obstacle.shape", "obstacle.height_mm", "obstacle.size",
+    "contact.law", "contact.kn", "contact.kt", "contact.gn", "contact.gt", "contact.friction", "contact.mu",
+    "contact.mu_wall", "contact.mu_fixed", "contact.kn_reference", "contact.gn_reference", "contact.limit_damping",
+    "time.dt", "time.steps_per_collision", "time.reference_speed", "fill.lattice_spacing", "fill.jitter",
+    "fill.settle_ke_per_grain", "fill.min_time", "fill.max_time", "discharge.max_time_s", "discharge.removal_depth",
+    "discharge.skip_initial_s", "discharge.min_grains_fraction", "clog.no_outflow_s", "clog.ke_per_grain",
+    "unclog.enabled", "unclog.radius", "unclog.speed", "unclog.max_kicks", "output.fps",
+    "output.instantaneous_velocity", "output.view_height_mm", "output.checkpoint_every_steps", "stability.skin",
+    "stability.max_overlap", "stability.max_speed"};
+
+ObstacleShape parse_shape(const std::string& s, const std::string& where) {
+  if (s == "none") return ObstacleShape::none;
+  if (s == "circle") return ObstacleShape::circle;
+  if (s == "triangle") return ObstacleShape::triangle;
+  if (s == "inverted_triangle") return ObstacleShape::inverted_triangle;
+  if (s == "bar" || s == "horizontal_bar") return ObstacleShape::bar;
+  throw ConfigError(where + " = \"" + s + "\": expected none, circle, triangle, inverted_triangle or bar");
+}
+
+void check(bool ok, const std::string& where, const std::string& what) {
+  if (!ok) throw ConfigError(describe(where, what));
+}
+
+}  // namespace
+
+Scene scene_from_config(const Config& c) {
+  c.reject_unknown_keys(kKnownKeys);
+  Scene s;
+  s.source = c.name();
+  if (auto v = c.get_int("seed")) {
+    check(*v >= 0, c.where("seed"), "must be >= 0 (" + std::to_string(*v) + ")");
+    s.seed = static_cast<std::uint64_t>(*v);
+  }
+  s.box_width = c.get_positive("box.width", s.box_width);
+  s.box_height = c.get_positive("box.height", s.box_height);
+  if (auto v = c.get_int("grains.count")) {
+    check(*v > 0 && *v < 10000000, c.where("grains.count"), "must be in 1..1e7 (" + std::to_string(*v) + ")");
+    s.n_grains = static_cast<int>(*v);
+  }
+  s.diameter_mm = c.get_positive("grains.diameter_mm", s.diameter_mm);
+  s.density_kg_m3 = c.get_positive("grains.density_kg_m3", s.density_kg_m3);
+  s.exit_width_mm = c.get_positive("exit.width_mm", s.exit_width_mm);
+  s.exit_spheres = static_cast<int>(std::lround(s.exit_width_mm / s.diameter_mm));
+  if (auto v = c.get_int("exit.spheres_removed")) {
+    check(*v > 0, c.where("exit.spheres_removed"), "must be > 0 (" + std::to_string(*v) + ")");
+    s.exit_spheres = static_cast<int>(*v);
+    if (!c.has("exit.width_mm")) s.exit_width_mm = s.exit_spheres * s.diameter_mm;
+  }
+  check(s.exit_spheres > 0, c.where("exit.width_mm"), "rounds to 0 removed spheres (" + std::to_string(s.exit_width_mm) + " mm)");
+  s.obstacle = parse_shape(c.get_string("obstacle.shape", "none"), c.where("obstacle.shape"));
+  s.obstacle_height_mm = c.get_positive("obstacle.height_mm", s.obstacle_height_mm);
+  s.obstacle_size = c.get_positive("obstacle.size", s.obstacle_size);
+
+  const std::string law = c.get_string("contact.law", "hertz");
+  if (law == "hertz") s.contact.law = Law::hertz;
+  else if (law == "hooke") s.contact.law = Law::hooke;
+  else throw ConfigError(c.where("contact.law") + " = \"" + law + "\": expected hertz or hooke");
+  s.kn_reference = c.get_positive("contact.kn_reference", s.kn_reference);
+  s.gn_reference = c.get_double("contact.gn_reference", s.gn_reference);
+  require_non_negative(s.gn_reference, c.where("contact.gn_reference"));
+  s.contact.kn = c.get_positive("contact.kn", s.kn_reference);
+  s.contact.kt = c.get_positive("contact.kt", 2.0 / 7.0 * s.contact.kn);
+  if (auto gn = c.get_double("contact.gn")) {
+    s.contact.gn = require_non_negative(*gn, c.where("contact.gn"));
+  } else {
+    s.contact.gn = softened_gn(s.contact.law, s.contact.kn, s.kn_reference, s.gn_reference);
+    s.gn_from_softening = true;
+  }
+  s.contact.gt = c.get_double("contact.gt", 0.5 * s.contact.gn);
+  require_non_negative(s.contact.gt, c.where("contact.gt"));
+  s.contact.friction = c.get_bool("contact.friction", true);
+  s.contact.mu_grain = c.get_double("contact.mu", 0.36);
+  s.contact.mu_wall = c.get_double("contact.mu_wall", 0.5);
+  s.contact.mu_fixed = c.get_double("contact.mu_fixed", s.contact.mu_grain);
+  for (const char* k : {"contact.mu", "contact.mu_wall", "contact.mu_fixed"})
+    if (c.has(k)) require_non_negative(*c.get_double(k), c.where(k));
+  s.contact.limit_damping = c.get_bool("contact.limit_damping", false);
+
+  if (c.has("time.dt")) s.dt = c.get_positive("time.dt", 0.0);
+  s.steps_per_collision = c.get_positive("time.steps_per_collision", s.steps_per_collision);
+  s.reference_speed = c.get_positive("time.reference_speed", s.reference_speed);
+
+  s.lattice_spacing = c.get_positive("fill.lattice_spacing", s.lattice_spacing);
+  s.jitter = c.get_double("fill.jitter", s.jitter);
+  require_non_negative(s.jitter, c.where("fill.jitter"));
+  s.settle_ke_per_grain = c.get_positive("fill.settle_ke_per_grain", s.settle_ke_per_grain);
+  s.fill_min_time = c.get_double("fill.min_time", s.fill_min_time);
+  require_non_negative(s.fill_min_time, c.where("fill.min_time"));
+  s.fill_max_time = c.get_positive("fill.max_time", s.fill_max_time);
+  s.max_time_s = c.get_positive("discharge.max_time_s", s.max_time_s);
+  s.removal_depth = c.get_positive("discharge.removal_depth", s.removal_depth);
+  s.skip_initial_s = c.get_double("discharge.skip_initial_s", s.skip_initial_s);
+  require_non_negative(s.skip_initial_s, c.where("discharge.skip_initial_s"));
+  s.min_grains_fraction = c.get_double("discharge.min_grains_fraction", s.min_grains_fraction);
+  check(s.min_grains_fraction >= 0 && s.min_grains_fraction < 1, c.where("discharge.min_grains_fraction"),
+        "must be in [0, 1)");
+  s.clog_no_outflow_s = c.get_positive("clog.no_outflow_s", s.clog_no_outflow_s);
+  s.clog_ke_per_grain = c.get_positive("clog.ke_per_grain", s.clog_ke_per_grain);
+  s.unclog = c.get_bool("unclog.enabled", s.unclog);
+  s.kick_radius = c.get_positive("unclog.radius", s.kick_radius);
+  s.kick_speed = c.get_positive("unclog.speed", s.kick_speed);
+  if (auto v = c.get_int("unclog.max_kicks")) {
+    check(*v >= 0, c.where("unclog.max_kicks"), "must be >= 0");
+    s.max_kicks = static_cast<int>(*v);
+  }
+  s.fps = c.get_positive("output.fps", s.fps);
+  s.instantaneous_velocity = c.get_bool("output.instantaneous_velocity", s.instantaneous_velocity);
+  s.view_height_mm = c.get_double("output.view_height_mm", s.view_height_mm);
+  require_non_negative(s.view_height_mm, c.where("output.view_height_mm"));
+  if (auto v = c.get_int("output.checkpoint_every_steps")) {
+    check(*v >= 0, c.where("output.checkpoint_every_steps"), "must be >= 0 (0: never)");
+    s.checkpoint_every_steps = *v;
+  }
+  s.skin = c.get_positive("stability.skin", s.skin);
+  s.max_overlap = c.get_positive("stability.max_overlap", s.max_overlap);
+  s.max_speed = c.get_positive("stability.max_speed", s.max_speed);
+  s.as_json = c.to_json();
+  finalize_scene(s, c.name());
+  return s;
+}
+
+Scene load_scene(const std::filesystem::path& path) {
+  Scene s = scene_from_config(Config::load(path));
+  s.source = path.string();
+  return s;
+}
+
+void finalize_scene(Scene& s, const std::string& where) {
+  auto key = [&](const char* k) { return where + ": key '" + k + "'"; };
+  check(s.box_width >= s.exit_spheres + 2, key("box.width"),
+        "box of " + std::to_string(s.box_width) + " d cannot hold an exit of " + std::to_string(s.exit_spheres) + " spheres");
+  check(s.lattice_spacing - 2 * s.jitter > 1.0, key("fill.lattice_spacing"),
+        "spacing - 2 jitter must exceed 1 d so that the initial grains do not overlap");
+  const SiloGeometry g = silo_geometry(s);
+  if (s.obstacle != ObstacleShape::none) {
+    check(g.obstacle_half_width <= 0.5 * s.box_width - 1, key("obstacle.size"),
+          "obstacle of " + std::to_string(s.obstacle_size) + " d does not fit in the box");
+    check(g.obstacle_top + 2 < g.y_floor_surface + s.box_height, key("obstacle.height_mm"),
+          "obstacle above the box top (L = " + std::to_string(s.obstacle_height_mm) + " mm)");
+  }
+  const std::int64_t cap = hexagonal_capacity(s);
+  if (s.n_grains > cap) {
+    // Height needed: rows of ~box_width grains at sqrt(3)/2 pitch.
+    const double need = (static_cast<double>(s.n_grains) / (s.box_width - 0.5) + 1) * 0.8660254 + 1;
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "%d grains do not fit: a %.4g d x %.4g d box holds at most %lld in hexagonal packing; raise "
+                  "box.height to at least ~%.0f d (the paper's 48 d holds ~1840, the settled bed of 1900 is ~53 d)",
+                  s.n_grains, s.box_width, s.box_height, static_cast<long long>(cap), std::ceil(need));
+    throw ConfigError(where + ": key 'grains.count': " + buf);
+  }
+  // Collision time at the reference speed (grain-grain, m_eff = 1/2, R_eff = 1/4).
+  s.t_c = two_body_collision(s.contact.law, s.contact.kn, s.contact.gn, 0.5, 0.25, s.reference_speed).t_c;
+  if (s.dt <= 0) s.dt = s.t_c / s.steps_per_collision;
+  check(s.t_c / s.dt >= 5, key("time.dt"),
+        "dt = " + std::to_string(s.dt) + " is more than t_c/5 (t_c = " + std::to_string(s.t_c) +
+            " at v = " + std::to_string(s.reference_speed) + "): the contacts cannot be resolved; reduce dt");
+}
+
+std::string describe_effects(const Scene& s) {
+  std::ostringstream o;
+  const double tc_ref = two_body_collision(s.contact.law, s.kn_reference, s.gn_reference, 0.5, 0.25, s.reference_speed).t_c;
+  const double e = two_body_collision(s.contact.law, s.contact.kn, s.contact.gn, 0.5, 0.25, s.reference_speed).e;
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "law: %s (LAMMPS gran/%s/history), kn = %.4g, kt = %.4g, gn = %.4g%s, gt = %.4g\n",
+                s.contact.law == Law::hertz ? "hertz" : "hooke", s.contact.law == Law::hertz ? "hertz" : "hooke",
+                s.contact.kn, s.contact.kt, s.contact.gn, s.gn_from_softening ? " (softened)" : "", s.contact.gt);
+  o << buf;
+  std::snprintf(buf, sizeof buf, "  paper's stiff values: kn = %.4g, gn = %.4g (t_c = %.4g), restitution here e = %.4f at v = %g\n",
+                s.kn_reference, s.gn_reference, tc_ref, e, s.reference_speed);
+  o << buf;
+  if (s.contact.friction)
+    std::snprintf(buf, sizeof buf, "friction: on (mu grain %.3g, wall %.3g, fixed spheres %.3g), tangential history on, rotation on\n",
+                  s.contact.mu_grain, s.contact.mu_wall, s.contact.mu_fixed);
+  else
+    std::snprintf(buf, sizeof buf, "friction: off (no tangential history, no rotation)\n");
+  o << buf;
+  const SiloGeometry g = silo_geometry(s);
+  std::snprintf(buf, sizeof buf, "walls: flat side walls at x = 0 and %.4g d (%.1f mm); floor of fixed spheres, exit %d spheres = %.4g mm\n",
+                s.box_width, s.box_width * s.diameter_mm, s.exit_spheres, s.exit_spheres * s.diameter_mm);
+  o << buf;
+  if (s.obstacle == ObstacleShape::none) {
+    o << "obstacle: none (no obstacle contacts)\n";
+  } else {
+    std::snprintf(buf, sizeof buf, "obstacle: %s, size %.3g d (%.1f mm), L = %.4g mm = %.4g d (spheres from y = %.4g to %.4g d)\n",
+                  to_string(s.obstacle), s.obstacle_size, s.obstacle_size * s.diameter_mm, s.obstacle_height_mm,
+                  s.obstacle_height_d(), g.obstacle_bottom, g.obstacle_top);
+    o << buf;
+  }
+  std::snprintf(buf, sizeof buf, "time step: dt = %.4g sqrt(d/g) = %.4g s, t_c = %.4g at v = %g, t_c/dt = %.1f\n", s.dt,
+                s.dt * s.t_unit_s(), s.t_c, s.reference_speed, s.t_c / s.dt);
+  o << buf;
+  std::snprintf(buf, sizeof buf, "grains: %d, d = %.4g mm, m = %.4g g; box %.4g x %.4g d; unclog kicks %s\n", s.n_grains,
+                s.diameter_mm, s.grain_mass_g(), s.box_width, s.box_height, s.unclog ? "on" : "off (run ends at the first clog)");
+  o << buf;
+  return o.str();
+}
+
+}  // namespace ptv::dem

@@ -1,0 +1,213 @@
+// Small silo runs: scene validation, pour/settle/discharge/clog, determinism,
+// checkpoint/resume. Units as in the scene files (lengths in d).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "ptv/core/error.hpp"
+#include "ptv/dem/run.hpp"
+#include "ptv/dem/scene.hpp"
+#include "ptv/dem/silo.hpp"
+
+using namespace ptv::dem;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kSmallScene = R"(
+seed = 3
+[box]
+width = 12.0
+height = 30.0
+[grains]
+count = 150
+[exit]
+spheres_removed = 3
+[contact]
+law = "hertz"
+kn = 2e5
+gn = 29.32
+[time]
+dt = 4e-4
+[fill]
+min_time = 5.0
+max_time = 40.0
+settle_ke_per_grain = 1e-3
+[discharge]
+max_time_s = 10.0
+skip_initial_s = 0.1
+[output]
+checkpoint_every_steps = 0
+)";
+
+Scene small_scene(const std::string& extra = "") {
+  return scene_from_config(ptv::Config::parse(std::string(kSmallScene) + extra, "small.toml"));
+}
+
+fs::path tmp(const std::string& name) {
+  fs::path p = fs::path(PTV_TEST_TMP) / name;
+  fs::remove_all(p);
+  return p;
+}
+
+}  // namespace
+
+TEST(DemScene, RefusesMoreGrainsThanTheBoxHolds) {
+  try {
+    scene_from_config(ptv::Config::parse("[grains]\ncount = 1900\n[box]\nheight = 48.0\n", "paper48.toml"));
+    FAIL() << "accepted 1900 grains in a 48 d box";
+  } catch (const ptv::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("paper48.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find("grains.count"), std::string::npos) << m;
+    EXPECT_NE(m.find("box.height"), std::string::npos) << m;
+  }
+  // The default 76 d box holds them.
+  EXPECT_NO_THROW(scene_from_config(ptv::Config::parse("[grains]\ncount = 1900\n", "ok.toml")));
+}
+
+TEST(DemScene, RejectsBadKeysAndValues) {
+  EXPECT_THROW(scene_from_config(ptv::Config::parse("[contact]\nlaw = \"jkr\"\n", "s.toml")), ptv::ConfigError);
+  EXPECT_THROW(scene_from_config(ptv::Config::parse("[contact]\nkn_typo = 1.0\n", "s.toml")), ptv::ConfigError);
+  EXPECT_THROW(scene_from_config(ptv::Config::parse("[obstacle]\nshape = \"star\"\n", "s.toml")), ptv::ConfigError);
+  EXPECT_THROW(scene_from_config(ptv::Config::parse("[time]\ndt = 0.1\n", "s.toml")), ptv::ConfigError);
+}
+
+TEST(DemScene, DerivedValuesFollowTheRules) {
+  const Scene s = scene_from_config(ptv::Config::parse("[contact]\nkn = 2e5\n", "soft.toml"));
+  EXPECT_NEAR(s.contact.gn, 29.32, 0.01);  // 1850 (1e-3)^0.6
+  EXPECT_EQ(s.exit_spheres, 4);            // round(25 / 6.35)
+  EXPECT_NEAR(s.dt, s.t_c / 50, 1e-15);    // dt = t_c / N
+  EXPECT_NEAR(s.t_unit_s(), 0.025446, 1e-5);
+  EXPECT_NEAR(s.grain_mass_g(), 1.0725, 1e-3);
+}
+
+TEST(DemSilo, GeometryOfFloorExitAndObstacles) {
+  Scene s = small_scene();
+  std::mt19937_64 rng(1);
+  World w = build_silo(s, rng);
+  int plug = 0;
+  for (std::size_t k = 0; k < w.fixed.size(); ++k) plug += w.fixed.kind[k] == FixedSpheres::plug;
+  EXPECT_EQ(plug, 3);
+  auto count = [](ObstacleShape shape) {
+    Scene sc = scene_from_config(ptv::Config::parse("", "d.toml"));
+    sc.obstacle = shape;
+    return obstacle_centres(sc, silo_geometry(sc)).size();
+  };
+  EXPECT_EQ(count(ObstacleShape::circle), 22u);  // the paper's ~22 on the outline
+  EXPECT_EQ(count(ObstacleShape::triangle), 36u);
+  EXPECT_EQ(count(ObstacleShape::inverted_triangle), 36u);
+  EXPECT_EQ(count(ObstacleShape::bar), 8u);
+  // The obstacle's lowest point is L above the floor surface.
+  Scene sb = scene_from_config(ptv::Config::parse("[obstacle]\nshape = \"bar\"\nheight_mm = 45.0\n", "b.toml"));
+  const SiloGeometry g = silo_geometry(sb);
+  EXPECT_NEAR((g.obstacle_bottom - g.y_floor_surface) * 6.35, 45.0, 1e-9);
+}
+
+TEST(DemSilo, SmallSiloPoursSettlesDischargesAndClogs) {
+  RunControl c;
+  c.work_dir = tmp("small_run");
+  c.progress = false;
+  SiloRun run(small_scene(), c);
+  ASSERT_TRUE(run.run());
+  const RunResult& r = run.result();
+  EXPECT_TRUE(r.settled);
+  EXPECT_GT(r.exit_times_s.size(), 10u);
+  EXPECT_TRUE(std::is_sorted(r.exit_times_s.begin(), r.exit_times_s.end()));
+  ASSERT_FALSE(r.loadcell.empty());
+  // Load cell: 100 samples/s, non-decreasing, mass = grains out x 1.0725 g.
+  EXPECT_NEAR(r.loadcell[1][0] - r.loadcell[0][0], 0.01, 1e-12);
+  for (std::size_t k = 1; k < r.loadcell.size(); ++k) EXPECT_GE(r.loadcell[k][1], r.loadcell[k - 1][1]);
+  EXPECT_LE(r.loadcell.back()[1], static_cast<double>(r.exit_times_s.size()) * 1.0726);
+  // A 3 d exit clogs (run ends at the first clog), or the silo empties down
+  // to the heaps beside the exit.
+  if (r.clogs.empty()) {
+    EXPECT_NE(r.end_reason.find("discharged"), std::string::npos) << r.end_reason;
+  } else {
+    ASSERT_EQ(r.clogs.size(), 1u) << r.end_reason;
+    EXPECT_EQ(r.clogs[0].type, "exit_arch");
+  }
+  std::printf("small silo: %zu out, %zu clogs, end: %s, frames %lld, %.3g grain-steps/s\n", r.exit_times_s.size(),
+              r.clogs.size(), r.end_reason.c_str(), static_cast<long long>(r.frames), r.grain_steps / r.wall_s);
+}
+
+namespace {
+/// Exact equality of two worlds' grain state (bitwise on doubles).
+void expect_same_state(const World& a, const World& b) {
+  ASSERT_EQ(a.grains.size(), b.grains.size());
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.grains.id, b.grains.id);
+  EXPECT_EQ(a.grains.x, b.grains.x);
+  EXPECT_EQ(a.grains.y, b.grains.y);
+  EXPECT_EQ(a.grains.vx, b.grains.vx);
+  EXPECT_EQ(a.grains.omega, b.grains.omega);
+}
+const char* kShortRun = "\n[unclog]\nenabled = true\nspeed = 1.5\nmax_kicks = 3\n";
+}  // namespace
+
+TEST(DemSilo, NarrowExitClogsWithAnArch) {
+  RunControl c;
+  c.work_dir = tmp("narrow_run");
+  c.progress = false;
+  Scene s = small_scene();
+  s.exit_spheres = 2;
+  finalize_scene(s, "narrow");
+  SiloRun run(s, c);
+  ASSERT_TRUE(run.run());
+  const RunResult& r = run.result();
+  // A 2 d exit under a settled bed jams at once (the paper's "no flow from
+  // the start"); the jammed state is an arch spanning the exit.
+  ASSERT_EQ(r.clogs.size(), 1u) << r.end_reason;
+  EXPECT_TRUE(r.clogs[0].type == "exit_arch" || r.clogs[0].type == "no_initial_flow") << r.clogs[0].type;
+  EXPECT_GT(r.clogs[0].grains_left, 100);
+  EXPECT_EQ(run.classify_clog(), "exit_arch");
+  for (const auto& w : r.windows) EXPECT_LE(w.t1_s, r.clogs[0].last_exit_s + 1e-12);
+}
+
+TEST(DemSilo, SameSeedSameResult) {
+  RunControl c1, c2;
+  c1.work_dir = tmp("det_a");
+  c2.work_dir = tmp("det_b");
+  c1.progress = c2.progress = false;
+  c1.stop_after_steps = c2.stop_after_steps = 40000;  // fill + some discharge
+  SiloRun a(small_scene(), c1), b(small_scene(), c2);
+  a.run();
+  b.run();
+  expect_same_state(a.world(), b.world());
+  EXPECT_EQ(a.result().exit_times_s, b.result().exit_times_s);
+  // A different seed gives a different packing.
+  Scene s = small_scene();
+  s.seed = 4;
+  RunControl c3 = c1;
+  c3.work_dir = tmp("det_c");
+  SiloRun d(s, c3);
+  d.run();
+  EXPECT_NE(a.world().grains.x, d.world().grains.x);
+}
+
+TEST(DemSilo, CheckpointResumeIsBitIdentical) {
+  const Scene s = small_scene(kShortRun);
+  RunControl whole;
+  whole.work_dir = tmp("ck_whole");
+  whole.progress = false;
+  whole.stop_after_steps = 45000;
+  SiloRun ref(s, whole);
+  ref.run();
+
+  RunControl first = whole;
+  first.work_dir = tmp("ck_split");
+  first.stop_after_steps = 30000;  // during the discharge (the fill ends near 28000 steps)
+  {
+    SiloRun part(s, first);
+    EXPECT_FALSE(part.run());
+  }
+  RunControl second = first;
+  second.stop_after_steps = 45000;
+  auto resumed = SiloRun::resume(s, second);
+  resumed->run();
+  expect_same_state(ref.world(), resumed->world());
+  EXPECT_EQ(ref.result().exit_times_s, resumed->result().exit_times_s);
+  EXPECT_EQ(ref.result().loadcell, resumed->result().loadcell);
+  EXPECT_EQ(ref.result().frames, resumed->result().frames);
+  EXPECT_EQ(fs::file_size(ref.frame_log_path()), fs::file_size(resumed->frame_log_path()));
+}
