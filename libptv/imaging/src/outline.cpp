@@ -2,8 +2,9 @@
 //
 // Rays are cast from the current centre. Along each ray the radial profile of
 // the smoothed image is sampled every 0.5 px; the edge is the strongest local
-// maximum of (edge_sign * d I / d rho) in the search window, located to
-// sub-sample precision by a parabola. edge_sign is the frame's sign of the
+// local maximum of (edge_sign * d I / d rho) in the search window that is at
+// least half as strong as the strongest, located to sub-sample precision by
+// the centroid of the derivative peak. edge_sign is the frame's sign of the
 // intensity change going outward across the outline (+1: darker inside), so a
 // neighbour's near edge (opposite sign) is never taken for ours. Rays into a
 // contact with a touching neighbour have no (or a weak) edge: weak edges are
@@ -43,14 +44,30 @@ RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, dou
   e.inside = true;
   float d[256];
   for (int i = 1; i + 1 < n; ++i) d[i] = sign * (prof[i + 1] - prof[i - 1]) / static_cast<float>(2 * kStep);
-  int best = -1;
+  // The outer edge: the outermost local maximum at least half as strong as the
+  // strongest one (a front-lit highlight's edge can be the strongest, but it
+  // lies inside the outline).
+  float strongest = 0;
   for (int i = 2; i + 2 < n; ++i)
-    if (d[i] > 0 && d[i] >= d[i - 1] && d[i] > d[i + 1] && (best < 0 || d[i] > d[best])) best = i;
-  if (best < 0) return e;
-  const double a = d[best - 1], b = d[best], cc = d[best + 1];
-  const double den = a - 2 * b + cc;
-  const double off = den < 0 ? std::clamp(0.5 * (a - cc) / den, -0.5, 0.5) : 0.0;
-  e.rho = lo + (best - 2 + off) * kStep;
+    if (d[i] > 0 && d[i] >= d[i - 1] && d[i] > d[i + 1]) strongest = std::max(strongest, d[i]);
+  if (!(strongest > 0)) return e;
+  int best = -1;
+  for (int i = n - 3; i >= 2 && best < 0; --i)
+    if (d[i] >= 0.5f * strongest && d[i] >= d[i - 1] && d[i] > d[i + 1]) best = i;
+  // Sub-sample position: centroid of the derivative peak (samples above half
+  // its height, within +-1 px). Unlike a 3-point parabola it is not pulled
+  // toward the sample grid when the peak is flat-topped (sharp, aliased edges).
+  const float b = d[best];
+  double sw = 0, sr = 0;
+  for (int i = std::max(1, best - 2); i <= std::min(n - 2, best + 2); ++i) {
+    if (d[i] < 0.5f * b) {
+      if (i < best) { sw = sr = 0; continue; }  // keep only the run connected to the peak
+      break;
+    }
+    sw += d[i];
+    sr += d[i] * i;
+  }
+  e.rho = lo + (sr / sw - 2) * kStep;
   e.strength = b;
   e.found = true;
   return e;

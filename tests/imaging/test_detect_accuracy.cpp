@@ -1,0 +1,241 @@
+// Accuracy of detect() against synth's rendered ground truth (label accuracy).
+//
+// Frames: 300 x 300 crops of dense packings (phi = 0.80, r = 12.2 px, i.e. the
+// paper's 24.4 px beads, touching), three seeds per case. Targets are the
+// product's (docs/imaging.md): clean back-lit recall and precision >= 99.5 %,
+// centre RMSE <= 0.05 px; noisy / blurred / front-lit specular RMSE <= 0.15 px.
+#include <array>
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "ptv/imaging/detect.hpp"
+#include "ptv/synth/render.hpp"
+#include "ptv/synth/scenes.hpp"
+#include "ptv/synth/score.hpp"
+
+namespace ptv::imaging {
+namespace {
+
+constexpr int kSize = 300;
+constexpr double kRadius = 12.2;
+
+DetectParams default_params() {
+  DetectParams p;
+  p.r_min_px = 0.85 * kRadius;  // what detect_params gives for a +-15 % tolerance
+  p.r_max_px = 1.15 * kRadius;
+  return p;
+}
+
+struct Case {
+  synth::Appearance look;
+  DetectParams params = default_params();
+  const calib::Masks* masks = nullptr;
+  double r_spread_px = 0.0;
+  double phi = 0.80;
+};
+
+synth::DetectionScore run(const Case& c, const char* name, int n_frames = 3) {
+  PixelTracks truth;
+  std::vector<FrameDetections> found;
+  for (int k = 0; k < n_frames; ++k) {
+    const std::uint64_t seed = 100 + k;
+    const auto disks = synth::dense_packing(kSize, kSize, kRadius, c.phi, seed, c.r_spread_px);
+    synth::RenderOptions o;
+    o.width = o.height = kSize;
+    o.appearance = c.look;
+    o.seed = seed;
+    const cv::Mat img = synth::render_frame(disks, o, k);
+    for (std::size_t i = 0; i < disks.size(); ++i)
+      if (!c.masks || c.masks->allows(disks[i].x, disks[i].y))
+        truth.push_back({k, static_cast<std::int64_t>(i), disks[i].x, disks[i].y, disks[i].r, 1.0});
+    found.push_back(detect(img, k, c.params, c.masks));
+  }
+  const auto s = synth::score_detections(found, truth, kSize, kSize);
+  std::printf("[%s] true %zu found %zu matched %zu recall %.4f precision %.4f rmse %.4f px max %.3f px\n", name,
+              s.n_true, s.n_found, s.n_matched, s.recall, s.precision, s.rmse_px, s.max_error_px);
+  return s;
+}
+
+synth::Appearance front_lit() {
+  synth::Appearance a;
+  a.lighting = synth::Lighting::FrontLitSpecular;
+  a.background = 0.3;
+  a.disk = 0.55;
+  a.rim = 0.08;
+  a.rim_width_px = 2.0;
+  a.highlight = 1.0;
+  a.highlight_radius_frac = 0.25;
+  a.highlight_offset_frac = {0.25, -0.2};  // off-centre highlight
+  return a;
+}
+
+TEST(DetectAccuracy, CleanBackLitDensePacking) {
+  const auto s = run({}, "clean back-lit");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.05);
+}
+
+TEST(DetectAccuracy, NoisyBackLit) {
+  Case c;
+  c.look.noise_sigma = 0.05;  // 5 % of full scale, SNR ~14 on the disk contrast
+  const auto s = run(c, "noisy back-lit");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.15);
+}
+
+TEST(DetectAccuracy, BlurredBackLit) {
+  Case c;
+  c.look.blur_sigma_px = 1.5;
+  c.look.noise_sigma = 0.01;
+  const auto s = run(c, "blurred back-lit");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.15);
+}
+
+TEST(DetectAccuracy, IlluminationGradient) {
+  Case c;
+  c.look.gradient = 0.5;  // 50 % brighter on one side
+  c.look.gradient_angle_rad = 0.6;
+  const auto s = run(c, "gradient back-lit");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.05);
+}
+
+TEST(DetectAccuracy, SixteenBitLowContrast) {
+  Case c;
+  c.look.bit_depth = 16;
+  c.look.background = 0.30;  // a dim exposure: the detector must not assume full range
+  c.look.disk = 0.10;
+  c.look.noise_sigma = 0.005;
+  const auto s = run(c, "16-bit dim back-lit");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.05);
+}
+
+TEST(DetectAccuracy, FrontLitSpecularOffCentreHighlight) {
+  Case c;
+  c.look = front_lit();
+  c.look.noise_sigma = 0.03;
+  const auto s = run(c, "front-lit specular");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.15);
+}
+
+TEST(DetectAccuracy, FrontLitOnDarkBackground) {
+  Case c;
+  c.look = front_lit();
+  c.look.background = 0.08;  // rim barely darker than the background
+  c.look.rim = 0.04;
+  c.look.noise_sigma = 0.02;
+  const auto s = run(c, "front-lit dark background");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.15);
+}
+
+TEST(DetectAccuracy, PolydisperseWithinTheRadiusRange) {
+  Case c;
+  c.r_spread_px = 1.2;  // r uniform in [11.0, 13.4] px, inside [0.85, 1.15] * 12.2
+  c.phi = 0.72;         // close to the densest such a spread allows
+  const auto s = run(c, "polydisperse back-lit");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.05);
+}
+
+TEST(DetectAccuracy, PolarityAutoDecidesFromTheImage) {
+  const auto disks = synth::dense_packing(kSize, kSize, kRadius, 0.80, 7);
+  synth::RenderOptions o;
+  o.width = o.height = kSize;
+  EXPECT_EQ(estimate_polarity(synth::render_frame(disks, o, 0), default_params()), Polarity::DarkOnBright);
+  o.appearance = front_lit();
+  EXPECT_EQ(estimate_polarity(synth::render_frame(disks, o, 0), default_params()), Polarity::BrightOnDark);
+  // Auto and the explicit polarity give the same detections.
+  DetectParams explicit_p = default_params();
+  explicit_p.polarity = Polarity::BrightOnDark;
+  const cv::Mat img = synth::render_frame(disks, o, 0);
+  const auto a = detect(img, 0, default_params()), b = detect(img, 0, explicit_p);
+  ASSERT_EQ(a.detections.size(), b.detections.size());
+  for (std::size_t i = 0; i < a.detections.size(); ++i) {
+    EXPECT_DOUBLE_EQ(a.detections[i].x, b.detections[i].x);
+    EXPECT_DOUBLE_EQ(a.detections[i].y, b.detections[i].y);
+  }
+}
+
+TEST(DetectAccuracy, MasksAreRespected) {
+  calib::Masks m;
+  m.exclude_circles_px.push_back({150, 150, 60});              // an obstacle
+  m.exclude_polygons_px.push_back({0, 0, 300, 0, 300, 40, 0, 40});  // a label strip at the top
+  Case c;
+  c.masks = &m;
+  const auto s = run(c, "masked back-lit", 1);
+  EXPECT_GE(s.recall, 0.995);  // everything allowed is still found...
+  EXPECT_GE(s.precision, 0.995);
+  const auto disks = synth::dense_packing(kSize, kSize, kRadius, 0.80, 100);
+  synth::RenderOptions o;
+  o.width = o.height = kSize;
+  o.seed = 100;
+  for (const auto& d : detect(synth::render_frame(disks, o, 0), 0, default_params(), &m).detections)
+    EXPECT_TRUE(m.allows(d.x, d.y)) << d.x << ", " << d.y;  // ...and nothing inside the masks
+}
+
+// Front-lit steel: the specular highlight sits off-centre (+x, -y here), so
+// intensity centroids are pulled toward it while the outline is not. This is
+// why the outline is the default. (Centroid weights are clipped at the 99th
+// percentile, which limits the pull; the bias is still several times the
+// outline's error.)
+TEST(DetectAccuracy, CentroidIsBiasedTowardFrontLitHighlight) {
+  const auto disks = synth::dense_packing(kSize, kSize, kRadius, 0.80, 11);
+  synth::RenderOptions o;
+  o.width = o.height = kSize;
+  o.appearance = front_lit();
+  const cv::Mat img = synth::render_frame(disks, o, 0);
+  auto mean_error = [&](Refinement method) {
+    DetectParams p = default_params();
+    p.refinement = method;
+    double ex = 0, ey = 0, e2 = 0;
+    int n = 0;
+    for (const auto& d : detect(img, 0, p).detections) {
+      for (const auto& t : disks)
+        if (std::hypot(d.x - t.x, d.y - t.y) < t.r) {
+          ex += d.x - t.x;
+          ey += d.y - t.y;
+          e2 += (d.x - t.x) * (d.x - t.x) + (d.y - t.y) * (d.y - t.y);
+          ++n;
+        }
+    }
+    EXPECT_GT(n, 100);
+    return std::array<double, 3>{ex / n, ey / n, std::sqrt(e2 / n)};
+  };
+  const auto c = mean_error(Refinement::Centroid), o_err = mean_error(Refinement::Outline);
+  std::printf("[front-lit bias] centroid mean (%.3f, %.3f) rms %.3f px; outline mean (%.3f, %.3f) rms %.3f px\n", c[0],
+              c[1], c[2], o_err[0], o_err[1], o_err[2]);
+  EXPECT_GT(c[0], 0.05);  // toward the highlight
+  EXPECT_LT(c[1], -0.05);
+  EXPECT_LT(std::hypot(o_err[0], o_err[1]), 0.02);
+  EXPECT_GT(c[2], 3 * o_err[2]);
+}
+
+// The accuracy a user pays for: Hough alone is ~10x worse than the outline.
+TEST(DetectAccuracy, RefinementMethodsRankedOnCleanFrames) {
+  Case none, centroid;
+  none.params.refinement = Refinement::None;
+  centroid.params.refinement = Refinement::Centroid;
+  const double e_none = run(none, "hough only", 1).rmse_px;
+  const double e_centroid = run(centroid, "centroid", 1).rmse_px;
+  const double e_outline = run({}, "outline", 1).rmse_px;
+  EXPECT_GT(e_none, 0.3);
+  EXPECT_LT(e_outline, e_centroid);
+  EXPECT_LT(e_centroid, e_none);
+}
+
+}  // namespace
+}  // namespace ptv::imaging

@@ -1,0 +1,79 @@
+// detect_params(): config keys, radius range from the calibration, errors.
+#include <gtest/gtest.h>
+
+#include "ptv/core/error.hpp"
+#include "ptv/imaging/detect.hpp"
+
+namespace ptv::imaging {
+namespace {
+
+TEST(DetectParamsTest, RadiusRangeFromCalibration) {
+  calib::Calibration c;  // 6.35 mm at 0.26 mm/px: r = 12.21 px
+  const DetectParams p = detect_params(Config(), c);
+  EXPECT_NEAR(p.r_min_px, 6.35 / 0.26 / 2 * 0.85, 1e-9);
+  EXPECT_NEAR(p.r_max_px, 6.35 / 0.26 / 2 * 1.15, 1e-9);
+  EXPECT_EQ(p.refinement, Refinement::Outline);
+  EXPECT_EQ(p.polarity, Polarity::Auto);
+}
+
+TEST(DetectParamsTest, PolydisperseRangeAndTolerance) {
+  calib::Calibration c;
+  c.mm_per_px = 0.5;
+  c.diameter_range_mm = std::array<double, 2>{10.0, 20.0};
+  const DetectParams p = detect_params(Config::parse("[detect]\nradius_tolerance = 0.1\n", "t.toml"), c);
+  EXPECT_NEAR(p.r_min_px, 10.0 * 0.9, 1e-9);
+  EXPECT_NEAR(p.r_max_px, 20.0 * 1.1, 1e-9);
+}
+
+TEST(DetectParamsTest, KeysAreRead) {
+  const Config cfg = Config::parse(
+      "[detect]\nmethod = \"centroid\"\npolarity = \"bright-on-dark\"\nmin_quality = 0.5\n"
+      "radius_px = [20, 30]\nn_rays = 32\nsecond_pass = false\n",
+      "t.toml");
+  const DetectParams p = detect_params(cfg, calib::Calibration());
+  EXPECT_EQ(p.refinement, Refinement::Centroid);
+  EXPECT_EQ(p.polarity, Polarity::BrightOnDark);
+  EXPECT_DOUBLE_EQ(p.min_quality, 0.5);
+  EXPECT_DOUBLE_EQ(p.r_min_px, 20);
+  EXPECT_DOUBLE_EQ(p.r_max_px, 30);
+  EXPECT_EQ(p.n_rays, 32);
+  EXPECT_FALSE(p.second_pass);
+}
+
+TEST(DetectParamsTest, BadValuesNameTheKey) {
+  auto message = [](const std::string& toml) {
+    try {
+      detect_params(Config::parse(toml, "bad.toml"), calib::Calibration());
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("[detect]\nmethod = \"hough2\"\n").find("detect.method"), std::string::npos);
+  EXPECT_NE(message("[detect]\nmethod = \"hough2\"\n").find("hough2"), std::string::npos);
+  EXPECT_NE(message("[detect]\npolarity = \"up\"\n").find("detect.polarity"), std::string::npos);
+  EXPECT_NE(message("[detect]\nmin_quality = 2\n").find("min_quality"), std::string::npos);
+  EXPECT_NE(message("[detect]\nradius_px = [30, 20]\n").find("radius_px"), std::string::npos);
+  EXPECT_NE(message("[detect]\nradius_tolerance = -1\n").find("radius_tolerance"), std::string::npos);
+  EXPECT_NE(message("[detect]\nn_rays = 3\n").find("n_rays"), std::string::npos);
+}
+
+TEST(DetectParamsTest, EnumNamesRoundTrip) {
+  for (auto r : {Refinement::None, Refinement::Centroid, Refinement::Outline, Refinement::Model})
+    EXPECT_EQ(parse_refinement(to_string(r), "t"), r);
+  for (auto p : {Polarity::Auto, Polarity::DarkOnBright, Polarity::BrightOnDark})
+    EXPECT_EQ(parse_polarity(to_string(p), "t"), p);
+}
+
+TEST(DetectParamsTest, ValidateRejectsImpossibleParams) {
+  DetectParams p;
+  p.r_min_px = 15;
+  p.r_max_px = 10;
+  EXPECT_THROW(validate(p), ConfigError);
+  p = DetectParams();
+  p.refinement = Refinement::Model;  // not implemented: refused, not silently replaced
+  EXPECT_THROW(validate(p), ConfigError);
+}
+
+}  // namespace
+}  // namespace ptv::imaging
