@@ -1,0 +1,82 @@
+// bench_imaging: detection time per frame, by refinement method.
+//
+// One synthetic 832 x 880 back-lit frame (the paper's camera) with a dense
+// packing (phi = 0.80, r = 12.2 px, ~950 disks), rendered once. Each benchmark
+// runs detect() on it; compare times within one run (the machine's speed
+// cancels): outline / none is the price of sub-pixel accuracy. Counters:
+// disks = detections per frame, rmse_px = centre error against the truth.
+//
+//   bench_imaging --benchmark_min_time=2
+#include <cmath>
+
+#include <benchmark/benchmark.h>
+
+#include "ptv/imaging/detect.hpp"
+#include "ptv/synth/render.hpp"
+#include "ptv/synth/scenes.hpp"
+#include "ptv/synth/score.hpp"
+
+namespace {
+using namespace ptv;
+
+struct Scene {
+  std::vector<synth::Disk> disks;
+  cv::Mat back_lit, front_lit;
+  PixelTracks truth;
+};
+
+const Scene& scene() {
+  static const Scene s = [] {
+    Scene out;
+    out.disks = synth::dense_packing(832, 880, 12.2, 0.80, 1);
+    synth::RenderOptions o;
+    o.appearance.noise_sigma = 0.01;
+    out.back_lit = synth::render_frame(out.disks, o, 0);
+    o.appearance.lighting = synth::Lighting::FrontLitSpecular;
+    o.appearance.background = 0.3;
+    o.appearance.disk = 0.55;
+    o.appearance.rim = 0.08;
+    out.front_lit = synth::render_frame(out.disks, o, 0);
+    for (std::size_t i = 0; i < out.disks.size(); ++i)
+      out.truth.push_back({0, static_cast<std::int64_t>(i), out.disks[i].x, out.disks[i].y, out.disks[i].r, 1.0});
+    return out;
+  }();
+  return s;
+}
+
+void run(benchmark::State& state, imaging::Refinement method, bool front_lit, bool second_pass) {
+  const Scene& s = scene();
+  imaging::DetectParams p;
+  p.r_min_px = 0.85 * 12.2;
+  p.r_max_px = 1.15 * 12.2;
+  p.refinement = method;
+  p.second_pass = second_pass;
+  const cv::Mat& img = front_lit ? s.front_lit : s.back_lit;
+  FrameDetections fd;
+  for (auto _ : state) {
+    fd = imaging::detect(img, 0, p);
+    benchmark::DoNotOptimize(fd.detections.data());
+  }
+  const auto score = synth::score_detections({fd}, s.truth, img.cols, img.rows);
+  state.counters["disks"] = static_cast<double>(fd.detections.size());
+  state.counters["recall"] = score.recall;
+  state.counters["rmse_px"] = score.rmse_px;
+}
+
+void BM_HoughOnly(benchmark::State& st) { run(st, imaging::Refinement::None, false, false); }
+void BM_HoughTwoPasses(benchmark::State& st) { run(st, imaging::Refinement::None, false, true); }
+void BM_Centroid(benchmark::State& st) { run(st, imaging::Refinement::Centroid, false, true); }
+void BM_Outline(benchmark::State& st) { run(st, imaging::Refinement::Outline, false, true); }
+void BM_OutlineOnePass(benchmark::State& st) { run(st, imaging::Refinement::Outline, false, false); }
+void BM_OutlineFrontLit(benchmark::State& st) { run(st, imaging::Refinement::Outline, true, true); }
+
+BENCHMARK(BM_HoughOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HoughTwoPasses)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Centroid)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Outline)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OutlineOnePass)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OutlineFrontLit)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
