@@ -139,7 +139,8 @@ PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_fr
   std::mt19937_64 rng(seed ^ 0x5eedf10bULL);
   std::normal_distribution<double> gauss(0.0, fluct);
   Grid grid(bx0 - 4 * r_px, by0 - 4 * r_px, bx1 + 4 * r_px, by1 + 4 * r_px, 2.0 * r_px + 1e-6);
-  const double tol = 1e-6;  // pushes separate to r_i + r_j + tol
+  constexpr double kPushShare = 0.75;  // each disk moves this share of the overlap: 0.5 = just touching, 0.75 over-relaxes (2x faster settling, tiny extra gaps)
+  const double tol = 1e-2;  // target gap (px): the slack lets clusters settle fast
   auto visible = [&](const Disk& d) {
     return d.x > -0.5 - d.r && d.x < width - 0.5 + d.r && d.y > -0.5 - d.r && d.y < frame_bottom + d.r;
   };
@@ -166,22 +167,27 @@ PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_fr
       d.y += -s * dy + gauss(rng);
     }
     // Non-overlap by pushes: Gauss-Seidel pair separation, then the speed cap
-    // (displacement clamped to max_speed); repeated until a sweep changes nothing.
+    // (displacement clamped to max_speed); repeated until a sweep changes
+    // nothing. Each sweep only visits particles moved in the previous one.
+    std::vector<char> active(disks.size(), 1), moved(disks.size(), 0);
     bool settled = false;
-    for (int it = 0; it < 500 && !settled; ++it) {
+    for (int sweep = 0; sweep < 5000 && !settled; ++sweep) {
       settled = true;
+      std::fill(moved.begin(), moved.end(), 0);
       grid.build(disks);
       for (std::size_t i = 0; i < disks.size(); ++i) {
+        if (!active[i]) continue;
         grid.around(disks[i].x, disks[i].y, [&](int j) {
-          if (j <= static_cast<int>(i)) return;
+          if (j == static_cast<int>(i) || (active[j] && j < static_cast<int>(i))) return;  // each pair once
           Disk &a = disks[i], &b = disks[j];
           double nx = b.x - a.x, ny = b.y - a.y;
           const double dist = std::hypot(nx, ny), want = a.r + b.r + tol;
           if (dist >= a.r + b.r) return;
           settled = false;
+          moved[i] = moved[j] = 1;
           if (dist > 0) nx /= dist, ny /= dist;
           else nx = 1, ny = 0;
-          const double push = 0.5 * (want - dist);
+          const double push = kPushShare * (want - dist);
           a.x -= push * nx, a.y -= push * ny;
           b.x += push * nx, b.y += push * ny;
         });
@@ -191,9 +197,11 @@ PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_fr
         if (m > max_speed) {
           const double k = max_speed / m * (1.0 - 1e-12);
           disks[i].x = prev[i].x + dx * k, disks[i].y = prev[i].y + dy * k;
+          moved[i] = 1;
           settled = false;
         }
       }
+      active.swap(moved);
     }
     if (!settled)
       throw NumericalError(describe(where, "could not keep disks apart under the speed cap at frame " + std::to_string(f) +
