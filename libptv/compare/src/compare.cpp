@@ -1,0 +1,226 @@
+#include "ptv/compare/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
+#include "ptv/plot/gnuplot.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ptv::compare {
+
+namespace {
+
+std::optional<double> number(const nlohmann::json& j, const char* key) {
+  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
+  const double v = j[key].get<double>();
+  if (!std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+struct Pdf {
+  std::vector<double> edges, density;
+};
+
+std::optional<Pdf> pdf_of(const nlohmann::json& stats, const std::string& key) {
+  if (!stats.contains(key)) return std::nullopt;
+  const auto& p = stats[key];
+  if (!p.contains("edges_mm_s") || !p.contains("density")) return std::nullopt;
+  Pdf pdf;
+  for (const auto& e : p["edges_mm_s"]) pdf.edges.push_back(e.get<double>());
+  for (const auto& d : p["density"]) pdf.density.push_back(d.is_number() ? d.get<double>() : 0.0);
+  if (pdf.edges.size() != pdf.density.size() + 1 || pdf.density.empty()) return std::nullopt;
+  double total = 0;
+  for (std::size_t i = 0; i < pdf.density.size(); ++i) total += pdf.density[i] * (pdf.edges[i + 1] - pdf.edges[i]);
+  if (!(total > 0)) return std::nullopt;
+  return pdf;
+}
+
+// CDF of a histogram density at v (linear inside bins).
+double cdf(const Pdf& p, double v) {
+  double acc = 0;
+  for (std::size_t i = 0; i < p.density.size(); ++i) {
+    const double a = p.edges[i], b = p.edges[i + 1];
+    if (v >= b) acc += p.density[i] * (b - a);
+    else {
+      if (v > a) acc += p.density[i] * (v - a);
+      break;
+    }
+  }
+  return acc;
+}
+
+std::optional<double> kolmogorov(const Pdf& a, const Pdf& b) {
+  std::vector<double> xs = a.edges;
+  xs.insert(xs.end(), b.edges.begin(), b.edges.end());
+  double d = 0;
+  // Both CDFs are piecewise linear between the union of edges: the max is at an edge.
+  for (double x : xs) d = std::max(d, std::abs(cdf(a, x) - cdf(b, x)));
+  return d;
+}
+
+std::string fmt(const std::optional<double>& v, const char* f = "%.5g") {
+  if (!v) return "-";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, f, *v);
+  return buf;
+}
+
+}  // namespace
+
+Run load_run(const fs::path& path, const std::string& label) {
+  fs::path file = fs::is_directory(path) ? path / "stats.json" : path;
+  if (!fs::exists(file)) throw InputError(describe(file.string(), "no such file (expected a stats.json from ptv stats)"));
+  auto j = nlohmann::json::parse(read_text(file), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw InputError(describe(file.string(), "not a JSON object"));
+  for (const char* key : {"phi", "tgx_mm2_s2", "n_samples"})
+    if (!j.contains(key)) throw InputError(describe(file.string(), std::string("missing key '") + key + "' (not a stats.json?)"));
+  return {label.empty() ? path.string() : label, std::move(j), file.string()};
+}
+
+Comparison compare_runs(const std::vector<Run>& runs) {
+  if (runs.size() < 2) throw ConfigError("compare: need at least two runs, got " + std::to_string(runs.size()));
+  Comparison c;
+  for (const auto& r : runs) c.labels.push_back(r.label);
+  const struct {
+    const char *key, *err, *name, *unit;
+  } defs[] = {{"phi", "phi_stderr", "phi", "1"},
+              {"tgx_mm2_s2", "tgx_stderr_mm2_s2", "Tgx", "mm^2/s^2"},
+              {"tgy_mm2_s2", "tgy_stderr_mm2_s2", "Tgy", "mm^2/s^2"},
+              {"mean_vx_mm_s", "", "<Vx>", "mm/s"},
+              {"mean_vy_mm_s", "", "<Vy>", "mm/s"}};
+  for (const auto& d : defs) {
+    Quantity q{d.name, d.unit, {}, {}, {}, {}};
+    for (const auto& r : runs) {
+      q.value.push_back(number(r.stats, d.key));
+      q.stderr_.push_back(*d.err ? number(r.stats, d.err) : std::nullopt);
+    }
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+      std::optional<double> diff, z;
+      if (q.value[k] && q.value[0]) {
+        diff = *q.value[k] - *q.value[0];
+        if (q.stderr_[k] && q.stderr_[0]) {
+          const double s = std::hypot(*q.stderr_[k], *q.stderr_[0]);
+          if (s > 0) z = *diff / s;
+        }
+      }
+      q.diff.push_back(diff);
+      q.z.push_back(z);
+    }
+    c.quantities.push_back(std::move(q));
+  }
+  for (const char* comp : {"vx", "vy"}) {
+    PdfDistance pd{comp, {}};
+    const auto ref = pdf_of(runs[0].stats, std::string("pdf_") + comp);
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+      const auto other = pdf_of(runs[k].stats, std::string("pdf_") + comp);
+      pd.ks.push_back(ref && other ? kolmogorov(*ref, *other) : std::nullopt);
+    }
+    c.pdfs.push_back(std::move(pd));
+  }
+  // Like with like: flag differences in region or velocity method between runs.
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    for (const char* key : {"region_mm", "method"}) {
+      const auto& a = runs[0].stats;
+      const auto& b = runs[k].stats;
+      if (a.contains(key) && b.contains(key) && a[key] != b[key])
+        c.notes.push_back(std::string(key) + " differs between '" + runs[0].label + "' and '" + runs[k].label + "'");
+    }
+  }
+  return c;
+}
+
+nlohmann::json to_json(const Comparison& c) {
+  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["labels"] = c.labels;
+  j["reference"] = c.labels.front();
+  for (const auto& q : c.quantities) {
+    nlohmann::json e;
+    e["unit"] = q.unit;
+    for (std::size_t k = 0; k < q.value.size(); ++k) {
+      e["value"].push_back(opt(q.value[k]));
+      e["stderr"].push_back(opt(q.stderr_[k]));
+    }
+    for (std::size_t k = 0; k < q.diff.size(); ++k) {
+      e["diff_vs_reference"].push_back(opt(q.diff[k]));
+      e["z_vs_reference"].push_back(opt(q.z[k]));
+    }
+    j["quantities"][q.name] = e;
+  }
+  for (const auto& p : c.pdfs) {
+    nlohmann::json ks = nlohmann::json::array();
+    for (const auto& v : p.ks) ks.push_back(opt(v));
+    j["pdf_kolmogorov_distance_vs_reference"][p.component] = ks;
+  }
+  j["notes"] = c.notes;
+  return j;
+}
+
+std::string table(const Comparison& c) {
+  std::ostringstream s;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-10s %-10s", "quantity", "unit");
+  s << buf;
+  for (const auto& l : c.labels) {
+    std::snprintf(buf, sizeof buf, " %24s", l.substr(0, 24).c_str());
+    s << buf;
+  }
+  s << "   z (vs " << c.labels.front() << ")\n";
+  for (const auto& q : c.quantities) {
+    std::snprintf(buf, sizeof buf, "%-10s %-10s", q.name.c_str(), q.unit.c_str());
+    s << buf;
+    for (std::size_t k = 0; k < q.value.size(); ++k) {
+      const std::string cell = fmt(q.value[k]) + (q.stderr_[k] ? " +- " + fmt(q.stderr_[k], "%.2g") : "");
+      std::snprintf(buf, sizeof buf, " %24s", cell.c_str());
+      s << buf;
+    }
+    for (const auto& z : q.z) s << "   " << fmt(z, "%+.2f");
+    s << "\n";
+  }
+  for (const auto& p : c.pdfs) {
+    s << "PDF " << p.component << " Kolmogorov distance vs " << c.labels.front() << ":";
+    for (const auto& v : p.ks) s << " " << fmt(v, "%.3f");
+    s << "\n";
+  }
+  for (const auto& n : c.notes) s << "note: " << n << "\n";
+  return s.str();
+}
+
+std::vector<fs::path> write_figures(const fs::path& dir, const std::vector<Run>& runs) {
+  std::vector<fs::path> out;
+  for (const char* comp : {"vx", "vy"}) {
+    plot::Figure fig;
+    fig.png = dir / (std::string("pdf_") + comp + "_compare.png");
+    std::ostringstream body;
+    body << "set logscale y\nset xlabel 'V_" << (comp[1] == 'x' ? "x" : "y") << " (mm/s)'\nset ylabel 'PDF (s/mm)'\n"
+         << "set key top right\nset grid\nset title 'PDF of V_" << (comp[1] == 'x' ? "x" : "y") << " in region A'\n";
+    std::string plot_cmd = "plot ";
+    bool any = false;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const auto pdf = pdf_of(runs[k].stats, std::string("pdf_") + comp);
+      if (!pdf) continue;
+      std::ostringstream data;
+      data << "# " << runs[k].label << "\n# bin_centre_mm_s density_s_mm\n";
+      for (std::size_t i = 0; i < pdf->density.size(); ++i)
+        if (pdf->density[i] > 0)
+          data << plot::num(0.5 * (pdf->edges[i] + pdf->edges[i + 1])) << " " << plot::num(pdf->density[i]) << "\n";
+      const std::string name = fig.png.stem().string() + "_" + std::to_string(k) + ".dat";
+      fig.data.push_back({name, data.str()});
+      plot_cmd += std::string(any ? ", " : "") + plot::quote(name) + " using 1:2 with linespoints pt 7 ps 0.6 title " +
+                  plot::quote(runs[k].label);
+      any = true;
+    }
+    if (!any) continue;
+    body << plot_cmd << "\n";
+    fig.body = body.str();
+    if (plot::render(fig)) out.push_back(fig.png);
+  }
+  return out;
+}
+
+}  // namespace ptv::compare

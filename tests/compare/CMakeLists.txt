@@ -1,0 +1,1 @@
+ptv_add_test(test_compare SOURCES test_compare.cpp LIBS ptv::compare LABELS unit)
