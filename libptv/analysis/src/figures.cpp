@@ -130,7 +130,7 @@ std::vector<fs::path> write_field_figures(const fs::path& dir, const VelocityFie
     std::ostringstream b;
     std::ostringstream t;
     t << title << " - mean velocity (longest arrow " << std::lround(vmax) << " mm/s)";
-    b << field_axes(f, region, t.str()) << "unset colorbox\n";
+    b << field_axes(f, region, t.str()) << "unset colorbox\nset key outside bottom center horizontal\n";
     b << "plot ";
     if (bg) {
       b << quote(bg->png.string()) << " binary filetype=png flipy dx=" << num(bg->mm_per_px)
