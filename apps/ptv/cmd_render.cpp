@@ -8,8 +8,6 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "cli.hpp"
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/error.hpp"
@@ -177,8 +175,7 @@ void run() {
   for (std::size_t n = 0; n < selected.size(); ++n) {
     const auto k = selected[n];
     const auto img = ptv::synth::render_frame(disks[k], options, frames[k]);
-    const auto path = out.file("frames") / ptv::synth::frame_file_name(frames[k]);
-    if (!cv::imwrite(path.string(), img)) throw ptv::InputError(ptv::describe(path.string(), "cannot write PNG"));
+    ptv::synth::write_png(img, out.file("frames") / ptv::synth::frame_file_name(frames[k]));
     progress.update(static_cast<std::int64_t>(n + 1));
   }
   progress.finish();

@@ -62,10 +62,10 @@ TEST(DensePacking, ImpossiblePhiIsRefused) {
   EXPECT_THROW(dense_packing(200, 200, -1.0, 0.5, 1), ptv::ConfigError);
 }
 
-TEST(FlowTracks, NoOverlapSpeedCapStableIdsAndOutflow) {
-  const double r = 12.21, vmax = 8.0;
-  const int w = 300, h = 320, n = 30;
-  const auto tracks = flow_tracks(w, h, r, 0.80, n, vmax, 5);
+/// Checks every promise of flow_tracks by brute force on its output.
+void check_flow(int w, int h, double r, double phi, int n, double vmax, std::uint64_t seed) {
+  SCOPED_TRACE(::testing::Message() << w << "x" << h << " phi " << phi << " vmax " << vmax << " seed " << seed);
+  const auto tracks = flow_tracks(w, h, r, phi, n, vmax, seed);
   std::map<std::int64_t, std::vector<Disk>> frames;
   std::map<std::pair<std::int64_t, std::int64_t>, const ptv::PixelTrackPoint*> at;
   for (const auto& p : tracks) {
@@ -94,7 +94,7 @@ TEST(FlowTracks, NoOverlapSpeedCapStableIdsAndOutflow) {
   EXPECT_GT(sum_speed / steps, 0.1 * vmax);  // and the bulk moves
   for (const auto& [f, d] : frames) {
     EXPECT_GE(min_gap(d), -1e-9) << "frame " << f;
-    EXPECT_NEAR(phi_of(d, w, h), 0.80, 0.05) << "frame " << f;  // density kept as grains flow in
+    EXPECT_NEAR(phi_of(d, w, h), phi, 0.05) << "frame " << f;  // density kept as grains flow in
   }
   // Particles leave at the bottom and enter from above: the sets of ids differ.
   std::set<std::int64_t> first, last;
@@ -109,4 +109,19 @@ TEST(FlowTracks, NoOverlapSpeedCapStableIdsAndOutflow) {
   for (std::size_t i = 1; i < tracks.size(); ++i)
     EXPECT_TRUE(tracks[i - 1].frame < tracks[i].frame ||
                 (tracks[i - 1].frame == tracks[i].frame && tracks[i - 1].particle < tracks[i].particle));
+}
+
+TEST(FlowTracks, NoOverlapSpeedCapStableIdsAndOutflow) { check_flow(300, 320, 12.21, 0.80, 30, 8.0, 5); }
+
+TEST(FlowTracks, PaperScaleSeeds) {
+  // The sample clip's crop and speed, and the seeds that failed before the relaxation fix.
+  for (std::uint64_t seed : {1u, 5u, 21u}) check_flow(416, 440, 6.35 / 2 / 0.26, 0.80, 40, 4.0, seed);
+}
+
+TEST(FlowTracks, DenserPacking) { check_flow(300, 300, 12.21, 0.85, 25, 4.0, 2); }
+
+TEST(FlowTracks, BadArgumentsThrow) {
+  EXPECT_THROW(flow_tracks(300, 300, 12.2, 0.8, 0, 4.0, 1), ptv::ConfigError);
+  EXPECT_THROW(flow_tracks(300, 300, 12.2, 0.8, 10, -1.0, 1), ptv::ConfigError);
+  EXPECT_THROW(flow_tracks(300, 300, 12.2, 0.95, 10, 4.0, 1), ptv::ConfigError);
 }

@@ -297,6 +297,17 @@ std::string frame_file_name(std::int64_t frame) {
   return name;
 }
 
+void write_png(const cv::Mat& image, const std::filesystem::path& path) {
+  const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 6};
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path.string(), image, params);
+  } catch (const cv::Exception& e) {
+    throw InputError(describe(path.string(), std::string("cannot write PNG: ") + e.what()));
+  }
+  if (!ok) throw InputError(describe(path.string(), "cannot write PNG"));
+}
+
 void render_sequence(const PixelTracks& truth, const RenderOptions& options, const std::filesystem::path& folder) {
   validate(options);
   std::filesystem::create_directories(folder);
@@ -304,8 +315,7 @@ void render_sequence(const PixelTracks& truth, const RenderOptions& options, con
   const auto disks = disks_by_frame(truth, &frames);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const auto img = render_frame(disks[k], options, frames[k]);
-    const auto path = folder / frame_file_name(frames[k]);
-    if (!cv::imwrite(path.string(), img)) throw InputError(describe(path.string(), "cannot write PNG"));
+    write_png(img, folder / frame_file_name(frames[k]));
   }
   write_truth_csv(truth, folder / "truth.csv");
 }

@@ -149,9 +149,14 @@ PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_fr
   auto record = [&](std::int64_t frame) {
     std::vector<PixelTrackPoint> rows;
     for (std::size_t i = 0; i < disks.size(); ++i) {
-      if (!visible(disks[i])) continue;
-      auto [it, fresh] = out_id.emplace(id[i], static_cast<std::int64_t>(out_id.size()));
-      (void)fresh;
+      // Listed from the first frame it shows (even partly) until it leaves
+      // through the bottom, so tracks have no gaps when a disk at the side or
+      // top edge jiggles just out of view for a frame.
+      auto it = out_id.find(id[i]);
+      if (it == out_id.end()) {
+        if (!visible(disks[i])) continue;
+        it = out_id.emplace(id[i], static_cast<std::int64_t>(out_id.size())).first;
+      }
       rows.push_back({frame, it->second, disks[i].x, disks[i].y, disks[i].r, 1.0});
     }
     std::sort(rows.begin(), rows.end(), [](auto& a, auto& b) { return a.particle < b.particle; });

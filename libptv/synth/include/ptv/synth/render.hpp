@@ -101,6 +101,10 @@ void render_sequence(const PixelTracks& truth, const RenderOptions& options,
 /// "frame_NNNNNN.png" (six digits, zero-padded) for a frame number.
 std::string frame_file_name(std::int64_t frame);
 
+/// Writes a frame as PNG (8 or 16 bit as the image, zlib level 6). Throws
+/// InputError naming the file when it cannot.
+void write_png(const cv::Mat& image, const std::filesystem::path& path);
+
 /// Writes frame,particle,x,y,r (full double precision) to path.
 void write_truth_csv(const PixelTracks& truth, const std::filesystem::path& path);
 

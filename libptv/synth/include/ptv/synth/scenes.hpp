@@ -19,12 +19,24 @@ namespace ptv::synth {
 std::vector<Disk> dense_packing(int width, int height, double r_px, double phi,
                                 std::uint64_t seed, double r_spread_px = 0.0);
 
-/// A packing (as dense_packing) that moves for n_frames frames with a smooth
-/// silo-like convergent velocity field toward a bottom exit, speeds up to
-/// max_speed_px_per_frame, plus small random fluctuations. Particles leaving
-/// the frame disappear; new ones enter at the top without overlapping. Non-
-/// overlap is kept in every frame (see scenes.cpp). Returns truth tracks with
-/// stable particle ids, sorted by (frame, particle), frames 0..n_frames-1.
+/// A packing that flows for n_frames frames toward an exit below the frame.
+/// Velocity field: a 2D point sink at E = ((width-1)/2, height-0.5+d0),
+/// d0 = max(0.3 height, 3 r_px): v = -Q (p - E) / |p - E|^2 (divergence-free,
+/// so the density is kept while the flow converges), Q chosen so the speed is
+/// 0.8 max_speed on the last visible row, plus Gaussian fluctuations of
+/// 0.05 max_speed per component and frame. The initial packing (as
+/// dense_packing, monodisperse r_px, area fraction phi) fills a reservoir
+/// around the frame large enough that every grain that reaches the view
+/// within n_frames is already there: new grains thus enter from the top (and
+/// the upper sides) at the same density, never by insertion. Kinematic rule
+/// for non-overlap, every frame: Gauss-Seidel pair pushes (each disk moves 3/4
+/// of the overlap, target gap 0.01 px), then each displacement is clamped to
+/// max_speed, repeated until no pair overlaps and nothing is clamped
+/// (NumericalError if that takes more than 5000 sweeps). Grains that are fully
+/// below the frame are removed. A grain is listed from the first frame it
+/// shows (even partly) until it leaves, with a stable id (ids numbered in
+/// order of first appearance). Returns frames 0..n_frames-1 sorted by
+/// (frame, particle); r = r_px; quality = 1.
 PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_frames,
                         double max_speed_px_per_frame, std::uint64_t seed);
 
