@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "cli.hpp"
+#include "pipeline_stats.hpp"
 #include "ptv/analysis/export.hpp"
 #include "ptv/analysis/field.hpp"
 #include "ptv/analysis/figures.hpp"
@@ -22,13 +22,6 @@ namespace fs = std::filesystem;
 
 namespace ptv::cli {
 
-/// Run metadata given on the command line (override what the input says).
-struct RunFlags {
-  std::string shape;
-  std::optional<double> exit_width_mm, obstacle_height_mm;
-  std::string frame_size;   ///< "W,H" px, resolves a default exit for tracks.csv
-  std::string background;   ///< PNG drawn under the quiver plot
-};
 
 namespace {
 
@@ -63,8 +56,6 @@ std::optional<RunInfo> run_json_beside(const fs::path& tracks) {
 
 }  // namespace
 
-/// The work of `ptv stats`, also callable from `ptv analyze` (declare it there
-/// with this signature). Writes OUTDIR as a whole or not at all.
 void run_stats(const fs::path& tracks_path, const CalibrationFlags& cal, const RunFlags& runflags,
                const fs::path& outdir, bool overwrite, bool quiet) {
   if (!fs::exists(tracks_path)) throw InputError(describe(tracks_path.string(), "no such file"));
@@ -113,6 +104,7 @@ void run_stats(const fs::path& tracks_path, const CalibrationFlags& cal, const R
     throw InputError(describe(tracks_path.string(), "expected tracks.h5 or tracks.csv (extension '" + ext + "')"));
   }
   if (!runflags.shape.empty()) t.info.obstacle_shape = runflags.shape;
+  if (runflags.shape == "none") t.info.obstacle_height_mm.reset();  // no obstacle: no L
   if (runflags.exit_width_mm) t.info.exit_width_mm = runflags.exit_width_mm;
   if (runflags.obstacle_height_mm) t.info.obstacle_height_mm = runflags.obstacle_height_mm;
   validate(t, tracks_path.string());

@@ -1,0 +1,73 @@
+// ptv analyze: the main job in one command, footage -> tracks -> statistics and figures.
+//
+//   ptv analyze FOOTAGE -o OUTDIR [--config F] [calibration flags] [--shape bar --obstacle-height-mm 45]
+//
+// OUTDIR/tracks.{csv,h5}, run.json, frame_first.png, and OUTDIR/stats/ (as `ptv stats`).
+#include <cstdio>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "pipeline_stats.hpp"
+#include "pipeline_track.hpp"
+#include "ptv/core/error.hpp"
+#include "ptv/io/frames.hpp"
+
+namespace {
+struct Options {
+  ptv::cli::TrackFlags track;
+  ptv::cli::RunFlags run;
+  ptv::cli::OutputFlags out;
+} opt;
+
+// The first selected frame as an 8-bit PNG, stretched to its own range: the
+// background of the quiver plot.
+void write_first_frame(const ptv::cli::TrackFlags& flags, const ptv::Config& config, const std::string& path) {
+  ptv::io::FrameSourceOptions o;
+  o.channel = flags.channel.empty() ? config.get_string("frames.channel", "grey") : flags.channel;
+  if (!flags.frames.empty()) {
+    auto r = ptv::cli::parse_frame_range(flags.frames, "--frames");
+    o.selection = {r.first, r.last, r.step};
+  } else {
+    o.selection.first = config.get_int("frames.first", 0);
+  }
+  auto source = ptv::io::open_frames(flags.input, o);
+  ptv::io::Frame frame;
+  if (!source->next(frame)) return;
+  cv::Mat out;
+  cv::normalize(frame.image, out, 0, 255, cv::NORM_MINMAX, CV_8U);
+  if (!cv::imwrite(path, out)) throw ptv::InputError(ptv::describe(path, "cannot write PNG"));
+}
+
+ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and figures in one command",
+                         [](CLI::App& sub) {
+  ptv::cli::add_track_flags(sub, opt.track);
+  ptv::cli::add_output_flags(sub, opt.out);
+  sub.add_option("--shape", opt.run.shape, "obstacle shape: none|circle|triangle|inverted_triangle|bar");
+  sub.add_option("--exit-width-mm", opt.run.exit_width_mm, "exit width W, mm (run metadata)");
+  sub.add_option("--obstacle-height-mm", opt.run.obstacle_height_mm,
+                 "obstacle height L, mm (run metadata; region A is L tall when L < 30 mm)");
+  sub.callback([] {
+    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+    auto result = ptv::cli::run_tracking(opt.track, opt.out.quiet);
+    auto& info = result.trajectories.info;
+    if (!opt.run.shape.empty()) info.obstacle_shape = opt.run.shape;
+    if (opt.run.exit_width_mm) info.exit_width_mm = opt.run.exit_width_mm;
+    if (opt.run.obstacle_height_mm) info.obstacle_height_mm = opt.run.obstacle_height_mm;
+    result.parameters["run"] = ptv::to_json(info);
+    ptv::cli::write_track_outputs(result, out);
+    const auto background = out.file("frame_first.png");
+    write_first_frame(opt.track, result.config, background.string());
+
+    // Statistics from the file just written: the same path a user takes with `ptv stats`.
+    ptv::cli::CalibrationFlags stored;  // no flags: the calibration stored in tracks.h5 is used
+    stored.config_path = opt.track.calibration.config_path;
+    ptv::cli::RunFlags run = opt.run;
+    run.background = background.string();
+    ptv::cli::run_stats(out.file("tracks.h5"), stored, run, out.file("stats"), false, opt.out.quiet);
+    out.commit();
+    std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json,frame_first.png,stats/}\n",
+                ptv::cli::describe_tracking(result).c_str(), opt.out.outdir.c_str());
+  });
+}}};
+}  // namespace
