@@ -14,7 +14,7 @@
 namespace {
 
 const ptv::Trajectories& table() {
-  static const ptv::Trajectories t = [] {
+  static const ptv::Trajectories table_ = [] {
     ptv::Trajectories t;
     t.frame_interval_s = 0.002;
     std::mt19937_64 rng(1);
@@ -35,7 +35,7 @@ const ptv::Trajectories& table() {
       }
     return t;
   }();
-  return t;
+  return table_;
 }
 
 void BM_Velocities_Central(benchmark::State& st) {

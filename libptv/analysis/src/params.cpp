@@ -34,7 +34,7 @@ StatsParams stats_params(const Config& config, const RunInfo& run) {
   StatsParams p;
   const double half_width = config.get_positive("stats.region_half_width_mm", 25.0);
   double height = config.get_positive("stats.region_height_mm", 30.0);
-  if (config.get_bool("stats.region_follows_L", true) && run.obstacle_height_mm && run.obstacle_shape != "none") {
+  if (config.get_bool("stats.region_follows_L", true) && run.obstacle_height_mm) {
     const double L = *run.obstacle_height_mm;
     if (L > 0 && L < height) {
       std::ostringstream s;
