@@ -39,21 +39,25 @@ const ptv::Trajectories& table() {
 }
 
 void BM_Velocities_Central(benchmark::State& st) {
-  for (auto _ : st) benchmark::DoNotOptimize(ptv::analysis::compute_velocities(table(), {}));
+  const auto& t = table();  // built outside the timed loop
+  for (auto _ : st) benchmark::DoNotOptimize(ptv::analysis::compute_velocities(t, {}));
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(table().points.size()));
 }
 void BM_Velocities_SavitzkyGolay5(benchmark::State& st) {
   ptv::analysis::VelocityParams p;
   p.smoothing = ptv::analysis::SavitzkyGolay{5, 2};
-  for (auto _ : st) benchmark::DoNotOptimize(ptv::analysis::compute_velocities(table(), p));
+  const auto& t = table();  // built outside the timed loop
+  for (auto _ : st) benchmark::DoNotOptimize(ptv::analysis::compute_velocities(t, p));
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(table().points.size()));
 }
 void BM_RegionStats(benchmark::State& st) {
-  for (auto _ : st) benchmark::DoNotOptimize(ptv::analysis::region_stats(table(), ptv::analysis::StatsParams{}));
+  const auto& t = table();  // built outside the timed loop
+  for (auto _ : st) benchmark::DoNotOptimize(ptv::analysis::region_stats(t, ptv::analysis::StatsParams{}));
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(table().points.size()));
 }
 void BM_VelocityField(benchmark::State& st) {
-  for (auto _ : st) benchmark::DoNotOptimize(ptv::analysis::velocity_field(table(), ptv::analysis::StatsParams{}));
+  const auto& t = table();  // built outside the timed loop
+  for (auto _ : st) benchmark::DoNotOptimize(ptv::analysis::velocity_field(t, ptv::analysis::StatsParams{}));
   st.SetItemsProcessed(st.iterations() * static_cast<int64_t>(table().points.size()));
 }
 void BM_DiskRectArea(benchmark::State& st) {
