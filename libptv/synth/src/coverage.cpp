@@ -39,18 +39,21 @@ std::vector<double> disk_coverage(double cx, double cy, double r, int col0, int 
   std::vector<double> out(static_cast<std::size_t>(std::max(0, cols)) * std::max(0, rows), 0.0);
   if (cols <= 0 || rows <= 0 || !(r > 0)) return out;
   if (supersample <= 0) {
-    // Quadrant areas at the (cols+1) x (rows+1) pixel corners, shared by neighbours.
-    std::vector<double> q(static_cast<std::size_t>(cols + 1) * (rows + 1));
-    for (int i = 0; i <= rows; ++i)
-      for (int j = 0; j <= cols; ++j)
-        q[static_cast<std::size_t>(i) * (cols + 1) + j] =
-            quadrant_area(col0 + j - 0.5 - cx, row0 + i - 0.5 - cy, r);
-    for (int i = 0; i < rows; ++i)
+    // Pixels wholly inside or outside need no arithmetic beyond distances;
+    // only those crossed by the outline get the closed-form area.
+    const double r2 = r * r;
+    for (int i = 0; i < rows; ++i) {
+      const double y0 = row0 + i - 0.5 - cy, y1 = y0 + 1.0;
+      const double near_y = y0 > 0 ? y0 : (y1 < 0 ? y1 : 0.0), far_y = std::max(std::abs(y0), std::abs(y1));
       for (int j = 0; j < cols; ++j) {
-        const std::size_t k = static_cast<std::size_t>(i) * (cols + 1) + j;
-        const double a = q[k + cols + 2] - q[k + 1] - q[k + cols + 1] + q[k];
-        out[static_cast<std::size_t>(i) * cols + j] = std::clamp(a, 0.0, 1.0);
+        const double x0 = col0 + j - 0.5 - cx, x1 = x0 + 1.0;
+        const double near_x = x0 > 0 ? x0 : (x1 < 0 ? x1 : 0.0), far_x = std::max(std::abs(x0), std::abs(x1));
+        double& out_px = out[static_cast<std::size_t>(i) * cols + j];
+        if (near_x * near_x + near_y * near_y >= r2) out_px = 0.0;
+        else if (far_x * far_x + far_y * far_y <= r2) out_px = 1.0;
+        else out_px = std::clamp(disk_rect_area(0, 0, r, x0, x1, y0, y1), 0.0, 1.0);
       }
+    }
     return out;
   }
   const double step = 1.0 / supersample, r2 = r * r;
