@@ -28,8 +28,8 @@ Prepared prepare(const cv::Mat& image, const DetectParams& p) {
   Prepared out;
   cv::Mat unit = detail::to_unit_float(image);
   if (p.normalise_background) unit = detail::flatten_illumination(unit, 0.5 * (p.r_min_px + p.r_max_px));
-  out.hough = blurred(unit, p.hough_smooth_sigma_px);
-  out.edges = blurred(unit, p.edge_smooth_sigma_px);
+  out.hough = blurred(unit, std::max(p.hough_smooth_sigma_px, 0.08 * p.r_min_px));
+  out.edges = blurred(unit, std::max(p.edge_smooth_sigma_px, 0.04 * p.r_min_px));
   return out;
 }
 

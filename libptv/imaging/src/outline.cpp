@@ -149,7 +149,11 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
   std::vector<Eigen::Vector2d> pts(n_rays);
   std::vector<double> w(n_rays), strength(n_rays);
   std::vector<char> use(n_rays);
-  const double half_windows[3] = {0, 2.5, 1.5};  // 0: the full search range
+  // Tolerances (px) are set for the paper's r ~ 12 px and grow with larger
+  // disks, whose real outlines are rougher in absolute terms.
+  const double scale = std::max(1.0, seed.r / 12.0);
+  const double half_windows[3] = {0, 2.5 * scale, 1.5 * scale};  // 0: the full search range
+  const double outlier_px = p.edge_outlier_px * scale;
   for (int round = 0; round < 3; ++round) {
     const double lo = round == 0 ? rho_a : std::max(rho_a, cur.r - half_windows[round]);
     const double hi = round == 0 ? rho_b : std::min(rho_b, cur.r + half_windows[round]);
@@ -186,7 +190,7 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
       for (int k = 0; k < n_rays; ++k)
         if (use[k]) res.push_back(std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r));
       const double mad = median_of(res);
-      const double thr = std::clamp(3.5 * 1.4826 * mad, 0.3, p.edge_outlier_px);
+      const double thr = std::clamp(3.5 * 1.4826 * mad, 0.3 * scale, outlier_px);
       n_in = 0;
       rms = 0;
       for (int k = 0; k < n_rays; ++k) {
@@ -208,14 +212,22 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
     // The centre may not wander off the seed's disk, and the radius stays in range.
     if (std::hypot(f.x - seed.x, f.y - seed.y) > seed.r || f.r < rho_a || f.r > rho_b) return out;
     cur = f;
+    // Quality: the fraction of rays (inside the image) with a consistent edge
+    // (not weak, on the fitted circle), times a penalty for the fit residual.
     std::vector<double> in_strengths;
-    for (int k = 0; k < n_rays; ++k)
+    int consistent = 0;
+    for (int k = 0; k < n_rays; ++k) {
       if (use[k]) in_strengths.push_back(strength[k]);
+      if (strength[k] >= 0.3 * typical &&
+          std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r) <= outlier_px)
+        ++consistent;
+    }
     out.x = f.x;
     out.y = f.y;
     out.r = f.r;
     out.contrast = median_of(in_strengths);
-    out.quality = (static_cast<double>(n_in) / n_inside) * std::exp(-0.5 * (rms / 0.5) * (rms / 0.5));
+    const double rel_rms = rms / scale;  // px at r ~ 12
+    out.quality = (static_cast<double>(consistent) / n_inside) / (1.0 + rel_rms * rel_rms);
     out.ok = true;
   }
   return out;

@@ -51,10 +51,12 @@ struct DetectParams {
   double hough_param2 = 15;
   /// Detections with quality below this are dropped, [0,1].
   double min_quality = 0.3;
-  /// Gaussian smoothing of the image Hough sees, px (0 = none).
+  /// Gaussian smoothing of the image Hough sees, px (0 = none); at least
+  /// 0.08 * r_min_px is used (large disks: texture and noise are not edges).
   double hough_smooth_sigma_px = 1.0;
-  /// Gaussian smoothing of the image edges are searched in, px (0 = none).
-  /// Light: more blur merges an edge with a neighbour's across narrow gaps.
+  /// Gaussian smoothing of the image edges are searched in, px (0 = none); at
+  /// least 0.04 * r_min_px is used. Light: more blur merges an edge with a
+  /// neighbour's across narrow gaps.
   double edge_smooth_sigma_px = 0.5;
   /// Divide out a slowly varying illumination (large-scale background estimate)
   /// before detection; removes gradients across the frame.
@@ -68,6 +70,8 @@ struct DetectParams {
   double edge_search_frac = 0.3;
   /// Outline: rays whose edge radius deviates from the robust fit by more than
   /// this (px) are dropped before the final fit (neighbours, contacts, highlights).
+  /// For disks larger than r = 12 px this and the other outline tolerances grow
+  /// as r / 12.
   double edge_outlier_px = 1.5;
   /// Outline: rays whose edge strength is below this fraction of the disk's
   /// typical (75th percentile) ray edge strength are not used (contacts, narrow gaps).
