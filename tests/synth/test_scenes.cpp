@@ -63,7 +63,7 @@ TEST(DensePacking, ImpossiblePhiIsRefused) {
 }
 
 /// Checks every promise of flow_tracks by brute force on its output.
-void check_flow(int w, int h, double r, double phi, int n, double vmax, std::uint64_t seed) {
+void check_flow(int w, int h, double r, double phi, int n, double vmax, std::uint64_t seed, double phi_tol = 0.03) {
   SCOPED_TRACE(::testing::Message() << w << "x" << h << " phi " << phi << " vmax " << vmax << " seed " << seed);
   const auto tracks = flow_tracks(w, h, r, phi, n, vmax, seed);
   std::map<std::int64_t, std::vector<Disk>> frames;
@@ -94,7 +94,7 @@ void check_flow(int w, int h, double r, double phi, int n, double vmax, std::uin
   EXPECT_GT(sum_speed / steps, 0.1 * vmax);  // and the bulk moves
   for (const auto& [f, d] : frames) {
     EXPECT_GE(min_gap(d), -1e-9) << "frame " << f;
-    EXPECT_NEAR(phi_of(d, w, h), phi, 0.05) << "frame " << f;  // density kept as grains flow in
+    EXPECT_NEAR(phi_of(d, w, h), phi, phi_tol) << "frame " << f;  // density kept as grains flow in
   }
   // Particles leave at the bottom and enter from above: the sets of ids differ.
   std::set<std::int64_t> first, last;
@@ -118,7 +118,10 @@ TEST(FlowTracks, PaperScaleSeeds) {
   for (std::uint64_t seed : {1u, 5u, 21u}) check_flow(416, 440, 6.35 / 2 / 0.26, 0.80, 40, 4.0, seed);
 }
 
-TEST(FlowTracks, DenserPacking) { check_flow(300, 300, 12.21, 0.85, 25, 4.0, 2); }
+TEST(FlowTracks, DenserPacking) {
+  // Near the hexagonal limit the pushes dilate the flow a little (measured 0.85 -> 0.817 by frame 15).
+  check_flow(300, 300, 12.21, 0.85, 25, 4.0, 2, 0.05);
+}
 
 TEST(FlowTracks, BadArgumentsThrow) {
   EXPECT_THROW(flow_tracks(300, 300, 12.2, 0.8, 0, 4.0, 1), ptv::ConfigError);
