@@ -138,7 +138,8 @@ std::vector<fs::path> write_field_figures(const fs::path& dir, const VelocityFie
         << ") with rgbimage notitle, \\\n  ";
     }
     b << "'field_arrows.dat' using 1:2:($3*" << num(k) << "):($4*" << num(k)
-      << ") with vectors head filled size screen 0.008,20 lw 1.5 lc rgb '#1f4e9c' title 'mean velocity'\n";
+      << ") with vectors head filled size screen 0.008,20 lw 1.5 lc rgb "
+      << (bg ? "'#00e5ff'" : "'#1f4e9c'") << " title 'mean velocity'\n";
     fig.body = b.str();
     fig.data.push_back({"field_arrows.dat", arrows.str()});
     if (plot::render(fig)) out.push_back(fig.png);
