@@ -1,1 +1,180 @@
-// (being written)
+#include "ptv/flow/beverloo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include <Eigen/Dense>
+
+#include "ptv/core/error.hpp"
+#include "ptv/core/units.hpp"
+
+namespace ptv::flow {
+
+namespace {
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// C-independent prefactor (phi_b / a) sqrt(g), 1/(mm^1.5 s).
+double prefactor(const BeverlooOptions& o) {
+  const double a = units::pi * o.diameter_mm * o.diameter_mm / 4.0;
+  return o.phi_b / a * std::sqrt(units::g_mm_s2);
+}
+}  // namespace
+
+double beverloo_q_grains_s(double W_mm, double C, double k, const BeverlooOptions& o) {
+  const double gap = W_mm - k * o.diameter_mm;
+  if (!(gap > 0)) return 0.0;
+  return C * prefactor(o) * std::pow(gap, 1.5);
+}
+
+BeverlooFit fit_beverloo(const std::vector<BeverlooPoint>& pts, const BeverlooOptions& o) {
+  require_positive(o.diameter_mm, "beverloo.diameter_mm");
+  require_positive(o.phi_b, "beverloo.phi_b");
+  if (o.phi_b > 1) throw ConfigError(describe("beverloo.phi_b", "must be <= 1, got " + fmt(o.phi_b)));
+  std::set<double> widths;
+  bool all_sigma = !pts.empty();
+  double w_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const auto& p = pts[i];
+    const std::string where = "Beverloo point " + std::to_string(i) + " (W = " + fmt(p.W_mm) + " mm)";
+    if (!std::isfinite(p.W_mm) || p.W_mm <= 0) throw InputError(describe(where, "W must be a positive number"));
+    if (!std::isfinite(p.q_grains_s) || p.q_grains_s <= 0)
+      throw InputError(describe(where, "flow rate must be positive, got " + fmt(p.q_grains_s) + " grains/s"));
+    if (p.sigma && (!std::isfinite(*p.sigma) || *p.sigma <= 0))
+      throw InputError(describe(where, "sigma must be positive, got " + fmt(*p.sigma)));
+    all_sigma = all_sigma && p.sigma.has_value();
+    widths.insert(p.W_mm);
+    w_min = std::min(w_min, p.W_mm);
+  }
+  if (widths.size() < 3) {
+    std::string list;
+    for (double w : widths) list += (list.empty() ? "" : ", ") + fmt(w);
+    throw InputError("Beverloo fit: needs flow rates at >= 3 distinct exit widths W to fit C and k, got " +
+                     std::to_string(widths.size()) + (list.empty() ? "" : " (" + list + " mm)"));
+  }
+  const std::size_t n = pts.size();
+  const double d = o.diameter_mm, A = prefactor(o);
+  Eigen::VectorXd wt(n);
+  for (std::size_t i = 0; i < n; ++i) wt(i) = all_sigma ? 1.0 / (*pts[i].sigma * *pts[i].sigma) : 1.0;
+  const double k_max = w_min / d;  // W - k d must stay > 0 for every point
+
+  auto residuals = [&](double C, double k, Eigen::VectorXd& r) {
+    r.resize(n);
+    for (std::size_t i = 0; i < n; ++i) r(i) = pts[i].q_grains_s - C * A * std::pow(pts[i].W_mm - k * d, 1.5);
+  };
+  auto cost = [&](const Eigen::VectorXd& r) { return (r.array().square() * wt.array()).sum(); };
+  double k = std::min(o.k_start, 0.5 * k_max);
+  // Best C for the starting k (Q is linear in C).
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double f = A * std::pow(pts[i].W_mm - k * d, 1.5);
+    num += wt(i) * f * pts[i].q_grains_s;
+    den += wt(i) * f * f;
+  }
+  double C = num / den;
+  Eigen::VectorXd r;
+  residuals(C, k, r);
+  double chi2 = cost(r), lambda = 1e-3;
+  BeverlooFit fit;
+  Eigen::MatrixXd J(n, 2);
+  auto jacobian = [&](double c, double kk) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double gap = pts[i].W_mm - kk * d;
+      J(static_cast<Eigen::Index>(i), 0) = A * std::pow(gap, 1.5);                 // dQ/dC
+      J(static_cast<Eigen::Index>(i), 1) = -1.5 * c * A * std::sqrt(gap) * d;      // dQ/dk
+    }
+  };
+  bool converged = false;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    fit.iterations = it + 1;
+    jacobian(C, k);
+    const Eigen::Matrix2d H = J.transpose() * wt.asDiagonal() * J;
+    const Eigen::Vector2d g = J.transpose() * (wt.array() * r.array()).matrix();
+    bool improved = false;
+    for (int tries = 0; tries < 30 && !improved; ++tries) {
+      Eigen::Matrix2d Hd = H;
+      Hd.diagonal() *= (1 + lambda);
+      const Eigen::Vector2d step = Hd.ldlt().solve(g);
+      const double C2 = C + step(0), k2 = k + step(1);
+      if (!std::isfinite(C2) || !std::isfinite(k2) || k2 >= k_max) {
+        lambda *= 10;
+        continue;
+      }
+      Eigen::VectorXd r2;
+      residuals(C2, k2, r2);
+      const double chi2_new = cost(r2);
+      if (chi2_new <= chi2) {
+        const double rel = (chi2 - chi2_new) / std::max(chi2, 1e-300);
+        const bool small_step = std::fabs(step(0)) <= 1e-10 * (1 + std::fabs(C)) && std::fabs(step(1)) <= 1e-10 * (1 + std::fabs(k));
+        C = C2;
+        k = k2;
+        r = r2;
+        chi2 = chi2_new;
+        lambda = std::max(lambda / 10, 1e-12);
+        improved = true;
+        if (rel < 1e-14 || small_step) converged = true;
+      } else {
+        lambda *= 10;
+      }
+    }
+    if (!improved) converged = true;  // no downhill step left: at the minimum
+    if (converged) break;
+  }
+  if (!converged || !std::isfinite(C) || !std::isfinite(k))
+    throw NumericalError("Beverloo fit: did not converge in " + std::to_string(o.max_iterations) + " iterations");
+  jacobian(C, k);
+  const Eigen::Matrix2d H = J.transpose() * wt.asDiagonal() * J;
+  Eigen::Matrix2d cov = H.inverse();
+  fit.n_points = n;
+  fit.n_widths = widths.size();
+  fit.dof = static_cast<int>(n) - 2;
+  fit.chi2 = chi2;
+  fit.reduced_chi2 = fit.dof > 0 ? chi2 / fit.dof : 0.0;
+  fit.weighted = all_sigma;
+  if (!all_sigma) cov *= fit.reduced_chi2;
+  if (!(cov.allFinite())) throw NumericalError("Beverloo fit: singular covariance (are the widths too close?)");
+  fit.C = C;
+  fit.k = k;
+  fit.C_stderr = std::sqrt(std::max(0.0, cov(0, 0)));
+  fit.k_stderr = std::sqrt(std::max(0.0, cov(1, 1)));
+  fit.corr_Ck = (fit.C_stderr > 0 && fit.k_stderr > 0) ? cov(0, 1) / (fit.C_stderr * fit.k_stderr) : 0.0;
+  fit.residuals.assign(r.data(), r.data() + n);
+  return fit;
+}
+
+BeverlooOptions beverloo_options_from_config(const Config& c) {
+  BeverlooOptions o;
+  o.diameter_mm = c.get_positive("flow.diameter_mm", o.diameter_mm);
+  o.diameter_mm = c.get_positive("beverloo.diameter_mm", o.diameter_mm);
+  o.phi_b = c.get_positive("beverloo.phi_b", o.phi_b);
+  o.c_start = c.get_positive("beverloo.c_start", o.c_start);
+  o.k_start = c.get_double("beverloo.k_start", o.k_start);
+  return o;
+}
+
+nlohmann::json to_json(const BeverlooFit& f, const BeverlooOptions& o) {
+  return {{"law", "Q [grains/s] = C (phi_b / a) sqrt(g) (W - k d)^(3/2), a = pi d^2 / 4"},
+          {"C", f.C},
+          {"C_stderr", f.C_stderr},
+          {"k", f.k},
+          {"k_stderr", f.k_stderr},
+          {"corr_C_k", f.corr_Ck},
+          {"k_d_mm", f.k * o.diameter_mm},
+          {"chi2", f.chi2},
+          {"dof", f.dof},
+          {"reduced_chi2", f.reduced_chi2},
+          {"weighted_by_stderr", f.weighted},
+          {"n_points", f.n_points},
+          {"n_widths", f.n_widths},
+          {"iterations", f.iterations},
+          {"diameter_mm", o.diameter_mm},
+          {"phi_b", o.phi_b},
+          {"g_mm_s2", units::g_mm_s2}};
+}
+
+}  // namespace ptv::flow

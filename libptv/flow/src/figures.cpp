@@ -1,1 +1,157 @@
-// (being written)
+#include "ptv/flow/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "ptv/core/units.hpp"
+#include "ptv/plot/gnuplot.hpp"
+
+namespace ptv::flow {
+
+using plot::num;
+
+namespace {
+std::string fmt(double v, const char* f = "%.4g") {
+  char b[48];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+}  // namespace
+
+bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::filesystem::path& png) {
+  plot::Figure fig;
+  fig.png = png;
+  fig.width_px = 1000;
+  const std::string stem = png.stem().string();
+  std::ostringstream series, fit, clogs, restarts;
+  series << "# time_s mass_g\n";
+  for (std::size_t i = 0; i < s.size(); ++i) series << num(s.time_s[i]) << ' ' << num(s.mass_g[i]) << '\n';
+  fit << "# time_s fitted_mass_g (steady window of the main episode; then each episode's fit)\n";
+  for (const auto& e : r.episodes) {
+    if (!e.fit) continue;
+    fit << num(e.start_s) << ' ' << num(e.fit->at(e.start_s)) << '\n'
+        << num(e.end_s) << ' ' << num(e.fit->at(e.end_s)) << "\n\n";
+  }
+  clogs << "# clog_time_s plateau_mass_g\n";
+  restarts << "# restart_time_s mass_g\n";
+  for (const auto& c : r.clogs) {
+    clogs << num(c.time_s) << ' ' << num(c.mass_g) << '\n';
+    if (c.restart_s) restarts << num(*c.restart_s) << ' ' << num(c.mass_g) << '\n';
+  }
+  fig.data = {{stem + "_series.dat", series.str()},
+              {stem + "_fit.dat", fit.str()},
+              {stem + "_clogs.dat", clogs.str()},
+              {stem + "_restarts.dat", restarts.str()}};
+  std::ostringstream b;
+  std::string title = "Load-cell series";
+  if (r.q_g_s)
+    title += ": Q = " + fmt(*r.q_g_s, "%.3f") + " {/Symbol \\261} " + fmt(*r.q_g_s_stderr, "%.2g") + " g/s (" +
+             fmt(*r.q_grains_s, "%.1f") + " grains/s)";
+  else
+    title += " (" + r.status + ")";
+  b << "set title " << plot::quote(title) << "\n"
+    << "set xlabel 'time (s)'\nset ylabel 'discharged mass (g)'\nset key top left\nset grid\n";
+  if (r.window_start_s && r.window_end_s)
+    b << "set object 1 rect from " << num(*r.window_start_s) << ", graph 0 to " << num(*r.window_end_s)
+      << ", graph 1 fc rgb '#dde8ff' fs solid 1.0 noborder behind\n";
+  int a = 1;
+  for (const auto& c : r.clogs)
+    b << "set arrow " << a++ << " from " << num(c.time_s) << ", graph 0 to " << num(c.time_s)
+      << ", graph 1 nohead dt 2 lc rgb '#cc0000'\n";
+  b << "plot " << plot::quote(stem + "_series.dat") << " using 1:2 with lines lc rgb '#444444' title 'load cell', \\\n"
+    << "  " << plot::quote(stem + "_fit.dat") << " using 1:2 with lines lw 2 lc rgb '#0055cc' title 'robust fit per episode', \\\n"
+    << "  " << plot::quote(stem + "_clogs.dat") << " using 1:2 with points pt 9 ps 2 lc rgb '#cc0000' title 'clog', \\\n"
+    << "  " << plot::quote(stem + "_restarts.dat") << " using 1:2 with points pt 6 ps 2 lc rgb '#008800' title 'restart', \\\n"
+    << "  NaN with boxes fs solid 1.0 fc rgb '#dde8ff' title 'steady window (Q)'\n";
+  fig.body = b.str();
+  return plot::render(fig);
+}
+
+bool plot_beverloo(const std::vector<BeverlooPoint>& pts, const BeverlooFit& f, const BeverlooOptions& o,
+                   const std::filesystem::path& png, const std::string& title) {
+  plot::Figure fig;
+  fig.png = png;
+  const std::string stem = png.stem().string();
+  std::ostringstream data, curve;
+  data << "# W_mm q_grains_s sigma_grains_s(0: unknown)\n";
+  double wmax = 0;
+  for (const auto& p : pts) {
+    data << num(p.W_mm) << ' ' << num(p.q_grains_s) << ' ' << num(p.sigma.value_or(0.0)) << '\n';
+    wmax = std::max(wmax, p.W_mm);
+  }
+  curve << "# W_mm beverloo_q_grains_s (C = " << num(f.C) << ", k = " << num(f.k) << ")\n";
+  const double w0 = f.k * o.diameter_mm, w1 = 1.1 * wmax;
+  for (int i = 0; i <= 200; ++i) {
+    const double w = w0 + (w1 - w0) * i / 200.0;
+    curve << num(w) << ' ' << num(beverloo_q_grains_s(w, f.C, f.k, o)) << '\n';
+  }
+  fig.data = {{stem + "_points.dat", data.str()}, {stem + "_curve.dat", curve.str()}};
+  std::ostringstream b;
+  b << "set title " << plot::quote(title) << "\n"
+    << "set xlabel 'exit width W (mm)'\nset ylabel 'flow rate Q (grains/s)'\nset key top left\nset grid\n"
+    << "set xrange [0:" << num(w1) << "]\nset yrange [0:*]\n"
+    << "plot " << plot::quote(stem + "_points.dat") << " using 1:2 with points pt 7 lc rgb '#333333' title 'runs', \\\n"
+    << "  " << plot::quote(stem + "_curve.dat") << " using 1:2 with lines lw 2 lc rgb '#0055cc' title "
+    << plot::quote("Beverloo: C = " + fmt(f.C, "%.3f") + " {/Symbol \\261} " + fmt(f.C_stderr, "%.2g") +
+                   ", k = " + fmt(f.k, "%.2f") + " {/Symbol \\261} " + fmt(f.k_stderr, "%.2g"))
+    << "\n";
+  fig.body = b.str();
+  return plot::render(fig);
+}
+
+bool plot_clogmap(const std::vector<ClogCondition>& conds, double d_mm, const std::filesystem::path& png) {
+  std::vector<Shape> panels;
+  for (Shape s : {Shape::circle, Shape::triangle, Shape::inverted_triangle, Shape::bar})
+    if (std::any_of(conds.begin(), conds.end(), [&](const auto& c) { return c.shape == s; })) panels.push_back(s);
+  if (panels.empty()) panels.push_back(Shape::none);
+  double lmax = 0, wmax = 0;
+  for (const auto& c : conds) {
+    if (c.L_mm) lmax = std::max(lmax, *c.L_mm);
+    wmax = std::max(wmax, c.W_mm);
+  }
+  const double l_inf = std::ceil((lmax + 20) / 10) * 10;  // the "L = infinity" row
+  const std::string stem = png.stem().string();
+  std::ostringstream data;
+  data << "# panel W_mm L_plot_mm outcome_code (0 no_clog, 1 clog_exit, 2 clog_obstacle, 3 no_flow); "
+          "L_plot = " << num(l_inf) << " stands for L = infinity (no obstacle)\n";
+  for (std::size_t p = 0; p < panels.size(); ++p)
+    for (const auto& c : conds)
+      if (c.shape == panels[p] || c.shape == Shape::none)
+        data << p << ' ' << num(c.W_mm) << ' ' << num(c.L_mm ? *c.L_mm : l_inf) << ' '
+             << static_cast<int>(c.summary) << '\n';
+  plot::Figure fig;
+  fig.png = png;
+  fig.width_px = 420 * static_cast<int>(panels.size()) + 80;
+  fig.height_px = 520;
+  fig.data = {{stem + ".dat", data.str()}};
+  const double w6 = 6 * d_mm;
+  std::ostringstream b;
+  b << "set multiplot layout 1," << panels.size() << " title 'Clogging diagram (a condition clogs if any repeat clogged)'\n"
+    << "set xlabel 'exit width W (mm)'\nset ylabel 'obstacle height L (mm)'\nset grid\n"
+    << "set xrange [" << num(std::max(0.0, std::min(w6, 20.0) - 5)) << ":" << num(std::max(wmax, w6) + 5) << "]\n"
+    << "set yrange [-5:" << num(l_inf + 10) << "]\n"
+    << "set ytics add ('{/:Italic L} = ∞' " << num(l_inf) << ")\n"
+    << "set arrow 1 from graph 0, first " << num(l_inf - 10) << " to graph 1, first " << num(l_inf - 10)
+    << " nohead lc rgb '#999999'\n"
+    << "set arrow 2 from " << num(w6) << ", graph 0 to " << num(w6) << ", graph 1 nohead dt 2 lc rgb '#555555'\n"
+    << "set label 1 'W = 6D' at " << num(w6) << ", graph 0.96 offset 0.5,0 font ',9'\n"
+    << "set key outside bottom center horizontal font ',9'\n";
+  const std::string dat = plot::quote(stem + ".dat");
+  for (std::size_t p = 0; p < panels.size(); ++p) {
+    const std::string name = panels[p] == Shape::none ? "no obstacle" : to_string(panels[p]);
+    std::string label = name;
+    std::replace(label.begin(), label.end(), '_', ' ');
+    b << "set title " << plot::quote(label) << "\n"
+      << "plot " << dat << " using 2:(($1==" << p << " && $4==0) ? $3 : 1/0) with points pt 6 ps 2 lc rgb '#008800' title 'no clog', \\\n"
+      << "  " << dat << " using 2:(($1==" << p << " && $4==1) ? $3 : 1/0) with points pt 9 ps 2 lc rgb '#cc0000' title 'exit arch', \\\n"
+      << "  " << dat << " using 2:(($1==" << p << " && $4==2) ? $3 : 1/0) with points pt 5 ps 1.7 lc rgb '#0044bb' title 'obstacle arch', \\\n"
+      << "  " << dat << " using 2:(($1==" << p << " && $4==3) ? $3 : 1/0) with points pt 2 ps 2 lw 2 lc rgb '#000000' title 'no flow'\n";
+  }
+  b << "unset multiplot\n";
+  fig.body = b.str();
+  return plot::render(fig);
+}
+
+}  // namespace ptv::flow

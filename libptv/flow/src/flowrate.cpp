@@ -220,14 +220,19 @@ FlowResult Analyser::run() {
     return R;
   }
 
-  // Spikes against an 11-sample running median.
+  // Spikes against an 11-sample running median of the locally detrended
+  // series (a plain running median of a steep ramp is the sample itself).
   clean_.assign(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(n_));
   spike_.assign(n_, 0);
-  std::vector<double> med(n_), resid(n_);
+  std::vector<double> med(n_), resid(n_), buf;
   for (std::size_t i = 0; i < n_; ++i) {
     const std::size_t a = i >= 5 ? i - 5 : 0, b = std::min(n_ - 1, i + 5);
-    med[i] = detail::median(std::vector<double>(m.begin() + static_cast<std::ptrdiff_t>(a),
-                                                m.begin() + static_cast<std::ptrdiff_t>(b) + 1));
+    buf.clear();
+    for (std::size_t j = a; j < b; ++j) buf.push_back((m[j + 1] - m[j]) / (t[j + 1] - t[j]));
+    const double slope = detail::median(buf);
+    buf.clear();
+    for (std::size_t j = a; j <= b; ++j) buf.push_back(m[j] + slope * (t[i] - t[j]));
+    med[i] = detail::median(buf);
     resid[i] = m[i] - med[i];
   }
   R.noise_g = detail::mad_sigma(resid);

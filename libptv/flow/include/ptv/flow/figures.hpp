@@ -1,0 +1,30 @@
+#pragma once
+// Figures of the flow module (gnuplot via ptv::plot: PNG + .gp + data beside it).
+// Each returns true if the PNG was produced (false if gnuplot is missing or failed;
+// the script and data are written either way).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "ptv/flow/beverloo.hpp"
+#include "ptv/flow/flowrate.hpp"
+#include "ptv/flow/runs.hpp"
+#include "ptv/flow/series.hpp"
+
+namespace ptv::flow {
+
+/// Mass (g) against time (s) with the fitted line, the steady window shaded,
+/// clogs (filled triangles) and restarts (open circles) marked.
+bool plot_flow_series(const MassSeries& series, const FlowResult& result, const std::filesystem::path& png);
+
+/// Q (grains/s) against W (mm): points and the fitted Beverloo curve.
+bool plot_beverloo(const std::vector<BeverlooPoint>& points, const BeverlooFit& fit, const BeverlooOptions& options,
+                   const std::filesystem::path& png, const std::string& title);
+
+/// The clogging diagram, one panel per obstacle shape present; x = W (mm),
+/// y = L (mm) with L = infinity (no obstacle) on its own row at the top.
+/// Open circle: no clog; filled triangle: exit arch; filled square: obstacle
+/// arch; cross: no flow. Dashed vertical line at W = 6 d.
+bool plot_clogmap(const std::vector<ClogCondition>& conditions, double diameter_mm, const std::filesystem::path& png);
+
+}  // namespace ptv::flow
