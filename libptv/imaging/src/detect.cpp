@@ -60,11 +60,14 @@ std::vector<Candidate> refine_all(const std::vector<Candidate>& seeds, const cv:
 }
 
 // Greedy non-maximum suppression: best quality first, drop any candidate
-// closer than min_dist to one already kept. Grid buckets keep it O(N).
-std::vector<Candidate> suppress(std::vector<Candidate> cands, double min_dist) {
+// closer than min_dist to one already kept, or overlapping it by more than
+// max_overlap_frac of the radii (disks are hard). Grid buckets keep it ~O(N).
+std::vector<Candidate> suppress(std::vector<Candidate> cands, double min_dist, double max_overlap_frac) {
   std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.quality > b.quality; });
   std::vector<Candidate> kept;
-  const double cell = std::max(min_dist, 1.0);
+  double r_max = 0;
+  for (const auto& c : cands) r_max = std::max(r_max, c.r);
+  const double cell = std::max({min_dist, 2 * (1 - max_overlap_frac) * r_max, 1.0});
   std::vector<std::vector<std::size_t>> grid;
   auto key = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
   std::vector<std::pair<long, long>> keys;
@@ -73,7 +76,8 @@ std::vector<Candidate> suppress(std::vector<Candidate> cands, double min_dist) {
     bool clash = false;
     for (std::size_t k = 0; k < kept.size() && !clash; ++k) {
       if (std::abs(keys[k].first - gx) > 1 || std::abs(keys[k].second - gy) > 1) continue;
-      clash = std::hypot(kept[k].x - c.x, kept[k].y - c.y) < min_dist;
+      const double d = std::hypot(kept[k].x - c.x, kept[k].y - c.y);
+      clash = d < min_dist || d < (1 - max_overlap_frac) * (kept[k].r + c.r);
     }
     if (!clash) {
       kept.push_back(c);
@@ -129,7 +133,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
   }
 
   const double min_dist = p.min_dist_frac * 2.0 * p.r_min_px;
-  std::vector<Candidate> found = suppress(refine_all(seeds, prep.edges, weights, edge_sign, p), min_dist);
+  std::vector<Candidate> found = suppress(refine_all(seeds, prep.edges, weights, edge_sign, p), min_dist, p.max_overlap_frac);
 
   if (p.second_pass && !found.empty()) {
     const cv::Mat painted = paint_out(prep.hough, found);
@@ -145,7 +149,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
       }
       std::vector<Candidate> refined = refine_all(extra, prep.edges, weights, edge_sign, p);
       found.insert(found.end(), refined.begin(), refined.end());
-      found = suppress(std::move(found), min_dist);
+      found = suppress(std::move(found), min_dist, p.max_overlap_frac);
     }
   }
 

@@ -48,6 +48,9 @@ void validate(const DetectParams& p) {
     throw ConfigError(describe(w, "radius range [" + std::to_string(p.r_min_px) + ", " + std::to_string(p.r_max_px) +
                                       "] px: minimum exceeds maximum"));
   require_positive(p.min_dist_frac, w + ".min_dist_frac");
+  require_positive(p.max_overlap_frac, w + ".max_overlap_frac");
+  if (p.max_overlap_frac > 1)
+    throw ConfigError(describe(w + ".max_overlap_frac", std::to_string(p.max_overlap_frac) + ": must be in (0, 1]"));
   require_positive(p.hough_param1, w + ".hough_param1");
   require_positive(p.hough_param2, w + ".hough_param2");
   require_non_negative(p.min_quality, w + ".min_quality");
@@ -86,6 +89,7 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
   if (auto s = config.get_string("detect.polarity")) p.polarity = parse_polarity(*s, config.where("detect.polarity"));
   p.min_quality = config.get_double("detect.min_quality", p.min_quality);
   p.min_dist_frac = config.get_positive("detect.min_dist_frac", p.min_dist_frac);
+  p.max_overlap_frac = config.get_positive("detect.max_overlap_frac", p.max_overlap_frac);
   p.hough_param1 = config.get_positive("detect.hough_param1", p.hough_param1);
   p.hough_param2 = config.get_positive("detect.hough_param2", p.hough_param2);
   p.hough_smooth_sigma_px = config.get_double("detect.hough_smooth_sigma_px", p.hough_smooth_sigma_px);

@@ -44,6 +44,10 @@ struct DetectParams {
   /// (< 1 so that touching disks, 2 r apart, are both kept). Also the
   /// non-maximum-suppression distance after refinement.
   double min_dist_frac = 0.7;
+  /// Disks are hard: of two detections whose circles overlap, i.e. whose
+  /// centre distance is below (1 - max_overlap_frac) * (r1 + r2), only the
+  /// better-quality one is kept. 1 disables the check.
+  double max_overlap_frac = 0.2;
   /// HoughCircles (HOUGH_GRADIENT) upper Canny threshold, on the image
   /// stretched to 0..255 (1st-99th percentile).
   double hough_param1 = 100;
@@ -87,7 +91,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
 
 /// Keys under [detect] (all optional):
 ///   method = "outline"|"centroid"|"none"|"model", polarity = "auto"|"dark-on-bright"|"bright-on-dark",
-///   min_quality, min_dist_frac, hough_param1, hough_param2, hough_smooth_sigma_px,
+///   min_quality, min_dist_frac, max_overlap_frac, hough_param1, hough_param2, hough_smooth_sigma_px,
 ///   edge_smooth_sigma_px, normalise_background, second_pass, n_rays, edge_search_frac,
 ///   edge_outlier_px, edge_min_strength_frac,
 ///   radius_tolerance (fraction, default 0.15), radius_px = [min, max] (overrides the calibration).
