@@ -4,3 +4,5 @@ ptv_add_test(test_imaging_unit SOURCES test_detect_unit.cpp test_params.cpp
              LIBS ptv::imaging ptv::synth LABELS unit)
 ptv_add_test(test_imaging_accuracy SOURCES test_detect_accuracy.cpp
              LIBS ptv::imaging ptv::synth LABELS accuracy)
+ptv_add_test(test_imaging_regression SOURCES test_detect_regression.cpp
+             LIBS ptv::imaging opencv_imgcodecs LABELS regression)
