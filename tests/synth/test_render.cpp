@@ -97,6 +97,24 @@ TEST(Render, SupersampledCoverageAlsoCentresWell) {
   EXPECT_LT(worst_area, 5e-3);
 }
 
+TEST(Render, TouchingDisksAddExactly) {
+  // Two disks touching at (24.3, 20.1): the darkness of the pair is the sum of
+  // each alone in every pixel, including those both partly cover.
+  auto o = clean16(48, 40);
+  const Disk a{16.3, 20.1, 8.0}, b{32.3, 20.1, 8.0};
+  const auto pair = render_frame({a, b}, o, 0), one = render_frame({a}, o, 0), two = render_frame({b}, o, 0);
+  double worst = 0;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 48; ++j) {
+      const double sum = value(one, i, j) + value(two, i, j) - 0.85;
+      worst = std::max(worst, std::abs(value(pair, i, j) - sum));
+    }
+  EXPECT_LT(worst, 2.0 / 65535);  // two roundings
+  // The same disk twice (overlap, never made by the scenes): its inside stays at
+  // the disk intensity instead of going darker than any real disk.
+  EXPECT_NEAR(value(render_frame({a, a}, o, 0), 20, 16), 0.15, 1e-5);
+}
+
 TEST(Render, EightBitOutputAndRange) {
   RenderOptions o;
   o.width = 10, o.height = 8;

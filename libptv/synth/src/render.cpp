@@ -71,7 +71,23 @@ void paint(cv::Mat& canvas, const std::vector<double>& cov, const std::vector<do
   }
 }
 
-void draw_disk(cv::Mat& canvas, const Disk& d, const RenderOptions& o) {
+/// Adds a block's coverage and premultiplied intensity into the frame-sized sums.
+void accumulate(cv::Mat& coverage, cv::Mat& premult_sum, const std::vector<double>& cov,
+                const std::vector<double>& premult, int col0, int row0, int cols, int rows) {
+  for (int i = 0; i < rows; ++i) {
+    auto* c = coverage.ptr<double>(row0 + i) + col0;
+    auto* p = premult_sum.ptr<double>(row0 + i) + col0;
+    for (int j = 0; j < cols; ++j) {
+      const std::size_t k = static_cast<std::size_t>(i) * cols + j;
+      c[j] += cov[k], p[j] += premult[k];
+    }
+  }
+}
+
+/// Adds one disk's coverage (of its outline) and premultiplied intensity
+/// into the frame-sized sums; the block is clipped to the frame.
+void draw_disk(cv::Mat& coverage, cv::Mat& premult_sum, const Disk& d, const RenderOptions& o) {
+  const cv::Mat& canvas = coverage;
   const Appearance& a = o.appearance;
   const auto layers = appearance_layers(d.r, a);
   // Motion blur: average the coverage over sub-positions spread symmetrically
@@ -103,7 +119,7 @@ void draw_disk(cv::Mat& canvas, const Disk& d, const RenderOptions& o) {
       below = L.value;
     }
   }
-  paint(canvas, cov, premult, c0, r0, cols, rows);
+  accumulate(coverage, premult_sum, cov, premult, c0, r0, cols, rows);
 }
 
 bool inside_polygon(const std::vector<double>& p, double x, double y) {
@@ -223,13 +239,26 @@ cv::Mat render_frame(const std::vector<Disk>& disks, const RenderOptions& o, std
   const Appearance& a = o.appearance;
   cv::Mat canvas(o.height, o.width, CV_64F, cv::Scalar(a.background));
   for (const auto& ob : o.obstacles) draw_obstacle(canvas, ob, o);
+  // Disks do not overlap, so their coverages add exactly, also in the pixels
+  // two touching disks share: I = under (1 - sum c) + sum(premultiplied).
+  cv::Mat coverage(o.height, o.width, CV_64F, cv::Scalar(0.0)), premult(o.height, o.width, CV_64F, cv::Scalar(0.0));
   for (std::size_t i = 0; i < disks.size(); ++i) {
     const Disk& d = disks[i];
     if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.vx) || !std::isfinite(d.vy) ||
         !(d.r > 0) || !std::isfinite(d.r))
       throw InputError(describe("render_frame: disk " + std::to_string(i) + " of frame " + std::to_string(frame_index),
                                 "needs finite x, y, vx, vy and r > 0 (r = " + std::to_string(d.r) + ")"));
-    draw_disk(canvas, d, o);
+    draw_disk(coverage, premult, d, o);
+  }
+  for (int i = 0; i < canvas.rows; ++i) {
+    auto* under = canvas.ptr<double>(i);
+    const auto* c = coverage.ptr<double>(i);
+    const auto* p = premult.ptr<double>(i);
+    for (int j = 0; j < canvas.cols; ++j) {
+      // Overlapping disks (never made by scenes.hpp) would cover > 1: normalise.
+      if (c[j] > 1.0) under[j] = p[j] / c[j];
+      else under[j] = under[j] * (1.0 - c[j]) + p[j];
+    }
   }
   apply_gradient(canvas, a);
   if (a.blur_sigma_px > 0) cv::GaussianBlur(canvas, canvas, cv::Size(0, 0), a.blur_sigma_px, a.blur_sigma_px, cv::BORDER_REPLICATE);
