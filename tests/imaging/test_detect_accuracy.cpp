@@ -129,6 +129,19 @@ TEST(DetectAccuracy, FrontLitSpecularOffCentreHighlight) {
   EXPECT_LE(s.rmse_px, 0.15);
 }
 
+// Blur + noise on front-lit frames: the holes of the packing, ringed by their
+// neighbours' dark rims, must not be taken for disks.
+TEST(DetectAccuracy, FrontLitBlurredNoisy) {
+  Case c;
+  c.look = front_lit();
+  c.look.blur_sigma_px = 1.0;
+  c.look.noise_sigma = 0.03;
+  const auto s = run(c, "front-lit blurred noisy");
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.15);
+}
+
 TEST(DetectAccuracy, FrontLitOnDarkBackground) {
   Case c;
   c.look = front_lit();

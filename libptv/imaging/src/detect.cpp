@@ -163,6 +163,12 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
   }
   for (const auto& c : found) {
     if (!(c.quality >= p.min_quality) || c.contrast < 0.25 * median_contrast) continue;
+    // A hole in the packing is ringed by its neighbours' outlines and can pass
+    // for a disk; its inside is background, so its polarity is the wrong way round.
+    if (p.refinement != Refinement::None) {
+      const double s = detail::surround_minus_inside(prep.edges, c);
+      if (polarity == Polarity::DarkOnBright ? s <= 0 : s >= 0) continue;
+    }
     if (masks && !masks->allows(c.x, c.y)) continue;
     result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});
   }

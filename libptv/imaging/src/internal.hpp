@@ -32,6 +32,10 @@ bool sample(const cv::Mat& f32, double x, double y, float& value);
 /// accumulator threshold hough_param2 * param2_scale.
 std::vector<Candidate> hough_seeds(const cv::Mat& unit, const DetectParams& p, double param2_scale = 1.0);
 
+/// Mean grey level in a ring just outside the circle (1.1 r .. 1.4 r) minus
+/// the mean inside it (rho < 0.6 r): > 0 for a dark disk on a brighter surround.
+double surround_minus_inside(const cv::Mat& unit, const Candidate& c);
+
 /// Disk polarity from the seeds: mean inside (rho < 0.6 r) vs a ring outside
 /// (1.1 r .. 1.4 r), majority over seeds.
 Polarity polarity_from_seeds(const cv::Mat& unit, const std::vector<Candidate>& seeds);

@@ -114,13 +114,15 @@ double ring_mean(const cv::Mat& f, const Candidate& s, double rho0, double rho1)
 }
 }  // namespace
 
+double surround_minus_inside(const cv::Mat& unit, const Candidate& c) {
+  return ring_mean(unit, c, 1.1 * c.r, 1.4 * c.r) - ring_mean(unit, c, 0.0, 0.6 * c.r);
+}
+
 Polarity polarity_from_seeds(const cv::Mat& unit, const std::vector<Candidate>& seeds) {
   int dark = 0, bright = 0;
   const std::size_t stride = std::max<std::size_t>(1, seeds.size() / 200);
   for (std::size_t k = 0; k < seeds.size(); k += stride) {
-    const auto& s = seeds[k];
-    const double inside = ring_mean(unit, s, 0.0, 0.6 * s.r), outside = ring_mean(unit, s, 1.1 * s.r, 1.4 * s.r);
-    (outside > inside ? dark : bright)++;
+    (surround_minus_inside(unit, seeds[k]) > 0 ? dark : bright)++;
   }
   return dark >= bright ? Polarity::DarkOnBright : Polarity::BrightOnDark;
 }
