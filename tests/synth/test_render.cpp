@@ -243,6 +243,11 @@ TEST(Render, InvalidOptionsAndDisksThrow) {
   o = RenderOptions{};
   EXPECT_THROW(render_frame({{1, 1, 0}}, o, 0), ptv::InputError);
   EXPECT_THROW(render_frame({{NAN, 1, 2}}, o, 0), ptv::InputError);
+  o.appearance.exposure_frames = 0.5;
+  EXPECT_THROW(render_frame({{10, 10, 5, 1e7, 0}}, o, 0), ptv::InputError);
+  // Disks far outside the frame are skipped, not an overflow.
+  auto far = render_frame({{-1e12, 1e12, 5.0}}, clean16(8, 8), 0);
+  EXPECT_EQ(far.at<std::uint16_t>(4, 4), std::lround(0.85 * 65535));
 }
 
 TEST(Render, SequenceWritesFramesAndTruth) {

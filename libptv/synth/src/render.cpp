@@ -87,7 +87,6 @@ void accumulate(cv::Mat& coverage, cv::Mat& premult_sum, const std::vector<doubl
 /// Adds one disk's coverage (of its outline) and premultiplied intensity
 /// into the frame-sized sums; the block is clipped to the frame.
 void draw_disk(cv::Mat& coverage, cv::Mat& premult_sum, const Disk& d, const RenderOptions& o) {
-  const cv::Mat& canvas = coverage;
   const Appearance& a = o.appearance;
   const auto layers = appearance_layers(d.r, a);
   // Motion blur: average the coverage over sub-positions spread symmetrically
@@ -96,11 +95,12 @@ void draw_disk(cv::Mat& coverage, cv::Mat& premult_sum, const Disk& d, const Ren
   const double smear = std::hypot(sx, sy);
   const int n_pos = smear > 0 ? static_cast<int>(std::ceil(smear / 0.25)) + 1 : 1;
   const double reach = d.r + 0.5 * smear + 2.0;
+  if (d.x + reach < 0 || d.y + reach < 0 || d.x - reach > coverage.cols || d.y - reach > coverage.rows) return;
   const int col0 = static_cast<int>(std::floor(d.x - reach)), row0 = static_cast<int>(std::floor(d.y - reach));
   const int col1 = static_cast<int>(std::ceil(d.x + reach)), row1 = static_cast<int>(std::ceil(d.y + reach));
   // Clip the block to the canvas.
   const int c0 = std::max(col0, 0), r0 = std::max(row0, 0);
-  const int cols = std::min(col1, canvas.cols - 1) - c0 + 1, rows = std::min(row1, canvas.rows - 1) - r0 + 1;
+  const int cols = std::min(col1, coverage.cols - 1) - c0 + 1, rows = std::min(row1, coverage.rows - 1) - r0 + 1;
   if (cols <= 0 || rows <= 0) return;
   const std::size_t n = static_cast<std::size_t>(cols) * rows;
   std::vector<double> cov(n, 0.0), premult(n, 0.0);
@@ -248,6 +248,10 @@ cv::Mat render_frame(const std::vector<Disk>& disks, const RenderOptions& o, std
         !(d.r > 0) || !std::isfinite(d.r))
       throw InputError(describe("render_frame: disk " + std::to_string(i) + " of frame " + std::to_string(frame_index),
                                 "needs finite x, y, vx, vy and r > 0 (r = " + std::to_string(d.r) + ")"));
+    if (std::hypot(d.vx, d.vy) * a.exposure_frames > std::hypot(o.width, o.height))
+      throw InputError(describe("render_frame: disk " + std::to_string(i) + " of frame " + std::to_string(frame_index),
+                                "motion smear longer than the frame diagonal (v = " + std::to_string(std::hypot(d.vx, d.vy)) +
+                                    " px/frame)"));
     draw_disk(coverage, premult, d, o);
   }
   for (int i = 0; i < canvas.rows; ++i) {
