@@ -10,6 +10,7 @@ add_library(ptv_io
   src/h5md_writer.cpp
   src/h5md_reader.cpp
   src/h5_util.cpp
+  src/h5_outline.cpp
 )
 add_library(ptv::io ALIAS ptv_io)
 target_include_directories(ptv_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -128,10 +128,11 @@ TEST(ImageFolder, Selection) {
   for (int n = 0; n < 10; ++n) ASSERT_TRUE(cv::imwrite((dir / ("s" + std::to_string(n) + ".png")).string(), pattern(n, 4, 4, CV_8U)));
   FrameSourceOptions o;
   o.selection.first = 2;
-  o.selection.last = 8;
+  o.selection.last = 9;  // 2, 5, 8: the last selected frame is 8, not 9
   o.selection.step = 3;
   auto s = open_frames(dir, o);
   EXPECT_EQ(s->info().frame_count, 3);
+  EXPECT_EQ(s->info().last_origin, "s8.png");
   const auto frames = read_all(*s);
   ASSERT_EQ(frames.size(), 3u);
   EXPECT_EQ(frames[0].index, 2);

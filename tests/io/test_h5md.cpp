@@ -80,11 +80,22 @@ std::vector<hsize_t> dims_of(hid_t file, const char* path) {
   return dims;
 }
 
+/// A variable-length string memory type with the stored character set
+/// (HDF5 does not convert between ASCII and UTF-8); closes `stored`.
+hid_t string_memory_type(hid_t stored) {
+  EXPECT_EQ(H5Tget_class(stored), H5T_STRING);
+  EXPECT_GT(H5Tis_variable_str(stored), 0);
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5Tget_cset(stored));
+  H5Tclose(stored);
+  return t;
+}
+
 std::string string_attribute(hid_t file, const char* object, const char* name) {
   hid_t a = H5Aopen_by_name(file, object, name, H5P_DEFAULT, H5P_DEFAULT);
   if (a < 0) return "<missing>";
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
+  hid_t t = string_memory_type(H5Aget_type(a));
   char* p = nullptr;
   H5Aread(a, t, &p);
   std::string s = p ? p : "";
@@ -111,8 +122,7 @@ std::vector<T> read_all(hid_t file, const char* path, hid_t type) {
 std::string string_dataset(hid_t file, const char* path) {
   hid_t d = H5Dopen2(file, path, H5P_DEFAULT);
   if (d < 0) return "<missing>";
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, H5T_VARIABLE);
+  hid_t t = string_memory_type(H5Dget_type(d));
   char* p = nullptr;
   H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &p);
   std::string s = p ? p : "";

@@ -218,6 +218,7 @@ TEST(Photron, SelectionSeeksFrames) {
   o.selection.step = 2;
   auto s = open_frames(dir / "s.cih", o);
   EXPECT_EQ(s->info().frame_count, 3);  // 1, 3, 5
+  EXPECT_EQ(s->info().last_origin, "s.mraw#5");
   Frame f;
   for (int k : {1, 3, 5}) {
     ASSERT_TRUE(s->next(f));

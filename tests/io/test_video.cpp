@@ -43,6 +43,7 @@ TEST(Video, SelectionStepsThroughFrames) {
   o.selection.step = 4;
   auto s = open_frames(kClip, o);
   EXPECT_EQ(s->info().frame_count, 3);
+  EXPECT_EQ(s->info().last_origin, "discs.mp4#11");
   for (int k : {3, 7, 11}) {
     ASSERT_TRUE(s->next(f));
     EXPECT_EQ(f.index, k);

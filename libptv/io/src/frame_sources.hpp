@@ -27,6 +27,9 @@ std::string check_channel(const std::string& channel);
 /// Reduces a 1, 3 or 4 channel image (BGR order) to one channel.
 cv::Mat to_single_channel(const cv::Mat& image, const std::string& channel);
 
+/// A frame rate as short text ("500", "29.97").
+std::string format_fps(double fps);
+
 std::unique_ptr<FrameSource> open_image_folder(const std::filesystem::path& folder, const FrameSourceOptions& o);
 std::unique_ptr<FrameSource> open_video(const std::filesystem::path& file, const FrameSourceOptions& o);
 std::unique_ptr<FrameSource> open_photron(const std::filesystem::path& header, const FrameSourceOptions& o);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
@@ -31,6 +32,12 @@ SelectionPlan plan_selection(const FrameSelection& s, std::int64_t total, const 
     p.count = (end - s.first) / s.step + 1;
   }
   return p;
+}
+
+std::string format_fps(double fps) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", fps);
+  return buffer;
 }
 
 std::string check_channel(const std::string& channel) {

@@ -50,6 +50,7 @@ class ImageFolder final : public FrameSource {
     info_.height = first_.rows;
     info_.bit_depth = bits_of(first_.depth());
     info_.frame_count = plan_.count;
+    info_.last_origin = files_[static_cast<std::size_t>(plan_.first + (plan_.count - 1) * plan_.step)].filename().string();
     info_.description = folder.string() + ": " + std::to_string(files_.size()) + " images, " +
                         size_text(first_.cols, first_.rows) + ", " + std::to_string(info_.bit_depth) + "-bit, first " +
                         files_.front().filename().string() + ", last " + files_.back().filename().string();

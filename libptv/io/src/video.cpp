@@ -53,11 +53,12 @@ class Video final : public FrameSource {
       std::int64_t end = static_cast<std::int64_t>(std::llround(reported)) - 1;
       if (plan_.last && *plan_.last < end) end = *plan_.last;
       info_.frame_count = end >= plan_.first ? (end - plan_.first) / plan_.step + 1 : 0;
+      if (info_.frame_count > 0) info_.last_origin = name_ + "#" + std::to_string(plan_.first + (info_.frame_count - 1) * plan_.step);
     }
     info_.description = file.string() + ": video (" + cap_.getBackendName() + "), " + std::to_string(info_.width) + "x" +
                         std::to_string(info_.height) + ", " +
                         (std::isfinite(reported) && reported > 0 ? std::to_string(std::llround(reported)) : std::string("unknown")) +
-                        " frames reported" + (info_.fps ? ", " + std::to_string(*info_.fps) + " fps" : std::string());
+                        " frames reported" + (info_.fps ? ", " + format_fps(*info_.fps) + " fps" : std::string());
   }
 
   const FrameSourceInfo& info() const override { return info_; }

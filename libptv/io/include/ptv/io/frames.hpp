@@ -30,6 +30,7 @@ struct FrameSourceInfo {
   std::int64_t frame_count = -1;  ///< frames after selection; -1 unknown
   std::string kind;             ///< "image-folder", "video", "photron"
   std::string description;      ///< one human-readable line (path, counts, header facts)
+  std::string last_origin;      ///< origin of the last selected frame ("" if unknown); for video from the container's count
 };
 
 /// Which frames to read: first, first+step, ... up to last (inclusive).

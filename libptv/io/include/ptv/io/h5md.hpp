@@ -99,4 +99,8 @@ void write_results_h5(const std::filesystem::path& path, const nlohmann::json& p
 /// /parameters), for tests and the compare step. Errors name file and dataset.
 std::vector<H5Dataset> read_results_h5(const std::filesystem::path& path, nlohmann::json* parameters = nullptr);
 
+/// An h5dump -H style outline of any HDF5 file: groups, datasets with type and
+/// shape, attributes with their values (short ones). For `ptv probe` and docs.
+std::string h5_outline(const std::filesystem::path& path);
+
 }  // namespace ptv::io
