@@ -3,3 +3,10 @@ ptv_add_test(test_flow
   LIBS ptv::flow
   LABELS unit
   TIMEOUT 120)
+
+# Coverage of the flow-rate uncertainty over 4 x 1000 seeds (~1 min): opt-in.
+ptv_add_test(test_flow_validation
+  SOURCES test_flow_validation.cpp
+  LIBS ptv::flow
+  LABELS validation
+  TIMEOUT 900)

@@ -40,7 +40,20 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
     clogs << num(c.time_s) << ' ' << num(c.mass_g) << '\n';
     if (c.restart_s) restarts << num(*c.restart_s) << ' ' << num(c.mass_g) << '\n';
   }
-  fig.data = {{stem + "_series.dat", series.str()},
+  // Residuals about each episode's fit (noise, ringing, spikes made visible).
+  std::ostringstream resid;
+  resid << "# time_s residual_g (mass minus its episode's robust fit, inside episodes)\n";
+  for (const auto& e : r.episodes) {
+    if (!e.fit) continue;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.time_s[i] >= e.start_s && s.time_s[i] <= e.end_s && !s.saturated[i])
+        resid << num(s.time_s[i]) << ' ' << num(s.mass_g[i] - e.fit->at(s.time_s[i])) << '\n';
+    resid << '\n';
+  }
+  const double scale = r.fit ? std::max(r.fit->residual_scale_g, 1e-6) : 1.0;
+  fig.height_px = 800;
+  fig.data = {{stem + "_residuals.dat", resid.str()},
+              {stem + "_series.dat", series.str()},
               {stem + "_fit.dat", fit.str()},
               {stem + "_clogs.dat", clogs.str()},
               {stem + "_restarts.dat", restarts.str()}};
@@ -51,8 +64,11 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
              fmt(*r.q_grains_s, "%.1f") + " grains/s)";
   else
     title += " (" + r.status + ")";
-  b << "set title " << plot::quote(title) << "\n"
-    << "set xlabel 'time (s)'\nset ylabel 'discharged mass (g)'\nset key top left\nset grid\n";
+  double t0 = s.time_s.front(), t1 = s.time_s.back();
+  b << "set multiplot\nset lmargin 12\nset rmargin 4\nset xrange [" << num(t0) << ":" << num(t1) << "]\n"
+    << "set size 1,0.68\nset origin 0,0.32\n"
+    << "set title " << plot::quote(title) << "\n"
+    << "set xlabel ''\nset ylabel 'discharged mass (g)'\nset key top left\nset grid\n";
   if (r.window_start_s && r.window_end_s)
     b << "set object 1 rect from " << num(*r.window_start_s) << ", graph 0 to " << num(*r.window_end_s)
       << ", graph 1 fc rgb '#dde8ff' fs solid 1.0 noborder behind\n";
@@ -65,6 +81,10 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
     << "  " << plot::quote(stem + "_clogs.dat") << " using 1:2 with points pt 9 ps 2 lc rgb '#cc0000' title 'clog', \\\n"
     << "  " << plot::quote(stem + "_restarts.dat") << " using 1:2 with points pt 6 ps 2 lc rgb '#008800' title 'restart', \\\n"
     << "  NaN with boxes fs solid 1.0 fc rgb '#dde8ff' title 'steady window (Q)'\n";
+  b << "set size 1,0.32\nset origin 0,0\nunset title\nset xlabel 'time (s)'\nset ylabel 'residual (g)'\n"
+    << "set yrange [" << num(-8 * scale) << ":" << num(8 * scale) << "]\nunset key\n"
+    << "plot " << plot::quote(stem + "_residuals.dat") << " using 1:2 with lines lc rgb '#444444'\n"
+    << "unset multiplot\n";
   fig.body = b.str();
   return plot::render(fig);
 }
@@ -90,7 +110,7 @@ bool plot_beverloo(const std::vector<BeverlooPoint>& pts, const BeverlooFit& f, 
   fig.data = {{stem + "_points.dat", data.str()}, {stem + "_curve.dat", curve.str()}};
   std::ostringstream b;
   b << "set title " << plot::quote(title) << "\n"
-    << "set xlabel 'exit width W (mm)'\nset ylabel 'flow rate Q (grains/s)'\nset key top left\nset grid\n"
+    << "set xlabel 'exit width W (mm)'\nset ylabel 'flow rate Q (grains/s)'\nset key top left Left reverse\nset grid\n"
     << "set xrange [0:" << num(w1) << "]\nset yrange [0:*]\n"
     << "plot " << plot::quote(stem + "_points.dat") << " using 1:2 with points pt 7 lc rgb '#333333' title 'runs', \\\n"
     << "  " << plot::quote(stem + "_curve.dat") << " using 1:2 with lines lw 2 lc rgb '#0055cc' title "
