@@ -182,6 +182,9 @@ H5Trajectories read_trajectories_h5(const std::filesystem::path& path) {
       }
     }
   }
+  // Same checks as any Trajectories (sorted, unique (frame, id), one time per
+  // frame); the interval is checked only when the file could give one.
+  if (!t.points.empty() && t.frame_interval_s > 0) validate(t, file);
   return out;
 }
 

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
+#include <optional>
+#include <string_view>
 
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
@@ -12,49 +13,127 @@
 namespace ptv::io {
 namespace {
 
-std::string trim(const std::string& s) {
+std::string_view trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
+  if (b == std::string_view::npos) return {};
   const auto e = s.find_last_not_of(" \t\r");
   return s.substr(b, e - b + 1);
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  for (;;) {
-    const auto comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
-/// %.17g: enough digits that reading the text back gives the same double.
+/// %.17g (general format, 17 significant digits): enough that reading the
+/// text back gives the same double. to_chars gives printf's text, faster.
 void append_number(std::string& out, double v) {
   char buffer[40];
-  const int n = std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  out.append(buffer, static_cast<std::size_t>(n));
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 17);
+  out.append(buffer, r.ptr);
 }
 
-void append_integer(std::string& out, std::int64_t v) { out += std::to_string(v); }
-
-std::string cell_where(const CsvTable& t, std::size_t row, std::size_t col) {
-  return t.where + ":" + std::to_string(t.line_of(row)) + ": column '" + t.columns[col] + "'";
+void append_integer(std::string& out, std::int64_t v) {
+  char buffer[24];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out.append(buffer, r.ptr);
 }
 
-std::int64_t integer_cell(const CsvTable& t, std::size_t row, std::size_t col) {
-  const std::string& s = t.rows[row][col];
+/// "file:line: column 'name'"
+std::string cell_where(const std::string& file, std::size_t line, const std::string& column) {
+  return file + ":" + std::to_string(line) + ": column '" + column + "'";
+}
+
+/// A finite double from the whole cell, or InputError naming the cell.
+double parse_number(std::string_view s, const std::string& file, std::size_t line, const std::string& column) {
+  if (s.empty()) throw InputError(cell_where(file, line, column) + ": empty cell (a number is required)");
+  double v = 0;
+  const char* first = s.data();
+  if (*first == '+') ++first;  // from_chars does not take a leading '+'
+  const auto [end, ec] = std::from_chars(first, s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size())
+    throw InputError(cell_where(file, line, column) + ": not a number: '" + std::string(s) + "'");
+  if (!std::isfinite(v)) throw InputError(cell_where(file, line, column) + ": not a finite number: '" + std::string(s) + "'");
+  return v;
+}
+
+std::int64_t parse_integer(std::string_view s, const std::string& file, std::size_t line, const std::string& column) {
   std::int64_t v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec == std::errc() && end == s.data() + s.size() && !s.empty()) return v;
   // pandas writes integer columns holding NaN as floats ("3.0"): accept integral values.
-  const double d = t.number(row, col);
+  const double d = parse_number(s, file, line, column);
   if (d != std::floor(d) || std::fabs(d) > 9.0e15)
-    throw InputError(cell_where(t, row, col) + ": expected an integer, got '" + s + "'");
+    throw InputError(cell_where(file, line, column) + ": expected an integer, got '" + std::string(s) + "'");
   return static_cast<std::int64_t>(d);
 }
+
+/// Streams the data rows of a CSV file: header first; blank lines and lines
+/// starting with '#' skipped; cells trimmed; quotes refused.
+class CsvLines {
+ public:
+  explicit CsvLines(const std::filesystem::path& path) : in_(path, std::ios::binary), where_(path.string()) {
+    if (!in_) throw InputError(describe(where_, "cannot open file"));
+    if (!read_line()) throw InputError(describe(where_, "empty file (no header row)"));
+    for (std::size_t i = 0; i < cells_.size(); ++i) {
+      if (cells_[i].empty())
+        throw InputError(where_ + ":" + std::to_string(line_) + ": header column " + std::to_string(i + 1) + " is empty");
+      for (std::size_t j = 0; j < i; ++j)
+        if (cells_[j] == cells_[i])
+          throw InputError(where_ + ":" + std::to_string(line_) + ": duplicate column '" + std::string(cells_[i]) + "'");
+      columns_.emplace_back(cells_[i]);
+    }
+  }
+  const std::vector<std::string>& columns() const { return columns_; }
+  const std::string& where() const { return where_; }
+  std::size_t line() const { return line_; }
+  const std::vector<std::string_view>& cells() const { return cells_; }
+  std::optional<std::size_t> find(const std::string& name) const {
+    for (std::size_t i = 0; i < columns_.size(); ++i)
+      if (columns_[i] == name) return i;
+    return std::nullopt;
+  }
+  std::size_t require(const std::string& name) const {
+    if (auto i = find(name)) return *i;
+    std::string have;
+    for (const auto& c : columns_) have += (have.empty() ? "" : ",") + c;
+    throw InputError(describe(where_, "missing column '" + name + "' (columns: " + have + ")"));
+  }
+  /// Next data row into cells(); false at the end of the file.
+  bool next() {
+    if (!read_line()) return false;
+    if (cells_.size() != columns_.size())
+      throw InputError(where_ + ":" + std::to_string(line_) + ": " + std::to_string(cells_.size()) +
+                       " cells but the header has " + std::to_string(columns_.size()) + " columns");
+    return true;
+  }
+  double number(std::size_t col) const { return parse_number(cells_[col], where_, line_, columns_[col]); }
+  std::int64_t integer(std::size_t col) const { return parse_integer(cells_[col], where_, line_, columns_[col]); }
+
+ private:
+  bool read_line() {
+    while (std::getline(in_, text_)) {
+      ++line_;
+      std::string_view content(text_);
+      if (line_ == 1 && content.substr(0, 3) == "\xEF\xBB\xBF") content.remove_prefix(3);  // UTF-8 BOM (spreadsheets)
+      content = trim(content);
+      if (content.empty() || content[0] == '#') continue;
+      if (content.find('"') != std::string_view::npos)
+        throw InputError(where_ + ":" + std::to_string(line_) + ": quoted cells are not supported");
+      cells_.clear();
+      for (;;) {
+        const auto comma = content.find(',');
+        cells_.push_back(trim(content.substr(0, comma)));
+        if (comma == std::string_view::npos) break;
+        content.remove_prefix(comma + 1);
+      }
+      return true;
+    }
+    if (in_.bad()) throw InputError(describe(where_, "read error"));
+    return false;
+  }
+
+  std::ifstream in_;
+  std::string where_, text_;
+  std::size_t line_ = 0;
+  std::vector<std::string> columns_;
+  std::vector<std::string_view> cells_;
+};
 
 }  // namespace
 
@@ -71,54 +150,18 @@ std::size_t CsvTable::column(const std::string& name) const {
 double CsvTable::number(std::size_t row, std::size_t col) const {
   if (row >= rows.size() || col >= columns.size())
     throw InputError(describe(where, "cell (" + std::to_string(row) + ", " + std::to_string(col) + ") out of range"));
-  const std::string& s = rows[row][col];
-  if (s.empty()) throw InputError(cell_where(*this, row, col) + ": empty cell (a number is required)");
-  double v = 0;
-  const char* first = s.data();
-  if (*first == '+') ++first;  // from_chars does not take a leading '+'
-  const auto [end, ec] = std::from_chars(first, s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size())
-    throw InputError(cell_where(*this, row, col) + ": not a number: '" + s + "'");
-  if (!std::isfinite(v)) throw InputError(cell_where(*this, row, col) + ": not a finite number: '" + s + "'");
-  return v;
+  return parse_number(rows[row][col], where, line_of(row), columns[col]);
 }
 
 CsvTable read_csv(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(describe(path.string(), "cannot open file"));
+  CsvLines lines(path);
   CsvTable t;
-  t.where = path.string();
-  std::string line;
-  std::size_t line_number = 0;
-  bool have_header = false;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 BOM (spreadsheets)
-    const std::string content = trim(line);
-    if (content.empty() || content[0] == '#') continue;
-    if (content.find('"') != std::string::npos)
-      throw InputError(t.where + ":" + std::to_string(line_number) + ": quoted cells are not supported");
-    auto cells = split(content);
-    if (!have_header) {
-      for (std::size_t i = 0; i < cells.size(); ++i) {
-        if (cells[i].empty())
-          throw InputError(t.where + ":" + std::to_string(line_number) + ": header column " + std::to_string(i + 1) + " is empty");
-        for (std::size_t j = 0; j < i; ++j)
-          if (cells[j] == cells[i])
-            throw InputError(t.where + ":" + std::to_string(line_number) + ": duplicate column '" + cells[i] + "'");
-      }
-      t.columns = std::move(cells);
-      have_header = true;
-      continue;
-    }
-    if (cells.size() != t.columns.size())
-      throw InputError(t.where + ":" + std::to_string(line_number) + ": " + std::to_string(cells.size()) +
-                       " cells but the header has " + std::to_string(t.columns.size()) + " columns");
-    t.rows.push_back(std::move(cells));
-    t.lines.push_back(line_number);
+  t.where = lines.where();
+  t.columns = lines.columns();
+  while (lines.next()) {
+    t.rows.emplace_back(lines.cells().begin(), lines.cells().end());
+    t.lines.push_back(lines.line());
   }
-  if (in.bad()) throw InputError(describe(t.where, "read error"));
-  if (!have_header) throw InputError(describe(t.where, "empty file (no header row)"));
   return t;
 }
 
@@ -164,41 +207,37 @@ void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& trac
 }
 
 TracksCsv read_tracks_csv(const std::filesystem::path& path) {
-  const CsvTable t = read_csv(path);
-  const std::size_t c_frame = t.column("frame"), c_particle = t.column("particle"), c_x = t.column("x"),
-                    c_y = t.column("y"), c_r = t.column("r");
-  auto optional_column = [&](const char* name) -> std::optional<std::size_t> {
-    for (std::size_t i = 0; i < t.columns.size(); ++i)
-      if (t.columns[i] == name) return i;
-    return std::nullopt;
-  };
-  const auto c_quality = optional_column("quality");
-  const auto c_time = optional_column("time_s"), c_xmm = optional_column("x_mm"), c_ymm = optional_column("y_mm");
+  // Streamed row by row: a tracks file can hold millions of rows.
+  CsvLines in(path);
+  const std::size_t c_frame = in.require("frame"), c_particle = in.require("particle"), c_x = in.require("x"),
+                    c_y = in.require("y"), c_r = in.require("r");
+  const auto c_quality = in.find("quality");
+  const auto c_time = in.find("time_s"), c_xmm = in.find("x_mm"), c_ymm = in.find("y_mm");
   const bool physical = c_time || c_xmm || c_ymm;
   if (physical && !(c_time && c_xmm && c_ymm)) {
     // One physical column without the others is a broken file, not a pixel-only one.
-    t.column(c_time ? (c_xmm ? "y_mm" : "x_mm") : "time_s");
+    in.require(c_time ? (c_xmm ? "y_mm" : "x_mm") : "time_s");
   }
   TracksCsv result;
-  result.pixels.reserve(t.rows.size());
   if (physical) result.physical.emplace();
-  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+  while (in.next()) {
     PixelTrackPoint p;
-    p.frame = integer_cell(t, i, c_frame);
-    p.particle = integer_cell(t, i, c_particle);
-    if (p.particle < 0) throw InputError(cell_where(t, i, c_particle) + ": negative particle id " + std::to_string(p.particle));
-    p.x = t.number(i, c_x);
-    p.y = t.number(i, c_y);
-    p.r = t.number(i, c_r);
-    if (c_quality) p.quality = t.number(i, *c_quality);
+    p.frame = in.integer(c_frame);
+    p.particle = in.integer(c_particle);
+    if (p.particle < 0)
+      throw InputError(cell_where(in.where(), in.line(), "particle") + ": negative particle id " + std::to_string(p.particle));
+    p.x = in.number(c_x);
+    p.y = in.number(c_y);
+    p.r = in.number(c_r);
+    if (c_quality) p.quality = in.number(*c_quality);
     result.pixels.push_back(p);
     if (physical) {
       TrajectoryPoint q;
       q.frame = p.frame;
       q.id = p.particle;
-      q.time_s = t.number(i, *c_time);
-      q.x_mm = t.number(i, *c_xmm);
-      q.y_mm = t.number(i, *c_ymm);
+      q.time_s = in.number(*c_time);
+      q.x_mm = in.number(*c_xmm);
+      q.y_mm = in.number(*c_ymm);
       result.physical->points.push_back(q);
     }
   }
