@@ -316,7 +316,7 @@ class Engine final : public Integrator {
   }
 
   void check_overlap(double delta, std::size_t i) const {
-    if (delta > options_.max_overlap) fail("overlap above stability.max_overlap (d)", i, delta);
+    if (delta > options_.max_overlap) [[unlikely]] fail("overlap above stability.max_overlap (d)", i, delta);
   }
 
   void compute_forces(bool update_history) {
@@ -358,7 +358,7 @@ class Engine final : public Integrator {
           if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
         }
         const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
-        check_overlap(c.radsum - std::sqrt(c.rsq), i);
+        check_overlap(cf.delta, i);
         g.fx[i] += cf.fx; g.fy[i] += cf.fy;
         g.fx[j] -= cf.fx; g.fy[j] -= cf.fy;
         if constexpr (kFriction) {
@@ -391,7 +391,7 @@ class Engine final : public Integrator {
           if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
         }
         const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
-        check_overlap(c.radsum - std::sqrt(c.rsq), i);
+        check_overlap(cf.delta, i);
         g.fx[i] += cf.fx; g.fy[i] += cf.fy;
         if constexpr (kFriction) g.torque[i] -= ri * cf.tor;
       }
@@ -415,7 +415,7 @@ class Engine final : public Integrator {
             if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
           }
           const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
-          check_overlap(ri - std::fabs(dx), i);
+          check_overlap(cf.delta, i);
           g.fx[i] += cf.fx; g.fy[i] += cf.fy;
           if constexpr (kFriction) g.torque[i] -= ri * cf.tor;
         }

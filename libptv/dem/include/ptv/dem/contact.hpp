@@ -67,6 +67,7 @@ struct ContactForce {
   double tor = 0;
   double fn_mag = 0;  ///< |normal force|, m g (for tests and diagnostics)
   double ft_mag = 0;  ///< |tangential force|, m g
+  double delta = 0;   ///< overlap, d
 };
 
 /// No tangential force, no history, no rotation.
@@ -99,6 +100,7 @@ inline ContactForce contact_force(const ContactGeometry& c, const ContactParams&
   out.fx = c.dx * ccel;
   out.fy = c.dy * ccel;
   out.fn_mag = std::fabs(ccel * r);
+  out.delta = delta;
   if constexpr (Friction::enabled) {
     const double vtx = c.vrx - c.dx * vnnr * rsqinv;
     const double vty = c.vry - c.dy * vnnr * rsqinv;
