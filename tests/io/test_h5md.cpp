@@ -21,7 +21,7 @@ namespace {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // Who is in view in each frame: particles enter and leave, so slots free up
-// and get reused. At most 4 are in view at once; 7 ids are seen in total.
+// and get reused. At most 4 are in view at once; 8 ids (0..7) are seen in total.
 const std::vector<std::vector<std::int64_t>> kInView = {
     {0, 1, 2}, {0, 1, 2, 3}, {1, 3}, {1, 3, 4, 5}, {5, 6}, {6}, {2, 6, 7}};
 constexpr std::size_t kMaxInView = 4;
@@ -357,4 +357,60 @@ TEST(H5md, NonFiniteTrajectoriesAreRefused) {
   const auto dir = scratch("nan");
   EXPECT_THROW(write_trajectories_h5(dir / "t.h5", f.t, nullptr, {}, {}), InputError);
   EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+TEST(H5md, ReadsForeignFixedStepFileWithoutIds) {
+  // A file as another tool might write it: float32 positions, no id element
+  // (slot = id, NaN = empty), H5MD fixed-step step/time scalars with offsets.
+  const auto dir = scratch("foreign");
+  const auto path = dir / "foreign.h5";
+  {
+    hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+    H5Pset_create_intermediate_group(lcpl, 1);
+    hid_t g = H5Gcreate2(f, "particles/grains/position", lcpl, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[3] = {2, 3, 2};
+    hid_t space = H5Screate_simple(3, dims, nullptr);
+    hid_t d = H5Dcreate2(g, "value", H5T_IEEE_F32LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const float nan = std::nanf("");
+    const float v[12] = {1.5f, -2.5f, nan, nan, 3.25f, -4.0f,   // frame row 0: slots 0 and 2
+                         nan, nan, 5.0f, -6.0f, 7.0f, -8.0f};  // frame row 1: slots 1 and 2
+    H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
+    hid_t scalar = H5Screate(H5S_SCALAR);
+    const std::int32_t step = 5;
+    const double time = 0.01, step_offset = 100, time_offset = 0.2;
+    hid_t ds = H5Dcreate2(g, "step", H5T_STD_I32LE, scalar, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(ds, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, &step);
+    hid_t a = H5Acreate2(ds, "offset", H5T_IEEE_F64LE, scalar, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &step_offset);
+    H5Aclose(a);
+    hid_t dt = H5Dcreate2(g, "time", H5T_IEEE_F64LE, scalar, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dwrite(dt, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, &time);
+    a = H5Acreate2(dt, "offset", H5T_IEEE_F64LE, scalar, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &time_offset);
+    H5Aclose(a);
+    H5Dclose(dt);
+    H5Dclose(ds);
+    H5Sclose(scalar);
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Gclose(g);
+    H5Pclose(lcpl);
+    H5Fclose(f);
+  }
+  const auto back = read_trajectories_h5(path);
+  const auto& p = back.trajectories.points;
+  ASSERT_EQ(p.size(), 4u);
+  EXPECT_EQ(p[0].frame, 100);
+  EXPECT_EQ(p[0].id, 0);
+  EXPECT_EQ(p[0].x_mm, 1.5);
+  EXPECT_EQ(p[1].id, 2);
+  EXPECT_EQ(p[1].y_mm, -4.0);
+  EXPECT_EQ(p[2].frame, 105);
+  EXPECT_EQ(p[2].id, 1);
+  EXPECT_EQ(p[2].time_s, 0.2 + 0.01);
+  EXPECT_EQ(p[3].x_mm, 7.0);
+  EXPECT_DOUBLE_EQ(back.trajectories.frame_interval_s, 0.01 / 5);
+  EXPECT_TRUE(back.pixels.empty());
+  EXPECT_TRUE(back.parameters.is_object() && back.parameters.empty());
 }
