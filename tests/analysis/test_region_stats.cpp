@@ -228,6 +228,8 @@ TEST(StatsParams, FromConfigAndRun) {
   EXPECT_EQ(p.n_blocks, 8);
   EXPECT_EQ(*p.disk_diameter_mm, 6.0);
   EXPECT_THROW(stats_params(ptv::Config::parse("[stats]\nregion_hieght_mm = 3\n", "t.toml"), run), ptv::ConfigError);
+  // Other modules' sections of a shared config are not ours to judge.
+  EXPECT_EQ(stats_params(ptv::Config::parse("[render]\nblur = 1\n[stats]\nn_blocks = 4\n", "t.toml"), run).n_blocks, 4);
   EXPECT_THROW(stats_params(ptv::Config::parse("[stats]\nsmoothing = \"gauss\"\n", "t.toml"), run), ptv::ConfigError);
   EXPECT_THROW(stats_params(ptv::Config::parse("[stats]\nsg_window = 4\nsmoothing = \"savitzky_golay\"\n", "t.toml"), run),
                ptv::ConfigError);
