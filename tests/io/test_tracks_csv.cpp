@@ -104,6 +104,7 @@ TEST(TracksCsv, NonParallelPhysicalIsRefused) {
   const auto m = message_of<InputError>([&] { write_tracks_csv(dir / "n.csv", px, &phys); });
   EXPECT_NE(m.find("not parallel"), std::string::npos) << m;
   EXPECT_FALSE(std::filesystem::exists(dir / "n.csv"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "temporary left behind";
   px[0].x = std::nan("");
   phys.points.resize(1);
   px.resize(1);

@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
+#include <random>
 #include <string_view>
 
 #include "ptv/core/error.hpp"
-#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io {
 namespace {
@@ -135,6 +135,42 @@ class CsvLines {
   std::vector<std::string_view> cells_;
 };
 
+/// A text file written to PATH.tmp-* and renamed into place by commit();
+/// removed if destroyed before (an exception on the way).
+class AtomicTextFile {
+ public:
+  explicit AtomicTextFile(const std::filesystem::path& path)
+      : final_(path), temp_(path.string() + ".tmp-" + std::to_string(std::random_device{}() % 1000000000u)) {
+    out_.open(temp_, std::ios::binary | std::ios::trunc);
+    if (!out_) throw InputError(describe(final_.string(), "cannot create file (" + temp_.string() + ")"));
+  }
+  ~AtomicTextFile() {
+    if (committed_) return;
+    out_.close();
+    std::error_code ec;
+    std::filesystem::remove(temp_, ec);
+  }
+  AtomicTextFile(const AtomicTextFile&) = delete;
+  AtomicTextFile& operator=(const AtomicTextFile&) = delete;
+  void write(const std::string& text) {
+    out_.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out_) throw InputError(describe(final_.string(), "write failed (disk full?)"));
+  }
+  void commit() {
+    out_.close();
+    if (!out_) throw InputError(describe(final_.string(), "write failed on close"));
+    std::error_code ec;
+    std::filesystem::rename(temp_, final_, ec);
+    if (ec) throw InputError(describe(final_.string(), "cannot move the finished file into place: " + ec.message()));
+    committed_ = true;
+  }
+
+ private:
+  std::filesystem::path final_, temp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
 }  // namespace
 
 std::size_t CsvTable::line_of(std::size_t row) const { return row < lines.size() ? lines[row] : 0; }
@@ -170,8 +206,12 @@ void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& trac
   if (physical && physical->points.size() != tracks.size())
     throw InputError(describe(where, "physical table has " + std::to_string(physical->points.size()) +
                                          " rows but the pixel table has " + std::to_string(tracks.size())));
+  // Streamed through a 1 MB buffer into a temporary beside the target, renamed
+  // at the end: memory stays flat and readers never see half a file.
+  AtomicTextFile file(path);
   std::string out = physical ? "frame,particle,x,y,r,time_s,x_mm,y_mm\n" : "frame,particle,x,y,r\n";
-  out.reserve(out.size() + tracks.size() * (physical ? 120 : 70));
+  constexpr std::size_t kFlushBytes = 1 << 20;
+  out.reserve(kFlushBytes + 256);
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     const auto& p = tracks[i];
     auto bad = [&](const std::string& what) {
@@ -202,8 +242,13 @@ void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& trac
       append_number(out, q.y_mm);
     }
     out += '\n';
+    if (out.size() >= kFlushBytes) {
+      file.write(out);
+      out.clear();
+    }
   }
-  write_text_atomic(path, out);
+  file.write(out);
+  file.commit();
 }
 
 TracksCsv read_tracks_csv(const std::filesystem::path& path) {
