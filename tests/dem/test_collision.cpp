@@ -120,13 +120,13 @@ TEST(DemContact, TangentialForceCappedExactlyAtCoulomb) {
   for (auto cf : {contact_force<HertzNormal, CoulombHistory>(c, p, 2e-6, shear),
                   contact_force<HookeNormal, CoulombHistory>(c, p, 2e-6, shear)}) {
     EXPECT_GT(cf.fn_mag, 0);
-    EXPECT_NEAR(cf.ft_mag, 0.36 * cf.fn_mag, 1e-12 * cf.fn_mag);
+    EXPECT_NEAR(cf.ft_mag(), 0.36 * cf.fn_mag, 1e-12 * cf.fn_mag);
   }
   // Sticking (tiny spring, no slip velocity): below the cap.
   double small[2] = {1e-9, 0};
   c.vrx = 0;
   const auto st = contact_force<HertzNormal, CoulombHistory>(c, p, 2e-6, small);
-  EXPECT_LT(st.ft_mag, 0.36 * st.fn_mag);
+  EXPECT_LT(st.ft_mag(), 0.36 * st.fn_mag);
 }
 
 // A sphere (I = 2/5 m r^2) thrown sliding without spin on a flat support

@@ -54,6 +54,7 @@ class Engine final : public Integrator {
       g.omega.clear();
       g.torque.clear();
     }
+    update_inverse_masses();
   }
 
   const char* law_name() const override { return Normal::name; }
@@ -75,6 +76,7 @@ class Engine final : public Integrator {
       if (!forces_valid_) compute_forces(false);
     }
     auto& g = world_.grains;
+    if (inv_mass_.size() != g.size()) update_inverse_masses();
     const double dt = options_.dt;
     const std::size_t n = g.size();
     const double half_skin_sq = 0.25 * options_.skin * options_.skin;
@@ -82,7 +84,7 @@ class Engine final : public Integrator {
       // First half kick and drift.
       bool moved_far = false;
       for (std::size_t i = 0; i < n; ++i) {
-        const double h = 0.5 * dt / g.mass[i];
+        const double h = 0.5 * dt * inv_mass_[i];
         g.vx[i] += h * g.fx[i];
         g.vy[i] += h * g.fy[i];
         g.x[i] += dt * g.vx[i];
@@ -99,7 +101,7 @@ class Engine final : public Integrator {
       if (moved_far || need_rebuild_) rebuild();
       compute_forces(true);
       for (std::size_t i = 0; i < n; ++i) {
-        const double h = 0.5 * dt / g.mass[i];
+        const double h = 0.5 * dt * inv_mass_[i];
         g.vx[i] += h * g.fx[i];
         g.vy[i] += h * g.fy[i];
       }
@@ -129,6 +131,7 @@ class Engine final : public Integrator {
     compact(g.x, 1); compact(g.y, 1); compact(g.vx, 1); compact(g.vy, 1); compact(g.omega, 1);
     compact(g.fx, 1); compact(g.fy, 1); compact(g.torque, 1); compact(g.radius, 1); compact(g.mass, 1);
     compact(g.id, 1); compact(x0_, 1); compact(y0_, 1); compact(wall_shear_, 4);
+    update_inverse_masses();
     if (built_) {
       compact_list(grain_list_, remove, new_index, true);
       compact_list(fixed_list_, remove, new_index, false);
@@ -181,9 +184,16 @@ class Engine final : public Integrator {
   }
 
  private:
-  double inv_inertia(std::size_t i) const {
+  double inv_inertia(std::size_t i) const { return inv_inertia_[i]; }
+  /// 1/m and 1/I (I = 2/5 m r^2, a sphere) per grain, refreshed when grains change.
+  void update_inverse_masses() {
     const auto& g = world_.grains;
-    return 1.0 / (0.4 * g.mass[i] * g.radius[i] * g.radius[i]);
+    inv_mass_.resize(g.size());
+    inv_inertia_.resize(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      inv_mass_[i] = 1.0 / g.mass[i];
+      inv_inertia_[i] = 1.0 / (0.4 * g.mass[i] * g.radius[i] * g.radius[i]);
+    }
   }
 
   [[noreturn]] void fail(const std::string& what, std::size_t i, double value) const {
@@ -427,6 +437,7 @@ class Engine final : public Integrator {
   NeighborList grain_list_, fixed_list_;
   std::vector<double> wall_shear_;  ///< 4 per grain: left (2), right (2)
   std::vector<double> x0_, y0_;     ///< positions at the last rebuild
+  std::vector<double> inv_mass_, inv_inertia_;
   detail::CellGrid grid_, fixed_grid_;
   bool built_ = false, need_rebuild_ = true, forces_valid_ = false;
   std::int64_t rebuilds_ = 0;

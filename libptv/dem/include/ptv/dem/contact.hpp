@@ -66,7 +66,8 @@ struct ContactForce {
   double fx = 0, fy = 0;
   double tor = 0;
   double fn_mag = 0;  ///< |normal force|, m g (for tests and diagnostics)
-  double ft_mag = 0;  ///< |tangential force|, m g
+  double ftx = 0, fty = 0;  ///< tangential force on i, m g
+  double ft_mag() const { return std::sqrt(ftx * ftx + fty * fty); }
   double delta = 0;   ///< overlap, d
 };
 
@@ -110,7 +111,8 @@ inline ContactForce contact_force(const ContactGeometry& c, const ContactParams&
     const double vtr2 = vty - c.dx * wr;
     shear[0] += vtr1 * dt;
     shear[1] += vtr2 * dt;
-    const double shrmag = std::sqrt(shear[0] * shear[0] + shear[1] * shear[1]);
+    // LAMMPS tests |shear| != 0 before the projection; only that test is needed.
+    const bool has_shear = shear[0] != 0.0 || shear[1] != 0.0;
     // Keep the history in the current contact plane.
     const double rsht = (shear[0] * c.dx + shear[1] * c.dy) * rsqinv;
     shear[0] -= rsht * c.dx;
@@ -118,11 +120,11 @@ inline ContactForce contact_force(const ContactGeometry& c, const ContactParams&
     const double damp_t = c.meff * p.gt;
     double fs1 = -factor * (p.kt * shear[0] + damp_t * vtr1);
     double fs2 = -factor * (p.kt * shear[1] + damp_t * vtr2);
-    const double fs = std::sqrt(fs1 * fs1 + fs2 * fs2);
+    const double fs_sq = fs1 * fs1 + fs2 * fs2;
     const double fn = c.mu * out.fn_mag;
-    if (fs > fn) {
-      if (shrmag != 0.0) {
-        const double s = fn / fs;
+    if (fs_sq > fn * fn) {  // |F_t| > mu |F_n|, without a square root on the sticking path
+      if (has_shear) {
+        const double s = fn / std::sqrt(fs_sq);
         const double a = damp_t / p.kt;
         shear[0] = s * (shear[0] + a * vtr1) - a * vtr1;
         shear[1] = s * (shear[1] + a * vtr2) - a * vtr2;
@@ -135,7 +137,8 @@ inline ContactForce contact_force(const ContactGeometry& c, const ContactParams&
     out.fx += fs1;
     out.fy += fs2;
     out.tor = rinv * (c.dx * fs2 - c.dy * fs1);
-    out.ft_mag = std::sqrt(fs1 * fs1 + fs2 * fs2);
+    out.ftx = fs1;
+    out.fty = fs2;
   }
   return out;
 }

@@ -1,0 +1,66 @@
+// Full 1900-grain discharges of the sample scenes (minutes each; opt-in:
+// ctest -L validation). Checks the paper's sizes: phi in region A ~ 0.75
+// without obstacle; the bar at L = 45 mm lowers phi and raises Tgx.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "ptv/analysis/region_stats.hpp"
+#include "ptv/dem/run.hpp"
+
+using namespace ptv;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Measured {
+  double q_grains_s = 0, phi = 0, tgx = 0;
+};
+
+Measured run_scene(const std::string& name) {
+  dem::Scene s = dem::load_scene(fs::path(PTV_SOURCE_DIR) / "sample_data/scenes" / name);
+  dem::RunControl c;
+  c.work_dir = fs::path(PTV_TEST_TMP) / ("validation_" + name);
+  fs::remove_all(c.work_dir);
+  c.progress = false;
+  dem::SiloRun run(s, c);
+  run.run();
+  const auto& r = run.result();
+  Measured m;
+  double wt = 0;
+  std::int64_t ex = 0;
+  for (const auto& w : r.windows) { wt += w.t1_s - w.t0_s; ex += w.exits; }
+  m.q_grains_s = wt > 0 ? static_cast<double>(ex) / wt : 0;
+  RunInfo info;
+  info.obstacle_height_mm = s.obstacle == dem::ObstacleShape::none ? std::optional<double>() : s.obstacle_height_mm;
+  analysis::StatsParams p = analysis::stats_params(Config(), info);
+  Trajectories t;
+  t.frame_interval_s = r.frame_interval_s;
+  dem::FrameLogReader log(run.frame_log_path());
+  dem::PhysicalFrame f;
+  while (log.next(f)) {
+    bool in = false;
+    for (const auto& w : r.windows) in = in || (f.time_s >= w.t0_s && f.time_s <= w.t1_s);
+    if (!in) continue;
+    for (const auto& pt : f.points)
+      if (std::abs(pt.x_mm) < 45 && pt.y_mm > -50 && pt.y_mm < 20) t.points.push_back(pt);
+  }
+  const auto st = analysis::region_stats(t, p);
+  m.phi = st.phi.value_or(0);
+  m.tgx = st.tgx_mm2_s2.value_or(0);
+  std::printf("%s: q = %.4g grains/s, phi = %.4g, Tgx = %.4g mm^2/s^2, %zu clogs, %.3g grain-steps/s\n",
+              name.c_str(), m.q_grains_s, m.phi, m.tgx, r.clogs.size(), r.grain_steps / r.wall_s);
+  return m;
+}
+
+}  // namespace
+
+TEST(DemValidation, W25NoObstacleAndBar45) {
+  const Measured none = run_scene("silo_W25_none.toml");
+  EXPECT_GT(none.q_grains_s, 50);
+  EXPECT_NEAR(none.phi, 0.75, 0.05);
+  const Measured bar = run_scene("silo_W25_bar45.toml");
+  EXPECT_GT(bar.q_grains_s, 20);
+  EXPECT_LT(bar.phi, none.phi);
+  EXPECT_GT(bar.tgx, none.tgx);
+}
