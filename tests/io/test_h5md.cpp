@@ -414,3 +414,38 @@ TEST(H5md, ReadsForeignFixedStepFileWithoutIds) {
   EXPECT_TRUE(back.pixels.empty());
   EXPECT_TRUE(back.parameters.is_object() && back.parameters.empty());
 }
+
+TEST(H5md, LongStreamAcrossChunksAndSlotGrowth) {
+  // 150 frames (several 32-frame write blocks) with births and deaths, so the
+  // slot count grows in the middle of blocks; read back exactly.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  Trajectories t;
+  t.frame_interval_s = 0.002;
+  std::vector<std::int64_t> alive;
+  std::int64_t next_id = 0;
+  std::size_t most_in_view = 0;
+  for (std::int64_t f = 0; f < 150; ++f) {
+    std::vector<std::int64_t> keep;
+    for (auto id : alive)
+      if (u(rng) > 0.08) keep.push_back(id);
+    alive = keep;
+    const int births = f < 60 ? 2 : f < 100 ? 0 : 3;  // grow, shrink, grow again
+    for (int b = 0; b < births; ++b) alive.push_back(next_id++);
+    most_in_view = std::max(most_in_view, alive.size());
+    for (auto id : alive) t.points.push_back({f, 0.002 * static_cast<double>(f), id, u(rng), -u(rng), 3.0});
+  }
+  const auto dir = scratch("long");
+  write_trajectories_h5(dir / "l.h5", t, nullptr, {}, {});
+  const auto back = read_trajectories_h5(dir / "l.h5");
+  ASSERT_EQ(back.trajectories.points.size(), t.points.size());
+  for (std::size_t i = 0; i < t.points.size(); ++i) {
+    const auto &a = back.trajectories.points[i], &b = t.points[i];
+    ASSERT_TRUE(a.frame == b.frame && a.id == b.id && same_bits(a.x_mm, b.x_mm) && same_bits(a.y_mm, b.y_mm) &&
+                same_bits(a.time_s, b.time_s))
+        << "row " << i;
+  }
+  H5File file(dir / "l.h5");
+  EXPECT_EQ(dims_of(file.id, "particles/grains/id/value"), (std::vector<hsize_t>{150, most_in_view}));
+  EXPECT_LT(most_in_view, static_cast<std::size_t>(next_id));  // reuse happened
+}

@@ -24,6 +24,8 @@ struct Element {
   h5::Handle group, value;
   int components = 1;  // 1 or 2 (x, y)
   bool integer = false;
+  std::vector<double> rows;            // buffered rows (float elements)
+  std::vector<std::int64_t> id_rows;   // buffered rows (id)
 };
 
 }  // namespace
@@ -34,7 +36,12 @@ struct H5mdWriter::Impl {
   h5::Handle file;
   h5::Handle step, time;  // shared by all elements (hard links)
   std::map<std::string, Element> elements;  // name under /particles/grains
-  hsize_t frames = 0, slots = 0;
+  hsize_t frames = 0, slots = 0;  // frames in the file; slots in use so far
+  // Rows are buffered and written a chunk (32 frames) at a time, or earlier
+  // when the slot count grows: one HDF5 write per chunk instead of per frame.
+  hsize_t buffered = 0, buffered_slots = 0;
+  std::vector<std::int64_t> step_rows;
+  std::vector<double> time_rows;
   std::int64_t last_frame = std::numeric_limits<std::int64_t>::min();
   std::unordered_map<std::int64_t, hsize_t> slot_of;  // id in view -> slot
   std::set<hsize_t> free_slots;
@@ -83,29 +90,43 @@ struct H5mdWriter::Impl {
     elements.emplace(name, std::move(e));
   }
 
-  /// Writes one row (frame `frames`) of an element, `row` sized slots*components.
-  void write_row(Element& e, const void* row) {
+  void write_block(Element& e) {
     const int rank = e.components == 2 ? 3 : 2;
-    hsize_t dims[3] = {frames + 1, slots, 2};
+    hsize_t dims[3] = {frames + buffered, buffered_slots, 2};
     h5::check_status(H5Dset_extent(e.value.get(), dims), where(), "cannot extend a value dataset");
-    if (slots == 0) return;
-    h5::Handle space(H5Dget_space(e.value.get()));
-    hsize_t start[3] = {frames, 0, 0}, count[3] = {1, slots, 2};
-    H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
-    h5::Handle mem(H5Screate_simple(rank, count, nullptr));
-    h5::check_status(H5Dwrite(e.value.get(), e.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE, mem.get(), space.get(),
-                              H5P_DEFAULT, row),
-                     where(), "cannot write a value row");
+    if (buffered_slots > 0) {
+      h5::Handle space(H5Dget_space(e.value.get()));
+      hsize_t start[3] = {frames, 0, 0}, count[3] = {buffered, buffered_slots, 2};
+      H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+      h5::Handle mem(H5Screate_simple(rank, count, nullptr));
+      const void* data = e.integer ? static_cast<const void*>(e.id_rows.data()) : static_cast<const void*>(e.rows.data());
+      h5::check_status(H5Dwrite(e.value.get(), e.integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE, mem.get(), space.get(),
+                                H5P_DEFAULT, data),
+                       where(), "cannot write value rows");
+    }
+    e.rows.clear();
+    e.id_rows.clear();
   }
 
-  void append_scalar(h5::Handle& d, hid_t type, const void* v) {
-    hsize_t dims[1] = {frames + 1};
+  void write_scalars(h5::Handle& d, hid_t type, const void* v) {
+    hsize_t dims[1] = {frames + buffered};
     h5::check_status(H5Dset_extent(d.get(), dims), where(), "cannot extend step/time");
     h5::Handle space(H5Dget_space(d.get()));
-    hsize_t start[1] = {frames}, count[1] = {1};
+    hsize_t start[1] = {frames}, count[1] = {buffered};
     H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
     h5::Handle mem(H5Screate_simple(1, count, nullptr));
     h5::check_status(H5Dwrite(d.get(), type, mem.get(), space.get(), H5P_DEFAULT, v), where(), "cannot write step/time");
+  }
+
+  void flush() {
+    if (buffered == 0) return;
+    for (auto& [name, e] : elements) write_block(e);
+    write_scalars(step, H5T_NATIVE_INT64, step_rows.data());
+    write_scalars(time, H5T_NATIVE_DOUBLE, time_rows.data());
+    step_rows.clear();
+    time_rows.clear();
+    frames += buffered;
+    buffered = 0;
   }
 
   void abandon() noexcept {
@@ -252,19 +273,28 @@ void H5mdWriter::append_frame(std::int64_t frame, double time_s, const std::vect
       vel[2 * s + 1] = (*vy)[i];
     }
   }
-  m.write_row(m.elements.at("position"), pos.data());
-  m.write_row(m.elements.at("radius"), rad.data());
-  m.write_row(m.elements.at("id"), ids.data());
+  // Buffered rows of one block share a width: write them out before it grows.
+  if (m.buffered > 0 && S != m.buffered_slots) m.flush();
+  m.buffered_slots = S;
+  auto add = [&](const char* name, const std::vector<double>& row) {
+    auto& rows = m.elements.at(name).rows;
+    rows.insert(rows.end(), row.begin(), row.end());
+  };
+  add("position", pos);
+  add("radius", rad);
+  auto& id_rows = m.elements.at("id").id_rows;
+  id_rows.insert(id_rows.end(), ids.begin(), ids.end());
   if (m.options.with_pixels) {
-    m.write_row(m.elements.at("position_px"), pos_px.data());
-    m.write_row(m.elements.at("radius_px"), rad_px.data());
-    m.write_row(m.elements.at("quality"), quality.data());
+    add("position_px", pos_px);
+    add("radius_px", rad_px);
+    add("quality", quality);
   }
-  if (with_v) m.write_row(m.elements.at("velocity_instantaneous"), vel.data());
-  m.append_scalar(m.step, H5T_NATIVE_INT64, &frame);
-  m.append_scalar(m.time, H5T_NATIVE_DOUBLE, &time_s);
-  ++m.frames;
+  if (with_v) add("velocity_instantaneous", vel);
+  m.step_rows.push_back(frame);
+  m.time_rows.push_back(time_s);
+  ++m.buffered;
   m.last_frame = frame;
+  if (m.buffered == kChunkFrames) m.flush();
 }
 
 void H5mdWriter::write_observable(const std::string& name, const std::vector<double>& values,
@@ -282,6 +312,7 @@ void H5mdWriter::close() {
   if (m.closed) return;
   try {
     if (!m.parameters_written) set_parameters(nlohmann::json::object());
+    m.flush();
     m.elements.clear();
     m.step.reset();
     m.time.reset();
