@@ -90,7 +90,7 @@ TEST_F(StatsCommand, CsvMatchesTheLibraryOnTheSameTable) {
             0);
 }
 
-TEST_F(StatsCommand, EmptyRegionIsNullNotNaN) {
+TEST_F(StatsCommand, EmptyRegionGivesNull) {
   ptv::io::write_tracks_csv(tmp / "run" / "tracks.csv", falling(-200));  // far above region A
   ASSERT_EQ(ptv_cmd("stats '" + (tmp / "run/tracks.csv").string() + "' --exit-px 416,860 -q -o '" +
                     (tmp / "empty").string() + "'"),
