@@ -54,6 +54,15 @@ TEST(DetectUnit, PixelConvention) {
   EXPECT_NEAR(e.y, 7.0, 0.03);
 }
 
+// Large disks (longer rays than the paper's r ~ 12 px) work the same way.
+TEST(DetectUnit, LargeDisk) {
+  const cv::Mat img = draw_disks(260, 260, {{131.3, 127.6, 100.0}});
+  const Detection d = only(detect(img, 0, params_for(100.0)));
+  EXPECT_NEAR(d.x, 131.3, 0.05);
+  EXPECT_NEAR(d.y, 127.6, 0.05);
+  EXPECT_NEAR(d.r, 100.0, 0.5);
+}
+
 TEST(DetectUnit, BrightDiskOnDarkBackground) {
   const cv::Mat img = draw_disks(80, 80, {{38.4, 41.1, 12.2}}, 30, 200);
   const Detection d = only(detect(img, 0, params_for(12.2)));

@@ -32,17 +32,27 @@ struct RayEdge {
   bool inside = false;  // whole window inside the image
 };
 
-RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, double lo, double hi, int sign) {
+// `need`: the ray counts as inside the image if its samples reach at least this
+// far (px); beyond the image border the window is cut short.
+RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, double lo, double hi, double need,
+                 int sign) {
   RayEdge e;
-  const int n = static_cast<int>(std::ceil((hi - lo) / kStep)) + 5;  // 2 extra samples each side
-  float prof[256];
-  if (n > 256) return e;
+  int n = static_cast<int>(std::ceil((hi - lo) / kStep)) + 5;  // 2 extra samples each side
+  thread_local std::vector<float> prof_buf, d_buf;  // reused: no allocation per ray
+  prof_buf.resize(n);
+  d_buf.assign(n, 0.0f);
+  float* prof = prof_buf.data();
   for (int i = 0; i < n; ++i) {
     const double rho = lo + (i - 2) * kStep;
-    if (!sample(f, cx + rho * c, cy + rho * s, prof[i])) return e;
+    if (!sample(f, cx + rho * c, cy + rho * s, prof[i])) {
+      if (rho - 2 * kStep < need) return e;  // too short to hold the edge
+      n = i;
+      break;
+    }
   }
+  if (n < 7) return e;
   e.inside = true;
-  float d[256];
+  float* d = d_buf.data();
   for (int i = 1; i + 1 < n; ++i) d[i] = sign * (prof[i + 1] - prof[i - 1]) / static_cast<float>(2 * kStep);
   // The outer edge: the outermost local maximum at least half as strong as the
   // strongest one (a front-lit highlight's edge can be the strongest, but it
@@ -161,7 +171,7 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
     int n_inside = 0;
     std::vector<double> found_strengths;
     for (int k = 0; k < n_rays; ++k) {
-      const RayEdge e = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, edge_sign);
+      const RayEdge e = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, std::min(hi, cur.r + 2 * scale), edge_sign);
       n_inside += e.inside;
       use[k] = e.found;
       strength[k] = e.found ? e.strength : 0;
