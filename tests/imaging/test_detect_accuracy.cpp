@@ -164,6 +164,27 @@ TEST(DetectAccuracy, PolydisperseWithinTheRadiusRange) {
   EXPECT_LE(s.rmse_px, 0.05);
 }
 
+// Moving disks (synth's silo-like flow, up to 4 px/frame) with the shutter open
+// for a whole frame interval: smeared along their velocity, truth at mid-exposure.
+TEST(DetectAccuracy, MotionBlurInFlow) {
+  const auto truth = synth::flow_tracks(kSize, kSize, kRadius, 0.80, 4, 4.0, 5);
+  std::vector<std::int64_t> frames;
+  const auto per_frame = synth::disks_by_frame(truth, &frames);
+  synth::RenderOptions o;
+  o.width = o.height = kSize;
+  o.appearance.exposure_frames = 1.0;
+  o.appearance.noise_sigma = 0.01;
+  std::vector<FrameDetections> found;
+  for (std::size_t k = 0; k < per_frame.size(); ++k)
+    found.push_back(detect(synth::render_frame(per_frame[k], o, frames[k]), frames[k], default_params()));
+  const auto s = synth::score_detections(found, truth, kSize, kSize);
+  std::printf("[motion blur] true %zu matched %zu recall %.4f precision %.4f rmse %.4f px max %.3f px\n", s.n_true,
+              s.n_matched, s.recall, s.precision, s.rmse_px, s.max_error_px);
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.15);
+}
+
 TEST(DetectAccuracy, PolarityAutoDecidesFromTheImage) {
   const auto disks = synth::dense_packing(kSize, kSize, kRadius, 0.80, 7);
   synth::RenderOptions o;
