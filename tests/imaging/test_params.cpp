@@ -56,6 +56,8 @@ TEST(DetectParamsTest, BadValuesNameTheKey) {
   EXPECT_NE(message("[detect]\nradius_px = [30, 20]\n").find("radius_px"), std::string::npos);
   EXPECT_NE(message("[detect]\nradius_tolerance = -1\n").find("radius_tolerance"), std::string::npos);
   EXPECT_NE(message("[detect]\nn_rays = 3\n").find("n_rays"), std::string::npos);
+  EXPECT_NE(message("[detect]\nmethd = \"outline\"\n").find("detect.methd"), std::string::npos);  // typo
+  EXPECT_EQ(message("[camera]\nfps = 500\n[detect]\nmethod = \"none\"\n"), "no error");  // other sections are not ours
 }
 
 TEST(DetectParamsTest, EnumNamesRoundTrip) {

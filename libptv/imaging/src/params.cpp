@@ -1,5 +1,7 @@
 // DetectParams: config keys, validation, enum names.
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "ptv/core/error.hpp"
 #include "ptv/imaging/detect.hpp"
@@ -70,6 +72,16 @@ void validate(const DetectParams& p) {
 }
 
 DetectParams detect_params(const Config& config, const calib::Calibration& calibration) {
+  // A typo under [detect] ("detect.methd") must not silently fall back to a default.
+  static const std::vector<std::string> known = {
+      "detect.method", "detect.polarity", "detect.min_quality", "detect.min_dist_frac", "detect.max_overlap_frac",
+      "detect.hough_param1", "detect.hough_param2", "detect.hough_smooth_sigma_px", "detect.edge_smooth_sigma_px",
+      "detect.normalise_background", "detect.second_pass", "detect.n_rays", "detect.edge_search_frac",
+      "detect.edge_outlier_px", "detect.edge_min_strength_frac", "detect.radius_tolerance", "detect.radius_px"};
+  for (const auto& key : config.unknown_keys(known))
+    if (key.rfind("detect.", 0) == 0)
+      throw ConfigError(describe(config.where(key), "unknown key under [detect] (known: method, polarity, min_quality, "
+                                                    "radius_px, radius_tolerance, ... see docs/imaging.md)"));
   DetectParams p;
   const double tol = config.get_double("detect.radius_tolerance", 0.15);
   if (!(tol >= 0 && tol < 1))
