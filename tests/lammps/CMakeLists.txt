@@ -5,3 +5,7 @@ if(TARGET ptv AND TARGET ptv_io)
   add_dependencies(test_lammps_cli ptv)
   target_compile_definitions(test_lammps_cli PRIVATE PTV_BIN="$<TARGET_FILE:ptv>")
 endif()
+# Our DEM vs LAMMPS on a six-grain scene (skips without `lmp`).
+if(TARGET ptv_dem)
+  ptv_add_test(test_lammps_vs_dem SOURCES test_vs_lammps.cpp LIBS ptv::dem LABELS validation TIMEOUT 120)
+endif()
