@@ -36,11 +36,11 @@ class Analyser {
 
  private:
   Window window(double t0, double t1) const;
-  std::optional<LineFit> fit(double t0, double t1) const;
+  std::optional<LineFit> fit(double t0, double t1, std::optional<double> tau = std::nullopt) const;
   double level(const Run& r) const;  // plateau level (median of its interior)
   std::optional<LineFit> steady_fit(double start, double end, double& ws, double& we) const;
   void local_slopes();
-  void measure_drift(FlowResult& R, const std::vector<Run>& runs) const;
+  void measure_drift(FlowResult& R, const std::vector<Run>& runs, std::optional<double> tau) const;
 
   const MassSeries& s_;
   const FlowOptions& o_;
@@ -64,10 +64,12 @@ Window Analyser::window(double t0, double t1) const {
   return w;
 }
 
-std::optional<LineFit> Analyser::fit(double t0, double t1) const {
+std::optional<LineFit> Analyser::fit(double t0, double t1, std::optional<double> tau) const {
   auto w = window(t0, t1);
   if (w.t.size() < 5) return std::nullopt;
-  return fit_line_robust(w.t, w.m, fit_options_);
+  auto fo = fit_options_;
+  fo.integrated_autocorr = tau;
+  return fit_line_robust(w.t, w.m, fo);
 }
 
 double Analyser::level(const Run& r) const {
@@ -135,7 +137,10 @@ std::optional<LineFit> Analyser::steady_fit(double start, double end, double& ws
   return f;
 }
 
-void Analyser::measure_drift(FlowResult& R, const std::vector<Run>& runs) const {
+// Plateaus are short (1-3 s) compared with the noise's correlation time
+// scale, so their slope uncertainty uses the integrated autocorrelation time
+// measured on the long steady window (same load cell), when there is one.
+void Analyser::measure_drift(FlowResult& R, const std::vector<Run>& runs, std::optional<double> tau) const {
   const auto& t = s_.time_s;
   double wsum = 0, wsl = 0, plain = 0;
   int count = 0, exact = 0;
@@ -143,7 +148,7 @@ void Analyser::measure_drift(FlowResult& R, const std::vector<Run>& runs) const 
     if (r.flowing) continue;
     const double t0 = t[r.a] + h_, t1 = t[r.b] - h_;
     if (t1 - t0 < o_.drift_min_duration_s) continue;
-    auto f = fit(t0, t1);
+    auto f = fit(t0, t1, tau);
     if (!f) continue;
     ++count;
     plain += f->slope_g_s;
@@ -286,7 +291,6 @@ FlowResult Analyser::run() {
     else merged.push_back(r);
   }
   runs = std::move(merged);
-  measure_drift(R, runs);
 
   // Episodes.
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -363,6 +367,7 @@ FlowResult Analyser::run() {
     if (f && (!best || f->t_end_s - f->t_start_s > R.episodes[*best].fit->t_end_s - R.episodes[*best].fit->t_start_s))
       best = k;
   }
+  measure_drift(R, runs, best ? std::optional<double>(R.episodes[*best].fit->integrated_autocorr) : std::nullopt);
   if (!best) {
     double longest = 0;
     for (const auto& e : R.episodes) longest = std::max(longest, e.end_s - e.start_s);
@@ -412,7 +417,8 @@ nlohmann::json fit_json(const LineFit& f) {
           {"residual_scale_g", jnum(f.residual_scale_g)},
           {"residual_rms_g", jnum(f.residual_rms_g)},
           {"rho1", jnum(f.rho1)},
-          {"hac_bandwidth_samples", f.bandwidth},
+          {"integrated_autocorr_samples", jnum(f.integrated_autocorr)},
+          {"ar_order", f.bandwidth},
           {"n", f.n},
           {"n_downweighted", f.n_downweighted},
           {"t_start_s", jnum(f.t_start_s)},
@@ -535,8 +541,8 @@ nlohmann::json to_json(const FlowResult& R) {
   j["fit"] = R.fit ? fit_json(*R.fit) : nlohmann::json(nullptr);
   j["notes"] = R.notes;
   j["uncertainty_method"] =
-      "Huber slope; HAC (AR(1)-prewhitened Bartlett, Andrews bandwidth) standard error; plateau drift "
-      "uncertainty added in quadrature";
+      "Huber slope; standard error inflated by tau = S(0)/var of the residual scores (Burg AR(p), AIC); "
+      "plateau drift uncertainty (with the window's tau) added in quadrature";
   return j;
 }
 

@@ -128,46 +128,71 @@ LineFit fit_line_robust(std::span<const double> t, std::span<const double> m, co
   for (double p : psi) spsi += p * p;
   f.slope_stderr_white_g_s = std::sqrt(spsi / dof / sxx);
 
-  // AR(1) prewhitening of the scores, then Bartlett HAC, then recolouring.
-  const double rho = std::clamp(lag1(psi), -0.97, 0.97);
-  f.rho1 = rho;
-  std::vector<double> z0(n - 1), z1(n - 1), u(n - 1);
-  for (std::size_t i = 1; i < n; ++i) {
-    u[i - 1] = psi[i] - rho * psi[i - 1];
-    z0[i - 1] = u[i - 1];
-    z1[i - 1] = psi[i] * x[i] - rho * psi[i - 1] * x[i - 1];
-  }
-  const double rs = std::clamp(lag1(u), -0.97, 0.97);
-  const double alpha = 4 * rs * rs / ((1 - rs) * (1 - rs) * (1 + rs) * (1 + rs));
-  const std::size_t nz = z0.size();
-  auto L = static_cast<std::size_t>(std::ceil(1.1447 * std::cbrt(alpha * static_cast<double>(nz))));
-  L = std::clamp<std::size_t>(L, 1, std::max<std::size_t>(1, nz / 4));
-  f.bandwidth = L;
-  double o00 = 0, o01 = 0, o11 = 0;
-  for (std::size_t i = 0; i < nz; ++i) {
-    o00 += z0[i] * z0[i];
-    o01 += z0[i] * z1[i];
-    o11 += z1[i] * z1[i];
-  }
-  for (std::size_t l = 1; l <= L && l < nz; ++l) {
-    const double wl = 1.0 - static_cast<double>(l) / static_cast<double>(L + 1);
-    double g00 = 0, g01 = 0, g10 = 0, g11 = 0;
-    for (std::size_t i = l; i < nz; ++i) {
-      g00 += z0[i] * z0[i - l];
-      g01 += z0[i] * z1[i - l];
-      g10 += z1[i] * z0[i - l];
-      g11 += z1[i] * z1[i - l];
+  // Correlated residuals: inflate the independent-residual variance by
+  // tau = S(0) / gamma(0), the scores' spectral density at zero frequency
+  // over their variance, from an autoregressive model AR(p) fitted by
+  // Burg's method, p <= max_ar_order chosen by AIC:
+  // S(0) = E_p / A(1)^2 with A(z) = 1 + sum a_k z^k. An AR model represents white +
+  // AR(1) noise mixtures and periodic ringing (a pole pair at the ringing
+  // frequency, which adds little at zero frequency) alike.
+  f.rho1 = lag1(psi);
+  double tau = 1.0;
+  if (o.integrated_autocorr) {
+    tau = *o.integrated_autocorr;
+  } else if (spsi > 0) {
+    const std::size_t pmax = std::min<std::size_t>(static_cast<std::size_t>(o.max_ar_order), n / 10);
+    double g0 = 0;
+    for (double p : psi) g0 += p * p;
+    g0 /= static_cast<double>(n);
+    // Burg's method (less biased than Yule-Walker for persistent noise):
+    // x_t + sum_j a_j x_{t-j} = e_t, innovation variance E.
+    std::vector<double> fw(psi), bw(psi), a{1.0}, best_a{1.0};
+    double E = g0, best_E = g0, best_aic = static_cast<double>(n) * std::log(g0);
+    std::size_t best_p = 0;
+    for (std::size_t p = 1; p <= pmax; ++p) {
+      double num = 0, den = 0;
+      for (std::size_t i = p; i < n; ++i) {
+        num += fw[i] * bw[i - 1];
+        den += fw[i] * fw[i] + bw[i - 1] * bw[i - 1];
+      }
+      if (!(den > 0)) break;
+      const double k = -2 * num / den;
+      a.push_back(0.0);
+      std::vector<double> an(a);
+      for (std::size_t j = 0; j <= p; ++j) an[j] = a[j] + k * a[p - j];
+      a = std::move(an);
+      for (std::size_t i = n - 1; i >= p; --i) {
+        const double fi = fw[i];
+        fw[i] = fi + k * bw[i - 1];
+        bw[i] = bw[i - 1] + k * fi;
+      }
+      E *= (1 - k * k);
+      if (!(E > 0)) break;
+      const double aic = static_cast<double>(n) * std::log(E) + 2.0 * static_cast<double>(p);
+      if (aic < best_aic) {
+        best_aic = aic;
+        best_p = p;
+        best_a = a;
+        best_E = E;
+      }
     }
-    o00 += wl * 2 * g00;
-    o01 += wl * (g01 + g10);
-    o11 += wl * 2 * g11;
+    double poly = 0;
+    for (double coef : best_a) poly += coef;  // A(1)
+    poly = std::max(std::fabs(poly), 1e-3);
+    tau = std::max(1e-3, best_E / (poly * poly) / g0);  // < 1 when ringing dominates the variance
+    f.bandwidth = best_p;
   }
-  const double recolour = 1.0 / ((1 - rho) * (1 - rho));
-  const double scale_n = static_cast<double>(n) / dof * recolour;
-  o00 *= scale_n;
-  o01 *= scale_n;
-  o11 *= scale_n;
-  // V = B^-1 Omega B^-1 for the 2x2 bread B.
+  f.integrated_autocorr = tau;
+  // Bread from psi' (Huber band), meat from sum psi^2 * tau: for a slowly
+  // varying design the slope variance is tau * sum x^2 psi^2 / B11^2.
+  double meat11 = 0, meat00 = 0, meat01 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    meat00 += psi[i] * psi[i];
+    meat01 += psi[i] * psi[i] * x[i];
+    meat11 += psi[i] * psi[i] * x[i] * x[i];
+  }
+  const double scale_n = static_cast<double>(n) / dof * tau;
+  const double o00 = meat00 * scale_n, o01 = meat01 * scale_n, o11 = meat11 * scale_n;
   const double det = b00 * b11 - b01 * b01;
   const double i00 = b11 / det, i01 = -b01 / det, i11 = b00 / det;
   const double v00 = i00 * (i00 * o00 + i01 * o01) + i01 * (i00 * o01 + i01 * o11);

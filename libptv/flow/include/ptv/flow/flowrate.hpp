@@ -14,7 +14,7 @@
 //  4. The steady window of the longest episode skips transient_s after its
 //     start (extended while the residual envelope is still ringing) and
 //     end_trim_s before its end; Q is the robust (Huber) slope there, with a
-//     HAC standard error (see robust_fit.hpp).
+//     standard error for correlated residuals (see robust_fit.hpp).
 //  5. A linear zero drift, measured on the plateaus (stopped stretches of at
 //     least drift_min_duration_s), is subtracted from Q and its uncertainty
 //     added in quadrature.
