@@ -151,6 +151,12 @@ void simulate() {
                      {"effective_fps", 1.0 / r.frame_interval_s}, {"t_unit_s", scene.t_unit_s()},
                      {"v_unit_mm_s", scene.v_unit_mm_s()},
                      {"velocity_instantaneous", "DEM velocities at the sample instant, NOT camera-comparable"}};
+    // A nominal camera (paper's 0.26 mm/px, 832 x 880 px) at the DEM's exact sampling rate,
+    // so `ptv render` and `ptv stats` use the right frame rate and bead size.
+    calib::Calibration cam;
+    cam.fps = 1.0 / r.frame_interval_s;
+    cam.diameter_mm = scene.diameter_mm;
+    params["calibration"] = calib::to_json(cam, 832, 880);
     h5.set_parameters(params);
     dem::FrameLogReader log(run->frame_log_path());
     dem::PhysicalFrame f;

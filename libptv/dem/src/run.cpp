@@ -102,6 +102,10 @@ bool SiloRun::run() {
       if (!above_exit) {
         result_.end_reason = "discharged (the remaining grains rest beside the exit)";
         phase_ = Phase::done;
+      } else if (static_cast<double>(n_left) < min_left) {
+        // The flow window has closed: grains left on the heaps and on the obstacle are not a clog.
+        result_.end_reason = "discharged down to fewer than discharge.min_grains_fraction of the grains; flow stopped";
+        phase_ = Phase::done;
       } else if (ke < scene_.clog_ke_per_grain || t - last_exit_s_ >= 4 * scene_.clog_no_outflow_s) {
         ClogEvent c;
         c.time_s = t;
