@@ -56,8 +56,9 @@ std::vector<Group> groups(const std::vector<SeriesRun>& runs, bool phi_vs_tgx, b
 }
 
 bool series_figure(const fs::path& dir, const std::string& name, const std::vector<Group>& gs,
-                   std::optional<double> level, bool level_on_x, const std::string& xlabel,
+                   std::optional<double> level, std::optional<double> x_level, const std::string& xlabel,
                    const std::string& ylabel, const std::string& title, bool xy_errors) {
+  if (gs.empty()) return false;  // no run with an obstacle has this quantity
   std::ostringstream data;
   data << "# one block per shape (gnuplot index); x y dy dx\n";
   for (const auto& g : gs) {
@@ -69,14 +70,13 @@ bool series_figure(const fs::path& dir, const std::string& name, const std::vect
   b << "set title " << quote(title) << "\nset xlabel " << quote(xlabel) << "\nset ylabel " << quote(ylabel)
     << "\nset grid\nset key outside right top\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
   if (level) {
-    // A dashed line at the no-obstacle level (vertical when it is an x quantity).
-    if (level_on_x)
-      b << "set arrow 1 from first " << num(*level) << ", graph 0 to first " << num(*level)
-        << ", graph 1 nohead dt 2 lw 1.5 lc rgb 'black'\n";
-    else
-      b << "set arrow 1 from graph 0, first " << num(*level) << " to graph 1, first " << num(*level)
-        << " nohead dt 2 lw 1.5 lc rgb 'black'\n";
+    // A dashed line at the no-obstacle level of the y quantity.
+    b << "set arrow 1 from graph 0, first " << num(*level) << " to graph 1, first " << num(*level)
+      << " nohead dt 2 lw 1.5 lc rgb 'black'\n";
   }
+  if (x_level)  // and of the x quantity (phi against Tgx)
+    b << "set arrow 2 from first " << num(*x_level) << ", graph 0 to first " << num(*x_level)
+      << ", graph 1 nohead dt 2 lw 1.5 lc rgb 'black'\n";
   b << "plot ";
   bool first = true;
   int i = 0;
@@ -87,7 +87,7 @@ bool series_figure(const fs::path& dir, const std::string& name, const std::vect
       << " pt " << (4 + 2 * i) << " ps 1.3 lw 1.5 title " << quote(g.shape);
     ++i;
   }
-  if (level) {
+  if (level || x_level) {
     if (!first) b << ", \\\n  ";
     first = false;
     b << "NaN with lines dt 2 lw 1.5 lc rgb 'black' title 'no obstacle'";
@@ -160,13 +160,13 @@ std::vector<fs::path> write_series_figures(const fs::path& dir, const std::vecto
     if (widths.size() == 1) w_note = " at W = " + num(widths.begin()->first) + " mm";
   }
   const auto tgx0 = no_obstacle_level(runs, true), phi0 = no_obstacle_level(runs, false);
-  if (series_figure(dir, "tgx_vs_L", groups(runs, false, true), tgx0, false, "L (mm)", "T_{gx} (mm^2/s^2)",
+  if (series_figure(dir, "tgx_vs_L", groups(runs, false, true), tgx0, std::nullopt, "L (mm)", "T_{gx} (mm^2/s^2)",
                     "Horizontal granular temperature in region A" + w_note, false))
     out.push_back(dir / "tgx_vs_L.png");
-  if (series_figure(dir, "phi_vs_L", groups(runs, false, false), phi0, false, "L (mm)", "packing fraction {/Symbol f}",
+  if (series_figure(dir, "phi_vs_L", groups(runs, false, false), phi0, std::nullopt, "L (mm)", "packing fraction {/Symbol f}",
                     "Packing fraction in region A" + w_note, false))
     out.push_back(dir / "phi_vs_L.png");
-  if (series_figure(dir, "phi_vs_tgx", groups(runs, true, false), phi0, false, "T_{gx} (mm^2/s^2)",
+  if (series_figure(dir, "phi_vs_tgx", groups(runs, true, false), phi0, tgx0, "T_{gx} (mm^2/s^2)",
                     "packing fraction {/Symbol f}", "{/Symbol f} against T_{gx}" + w_note, true))
     out.push_back(dir / "phi_vs_tgx.png");
   return out;
