@@ -16,6 +16,6 @@ $ptv analyze sample_data/clip/frames --config sample_data/clip/config.toml -o "$
 $ptv stats sample_data/clip/truth.csv --config sample_data/clip/config.toml -o "$out/truth" --overwrite --quiet
 $ptv compare "$out/truth" "$out/footage/stats" --label "ground truth" --label "PTV of the clip" \
   -o "$out/compare" --overwrite
-$ptv flowrate sample_data/loadcell/series.csv -o "$out/flowrate" --overwrite
+$ptv flowrate sample_data/loadcell/series.csv --config sample_data/loadcell/synthetic.toml -o "$out/flowrate" --overwrite
 echo
 echo "Results in $out/: footage/ (tracks, stats/, figures), truth/, compare/, flowrate/"
