@@ -7,7 +7,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "ptv/core/output_dir.hpp"
 #include "ptv/io/h5md.hpp"
@@ -77,8 +76,11 @@ TEST(ImportLammps, WritesTrajectoriesThatStatsReads) {
   ASSERT_EQ(ptv_cmd("stats '" + out + "/trajectories.h5' -q -o '" + (tmp / "stats").string() + "'"), 0)
       << ptv::read_text(tmp / "last.log");
   const auto s = nlohmann::json::parse(ptv::read_text(tmp / "stats" / "stats.json"));
-  std::ostringstream dump;
-  dump << s;
-  ASSERT_FALSE(dump.str().empty());
-  SUCCEED() << dump.str().substr(0, 400);
+  ASSERT_TRUE(s.contains("mean_vy_mm_s") && s["mean_vy_mm_s"].is_number()) << s.dump().substr(0, 400);
+  // Six grains (|x| <= 3 d) are in region A in every frame; they fall rigidly:
+  // Vy = 0.5 * sqrt(9.80665 * 6.35e-3) m/s = 124.772 mm/s, Vx = 0, Tgx = 0.
+  EXPECT_NEAR(s["mean_vy_mm_s"].get<double>(), 0.5 * 249.5440391994968, 1e-3);
+  EXPECT_NEAR(s["mean_vx_mm_s"].get<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(s["tgx_mm2_s2"].get<double>(), 0.0, 1e-6);
+  EXPECT_EQ(s["run"]["source_kind"], "lammps");
 }
