@@ -170,18 +170,21 @@ bool DumpReader::next(DumpFrame& frame) {
       frame.vy_mm_s.push_back(-number(col_vy_, "vy") * vu);
     }
   }
-  // Rows sorted by id (dump_modify sort id does it; sort anyway, velocities alongside).
-  std::vector<std::size_t> order(frame.points.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return frame.points[a].id < frame.points[b].id; });
-  if (!std::is_sorted(frame.points.begin(), frame.points.end(),
-                      [](const auto& a, const auto& b) { return a.id < b.id; })) {
+  // Rows sorted by id (dump_modify sort id does it; otherwise sort, velocities alongside).
+  const auto by_id = [](const TrajectoryPoint& a, const TrajectoryPoint& b) { return a.id < b.id; };
+  if (!std::is_sorted(frame.points.begin(), frame.points.end(), by_id)) {
+    std::vector<std::size_t> order(frame.points.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return frame.points[a].id < frame.points[b].id; });
     auto permute = [&](auto& v) {
       auto copy = v;
       for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
     };
     permute(frame.points);
-    if (vel) { permute(frame.vx_mm_s); permute(frame.vy_mm_s); }
+    if (vel) {
+      permute(frame.vx_mm_s);
+      permute(frame.vy_mm_s);
+    }
   }
   for (std::size_t k = 1; k < frame.points.size(); ++k)
     if (frame.points[k].id == frame.points[k - 1].id)
