@@ -33,7 +33,8 @@ void import_lammps() {
   using namespace ptv;
   const std::string shapes[] = {"none", "circle", "triangle", "inverted_triangle", "bar"};
   if (std::find(std::begin(shapes), std::end(shapes), opt.shape) == std::end(shapes))
-    throw ConfigError(describe("--shape", "must be none, circle, triangle, inverted_triangle or bar (" + opt.shape + ")"));
+    throw ConfigError(
+        describe("--shape", "must be none, circle, triangle, inverted_triangle or bar (" + opt.shape + ")"));
   if (opt.shape != "none" && !opt.obstacle_height_mm)
     throw ConfigError(describe("--obstacle-height-mm", "needed with --shape " + opt.shape));
   if (opt.exit_width_mm) require_positive(*opt.exit_width_mm, "--exit-width-mm");
@@ -76,12 +77,15 @@ void import_lammps() {
 
 ptv::cli::Registrar reg{{"import-lammps", "Convert a LAMMPS dump of the silo to trajectories.h5 (physical frame)",
                          [](CLI::App& sub) {
-  sub.add_option("dump", opt.dump, "LAMMPS text dump (dump custom: id x y [vx vy] radius)")->required()->check(CLI::ExistingFile);
+  sub.add_option("dump", opt.dump, "LAMMPS text dump (dump custom: id x y [vx vy] radius)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub.add_option("--dt", opt.dt, "LAMMPS time step in sqrt(d/g) (printed by silo.in; not in the dump)")->required();
   sub.add_option("--diameter-mm", opt.d_mm, "grain diameter d in mm (LAMMPS length unit)")->default_val(6.35);
   sub.add_option("--shape", opt.shape, "obstacle: none, circle, triangle, inverted_triangle, bar")->default_val("none");
   sub.add_option("--exit-width-mm", opt.exit_width_mm, "exit width W, mm (metadata for stats and series)");
-  sub.add_option("--obstacle-height-mm", opt.obstacle_height_mm, "obstacle height L, mm (floor surface -> lowest point)");
+  sub.add_option("--obstacle-height-mm", opt.obstacle_height_mm,
+                 "obstacle height L, mm (floor surface -> lowest point)");
   ptv::cli::add_output_flags(sub, opt.out);
   sub.callback(import_lammps);
 }}};

@@ -122,7 +122,8 @@ int time_steps(const Scene& s, const fs::path& dir, std::int64_t steps) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double gs = static_cast<double>(w.grains.size()) * static_cast<double>(steps);
-  std::printf("ours: %zu grains, %lld steps, wall %.3f s, cpu %.3f s, grain-steps/s wall %.4g cpu %.4g, KE/grain %.3g\n",
+  std::printf("ours: %zu grains, %lld steps, wall %.3f s, cpu %.3f s, grain-steps/s wall %.4g cpu %.4g, "
+              "KE/grain %.3g\n",
               w.grains.size(), static_cast<long long>(steps), wall, cpu, gs / wall, gs / cpu,
               integ->kinetic_energy() / static_cast<double>(w.grains.size()));
   return 0;

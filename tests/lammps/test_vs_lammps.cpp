@@ -53,7 +53,8 @@ void write_lammps_inputs(const fs::path& dir) {
   d << "six grains, one fixed sphere\n\n" << kStart.size() + 1 << " atoms\n2 atom types\n\n"
     << "-5 5 xlo xhi\n-5 5 ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
   d.precision(17);
-  for (std::size_t i = 0; i < kStart.size(); ++i) d << i + 1 << " 1 1.0 1.9098593171027440 " << kStart[i].x << ' ' << kStart[i].y << " 0\n";
+  for (std::size_t i = 0; i < kStart.size(); ++i)
+    d << i + 1 << " 1 1.0 1.9098593171027440 " << kStart[i].x << ' ' << kStart[i].y << " 0\n";
   d << kStart.size() + 1 << " 2 1.0 1.9098593171027440 0 0 0\n\nVelocities\n\n";
   for (std::size_t i = 0; i < kStart.size(); ++i)
     d << i + 1 << ' ' << kStart[i].vx << ' ' << kStart[i].vy << " 0 0 0 " << kStart[i].omega << '\n';
