@@ -1,7 +1,7 @@
 #!/bin/sh
 # Our DEM vs LAMMPS, same settled 1900-grain packing, same steps, one core.
 #
-#   bench/dem_vs_lammps/run.sh [BUILD_DIR] [STEPS]      (defaults: build, 5000)
+#   bench/dem_vs_lammps/run.sh [BUILD_DIR] [STEPS]      (defaults: build, 20000)
 #
 # Scene sample_data/scenes/silo_W25_none.toml (Hertz, kn 2e5, gn 29.32, dt 4e-4,
 # friction, 1900 grains). The packing is settled ONCE by our DEM with the exit
@@ -16,7 +16,7 @@ set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build=${1:-$root/build}
-steps=${2:-5000}
+steps=${2:-20000}
 scene=$root/sample_data/scenes/silo_W25_none.toml
 helper=$build/bench/dem_vs_lammps/dem_vs_lammps
 work=$build/dem_vs_lammps
