@@ -163,7 +163,6 @@ void run_stats(const fs::path& tracks_path, const CalibrationFlags& cal, const R
                  show(stats.tgx_mm2_s2, stats.tgx_stderr_mm2_s2).c_str(),
                  show(stats.tgy_mm2_s2, stats.tgy_stderr_mm2_s2).c_str());
     for (const auto& w : stats.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    std::fprintf(stderr, "wrote %s\n", out.final_path().string().c_str());
   }
 }
 
@@ -191,6 +190,8 @@ ptv::cli::Registrar reg{{"stats", "Region A statistics (PDFs, Tgx, phi) and velo
   sub.add_option("--background", opt.run.background, "PNG frame drawn under the quiver plot")->check(CLI::ExistingFile);
   sub.callback([] {
     ptv::cli::run_stats(opt.tracks, opt.cal, opt.run, opt.out.outdir, opt.out.overwrite, opt.out.quiet);
+    // Printed here, not in run_stats: under `ptv analyze` the folder is still staged.
+    if (!opt.out.quiet) std::fprintf(stderr, "wrote %s\n", opt.out.outdir.c_str());
   });
 }}};
 }  // namespace
