@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
-  gnuplot-nox
+  gnuplot-nox fonts-dejavu-core
 )
 missing=()
 for p in "${packages[@]}"; do
