@@ -1,4 +1,4 @@
-# One target per module; dependencies only point down this list
+# One target per module; a module depends only on modules before it in this list
 # (see ARCHITECTURE.md). A module is added only if its folder exists, so the
 # tree builds while modules are still being written.
 set(PTV_MODULES core plot io imaging tracking calib analysis flow dem synth compare lammps)
