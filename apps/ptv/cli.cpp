@@ -17,14 +17,18 @@ void add_calibration_flags(CLI::App& sub, CalibrationFlags& f) {
   sub.add_option("--exit-px", f.exit_px, "exit centre in pixels, X,Y (default: bottom centre of the frame)");
 }
 
-Calibration CalibrationFlags::calibration(Config& config_out) const {
-  config_out = config_path.empty() ? Config() : Config::load(config_path);
+calib::CalibrationOverrides CalibrationFlags::overrides() const {
   calib::CalibrationOverrides o;
   o.mm_per_px = mm_per_px;
   o.fps = fps;
   o.diameter_mm = diameter_mm;
   if (!exit_px.empty()) o.exit_px = calib::parse_point(exit_px, "--exit-px");
-  return calib::apply(calib::load_calibration(config_out), o);
+  return o;
+}
+
+Calibration CalibrationFlags::calibration(Config& config_out) const {
+  config_out = config_path.empty() ? Config() : Config::load(config_path);
+  return calib::apply(calib::load_calibration(config_out), overrides());
 }
 
 void add_output_flags(CLI::App& sub, OutputFlags& f) {

@@ -33,6 +33,8 @@ struct CalibrationFlags {
   std::string exit_px;
   /// Loads the config (or the empty one) and applies the flags on top.
   Calibration calibration(Config& config_out) const;
+  /// The flags alone, to apply over a calibration read from elsewhere (tracks.h5).
+  calib::CalibrationOverrides overrides() const;
 };
 void add_calibration_flags(CLI::App& sub, CalibrationFlags& flags);
 

@@ -23,15 +23,7 @@ struct Options {
 // The first selected frame as an 8-bit PNG, stretched to its own range: the
 // background of the quiver plot.
 void write_first_frame(const ptv::cli::TrackFlags& flags, const ptv::Config& config, const std::string& path) {
-  ptv::io::FrameSourceOptions o;
-  o.channel = flags.channel.empty() ? config.get_string("frames.channel", "grey") : flags.channel;
-  if (!flags.frames.empty()) {
-    auto r = ptv::cli::parse_frame_range(flags.frames, "--frames");
-    o.selection = {r.first, r.last, r.step};
-  } else {
-    o.selection.first = config.get_int("frames.first", 0);
-  }
-  auto source = ptv::io::open_frames(flags.input, o);
+  auto source = ptv::io::open_frames(flags.input, ptv::cli::frame_options(flags, config));
   ptv::io::Frame frame;
   if (!source->next(frame)) return;
   cv::Mat out;

@@ -29,15 +29,6 @@ bool any_calibration_flag(const CalibrationFlags& f) {
   return f.mm_per_px || f.fps || f.diameter_mm || !f.exit_px.empty();
 }
 
-calib::CalibrationOverrides overrides(const CalibrationFlags& f) {
-  calib::CalibrationOverrides o;
-  o.mm_per_px = f.mm_per_px;
-  o.fps = f.fps;
-  o.diameter_mm = f.diameter_mm;
-  if (!f.exit_px.empty()) o.exit_px = calib::parse_point(f.exit_px, "--exit-px");
-  return o;
-}
-
 std::array<int, 2> frame_size_from(const nlohmann::json& calibration) {
   if (calibration.contains("frame_size_px") && calibration["frame_size_px"].is_array() &&
       calibration["frame_size_px"].size() == 2)
@@ -75,7 +66,7 @@ void run_stats(const fs::path& tracks_path, const CalibrationFlags& cal, const R
       if (h.pixels.empty())
         throw InputError(describe(tracks_path.string(),
                                   "calibration flags given but the file has no pixel positions to recalibrate"));
-      c = calib::apply(c, overrides(cal));
+      c = calib::apply(c, cal.overrides());
       t = calib::to_physical(h.pixels, c, size[0], size[1], h.trajectories.info);
       calibration_source = "stored in " + tracks_path.filename().string() + ", overridden by flags";
     } else {

@@ -26,21 +26,6 @@ std::string fmt(double v, const char* f = "%.4g") {
   return buf;
 }
 
-io::FrameSourceOptions frame_options(const TrackFlags& flags, const Config& config) {
-  io::FrameSourceOptions o;
-  o.channel = flags.channel.empty() ? config.get_string("frames.channel", "grey") : flags.channel;
-  if (!flags.frames.empty()) {
-    auto r = parse_frame_range(flags.frames, "--frames");
-    o.selection = {r.first, r.last, r.step};
-  } else {
-    o.selection.first = config.get_int("frames.first", 0);
-    if (auto last = config.get_int("frames.last")) o.selection.last = *last;
-    o.selection.step = config.get_int("frames.step", 1);
-    if (o.selection.first < 0) throw ConfigError(describe(config.where("frames.first"), "must be >= 0"));
-    if (o.selection.step < 1) throw ConfigError(describe(config.where("frames.step"), "must be >= 1"));
-  }
-  return o;
-}
 
 imaging::DetectParams detection_params(const TrackFlags& flags, Config config, const calib::Calibration& c) {
   if (!flags.method.empty()) {
@@ -63,6 +48,22 @@ double median(std::vector<double> v) {
 }
 
 }  // namespace
+
+io::FrameSourceOptions frame_options(const TrackFlags& flags, const Config& config) {
+  io::FrameSourceOptions o;
+  o.channel = flags.channel.empty() ? config.get_string("frames.channel", "grey") : flags.channel;
+  if (!flags.frames.empty()) {
+    auto r = parse_frame_range(flags.frames, "--frames");
+    o.selection = {r.first, r.last, r.step};
+  } else {
+    o.selection.first = config.get_int("frames.first", 0);
+    if (auto last = config.get_int("frames.last")) o.selection.last = *last;
+    o.selection.step = config.get_int("frames.step", 1);
+    if (o.selection.first < 0) throw ConfigError(describe(config.where("frames.first"), "must be >= 0"));
+    if (o.selection.step < 1) throw ConfigError(describe(config.where("frames.step"), "must be >= 1"));
+  }
+  return o;
+}
 
 FrameRange parse_frame_range(const std::string& text, const std::string& where) {
   FrameRange r;

@@ -9,6 +9,7 @@
 #include "cli.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/tables.hpp"
+#include "ptv/io/frames.hpp"
 
 namespace ptv::cli {
 
@@ -34,6 +35,9 @@ struct TrackResult {
 
 /// Runs the whole PTV chain, with progress on stderr unless quiet.
 TrackResult run_tracking(const TrackFlags& flags, bool quiet);
+
+/// Frame source options from the flags (--channel, --frames) over the config's [frames].
+io::FrameSourceOptions frame_options(const TrackFlags& flags, const Config& config);
 
 /// Writes tracks.csv, tracks.h5 and run.json into the output folder.
 void write_track_outputs(const TrackResult& result, const OutputDir& out);
