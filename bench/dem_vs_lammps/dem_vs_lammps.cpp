@@ -12,7 +12,9 @@
 // the floor surface at y = 1 (silo.hpp); the data file shifts by (-x_axis, -1).
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +30,21 @@ namespace fs = std::filesystem;
 using namespace ptv::dem;
 
 namespace {
+
+/// FNV-1a over the bytes of positions, velocities and spins: equal hashes mean
+/// bit-identical states (to check that a speed-up did not change the physics).
+std::uint64_t state_hash(const World& w) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const std::vector<double>& v) {
+    for (double d : v) {
+      std::uint64_t b;
+      std::memcpy(&b, &d, sizeof b);
+      for (int k = 0; k < 8; ++k) h = (h ^ ((b >> (8 * k)) & 0xff)) * 1099511628211ull;
+    }
+  };
+  mix(w.grains.x); mix(w.grains.y); mix(w.grains.vx); mix(w.grains.vy); mix(w.grains.omega);
+  return h;
+}
 
 IntegratorOptions integrator_options(const Scene& s) {
   IntegratorOptions o;
@@ -123,9 +140,10 @@ int time_steps(const Scene& s, const fs::path& dir, std::int64_t steps) {
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double gs = static_cast<double>(w.grains.size()) * static_cast<double>(steps);
   std::printf("ours: %zu grains, %lld steps, wall %.3f s, cpu %.3f s, grain-steps/s wall %.4g cpu %.4g, "
-              "KE/grain %.3g\n",
+              "KE/grain %.3g, state hash %016llx\n",
               w.grains.size(), static_cast<long long>(steps), wall, cpu, gs / wall, gs / cpu,
-              integ->kinetic_energy() / static_cast<double>(w.grains.size()));
+              integ->kinetic_energy() / static_cast<double>(w.grains.size()),
+              static_cast<unsigned long long>(state_hash(w)));
   return 0;
 }
 
