@@ -1,7 +1,6 @@
 # ptv_flow: load-cell flow-rate fitting, clog detection, Beverloo fit, clogging diagram.
 # Depends on core, plot and Eigen only (no OpenCV, no HDF5).
 add_library(ptv_flow
-  src/csv.cpp
   src/series.cpp
   src/robust_fit.cpp
   src/flowrate.cpp

@@ -35,10 +35,10 @@ TEST(Runs, ParsesRows) {
 
 TEST(Runs, ErrorsNameLineAndValue) {
   auto e = error_of("none,25,,0,no_clog,100\nsqare,25,30,0,no_clog,\n");
-  EXPECT_NE(e.find("line 3"), std::string::npos) << e;
+  EXPECT_NE(e.find(".csv:3"), std::string::npos) << e;
   EXPECT_NE(e.find("'sqare'"), std::string::npos) << e;
   e = error_of("circle,25,30,0,clogged,\n");
-  EXPECT_NE(e.find("line 2"), std::string::npos) << e;
+  EXPECT_NE(e.find(".csv:2"), std::string::npos) << e;
   EXPECT_NE(e.find("'clogged'"), std::string::npos) << e;
   EXPECT_NE(error_of("circle,25,,0,no_clog,\n").find("L_mm"), std::string::npos);    // obstacle without L
   EXPECT_NE(error_of("none,25,30,0,no_clog,\n").find("L_mm"), std::string::npos);    // L for no obstacle

@@ -65,17 +65,17 @@ TEST(Series, MostlyNanIsAnError) {
 
 TEST(Series, NonMonotonicTimeNamesTheLine) {
   const auto e = error_of(write("order.csv", "time_s,mass_g\n0,0\n0.02,1\n0.01,2\n"));
-  EXPECT_NE(e.find("line 4"), std::string::npos) << e;
+  EXPECT_NE(e.find(".csv:4"), std::string::npos) << e;
   EXPECT_NE(e.find("increase"), std::string::npos) << e;
   const auto dup = error_of(write("dup.csv", "time_s,mass_g\n0,0\n0.01,1\n0.01,2\n"));
-  EXPECT_NE(dup.find("line 4"), std::string::npos) << dup;
+  EXPECT_NE(dup.find(".csv:4"), std::string::npos) << dup;
 }
 
 TEST(Series, BadCellsAndColumnsAreErrors) {
   EXPECT_NE(error_of(write("bad.csv", "time_s,mass_g\n0,0\n0.01,abc\n")).find("'abc'"), std::string::npos);
-  EXPECT_NE(error_of(write("inf.csv", "time_s,mass_g\n0,0\n0.01,inf\n")).find("line 3"), std::string::npos);
+  EXPECT_NE(error_of(write("inf.csv", "time_s,mass_g\n0,0\n0.01,inf\n")).find(".csv:3"), std::string::npos);
   EXPECT_NE(error_of(write("col.csv", "t,m\n0,0\n0.01,1\n")).find("missing column 'time_s'"), std::string::npos);
-  EXPECT_NE(error_of(write("cells.csv", "time_s,mass_g\n0,0,7\n")).find("line 2"), std::string::npos);
+  EXPECT_NE(error_of(write("cells.csv", "time_s,mass_g\n0,0,7\n")).find(".csv:2"), std::string::npos);
   EXPECT_NE(error_of(write("one.csv", "time_s,mass_g\n0,0\n")).find("fewer than 2"), std::string::npos);
   SeriesReadOptions zero;
   zero.signal_column = "mass_g";

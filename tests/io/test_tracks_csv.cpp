@@ -153,18 +153,3 @@ TEST(TracksCsv, MalformedFilesNameLineAndColumn) {
   m = message_of<InputError>([&] { read_tracks_csv(dir / "does_not_exist.csv"); });
   EXPECT_NE(m.find("does_not_exist.csv"), std::string::npos) << m;
 }
-
-TEST(Csv, GenericTableForLoadCell) {
-  const auto dir = scratch("generic");
-  write_bytes(dir / "load.csv", "time_s, mass_g\n0.00, 0\n0.01, 1.5e1\n");
-  const auto t = read_csv(dir / "load.csv");
-  ASSERT_EQ(t.rows.size(), 2u);
-  const auto c = t.column("mass_g");
-  EXPECT_EQ(t.number(1, c), 15.0);
-  EXPECT_EQ(t.line_of(1), 3u);
-  const auto m = message_of<InputError>([&] { t.column("force_N"); });
-  EXPECT_NE(m.find("load.csv"), std::string::npos);
-  EXPECT_NE(m.find("force_N"), std::string::npos);
-  write_bytes(dir / "dup.csv", "a,a\n1,2\n");
-  EXPECT_NE(message_of<InputError>([&] { read_csv(dir / "dup.csv"); }).find("duplicate column 'a'"), std::string::npos);
-}

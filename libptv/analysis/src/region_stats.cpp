@@ -6,6 +6,7 @@
 
 #include "ptv/analysis/accumulate.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 
 namespace ptv::analysis {
 namespace {
@@ -14,10 +15,6 @@ std::string fmt(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
-}
-
-nlohmann::json opt(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
 nlohmann::json histogram_json(const Histogram& h) {
@@ -193,14 +190,14 @@ RegionStats region_stats(const Trajectories& t, const std::vector<VelocitySample
 
 nlohmann::json stats_json(const RegionStats& s, const StatsParams& p, const RunInfo& run) {
   nlohmann::json j;
-  j["phi"] = opt(s.phi);
-  j["phi_stderr"] = opt(s.phi_stderr);
-  j["tgx_mm2_s2"] = opt(s.tgx_mm2_s2);
-  j["tgx_stderr_mm2_s2"] = opt(s.tgx_stderr_mm2_s2);
-  j["tgy_mm2_s2"] = opt(s.tgy_mm2_s2);
-  j["tgy_stderr_mm2_s2"] = opt(s.tgy_stderr_mm2_s2);
-  j["mean_vx_mm_s"] = opt(s.mean_vx_mm_s);
-  j["mean_vy_mm_s"] = opt(s.mean_vy_mm_s);
+  j["phi"] = json_or_null(s.phi);
+  j["phi_stderr"] = json_or_null(s.phi_stderr);
+  j["tgx_mm2_s2"] = json_or_null(s.tgx_mm2_s2);
+  j["tgx_stderr_mm2_s2"] = json_or_null(s.tgx_stderr_mm2_s2);
+  j["tgy_mm2_s2"] = json_or_null(s.tgy_mm2_s2);
+  j["tgy_stderr_mm2_s2"] = json_or_null(s.tgy_stderr_mm2_s2);
+  j["mean_vx_mm_s"] = json_or_null(s.mean_vx_mm_s);
+  j["mean_vy_mm_s"] = json_or_null(s.mean_vy_mm_s);
   j["n_samples"] = s.n_samples;
   j["n_frames"] = s.n_frames;
   j["n_frames_with_samples"] = s.n_frames_with_samples;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/order_stats.hpp"
 
 namespace ptv::calib {
 
@@ -203,13 +204,9 @@ Calibration calibration_from_json(const nlohmann::json& j, const std::string& wh
 double auto_scale_mm_per_px(const std::vector<double>& radii_px, double diameter_mm) {
   if (radii_px.empty()) throw InputError("auto-scale: no detections to measure the bead diameter from");
   require_positive(diameter_mm, "auto-scale: diameter_mm");
-  std::vector<double> r = radii_px;
-  auto mid = r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2);
-  std::nth_element(r.begin(), mid, r.end());
-  double median = *mid;
-  if (r.size() % 2 == 0) median = 0.5 * (median + *std::max_element(r.begin(), mid));
-  require_positive(median, "auto-scale: median radius (px)");
-  return diameter_mm / (2.0 * median);
+  const double r = median(radii_px);
+  require_positive(r, "auto-scale: median radius (px)");
+  return diameter_mm / (2.0 * r);
 }
 
 std::string summary(const Calibration& c, int frame_width, int frame_height) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/plot/gnuplot.hpp"
 
@@ -135,7 +136,6 @@ Comparison compare_runs(const std::vector<Run>& runs) {
 }
 
 nlohmann::json to_json(const Comparison& c) {
-  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   nlohmann::json j;
   j["labels"] = c.labels;
   j["reference"] = c.labels.front();
@@ -143,18 +143,18 @@ nlohmann::json to_json(const Comparison& c) {
     nlohmann::json e;
     e["unit"] = q.unit;
     for (std::size_t k = 0; k < q.value.size(); ++k) {
-      e["value"].push_back(opt(q.value[k]));
-      e["stderr"].push_back(opt(q.stderr_[k]));
+      e["value"].push_back(json_or_null(q.value[k]));
+      e["stderr"].push_back(json_or_null(q.stderr_[k]));
     }
     for (std::size_t k = 0; k < q.diff.size(); ++k) {
-      e["diff_vs_reference"].push_back(opt(q.diff[k]));
-      e["z_vs_reference"].push_back(opt(q.z[k]));
+      e["diff_vs_reference"].push_back(json_or_null(q.diff[k]));
+      e["z_vs_reference"].push_back(json_or_null(q.z[k]));
     }
     j["quantities"][q.name] = e;
   }
   for (const auto& p : c.pdfs) {
     nlohmann::json ks = nlohmann::json::array();
-    for (const auto& v : p.ks) ks.push_back(opt(v));
+    for (const auto& v : p.ks) ks.push_back(json_or_null(v));
     j["pdf_kolmogorov_distance_vs_reference"][p.component] = ks;
   }
   j["notes"] = c.notes;

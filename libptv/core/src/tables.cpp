@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 
 namespace ptv {
 
@@ -14,10 +15,9 @@ nlohmann::json to_json(const RunInfo& info) {
   j["source_kind"] = info.source_kind;
   j["source"] = info.source;
   j["obstacle_shape"] = info.obstacle_shape;
-  j["exit_width_mm"] = info.exit_width_mm ? nlohmann::json(*info.exit_width_mm) : nlohmann::json(nullptr);
-  j["obstacle_height_mm"] =
-      info.obstacle_height_mm ? nlohmann::json(*info.obstacle_height_mm) : nlohmann::json(nullptr);
-  j["seed"] = info.seed ? nlohmann::json(*info.seed) : nlohmann::json(nullptr);
+  j["exit_width_mm"] = json_or_null(info.exit_width_mm);
+  j["obstacle_height_mm"] = json_or_null(info.obstacle_height_mm);
+  j["seed"] = json_or_null(info.seed);
   j["extra"] = info.extra;
   return j;
 }

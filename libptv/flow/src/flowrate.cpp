@@ -6,8 +6,9 @@
 #include <limits>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/units.hpp"
-#include "stats.hpp"
+#include "ptv/core/order_stats.hpp"
 
 namespace ptv::flow {
 
@@ -79,7 +80,7 @@ double Analyser::level(const Run& r) const {
     if (t[i] >= t[r.a] + h_ && t[i] <= t[r.b] - h_) v.push_back(clean_[i]);
   if (v.size() < 3)
     for (std::size_t i = r.a; i <= r.b; ++i) v.push_back(clean_[i]);
-  return detail::median(std::move(v));
+  return median(std::move(v));
 }
 
 void Analyser::local_slopes() {
@@ -126,7 +127,7 @@ std::optional<LineFit> Analyser::steady_fit(double start, double end, double& ws
     env.push_back(std::sqrt(std::max(0.0, acc) / static_cast<double>(i - lo + 1)));
     tenv.push_back(w.t[i]);
   }
-  const double med = detail::median(env);
+  const double med = median(env);
   double last = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n && tenv[i] < 0.5 * (ws + we); ++i)
     if (med > 0 && env[i] > 3 * med) last = tenv[i];
@@ -186,7 +187,7 @@ FlowResult Analyser::run() {
 
   std::vector<double> dts(N - 1);
   for (std::size_t i = 1; i < N; ++i) dts[i - 1] = t[i] - t[i - 1];
-  R.sample_interval_s = detail::median(dts);
+  R.sample_interval_s = median(dts);
   for (std::size_t i = 1; i < N; ++i)
     if (dts[i - 1] > o_.gap_factor * R.sample_interval_s) R.gaps_s.emplace_back(t[i - 1], t[i]);
   if (!R.gaps_s.empty())
@@ -234,13 +235,13 @@ FlowResult Analyser::run() {
     const std::size_t a = i >= 5 ? i - 5 : 0, b = std::min(n_ - 1, i + 5);
     buf.clear();
     for (std::size_t j = a; j < b; ++j) buf.push_back((m[j + 1] - m[j]) / (t[j + 1] - t[j]));
-    const double slope = detail::median(buf);
+    const double slope = median(buf);
     buf.clear();
     for (std::size_t j = a; j <= b; ++j) buf.push_back(m[j] + slope * (t[i] - t[j]));
-    med[i] = detail::median(buf);
+    med[i] = median(buf);
     resid[i] = m[i] - med[i];
   }
-  R.noise_g = detail::mad_sigma(resid);
+  R.noise_g = mad_sigma(resid);
   if (R.noise_g > 0)
     for (std::size_t i = 0; i < n_; ++i)
       if (std::fabs(resid[i]) > o_.spike_sigmas * R.noise_g) {
@@ -260,7 +261,7 @@ FlowResult Analyser::run() {
   const auto min_candidates =
       std::max<std::size_t>(5, static_cast<std::size_t>(0.5 * o_.state_window_s / R.sample_interval_s));
   if (candidates.size() < min_candidates) {
-    const double p10 = detail::quantile(finite, 0.1);
+    const double p10 = quantile(finite, 0.1);
     if (p10 < -2 * o_.min_flow_g_s) {
       R.status = "decreasing";
       R.notes.push_back("mass decreases (10th percentile of the local slope " + fmt(p10) +
@@ -272,7 +273,7 @@ FlowResult Analyser::run() {
     }
     return R;
   }
-  const double q_ref = detail::quantile(candidates, 0.9);
+  const double q_ref = quantile(candidates, 0.9);
   const double threshold = std::max(o_.stop_fraction * q_ref, o_.min_flow_g_s);
   std::vector<Run> runs;
   bool state = false;
@@ -398,31 +399,21 @@ FlowResult Analyser::run() {
   return R;
 }
 
-std::optional<double> finite_or_null(std::optional<double> v) {
-  if (v && std::isfinite(*v)) return v;
-  return std::nullopt;
-}
-
-nlohmann::json jnum(std::optional<double> v) {
-  v = finite_or_null(v);
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 nlohmann::json fit_json(const LineFit& f) {
-  return {{"t_ref_s", jnum(f.t_ref_s)},
-          {"intercept_g", jnum(f.intercept_g)},
-          {"slope_g_s", jnum(f.slope_g_s)},
-          {"slope_stderr_g_s", jnum(f.slope_stderr_g_s)},
-          {"slope_stderr_white_g_s", jnum(f.slope_stderr_white_g_s)},
-          {"residual_scale_g", jnum(f.residual_scale_g)},
-          {"residual_rms_g", jnum(f.residual_rms_g)},
-          {"rho1", jnum(f.rho1)},
-          {"integrated_autocorr_samples", jnum(f.integrated_autocorr)},
+  return {{"t_ref_s", json_or_null(f.t_ref_s)},
+          {"intercept_g", json_or_null(f.intercept_g)},
+          {"slope_g_s", json_or_null(f.slope_g_s)},
+          {"slope_stderr_g_s", json_or_null(f.slope_stderr_g_s)},
+          {"slope_stderr_white_g_s", json_or_null(f.slope_stderr_white_g_s)},
+          {"residual_scale_g", json_or_null(f.residual_scale_g)},
+          {"residual_rms_g", json_or_null(f.residual_rms_g)},
+          {"rho1", json_or_null(f.rho1)},
+          {"integrated_autocorr_samples", json_or_null(f.integrated_autocorr)},
           {"ar_order", f.bandwidth},
           {"n", f.n},
           {"n_downweighted", f.n_downweighted},
-          {"t_start_s", jnum(f.t_start_s)},
-          {"t_end_s", jnum(f.t_end_s)}};
+          {"t_start_s", json_or_null(f.t_start_s)},
+          {"t_end_s", json_or_null(f.t_end_s)}};
 }
 
 }  // namespace
@@ -489,51 +480,51 @@ nlohmann::json to_json(const FlowResult& R) {
   nlohmann::json j;
   j["status"] = R.status;
   j["source"] = R.source;
-  j["q_g_s"] = jnum(R.q_g_s);
-  j["q_g_s_stderr"] = jnum(R.q_g_s_stderr);
-  j["q_grains_s"] = jnum(R.q_grains_s);
-  j["q_grains_s_stderr"] = jnum(R.q_grains_s_stderr);
-  j["window_start_s"] = jnum(R.window_start_s);
-  j["window_end_s"] = jnum(R.window_end_s);
-  j["clogged"] = R.clogged ? nlohmann::json(*R.clogged) : nlohmann::json(nullptr);
+  j["q_g_s"] = json_or_null(R.q_g_s);
+  j["q_g_s_stderr"] = json_or_null(R.q_g_s_stderr);
+  j["q_grains_s"] = json_or_null(R.q_grains_s);
+  j["q_grains_s_stderr"] = json_or_null(R.q_grains_s_stderr);
+  j["window_start_s"] = json_or_null(R.window_start_s);
+  j["window_end_s"] = json_or_null(R.window_end_s);
+  j["clogged"] = json_or_null(R.clogged);
   nlohmann::json times = nlohmann::json::array(), clogs = nlohmann::json::array();
   for (const auto& c : R.clogs) {
-    times.push_back(jnum(c.time_s));
-    clogs.push_back({{"time_s", jnum(c.time_s)},
-                     {"mass_g", jnum(c.mass_g)},
-                     {"plateau_s", jnum(c.plateau_s)},
-                     {"restart_s", jnum(c.restart_s)}});
+    times.push_back(json_or_null(c.time_s));
+    clogs.push_back({{"time_s", json_or_null(c.time_s)},
+                     {"mass_g", json_or_null(c.mass_g)},
+                     {"plateau_s", json_or_null(c.plateau_s)},
+                     {"restart_s", json_or_null(c.restart_s)}});
   }
   j["clog_times_s"] = times;
   j["clogs"] = clogs;
   nlohmann::json av = nlohmann::json::array(), avn = nlohmann::json::array();
   for (double a : R.avalanches_g) {
-    av.push_back(jnum(a));
-    avn.push_back(jnum(a / R.grain_mass_g));
+    av.push_back(json_or_null(a));
+    avn.push_back(json_or_null(a / R.grain_mass_g));
   }
   j["avalanches_g"] = av;
   j["avalanches_grains"] = avn;
-  j["flow_start_s"] = jnum(R.flow_start_s);
-  j["q_raw_g_s"] = jnum(R.q_raw_g_s);
-  j["drift_g_s"] = jnum(R.drift_g_s);
-  j["drift_stderr_g_s"] = jnum(R.drift_stderr_g_s);
+  j["flow_start_s"] = json_or_null(R.flow_start_s);
+  j["q_raw_g_s"] = json_or_null(R.q_raw_g_s);
+  j["drift_g_s"] = json_or_null(R.drift_g_s);
+  j["drift_stderr_g_s"] = json_or_null(R.drift_stderr_g_s);
   j["drift_corrected"] = R.drift_corrected;
-  j["grain_mass_g"] = jnum(R.grain_mass_g);
-  j["noise_g"] = jnum(R.noise_g);
+  j["grain_mass_g"] = json_or_null(R.grain_mass_g);
+  j["noise_g"] = json_or_null(R.noise_g);
   j["n_samples"] = R.n_samples;
   j["dropped_nan_rows"] = R.dropped_nan;
   j["spikes"] = R.spikes;
-  j["sample_interval_s"] = jnum(R.sample_interval_s);
+  j["sample_interval_s"] = json_or_null(R.sample_interval_s);
   j["saturated"] = R.saturated;
-  j["saturation_time_s"] = jnum(R.saturation_time_s);
+  j["saturation_time_s"] = json_or_null(R.saturation_time_s);
   nlohmann::json gaps = nlohmann::json::array();
-  for (const auto& g : R.gaps_s) gaps.push_back({jnum(g.first), jnum(g.second)});
+  for (const auto& g : R.gaps_s) gaps.push_back({json_or_null(g.first), json_or_null(g.second)});
   j["gaps_s"] = gaps;
   nlohmann::json eps = nlohmann::json::array();
   for (const auto& e : R.episodes) {
-    nlohmann::json je{{"start_s", jnum(e.start_s)},       {"end_s", jnum(e.end_s)},
-                      {"mass_start_g", jnum(e.mass_start_g)}, {"mass_end_g", jnum(e.mass_end_g)},
-                      {"mass_g", jnum(e.mass_g())},       {"end_reason", e.end_reason}};
+    nlohmann::json je{{"start_s", json_or_null(e.start_s)},       {"end_s", json_or_null(e.end_s)},
+                      {"mass_start_g", json_or_null(e.mass_start_g)}, {"mass_end_g", json_or_null(e.mass_end_g)},
+                      {"mass_g", json_or_null(e.mass_g())},       {"end_reason", e.end_reason}};
     je["fit"] = e.fit ? fit_json(*e.fit) : nlohmann::json(nullptr);
     eps.push_back(je);
   }

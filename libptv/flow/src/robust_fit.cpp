@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "ptv/core/error.hpp"
-#include "stats.hpp"
+#include "ptv/core/order_stats.hpp"
 
 namespace ptv::flow {
 
@@ -39,11 +39,11 @@ Line median_line(const std::vector<double>& x, std::span<const double> m) {
   std::vector<double> x1(x.begin(), x.begin() + k), x2(x.end() - k, x.end());
   std::vector<double> m1(m.begin(), m.begin() + k), m2(m.end() - k, m.end());
   Line l;
-  const double dx = detail::median(x2) - detail::median(x1);
-  l.b = dx > 0 ? (detail::median(m2) - detail::median(m1)) / dx : 0.0;
+  const double dx = median(x2) - median(x1);
+  l.b = dx > 0 ? (median(m2) - median(m1)) / dx : 0.0;
   std::vector<double> r(n);
   for (std::size_t i = 0; i < n; ++i) r[i] = m[i] - l.b * x[i];
-  l.a = detail::median(std::move(r));
+  l.a = median(std::move(r));
   return l;
 }
 
@@ -84,7 +84,7 @@ LineFit fit_line_robust(std::span<const double> t, std::span<const double> m, co
     for (std::size_t i = 0; i < n; ++i) r[i] = m[i] - line.a - line.b * x[i];
     std::vector<double> ar(n);
     for (std::size_t i = 0; i < n; ++i) ar[i] = std::fabs(r[i]);
-    scale = 1.4826 * detail::median(ar);
+    scale = 1.4826 * median(ar);
     const double c = o.huber_k * scale;
     for (std::size_t i = 0; i < n; ++i) w[i] = (c > 0 && std::fabs(r[i]) > c) ? c / std::fabs(r[i]) : 1.0;
     Line next;

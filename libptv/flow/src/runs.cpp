@@ -6,7 +6,7 @@
 #include <map>
 #include <tuple>
 
-#include "csv.hpp"
+#include "ptv/core/csv.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 
@@ -39,7 +39,7 @@ std::optional<Outcome> parse_outcome(const std::string& s) {
 }
 
 RunsTable parse_runs_table(const std::string& text, const std::string& where) {
-  const auto csv = detail::parse_csv(text, where);
+  const auto csv = csv::parse_table(text, where);
   const std::size_t c_shape = csv.require("shape"), c_w = csv.require("W_mm"), c_l = csv.require("L_mm"),
                     c_rep = csv.require("repeat"), c_out = csv.require("outcome");
   const auto c_q = csv.find("q_g_s");
@@ -59,7 +59,7 @@ RunsTable parse_runs_table(const std::string& text, const std::string& where) {
       throw InputError(describe(at, "unknown outcome '" + row[c_out] + "' (expected one of: " + choices(kOutcomes) + ")"));
     r.outcome = *outcome;
     double v = 0;
-    if (detail::parse_number(row[c_w], v) != detail::Cell::number || v <= 0)
+    if (csv::classify(row[c_w], v) != csv::Cell::number || v <= 0)
       throw InputError(describe(at, "W_mm must be a positive number, got '" + row[c_w] + "'"));
     r.W_mm = v;
     const std::string& l = row[c_l];
@@ -67,21 +67,21 @@ RunsTable parse_runs_table(const std::string& text, const std::string& where) {
       if (!l.empty() && l != "inf" && l != "infinity")
         throw InputError(describe(at, "L_mm must be empty (or inf) for shape none, got '" + l + "'"));
     } else {
-      if (detail::parse_number(l, v) != detail::Cell::number || v < 0)
+      if (csv::classify(l, v) != csv::Cell::number || v < 0)
         throw InputError(describe(at, "L_mm must be a number >= 0 for shape " + row[c_shape] + ", got '" + l + "'"));
       r.L_mm = v;
     }
-    if (detail::parse_number(row[c_rep], v) != detail::Cell::number || v < 0 || v != std::floor(v) || v > 1e9)
+    if (csv::classify(row[c_rep], v) != csv::Cell::number || v < 0 || v != std::floor(v) || v > 1e9)
       throw InputError(describe(at, "repeat must be an integer >= 0, got '" + row[c_rep] + "'"));
     r.repeat = static_cast<int>(v);
     if (c_q) {
-      const auto kind = detail::parse_number(row[*c_q], v);
-      if (kind == detail::Cell::number) {
+      const auto kind = csv::classify(row[*c_q], v);
+      if (kind == csv::Cell::number) {
         if (v <= 0) throw InputError(describe(at, "q_g_s must be > 0 (leave it empty when unknown), got '" + row[*c_q] + "'"));
         if (r.outcome == Outcome::no_flow)
           throw InputError(describe(at, "outcome no_flow but q_g_s = '" + row[*c_q] + "' (a run without flow has no flow rate)"));
         r.q_g_s = v;
-      } else if (kind != detail::Cell::empty) {
+      } else if (kind != csv::Cell::empty) {
         throw InputError(describe(at, "q_g_s must be a number or empty, got '" + row[*c_q] + "'"));
       }
     }

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "csv.hpp"
+#include "ptv/core/csv.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 
@@ -37,7 +37,7 @@ MassSeries finish(std::vector<RawRow>& rows, const std::string& source) {
       continue;
     }
     if (!s.time_s.empty() && !(r.t > s.time_s.back())) {
-      const std::string where = r.line ? source + " line " + std::to_string(r.line)
+      const std::string where = r.line ? source + ":" + std::to_string(r.line)
                                        : source + " sample " + std::to_string(s.size());
       throw InputError(describe(where, "time must increase strictly: time_s = " + fmt(r.t) +
                                            " after " + fmt(s.time_s.back()) + " (sort the file or fix the clock)"));
@@ -62,7 +62,7 @@ MassSeries read_mass_series(const std::filesystem::path& path, const SeriesReadO
   if (!std::isfinite(o.gain) || o.gain == 0.0)
     throw ConfigError(describe("loadcell.gain", "must be finite and non-zero, got " + fmt(o.gain)));
   require_finite(o.offset, "loadcell.offset");
-  const auto csv = detail::read_csv(path);
+  const auto csv = csv::read_table(path);
   const std::size_t ct = csv.require(o.time_column);
   const bool raw = !o.signal_column.empty();
   const std::size_t cm = csv.require(raw ? o.signal_column : o.mass_column);
@@ -72,11 +72,11 @@ MassSeries read_mass_series(const std::filesystem::path& path, const SeriesReadO
     RawRow r{0, 0, true, false, csv.lines[i]};
     double v = 0;
     for (std::size_t c : {ct, cm}) {
-      const auto kind = detail::parse_number(csv.rows[i][c], v);
-      if (kind == detail::Cell::bad)
+      const auto kind = csv::classify(csv.rows[i][c], v);
+      if (kind == csv::Cell::bad)
         throw InputError(describe(csv.at(i), "column '" + csv.columns[c] + "': not a finite number: '" +
                                                  csv.rows[i][c] + "'"));
-      if (kind != detail::Cell::number) {
+      if (kind != csv::Cell::number) {
         r.valid = false;
         break;
       }

@@ -8,17 +8,11 @@
 #include <random>
 #include <string_view>
 
+#include "ptv/core/csv.hpp"
 #include "ptv/core/error.hpp"
 
 namespace ptv::io {
 namespace {
-
-std::string_view trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
 
 /// %.17g (general format, 17 significant digits): enough that reading the
 /// text back gives the same double. to_chars gives printf's text, faster.
@@ -33,107 +27,6 @@ void append_integer(std::string& out, std::int64_t v) {
   const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
   out.append(buffer, r.ptr);
 }
-
-/// "file:line: column 'name'"
-std::string cell_where(const std::string& file, std::size_t line, const std::string& column) {
-  return file + ":" + std::to_string(line) + ": column '" + column + "'";
-}
-
-/// A finite double from the whole cell, or InputError naming the cell.
-double parse_number(std::string_view s, const std::string& file, std::size_t line, const std::string& column) {
-  if (s.empty()) throw InputError(cell_where(file, line, column) + ": empty cell (a number is required)");
-  double v = 0;
-  const char* first = s.data();
-  if (*first == '+') ++first;  // from_chars does not take a leading '+'
-  const auto [end, ec] = std::from_chars(first, s.data() + s.size(), v);
-  if (ec != std::errc() || end != s.data() + s.size())
-    throw InputError(cell_where(file, line, column) + ": not a number: '" + std::string(s) + "'");
-  if (!std::isfinite(v)) throw InputError(cell_where(file, line, column) + ": not a finite number: '" + std::string(s) + "'");
-  return v;
-}
-
-std::int64_t parse_integer(std::string_view s, const std::string& file, std::size_t line, const std::string& column) {
-  std::int64_t v = 0;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec == std::errc() && end == s.data() + s.size() && !s.empty()) return v;
-  // pandas writes integer columns holding NaN as floats ("3.0"): accept integral values.
-  const double d = parse_number(s, file, line, column);
-  if (d != std::floor(d) || std::fabs(d) > 9.0e15)
-    throw InputError(cell_where(file, line, column) + ": expected an integer, got '" + std::string(s) + "'");
-  return static_cast<std::int64_t>(d);
-}
-
-/// Streams the data rows of a CSV file: header first; blank lines and lines
-/// starting with '#' skipped; cells trimmed; quotes refused.
-class CsvLines {
- public:
-  explicit CsvLines(const std::filesystem::path& path) : in_(path, std::ios::binary), where_(path.string()) {
-    if (!in_) throw InputError(describe(where_, "cannot open file"));
-    if (!read_line()) throw InputError(describe(where_, "empty file (no header row)"));
-    for (std::size_t i = 0; i < cells_.size(); ++i) {
-      if (cells_[i].empty())
-        throw InputError(where_ + ":" + std::to_string(line_) + ": header column " + std::to_string(i + 1) + " is empty");
-      for (std::size_t j = 0; j < i; ++j)
-        if (cells_[j] == cells_[i])
-          throw InputError(where_ + ":" + std::to_string(line_) + ": duplicate column '" + std::string(cells_[i]) + "'");
-      columns_.emplace_back(cells_[i]);
-    }
-  }
-  const std::vector<std::string>& columns() const { return columns_; }
-  const std::string& where() const { return where_; }
-  std::size_t line() const { return line_; }
-  const std::vector<std::string_view>& cells() const { return cells_; }
-  std::optional<std::size_t> find(const std::string& name) const {
-    for (std::size_t i = 0; i < columns_.size(); ++i)
-      if (columns_[i] == name) return i;
-    return std::nullopt;
-  }
-  std::size_t require(const std::string& name) const {
-    if (auto i = find(name)) return *i;
-    std::string have;
-    for (const auto& c : columns_) have += (have.empty() ? "" : ",") + c;
-    throw InputError(describe(where_, "missing column '" + name + "' (columns: " + have + ")"));
-  }
-  /// Next data row into cells(); false at the end of the file.
-  bool next() {
-    if (!read_line()) return false;
-    if (cells_.size() != columns_.size())
-      throw InputError(where_ + ":" + std::to_string(line_) + ": " + std::to_string(cells_.size()) +
-                       " cells but the header has " + std::to_string(columns_.size()) + " columns");
-    return true;
-  }
-  double number(std::size_t col) const { return parse_number(cells_[col], where_, line_, columns_[col]); }
-  std::int64_t integer(std::size_t col) const { return parse_integer(cells_[col], where_, line_, columns_[col]); }
-
- private:
-  bool read_line() {
-    while (std::getline(in_, text_)) {
-      ++line_;
-      std::string_view content(text_);
-      if (line_ == 1 && content.substr(0, 3) == "\xEF\xBB\xBF") content.remove_prefix(3);  // UTF-8 BOM (spreadsheets)
-      content = trim(content);
-      if (content.empty() || content[0] == '#') continue;
-      if (content.find('"') != std::string_view::npos)
-        throw InputError(where_ + ":" + std::to_string(line_) + ": quoted cells are not supported");
-      cells_.clear();
-      for (;;) {
-        const auto comma = content.find(',');
-        cells_.push_back(trim(content.substr(0, comma)));
-        if (comma == std::string_view::npos) break;
-        content.remove_prefix(comma + 1);
-      }
-      return true;
-    }
-    if (in_.bad()) throw InputError(describe(where_, "read error"));
-    return false;
-  }
-
-  std::ifstream in_;
-  std::string where_, text_;
-  std::size_t line_ = 0;
-  std::vector<std::string> columns_;
-  std::vector<std::string_view> cells_;
-};
 
 /// A text file written to PATH.tmp-* and renamed into place by commit();
 /// removed if destroyed before (an exception on the way).
@@ -172,34 +65,6 @@ class AtomicTextFile {
 };
 
 }  // namespace
-
-std::size_t CsvTable::line_of(std::size_t row) const { return row < lines.size() ? lines[row] : 0; }
-
-std::size_t CsvTable::column(const std::string& name) const {
-  for (std::size_t i = 0; i < columns.size(); ++i)
-    if (columns[i] == name) return i;
-  std::string have;
-  for (const auto& c : columns) have += (have.empty() ? "" : ",") + c;
-  throw InputError(describe(where, "missing column '" + name + "' (columns: " + have + ")"));
-}
-
-double CsvTable::number(std::size_t row, std::size_t col) const {
-  if (row >= rows.size() || col >= columns.size())
-    throw InputError(describe(where, "cell (" + std::to_string(row) + ", " + std::to_string(col) + ") out of range"));
-  return parse_number(rows[row][col], where, line_of(row), columns[col]);
-}
-
-CsvTable read_csv(const std::filesystem::path& path) {
-  CsvLines lines(path);
-  CsvTable t;
-  t.where = lines.where();
-  t.columns = lines.columns();
-  while (lines.next()) {
-    t.rows.emplace_back(lines.cells().begin(), lines.cells().end());
-    t.lines.push_back(lines.line());
-  }
-  return t;
-}
 
 void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& tracks, const Trajectories* physical) {
   const std::string where = path.string();
@@ -253,7 +118,7 @@ void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& trac
 
 TracksCsv read_tracks_csv(const std::filesystem::path& path) {
   // Streamed row by row: a tracks file can hold millions of rows.
-  CsvLines in(path);
+  csv::Reader in(path);
   const std::size_t c_frame = in.require("frame"), c_particle = in.require("particle"), c_x = in.require("x"),
                     c_y = in.require("y"), c_r = in.require("r");
   const auto c_quality = in.find("quality");
@@ -270,7 +135,7 @@ TracksCsv read_tracks_csv(const std::filesystem::path& path) {
     p.frame = in.integer(c_frame);
     p.particle = in.integer(c_particle);
     if (p.particle < 0)
-      throw InputError(cell_where(in.where(), in.line(), "particle") + ": negative particle id " + std::to_string(p.particle));
+      throw InputError(in.at() + ": column 'particle': negative particle id " + std::to_string(p.particle));
     p.x = in.number(c_x);
     p.y = in.number(c_y);
     p.r = in.number(c_r);

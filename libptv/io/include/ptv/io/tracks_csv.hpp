@@ -1,5 +1,5 @@
 #pragma once
-// Track tables as CSV (trackpy column names) and a small generic CSV reader.
+// Track tables as CSV (trackpy column names). The CSV format itself: ptv/core/csv.hpp.
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -29,26 +29,5 @@ struct TracksCsv {
 /// frame step found (0 if it cannot be known). physical radius r_mm is left 0
 /// (the CSV has no mm radius). Errors name file, line, column.
 TracksCsv read_tracks_csv(const std::filesystem::path& path);
-
-/// Generic numeric CSV (header row, comma separated): used by load-cell and runs tables.
-struct CsvTable {
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;  ///< each row has columns.size() cells
-  std::string where;                           ///< file name
-  /// Index of a column; throws InputError naming file and column.
-  std::size_t column(const std::string& name) const;
-  /// Parses cell (row, col) as a double (whole cell must parse, finite);
-  /// throws InputError naming file, line, column, value. Empty -> throws (no NaN).
-  double number(std::size_t row, std::size_t col) const;
-  /// File line number (1-based) of data row `row`.
-  std::size_t line_of(std::size_t row) const;
-  std::vector<std::size_t> lines;  ///< file line of each row (blank lines and comments skipped)
-};
-
-/// Reads a comma separated file: first non-empty line is the header; blank
-/// lines and lines starting with '#' are skipped; cells are trimmed; quotes are
-/// not supported (a cell containing '"' is an error). A row with a different
-/// number of cells than the header throws InputError naming file and line.
-CsvTable read_csv(const std::filesystem::path& path);
 
 }  // namespace ptv::io
