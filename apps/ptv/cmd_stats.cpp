@@ -12,6 +12,7 @@
 #include "ptv/analysis/field.hpp"
 #include "ptv/analysis/figures.hpp"
 #include "ptv/analysis/region_stats.hpp"
+#include "ptv/analysis/time_window.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/io/h5md.hpp"
@@ -103,12 +104,26 @@ void run_stats(const fs::path& tracks_path, const CalibrationFlags& cal, const R
   auto params = analysis::stats_params(config, t.info);
   // Nominal disks use the calibration's bead diameter (flags included).
   if (params.disk_diameter_mm) params.disk_diameter_mm = c.diameter_mm;
+  // Time window: flags override the config, each bound on its own.
+  analysis::TimeWindow window = analysis::time_window_params(config);
+  if (runflags.t_min_s) window.t_min_s = runflags.t_min_s;
+  if (runflags.t_max_s) window.t_max_s = runflags.t_max_s;
+  window.validate(runflags.t_min_s ? "--t-min-s" : config.where("stats.t_min_s"),
+                  runflags.t_max_s ? "--t-max-s" : config.where("stats.t_max_s"));
+  nlohmann::json window_json = analysis::time_window_json(window, t, t);
+  if (window.active()) {
+    // Before the velocities: no difference may reach outside the window (time_window.hpp).
+    Trajectories kept = analysis::select_time_window(t, window, tracks_path.string());
+    window_json = analysis::time_window_json(window, t, kept);
+    t = std::move(kept);
+  }
   const auto samples = analysis::compute_velocities(t, params.velocity);
   const auto stats = analysis::region_stats(t, samples, params);
   const auto field = analysis::velocity_field(t, samples, params);
 
   nlohmann::json j = analysis::stats_json(stats, params, t.info);
   j["source"] = tracks_path.string();
+  j["time_window_s"] = window_json;
   j["calibration"] = calibration_json;
   j["calibration_source"] = calibration_source;
   j["config"] = config.to_json();
@@ -150,6 +165,12 @@ void run_stats(const fs::path& tracks_path, const CalibrationFlags& cal, const R
                  calib::summary(c, frame_size_from(calibration_json)[0], frame_size_from(calibration_json)[1]).c_str(),
                  stats.region_mm.x0, stats.region_mm.x1, stats.region_mm.y0, stats.region_mm.y1,
                  static_cast<long long>(stats.n_samples), static_cast<long long>(stats.n_frames));
+    if (window.active())
+      std::fprintf(stderr, "time window %s ... %s s: %lld of %lld points\n",
+                   window.t_min_s ? plot::num(*window.t_min_s).c_str() : "-inf",
+                   window.t_max_s ? plot::num(*window.t_max_s).c_str() : "inf",
+                   static_cast<long long>(window_json["points_kept"].get<std::int64_t>()),
+                   static_cast<long long>(window_json["points_total"].get<std::int64_t>()));
     std::fprintf(stderr, "phi = %s, Tgx = %s mm^2/s^2, Tgy = %s mm^2/s^2\n", show(stats.phi, stats.phi_stderr).c_str(),
                  show(stats.tgx_mm2_s2, stats.tgx_stderr_mm2_s2).c_str(),
                  show(stats.tgy_mm2_s2, stats.tgy_stderr_mm2_s2).c_str());
@@ -178,6 +199,10 @@ ptv::cli::Registrar reg{{"stats", "Region A statistics (PDFs, Tgx, phi) and velo
   sub.add_option("--exit-width-mm", opt.run.exit_width_mm, "exit width W, mm (overrides the run metadata)");
   sub.add_option("--obstacle-height-mm", opt.run.obstacle_height_mm,
                  "obstacle height L, mm (overrides the run metadata; sets region A's height when < 30 mm)");
+  sub.add_option("--t-min-s", opt.run.t_min_s,
+                 "keep points with time_s >= T0, s, before velocities (overrides stats.t_min_s)");
+  sub.add_option("--t-max-s", opt.run.t_max_s,
+                 "keep points with time_s <= T1, s, before velocities (overrides stats.t_max_s)");
   sub.add_option("--background", opt.run.background, "PNG frame drawn under the quiver plot")->check(CLI::ExistingFile);
   sub.callback([] {
     ptv::cli::run_stats(opt.tracks, opt.cal, opt.run, opt.out.outdir, opt.out.overwrite, opt.out.quiet);

@@ -6,6 +6,7 @@ add_library(ptv_analysis
   src/velocity.cpp
   src/region_stats.cpp
   src/params.cpp
+  src/time_window.cpp
   src/field.cpp
   src/export.cpp
   src/figures.cpp

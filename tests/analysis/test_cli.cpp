@@ -3,6 +3,7 @@
 // empty results must be JSON null, and outputs must be complete.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -36,6 +37,20 @@ ptv::PixelTracks falling(double y_offset_mm) {
     for (int i = 0; i < 40; ++i) {
       const double s = f / 500.0;
       const double x_mm = -22 + 1.1 * i + (i % 7 - 3) * 20.0 * s, y_mm = y_offset_mm - 28 + (i % 5) * 5 + 150 * s;
+      px.push_back({f, i, 416 + x_mm / 0.26, 860 + y_mm / 0.26, 3.175 / 0.26, 1.0});
+    }
+  return px;
+}
+
+// 20 particles at rest in region A until t = 1 s, then moving with vx = +-3
+// mm/s (alternating, so Tgx = 9 mm^2/s^2 exactly) and vy = 2 mm/s downward;
+// frames 0..20 at 10 fps (t = 0 ... 2 s), exit at (416, 860) px, 0.26 mm/px.
+ptv::PixelTracks kinked() {
+  ptv::PixelTracks px;
+  for (int f = 0; f <= 20; ++f)
+    for (int i = 0; i < 20; ++i) {
+      const double after = std::max(0.0, f / 10.0 - 1.0);  // s since the change
+      const double x_mm = -20 + 2.0 * i + (i % 2 ? 3.0 : -3.0) * after, y_mm = -20 + 3.0 * (i % 3) + 2.0 * after;
       px.push_back({f, i, 416 + x_mm / 0.26, 860 + y_mm / 0.26, 3.175 / 0.26, 1.0});
     }
   return px;
@@ -129,4 +144,67 @@ TEST_F(StatsCommand, SeriesOverRuns) {
   EXPECT_NE(csv.find("\na,circle,25,20,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nb,circle,25,40,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nc,none,25,,"), std::string::npos) << csv;
+}
+
+// The window keeps points before velocities: the kept part's analytic values.
+// Window bounds fall between frames (0.95, 1.05 s) so that the test does not
+// hinge on the rounding of time_s = frame / fps at a bound. Were velocities
+// formed first and the samples filtered, the frame at t = 1 s would carry the
+// straddling difference (vx = +-1.5, vy = 1 mm/s) and both checks would fail.
+TEST_F(StatsCommand, TimeWindowKeepsOnlyItsPart) {
+  fs::create_directories(tmp / "kink");
+  ptv::io::write_tracks_csv(tmp / "kink" / "tracks.csv", kinked());
+  const std::string in = "stats '" + (tmp / "kink/tracks.csv").string() + "' --exit-px 416,860 --fps 10 -q ";
+  ASSERT_EQ(ptv_cmd(in + "--t-min-s 0.95 --t-max-s 2.5 -o '" + (tmp / "after").string() + "'"), 0)
+      << ptv::read_text(tmp / "last.log");
+  auto j = read_json(tmp / "after/stats.json");
+  EXPECT_NEAR(j["tgx_mm2_s2"].get<double>(), 9.0, 1e-9);
+  EXPECT_NEAR(j["mean_vx_mm_s"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["mean_vy_mm_s"].get<double>(), 2.0, 1e-9);
+  EXPECT_NEAR(j["tgy_mm2_s2"].get<double>(), 0.0, 1e-9);
+  EXPECT_EQ(j["n_samples"].get<std::int64_t>(), 9 * 20);  // frames 11..19: the window's end frames have no neighbour
+  EXPECT_EQ(j["n_frames"].get<std::int64_t>(), 11);       // phi over frames 10..20
+  EXPECT_DOUBLE_EQ(j["time_window_s"]["t_min_s"].get<double>(), 0.95);
+  EXPECT_DOUBLE_EQ(j["time_window_s"]["t_max_s"].get<double>(), 2.5);
+  EXPECT_EQ(j["time_window_s"]["frames_kept"].get<std::int64_t>(), 11);
+  EXPECT_EQ(j["time_window_s"]["points_total"].get<std::int64_t>(), 21 * 20);
+
+  // Upper bound alone, from a config file: the part at rest.
+  ptv::write_text_atomic(tmp / "kink" / "window.toml", "[stats]\nt_max_s = 1.05\n");
+  ASSERT_EQ(ptv_cmd(in + "--config '" + (tmp / "kink/window.toml").string() + "' -o '" + (tmp / "before").string() +
+                    "'"),
+            0)
+      << ptv::read_text(tmp / "last.log");
+  j = read_json(tmp / "before/stats.json");
+  EXPECT_NEAR(j["tgx_mm2_s2"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["mean_vy_mm_s"].get<double>(), 0.0, 1e-9);
+  EXPECT_EQ(j["n_samples"].get<std::int64_t>(), 9 * 20);  // frames 1..9
+  EXPECT_TRUE(j["time_window_s"]["t_min_s"].is_null());
+
+  // A flag overrides the config's bound; no window: every point, t_min/t_max null.
+  ASSERT_EQ(ptv_cmd(in + "--config '" + (tmp / "kink/window.toml").string() + "' --t-max-s 2.5 --t-min-s 0.95 -o '" +
+                    (tmp / "override").string() + "'"),
+            0)
+      << ptv::read_text(tmp / "last.log");
+  EXPECT_NEAR(read_json(tmp / "override/stats.json")["tgx_mm2_s2"].get<double>(), 9.0, 1e-9);
+  ASSERT_EQ(ptv_cmd(in + "-o '" + (tmp / "all").string() + "'"), 0) << ptv::read_text(tmp / "last.log");
+  j = read_json(tmp / "all/stats.json");
+  EXPECT_EQ(j["n_samples"].get<std::int64_t>(), 19 * 20);
+  EXPECT_TRUE(j["time_window_s"]["t_max_s"].is_null());
+}
+
+TEST_F(StatsCommand, BadTimeWindowIsRefusedByName) {
+  const std::string in = "stats '" + (tmp / "run/tracks.csv").string() + "' --exit-px 416,860 -q ";
+  EXPECT_NE(ptv_cmd(in + "--t-min-s 0.05 --t-max-s 0.01 -o '" + (tmp / "reversed").string() + "'"), 0);
+  EXPECT_NE(ptv::read_text(tmp / "last.log").find("--t-min-s"), std::string::npos) << ptv::read_text(tmp / "last.log");
+  EXPECT_FALSE(fs::exists(tmp / "reversed"));
+  // The table covers 0 ... 0.118 s: a window after it keeps nothing.
+  EXPECT_NE(ptv_cmd(in + "--t-min-s 5 -o '" + (tmp / "empty").string() + "'"), 0);
+  EXPECT_NE(ptv::read_text(tmp / "last.log").find("no trajectory point"), std::string::npos)
+      << ptv::read_text(tmp / "last.log");
+  EXPECT_FALSE(fs::exists(tmp / "empty"));
+  ptv::write_text_atomic(tmp / "bad.toml", "[stats]\nt_min_s = 1.0\nt_max_s = 1.0\n");
+  EXPECT_NE(ptv_cmd(in + "--config '" + (tmp / "bad.toml").string() + "' -o '" + (tmp / "cfg").string() + "'"), 0);
+  EXPECT_NE(ptv::read_text(tmp / "last.log").find("stats.t_min_s"), std::string::npos)
+      << ptv::read_text(tmp / "last.log");
 }

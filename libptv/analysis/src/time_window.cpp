@@ -1,0 +1,84 @@
+#include "ptv/analysis/time_window.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ptv/core/error.hpp"
+
+namespace ptv::analysis {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+std::int64_t count_frames(const Trajectories& t) {
+  std::int64_t n = 0;
+  for (std::size_t k = 0; k < t.points.size(); ++k) n += (k == 0 || t.points[k].frame != t.points[k - 1].frame);
+  return n;
+}
+
+}  // namespace
+
+void TimeWindow::validate(const std::string& min_name, const std::string& max_name) const {
+  if (t_min_s && !std::isfinite(*t_min_s))
+    throw ConfigError(describe(min_name, "must be a finite time in s, got " + num(*t_min_s)));
+  if (t_max_s && !std::isfinite(*t_max_s))
+    throw ConfigError(describe(max_name, "must be a finite time in s, got " + num(*t_max_s)));
+  if (t_min_s && t_max_s && !(*t_min_s < *t_max_s))
+    throw ConfigError(describe(min_name, num(*t_min_s) + " s must be below " + max_name + " = " + num(*t_max_s) + " s"));
+}
+
+TimeWindow time_window_params(const Config& config) {
+  TimeWindow w;
+  w.t_min_s = config.get_double("stats.t_min_s");
+  w.t_max_s = config.get_double("stats.t_max_s");
+  w.validate(config.where("stats.t_min_s"), config.where("stats.t_max_s"));
+  return w;
+}
+
+Trajectories select_time_window(const Trajectories& t, const TimeWindow& w, const std::string& where) {
+  Trajectories out;
+  out.frame_interval_s = t.frame_interval_s;
+  out.info = t.info;
+  const bool inst = !t.vx_instantaneous_mm_s.empty() && t.vx_instantaneous_mm_s.size() == t.points.size() &&
+                    t.vy_instantaneous_mm_s.size() == t.points.size();
+  for (std::size_t k = 0; k < t.points.size(); ++k) {
+    if (!w.contains(t.points[k].time_s)) continue;
+    out.points.push_back(t.points[k]);
+    if (inst) {
+      out.vx_instantaneous_mm_s.push_back(t.vx_instantaneous_mm_s[k]);
+      out.vy_instantaneous_mm_s.push_back(t.vy_instantaneous_mm_s[k]);
+    }
+  }
+  if (out.points.empty()) {
+    std::string range = "the table is empty";
+    if (!t.points.empty()) {
+      const auto [lo, hi] = std::minmax_element(t.points.begin(), t.points.end(),
+                                                [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+      range = "the table covers time_s " + num(lo->time_s) + " ... " + num(hi->time_s) + " s";
+    }
+    throw InputError(describe(where, "no trajectory point in the time window [" +
+                                         (w.t_min_s ? num(*w.t_min_s) : std::string("-inf")) + ", " +
+                                         (w.t_max_s ? num(*w.t_max_s) : std::string("inf")) + "] s; " + range));
+  }
+  return out;
+}
+
+nlohmann::json time_window_json(const TimeWindow& w, const Trajectories& all, const Trajectories& kept) {
+  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  return {{"t_min_s", opt(w.t_min_s)},
+          {"t_max_s", opt(w.t_max_s)},
+          {"points_total", all.points.size()},
+          {"points_kept", kept.points.size()},
+          {"frames_total", count_frames(all)},
+          {"frames_kept", count_frames(kept)},
+          {"velocities", w.active() ? "from the points inside the window only (no difference crosses its edges)"
+                                    : "no window: all points"}};
+}
+
+}  // namespace ptv::analysis
