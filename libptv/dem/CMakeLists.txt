@@ -11,3 +11,6 @@ add_library(ptv_dem
 add_library(ptv::dem ALIAS ptv_dem)
 target_include_directories(ptv_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ptv_dem PUBLIC ptv::core PRIVATE ptv_warnings)
+# sqrt never needs errno here (its arguments are >= 0): the plain instruction,
+# without a check and library call beside it in the pair loop; results unchanged.
+target_compile_options(ptv_dem PRIVATE -fno-math-errno)

@@ -19,7 +19,26 @@ struct NeighborList {
   std::vector<std::int32_t> start{0};  ///< entries of grain i: [start[i], start[i+1])
   std::vector<std::int32_t> partner;
   std::vector<double> shear;           ///< 2 per entry (friction only)
+  // Derived from start and the grains (not saved): grain i of each entry,
+  // m_eff and R_eff (these two are constant per pair, so computed once per
+  // rebuild instead of two divisions per contact and step).
+  std::vector<std::int32_t> owner;
+  std::vector<double> meff, reff;
 
+  /// `fixed` null: partners are grains; else partners index the fixed spheres (m_eff = m_i).
+  void derive(const Grains& g, const FixedSpheres* fixed) {
+    owner.resize(partner.size());
+    meff.resize(partner.size());
+    reff.resize(partner.size());
+    for (std::size_t i = 0; i + 1 < start.size(); ++i)
+      for (std::int32_t e = start[i]; e < start[i + 1]; ++e) {
+        const std::int32_t j = partner[e];
+        const double ri = g.radius[i], rj = fixed ? fixed->radius[j] : g.radius[j];
+        owner[e] = static_cast<std::int32_t>(i);
+        meff[e] = fixed ? g.mass[i] : g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
+        reff[e] = ri * rj / (ri + rj);
+      }
+  }
   void save(std::ostream& o) const { write_vec(o, start); write_vec(o, partner); write_vec(o, shear); }
   void load(std::istream& in) { read_vec(in, start); read_vec(in, partner); read_vec(in, shear); }
 };
@@ -135,6 +154,7 @@ class Engine final : public Integrator {
     if (built_) {
       compact_list(grain_list_, remove, new_index, true);
       compact_list(fixed_list_, remove, new_index, false);
+      update_wall_band();
     }
   }
 
@@ -178,9 +198,12 @@ class Engine final : public Integrator {
     rebuilds_ = read_pod<std::int64_t>(in);
     grain_list_.load(in);
     fixed_list_.load(in);
+    grain_list_.derive(world_.grains, nullptr);
+    fixed_list_.derive(world_.grains, &world_.fixed);
     read_vec(in, wall_shear_);
     read_vec(in, x0_);
     read_vec(in, y0_);
+    update_wall_band();
   }
 
  private:
@@ -277,13 +300,33 @@ class Engine final : public Integrator {
       }
       if (wall_shear_.size() != 4 * n) wall_shear_.resize(4 * n, 0.0);
     }
+    list.derive(g, nullptr);
+    flist.derive(g, &f);
     grain_list_ = std::move(list);
     fixed_list_ = std::move(flist);
     x0_ = g.x;
     y0_ = g.y;
+    update_wall_band();
     built_ = true;
     need_rebuild_ = false;
     ++rebuilds_;
+  }
+
+  /// Grains within R_i + skin of a side wall at the last rebuild (x0_): until
+  /// the next rebuild no other grain can touch a wall. The others' wall
+  /// history is zeroed, as the per-step test would do on separation.
+  void update_wall_band() {
+    const auto& g = world_.grains;
+    const auto& w = world_.walls;
+    wall_band_.clear();
+    for (std::size_t i = 0; i < x0_.size() && i < g.size(); ++i) {
+      const double reach = g.radius[i] + options_.skin;
+      if (std::fabs(x0_[i] - w.x_left) < reach || std::fabs(x0_[i] - w.x_right) < reach) {
+        wall_band_.push_back(static_cast<std::int32_t>(i));
+      } else if constexpr (kFriction) {
+        std::fill_n(wall_shear_.begin() + 4 * static_cast<std::ptrdiff_t>(i), 4, 0.0);
+      }
+    }
   }
 
   void compact_list(NeighborList& l, const std::vector<std::uint8_t>& remove, const std::vector<std::int32_t>& map,
@@ -305,6 +348,7 @@ class Engine final : public Integrator {
       }
       out.start.push_back(static_cast<std::int32_t>(out.partner.size()));
     }
+    out.derive(world_.grains, partner_is_grain ? nullptr : &world_.fixed);
     l = std::move(out);
   }
 
@@ -329,6 +373,70 @@ class Engine final : public Integrator {
     if (delta > options_.max_overlap) [[unlikely]] fail("overlap above stability.max_overlap (d)", i, delta);
   }
 
+  // Grain-grain forces, added to g.fx, g.fy, g.torque. The forces on grain i
+  // are summed in locals: its list holds only partners j > i, so nothing else
+  // writes them during its loop, and the sums are those of adding into
+  // g.fx[i] directly, in the same order. Raw restrict pointers: the arrays
+  // never overlap, which lets the compiler keep values in registers across
+  // the stores.
+  void grain_pair_forces(double dt, bool update_history) {
+    auto& g = world_.grains;
+    const std::size_t n = g.size();
+    double scratch[2];  // saved history when only refreshing
+    ContactGeometry c;
+    const auto& gl = grain_list_;
+    double* __restrict fx = g.fx.data();
+    double* __restrict fy = g.fy.data();
+    double* __restrict tq = kFriction ? g.torque.data() : nullptr;
+    const double* __restrict x = g.x.data();
+    const double* __restrict y = g.y.data();
+    const double* __restrict vx = g.vx.data();
+    const double* __restrict vy = g.vy.data();
+    const double* __restrict om = kFriction ? g.omega.data() : nullptr;
+    const double* __restrict rad = g.radius.data();
+    const std::int32_t* __restrict partner = gl.partner.data();
+    const double* __restrict meff = gl.meff.data();
+    const double* __restrict reff = gl.reff.data();
+    double* __restrict shear_all = kFriction ? grain_list_.shear.data() : nullptr;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = x[i], yi = y[i], ri = rad[i], vxi = vx[i], vyi = vy[i];
+      const double wi = kFriction ? ri * om[i] : 0.0;
+      double fxi = fx[i], fyi = fy[i], ti = kFriction ? tq[i] : 0.0;
+      for (std::int32_t e = gl.start[i]; e < gl.start[i + 1]; ++e) {
+        const std::int32_t j = partner[e];
+        c.dx = xi - x[j];
+        c.dy = yi - y[j];
+        c.rsq = c.dx * c.dx + c.dy * c.dy;
+        c.radsum = ri + rad[j];
+        double* shear = kFriction ? &shear_all[2 * e] : nullptr;
+        if (c.rsq >= c.radsum * c.radsum) {
+          if constexpr (kFriction) shear[0] = shear[1] = 0.0;  // history starts from zero at the next contact
+          continue;
+        }
+        c.vrx = vxi - vx[j];
+        c.vry = vyi - vy[j];
+        c.meff = meff[e];
+        c.reff = reff[e];
+        c.mu = params_.mu_grain;
+        if constexpr (kFriction) {
+          c.wsum = wi + rad[j] * om[j];
+          if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
+        }
+        const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
+        check_overlap(cf.delta, i);
+        fxi += cf.fx; fyi += cf.fy;
+        fx[j] -= cf.fx; fy[j] -= cf.fy;
+        if constexpr (kFriction) {
+          ti -= ri * cf.tor;
+          tq[j] -= rad[j] * cf.tor;
+        }
+      }
+      fx[i] = fxi;
+      fy[i] = fyi;
+      if constexpr (kFriction) tq[i] = ti;
+    }
+  }
+
   void compute_forces(bool update_history) {
     auto& g = world_.grains;
     const auto& f = world_.fixed;
@@ -343,72 +451,42 @@ class Engine final : public Integrator {
     // Saved history when only refreshing, so a refresh never changes the state.
     double scratch[2];
     ContactGeometry c;
-    // Grain-grain.
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = g.x[i], yi = g.y[i], ri = g.radius[i], mi = g.mass[i];
-      for (std::int32_t e = grain_list_.start[i]; e < grain_list_.start[i + 1]; ++e) {
-        const std::int32_t j = grain_list_.partner[e];
-        c.dx = xi - g.x[j];
-        c.dy = yi - g.y[j];
-        c.rsq = c.dx * c.dx + c.dy * c.dy;
-        c.radsum = ri + g.radius[j];
-        double* shear = kFriction ? &grain_list_.shear[2 * e] : nullptr;
-        if (c.rsq >= c.radsum * c.radsum) {
-          if constexpr (kFriction) shear[0] = shear[1] = 0.0;  // history starts from zero at the next contact
-          continue;
-        }
-        c.vrx = g.vx[i] - g.vx[j];
-        c.vry = g.vy[i] - g.vy[j];
-        const double mj = g.mass[j];
-        c.meff = mi * mj / (mi + mj);
-        c.reff = ri * g.radius[j] / c.radsum;
-        c.mu = params_.mu_grain;
-        if constexpr (kFriction) {
-          c.wsum = ri * g.omega[i] + g.radius[j] * g.omega[j];
-          if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
-        }
-        const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
-        check_overlap(cf.delta, i);
-        g.fx[i] += cf.fx; g.fy[i] += cf.fy;
-        g.fx[j] -= cf.fx; g.fy[j] -= cf.fy;
-        if constexpr (kFriction) {
-          g.torque[i] -= ri * cf.tor;
-          g.torque[j] -= g.radius[j] * cf.tor;
-        }
+    grain_pair_forces(dt, update_history);
+    // Grain-fixed sphere: m_eff = m_i, fixed sphere at rest. Over the entries
+    // (few grains have any), which is the order of a loop over the grains.
+    const auto& fl = fixed_list_;
+    for (std::size_t e = 0; e < fl.partner.size(); ++e) {
+      const std::size_t i = static_cast<std::size_t>(fl.owner[e]);
+      const std::int32_t j = fl.partner[e];
+      const double ri = g.radius[i];
+      c.dx = g.x[i] - f.x[j];
+      c.dy = g.y[i] - f.y[j];
+      c.rsq = c.dx * c.dx + c.dy * c.dy;
+      c.radsum = ri + f.radius[j];
+      double* shear = kFriction ? &fixed_list_.shear[2 * e] : nullptr;
+      if (c.rsq >= c.radsum * c.radsum || !f.active[j]) {
+        if constexpr (kFriction) shear[0] = shear[1] = 0.0;
+        continue;
       }
-    }
-    // Grain-fixed sphere: m_eff = m_i, fixed sphere at rest.
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = g.x[i], yi = g.y[i], ri = g.radius[i];
-      for (std::int32_t e = fixed_list_.start[i]; e < fixed_list_.start[i + 1]; ++e) {
-        const std::int32_t j = fixed_list_.partner[e];
-        c.dx = xi - f.x[j];
-        c.dy = yi - f.y[j];
-        c.rsq = c.dx * c.dx + c.dy * c.dy;
-        c.radsum = ri + f.radius[j];
-        double* shear = kFriction ? &fixed_list_.shear[2 * e] : nullptr;
-        if (c.rsq >= c.radsum * c.radsum || !f.active[j]) {
-          if constexpr (kFriction) shear[0] = shear[1] = 0.0;
-          continue;
-        }
-        c.vrx = g.vx[i];
-        c.vry = g.vy[i];
-        c.meff = g.mass[i];
-        c.reff = ri * f.radius[j] / c.radsum;
-        c.mu = params_.mu_fixed;
-        if constexpr (kFriction) {
-          c.wsum = ri * g.omega[i];
-          if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
-        }
-        const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
-        check_overlap(cf.delta, i);
-        g.fx[i] += cf.fx; g.fy[i] += cf.fy;
-        if constexpr (kFriction) g.torque[i] -= ri * cf.tor;
+      c.vrx = g.vx[i];
+      c.vry = g.vy[i];
+      c.meff = fl.meff[e];
+      c.reff = fl.reff[e];
+      c.mu = params_.mu_fixed;
+      if constexpr (kFriction) {
+        c.wsum = ri * g.omega[i];
+        if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
       }
+      const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
+      check_overlap(cf.delta, i);
+      g.fx[i] += cf.fx; g.fy[i] += cf.fy;
+      if constexpr (kFriction) g.torque[i] -= ri * cf.tor;
     }
-    // Flat side walls (LAMMPS fix wall/gran: R_eff = R_i, m_eff = m_i).
+    // Flat side walls (LAMMPS fix wall/gran: R_eff = R_i, m_eff = m_i), for
+    // the grains within reach of a wall at the last rebuild only.
     if (world_.walls.enabled) {
-      for (std::size_t i = 0; i < n; ++i) {
+      for (const std::int32_t k : wall_band_) {
+        const std::size_t i = static_cast<std::size_t>(k);
         const double ri = g.radius[i];
         for (int side = 0; side < 2; ++side) {
           const double dx = side == 0 ? g.x[i] - world_.walls.x_left : g.x[i] - world_.walls.x_right;
@@ -436,6 +514,7 @@ class Engine final : public Integrator {
 
   NeighborList grain_list_, fixed_list_;
   std::vector<double> wall_shear_;  ///< 4 per grain: left (2), right (2)
+  std::vector<std::int32_t> wall_band_;  ///< grains that may touch a side wall (update_wall_band)
   std::vector<double> x0_, y0_;     ///< positions at the last rebuild
   std::vector<double> inv_mass_, inv_inertia_;
   detail::CellGrid grid_, fixed_grid_;

@@ -86,8 +86,11 @@ struct CoulombHistory {
 /// Normal + tangential force of one touching contact (r < radsum assumed).
 /// `shear` points to the pair's 2-vector history (ignored when frictionless);
 /// it is updated by v_t dt, projected and rescaled exactly as in LAMMPS.
+/// Always inlined: GCC does not always inline it in the pair loop, and a call
+/// per contact (the result returned through memory) costs about as much as
+/// the arithmetic.
 template <class Normal, class Friction>
-inline ContactForce contact_force(const ContactGeometry& c, const ContactParams& p, double dt, double* shear) {
+[[gnu::always_inline]] inline ContactForce contact_force(const ContactGeometry& c, const ContactParams& p, double dt, double* shear) {
   ContactForce out;
   const double r = std::sqrt(c.rsq);
   const double rinv = 1.0 / r;
