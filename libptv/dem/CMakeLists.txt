@@ -12,5 +12,8 @@ add_library(ptv::dem ALIAS ptv_dem)
 target_include_directories(ptv_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ptv_dem PUBLIC ptv::core PRIVATE ptv_warnings)
 # sqrt never needs errno here (its arguments are >= 0): the plain instruction,
-# without a check and library call beside it in the pair loop; results unchanged.
-target_compile_options(ptv_dem PRIVATE -fno-math-errno)
+# without a check and library call beside it in the pair loop. GCC's SLP
+# vectoriser packs the pair loop's x/y pairs into vectors at a cost in
+# shuffles and register spills that is larger than the gain (measured 9%
+# slower). Neither flag changes a result bit.
+target_compile_options(ptv_dem PRIVATE -fno-math-errno -fno-tree-slp-vectorize)

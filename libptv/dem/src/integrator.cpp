@@ -383,7 +383,6 @@ class Engine final : public Integrator {
     auto& g = world_.grains;
     const std::size_t n = g.size();
     double scratch[2];  // saved history when only refreshing
-    ContactGeometry c;
     const auto& gl = grain_list_;
     double* __restrict fx = g.fx.data();
     double* __restrict fy = g.fy.data();
@@ -404,6 +403,7 @@ class Engine final : public Integrator {
       double fxi = fx[i], fyi = fy[i], ti = kFriction ? tq[i] : 0.0;
       for (std::int32_t e = gl.start[i]; e < gl.start[i + 1]; ++e) {
         const std::int32_t j = partner[e];
+        ContactGeometry c;
         c.dx = xi - x[j];
         c.dy = yi - y[j];
         c.rsq = c.dx * c.dx + c.dy * c.dy;
