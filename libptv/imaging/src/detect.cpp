@@ -104,6 +104,16 @@ cv::Mat paint_out(const cv::Mat& smooth, const std::vector<Candidate>& found) {
   return painted;
 }
 
+int edge_sign_for(const cv::Mat& edges, const std::vector<Candidate>& seeds, const DetectParams& p) {
+  if (p.refinement == Refinement::None) return 1;  // unused
+  switch (p.outline_edge) {
+    case OutlineEdge::Rising: return +1;
+    case OutlineEdge::Falling: return -1;
+    case OutlineEdge::Auto: break;
+  }
+  return detail::outer_edge_sign(edges, seeds, p);
+}
+
 }  // namespace
 
 Polarity estimate_polarity(const cv::Mat& image, const DetectParams& params) {
@@ -113,15 +123,36 @@ Polarity estimate_polarity(const cv::Mat& image, const DetectParams& params) {
 }
 
 FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks) {
+  return detect(image, frame, p, masks, {});
+}
+
+FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks,
+                       const std::vector<Detection>& extra_seeds) {
   validate(p);
   FrameDetections result;
   result.frame = frame;
   const Prepared prep = prepare(image, p);
   std::vector<Candidate> seeds = detail::hough_seeds(prep.hough, p);
-  if (seeds.empty()) return result;
+  if (seeds.empty() && extra_seeds.empty()) return result;
+  // Polarity and edge sign are decided from Hough's seeds only (extra seeds
+  // repeat earlier decisions); the extra ones are refined with them.
+  const std::vector<Candidate> hough = seeds;
+  for (const auto& d : extra_seeds) {
+    if (!std::isfinite(d.x) || !std::isfinite(d.y) || !std::isfinite(d.r)) continue;
+    Candidate c;
+    c.x = d.x;
+    c.y = d.y;
+    c.r = std::clamp(d.r, p.r_min_px, p.r_max_px);
+    c.ok = true;
+    seeds.push_back(c);
+  }
 
-  const Polarity polarity = p.polarity == Polarity::Auto ? detail::polarity_from_seeds(prep.edges, seeds) : p.polarity;
-  const int edge_sign = p.refinement == Refinement::None ? 1 : detail::outer_edge_sign(prep.edges, seeds, p);
+  double agreement = 1.0;
+  const Polarity polarity =
+      p.polarity == Polarity::Auto ? detail::polarity_from_seeds(prep.edges, hough.empty() ? seeds : hough, &agreement)
+                                   : p.polarity;
+  const bool hole_test = p.polarity != Polarity::Auto || agreement >= p.hole_test_min_agreement;
+  const int edge_sign = edge_sign_for(prep.edges, hough.empty() ? seeds : hough, p);
   cv::Mat weights;  // centroid weights: ~1 inside disks, ~0 on the background
   if (p.refinement == Refinement::Centroid) {
     if (polarity == Polarity::DarkOnBright)
@@ -165,9 +196,9 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
     if (!(c.quality >= p.min_quality) || c.contrast < 0.25 * median_contrast) continue;
     // A hole in the packing is ringed by its neighbours' outlines and can pass
     // for a disk; its inside is background, so its polarity is the wrong way round.
-    if (p.refinement != Refinement::None) {
+    if (p.refinement != Refinement::None && hole_test) {
       const double s = detail::surround_minus_inside(prep.edges, c);
-      if (polarity == Polarity::DarkOnBright ? s <= 0 : s >= 0) continue;
+      if ((polarity == Polarity::DarkOnBright ? s <= 0 : s >= 0)) continue;
     }
     if (masks && !masks->allows(c.x, c.y)) continue;
     result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});

@@ -36,14 +36,22 @@ std::vector<Candidate> hough_seeds(const cv::Mat& unit, const DetectParams& p, d
 /// the mean inside it (rho < 0.6 r): > 0 for a dark disk on a brighter surround.
 double surround_minus_inside(const cv::Mat& unit, const Candidate& c);
 
+/// A majority decision over seeds and how clear it was.
+struct Vote {
+  int winner = 0;          ///< +1 / -1 (edge sign), or the Polarity as int
+  double agreement = 1.0;  ///< fraction of the votes cast for the winner, in [0.5, 1]
+};
+
 /// Disk polarity from the seeds: mean inside (rho < 0.6 r) vs a ring outside
-/// (1.1 r .. 1.4 r), majority over seeds.
-Polarity polarity_from_seeds(const cv::Mat& unit, const std::vector<Candidate>& seeds);
+/// (1.1 r .. 1.4 r), majority over seeds. `agreement`, if given, receives the
+/// fraction of seeds that voted for the winner.
+Polarity polarity_from_seeds(const cv::Mat& unit, const std::vector<Candidate>& seeds, double* agreement = nullptr);
 
 /// Sign (+1 / -1) of the intensity change going outward across the outer edge
 /// of the disks: for each seed the strongest extremum of the azimuthally
 /// averaged radial derivative in the search window, majority over seeds.
-int outer_edge_sign(const cv::Mat& smooth, const std::vector<Candidate>& seeds, const DetectParams& p);
+int outer_edge_sign(const cv::Mat& smooth, const std::vector<Candidate>& seeds, const DetectParams& p,
+                    double* agreement = nullptr);
 
 /// Outline refinement: edges along rays + robust circle fit (see outline.cpp).
 Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_sign, const DetectParams& p);

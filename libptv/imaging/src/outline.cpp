@@ -25,17 +25,24 @@ namespace {
 
 constexpr double kStep = 0.5;  // px between profile samples
 
+struct Peak {
+  double rho = 0;       // px from the ray origin
+  double strength = 0;  // signed derivative at the edge (intensity / px), > 0
+};
+
 struct RayEdge {
   double rho = 0;       // px from the ray origin
   double strength = 0;  // signed derivative at the edge (intensity / px), > 0
   bool found = false;
   bool inside = false;  // whole window inside the image
+  std::vector<Peak> peaks;  // every edge at least half as strong as the strongest, inner to outer
 };
 
 // `need`: the ray counts as inside the image if its samples reach at least this
-// far (px); beyond the image border the window is cut short.
+// far (px); beyond the image border the window is cut short. `prefer_rho` < 0:
+// the edge is the outermost peak; otherwise the peak nearest prefer_rho.
 RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, double lo, double hi, double need,
-                 int sign) {
+                 int sign, double prefer_rho = -1) {
   RayEdge e;
   int n = static_cast<int>(std::ceil((hi - lo) / kStep)) + 5;  // 2 extra samples each side
   thread_local std::vector<float> prof_buf, d_buf;  // reused: no allocation per ray
@@ -54,33 +61,56 @@ RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, dou
   e.inside = true;
   float* d = d_buf.data();
   for (int i = 1; i + 1 < n; ++i) d[i] = sign * (prof[i + 1] - prof[i - 1]) / static_cast<float>(2 * kStep);
-  // The outer edge: the outermost local maximum at least half as strong as the
-  // strongest one (a front-lit highlight's edge can be the strongest, but it
-  // lies inside the outline).
+  // Candidate edges: local maxima at least half as strong as the strongest.
+  // The outer edge is by default the outermost of them (a front-lit
+  // highlight's edge can be the strongest, but it lies inside the outline).
   float strongest = 0;
   for (int i = 2; i + 2 < n; ++i)
     if (d[i] > 0 && d[i] >= d[i - 1] && d[i] > d[i + 1]) strongest = std::max(strongest, d[i]);
   if (!(strongest > 0)) return e;
-  int best = -1;
-  for (int i = n - 3; i >= 2 && best < 0; --i)
-    if (d[i] >= 0.5f * strongest && d[i] >= d[i - 1] && d[i] > d[i + 1]) best = i;
-  // Sub-sample position: centroid of the derivative peak (samples above half
-  // its height, within +-1 px). Unlike a 3-point parabola it is not pulled
-  // toward the sample grid when the peak is flat-topped (sharp, aliased edges).
-  const float b = d[best];
-  double sw = 0, sr = 0;
-  for (int i = std::max(1, best - 2); i <= std::min(n - 2, best + 2); ++i) {
-    if (d[i] < 0.5f * b) {
-      if (i < best) { sw = sr = 0; continue; }  // keep only the run connected to the peak
-      break;
+  for (int i = 2; i + 2 < n; ++i) {
+    if (!(d[i] >= 0.5f * strongest && d[i] >= d[i - 1] && d[i] > d[i + 1])) continue;
+    // Sub-sample position: centroid of the derivative peak (samples above half
+    // its height, within +-1 px). Unlike a 3-point parabola it is not pulled
+    // toward the sample grid when the peak is flat-topped (sharp, aliased edges).
+    const float b = d[i];
+    double sw = 0, sr = 0;
+    for (int j = std::max(1, i - 2); j <= std::min(n - 2, i + 2); ++j) {
+      if (d[j] < 0.5f * b) {
+        if (j < i) { sw = sr = 0; continue; }  // keep only the run connected to the peak
+        break;
+      }
+      sw += d[j];
+      sr += d[j] * j;
     }
-    sw += d[i];
-    sr += d[i] * i;
+    e.peaks.push_back({lo + (sr / sw - 2) * kStep, b});
   }
-  e.rho = lo + (sr / sw - 2) * kStep;
-  e.strength = b;
+  const Peak* pick = &e.peaks.back();
+  if (prefer_rho >= 0)
+    for (const auto& pk : e.peaks)
+      if (std::abs(pk.rho - prefer_rho) < std::abs(pick->rho - prefer_rho)) pick = &pk;
+  e.rho = pick->rho;
+  e.strength = pick->strength;
   e.found = true;
   return e;
+}
+
+// The radius most rays agree on: a strength-weighted histogram (bins of
+// `bin` px, each peak spread over its bin and the two beside it) of all rays'
+// candidate edges. A neighbour's edges lie at different distances on
+// different rays, the disk's own outline at the same one on all.
+double consensus_radius(const std::vector<RayEdge>& rays, double lo, double hi, double bin) {
+  const int nb = static_cast<int>(std::ceil((hi - lo) / bin)) + 1;
+  if (nb < 1) return -1;
+  std::vector<double> h(nb, 0.0);
+  for (const auto& r : rays)
+    for (const auto& pk : r.peaks) {
+      const int k = static_cast<int>(std::floor((pk.rho - lo) / bin));
+      for (int j = k - 1; j <= k + 1; ++j)
+        if (j >= 0 && j < nb) h[j] += (j == k ? 1.0 : 0.5) * pk.strength;
+    }
+  const int best = static_cast<int>(std::max_element(h.begin(), h.end()) - h.begin());
+  return h[best] > 0 ? lo + (best + 0.5) * bin : -1;
 }
 
 struct Fit {
@@ -170,8 +200,21 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
     if (!(hi > lo + 1.0)) return out;
     int n_inside = 0;
     std::vector<double> found_strengths;
+    std::vector<RayEdge> rays(n_rays);
+    for (int k = 0; k < n_rays; ++k)
+      rays[k] = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, std::min(hi, cur.r + 2 * scale), edge_sign);
+    if (round == 0) {
+      // Wide window: a ray may cross several edges of our sign (a neighbour's
+      // far side, a ring's second edge); take on each the one nearest the
+      // radius most rays agree on.
+      const double r_star = consensus_radius(rays, lo, hi, scale);
+      if (r_star > 0)
+        for (int k = 0; k < n_rays; ++k)
+          rays[k] = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, std::min(hi, cur.r + 2 * scale), edge_sign,
+                             r_star);
+    }
     for (int k = 0; k < n_rays; ++k) {
-      const RayEdge e = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, std::min(hi, cur.r + 2 * scale), edge_sign);
+      const RayEdge& e = rays[k];
       n_inside += e.inside;
       use[k] = e.found;
       strength[k] = e.found ? e.strength : 0;

@@ -42,6 +42,22 @@ Polarity parse_polarity(const std::string& text, const std::string& where) {
   throw ConfigError(describe(where, "'" + text + "': expected auto, dark-on-bright or bright-on-dark"));
 }
 
+std::string to_string(OutlineEdge e) {
+  switch (e) {
+    case OutlineEdge::Auto: return "auto";
+    case OutlineEdge::Rising: return "rising";
+    case OutlineEdge::Falling: return "falling";
+  }
+  return "?";
+}
+
+OutlineEdge parse_outline_edge(const std::string& text, const std::string& where) {
+  if (text == "auto") return OutlineEdge::Auto;
+  if (text == "rising") return OutlineEdge::Rising;
+  if (text == "falling") return OutlineEdge::Falling;
+  throw ConfigError(describe(where, "'" + text + "': expected auto, rising or falling"));
+}
+
 void validate(const DetectParams& p) {
   const std::string w = "detect";
   require_positive(p.r_min_px, w + ".r_min_px");
@@ -67,6 +83,9 @@ void validate(const DetectParams& p) {
   if (p.edge_search_frac >= 0.9)
     throw ConfigError(describe(w + ".edge_search_frac", std::to_string(p.edge_search_frac) + ": must be < 0.9"));
   require_positive(p.edge_outlier_px, w + ".edge_outlier_px");
+  if (!(p.hole_test_min_agreement >= 0.5))
+    throw ConfigError(describe(w + ".hole_test_min_agreement", std::to_string(p.hole_test_min_agreement) +
+                                                                   ": must be >= 0.5 (a majority)"));
   if (p.refinement == Refinement::Model)
     throw ConfigError(describe(w + ".method", "'model' (blurred-disk intensity fit) is not implemented; use outline"));
 }
@@ -77,7 +96,8 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
       "detect.method", "detect.polarity", "detect.min_quality", "detect.min_dist_frac", "detect.max_overlap_frac",
       "detect.hough_param1", "detect.hough_param2", "detect.hough_smooth_sigma_px", "detect.edge_smooth_sigma_px",
       "detect.normalise_background", "detect.second_pass", "detect.n_rays", "detect.edge_search_frac",
-      "detect.edge_outlier_px", "detect.edge_min_strength_frac", "detect.radius_tolerance", "detect.radius_px"};
+      "detect.edge_outlier_px", "detect.edge_min_strength_frac", "detect.radius_tolerance", "detect.radius_px",
+      "detect.outline_edge", "detect.hole_test_min_agreement", "detect.seed_from_previous"};
   for (const auto& key : config.unknown_keys(known))
     if (key.rfind("detect.", 0) == 0)
       throw ConfigError(describe(config.where(key), "unknown key under [detect] (known: method, polarity, min_quality, "
@@ -99,6 +119,10 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
   }
   if (auto m = config.get_string("detect.method")) p.refinement = parse_refinement(*m, config.where("detect.method"));
   if (auto s = config.get_string("detect.polarity")) p.polarity = parse_polarity(*s, config.where("detect.polarity"));
+  if (auto s = config.get_string("detect.outline_edge"))
+    p.outline_edge = parse_outline_edge(*s, config.where("detect.outline_edge"));
+  p.hole_test_min_agreement = config.get_double("detect.hole_test_min_agreement", p.hole_test_min_agreement);
+  p.seed_from_previous = config.get_bool("detect.seed_from_previous", p.seed_from_previous);
   p.min_quality = config.get_double("detect.min_quality", p.min_quality);
   p.min_dist_frac = config.get_positive("detect.min_dist_frac", p.min_dist_frac);
   p.max_overlap_frac = config.get_positive("detect.max_overlap_frac", p.max_overlap_frac);

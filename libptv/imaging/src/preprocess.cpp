@@ -118,16 +118,18 @@ double surround_minus_inside(const cv::Mat& unit, const Candidate& c) {
   return ring_mean(unit, c, 1.1 * c.r, 1.4 * c.r) - ring_mean(unit, c, 0.0, 0.6 * c.r);
 }
 
-Polarity polarity_from_seeds(const cv::Mat& unit, const std::vector<Candidate>& seeds) {
+Polarity polarity_from_seeds(const cv::Mat& unit, const std::vector<Candidate>& seeds, double* agreement) {
   int dark = 0, bright = 0;
   const std::size_t stride = std::max<std::size_t>(1, seeds.size() / 200);
   for (std::size_t k = 0; k < seeds.size(); k += stride) {
     (surround_minus_inside(unit, seeds[k]) > 0 ? dark : bright)++;
   }
+  if (agreement) *agreement = dark + bright > 0 ? static_cast<double>(std::max(dark, bright)) / (dark + bright) : 1.0;
   return dark >= bright ? Polarity::DarkOnBright : Polarity::BrightOnDark;
 }
 
-int outer_edge_sign(const cv::Mat& smooth, const std::vector<Candidate>& seeds, const DetectParams& p) {
+int outer_edge_sign(const cv::Mat& smooth, const std::vector<Candidate>& seeds, const DetectParams& p,
+                    double* agreement) {
   const double rho_a = (1 - p.edge_search_frac) * p.r_min_px, rho_b = (1 + p.edge_search_frac) * p.r_max_px;
   const double h = 0.5;
   const int n = static_cast<int>((rho_b - rho_a) / h) + 1;
@@ -163,6 +165,7 @@ int outer_edge_sign(const cv::Mat& smooth, const std::vector<Candidate>& seeds, 
       if (std::abs(d[i]) > std::abs(d[best])) best = i;
     (d[best] > 0 ? plus : minus)++;
   }
+  if (agreement) *agreement = plus + minus > 0 ? static_cast<double>(std::max(plus, minus)) / (plus + minus) : 1.0;
   return plus >= minus ? +1 : -1;
 }
 

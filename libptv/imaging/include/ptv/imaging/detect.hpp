@@ -35,11 +35,33 @@ enum class Polarity {
   BrightOnDark,  ///< disks brighter than the background (front-lit steel)
 };
 
+/// Which way the grey level steps going outward across a disk's outline.
+enum class OutlineEdge {
+  Auto,     ///< decided per frame from the seeds (the strongest radial edge, majority)
+  Rising,   ///< darker inside, brighter outside (back-lit disks)
+  Falling,  ///< brighter inside, darker outside (front-lit disks; bright rings/rims on a dark gap)
+};
+
 struct DetectParams {
   double r_min_px = 11;  ///< smallest disk radius searched, px
   double r_max_px = 14;  ///< largest disk radius searched, px
   Refinement refinement = Refinement::Outline;
   Polarity polarity = Polarity::Auto;
+  /// Outline edge sign. Auto suits disks with one edge; disks seen as a bright
+  /// ring (tubes, rims) have two of opposite sign whose strengths trade places
+  /// when the inside lights up (photoelastic fringes), so Auto can follow the
+  /// inner edge in one frame and the outer in the next: fix it (Falling).
+  OutlineEdge outline_edge = OutlineEdge::Auto;
+  /// Polarity Auto: the inside-vs-surround "hole" test is applied only when at
+  /// least this fraction of the frame's seeds agree on the polarity; below it
+  /// the footage has no inside/outside polarity (rings, fringes) and the test
+  /// would reject disks, not holes. In [0.5, 1]; 1.01 or more disables it.
+  double hole_test_min_agreement = 0.95;
+  /// Sequences (ptv detect / track): the previous frame's detections are
+  /// refined as extra seeds in the next frame (see detect() with extra seeds),
+  /// so a disk whose Hough vote drops in one frame is still found when its
+  /// outline is. Off by default.
+  bool seed_from_previous = false;
   /// Minimum distance between two centres as a fraction of 2 * r_min_px
   /// (< 1 so that touching disks, 2 r apart, are both kept). Also the
   /// non-maximum-suppression distance after refinement.
@@ -89,8 +111,16 @@ struct DetectParams {
 FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectParams& params,
                        const calib::Masks* masks = nullptr);
 
+/// As above, with extra seeds: each (x, y, r) is refined with the outline like
+/// a Hough seed and competes in the same suppression and filters, so a seed
+/// with no outline near it yields nothing. Typical use: the previous frame's
+/// detections, for slow motion (a centre may move up to ~r between frames).
+FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectParams& params, const calib::Masks* masks,
+                       const std::vector<Detection>& extra_seeds);
+
 /// Keys under [detect] (all optional):
 ///   method = "outline"|"centroid"|"none"|"model", polarity = "auto"|"dark-on-bright"|"bright-on-dark",
+///   outline_edge = "auto"|"rising"|"falling", hole_test_min_agreement, seed_from_previous,
 ///   min_quality, min_dist_frac, max_overlap_frac, hough_param1, hough_param2, hough_smooth_sigma_px,
 ///   edge_smooth_sigma_px, normalise_background, second_pass, n_rays, edge_search_frac,
 ///   edge_outlier_px, edge_min_strength_frac,
@@ -107,6 +137,10 @@ void validate(const DetectParams& params);
 /// each seed is compared with a ring just outside it; majority vote. Never
 /// returns Auto. `params.polarity` is ignored.
 Polarity estimate_polarity(const cv::Mat& image, const DetectParams& params);
+
+/// "auto", "rising", "falling"; parse throws ConfigError naming `where`.
+std::string to_string(OutlineEdge e);
+OutlineEdge parse_outline_edge(const std::string& text, const std::string& where);
 
 /// "outline", "centroid", "none", "model"; parse throws ConfigError naming `where`.
 std::string to_string(Refinement r);
