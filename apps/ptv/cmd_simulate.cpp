@@ -4,6 +4,7 @@
 //   ptv simulate sample_data/scenes/silo_W25_none.toml -o runs/none
 //   ptv simulate scene.toml -o runs/x --seed 7 --max-time-s 20
 //   ptv simulate scene.toml -o runs/x --resume      # continue an interrupted run
+//   ptv simulate scene.toml -o runs/x --threads 2   # force loop on 2 threads
 //
 // A run keeps its state in OUTDIR.partial/ (frames.bin, checkpoint.bin) until
 // it ends; then OUTDIR appears whole (trajectories.h5, loadcell.csv,
@@ -83,7 +84,8 @@ void simulate() {
   std::printf("ptv simulate %s (seed %llu)\n%s", opt.scene.c_str(), static_cast<unsigned long long>(scene.seed),
               dem::describe_effects(scene).c_str());
   if (opt.threads > 1)
-    std::printf("threads: %d requested; this version steps on one thread (results do not depend on --threads)\n",
+    std::printf("threads: %d for the force loop (deterministic for this count; another count differs by "
+                "round-off)\n",
                 opt.threads);
   std::printf("state of the run: %s (removed when the run ends)\n", work.string().c_str());
   std::fflush(stdout);
@@ -92,6 +94,7 @@ void simulate() {
   dem::RunControl control;
   control.work_dir = work;
   control.progress = !opt.out.quiet;
+  control.threads = opt.threads;
   std::unique_ptr<dem::SiloRun> run;
   if (opt.resume) {
     if (!fs::exists(work / "checkpoint.bin"))
@@ -276,7 +279,7 @@ ptv::cli::Registrar reg{{"simulate", "Run the embedded DEM of a scene (pour, set
   sub.add_option("SCENE", opt.scene, "scene file (TOML, lengths in d; see docs/dem.md)")->required()->check(CLI::ExistingFile);
   ptv::cli::add_output_flags(sub, opt.out);
   sub.add_option("--seed", opt.seed, "random seed (overrides the scene's)");
-  sub.add_option("--threads", opt.threads, "threads (recorded; this version steps on one)")->default_val(1);
+  sub.add_option("--threads", opt.threads, "threads of the force loop (results deterministic for a given count)")->default_val(1);
   sub.add_option("--max-time-s", opt.max_time_s, "longest discharge, s of physical time (overrides the scene's)");
   sub.add_flag("--resume", opt.resume, "continue the interrupted run kept in OUTDIR.partial");
   sub.callback(simulate);

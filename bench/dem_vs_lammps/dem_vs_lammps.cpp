@@ -4,9 +4,10 @@
 //       closed (our DEM), write WORKDIR/settled.state (our binary world) and
 //       WORKDIR/settled.data (the same packing as a LAMMPS data file, LAMMPS frame:
 //       x in [-17, 17], floor surface y = 0)
-//   dem_vs_lammps time SCENE WORKDIR STEPS   load settled.state, step STEPS times
-//       on one thread with a fresh contact history (as LAMMPS starts from
-//       read_data), print wall and CPU time and grain-steps/s
+//   dem_vs_lammps time SCENE WORKDIR STEPS [THREADS]   load settled.state, step
+//       STEPS times on THREADS threads (default 1) with a fresh contact history
+//       (as LAMMPS starts from read_data), print wall and CPU time and
+//       grain-steps/s (CPU time summed over the threads)
 //
 // Units d = m = g = 1 throughout. Our DEM frame has the left wall at x = 0 and
 // the floor surface at y = 1 (silo.hpp); the data file shifts by (-x_axis, -1).
@@ -125,23 +126,25 @@ int prepare(const Scene& s, const fs::path& dir) {
   return 0;
 }
 
-int time_steps(const Scene& s, const fs::path& dir, std::int64_t steps) {
+int time_steps(const Scene& s, const fs::path& dir, std::int64_t steps, int threads) {
   World w;
   {
     std::ifstream st(dir / "settled.state", std::ios::binary);
     if (!st) throw std::runtime_error("no " + (dir / "settled.state").string() + ": run prepare first");
     load_world(st, w);
   }
-  auto integ = make_integrator(w, s.contact, integrator_options(s));
+  IntegratorOptions o = integrator_options(s);
+  o.threads = threads;
+  auto integ = make_integrator(w, s.contact, o);
   const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   integ->run(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double gs = static_cast<double>(w.grains.size()) * static_cast<double>(steps);
-  std::printf("ours: %zu grains, %lld steps, wall %.3f s, cpu %.3f s, grain-steps/s wall %.4g cpu %.4g, "
+  std::printf("ours: %zu grains, %lld steps, %d thread%s, wall %.3f s, cpu %.3f s, grain-steps/s wall %.4g cpu %.4g, "
               "KE/grain %.3g, state hash %016llx\n",
-              w.grains.size(), static_cast<long long>(steps), wall, cpu, gs / wall, gs / cpu,
+              w.grains.size(), static_cast<long long>(steps), threads, threads == 1 ? "" : "s", wall, cpu, gs / wall, gs / cpu,
               integ->kinetic_energy() / static_cast<double>(w.grains.size()),
               static_cast<unsigned long long>(state_hash(w)));
   return 0;
@@ -153,8 +156,9 @@ int main(int argc, char** argv) {
   try {
     const std::string mode = argc > 1 ? argv[1] : "";
     if (mode == "prepare" && argc == 4) return prepare(load_scene(argv[2]), argv[3]);
-    if (mode == "time" && argc == 5) return time_steps(load_scene(argv[2]), argv[3], std::stoll(argv[4]));
-    std::fprintf(stderr, "usage: dem_vs_lammps prepare SCENE WORKDIR | time SCENE WORKDIR STEPS\n");
+    if (mode == "time" && (argc == 5 || argc == 6))
+      return time_steps(load_scene(argv[2]), argv[3], std::stoll(argv[4]), argc == 6 ? std::stoi(argv[5]) : 1);
+    std::fprintf(stderr, "usage: dem_vs_lammps prepare SCENE WORKDIR | time SCENE WORKDIR STEPS [THREADS]\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dem_vs_lammps: %s\n", e.what());

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <istream>
 #include <ostream>
 
 #include "cell_grid.hpp"
 #include "ptv/core/error.hpp"
 #include "serialize.hpp"
+#include "thread_pool.hpp"
 
 namespace ptv::dem {
 namespace {
@@ -64,6 +66,7 @@ class Engine final : public Integrator {
   static constexpr bool kFriction = Friction::enabled;
 
   Engine(World& w, const ContactParams& p, const IntegratorOptions& o) : Integrator(w, p, o) {
+    threads_ = o.threads;
     auto& g = world_.grains;
     if constexpr (kFriction) {
       g.omega.assign(g.size(), 0.0);
@@ -373,20 +376,18 @@ class Engine final : public Integrator {
     if (delta > options_.max_overlap) [[unlikely]] fail("overlap above stability.max_overlap (d)", i, delta);
   }
 
-  // Grain-grain forces, added to g.fx, g.fy, g.torque. The forces on grain i
-  // are summed in locals: its list holds only partners j > i, so nothing else
-  // writes them during its loop, and the sums are those of adding into
-  // g.fx[i] directly, in the same order. Raw restrict pointers: the arrays
-  // never overlap, which lets the compiler keep values in registers across
-  // the stores.
-  void grain_pair_forces(double dt, bool update_history) {
+  // Grain-grain forces of the pairs (i, j) with i in [i_begin, i_end), added
+  // to fx, fy, tq (per grain; the grains' own arrays, or a thread's buffer).
+  // The forces on grain i are summed in locals: its list holds only partners
+  // j > i, so nothing else writes them during its loop, and the sums are
+  // those of adding into fx[i] directly, in the same order. Raw restrict
+  // pointers: the arrays never overlap, which lets the compiler keep values
+  // in registers across the stores.
+  void grain_pair_forces(std::size_t i_begin, std::size_t i_end, double dt, bool update_history,
+                         double* __restrict fx, double* __restrict fy, double* __restrict tq) {
     auto& g = world_.grains;
-    const std::size_t n = g.size();
     double scratch[2];  // saved history when only refreshing
     const auto& gl = grain_list_;
-    double* __restrict fx = g.fx.data();
-    double* __restrict fy = g.fy.data();
-    double* __restrict tq = kFriction ? g.torque.data() : nullptr;
     const double* __restrict x = g.x.data();
     const double* __restrict y = g.y.data();
     const double* __restrict vx = g.vx.data();
@@ -397,7 +398,7 @@ class Engine final : public Integrator {
     const double* __restrict meff = gl.meff.data();
     const double* __restrict reff = gl.reff.data();
     double* __restrict shear_all = kFriction ? grain_list_.shear.data() : nullptr;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = i_begin; i < i_end; ++i) {
       const double xi = x[i], yi = y[i], ri = rad[i], vxi = vx[i], vyi = vy[i];
       const double wi = kFriction ? ri * om[i] : 0.0;
       double fxi = fx[i], fyi = fy[i], ti = kFriction ? tq[i] : 0.0;
@@ -437,6 +438,48 @@ class Engine final : public Integrator {
     }
   }
 
+  // The grain-grain forces on threads_ threads, deterministic for a given
+  // count: a static partition of the grains into ranges holding equal shares
+  // of the list entries, one force buffer per range (a pair (i, j) may touch
+  // a grain j of a later range), and the buffers added to the grains in range
+  // order. Summed in another order than on one thread: results differ from
+  // one thread's by round-off only. No atomics, no locks.
+  void threaded_grain_pair_forces(double dt, bool update_history) {
+    auto& g = world_.grains;
+    const std::size_t n = g.size();
+    const int nt = threads_;
+    const auto& start = grain_list_.start;
+    std::vector<std::size_t> begin(static_cast<std::size_t>(nt) + 1, n);
+    begin[0] = 0;
+    for (int t = 1; t < nt; ++t) {
+      const auto share = static_cast<std::int32_t>(static_cast<std::int64_t>(start[n]) * t / nt);
+      begin[t] = static_cast<std::size_t>(std::lower_bound(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(n), share) - start.begin());
+    }
+    thread_forces_.resize(static_cast<std::size_t>(nt));
+    std::vector<std::exception_ptr> error(static_cast<std::size_t>(nt));
+    if (!pool_ || pool_->size() != nt) pool_ = std::make_unique<detail::ThreadPool>(nt);
+    pool_->run([&](int t) {
+      try {
+        auto& b = thread_forces_[static_cast<std::size_t>(t)];
+        b.fx.assign(n, 0.0);
+        b.fy.assign(n, 0.0);
+        if constexpr (kFriction) b.tq.assign(n, 0.0);
+        grain_pair_forces(begin[t], begin[t + 1], dt, update_history, b.fx.data(), b.fy.data(),
+                          kFriction ? b.tq.data() : nullptr);
+      } catch (...) {
+        error[static_cast<std::size_t>(t)] = std::current_exception();
+      }
+    });
+    for (const auto& e : error)  // the first failure in pair order, as on one thread
+      if (e) std::rethrow_exception(e);
+    for (const auto& b : thread_forces_)
+      for (std::size_t k = 0; k < n; ++k) {
+        g.fx[k] += b.fx[k];
+        g.fy[k] += b.fy[k];
+        if constexpr (kFriction) g.torque[k] += b.tq[k];
+      }
+  }
+
   void compute_forces(bool update_history) {
     auto& g = world_.grains;
     const auto& f = world_.fixed;
@@ -448,10 +491,14 @@ class Engine final : public Integrator {
       g.fy[i] = -g.mass[i] * gravity;
     }
     if constexpr (kFriction) std::fill(g.torque.begin(), g.torque.end(), 0.0);
+    if (threads_ == 1 || n == 0) {
+      grain_pair_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), kFriction ? g.torque.data() : nullptr);
+    } else {
+      threaded_grain_pair_forces(dt, update_history);
+    }
     // Saved history when only refreshing, so a refresh never changes the state.
     double scratch[2];
     ContactGeometry c;
-    grain_pair_forces(dt, update_history);
     // Grain-fixed sphere: m_eff = m_i, fixed sphere at rest. Over the entries
     // (few grains have any), which is the order of a loop over the grains.
     const auto& fl = fixed_list_;
@@ -515,6 +562,12 @@ class Engine final : public Integrator {
   NeighborList grain_list_, fixed_list_;
   std::vector<double> wall_shear_;  ///< 4 per grain: left (2), right (2)
   std::vector<std::int32_t> wall_band_;  ///< grains that may touch a side wall (update_wall_band)
+  int threads_ = 1;                      ///< threads of the grain-grain loop
+  struct ThreadForces {
+    std::vector<double> fx, fy, tq;      ///< per grain, m g and m g d
+  };
+  std::vector<ThreadForces> thread_forces_;
+  std::unique_ptr<detail::ThreadPool> pool_;  ///< made at the first threaded step
   std::vector<double> x0_, y0_;     ///< positions at the last rebuild
   std::vector<double> inv_mass_, inv_inertia_;
   detail::CellGrid grid_, fixed_grid_;
@@ -553,6 +606,8 @@ std::unique_ptr<Integrator> make_integrator(World& world, const ContactParams& p
                                             const IntegratorOptions& options) {
   require_positive(options.dt, "dem integrator: dt");
   require_positive(options.skin, "dem integrator: skin");
+  if (options.threads < 1)
+    throw ConfigError(describe("dem integrator: threads", "must be >= 1 (" + std::to_string(options.threads) + ")"));
   auto& g = world.grains;
   g.fx.assign(g.size(), 0.0);
   g.fy.assign(g.size(), 0.0);

@@ -49,6 +49,7 @@ void SiloRun::make_integrator_() {
   o.max_overlap = scene_.max_overlap;
   o.max_speed = scene_.max_speed;
   o.t_c = scene_.t_c;
+  o.threads = control_.threads;
   integ_ = make_integrator(world_, scene_.contact, o);
 }
 

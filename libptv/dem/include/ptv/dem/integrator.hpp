@@ -26,6 +26,10 @@ struct IntegratorOptions {
   double max_speed = 100.0;    ///< speed beyond this (sqrt(g d)) is an instability
   double t_c = 0;              ///< collision time (for the remedy message), sqrt(d/g); 0 = unknown
   int check_every = 50;        ///< steps between NaN / speed checks
+  /// Threads of the grain-grain force loop (>= 1). Results are deterministic
+  /// for a given count; different counts differ by round-off only (the
+  /// forces are summed in another order); 1 is the serial loop.
+  int threads = 1;
 };
 
 /// A pair (i, j) as found by a contact search: i < j for grain pairs; for

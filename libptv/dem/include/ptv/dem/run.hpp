@@ -58,6 +58,9 @@ struct RunControl {
   /// Stop (after writing a checkpoint) once this many steps are done; < 0: never.
   /// Simulates an interruption in tests.
   std::int64_t stop_after_steps = -1;
+  /// Threads of the force loop (IntegratorOptions::threads): deterministic
+  /// for a given count, round-off differences between counts.
+  int threads = 1;
 };
 
 class SiloRun {
