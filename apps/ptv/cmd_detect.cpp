@@ -186,8 +186,10 @@ void run() {
   ptv::io::Frame frame;
   std::int64_t n_frames = 0, n_dets = 0;
   nlohmann::json per_frame = nlohmann::json::array();
+  std::vector<ptv::Detection> previous;  // seeds for the next frame when [detect] seed_from_previous
   while (source->next(frame)) {
-    const auto fd = ptv::imaging::detect(frame.image, frame.index, params, &calibration.masks);
+    const auto fd = ptv::imaging::detect(frame.image, frame.index, params, &calibration.masks, previous);
+    if (params.seed_from_previous) previous = fd.detections;
     for (const auto& d : fd.detections) csv << fd.frame << ',' << d.x << ',' << d.y << ',' << d.r << ',' << d.quality << '\n';
     if (opt.overlay && n_frames < opt.overlay_frames) {
       char name[64];

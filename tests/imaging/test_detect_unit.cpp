@@ -119,5 +119,45 @@ TEST(DetectUnit, PolarityFromTheImage) {
   EXPECT_EQ(estimate_polarity(bright, params_for(12.2)), Polarity::BrightOnDark);
 }
 
+// Extra seeds (e.g. the previous frame's detections) are refined like Hough
+// seeds: a disk Hough does not seed (accumulator threshold set impossibly
+// high) is found from a seed a few px off, to the same sub-pixel accuracy; a
+// seed on empty background yields nothing.
+TEST(DetectUnit, ExtraSeedsAreRefinedAndEmptyOnesYieldNothing) {
+  const cv::Mat img = draw_disks(200, 100, {{50.4, 47.7, 12.2}});
+  DetectParams p = params_for(12.2);
+  p.hough_param2 = 1000;  // no Hough seed at all
+  EXPECT_TRUE(detect(img, 0, p).detections.empty());
+  const std::vector<Detection> seeds = {{53.0, 45.5, 11.0, 1.0}, {150.0, 50.0, 12.2, 1.0}};
+  const Detection d = only(detect(img, 0, p, nullptr, seeds));
+  EXPECT_NEAR(d.x, 50.4, 0.03);
+  EXPECT_NEAR(d.y, 47.7, 0.03);
+  EXPECT_NEAR(d.r, 12.2, 0.3);
+}
+
+// A disk seen as a bright ring on a dark ground (tubes, rims: dark inside,
+// bright ring, dark gap) has two edges of opposite sign. outline_edge = falling
+// follows the outer one (ring -> gap): the particle's outline.
+TEST(DetectUnit, RingDiskFollowsTheOuterEdgeWhenFalling) {
+  const double x = 60.3, y = 58.6, r_out = 30.0, r_in = 25.0;
+  // ring = (disk r_out bright) minus (disk r_in back to dark)
+  const cv::Mat outer = draw_disks(120, 120, {{x, y, r_out}}, 30, 200);
+  const cv::Mat inner = draw_disks(120, 120, {{x, y, r_in}}, 0, 170);
+  cv::Mat img;
+  cv::subtract(outer, inner, img);
+  DetectParams p;
+  p.r_min_px = 22;
+  p.r_max_px = 34;
+  p.outline_edge = OutlineEdge::Falling;
+  const Detection d = only(detect(img, 0, p));
+  EXPECT_NEAR(d.x, x, 0.05);
+  EXPECT_NEAR(d.y, y, 0.05);
+  EXPECT_NEAR(d.r, r_out, 0.4);
+  p.outline_edge = OutlineEdge::Rising;  // the inner edge: same centre, inner radius
+  const Detection e = only(detect(img, 0, p));
+  EXPECT_NEAR(e.x, x, 0.05);
+  EXPECT_NEAR(e.r, r_in, 0.4);
+}
+
 }  // namespace
 }  // namespace ptv::imaging

@@ -38,6 +38,15 @@ TEST(DetectParamsTest, KeysAreRead) {
   EXPECT_DOUBLE_EQ(p.r_max_px, 30);
   EXPECT_EQ(p.n_rays, 32);
   EXPECT_FALSE(p.second_pass);
+  EXPECT_EQ(p.outline_edge, OutlineEdge::Auto);  // defaults
+  EXPECT_FALSE(p.seed_from_previous);
+  const DetectParams q = detect_params(
+      Config::parse("[detect]\noutline_edge = \"falling\"\nseed_from_previous = true\nhole_test_min_agreement = 0.8\n",
+                    "t.toml"),
+      calib::Calibration());
+  EXPECT_EQ(q.outline_edge, OutlineEdge::Falling);
+  EXPECT_TRUE(q.seed_from_previous);
+  EXPECT_DOUBLE_EQ(q.hole_test_min_agreement, 0.8);
 }
 
 TEST(DetectParamsTest, BadValuesNameTheKey) {
@@ -56,6 +65,8 @@ TEST(DetectParamsTest, BadValuesNameTheKey) {
   EXPECT_NE(message("[detect]\nradius_px = [30, 20]\n").find("radius_px"), std::string::npos);
   EXPECT_NE(message("[detect]\nradius_tolerance = -1\n").find("radius_tolerance"), std::string::npos);
   EXPECT_NE(message("[detect]\nn_rays = 3\n").find("n_rays"), std::string::npos);
+  EXPECT_NE(message("[detect]\noutline_edge = \"up\"\n").find("detect.outline_edge"), std::string::npos);
+  EXPECT_NE(message("[detect]\nhole_test_min_agreement = 0.2\n").find("hole_test_min_agreement"), std::string::npos);
   EXPECT_NE(message("[detect]\nmethd = \"outline\"\n").find("detect.methd"), std::string::npos);  // typo
   EXPECT_EQ(message("[camera]\nfps = 500\n[detect]\nmethod = \"none\"\n"), "no error");  // other sections are not ours
 }
@@ -65,6 +76,8 @@ TEST(DetectParamsTest, EnumNamesRoundTrip) {
     EXPECT_EQ(parse_refinement(to_string(r), "t"), r);
   for (auto p : {Polarity::Auto, Polarity::DarkOnBright, Polarity::BrightOnDark})
     EXPECT_EQ(parse_polarity(to_string(p), "t"), p);
+  for (auto e : {OutlineEdge::Auto, OutlineEdge::Rising, OutlineEdge::Falling})
+    EXPECT_EQ(parse_outline_edge(to_string(e), "t"), e);
 }
 
 TEST(DetectParamsTest, ValidateRejectsImpossibleParams) {
