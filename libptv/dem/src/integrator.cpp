@@ -438,13 +438,14 @@ class Engine final : public Integrator {
     }
   }
 
-  // The grain-grain forces on threads_ threads, deterministic for a given
-  // count: a static partition of the grains into ranges holding equal shares
-  // of the list entries, one force buffer per range (a pair (i, j) may touch
-  // a grain j of a later range), and the buffers added to the grains in range
-  // order. Summed in another order than on one thread: results differ from
-  // one thread's by round-off only. No atomics, no locks.
-  void threaded_grain_pair_forces(double dt, bool update_history) {
+  // All forces on threads_ threads, deterministic for a given count: a
+  // static partition of the grains into ranges holding equal shares of the
+  // grain-list entries; each thread adds the forces of its range's pairs,
+  // fixed-sphere and wall contacts into its own buffer (a pair (i, j) may
+  // touch a grain j of a later range), and the buffers are added to the
+  // grains in range order. Summed in another order than on one thread:
+  // results differ from one thread's by round-off only. No atomics, no locks.
+  void threaded_forces(double dt, bool update_history) {
     auto& g = world_.grains;
     const std::size_t n = g.size();
     const int nt = threads_;
@@ -464,8 +465,9 @@ class Engine final : public Integrator {
         b.fx.assign(n, 0.0);
         b.fy.assign(n, 0.0);
         if constexpr (kFriction) b.tq.assign(n, 0.0);
-        grain_pair_forces(begin[t], begin[t + 1], dt, update_history, b.fx.data(), b.fy.data(),
-                          kFriction ? b.tq.data() : nullptr);
+        double* tq = kFriction ? b.tq.data() : nullptr;
+        grain_pair_forces(begin[t], begin[t + 1], dt, update_history, b.fx.data(), b.fy.data(), tq);
+        fixed_and_wall_forces(begin[t], begin[t + 1], dt, update_history, b.fx.data(), b.fy.data(), tq);
       } catch (...) {
         error[static_cast<std::size_t>(t)] = std::current_exception();
       }
@@ -480,29 +482,20 @@ class Engine final : public Integrator {
       }
   }
 
-  void compute_forces(bool update_history) {
+  // Grain-fixed sphere and side-wall forces on the grains [i_begin, i_end),
+  // added to fx, fy, tq (the grains' own arrays, or a thread's buffer).
+  void fixed_and_wall_forces(std::size_t i_begin, std::size_t i_end, double dt, bool update_history,
+                             double* __restrict fx, double* __restrict fy, double* __restrict tq) {
     auto& g = world_.grains;
     const auto& f = world_.fixed;
-    const std::size_t n = g.size();
-    const double dt = update_history ? options_.dt : 0.0;
-    const double gravity = world_.gravity;
-    for (std::size_t i = 0; i < n; ++i) {
-      g.fx[i] = 0;
-      g.fy[i] = -g.mass[i] * gravity;
-    }
-    if constexpr (kFriction) std::fill(g.torque.begin(), g.torque.end(), 0.0);
-    if (threads_ == 1 || n == 0) {
-      grain_pair_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), kFriction ? g.torque.data() : nullptr);
-    } else {
-      threaded_grain_pair_forces(dt, update_history);
-    }
     // Saved history when only refreshing, so a refresh never changes the state.
     double scratch[2];
     ContactGeometry c;
     // Grain-fixed sphere: m_eff = m_i, fixed sphere at rest. Over the entries
     // (few grains have any), which is the order of a loop over the grains.
     const auto& fl = fixed_list_;
-    for (std::size_t e = 0; e < fl.partner.size(); ++e) {
+    const auto e_end = static_cast<std::size_t>(fl.start[i_end]);
+    for (auto e = static_cast<std::size_t>(fl.start[i_begin]); e < e_end; ++e) {
       const std::size_t i = static_cast<std::size_t>(fl.owner[e]);
       const std::int32_t j = fl.partner[e];
       const double ri = g.radius[i];
@@ -526,14 +519,15 @@ class Engine final : public Integrator {
       }
       const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
       check_overlap(cf.delta, i);
-      g.fx[i] += cf.fx; g.fy[i] += cf.fy;
-      if constexpr (kFriction) g.torque[i] -= ri * cf.tor;
+      fx[i] += cf.fx; fy[i] += cf.fy;
+      if constexpr (kFriction) tq[i] -= ri * cf.tor;
     }
     // Flat side walls (LAMMPS fix wall/gran: R_eff = R_i, m_eff = m_i), for
     // the grains within reach of a wall at the last rebuild only.
     if (world_.walls.enabled) {
-      for (const std::int32_t k : wall_band_) {
-        const std::size_t i = static_cast<std::size_t>(k);
+      const auto first = std::lower_bound(wall_band_.begin(), wall_band_.end(), static_cast<std::int32_t>(i_begin));
+      for (auto k = first; k != wall_band_.end() && static_cast<std::size_t>(*k) < i_end; ++k) {
+        const std::size_t i = static_cast<std::size_t>(*k);
         const double ri = g.radius[i];
         for (int side = 0; side < 2; ++side) {
           const double dx = side == 0 ? g.x[i] - world_.walls.x_left : g.x[i] - world_.walls.x_right;
@@ -551,10 +545,29 @@ class Engine final : public Integrator {
           }
           const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
           check_overlap(cf.delta, i);
-          g.fx[i] += cf.fx; g.fy[i] += cf.fy;
-          if constexpr (kFriction) g.torque[i] -= ri * cf.tor;
+          fx[i] += cf.fx; fy[i] += cf.fy;
+          if constexpr (kFriction) tq[i] -= ri * cf.tor;
         }
       }
+    }
+  }
+
+  void compute_forces(bool update_history) {
+    auto& g = world_.grains;
+    const std::size_t n = g.size();
+    const double dt = update_history ? options_.dt : 0.0;
+    const double gravity = world_.gravity;
+    for (std::size_t i = 0; i < n; ++i) {
+      g.fx[i] = 0;
+      g.fy[i] = -g.mass[i] * gravity;
+    }
+    if constexpr (kFriction) std::fill(g.torque.begin(), g.torque.end(), 0.0);
+    if (threads_ == 1 || n == 0) {
+      double* tq = kFriction ? g.torque.data() : nullptr;
+      grain_pair_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), tq);
+      fixed_and_wall_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), tq);
+    } else {
+      threaded_forces(dt, update_history);
     }
     forces_valid_ = true;
   }
