@@ -39,10 +39,10 @@ struct RayEdge {
 };
 
 // `need`: the ray counts as inside the image if its samples reach at least this
-// far (px); beyond the image border the window is cut short. `prefer_rho` < 0:
-// the edge is the outermost peak; otherwise the peak nearest prefer_rho.
+// far (px); beyond the image border the window is cut short. The edge is the
+// outermost peak (the caller may pick another of `peaks`).
 RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, double lo, double hi, double need,
-                 int sign, double prefer_rho = -1) {
+                 int sign) {
   RayEdge e;
   int n = static_cast<int>(std::ceil((hi - lo) / kStep)) + 5;  // 2 extra samples each side
   thread_local std::vector<float> prof_buf, d_buf;  // reused: no allocation per ray
@@ -85,12 +85,8 @@ RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, dou
     }
     e.peaks.push_back({lo + (sr / sw - 2) * kStep, b});
   }
-  const Peak* pick = &e.peaks.back();
-  if (prefer_rho >= 0)
-    for (const auto& pk : e.peaks)
-      if (std::abs(pk.rho - prefer_rho) < std::abs(pick->rho - prefer_rho)) pick = &pk;
-  e.rho = pick->rho;
-  e.strength = pick->strength;
+  e.rho = e.peaks.back().rho;
+  e.strength = e.peaks.back().strength;
   e.found = true;
   return e;
 }
@@ -209,9 +205,14 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
       // radius most rays agree on.
       const double r_star = consensus_radius(rays, lo, hi, scale);
       if (r_star > 0)
-        for (int k = 0; k < n_rays; ++k)
-          rays[k] = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, std::min(hi, cur.r + 2 * scale), edge_sign,
-                             r_star);
+        for (auto& ray : rays) {
+          if (!ray.found) continue;
+          const Peak* pick = &ray.peaks.back();
+          for (const auto& pk : ray.peaks)
+            if (std::abs(pk.rho - r_star) < std::abs(pick->rho - r_star)) pick = &pk;
+          ray.rho = pick->rho;
+          ray.strength = pick->strength;
+        }
     }
     for (int k = 0; k < n_rays; ++k) {
       const RayEdge& e = rays[k];

@@ -71,6 +71,7 @@ void validate(const DetectParams& p) {
     throw ConfigError(describe(w + ".max_overlap_frac", std::to_string(p.max_overlap_frac) + ": must be in (0, 1]"));
   require_positive(p.hough_param1, w + ".hough_param1");
   require_positive(p.hough_param2, w + ".hough_param2");
+  require_positive(p.hough_min_radius_px, w + ".hough_min_radius_px");
   require_non_negative(p.min_quality, w + ".min_quality");
   if (p.min_quality > 1) throw ConfigError(describe(w + ".min_quality", std::to_string(p.min_quality) + ": must be in [0, 1]"));
   require_non_negative(p.hough_smooth_sigma_px, w + ".hough_smooth_sigma_px");
@@ -97,7 +98,8 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
       "detect.hough_param1", "detect.hough_param2", "detect.hough_smooth_sigma_px", "detect.edge_smooth_sigma_px",
       "detect.normalise_background", "detect.second_pass", "detect.n_rays", "detect.edge_search_frac",
       "detect.edge_outlier_px", "detect.edge_min_strength_frac", "detect.radius_tolerance", "detect.radius_px",
-      "detect.outline_edge", "detect.hole_test_min_agreement", "detect.seed_from_previous"};
+      "detect.outline_edge", "detect.hole_test_min_agreement", "detect.seed_from_previous",
+      "detect.hough_min_radius_px"};
   for (const auto& key : config.unknown_keys(known))
     if (key.rfind("detect.", 0) == 0)
       throw ConfigError(describe(config.where(key), "unknown key under [detect] (known: method, polarity, min_quality, "
@@ -122,6 +124,7 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
   if (auto s = config.get_string("detect.outline_edge"))
     p.outline_edge = parse_outline_edge(*s, config.where("detect.outline_edge"));
   p.hole_test_min_agreement = config.get_double("detect.hole_test_min_agreement", p.hole_test_min_agreement);
+  p.hough_min_radius_px = config.get_positive("detect.hough_min_radius_px", p.hough_min_radius_px);
   p.seed_from_previous = config.get_bool("detect.seed_from_previous", p.seed_from_previous);
   p.min_quality = config.get_double("detect.min_quality", p.min_quality);
   p.min_dist_frac = config.get_positive("detect.min_dist_frac", p.min_dist_frac);

@@ -77,19 +77,26 @@ bool sample(const cv::Mat& f, double x, double y, float& value) {
 }
 
 std::vector<Candidate> hough_seeds(const cv::Mat& unit, const DetectParams& p, double param2_scale) {
+  // Large disks: Hough on an image reduced by the largest integer factor that
+  // keeps the smallest radius >= hough_min_radius_px there. Seeds only need to
+  // land on the disk (the outline fit is at full resolution), and HoughCircles'
+  // cost grows with the edge pixels and radii it scans.
+  const int f = std::clamp(static_cast<int>(std::floor(p.r_min_px / p.hough_min_radius_px)), 1, 8);
+  cv::Mat small = unit;
+  if (f > 1) cv::resize(unit, small, cv::Size(), 1.0 / f, 1.0 / f, cv::INTER_AREA);
   cv::Mat u8;
-  unit.convertTo(u8, CV_8U, 255.0);
+  small.convertTo(u8, CV_8U, 255.0);
   std::vector<cv::Vec3f> circles;
-  const double min_dist = p.min_dist_frac * 2.0 * p.r_min_px;
+  const double min_dist = p.min_dist_frac * 2.0 * p.r_min_px / f;
   cv::HoughCircles(u8, circles, cv::HOUGH_GRADIENT, 1.0, min_dist, p.hough_param1, p.hough_param2 * param2_scale,
-                   static_cast<int>(std::floor(p.r_min_px)), static_cast<int>(std::ceil(p.r_max_px)));
+                   static_cast<int>(std::floor(p.r_min_px / f)), static_cast<int>(std::ceil(p.r_max_px / f)));
   std::vector<Candidate> out;
   out.reserve(circles.size());
   for (const auto& c : circles) {
     Candidate s;
-    s.x = c[0];
-    s.y = c[1];
-    s.r = std::clamp(static_cast<double>(c[2]), p.r_min_px, p.r_max_px);
+    s.x = (c[0] + 0.5) * f - 0.5;  // pixel centres: x = j in both images
+    s.y = (c[1] + 0.5) * f - 0.5;
+    s.r = std::clamp(static_cast<double>(c[2]) * f, p.r_min_px, p.r_max_px);
     s.ok = true;
     out.push_back(s);
   }

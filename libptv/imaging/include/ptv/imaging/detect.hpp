@@ -75,6 +75,10 @@ struct DetectParams {
   double hough_param1 = 100;
   /// HoughCircles accumulator threshold (votes); lower finds more (and more false) seeds.
   double hough_param2 = 15;
+  /// Large disks: Hough runs on the image reduced (area averaging) by the
+  /// largest integer factor (<= 8) that keeps r_min_px at least this, px; the
+  /// outline fit stays at full resolution. Disks below 2x this are unaffected.
+  double hough_min_radius_px = 16;
   /// Detections with quality below this are dropped, [0,1].
   double min_quality = 0.3;
   /// Gaussian smoothing of the image Hough sees, px (0 = none); at least
@@ -120,7 +124,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
 
 /// Keys under [detect] (all optional):
 ///   method = "outline"|"centroid"|"none"|"model", polarity = "auto"|"dark-on-bright"|"bright-on-dark",
-///   outline_edge = "auto"|"rising"|"falling", hole_test_min_agreement, seed_from_previous,
+///   outline_edge = "auto"|"rising"|"falling", hole_test_min_agreement, seed_from_previous, hough_min_radius_px,
 ///   min_quality, min_dist_frac, max_overlap_frac, hough_param1, hough_param2, hough_smooth_sigma_px,
 ///   edge_smooth_sigma_px, normalise_background, second_pass, n_rays, edge_search_frac,
 ///   edge_outlier_px, edge_min_strength_frac,

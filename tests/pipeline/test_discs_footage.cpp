@@ -1,0 +1,110 @@
+// Regression on real footage (label regression): detection and linking of
+// tests/io/data/discs.mp4 (particletracker, MIT; 1280 x 960, 60 frames, 30 fps,
+// lossy H.264) with the committed config tests/data/real/discs.toml.
+//
+// No ground truth comes with the clip. The disc count was established by eye
+// on overlays of frames 0 and 59 (circles checked one by one, at 2x zoom where
+// in doubt): 73 discs in the cell. In frame 0 the detector circles 72: 71 on
+// their discs, one too large on the disc cut by the left wall at (180, 100),
+// and it misses the small disc at (345, 90); in frame 59 it circles 70 and
+// misses e.g. the disc at (300, 690).
+// The discs move slowly (net speed of the long tracks 0.22 px/frame median,
+// 0.49 at most: ~30 px over the clip), so along a true track the second
+// difference of position x[k+1] - 2 x[k] + x[k-1] is ~0.01 px and what is
+// measured is localisation jitter: for white noise of sigma per coordinate its
+// RMS (2D) is sqrt(12) sigma; the bound 1.5 px is sigma ~ 0.43 px, 1 % of a
+// disc radius. Measured (docs/imaging.md): 69-72 detections per frame, 86
+// tracks of which 68 span >= 50 frames, median track length 60 frames, 97.1 %
+// of detections in tracks >= 30 frames, median RMS second difference 0.80 px.
+// Runs in ~6 s.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ptv/calib/calibration.hpp"
+#include "ptv/core/config.hpp"
+#include "ptv/imaging/detect.hpp"
+#include "ptv/io/frames.hpp"
+#include "ptv/tracking/link.hpp"
+
+namespace ptv {
+namespace {
+
+constexpr int kDiscsByEye = 73;
+constexpr int kFrames = 60;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+TEST(DiscsFootage, NearlyEveryDiscInEveryFrameAndLongSmoothTracks) {
+  const std::string root = PTV_SOURCE_DIR;
+  const Config config = Config::load(root + "/tests/data/real/discs.toml");
+  const calib::Calibration cal = calib::load_calibration(config);
+  const imaging::DetectParams dp = imaging::detect_params(config, cal);
+  const tracking::LinkParams lp = tracking::link_params(config, cal);
+  ASSERT_TRUE(dp.seed_from_previous);
+
+  auto source = io::open_frames(root + "/tests/io/data/discs.mp4");
+  std::vector<FrameDetections> frames;
+  io::Frame frame;
+  while (source->next(frame)) {
+    // As ptv track does: the previous frame's detections are extra seeds.
+    const std::vector<Detection> previous = frames.empty() ? std::vector<Detection>{} : frames.back().detections;
+    frames.push_back(imaging::detect(frame.image, frame.index, dp, &cal.masks, previous));
+  }
+  ASSERT_EQ(frames.size(), static_cast<std::size_t>(kFrames));
+
+  // Every frame: at least 90 % of the discs, and at most 10 % more circles
+  // than discs (false ones: gaps, misfits).
+  std::size_t total = 0;
+  for (const auto& f : frames) {
+    EXPECT_GE(f.detections.size(), static_cast<std::size_t>(0.9 * kDiscsByEye)) << "frame " << f.frame;
+    EXPECT_LE(f.detections.size(), static_cast<std::size_t>(1.1 * kDiscsByEye)) << "frame " << f.frame;
+    total += f.detections.size();
+  }
+
+  const PixelTracks tracks = tracking::link(frames, lp);
+  ASSERT_EQ(tracks.size(), total);  // min_track_length 1: every detection is in a track
+  std::map<std::int64_t, std::vector<PixelTrackPoint>> by_id;
+  for (const auto& p : tracks) by_id[p.particle].push_back(p);
+  std::vector<double> lengths, rms_second_diff;
+  int long_tracks = 0;
+  std::size_t in_tracks_30 = 0;
+  for (auto& [id, pts] : by_id) {
+    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.frame < b.frame; });
+    lengths.push_back(static_cast<double>(pts.size()));
+    long_tracks += pts.size() >= 50;
+    if (pts.size() >= 30) in_tracks_30 += pts.size();
+    if (pts.size() < 10) continue;
+    double sum = 0;
+    int n = 0;
+    for (std::size_t k = 1; k + 1 < pts.size(); ++k) {
+      if (pts[k + 1].frame - pts[k].frame != 1 || pts[k].frame - pts[k - 1].frame != 1) continue;  // gaps
+      const double ax = pts[k + 1].x - 2 * pts[k].x + pts[k - 1].x, ay = pts[k + 1].y - 2 * pts[k].y + pts[k - 1].y;
+      sum += ax * ax + ay * ay;
+      ++n;
+    }
+    if (n > 0) rms_second_diff.push_back(std::sqrt(sum / n));
+  }
+  const double fraction_30 = static_cast<double>(in_tracks_30) / static_cast<double>(total);
+  std::printf("[discs.mp4] %zu detections (%.1f / frame), %zu tracks, %d >= 50 frames, median length %.0f, "
+              "%.3f of detections in tracks >= 30 frames, median RMS 2nd difference %.3f px\n",
+              total, static_cast<double>(total) / kFrames, by_id.size(), long_tracks, median(lengths), fraction_30,
+              median(rms_second_diff));
+  // Most discs are followed through (nearly) the whole clip.
+  EXPECT_GE(long_tracks, static_cast<int>(0.8 * kDiscsByEye));
+  EXPECT_GE(median(lengths), 0.75 * kFrames);
+  EXPECT_GE(fraction_30, 0.9);
+  EXPECT_LE(median(rms_second_diff), 1.5);
+}
+
+}  // namespace
+}  // namespace ptv
