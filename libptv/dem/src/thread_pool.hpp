@@ -43,7 +43,7 @@ class ThreadPool {
   }
 
  private:
-  static constexpr int kSpins = 2000;  ///< ~ a few microseconds before sleeping
+  static constexpr int kSpins = 200;  ///< pause instructions (a few microseconds) before sleeping
 
   static void pause() {
 #if defined(__x86_64__) || defined(__i386__)
