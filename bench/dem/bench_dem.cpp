@@ -3,6 +3,9 @@
 //
 //   bench_dem --benchmark_counters_tabular=true
 //
+// The *_wall variants time wall seconds of 1 and 2 threads (the 2-thread
+// speed-up is their ratio; it needs two idle cores to mean anything).
+//
 // The packing: the scene's 1900 grains on a hexagonal lattice (pitch 1.0 d)
 // over the floor of silo_W25 (34 d box, exit closed), grains overlapping the
 // obstacle removed, relaxed under gravity for 2 time units before timing, so
@@ -45,7 +48,7 @@ World dense_packing(bool obstacle, int n_grains) {
   return w;
 }
 
-void run_bench(benchmark::State& state, Law law, bool friction, bool obstacle) {
+void run_bench(benchmark::State& state, Law law, bool friction, bool obstacle, int threads = 1) {
   World w = dense_packing(obstacle, 1900);
   ContactParams p;
   p.law = law;
@@ -56,6 +59,7 @@ void run_bench(benchmark::State& state, Law law, bool friction, bool obstacle) {
   p.friction = friction;
   IntegratorOptions o;
   o.dt = 4e-4;
+  o.threads = threads;
   auto integ = make_integrator(w, p, o);
   integ->run(5000);  // relax
   const std::int64_t steps = 200;
@@ -75,5 +79,11 @@ BENCHMARK_CAPTURE(run_bench, hertz_frictionless, Law::hertz, false, false)->Unit
 BENCHMARK_CAPTURE(run_bench, hertz_friction, Law::hertz, true, false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(run_bench, hooke_frictionless_bar45, Law::hooke, false, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(run_bench, hertz_friction_bar45, Law::hertz, true, true)->Unit(benchmark::kMillisecond);
+// Both cores (IntegratorOptions::threads = 2), against hertz_friction; wall
+// time (UseRealTime), as CPU time sums the threads.
+BENCHMARK_CAPTURE(run_bench, hertz_friction_1thread_wall, Law::hertz, true, false, 1)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(run_bench, hertz_friction_2threads_wall, Law::hertz, true, false, 2)
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
