@@ -1,13 +1,16 @@
 #pragma once
-// A fixed team of threads that runs one task per call, for the force loop
-// (private to the dem module). The caller is thread 0; the others wait for
-// the next task by spinning briefly, then sleeping on an atomic (C++20
-// wait/notify, a futex on Linux): a step lasts ~0.1 ms, too short to
-// start threads per step, and on a machine shared with other jobs a team
-// that only spins would take the CPU from the thread doing the work.
+// A fixed team of threads that runs the tasks 0..size()-1 of one call, for
+// the force loop (private to the dem module). Task t is claimed by worker t,
+// or by the caller when worker t has not started it yet: on a machine shared
+// with other jobs a worker may not be scheduled for milliseconds, and the
+// caller then does its task instead of waiting. Which thread runs a task
+// does not change its result. Idle workers spin briefly, then sleep on an
+// atomic (C++20 wait/notify, a futex on Linux): a step lasts ~0.1 ms, too
+// short to start threads per step.
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -16,7 +19,8 @@ namespace ptv::dem::detail {
 class ThreadPool {
  public:
   /// `threads` >= 1 in total, counting the caller.
-  explicit ThreadPool(int threads) {
+  explicit ThreadPool(int threads) : claimed_(new std::atomic<std::uint64_t>[static_cast<std::size_t>(threads)]) {
+    for (int t = 0; t < threads; ++t) claimed_[static_cast<std::size_t>(t)].store(0);
     for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
   }
   ~ThreadPool() {
@@ -30,16 +34,24 @@ class ThreadPool {
 
   int size() const { return static_cast<int>(workers_.size()) + 1; }
 
-  /// Runs task(t) for every t in [0, size()), t = 0 on the calling thread, and
-  /// returns when all have returned. The task must not throw.
+  /// Runs task(t) once for every t in [0, size()) and returns when all have
+  /// returned. The task must not throw.
   void run(const std::function<void(int)>& task) {
+    const int n = size();
     task_ = &task;
-    pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
+    done_.store(0, std::memory_order_relaxed);
+    const std::uint64_t g = generation_.fetch_add(1, std::memory_order_acq_rel) + 1;
     generation_.notify_all();
     task(0);
-    for (int spin = 0; spin < kSpins && pending_.load(std::memory_order_acquire) != 0; ++spin) pause();
-    for (int p; (p = pending_.load(std::memory_order_acquire)) != 0;) pending_.wait(p, std::memory_order_acquire);
+    int mine = 1;  // tasks done on this thread
+    for (int t = 1; t < n; ++t)
+      if (claim(t, g)) {
+        task(t);
+        ++mine;
+      }
+    const int others = n - mine;  // claimed by workers: wait for those
+    for (int spin = 0; spin < kSpins && done_.load(std::memory_order_acquire) != others; ++spin) pause();
+    for (int d; (d = done_.load(std::memory_order_acquire)) != others;) done_.wait(d, std::memory_order_acquire);
   }
 
  private:
@@ -49,6 +61,12 @@ class ThreadPool {
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_ia32_pause();
 #endif
+  }
+
+  /// Task t of generation g, for whoever gets there first.
+  bool claim(int t, std::uint64_t g) {
+    std::uint64_t expected = g - 1;
+    return claimed_[static_cast<std::size_t>(t)].compare_exchange_strong(expected, g, std::memory_order_acq_rel);
   }
 
   void work(int t) {
@@ -65,15 +83,20 @@ class ThreadPool {
       }
       seen = g;
       if (stop_.load(std::memory_order_relaxed)) return;
+      // A claim for generation g succeeds only while the caller is still in
+      // run() for g and has not taken the task itself, so task_ is g's.
+      if (!claim(t, g)) continue;
       (*task_)(t);
-      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
+      done_.fetch_add(1, std::memory_order_acq_rel);
+      done_.notify_one();
     }
   }
 
   std::vector<std::thread> workers_;
+  std::unique_ptr<std::atomic<std::uint64_t>[]> claimed_;  ///< per task: last generation it was claimed for
   const std::function<void(int)>* task_ = nullptr;
   std::atomic<std::uint64_t> generation_{0};
-  std::atomic<int> pending_{0};
+  std::atomic<int> done_{0};
   std::atomic<bool> stop_{false};
 };
 
