@@ -152,10 +152,12 @@ TrackResult run_tracking(const TrackFlags& flags, bool quiet) {
   io::Frame frame;
   std::int64_t n_frames = 0, n_detections = 0;
   std::optional<std::int64_t> first_frame, last_frame;
-  std::vector<Detection> previous;  // seeds for the next frame when [detect] seed_from_previous
   while (source->next(frame)) {
-    auto dets = imaging::detect(frame.image, frame.index, detect_params, &r.calibration.masks, previous);
-    if (detect_params.seed_from_previous) previous = dets.detections;
+    // [detect] seed_from_previous: re-detect where the active tracks expect
+    // their particles (those missed within memory too), besides Hough's seeds.
+    const std::vector<Detection> expected =
+        detect_params.seed_from_previous ? linker.expected_positions(frame.index) : std::vector<Detection>{};
+    auto dets = imaging::detect(frame.image, frame.index, detect_params, &r.calibration.masks, expected);
     n_detections += static_cast<std::int64_t>(dets.detections.size());
     linker.add_frame(dets);
     if (!first_frame) first_frame = frame.index;

@@ -54,24 +54,28 @@ TEST(DiscsFootage, NearlyEveryDiscInEveryFrameAndLongSmoothTracks) {
 
   auto source = io::open_frames(root + "/tests/io/data/discs.mp4");
   std::vector<FrameDetections> frames;
+  tracking::Linker linker(lp);
   io::Frame frame;
   while (source->next(frame)) {
-    // As ptv track does: the previous frame's detections are extra seeds.
-    const std::vector<Detection> previous = frames.empty() ? std::vector<Detection>{} : frames.back().detections;
-    frames.push_back(imaging::detect(frame.image, frame.index, dp, &cal.masks, previous));
+    // As ptv track does: where the active tracks expect their particles
+    // (including those missed within memory) are extra seeds.
+    frames.push_back(imaging::detect(frame.image, frame.index, dp, &cal.masks, linker.expected_positions(frame.index)));
+    linker.add_frame(frames.back());
   }
   ASSERT_EQ(frames.size(), static_cast<std::size_t>(kFrames));
 
   // Every frame: at least 90 % of the discs, and at most 10 % more circles
   // than discs (false ones: gaps, misfits).
-  std::size_t total = 0;
+  std::size_t total = 0, fewest = frames.front().detections.size(), most = 0;
   for (const auto& f : frames) {
+    fewest = std::min(fewest, f.detections.size());
+    most = std::max(most, f.detections.size());
     EXPECT_GE(f.detections.size(), static_cast<std::size_t>(0.9 * kDiscsByEye)) << "frame " << f.frame;
     EXPECT_LE(f.detections.size(), static_cast<std::size_t>(1.1 * kDiscsByEye)) << "frame " << f.frame;
     total += f.detections.size();
   }
 
-  const PixelTracks tracks = tracking::link(frames, lp);
+  const PixelTracks tracks = linker.finish();
   ASSERT_EQ(tracks.size(), total);  // min_track_length 1: every detection is in a track
   std::map<std::int64_t, std::vector<PixelTrackPoint>> by_id;
   for (const auto& p : tracks) by_id[p.particle].push_back(p);
@@ -95,9 +99,9 @@ TEST(DiscsFootage, NearlyEveryDiscInEveryFrameAndLongSmoothTracks) {
     if (n > 0) rms_second_diff.push_back(std::sqrt(sum / n));
   }
   const double fraction_30 = static_cast<double>(in_tracks_30) / static_cast<double>(total);
-  std::printf("[discs.mp4] %zu detections (%.1f / frame), %zu tracks, %d >= 50 frames, median length %.0f, "
+  std::printf("[discs.mp4] %zu detections (%.1f / frame, %zu..%zu), %zu tracks, %d >= 50 frames, median length %.0f, "
               "%.3f of detections in tracks >= 30 frames, median RMS 2nd difference %.3f px\n",
-              total, static_cast<double>(total) / kFrames, by_id.size(), long_tracks, median(lengths), fraction_30,
+              total, static_cast<double>(total) / kFrames, fewest, most, by_id.size(), long_tracks, median(lengths), fraction_30,
               median(rms_second_diff));
   // Most discs are followed through (nearly) the whole clip.
   EXPECT_GE(long_tracks, static_cast<int>(0.8 * kDiscsByEye));

@@ -144,6 +144,34 @@ TEST(TrackingLink, MemoryClosesGapsWithSameId) {
   EXPECT_EQ(n_ids(0), 3u);
 }
 
+// expected_positions: one entry per active track (missed ones within memory
+// too), constant velocity from the last two points in px per frame number.
+TEST(TrackingLink, ExpectedPositionsFollowPredictionAndMemory) {
+  LinkParams p;
+  p.search_radius_px = 5;
+  p.memory = 1;
+  Linker linker(p);
+  EXPECT_TRUE(linker.expected_positions(0).empty());
+  linker.add_frame(frame_of(0, {{10.0, 20.0}, {100.0, 100.0}}));
+  linker.add_frame(frame_of(2, {{14.0, 21.0}, {100.0, 100.0}}));  // A: +2, +0.5 px per frame
+  auto e = linker.expected_positions(5);
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_DOUBLE_EQ(e[0].x, 14.0 + 3 * 2.0);
+  EXPECT_DOUBLE_EQ(e[0].y, 21.0 + 3 * 0.5);
+  EXPECT_DOUBLE_EQ(e[0].r, 12.0);
+  EXPECT_DOUBLE_EQ(e[1].x, 100.0);
+  linker.add_frame(frame_of(5, {{100.0, 100.0}}));  // A missed once: still expected (memory 1)
+  e = linker.expected_positions(6);
+  ASSERT_EQ(e.size(), 2u);
+  linker.add_frame(frame_of(6, {{100.0, 100.0}}));  // A missed twice: ended
+  EXPECT_EQ(linker.expected_positions(7).size(), 1u);
+  p.predict = false;  // without prediction: the last position
+  Linker still(p);
+  still.add_frame(frame_of(0, {{10.0, 20.0}}));
+  still.add_frame(frame_of(1, {{12.0, 20.0}}));
+  EXPECT_DOUBLE_EQ(still.expected_positions(4).at(0).x, 12.0);
+}
+
 TEST(TrackingLink, ParticlesEnterAndLeaveWithFreshIncreasingIds) {
   LinkParams p;
   p.search_radius_px = 5;

@@ -138,6 +138,17 @@ PixelTracks Linker::finish() {
   return drain_finished();
 }
 
+std::vector<Detection> Linker::expected_positions(std::int64_t frame) const {
+  const State& s = *state_;
+  std::vector<Detection> out;
+  out.reserve(s.active.size());
+  for (const Track& t : s.active) {
+    const detail::Point q = predicted_position(t, frame, s.params.predict);
+    out.push_back({q.x, q.y, t.rows.back().r, t.rows.back().quality});
+  }
+  return out;
+}
+
 std::int64_t Linker::tracks_started() const { return state_->next_id; }
 std::size_t Linker::active_tracks() const { return state_->active.size(); }
 

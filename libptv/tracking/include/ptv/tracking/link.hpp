@@ -76,6 +76,13 @@ class Linker {
   /// (further frames start new tracks, ids keep increasing).
   PixelTracks finish();
 
+  /// Where each active track (in view or within memory) is expected in `frame`
+  /// (> the last frame added): the position the linker itself will search
+  /// around (constant velocity when `predict`, else the last position), with
+  /// the track's last radius and quality; px. Used to re-detect particles that
+  /// a detector missed (imaging::detect with extra seeds). In track order.
+  std::vector<Detection> expected_positions(std::int64_t frame) const;
+
   /// Number of track ids handed out so far (ids are 0, 1, 2, ... in order of appearance).
   std::int64_t tracks_started() const;
   /// Tracks currently able to be extended (in view or within memory).
