@@ -13,9 +13,9 @@
 // difference of position x[k+1] - 2 x[k] + x[k-1] is ~0.01 px and what is
 // measured is localisation jitter: for white noise of sigma per coordinate its
 // RMS (2D) is sqrt(12) sigma; the bound 1.5 px is sigma ~ 0.43 px, 1 % of a
-// disc radius. Measured (docs/imaging.md): 69-72 detections per frame, 82
-// tracks of which 69 span >= 50 frames, median track length 60 frames, 98.8 %
-// of detections in tracks >= 30 frames, median RMS second difference 0.75 px.
+// disc radius. Measured (docs/imaging.md): 70-72 detections per frame, 80
+// tracks of which 68 span >= 50 frames, median track length 60 frames, 98.3 %
+// of detections in tracks >= 30 frames, median RMS second difference 0.78 px.
 // Runs in ~6 s.
 #include <algorithm>
 #include <cmath>
