@@ -211,3 +211,31 @@ TEST(DemSilo, CheckpointResumeIsBitIdentical) {
   EXPECT_EQ(ref.result().frames, resumed->result().frames);
   EXPECT_EQ(fs::file_size(ref.frame_log_path()), fs::file_size(resumed->frame_log_path()));
 }
+
+// The same with the force loop on 2 threads: the partition depends only on the
+// (saved) neighbour list, so a resumed 2-thread run equals an uninterrupted one.
+TEST(DemSilo, TwoThreadCheckpointResumeIsBitIdentical) {
+  const Scene s = small_scene(kShortRun);
+  RunControl whole;
+  whole.work_dir = tmp("ck2_whole");
+  whole.progress = false;
+  whole.stop_after_steps = 36000;
+  whole.threads = 2;
+  SiloRun ref(s, whole);
+  ref.run();
+
+  RunControl first = whole;
+  first.work_dir = tmp("ck2_split");
+  first.stop_after_steps = 30000;
+  {
+    SiloRun part(s, first);
+    EXPECT_FALSE(part.run());
+  }
+  RunControl second = first;
+  second.stop_after_steps = 36000;
+  auto resumed = SiloRun::resume(s, second);
+  resumed->run();
+  expect_same_state(ref.world(), resumed->world());
+  EXPECT_EQ(ref.result().exit_times_s, resumed->result().exit_times_s);
+  EXPECT_EQ(ref.result().frames, resumed->result().frames);
+}
