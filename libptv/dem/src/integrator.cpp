@@ -440,8 +440,8 @@ class Engine final : public Integrator {
 
   // All forces on threads_ threads, deterministic for a given count: a
   // static partition of the grains into ranges holding equal shares of the
-  // grain-list entries; each thread adds the forces of its range's pairs,
-  // fixed-sphere and wall contacts into its own buffer (a pair (i, j) may
+  // grain-list entries; task t (one per thread) adds the forces of range t's
+  // pairs, fixed-sphere and wall contacts into buffer t (a pair (i, j) may
   // touch a grain j of a later range), and the buffers are added to the
   // grains in range order. Summed in another order than on one thread:
   // results differ from one thread's by round-off only. No atomics, no locks.
@@ -454,7 +454,8 @@ class Engine final : public Integrator {
     begin[0] = 0;
     for (int t = 1; t < nt; ++t) {
       const auto share = static_cast<std::int32_t>(static_cast<std::int64_t>(start[n]) * t / nt);
-      begin[t] = static_cast<std::size_t>(std::lower_bound(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(n), share) - start.begin());
+      const auto first = std::lower_bound(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(n), share);
+      begin[t] = static_cast<std::size_t>(first - start.begin());
     }
     thread_forces_.resize(static_cast<std::size_t>(nt));
     std::vector<std::exception_ptr> error(static_cast<std::size_t>(nt));
@@ -472,7 +473,7 @@ class Engine final : public Integrator {
         error[static_cast<std::size_t>(t)] = std::current_exception();
       }
     });
-    for (const auto& e : error)  // the first failure in pair order, as on one thread
+    for (const auto& e : error)  // the failure of the first range, as on one thread
       if (e) std::rethrow_exception(e);
     for (const auto& b : thread_forces_)
       for (std::size_t k = 0; k < n; ++k) {
