@@ -28,15 +28,19 @@ struct ChainResult {
 };
 
 
-ChainResult run_chain(const PixelTracks& truth, const synth::RenderOptions& render) {
+// `track_guided`: as `ptv track` with [detect] seed_from_previous = true — the
+// linker's expected positions are extra seeds for each frame's detection.
+ChainResult run_chain(const PixelTracks& truth, const synth::RenderOptions& render, bool track_guided = false) {
   // 0.26 mm/px, 500 fps, 6.35 mm. The exit sits 40 px above the image's bottom
   // edge, as when the camera also sees below the silo: region A then holds whole
   // disks only (the synthetic flow leaves through the image's bottom edge, where
   // disks cut by the border cannot be detected by anyone).
   calib::Calibration cal;
   cal.exit_px = std::array<double, 2>{(kWidth - 1) / 2.0, kHeight - 40.0};
-  const auto params = imaging::detect_params(Config(), cal);
+  auto params = imaging::detect_params(Config(), cal);
+  params.seed_from_previous = track_guided;
   const auto link = tracking::link_params(Config(), cal);
+  tracking::Linker linker(link);
 
   std::vector<FrameDetections> found;
   std::vector<synth::Disk> disks;
@@ -47,11 +51,13 @@ ChainResult run_chain(const PixelTracks& truth, const synth::RenderOptions& rend
     frame = truth[i].frame;
     for (; i < truth.size() && truth[i].frame == frame; ++i) disks.push_back({truth[i].x, truth[i].y, truth[i].r});
     const cv::Mat image = synth::render_frame(disks, render, frame);
-    found.push_back(imaging::detect(image, frame, params));
+    found.push_back(imaging::detect(image, frame, params, nullptr,
+                                    track_guided ? linker.expected_positions(frame) : std::vector<Detection>{}));
+    linker.add_frame(found.back());
   }
   ChainResult r;
   r.detection = synth::score_detections(found, truth, kWidth, kHeight);
-  const PixelTracks tracks = tracking::link(found, link);
+  const PixelTracks tracks = linker.finish();
   r.links = synth::score_links(tracks, truth, kWidth, kHeight);
 
   RunInfo info;
@@ -111,4 +117,23 @@ TEST(Chain, NoisyBackLitFlowBiasIsReported) {
   EXPECT_EQ(r.links.identity_switches, 0u);
   ASSERT_TRUE(r.measured.phi && r.truth.phi);
   EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.01);
+}
+
+// Re-detection guided by the tracks (what discs.mp4 needs) must not cost
+// accuracy on footage that does not need it: same targets as the clean case.
+TEST(Chain, TrackGuidedRedetectionKeepsTheCleanTargets) {
+  const auto truth = synth::flow_tracks(kWidth, kHeight, kRadiusPx, 0.80, 50, 4.0, 7);
+  synth::RenderOptions render;
+  render.width = kWidth;
+  render.height = kHeight;
+  const auto r = run_chain(truth, render, true);
+  report("clean, track-guided", r);
+  EXPECT_GE(r.detection.recall, 0.995);
+  EXPECT_GE(r.detection.precision, 0.995);
+  EXPECT_LE(r.detection.rmse_px, 0.05);
+  EXPECT_GE(r.links.fraction_reproduced, 0.995);
+  EXPECT_EQ(r.links.identity_switches, 0u);
+  ASSERT_TRUE(r.measured.phi && r.truth.phi && r.measured.tgx_mm2_s2 && r.truth.tgx_mm2_s2);
+  EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.01);
+  EXPECT_NEAR(*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2, 1.0, 0.05);
 }
