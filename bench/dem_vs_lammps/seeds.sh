@@ -10,7 +10,8 @@
 #   SCENE=bar45 PTV=/tmp/b/apps/ptv OUT=/tmp/seeds_bar45 SEEDS="1 2 3 4 5 6" bench/dem_vs_lammps/seeds.sh all
 # Needs: a built `ptv`, LAMMPS `lmp` (Debian 12 package), python3 (stdlib only).
 # `run` simulates, two jobs at a time (one libptv lane, one LAMMPS lane), and
-# converts the dumps; `post` runs `ptv stats`; `analyze` prints the tables.
+# converts the dumps; `post` runs `ptv stats`; `analyze` prints the tables;
+# `halves` (optional, after post) runs `ptv stats` on the two halves of the window.
 # PTV_STATS (default PTV) is the `ptv` used for `ptv stats`: it needs
 # --t-min-s/--t-max-s. PTV runs the DEM and import-lammps.
 #
@@ -51,6 +52,7 @@ if [ -f "$OUT/scene" ] && [ "$(cat "$OUT/scene")" != "$SCENE" ]; then
 fi
 echo "$SCENE" > "$OUT/scene"
 WINDOW=(--t-min-s $T_SKIP_S --t-max-s $T_RUN_S)
+T_MID_S=1.266         # splits the window in halves (`halves`: does a difference fade with time?)
 
 ours() {  # libptv, window matched to LAMMPS
   local s=$1 o=$OUT/oursw_s$1
@@ -86,6 +88,14 @@ lammps_post() {
     keep {print}' "$d/dump.lammpstrj" > "$d/dump_trim.lammpstrj"
   "$PTV" import-lammps "$d/dump_trim.lammpstrj" --dt $DT --exit-width-mm 25 "${IMPORT_META[@]}" -o "$d/imp_trim" -q --overwrite
   "$PTV_STATS" stats "$d/imp_trim/trajectories.h5" -o "$d/imp_trim/stats" -q --overwrite
+}
+
+halves() {  # the window's two halves, both codes, the same ptv stats path
+  local f
+  for f in "$OUT/oursw_s$1/trajectories.h5" "$OUT/lmp_s$1/imp/trajectories.h5"; do
+    "$PTV_STATS" stats "$f" --t-min-s $T_SKIP_S --t-max-s $T_MID_S -o "$(dirname "$f")/stats_h1" -q --overwrite
+    "$PTV_STATS" stats "$f" --t-min-s $T_MID_S --t-max-s $T_RUN_S -o "$(dirname "$f")/stats_h2" -q --overwrite
+  done
 }
 
 analyze() {
@@ -178,6 +188,20 @@ if rows["ours"] and rows["lammps"]:
         pooled = ((sd(a) ** 2) / len(a) + (sd(b) ** 2) / len(b)) ** 0.5
         print(f"{name}: ours - lammps = {diff:.4g}; largest seed-to-seed sd = {spread:.4g}; "
               f"|diff|/sd = {abs(diff)/spread:.2f}; |diff|/se(diff) = {abs(diff)/pooled:.2f}")
+# halves of the window (written by `halves`), seeds that have both codes' halves
+hs = [s for s in seeds if all(os.path.exists(p) for p in
+      (f"{out}/oursw_s{s}/stats_h1/stats.json", f"{out}/oursw_s{s}/stats_h2/stats.json",
+       f"{out}/lmp_s{s}/imp/stats_h1/stats.json", f"{out}/lmp_s{s}/imp/stats_h2/stats.json"))]
+if len(hs) > 1:
+    print(f"\nwindow halves ({len(hs)} seeds per code):")
+    for h in ("h1", "h2"):
+        for k, name in (("phi", "phi"), ("tgx_mm2_s2", "tgx")):
+            a = [json.load(open(f"{out}/oursw_s{s}/stats_{h}/stats.json"))[k] for s in hs]
+            b = [json.load(open(f"{out}/lmp_s{s}/imp/stats_{h}/stats.json"))[k] for s in hs]
+            diff = st.mean(a) - st.mean(b); spread = max(sd(a), sd(b))
+            pooled = ((sd(a) ** 2) / len(a) + (sd(b) ** 2) / len(b)) ** 0.5
+            print(f"{h} {name}: ours {st.mean(a):.4g} ({sd(a):.3g}), lammps {st.mean(b):.4g} ({sd(b):.3g}); "
+                  f"ours - lammps = {diff:.4g}; |diff|/sd = {abs(diff)/spread:.2f}; |diff|/se(diff) = {abs(diff)/pooled:.2f}")
 PY
 }
 
@@ -192,6 +216,7 @@ case "${1:-all}" in
     fi ;;
   post) for s in $SEEDS; do ours_post "$s"; lammps_post "$s"; done ;;   # statistics of existing runs
   analyze) analyze ;;
+  halves) for s in $SEEDS; do halves "$s"; done ;;
   full) for s in $SEEDS; do ours_full "$s"; done ;;
-  *) echo "usage: $0 [run|post|analyze|all|full]" >&2; exit 2 ;;
+  *) echo "usage: $0 [run|post|analyze|all|halves|full]" >&2; exit 2 ;;
 esac
