@@ -55,7 +55,10 @@ class ThreadPool {
   }
 
  private:
-  static constexpr int kSpins = 200;  ///< pause instructions (a few microseconds) before sleeping
+  // ~40 us of pause instructions (18 ns each on the development machine):
+  // longer than the serial part of a step of ~2000 grains, so that an idle
+  // worker is still awake when the next step's task comes.
+  static constexpr int kSpins = 2000;
 
   static void pause() {
 #if defined(__x86_64__) || defined(__i386__)
