@@ -13,6 +13,7 @@
 // rays from the fitted centre with a narrower window, so rays cross the edge
 // at right angles.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -35,14 +36,19 @@ struct RayEdge {
   double strength = 0;  // signed derivative at the edge (intensity / px), > 0
   bool found = false;
   bool inside = false;  // whole window inside the image
-  std::vector<Peak> peaks;  // every edge at least half as strong as the strongest, inner to outer
+  // collect: the edges at least half as strong as the strongest, outer to
+  // inner (at most kMaxPeaks; a fixed array: no allocation per ray)
+  static constexpr int kMaxPeaks = 32;
+  std::array<Peak, kMaxPeaks> peaks{};
+  int n_peaks = 0;
 };
 
 // `need`: the ray counts as inside the image if its samples reach at least this
 // far (px); beyond the image border the window is cut short. The edge is the
-// outermost peak (the caller may pick another of `peaks`).
+// outermost peak; with `collect`, all peaks are kept in `peaks` (the caller
+// may pick another).
 RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, double lo, double hi, double need,
-                 int sign) {
+                 int sign, bool collect = false) {
   RayEdge e;
   int n = static_cast<int>(std::ceil((hi - lo) / kStep)) + 5;  // 2 extra samples each side
   thread_local std::vector<float> prof_buf, d_buf;  // reused: no allocation per ray
@@ -68,7 +74,7 @@ RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, dou
   for (int i = 2; i + 2 < n; ++i)
     if (d[i] > 0 && d[i] >= d[i - 1] && d[i] > d[i + 1]) strongest = std::max(strongest, d[i]);
   if (!(strongest > 0)) return e;
-  for (int i = 2; i + 2 < n; ++i) {
+  for (int i = n - 3; i >= 2; --i) {
     if (!(d[i] >= 0.5f * strongest && d[i] >= d[i - 1] && d[i] > d[i + 1])) continue;
     // Sub-sample position: centroid of the derivative peak (samples above half
     // its height, within +-1 px). Unlike a 3-point parabola it is not pulled
@@ -83,11 +89,16 @@ RayEdge ray_edge(const cv::Mat& f, double cx, double cy, double c, double s, dou
       sw += d[j];
       sr += d[j] * j;
     }
-    e.peaks.push_back({lo + (sr / sw - 2) * kStep, b});
+    const double rho = lo + (sr / sw - 2) * kStep;
+    if (!e.found) {  // the outermost
+      e.rho = rho;
+      e.strength = b;
+      e.found = true;
+    }
+    if (!collect) break;
+    e.peaks[e.n_peaks++] = {rho, b};
+    if (e.n_peaks == RayEdge::kMaxPeaks) break;
   }
-  e.rho = e.peaks.back().rho;
-  e.strength = e.peaks.back().strength;
-  e.found = true;
   return e;
 }
 
@@ -100,7 +111,8 @@ double consensus_radius(const std::vector<RayEdge>& rays, double lo, double hi, 
   if (nb < 1) return -1;
   std::vector<double> h(nb, 0.0);
   for (const auto& r : rays)
-    for (const auto& pk : r.peaks) {
+    for (int q = 0; q < r.n_peaks; ++q) {
+      const Peak& pk = r.peaks[q];
       const int k = static_cast<int>(std::floor((pk.rho - lo) / bin));
       for (int j = k - 1; j <= k + 1; ++j)
         if (j >= 0 && j < nb) h[j] += (j == k ? 1.0 : 0.5) * pk.strength;
@@ -196,9 +208,11 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
     if (!(hi > lo + 1.0)) return out;
     int n_inside = 0;
     std::vector<double> found_strengths;
-    std::vector<RayEdge> rays(n_rays);
+    thread_local std::vector<RayEdge> rays;  // reused: no allocation per disk
+    rays.resize(n_rays);
     for (int k = 0; k < n_rays; ++k)
-      rays[k] = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, std::min(hi, cur.r + 2 * scale), edge_sign);
+      rays[k] = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, std::min(hi, cur.r + 2 * scale), edge_sign,
+                         round == 0);
     if (round == 0) {
       // Wide window: a ray may cross several edges of our sign (a neighbour's
       // far side, a ring's second edge); take on each the one nearest the
@@ -207,9 +221,9 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
       if (r_star > 0)
         for (auto& ray : rays) {
           if (!ray.found) continue;
-          const Peak* pick = &ray.peaks.back();
-          for (const auto& pk : ray.peaks)
-            if (std::abs(pk.rho - r_star) < std::abs(pick->rho - r_star)) pick = &pk;
+          const Peak* pick = &ray.peaks[0];
+          for (int q = 1; q < ray.n_peaks; ++q)
+            if (std::abs(ray.peaks[q].rho - r_star) < std::abs(pick->rho - r_star)) pick = &ray.peaks[q];
           ray.rho = pick->rho;
           ray.strength = pick->strength;
         }
