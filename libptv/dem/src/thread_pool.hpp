@@ -55,10 +55,14 @@ class ThreadPool {
   }
 
  private:
-  // ~40 us of pause instructions (18 ns each on the development machine):
-  // longer than the serial part of a step of ~2000 grains, so that an idle
-  // worker is still awake when the next step's task comes.
-  static constexpr int kSpins = 2000;
+  // Pause instructions before an idle thread sleeps: a few hundred
+  // microseconds (10-40 ns per pause, by CPU), longer than the serial part of
+  // a step and than the record/checkpoint work between steps of ~2000 grains,
+  // so a worker is awake when the next step's task comes; waking a sleeping
+  // thread costs about as much as a whole step. Measured on the settled
+  // 1900-grain packing, idle 2-core machine (bench/dem_vs_lammps/run.sh):
+  // 2 threads ran 1.17x one thread with 2000 spins, 1.56x with 20000.
+  static constexpr int kSpins = 20000;
 
   static void pause() {
 #if defined(__x86_64__) || defined(__i386__)
