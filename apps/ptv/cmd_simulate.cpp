@@ -18,6 +18,7 @@
 #include "cli.hpp"
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/dem/collision.hpp"
 #include "ptv/dem/run.hpp"
@@ -199,14 +200,13 @@ void simulate() {
   nlohmann::json summary;
   std::optional<analysis::RegionStats> stats;
   if (!stats_t.points.empty()) stats = analysis::region_stats(stats_t, sp);
-  auto opt_json = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   const double q = window_time > 0 ? static_cast<double>(window_exits) / window_time : 0;
   summary["q_grains_s"] = window_time > 0 ? nlohmann::json(q) : nlohmann::json(nullptr);
   summary["q_g_s"] = window_time > 0 ? nlohmann::json(q * scene.grain_mass_g()) : nlohmann::json(nullptr);
-  summary["phi"] = stats ? opt_json(stats->phi) : nullptr;
-  summary["phi_stderr"] = stats ? opt_json(stats->phi_stderr) : nullptr;
-  summary["tgx_mm2_s2"] = stats ? opt_json(stats->tgx_mm2_s2) : nullptr;
-  summary["tgx_stderr_mm2_s2"] = stats ? opt_json(stats->tgx_stderr_mm2_s2) : nullptr;
+  summary["phi"] = stats ? json_or_null(stats->phi) : nullptr;
+  summary["phi_stderr"] = stats ? json_or_null(stats->phi_stderr) : nullptr;
+  summary["tgx_mm2_s2"] = stats ? json_or_null(stats->tgx_mm2_s2) : nullptr;
+  summary["tgx_stderr_mm2_s2"] = stats ? json_or_null(stats->tgx_stderr_mm2_s2) : nullptr;
   summary["tgx_method"] = "region A, velocities by the analysis module from positions sampled at " +
                           csv_number(1.0 / r.frame_interval_s) + " fps, flow windows only";
   summary["tgx_instantaneous_mm2_s2"] =

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
+#include "ptv/core/order_stats.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/imaging/detect.hpp"
 #include "ptv/io/frames.hpp"
@@ -38,13 +40,6 @@ imaging::DetectParams detection_params(const TrackFlags& flags, Config config, c
     config = Config::parse(s.str(), config.name() + " (+ --method " + flags.method + ")");
   }
   return imaging::detect_params(config, c);
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 }  // namespace
@@ -188,7 +183,7 @@ TrackResult run_tracking(const TrackFlags& flags, bool quiet) {
                {"detections_per_frame", static_cast<double>(n_detections) / static_cast<double>(n_frames)},
                {"tracks", lengths.size()},
                {"track_points", r.pixels.size()},
-               {"median_track_length_frames", median(len)},
+               {"median_track_length_frames", json_or_null(median(len))},  // null: no tracks
                {"fps_source", fps_source}};
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},
                   {"run", to_json(r.trajectories.info)},
@@ -216,7 +211,8 @@ std::string describe_tracking(const TrackResult& r) {
   o << "frames " << s["frames"].get<std::int64_t>() << " (" << s["first_frame"].get<std::int64_t>() << ".."
     << s["last_frame"].get<std::int64_t>() << "), " << fmt(s["detections_per_frame"].get<double>())
     << " detections/frame, " << s["tracks"].get<std::size_t>() << " tracks, median length "
-    << fmt(s["median_track_length_frames"].get<double>()) << " frames\n"
+    << (s["median_track_length_frames"].is_null() ? std::string("-") : fmt(s["median_track_length_frames"].get<double>()))
+    << " frames\n"
     << "calibration: " << calib::summary(r.calibration, r.width, r.height);
   return o.str();
 }
