@@ -12,6 +12,10 @@
 # `run` simulates, two jobs at a time (one libptv lane, one LAMMPS lane), and
 # converts the dumps; `post` runs `ptv stats`; `analyze` prints the tables;
 # `halves` (optional, after post) runs `ptv stats` on the two halves of the window.
+# Late window (docs/lammps_seeds.md, "Late window"): longer runs with
+# T_RUN_S=5.089 LMP_RUN_TIME=200, then `late` runs `ptv stats` over
+# LATE_MIN_S ... LATE_MAX_S (default 3.0 ... 5.0 s) on both codes and prints the table.
+# `run_ours` / `run_lammps` run one lane only.
 # PTV_STATS (default PTV) is the `ptv` used for `ptv stats`: it needs
 # --t-min-s/--t-max-s. PTV runs the DEM and import-lammps.
 #
@@ -43,7 +47,13 @@ case "$SCENE" in
   *) echo "seeds.sh: SCENE=$SCENE: expected none or bar45" >&2; exit 2 ;;
 esac
 T_SKIP_S=0.5          # = discharge.skip_initial_s of the scene
-T_RUN_S=2.032         # LAMMPS run_time 80 * sqrt(d/g) (0.0254464 s) = 2.0357 s; dump ends at 2.0353 s
+T_RUN_S=${T_RUN_S:-2.032}          # LAMMPS run_time 80 * sqrt(d/g) (0.0254464 s) = 2.0357 s; dump ends at 2.0353 s
+LMP_RUN_TIME=${LMP_RUN_TIME:-80}   # LAMMPS run_time, sqrt(d/g); keep T_RUN_S <= LMP_RUN_TIME * 0.0254464 s
+# Late window (`late`, after run): both codes' trajectories.h5 through ptv stats over
+# LATE_MIN_S ... LATE_MAX_S (override with a longer run: T_RUN_S=5.089 LMP_RUN_TIME=200).
+LATE_MIN_S=${LATE_MIN_S:-3.0}
+LATE_MAX_S=${LATE_MAX_S:-5.0}
+EARLY_WINDOW=(--t-min-s 0.5 --t-max-s 2.032)   # `late` also writes the main table's window (stats_window) for comparison
 DT=4e-4               # LAMMPS dt, sqrt(d/g)
 mkdir -p "$OUT"
 # One scene per OUT: refuse to mix the two scenes' runs in one table.
@@ -74,7 +84,7 @@ lammps() {
   local s=$1 d=$OUT/lmp_s$1
   rm -rf "$d"; mkdir -p "$d"; cp "$ROOT/bench/lammps/silo.in" "$d/"
   (cd "$d" && "$LMP" -in silo.in -var nexit 4 "${LMP_OBSTACLE[@]}" -var seed "$s" -var settle_time 24 \
-       -var run_time 80 -var dumpfile "$d/dump.lammpstrj" -log "$d/log.lammps" > "$d/lmp.out")
+       -var run_time "$LMP_RUN_TIME" -var dumpfile "$d/dump.lammpstrj" -log "$d/log.lammps" > "$d/lmp.out")
   # whole dump (t = 0 ... 2.035 s after opening)
   "$PTV" import-lammps "$d/dump.lammpstrj" --dt $DT --exit-width-mm 25 "${IMPORT_META[@]}" -o "$d/imp" -q --overwrite
 }
@@ -96,6 +106,100 @@ halves() {  # the window's two halves, both codes, the same ptv stats path
     "$PTV_STATS" stats "$f" --t-min-s $T_SKIP_S --t-max-s $T_MID_S -o "$(dirname "$f")/stats_h1" -q --overwrite
     "$PTV_STATS" stats "$f" --t-min-s $T_MID_S --t-max-s $T_RUN_S -o "$(dirname "$f")/stats_h2" -q --overwrite
   done
+}
+
+late() {  # the late window, both codes, the same ptv stats path
+  local f
+  for f in "$OUT/oursw_s$1/trajectories.h5" "$OUT/lmp_s$1/imp/trajectories.h5"; do
+    [ -f "$f" ] || continue                                   # that run is not (yet) there
+    [ -f "$(dirname "$f")/stats_late/stats.json" ] || \
+      "$PTV_STATS" stats "$f" --t-min-s $LATE_MIN_S --t-max-s $LATE_MAX_S -o "$(dirname "$f")/stats_late" -q --overwrite
+    [ -f "$(dirname "$f")/stats_window/stats.json" ] || \
+      "$PTV_STATS" stats "$f" "${EARLY_WINDOW[@]}" -o "$(dirname "$f")/stats_window" -q --overwrite
+  done
+}
+
+late_analyze() {  # per-seed table and comparison of the late window (stats_late)
+  OUT=$OUT SEEDS="$SEEDS" T0=$LATE_MIN_S T1=$LATE_MAX_S DT=$DT python3 - <<'PY'
+import csv, json, os, statistics as st
+out = os.environ["OUT"]; seeds = os.environ["SEEDS"].split()
+t0, t1 = float(os.environ["T0"]), float(os.environ["T1"]); dt_s = float(os.environ["DT"]) * 0.02544641
+
+def max_gap(ts):
+    """longest stretch of [t0, t1] without an exit (s); LAMMPS has no clog detection or kicks."""
+    ts = [t0] + sorted(t for t in ts if t0 <= t <= t1) + [t1]
+    return max(b - a for a, b in zip(ts, ts[1:]))
+
+def q_ours(s):
+    """(exits in [t0, t1] / (t1 - t0), grains left at t1, max gap) from libptv's exit_counts.csv."""
+    ts = [float(r["time_s"]) for r in csv.DictReader(open(f"{out}/oursw_s{s}/exit_counts.csv"))]
+    n = json.load(open(f"{out}/oursw_s{s}/summary.json"))["n_grains"]
+    return sum(t0 <= t <= t1 for t in ts) / (t1 - t0), n - sum(t <= t1 for t in ts), max_gap(ts)
+
+def q_lammps(s):
+    """the same from the dump's grain count per frame (cached in counts.json)."""
+    cache = f"{out}/lmp_s{s}/counts.json"
+    if os.path.exists(cache) and os.path.getmtime(cache) > os.path.getmtime(f"{out}/lmp_s{s}/dump.lammpstrj"):
+        fr = json.load(open(cache))
+    else:
+        fr = []
+        with open(f"{out}/lmp_s{s}/dump.lammpstrj") as f:
+            for line in f:
+                if line.startswith("ITEM: TIMESTEP"):
+                    step = int(next(f)); next(f); fr.append((step * dt_s, int(next(f))))
+        json.dump(fr, open(cache, "w"))
+    inside = [(t, n) for t, n in fr if t0 <= t <= t1]
+    (ta, na), (tb, nb) = inside[0], inside[-1]
+    exits = [t for (t, n), (_, m) in zip(inside[1:], inside) if n < m]
+    return (na - nb) / (tb - ta), nb, max_gap(exits)
+
+paths = {"ours": "{o}/oursw_s{s}/stats_late/stats.json", "lammps": "{o}/lmp_s{s}/imp/stats_late/stats.json"}
+qf = {"ours": q_ours, "lammps": q_lammps}
+rows = {c: [] for c in paths}
+for c, p in paths.items():
+    for s in seeds:
+        if not os.path.exists(p.format(o=out, s=s)): continue
+        j = json.load(open(p.format(o=out, s=s))); w = j.get("time_window_s") or {}
+        q, left, gap = qf[c](s)
+        rows[c].append(dict(seed=s, q=q, left=left, gap=gap, phi=j["phi"], phi_se=j["phi_stderr"], tgx=j["tgx_mm2_s2"],
+                            tgx_se=j["tgx_stderr_mm2_s2"], frames=w.get("frames_kept"),
+                            in_a=j["n_samples"] / max(j["n_frames_with_samples"], 1)))
+json.dump(rows, open(f"{out}/late_table.json", "w"), indent=1)
+print(f"late window {t0} ... {t1} s")
+print("| code | seed | frames | q (grains/s) | grains left at t1 | longest gap without an exit (s) | grains in region A | phi +- se | Tgx +- se (mm^2/s^2) |")
+print("|---|---|---|---|---|---|---|---|---|")
+for c, rs in rows.items():
+    for r in rs:
+        print(f'| {c} | {r["seed"]} | {r["frames"]} | {r["q"]:.1f} | {r["left"]} | {r["gap"]:.3f} | {r["in_a"]:.1f} | '
+              f'{r["phi"]:.4f} +- {r["phi_se"]:.4f} | {r["tgx"]:.0f} +- {r["tgx_se"]:.0f} |')
+for k in ("q", "phi", "tgx"):
+    a = [r[k] for r in rows["ours"]]; b = [r[k] for r in rows["lammps"]]
+    if len(a) < 2 or len(b) < 2: continue
+    sa, sb = st.stdev(a), st.stdev(b); diff = st.mean(a) - st.mean(b)
+    se = (sa ** 2 / len(a) + sb ** 2 / len(b)) ** 0.5
+    print(f"late {k}: ours {st.mean(a):.4g} ({sa:.3g}, n={len(a)}), lammps {st.mean(b):.4g} ({sb:.3g}, n={len(b)}); "
+          f"ours - lammps = {diff:.4g} = {100 * diff / st.mean(b):.1f} %; |diff|/sd = {abs(diff)/max(sa, sb):.2f}; "
+          f"se(diff) = {se:.3g}; |diff|/se(diff) = {abs(diff)/se:.2f}")
+# the same seeds' early window (0.5 ... 2.032 s, stats_window) and the change of the gap,
+# late - early per seed (difference in differences; the runs are the same up to 2.032 s)
+both = [s for s in seeds if all(os.path.exists(p.format(o=out, s=s).replace("stats_late", w))
+        for p in paths.values() for w in ("stats_late", "stats_window"))]
+if len(both) > 1:
+    print(f"same {len(both)} seeds per code, early window 0.5 ... 2.032 s and late - early:")
+    for k, name in (("phi", "phi"), ("tgx_mm2_s2", "tgx")):
+        val = {c: {w: [json.load(open(p.format(o=out, s=s).replace("stats_late", w)))[k] for s in both]
+                   for w in ("stats_window", "stats_late")} for c, p in paths.items()}
+        e = {c: val[c]["stats_window"] for c in paths}
+        diff = st.mean(e["ours"]) - st.mean(e["lammps"])
+        se = (st.variance(e["ours"]) / len(both) + st.variance(e["lammps"]) / len(both)) ** 0.5
+        print(f"early {name}: ours {st.mean(e['ours']):.4g} ({st.stdev(e['ours']):.3g}), lammps {st.mean(e['lammps']):.4g} "
+              f"({st.stdev(e['lammps']):.3g}); ours - lammps = {diff:.4g} = {100 * diff / st.mean(e['lammps']):.1f} %; "
+              f"se(diff) = {se:.3g}; |diff|/se(diff) = {abs(diff)/se:.2f}")
+        ch = {c: [b - a for a, b in zip(val[c]["stats_window"], val[c]["stats_late"])] for c in paths}
+        did = st.mean(ch["ours"]) - st.mean(ch["lammps"])
+        se = (st.variance(ch["ours"]) / len(both) + st.variance(ch["lammps"]) / len(both)) ** 0.5
+        print(f"change of the gap, late - early, {name}: {did:.4g}; se = {se:.3g}; |change|/se = {abs(did)/se:.2f}")
+PY
 }
 
 analyze() {
@@ -217,6 +321,10 @@ case "${1:-all}" in
   post) for s in $SEEDS; do ours_post "$s"; lammps_post "$s"; done ;;   # statistics of existing runs
   analyze) analyze ;;
   halves) for s in $SEEDS; do halves "$s"; done ;;
+  run_ours) for s in $SEEDS; do ours "$s"; done ;;        # one lane only (e.g. to fill a free core)
+  run_lammps) for s in $SEEDS; do lammps "$s"; done ;;
+  late) for s in $SEEDS; do late "$s"; done; late_analyze ;;
+  late_analyze) late_analyze ;;
   full) for s in $SEEDS; do ours_full "$s"; done ;;
-  *) echo "usage: $0 [run|post|analyze|all|halves|full]" >&2; exit 2 ;;
+  *) echo "usage: $0 [run|run_ours|run_lammps|post|analyze|all|halves|late|late_analyze|full]" >&2; exit 2 ;;
 esac
