@@ -78,6 +78,19 @@ void report(const char* name, const ChainResult& r) {
               100.0 * (*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2 - 1.0));
 }
 
+// The issue's targets for clean back-lit footage at phi ~0.8, and the statistics
+// through the whole chain against those of the true tracks.
+void expect_clean_targets(const ChainResult& r) {
+  EXPECT_GE(r.detection.recall, 0.995);
+  EXPECT_GE(r.detection.precision, 0.995);
+  EXPECT_LE(r.detection.rmse_px, 0.05);
+  EXPECT_GE(r.links.fraction_reproduced, 0.995);
+  EXPECT_EQ(r.links.identity_switches, 0u);
+  ASSERT_TRUE(r.measured.phi && r.truth.phi && r.measured.tgx_mm2_s2 && r.truth.tgx_mm2_s2);
+  EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.01);
+  EXPECT_NEAR(*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2, 1.0, 0.05);
+}
+
 }  // namespace
 
 // Issue targets: links >= 99.5% and no identity switches over 50 frames at up
@@ -89,14 +102,7 @@ TEST(Chain, CleanBackLitFlowReproducesTruthStatistics) {
   render.height = kHeight;
   const auto r = run_chain(truth, render);
   report("clean", r);
-  EXPECT_GE(r.detection.recall, 0.995);
-  EXPECT_GE(r.detection.precision, 0.995);
-  EXPECT_LE(r.detection.rmse_px, 0.05);
-  EXPECT_GE(r.links.fraction_reproduced, 0.995);
-  EXPECT_EQ(r.links.identity_switches, 0u);
-  ASSERT_TRUE(r.measured.phi && r.truth.phi && r.measured.tgx_mm2_s2 && r.truth.tgx_mm2_s2);
-  EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.01);
-  EXPECT_NEAR(*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2, 1.0, 0.05);
+  expect_clean_targets(r);
 }
 
 // Noisy footage: the bias is reported (the velocity-noise term of docs/analysis.md),
@@ -128,12 +134,5 @@ TEST(Chain, TrackGuidedRedetectionKeepsTheCleanTargets) {
   render.height = kHeight;
   const auto r = run_chain(truth, render, true);
   report("clean, track-guided", r);
-  EXPECT_GE(r.detection.recall, 0.995);
-  EXPECT_GE(r.detection.precision, 0.995);
-  EXPECT_LE(r.detection.rmse_px, 0.05);
-  EXPECT_GE(r.links.fraction_reproduced, 0.995);
-  EXPECT_EQ(r.links.identity_switches, 0u);
-  ASSERT_TRUE(r.measured.phi && r.truth.phi && r.measured.tgx_mm2_s2 && r.truth.tgx_mm2_s2);
-  EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.01);
-  EXPECT_NEAR(*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2, 1.0, 0.05);
+  expect_clean_targets(r);
 }
