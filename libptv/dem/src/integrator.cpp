@@ -483,14 +483,33 @@ class Engine final : public Integrator {
       }
   }
 
+  // One contact of grain i with a body at rest (a fixed sphere or a flat wall):
+  // `c` holds the geometry, m_eff, R_eff and mu; the grain's velocity and spin
+  // are filled in here, the force is added to fx, fy, tq.
+  [[gnu::always_inline]] void add_contact_with_body_at_rest(ContactGeometry& c, std::size_t i, double dt,
+                                                            bool update_history, double* shear, double* __restrict fx,
+                                                            double* __restrict fy, double* __restrict tq) {
+    const auto& g = world_.grains;
+    const double ri = g.radius[i];
+    double scratch[2];  // saved history when only refreshing, so a refresh never changes the state
+    c.vrx = g.vx[i];
+    c.vry = g.vy[i];
+    if constexpr (kFriction) {
+      c.wsum = ri * g.omega[i];
+      if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
+    }
+    const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
+    check_overlap(cf.delta, i);
+    fx[i] += cf.fx; fy[i] += cf.fy;
+    if constexpr (kFriction) tq[i] -= ri * cf.tor;
+  }
+
   // Grain-fixed sphere and side-wall forces on the grains [i_begin, i_end),
   // added to fx, fy, tq (the grains' own arrays, or a thread's buffer).
   void fixed_and_wall_forces(std::size_t i_begin, std::size_t i_end, double dt, bool update_history,
                              double* __restrict fx, double* __restrict fy, double* __restrict tq) {
     auto& g = world_.grains;
     const auto& f = world_.fixed;
-    // Saved history when only refreshing, so a refresh never changes the state.
-    double scratch[2];
     ContactGeometry c;
     // Grain-fixed sphere: m_eff = m_i, fixed sphere at rest. Over the entries
     // (few grains have any), which is the order of a loop over the grains.
@@ -509,19 +528,10 @@ class Engine final : public Integrator {
         if constexpr (kFriction) shear[0] = shear[1] = 0.0;
         continue;
       }
-      c.vrx = g.vx[i];
-      c.vry = g.vy[i];
       c.meff = fl.meff[e];
       c.reff = fl.reff[e];
       c.mu = params_.mu_fixed;
-      if constexpr (kFriction) {
-        c.wsum = ri * g.omega[i];
-        if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
-      }
-      const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
-      check_overlap(cf.delta, i);
-      fx[i] += cf.fx; fy[i] += cf.fy;
-      if constexpr (kFriction) tq[i] -= ri * cf.tor;
+      add_contact_with_body_at_rest(c, i, dt, update_history, shear, fx, fy, tq);
     }
     // Flat side walls (LAMMPS fix wall/gran: R_eff = R_i, m_eff = m_i), for
     // the grains within reach of a wall at the last rebuild only.
@@ -538,16 +548,8 @@ class Engine final : public Integrator {
             continue;
           }
           c.dx = dx; c.dy = 0; c.rsq = dx * dx; c.radsum = ri;
-          c.vrx = g.vx[i]; c.vry = g.vy[i];
           c.meff = g.mass[i]; c.reff = ri; c.mu = params_.mu_wall;
-          if constexpr (kFriction) {
-            c.wsum = ri * g.omega[i];
-            if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
-          }
-          const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
-          check_overlap(cf.delta, i);
-          fx[i] += cf.fx; fy[i] += cf.fy;
-          if constexpr (kFriction) tq[i] -= ri * cf.tor;
+          add_contact_with_body_at_rest(c, i, dt, update_history, shear, fx, fy, tq);
         }
       }
     }
