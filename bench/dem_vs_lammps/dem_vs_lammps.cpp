@@ -23,6 +23,7 @@
 #include <string>
 
 #include "ptv/dem/integrator.hpp"
+#include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
 #include "ptv/dem/silo.hpp"
 #include "ptv/dem/world.hpp"
@@ -45,16 +46,6 @@ std::uint64_t state_hash(const World& w) {
   };
   mix(w.grains.x); mix(w.grains.y); mix(w.grains.vx); mix(w.grains.vy); mix(w.grains.omega);
   return h;
-}
-
-IntegratorOptions integrator_options(const Scene& s) {
-  IntegratorOptions o;
-  o.dt = s.dt;
-  o.skin = s.skin;
-  o.max_overlap = s.max_overlap;
-  o.max_speed = s.max_speed;
-  o.t_c = s.t_c;
-  return o;
 }
 
 // LAMMPS data file (atom_style sphere): grains type 1 (ids 1..N, = our id + 1),
@@ -133,9 +124,7 @@ int time_steps(const Scene& s, const fs::path& dir, std::int64_t steps, int thre
     if (!st) throw std::runtime_error("no " + (dir / "settled.state").string() + ": run prepare first");
     load_world(st, w);
   }
-  IntegratorOptions o = integrator_options(s);
-  o.threads = threads;
-  auto integ = make_integrator(w, s.contact, o);
+  auto integ = make_integrator(w, s.contact, integrator_options(s, threads));
   const std::clock_t c0 = std::clock();
   const auto t0 = std::chrono::steady_clock::now();
   integ->run(steps);

@@ -42,15 +42,19 @@ std::unique_ptr<SiloRun> SiloRun::resume(const Scene& scene, const RunControl& c
   return r;
 }
 
-void SiloRun::make_integrator_() {
+IntegratorOptions integrator_options(const Scene& scene, int threads) {
   IntegratorOptions o;
-  o.dt = scene_.dt;
-  o.skin = scene_.skin;
-  o.max_overlap = scene_.max_overlap;
-  o.max_speed = scene_.max_speed;
-  o.t_c = scene_.t_c;
-  o.threads = control_.threads;
-  integ_ = make_integrator(world_, scene_.contact, o);
+  o.dt = scene.dt;
+  o.skin = scene.skin;
+  o.max_overlap = scene.max_overlap;
+  o.max_speed = scene.max_speed;
+  o.t_c = scene.t_c;
+  o.threads = threads;
+  return o;
+}
+
+void SiloRun::make_integrator_() {
+  integ_ = make_integrator(world_, scene_.contact, integrator_options(scene_, control_.threads));
 }
 
 double SiloRun::now_s() const { return recorder_.time_s(world_.time, t_open_); }

@@ -63,6 +63,10 @@ struct RunControl {
   int threads = 1;
 };
 
+/// The integrator settings a scene asks for (dt, Verlet skin, instability
+/// bounds, collision time for remedy messages), on `threads` threads.
+IntegratorOptions integrator_options(const Scene& scene, int threads = 1);
+
 class SiloRun {
  public:
   /// A fresh run: builds the silo and its grains from the scene and seed.
