@@ -110,12 +110,14 @@ void run_stats(const fs::path& tracks_path, const CalibrationFlags& cal, const R
   if (runflags.t_max_s) window.t_max_s = runflags.t_max_s;
   window.validate(runflags.t_min_s ? "--t-min-s" : config.where("stats.t_min_s"),
                   runflags.t_max_s ? "--t-max-s" : config.where("stats.t_max_s"));
-  nlohmann::json window_json = analysis::time_window_json(window, t, t);
+  nlohmann::json window_json;
   if (window.active()) {
     // Before the velocities: no difference may reach outside the window (time_window.hpp).
     Trajectories kept = analysis::select_time_window(t, window, tracks_path.string());
     window_json = analysis::time_window_json(window, t, kept);
     t = std::move(kept);
+  } else {
+    window_json = analysis::time_window_json(window, t, t);
   }
   const auto samples = analysis::compute_velocities(t, params.velocity);
   const auto stats = analysis::region_stats(t, samples, params);

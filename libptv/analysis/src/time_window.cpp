@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 
 namespace ptv::analysis {
 namespace {
@@ -70,9 +71,8 @@ Trajectories select_time_window(const Trajectories& t, const TimeWindow& w, cons
 }
 
 nlohmann::json time_window_json(const TimeWindow& w, const Trajectories& all, const Trajectories& kept) {
-  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  return {{"t_min_s", opt(w.t_min_s)},
-          {"t_max_s", opt(w.t_max_s)},
+  return {{"t_min_s", json_or_null(w.t_min_s)},
+          {"t_max_s", json_or_null(w.t_max_s)},
           {"points_total", all.points.size()},
           {"points_kept", kept.points.size()},
           {"frames_total", count_frames(all)},
