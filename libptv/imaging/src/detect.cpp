@@ -147,12 +147,12 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
     seeds.push_back(c);
   }
 
+  const std::vector<Candidate>& deciding = hough.empty() ? seeds : hough;
   double agreement = 1.0;
   const Polarity polarity =
-      p.polarity == Polarity::Auto ? detail::polarity_from_seeds(prep.edges, hough.empty() ? seeds : hough, &agreement)
-                                   : p.polarity;
+      p.polarity == Polarity::Auto ? detail::polarity_from_seeds(prep.edges, deciding, &agreement) : p.polarity;
   const bool hole_test = p.polarity != Polarity::Auto || agreement >= p.hole_test_min_agreement;
-  const int edge_sign = edge_sign_for(prep.edges, hough.empty() ? seeds : hough, p);
+  const int edge_sign = edge_sign_for(prep.edges, deciding, p);
   cv::Mat weights;  // centroid weights: ~1 inside disks, ~0 on the background
   if (p.refinement == Refinement::Centroid) {
     if (polarity == Polarity::DarkOnBright)
@@ -198,7 +198,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
     // for a disk; its inside is background, so its polarity is the wrong way round.
     if (p.refinement != Refinement::None && hole_test) {
       const double s = detail::surround_minus_inside(prep.edges, c);
-      if ((polarity == Polarity::DarkOnBright ? s <= 0 : s >= 0)) continue;
+      if (polarity == Polarity::DarkOnBright ? s <= 0 : s >= 0) continue;
     }
     if (masks && !masks->allows(c.x, c.y)) continue;
     result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});
