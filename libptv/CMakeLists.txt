@@ -1,7 +1,7 @@
 # One target per module; a module depends only on modules before it in this list
 # (see ARCHITECTURE.md). A module is added only if its folder exists, so the
 # tree builds while modules are still being written.
-set(PTV_MODULES core plot calib io imaging tracking analysis flow dem synth compare lammps)
+set(PTV_MODULES core plot calib io imaging tracking analysis flow dem synth compare lammps pipeline)
 foreach(module IN LISTS PTV_MODULES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "pipeline_stats.hpp"
-#include "pipeline_track.hpp"
+#include "track_flags.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/io/frames.hpp"
 
@@ -22,8 +22,8 @@ struct Options {
 
 // The first selected frame as an 8-bit PNG, stretched to its own range: the
 // background of the quiver plot.
-void write_first_frame(const ptv::cli::TrackFlags& flags, const ptv::Config& config, const std::string& path) {
-  auto source = ptv::io::open_frames(flags.input, ptv::cli::frame_options(flags, config));
+void write_first_frame(const ptv::pipeline::TrackOptions& options, const std::string& path) {
+  auto source = ptv::io::open_frames(options.input, ptv::pipeline::frame_options(options));
   ptv::io::Frame frame;
   if (!source->next(frame)) return;
   cv::Mat out;
@@ -40,16 +40,17 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
   sub.add_option("--obstacle-height-mm", opt.run.obstacle_height_mm,
                  "obstacle height L, mm (run metadata; region A is L tall when L < 30 mm)");
   sub.callback([] {
+    const auto options = opt.track.options(opt.out.quiet);
     ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
-    auto result = ptv::cli::run_tracking(opt.track, opt.out.quiet);
+    auto result = ptv::pipeline::track_footage(options, ptv::cli::overlay_writer(opt.track.detect, out));
     auto& info = result.trajectories.info;
     if (!opt.run.shape.empty()) info.obstacle_shape = opt.run.shape;
     if (opt.run.exit_width_mm) info.exit_width_mm = opt.run.exit_width_mm;
     if (opt.run.obstacle_height_mm) info.obstacle_height_mm = opt.run.obstacle_height_mm;
     result.parameters["run"] = ptv::to_json(info);
-    ptv::cli::write_track_outputs(result, out);
+    ptv::pipeline::write_track_outputs(result, out);
     const auto background = out.file("frame_first.png");
-    write_first_frame(opt.track, result.config, background.string());
+    write_first_frame(options, background.string());
 
     // Statistics from the file just written: the same path a user takes with `ptv stats`.
     ptv::cli::CalibrationFlags stored;  // no flags: the calibration stored in tracks.h5 is used
@@ -59,7 +60,7 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
     ptv::cli::run_stats(out.file("tracks.h5"), stored, run, out.file("stats"), false, opt.out.quiet);
     out.commit();
     std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json,frame_first.png,stats/}\n",
-                ptv::cli::describe_tracking(result).c_str(), opt.out.outdir.c_str());
+                ptv::pipeline::describe_tracking(result).c_str(), opt.out.outdir.c_str());
   });
 }}};
 }  // namespace

@@ -1,7 +1,7 @@
 // ptv track: footage -> sub-pixel detections -> tracks (tracks.csv, tracks.h5, run.json).
 #include <cstdio>
 
-#include "pipeline_track.hpp"
+#include "track_flags.hpp"
 
 namespace {
 struct Options {
@@ -13,11 +13,12 @@ ptv::cli::Registrar reg{{"track", "Detect and link particles in footage: tracks.
   ptv::cli::add_track_flags(sub, opt.track);
   ptv::cli::add_output_flags(sub, opt.out);
   sub.callback([] {
+    const auto options = opt.track.options(opt.out.quiet);
     ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
-    auto result = ptv::cli::run_tracking(opt.track, opt.out.quiet);
-    ptv::cli::write_track_outputs(result, out);
+    auto result = ptv::pipeline::track_footage(options, ptv::cli::overlay_writer(opt.track.detect, out));
+    ptv::pipeline::write_track_outputs(result, out);
     out.commit();
-    std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json}\n", ptv::cli::describe_tracking(result).c_str(),
+    std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json}\n", ptv::pipeline::describe_tracking(result).c_str(),
                 opt.out.outdir.c_str());
   });
 }}};

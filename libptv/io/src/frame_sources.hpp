@@ -30,6 +30,10 @@ cv::Mat to_single_channel(const cv::Mat& image, const std::string& channel);
 /// A frame rate as short text ("500", "29.97").
 std::string format_fps(double fps);
 
+/// True for the image file names an image folder reads (png, tif, tiff, bmp, jpg, jpeg).
+bool is_image_file(const std::filesystem::path& p);
+/// One image file as a one-frame sequence (frame 0).
+std::unique_ptr<FrameSource> open_image_file(const std::filesystem::path& file, const FrameSourceOptions& o);
 std::unique_ptr<FrameSource> open_image_folder(const std::filesystem::path& folder, const FrameSourceOptions& o);
 std::unique_ptr<FrameSource> open_video(const std::filesystem::path& file, const FrameSourceOptions& o);
 std::unique_ptr<FrameSource> open_photron(const std::filesystem::path& header, const FrameSourceOptions& o);

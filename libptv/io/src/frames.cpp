@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -64,6 +65,43 @@ cv::Mat to_single_channel(const cv::Mat& image, const std::string& channel) {
 
 }  // namespace detail
 
+FrameSelection parse_frame_selection(const std::string& text, const std::string& where) {
+  FrameSelection s;
+  if (text.empty()) return s;
+  std::vector<std::string> parts;
+  std::size_t pos = 0;
+  while (true) {
+    const auto next = text.find(':', pos);
+    parts.push_back(text.substr(pos, next == std::string::npos ? std::string::npos : next - pos));
+    if (next == std::string::npos) break;
+    pos = next + 1;
+  }
+  const auto bad = [&](const std::string& why) {
+    return ConfigError(describe(where, why + "; expected FIRST[:LAST[:STEP]] (inclusive), got '" + text + "'"));
+  };
+  if (parts.size() > 3) throw bad("too many parts");
+  auto parse = [&](const std::string& p, const char* name) -> std::optional<std::int64_t> {
+    if (p.empty()) return std::nullopt;
+    std::size_t used = 0;
+    long long v = 0;
+    try {
+      v = std::stoll(p, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != p.size()) throw bad(std::string(name) + " is not an integer ('" + p + "')");
+    return v;
+  };
+  if (auto v = parse(parts[0], "FIRST")) s.first = *v;
+  if (parts.size() > 1) s.last = parse(parts[1], "LAST");
+  if (parts.size() > 2)
+    if (auto v = parse(parts[2], "STEP")) s.step = *v;
+  if (s.first < 0) throw bad("FIRST must be >= 0");
+  if (s.step < 1) throw bad("STEP must be >= 1");
+  if (s.last && *s.last < s.first) throw bad("LAST is before FIRST");
+  return s;
+}
+
 std::unique_ptr<FrameSource> open_frames(const std::filesystem::path& input, const FrameSourceOptions& options) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -72,6 +110,7 @@ std::unique_ptr<FrameSource> open_frames(const std::filesystem::path& input, con
   std::string ext = input.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".cih" || ext == ".cihx") return detail::open_photron(input, options);
+  if (detail::is_image_file(input)) return detail::open_image_file(input, options);
   if (ext == ".mraw") {
     // Accept the data file too: its header is beside it with the same stem.
     for (const char* e : {".cihx", ".cih", ".CIHX", ".CIH"}) {

@@ -26,32 +26,22 @@ int bits_of(int depth) { return depth == CV_8U ? 8 : 16; }
 
 class ImageFolder final : public FrameSource {
  public:
-  ImageFolder(const fs::path& folder, const FrameSourceOptions& o) : channel_(check_channel(o.channel)) {
-    std::error_code ec;
-    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-      const auto name = it->path().filename().string();
-      if (name.empty() || name[0] == '.') continue;  // hidden files (editor, OS droppings)
-      if (!it->is_regular_file(ec) || !is_image_name(it->path())) continue;
-      files_.push_back(it->path());
-    }
-    if (ec) throw InputError(describe(folder.string(), "cannot list folder: " + ec.message()));
-    if (files_.empty())
-      throw InputError(describe(folder.string(), "no image files (png, tif, tiff, bmp, jpg, jpeg) in this folder"));
-    std::sort(files_.begin(), files_.end(),
-              [](const fs::path& a, const fs::path& b) { return natural_less(a.filename().string(), b.filename().string()); });
+  // `files`: in frame order, not empty; `where` names the folder (or the file).
+  ImageFolder(std::vector<fs::path> files, const fs::path& folder, const FrameSourceOptions& o)
+      : channel_(check_channel(o.channel)), files_(std::move(files)) {
 
     plan_ = plan_selection(o.selection, static_cast<std::int64_t>(files_.size()), folder.string());
     next_index_ = plan_.first;
     // The first selected image fixes size and depth for the whole sequence.
     first_ = load(files_[static_cast<std::size_t>(plan_.first)]);
     first_name_ = files_[static_cast<std::size_t>(plan_.first)].filename().string();
-    info_.kind = "image-folder";
+    info_.kind = files_.size() == 1 && !fs::is_directory(folder) ? "image" : "image-folder";
     info_.width = first_.cols;
     info_.height = first_.rows;
     info_.bit_depth = bits_of(first_.depth());
     info_.frame_count = plan_.count;
     info_.last_origin = files_[static_cast<std::size_t>(plan_.first + (plan_.count - 1) * plan_.step)].filename().string();
-    info_.description = folder.string() + ": " + std::to_string(files_.size()) + " images, " +
+    info_.description = folder.string() + ": " + std::to_string(files_.size()) + (files_.size() == 1 ? " image, " : " images, ") +
                         size_text(first_.cols, first_.rows) + ", " + std::to_string(info_.bit_depth) + "-bit, first " +
                         files_.front().filename().string() + ", last " + files_.back().filename().string();
     have_first_ = true;
@@ -115,8 +105,27 @@ class ImageFolder final : public FrameSource {
 
 }  // namespace
 
+bool is_image_file(const std::filesystem::path& p) { return is_image_name(p); }
+
 std::unique_ptr<FrameSource> open_image_folder(const std::filesystem::path& folder, const FrameSourceOptions& o) {
-  return std::make_unique<ImageFolder>(folder, o);
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const auto name = it->path().filename().string();
+    if (name.empty() || name[0] == '.') continue;  // hidden files (editor, OS droppings)
+    if (!it->is_regular_file(ec) || !is_image_name(it->path())) continue;
+    files.push_back(it->path());
+  }
+  if (ec) throw InputError(describe(folder.string(), "cannot list folder: " + ec.message()));
+  if (files.empty())
+    throw InputError(describe(folder.string(), "no image files (png, tif, tiff, bmp, jpg, jpeg) in this folder"));
+  std::sort(files.begin(), files.end(),
+            [](const fs::path& a, const fs::path& b) { return natural_less(a.filename().string(), b.filename().string()); });
+  return std::make_unique<ImageFolder>(std::move(files), folder, o);
+}
+
+std::unique_ptr<FrameSource> open_image_file(const std::filesystem::path& file, const FrameSourceOptions& o) {
+  return std::make_unique<ImageFolder>(std::vector<fs::path>{file}, file, o);
 }
 
 }  // namespace ptv::io::detail

@@ -54,8 +54,13 @@ class FrameSource {
   virtual bool next(Frame& out) = 0;
 };
 
+/// Parses "FIRST[:LAST[:STEP]]" (LAST inclusive; any part may be empty: "10:",
+/// ":99", "::2"); "" selects everything. Throws ConfigError naming `where`.
+FrameSelection parse_frame_selection(const std::string& text, const std::string& where);
+
 /// Opens a folder of images (png,tif,tiff,bmp,jpg,jpeg; natural numeric order:
-/// f2 < f10; other files ignored), a video file (OpenCV videoio), or a Photron
+/// f2 < f10; other files ignored), one image file (a one-frame sequence), a
+/// video file (OpenCV videoio), or a Photron
 /// .cih/.cihx (the .mraw beside it, same stem). Streaming: one frame in memory at
 /// a time. Throws InputError (bad or inconsistent data, naming the file) or
 /// ConfigError (bad options: channel, selection).

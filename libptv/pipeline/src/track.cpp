@@ -1,26 +1,22 @@
-#include "pipeline_track.hpp"
+#include "ptv/pipeline/track.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <sstream>
 
 #include "ptv/core/error.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/order_stats.hpp"
 #include "ptv/core/progress.hpp"
-#include "ptv/imaging/detect.hpp"
-#include "ptv/io/frames.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
 #include "ptv/tracking/link.hpp"
 
-namespace ptv::cli {
+namespace ptv::pipeline {
 
 namespace {
-
-const std::vector<std::string> kKnownKeys = {"camera.", "particles.", "cell.", "mask.", "frames.", "detect.",
-                                             "link.",   "stats.",     "run."};
 
 std::string fmt(double v, const char* f = "%.4g") {
   char buf[64];
@@ -28,100 +24,73 @@ std::string fmt(double v, const char* f = "%.4g") {
   return buf;
 }
 
-
-imaging::DetectParams detection_params(const TrackFlags& flags, Config config, const calib::Calibration& c) {
-  if (!flags.method.empty()) {
-    // The flag overrides [detect] method: re-parse with the key replaced.
-    auto table = config.table();
-    if (!table.contains("detect")) table.insert("detect", toml::table{});
-    table["detect"].as_table()->insert_or_assign("method", flags.method);
-    std::ostringstream s;
-    s << table;
-    config = Config::parse(s.str(), config.name() + " (+ --method " + flags.method + ")");
-  }
-  return imaging::detect_params(config, c);
-}
-
 }  // namespace
 
-io::FrameSourceOptions frame_options(const TrackFlags& flags, const Config& config) {
-  io::FrameSourceOptions o;
-  o.channel = flags.channel.empty() ? config.get_string("frames.channel", "grey") : flags.channel;
-  if (!flags.frames.empty()) {
-    auto r = parse_frame_range(flags.frames, "--frames");
-    o.selection = {r.first, r.last, r.step};
-  } else {
-    o.selection.first = config.get_int("frames.first", 0);
-    if (auto last = config.get_int("frames.last")) o.selection.last = *last;
-    o.selection.step = config.get_int("frames.step", 1);
-    if (o.selection.first < 0) throw ConfigError(describe(config.where("frames.first"), "must be >= 0"));
-    if (o.selection.step < 1) throw ConfigError(describe(config.where("frames.step"), "must be >= 1"));
+const std::vector<std::string>& track_config_sections() {
+  static const std::vector<std::string> known = {"camera.", "particles.", "cell.", "mask.", "frames.",
+                                                 "detect.", "link.",      "stats.", "run."};
+  return known;
+}
+
+imaging::DetectParams detection_params(const Config& config, const calib::Calibration& calibration,
+                                       const DetectOverrides& o) {
+  imaging::DetectParams p = imaging::detect_params(config, calibration);
+  if (o.radius_px) {
+    const auto [lo, hi] = *o.radius_px;
+    if (!(lo > 0 && hi >= lo && std::isfinite(hi)))
+      throw ConfigError(describe("--radius-px", "expected 0 < MIN <= MAX (px), got " + fmt(lo) + "," + fmt(hi)));
+    p.r_min_px = lo;
+    p.r_max_px = hi;
   }
-  return o;
+  if (!o.method.empty()) p.refinement = imaging::parse_refinement(o.method, "--method");
+  if (!o.polarity.empty()) p.polarity = imaging::parse_polarity(o.polarity, "--polarity");
+  if (o.min_quality) p.min_quality = *o.min_quality;
+  imaging::validate(p);
+  return p;
 }
 
-FrameRange parse_frame_range(const std::string& text, const std::string& where) {
-  FrameRange r;
-  std::vector<std::string> parts;
-  std::stringstream s(text);
-  std::string part;
-  while (std::getline(s, part, ':')) parts.push_back(part);
-  if (parts.empty() || parts.size() > 3)
-    throw ConfigError(describe(where, "expected first:last:step, got '" + text + "'"));
-  auto parse = [&](const std::string& p, const char* name) -> std::optional<std::int64_t> {
-    if (p.empty()) return std::nullopt;
-    std::size_t used = 0;
-    long long v = 0;
-    try {
-      v = std::stoll(p, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used != p.size()) throw ConfigError(describe(where, std::string(name) + " is not an integer: '" + p + "'"));
-    return v;
-  };
-  if (auto v = parse(parts[0], "first")) r.first = *v;
-  if (parts.size() > 1) r.last = parse(parts[1], "last");
-  if (parts.size() > 2)
-    if (auto v = parse(parts[2], "step")) r.step = *v;
-  if (r.first < 0) throw ConfigError(describe(where, "first must be >= 0"));
-  if (r.step < 1) throw ConfigError(describe(where, "step must be >= 1"));
-  if (r.last && *r.last < r.first) throw ConfigError(describe(where, "last is before first"));
-  return r;
+io::FrameSourceOptions frame_options(const TrackOptions& o) {
+  const Config& config = o.config;
+  io::FrameSourceOptions fo;
+  fo.channel = o.channel.empty() ? config.get_string("frames.channel", "grey") : o.channel;
+  if (!o.frames.empty()) {
+    fo.selection = io::parse_frame_selection(o.frames, "--frames");
+  } else {
+    fo.selection.first = config.get_int("frames.first", 0);
+    if (auto last = config.get_int("frames.last")) fo.selection.last = *last;
+    fo.selection.step = config.get_int("frames.step", 1);
+    if (fo.selection.first < 0) throw ConfigError(describe(config.where("frames.first"), "must be >= 0"));
+    if (fo.selection.step < 1) throw ConfigError(describe(config.where("frames.step"), "must be >= 1"));
+  }
+  return fo;
 }
 
-void add_track_flags(CLI::App& sub, TrackFlags& f) {
-  sub.add_option("INPUT", f.input, "image folder, video file, or Photron .cih/.cihx")->required();
-  add_calibration_flags(sub, f.calibration);
-  sub.add_option("--channel", f.channel, "colour input: grey|red|green|blue (default grey)");
-  sub.add_option("--frames", f.frames, "frame range first:last:step (inclusive, default all)");
-  sub.add_flag("--auto-scale", f.auto_scale, "derive mm/px from the median detected bead diameter");
-  sub.add_option("--method", f.method, "sub-pixel refinement: none|centroid|outline (default outline)");
-}
-
-TrackResult run_tracking(const TrackFlags& flags, bool quiet) {
+TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) {
   TrackResult r;
-  r.calibration = flags.calibration.calibration(r.config);
-  r.config.reject_unknown_keys(kKnownKeys);
-  const auto frame_opts = frame_options(flags, r.config);
-  auto source = io::open_frames(flags.input, frame_opts);
+  r.config = o.config;
+  r.calibration = calib::apply(calib::load_calibration(r.config), o.calibration);
+  r.config.reject_unknown_keys(track_config_sections());
+  const auto frame_opts = frame_options(o);
+  auto source = io::open_frames(o.input, frame_opts);
   const auto& info = source->info();
   r.width = info.width;
   r.height = info.height;
   std::string fps_source = "default";
-  if (flags.calibration.fps) fps_source = "--fps";
+  if (o.calibration.fps) fps_source = "--fps";
   else if (r.config.has("camera.fps")) fps_source = r.config.name();
   else if (info.fps) {
     r.calibration.fps = *info.fps;
     fps_source = "file header";
   }
 
-  if (flags.auto_scale) {
+  if (o.auto_scale) {
     // Detect in a few frames over a wide radius range, then rescale.
     auto probe_cal = r.calibration;
     probe_cal.diameter_range_mm = std::array<double, 2>{0.6 * r.calibration.diameter_mm, 1.6 * r.calibration.diameter_mm};
-    auto probe_params = detection_params(flags, r.config, probe_cal);
-    auto probe = io::open_frames(flags.input, frame_opts);
+    DetectOverrides probe_overrides = o.detect;
+    probe_overrides.radius_px.reset();
+    const auto probe_params = detection_params(r.config, probe_cal, probe_overrides);
+    auto probe = io::open_frames(o.input, frame_opts);
     std::vector<double> radii;
     io::Frame frame;
     for (int k = 0; k < 5 && probe->next(frame); ++k)
@@ -129,21 +98,22 @@ TrackResult run_tracking(const TrackFlags& flags, bool quiet) {
         radii.push_back(d.r);
     const double before = r.calibration.mm_per_px;
     r.calibration.mm_per_px = calib::auto_scale_mm_per_px(radii, r.calibration.diameter_mm);
-    if (!quiet)
+    if (!o.quiet)
       std::fprintf(stderr, "auto-scale: median bead diameter %.3f px over %zu detections -> %.5g mm/px (was %.5g)\n",
                    2 * median(radii), radii.size(), r.calibration.mm_per_px, before);
   }
 
-  const auto detect_params = detection_params(flags, r.config, r.calibration);
+  r.detect_params = detection_params(r.config, r.calibration, o.detect);
+  const auto& detect_params = r.detect_params;
   const auto link_params = tracking::link_params(r.config, r.calibration);
-  if (!quiet) {
+  if (!o.quiet) {
     std::fprintf(stderr, "input: %s\n", info.description.c_str());
     std::fprintf(stderr, "calibration: %s (fps from %s)\n", calib::summary(r.calibration, r.width, r.height).c_str(),
                  fps_source.c_str());
   }
 
   tracking::Linker linker(link_params);
-  Progress progress("track", info.frame_count, "frames", !quiet);
+  Progress progress("track", info.frame_count, "frames", !o.quiet);
   io::Frame frame;
   std::int64_t n_frames = 0, n_detections = 0;
   std::optional<std::int64_t> first_frame, last_frame;
@@ -154,18 +124,19 @@ TrackResult run_tracking(const TrackFlags& flags, bool quiet) {
         detect_params.seed_from_previous ? linker.expected_positions(frame.index) : std::vector<Detection>{};
     auto dets = imaging::detect(frame.image, frame.index, detect_params, &r.calibration.masks, expected);
     n_detections += static_cast<std::int64_t>(dets.detections.size());
+    if (on_frame) on_frame(frame, dets);
     linker.add_frame(dets);
     if (!first_frame) first_frame = frame.index;
     last_frame = frame.index;
     progress.update(++n_frames);
   }
   progress.finish();
-  if (n_frames == 0) throw InputError(describe(flags.input, "no frames in the selected range"));
+  if (n_frames == 0) throw InputError(describe(o.input.string(), "no frames in the selected range"));
   r.pixels = linker.finish();
 
   RunInfo run;
   run.source_kind = "footage";
-  run.source = flags.input;
+  run.source = o.input.string();
   if (auto s = r.config.get_string("run.obstacle_shape")) run.obstacle_shape = *s;
   if (auto w = r.config.get_double("run.exit_width_mm")) run.exit_width_mm = w;
   if (auto l = r.config.get_double("run.obstacle_height_mm")) run.obstacle_height_mm = l;
@@ -189,7 +160,7 @@ TrackResult run_tracking(const TrackFlags& flags, bool quiet) {
                   {"run", to_json(r.trajectories.info)},
                   {"config", r.config.to_json()},
                   {"config_file", r.config.name()},
-                  {"input", {{"path", flags.input}, {"description", info.description}, {"kind", info.kind},
+                  {"input", {{"path", o.input.string()}, {"description", info.description}, {"kind", info.kind},
                              {"width_px", info.width}, {"height_px", info.height}, {"bit_depth", info.bit_depth}}},
                   {"tracking_summary", r.summary}};
   return r;
@@ -217,4 +188,4 @@ std::string describe_tracking(const TrackResult& r) {
   return o.str();
 }
 
-}  // namespace ptv::cli
+}  // namespace ptv::pipeline

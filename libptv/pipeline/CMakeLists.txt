@@ -1,0 +1,10 @@
+# ptv_pipeline: the multi-step jobs that several front ends share (the ptv
+# command, the Python module): footage -> detections -> tracks -> trajectories.
+add_library(ptv_pipeline
+  src/track.cpp
+  src/overlay.cpp
+)
+add_library(ptv::pipeline ALIAS ptv_pipeline)
+target_include_directories(ptv_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ptv_pipeline PUBLIC ptv::core ptv::calib ptv::io ptv::imaging ptv::tracking
+                                   PRIVATE opencv_imgproc opencv_imgcodecs ptv_warnings)

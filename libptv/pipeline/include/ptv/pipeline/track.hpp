@@ -1,0 +1,76 @@
+#pragma once
+// Footage -> detections -> tracks -> physical trajectories: the PTV chain that
+// `ptv track`, `ptv analyze` and the Python module share.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ptv/calib/calibration.hpp"
+#include "ptv/core/config.hpp"
+#include "ptv/core/output_dir.hpp"
+#include "ptv/core/tables.hpp"
+#include "ptv/imaging/detect.hpp"
+#include "ptv/io/frames.hpp"
+
+namespace ptv::pipeline {
+
+/// Detection settings from the caller (command-line flags), applied over the
+/// config's [detect] section. Empty/absent: the config (or its default) holds.
+struct DetectOverrides {
+  std::optional<std::array<double, 2>> radius_px;  ///< [min, max], px
+  std::string method;                              ///< none|centroid|outline|model
+  std::string polarity;                            ///< auto|dark-on-bright|bright-on-dark
+  std::optional<double> min_quality;               ///< [0, 1]
+};
+
+/// [detect] of `config` over the calibration's radius range, then `o` on top;
+/// validated (ConfigError names the flag or key and the value).
+imaging::DetectParams detection_params(const Config& config, const calib::Calibration& calibration,
+                                       const DetectOverrides& o = {});
+
+/// Config sections the tracking chain reads; any other section is refused.
+const std::vector<std::string>& track_config_sections();
+
+struct TrackOptions {
+  std::filesystem::path input;              ///< image folder, image file, video, Photron .cih/.cihx
+  Config config;                            ///< loaded TOML config (empty: defaults)
+  calib::CalibrationOverrides calibration;  ///< flags over the config's camera/cell values
+  std::string channel;                      ///< empty: [frames] channel, else grey
+  std::string frames;                       ///< "FIRST[:LAST[:STEP]]"; empty: [frames] first/last/step
+  bool auto_scale = false;                  ///< measure mm_per_px from the median bead diameter
+  DetectOverrides detect;
+  bool quiet = false;                       ///< no progress or notes on stderr
+};
+
+struct TrackResult {
+  PixelTracks pixels;
+  Trajectories trajectories;
+  calib::Calibration calibration;
+  Config config;
+  imaging::DetectParams detect_params;
+  int width = 0, height = 0;
+  nlohmann::json summary;     ///< counts and rates, printed and stored in run.json
+  nlohmann::json parameters;  ///< calibration, run, config, detection/linking params
+};
+
+/// Frame source options from `o` (channel, frames) over the config's [frames].
+io::FrameSourceOptions frame_options(const TrackOptions& o);
+
+/// Called for every frame read, with its detections (overlays, live views).
+using FrameCallback = std::function<void(const io::Frame& frame, const FrameDetections& detections)>;
+
+/// Runs the whole PTV chain, with progress on stderr unless o.quiet.
+TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame = {});
+
+/// Writes tracks.csv, tracks.h5 and run.json into the output folder.
+void write_track_outputs(const TrackResult& result, const OutputDir& out);
+
+/// Human summary of a tracking run (a few lines).
+std::string describe_tracking(const TrackResult& result);
+
+}  // namespace ptv::pipeline
