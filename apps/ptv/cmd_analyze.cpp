@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "pipeline_stats.hpp"
+#include "stats_flags.hpp"
 #include "track_flags.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/io/frames.hpp"
@@ -35,10 +35,7 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
                          [](CLI::App& sub) {
   ptv::cli::add_track_flags(sub, opt.track);
   ptv::cli::add_output_flags(sub, opt.out);
-  sub.add_option("--shape", opt.run.shape, "obstacle shape: none|circle|triangle|inverted_triangle|bar");
-  sub.add_option("--exit-width-mm", opt.run.exit_width_mm, "exit width W, mm (run metadata)");
-  sub.add_option("--obstacle-height-mm", opt.run.obstacle_height_mm,
-                 "obstacle height L, mm (run metadata; region A is L tall when L < 30 mm)");
+  ptv::cli::add_run_flags(sub, opt.run, /*all=*/false);
   sub.callback([] {
     const auto options = opt.track.options(opt.out.quiet);
     ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
@@ -57,8 +54,13 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
     stored.config_path = opt.track.calibration.config_path;
     ptv::cli::RunFlags run = opt.run;
     run.background = background.string();
-    ptv::cli::run_stats(out.file("tracks.h5"), stored, run, out.file("stats"), false, opt.out.quiet);
+    const auto stats_options = ptv::cli::stats_options(out.file("tracks.h5").string(), stored, run);
+    const auto stats = ptv::pipeline::compute_stats(stats_options);
+    ptv::OutputDir stats_out(out.file("stats"), false);
+    ptv::pipeline::write_stats_outputs(stats, stats_options, stats_out);
+    stats_out.commit();
     out.commit();
+    if (!opt.out.quiet) std::fprintf(stderr, "%s\n", ptv::pipeline::describe_stats(stats).c_str());
     std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json,frame_first.png,stats/}\n",
                 ptv::pipeline::describe_tracking(result).c_str(), opt.out.outdir.c_str());
   });
