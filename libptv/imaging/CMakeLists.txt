@@ -4,6 +4,9 @@ add_library(ptv_imaging
   src/params.cpp
   src/preprocess.cpp
   src/outline.cpp
+  src/model.cpp
+  src/detect_model.cpp
+  src/shaded.cpp
 )
 add_library(ptv::imaging ALIAS ptv_imaging)
 target_include_directories(ptv_imaging PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

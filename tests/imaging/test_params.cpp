@@ -86,7 +86,12 @@ TEST(DetectParamsTest, ValidateRejectsImpossibleParams) {
   p.r_max_px = 10;
   EXPECT_THROW(validate(p), ConfigError);
   p = DetectParams();
-  p.refinement = Refinement::Model;  // not implemented: refused, not silently replaced
+  p.refinement = Refinement::Model;
+  EXPECT_NO_THROW(validate(p));
+  p.model_seed_threshold = 1.5;  // a correlation above 1 can never be reached
+  EXPECT_THROW(validate(p), ConfigError);
+  p = DetectParams();
+  p.model_tiles = 0;
   EXPECT_THROW(validate(p), ConfigError);
 }
 

@@ -12,24 +12,12 @@ namespace ptv::imaging {
 namespace {
 using detail::Candidate;
 
-struct Prepared {
-  cv::Mat hough;  // illumination-flattened, ~[0,1], smoothed for Hough
-  cv::Mat edges;  // the same, lightly smoothed, for edges and centroids
-};
+using detail::Prepared;
 
 cv::Mat blurred(const cv::Mat& m, double sigma) {
   if (sigma <= 0) return m;
   cv::Mat out;
   cv::GaussianBlur(m, out, cv::Size(), sigma);
-  return out;
-}
-
-Prepared prepare(const cv::Mat& image, const DetectParams& p) {
-  Prepared out;
-  cv::Mat unit = detail::to_unit_float(image);
-  if (p.normalise_background) unit = detail::flatten_illumination(unit, 0.5 * (p.r_min_px + p.r_max_px));
-  out.hough = blurred(unit, std::max(p.hough_smooth_sigma_px, 0.08 * p.r_min_px));
-  out.edges = blurred(unit, std::max(p.edge_smooth_sigma_px, 0.04 * p.r_min_px));
   return out;
 }
 
@@ -116,6 +104,36 @@ int edge_sign_for(const cv::Mat& edges, const std::vector<Candidate>& seeds, con
 
 }  // namespace
 
+namespace detail {
+
+cv::Mat saturation_mask(const cv::Mat& image) {
+  // A clipped highlight is a plateau at the frame's maximum: such pixels only
+  // say "at least this bright" and must not be fitted as if they were exact.
+  double mx = 0;
+  cv::minMaxLoc(image, nullptr, &mx);
+  cv::Mat mask = image >= mx;
+  if (cv::countNonZero(mask) < std::max<std::size_t>(20, image.total() / 5000)) return {};
+  return mask;
+}
+
+Prepared prepare(const cv::Mat& image, const DetectParams& p) {
+  Prepared out;
+  out.unit = to_unit_float(image);
+  const double r = 0.5 * (p.r_min_px + p.r_max_px);
+  if (p.refinement == Refinement::Model)
+    out.fit = p.normalise_background && p.model_flatten_radii > 0 ? flatten_illumination(out.unit, r, p.model_flatten_radii)
+                                                                  : out.unit;
+  if (p.normalise_background) out.unit = flatten_illumination(out.unit, r);
+  if (p.refinement == Refinement::Model) out.saturated = saturation_mask(image);
+  out.hough = blurred(out.unit, std::max(p.hough_smooth_sigma_px, 0.08 * p.r_min_px));
+  out.edges = blurred(out.unit, std::max(p.edge_smooth_sigma_px, 0.04 * p.r_min_px));
+  return out;
+}
+
+}  // namespace detail
+
+using detail::prepare;
+
 Polarity estimate_polarity(const cv::Mat& image, const DetectParams& params) {
   validate(params);
   const Prepared prep = prepare(image, params);
@@ -126,14 +144,12 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
   return detect(image, frame, p, masks, {});
 }
 
-FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks,
-                       const std::vector<Detection>& extra_seeds) {
-  validate(p);
-  FrameDetections result;
-  result.frame = frame;
-  const Prepared prep = prepare(image, p);
-  std::vector<Candidate> seeds = detail::hough_seeds(prep.hough, p);
-  if (seeds.empty() && extra_seeds.empty()) return result;
+namespace detail {
+
+OutlineStage outline_stage(const Prepared& prep, const DetectParams& p, const std::vector<Detection>& extra_seeds) {
+  OutlineStage st;
+  std::vector<Candidate> seeds = hough_seeds(prep.hough, p);
+  if (seeds.empty() && extra_seeds.empty()) return st;
   // Polarity and edge sign are decided from Hough's seeds only (extra seeds
   // repeat earlier decisions); the extra ones are refined with them.
   const std::vector<Candidate> hough = seeds;
@@ -149,13 +165,12 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
 
   const std::vector<Candidate>& deciding = hough.empty() ? seeds : hough;
   double agreement = 1.0;
-  const Polarity polarity =
-      p.polarity == Polarity::Auto ? detail::polarity_from_seeds(prep.edges, deciding, &agreement) : p.polarity;
-  const bool hole_test = p.polarity != Polarity::Auto || agreement >= p.hole_test_min_agreement;
+  st.polarity = p.polarity == Polarity::Auto ? polarity_from_seeds(prep.edges, deciding, &agreement) : p.polarity;
+  st.hole_test = p.polarity != Polarity::Auto || agreement >= p.hole_test_min_agreement;
   const int edge_sign = edge_sign_for(prep.edges, deciding, p);
   cv::Mat weights;  // centroid weights: ~1 inside disks, ~0 on the background
   if (p.refinement == Refinement::Centroid) {
-    if (polarity == Polarity::DarkOnBright)
+    if (st.polarity == Polarity::DarkOnBright)
       cv::subtract(cv::Scalar(1.0), prep.edges, weights);
     else
       weights = prep.edges.clone();
@@ -172,7 +187,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
       std::vector<Candidate> extra;
       // Found disks are gone from the painted image, so a lower accumulator
       // threshold finds the misses without flooding the frame with false seeds.
-      for (const auto& s : detail::hough_seeds(painted, p, 2.0 / 3.0)) {
+      for (const auto& s : hough_seeds(painted, p, 2.0 / 3.0)) {
         const bool near = std::any_of(found.begin(), found.end(), [&](const Candidate& c) {
           return std::hypot(c.x - s.x, c.y - s.y) < min_dist;
         });
@@ -196,10 +211,29 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
     if (!(c.quality >= p.min_quality) || c.contrast < 0.25 * median_contrast) continue;
     // A hole in the packing is ringed by its neighbours' outlines and can pass
     // for a disk; its inside is background, so its polarity is the wrong way round.
-    if (p.refinement != Refinement::None && hole_test) {
-      const double s = detail::surround_minus_inside(prep.edges, c);
-      if (polarity == Polarity::DarkOnBright ? s <= 0 : s >= 0) continue;
+    if (p.refinement != Refinement::None && st.hole_test) {
+      const double s = surround_minus_inside(prep.edges, c);
+      if (st.polarity == Polarity::DarkOnBright ? s <= 0 : s >= 0) continue;
     }
+    st.accepted.push_back(c);
+  }
+  return st;
+}
+
+std::vector<Candidate> suppress_overlaps(std::vector<Candidate> cands, double min_dist, double max_overlap_frac) {
+  return suppress(std::move(cands), min_dist, max_overlap_frac);
+}
+
+}  // namespace detail
+
+FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks,
+                       const std::vector<Detection>& extra_seeds) {
+  validate(p);
+  if (p.refinement == Refinement::Model) return detail::detect_model(image, frame, p, masks, extra_seeds, nullptr);
+  FrameDetections result;
+  result.frame = frame;
+  const Prepared prep = prepare(image, p);
+  for (const auto& c : detail::outline_stage(prep, p, extra_seeds).accepted) {
     if (masks && !masks->allows(c.x, c.y)) continue;
     result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});
   }

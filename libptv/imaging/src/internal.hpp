@@ -1,5 +1,6 @@
 #pragma once
 // Stages of detect(), exposed to the module's own sources (and white-box tests).
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -16,6 +17,36 @@ struct Candidate {
   bool ok = false;
 };
 
+/// A frame ready for detection.
+struct Prepared {
+  cv::Mat unit;   // CV_32F, stretched to ~[0,1], illumination flattened (if asked); unsmoothed
+  cv::Mat fit;    // CV_32F, stretched, flattened only over many disks (model fits: local shading kept)
+  cv::Mat saturated;  // CV_8U, 255 where the sensor clipped (the frame's maximum, when common); empty: none
+  cv::Mat hough;  // the same, smoothed for Hough
+  cv::Mat edges;  // the same, lightly smoothed, for edges and centroids
+};
+Prepared prepare(const cv::Mat& image, const DetectParams& p);
+/// Pixels at the frame's maximum when there are many (a clipped sensor), else empty.
+cv::Mat saturation_mask(const cv::Mat& image);
+
+/// Hough seeds (and extra seeds) refined by the outline fit, suppressed, filtered.
+struct OutlineStage {
+  std::vector<Candidate> accepted;  ///< passed quality, contrast and hole tests (no masks)
+  Polarity polarity = Polarity::DarkOnBright;
+  bool hole_test = false;
+};
+OutlineStage outline_stage(const Prepared& prep, const DetectParams& p, const std::vector<Detection>& extra_seeds);
+
+/// Greedy suppression, best quality first: closer than min_dist or
+/// overlapping by more than max_overlap_frac of the radii.
+std::vector<Candidate> suppress_overlaps(std::vector<Candidate> cands, double min_dist, double max_overlap_frac);
+
+struct Appearance;
+/// detect() for Refinement::Model (detect_model.cpp). `appearance`: learned
+/// earlier in the sequence (kept and updated), or nullptr: learned from this frame.
+FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks,
+                             const std::vector<Detection>& extra_seeds, Appearance* appearance);
+
 /// Input checks + conversion to CV_32F, stretched so the 1st percentile maps
 /// to 0 and the 99th to 1 (independent of bit depth and exposure).
 cv::Mat to_unit_float(const cv::Mat& image);
@@ -23,7 +54,7 @@ cv::Mat to_unit_float(const cv::Mat& image);
 /// Divides out a slowly varying illumination: the upper envelope of the image
 /// (grey dilation over ~3 radii, then a wide blur) is the local brightest level
 /// (background when back-lit, highlights when front-lit). Result re-stretched.
-cv::Mat flatten_illumination(const cv::Mat& unit, double r_px);
+cv::Mat flatten_illumination(const cv::Mat& unit, double r_px, double reach_radii = 3.0);
 
 /// Bilinear sample at (x, y) (pixel convention x = column); false outside.
 bool sample(const cv::Mat& f32, double x, double y, float& value);

@@ -50,12 +50,12 @@ cv::Mat to_unit_float(const cv::Mat& image) {
   return stretch(f);
 }
 
-cv::Mat flatten_illumination(const cv::Mat& unit, double r_px) {
+cv::Mat flatten_illumination(const cv::Mat& unit, double r_px, double reach_radii) {
   // Work at reduced resolution: the illumination varies over many disks.
-  const double scale = std::clamp(2.0 / r_px, 0.05, 1.0);
+  const double scale = std::clamp(2.0 / r_px, 0.02, 1.0);
   cv::Mat small;
   cv::resize(unit, small, cv::Size(), scale, scale, cv::INTER_AREA);
-  const int k = std::max(3, static_cast<int>(std::lround(3.0 * r_px * scale)) | 1);
+  const int k = std::max(3, static_cast<int>(std::lround(reach_radii * r_px * scale)) | 1);
   cv::Mat env;
   cv::dilate(small, env, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
   cv::GaussianBlur(env, env, cv::Size(), 1.5 * k);

@@ -29,6 +29,14 @@ enum class Refinement {
   Model,     ///< least-squares fit of a blurred-disk intensity model, started from the outline fit
 };
 
+/// The particle image the model refinement learns (docs/imaging.md).
+enum class ModelAppearance {
+  Auto,      ///< by polarity: dark-on-bright -> Radial, bright-on-dark -> Shaded
+  Radial,    ///< a radial profile learned from the footage (back-lit disks, any blur)
+  Shaded,    ///< front-lit spheres: light position, shading, rim, radius and blur fitted to the footage
+  Harmonic,  ///< a radial profile with azimuthal harmonics, learned per tile (non-radial looks)
+};
+
 enum class Polarity {
   Auto,          ///< decided per frame from the image (see estimate_polarity)
   DarkOnBright,  ///< disks darker than the background (back-lit shadowgraph)
@@ -106,6 +114,26 @@ struct DetectParams {
   /// Outline: rays whose edge strength is below this fraction of the disk's
   /// typical (75th percentile) ray edge strength are not used (contacts, narrow gaps).
   double edge_min_strength_frac = 0.7;
+
+  // Model refinement (method = "model"; docs/imaging.md "The particle's appearance").
+  ModelAppearance model_appearance = ModelAppearance::Auto;
+  /// Harmonic appearance: azimuthal order of the learned template.
+  int model_harmonics = 4;
+  /// Shaded and harmonic appearances vary over the field: tiles per side, blended by position.
+  int model_tiles = 5;
+  /// Template support radius, px (0: nominal radius + 3 px).
+  double model_rmax_px = 0;
+  /// Shaded templates: pixels nearer the centre than this fraction of the
+  /// radius are not fitted (the highlight moves with the light, the outline does not).
+  double model_inner_frac = 0.0;
+  /// Normalised cross-correlation a template seed must reach, in (0, 1).
+  double model_seed_threshold = 0.5;
+  /// Model fits see the image flattened over this many radii (slow illumination
+  /// changes, vignetting) when normalise_background; 0: not flattened. The
+  /// outline stage's flattening (3 radii) would bend the disks' own profiles.
+  double model_flatten_radii = 0;
+  /// Sequences: relearn the appearance on every frame (else it is carried over).
+  bool model_relearn = true;
 };
 
 /// Detect disks in one frame (CV_8U or CV_16U, single channel). Detections
@@ -141,6 +169,10 @@ void validate(const DetectParams& params);
 /// each seed is compared with a ring just outside it; majority vote. Never
 /// returns Auto. `params.polarity` is ignored.
 Polarity estimate_polarity(const cv::Mat& image, const DetectParams& params);
+
+/// "auto", "radial", "shaded", "harmonic"; parse throws ConfigError naming `where`.
+std::string to_string(ModelAppearance a);
+ModelAppearance parse_model_appearance(const std::string& text, const std::string& where);
 
 /// "auto", "rising", "falling"; parse throws ConfigError naming `where`.
 std::string to_string(OutlineEdge e);

@@ -1,0 +1,141 @@
+#pragma once
+// The "model" refinement: the particle's image is learned from the footage and
+// fitted to every particle by least squares, neighbours modelled jointly.
+//
+// Image model (prepared grey levels, px):
+//   I(x) ~ b + sum_k g_k T_k(x - c_k),      T_k(u) = 0 for |u| >= rmax,
+// b the background, c_k the centre, g_k a gain (particle-to-particle contrast,
+// vignetting). Back-lit shadows and front-lit spheres both add linearly like
+// this because the disks do not overlap: each pixel sees the background or one
+// disk, and the optics' blur is linear.
+//
+// T is a radial profile (back-lit disks look the same from every side), or a
+// radial profile with azimuthal harmonics up to order M learned per tile of the
+// frame and blended bilinearly by position (front-lit spheres: shading and a
+// highlight that move with the direction to the light). Learning is a linear
+// least-squares problem for the profile knots given the centres; fitting is
+// Gauss-Newton on (x, y, g) per particle, Gauss-Seidel over particles, with
+// Tukey weights so that walls, obstacles and other unmodelled things do not pull.
+#include <array>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "internal.hpp"
+
+namespace ptv::imaging::detail {
+
+struct AppearanceOptions {
+  double radius_px = 12;       ///< nominal disk radius (calibration), px
+  double rmax_px = 0;          ///< template support radius, px; 0: radius + 3 px
+  int harmonics = 0;           ///< azimuthal order M (0: radial template)
+  int tiles = 1;               ///< tiles per side for M > 0 (appearance varying over the field)
+  double inner_px = 0;         ///< fits ignore pixels nearer than this to the centre (highlights)
+  int learn_rounds = 3;        ///< least-squares rounds (the later ones robustly weighted)
+};
+
+/// Front-lit sphere, shaded (see shaded.cpp): inside the disk of radius R the
+/// grey level is  rim(n_z) (ambient + diffuse max(0, n.l)) + specular max(0, n.h)^shininess,
+/// rim(n_z) = 1 - rim (1 - n_z)^rim_power a darkening towards the limb, n the surface normal, l the unit
+/// vector to a point light at (light_x, light_y, light_z) px (z towards the
+/// camera, image plane at 0), h the half vector of l and the view direction;
+/// outside it the background. Then a Gaussian blur and the pixel's box.
+struct ShadedParams {
+  double light_x = 0, light_y = 0, light_z = 2000;  ///< px, image coordinates; z > 0 in front
+  double ambient = 0.2, diffuse = 0.4, specular = 0.5, shininess = 50;
+  double rim = 0.5, rim_power = 2;
+  double radius = 12;      ///< px
+  double blur = 0.7;       ///< Gaussian sigma, px
+  double background = 0.1;
+  static constexpr int kCount = 12;
+  std::array<double, kCount> to_array() const;
+  static ShadedParams from_array(const std::array<double, kCount>& v);
+};
+
+/// A learned particle appearance (see the file comment).
+struct Appearance {
+  double h = 0.25;   ///< px between radial knots; knot i at rho = i h
+  int n_knots = 0;   ///< the last knot (rho = rmax) is 0
+  int harmonics = 0;
+  int tiles = 1;
+  double frame_w = 0, frame_h = 0;  ///< px, for the tile grid
+  /// Per tile, per coefficient (0: m=0; then cos 1, sin 1, ..., cos M, sin M), per knot.
+  std::vector<double> coef;
+  double background = 0;  ///< b, prepared grey level
+  double contrast = 0;    ///< largest |T| of the radial part: the robust-weight scale
+  double radius_px = 0;   ///< where the radial part crosses half its centre value, px
+  double edge_width_px = 0;  ///< 10-90% width of the radial part's edge, px
+  double inner_px = 0;
+  /// Per tile: offset added to fitted centres so that they are the disk's
+  /// centre, not the template's origin; empty: none.
+  std::vector<std::array<double, 2>> gauge;
+  /// Rendered kind (front-lit spheres): per tile a grid of T on a fine lattice
+  /// (spacing grid_h px, origin at the centre), rendered from `shaded`. When
+  /// non-empty these replace the profiles; the radial profile (coef) stays for
+  /// seeding and reporting.
+  std::vector<cv::Mat> grids;
+  double grid_h = 0.25;
+  bool has_shaded = false;
+  ShadedParams shaded;
+  bool empty() const { return n_knots == 0; }
+  double rmax() const { return h * (n_knots - 1); }
+  int n_coef() const { return 1 + 2 * harmonics; }
+};
+
+/// One particle's template: the tile blend at its position.
+struct ParticleTemplate {
+  const Appearance* a = nullptr;
+  std::vector<double> coef;  ///< n_coef x n_knots
+  std::array<std::pair<int, double>, 4> grid_weights{};  ///< rendered kind: tiles and weights
+  int n_grids = 0;
+  std::array<double, 2> gauge{0, 0};
+  /// T(u) and its gradient d T / d u at offset u = (dx, dy) from the centre.
+  double eval(double dx, double dy, double* gx = nullptr, double* gy = nullptr) const;
+};
+ParticleTemplate particle_template(const Appearance& a, double x, double y);
+
+/// A particle in the fit: centre (px), gain, and its quality after the fit.
+struct ModelParticle {
+  double x = 0, y = 0, g = 1;
+  double quality = 0;  ///< normalised cross-correlation of its window with its template, [-1, 1]
+  bool fixed = false;  ///< modelled but not moved (e.g. cut by the image border)
+};
+
+/// Learns the appearance from particles at known (approximate) centres, with
+/// their gains (empty: all 1). `image`: prepared CV_32F. Returns an empty
+/// Appearance when there are too few particles (< 10).
+Appearance learn_appearance(const cv::Mat& image, const std::vector<Candidate>& particles,
+                            const AppearanceOptions& o, const std::vector<double>& gains = {});
+
+/// Joint fit of all particles (centres and gains) to `image`. `sweeps` Gauss-
+/// Seidel sweeps over the particles; each particle takes `steps` Gauss-Newton
+/// steps per sweep. Fills ModelParticle::quality.
+void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& particles, int sweeps = 3,
+                   int steps = 2);
+
+/// b + sum g_k T_k: the model image of `particles` (for residuals and tests).
+cv::Mat model_image(const cv::Size& size, const Appearance& a, const std::vector<ModelParticle>& particles);
+
+/// Seeds where the image (or a residual) correlates with the radial template:
+/// local maxima of the normalised cross-correlation above `threshold`, at
+/// least `min_dist` px apart. Sub-pixel by a parabola through the peak.
+std::vector<Candidate> template_seeds(const cv::Mat& image, const Appearance& a, double threshold, double min_dist);
+
+/// Front-lit spheres: a first guess of the shading from confident detections
+/// (the light's position triangulated from where the highlights sit).
+ShadedParams initial_shaded(const cv::Mat& image, const std::vector<Candidate>& particles, double radius_px);
+
+/// Least-squares fit of the shading parameters, jointly with the centres and
+/// gains of `subset` (indices into `particles`, updated), to the subset's
+/// windows; the other particles' light is subtracted with the model `others`
+/// (the image model without the subset's own contributions, background excluded).
+ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& particles, const std::vector<int>& subset,
+                        const cv::Mat& others, const ShadedParams& start, bool fix_radius = false,
+                        int iterations = 15);
+
+/// Renders `s` into tile grids (tiles x tiles over the frame) as an Appearance
+/// usable by fit_particles and model_image; the radial profile is the grids'
+/// azimuthal mean.
+Appearance rendered_appearance(const ShadedParams& s, const cv::Size& frame, int tiles, double rmax_px);
+
+}  // namespace ptv::imaging::detail

@@ -1,0 +1,410 @@
+// Front-lit steel spheres: a shaded-sphere appearance whose parameters are
+// fitted to the footage (see ShadedParams in model.hpp).
+//
+// Why a physical model here: on a front-lit sphere the highlight sits towards
+// the light and the rim on the far side fades into the background, so the
+// visible outline is not centred on the sphere, and a template learned from
+// detections around any centre estimate would reproduce that estimate's bias.
+// The shading of a sphere, a function of its surface normal, pins the centre:
+// the model is fitted to many spheres at once (light position, shading, rim,
+// radius, blur, background), then every sphere's centre is fitted with it.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
+
+#include "model.hpp"
+
+namespace ptv::imaging::detail {
+
+std::array<double, ShadedParams::kCount> ShadedParams::to_array() const {
+  return {light_x, light_y, light_z, ambient, diffuse, specular, shininess, rim, rim_power, radius, blur, background};
+}
+
+ShadedParams ShadedParams::from_array(const std::array<double, kCount>& v) {
+  ShadedParams s;
+  s.light_x = v[0];
+  s.light_y = v[1];
+  s.light_z = v[2];
+  s.ambient = v[3];
+  s.diffuse = v[4];
+  s.specular = v[5];
+  s.shininess = v[6];
+  s.rim = v[7];
+  s.rim_power = v[8];
+  s.radius = v[9];
+  s.blur = v[10];
+  s.background = v[11];
+  return s;
+}
+
+namespace {
+
+constexpr int kRadius = 9;  // index of ShadedParams::radius in to_array()
+
+// Keeps parameters physical (and the fit away from degenerate corners).
+ShadedParams clamp_params(ShadedParams s, double r0) {
+  s.light_z = std::max(s.light_z, 10.0);
+  s.ambient = std::max(s.ambient, 0.0);
+  s.diffuse = std::max(s.diffuse, 0.0);
+  s.specular = std::max(s.specular, 0.0);
+  s.shininess = std::clamp(s.shininess, 1.0, 1000.0);
+  s.rim = std::clamp(s.rim, 0.0, 1.0);
+  s.rim_power = std::clamp(s.rim_power, 0.2, 12.0);
+  s.radius = std::clamp(s.radius, 0.7 * r0, 1.3 * r0);
+  s.blur = std::clamp(s.blur, 0.05, 4.0);
+  return s;
+}
+
+struct Light {
+  double lx, ly, lz, hx, hy, hz;  // unit vectors to the light and the half vector
+};
+
+Light light_at(const ShadedParams& s, double cx, double cy) {
+  double lx = s.light_x - cx, ly = s.light_y - cy, lz = s.light_z;
+  const double ln = std::sqrt(lx * lx + ly * ly + lz * lz);
+  lx /= ln;
+  ly /= ln;
+  lz /= ln;
+  double hx = lx, hy = ly, hz = lz + 1.0;  // view direction (0, 0, 1)
+  const double hn = std::sqrt(hx * hx + hy * hy + hz * hz);
+  return {lx, ly, lz, hx / hn, hy / hn, hz / hn};
+}
+
+// Grey level of the sphere surface at offset (ux, uy) from its centre (inside).
+double surface(const ShadedParams& s, const Light& L, double ux, double uy) {
+  const double nx = ux / s.radius, ny = uy / s.radius;
+  const double nz = std::sqrt(std::max(0.0, 1.0 - nx * nx - ny * ny));
+  const double ndl = std::max(0.0, nx * L.lx + ny * L.ly + nz * L.lz);
+  const double ndh = std::max(0.0, nx * L.hx + ny * L.hy + nz * L.hz);
+  const double rim = 1.0 - s.rim * std::pow(1.0 - nz, s.rim_power);
+  return rim * (s.ambient + s.diffuse * ndl) + s.specular * std::pow(ndh, s.shininess);
+}
+
+// The sphere minus the background on a lattice of spacing h centred on the
+// sphere (n x n samples, n odd): point samples, Gaussian blur, then the
+// pixel's 1 x 1 box (trapezoidal over 1/h samples).
+cv::Mat render_lattice(const ShadedParams& s, const Light& L, double h, int n) {
+  cv::Mat f(n, n, CV_32F);
+  const double o = 0.5 * (n - 1), r2 = s.radius * s.radius;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double ux = (j - o) * h, uy = (i - o) * h;
+      f.at<float>(i, j) =
+          ux * ux + uy * uy < r2 ? static_cast<float>(surface(s, L, ux, uy) - s.background) : 0.0f;
+    }
+  cv::Mat g;
+  cv::GaussianBlur(f, g, cv::Size(), s.blur / h, s.blur / h, cv::BORDER_CONSTANT);
+  const int m = std::max(1, static_cast<int>(std::lround(1.0 / h)));
+  cv::Mat box(1, m + 1, CV_32F, cv::Scalar(1.0f / m));
+  box.at<float>(0, 0) = box.at<float>(0, m) = 0.5f / m;
+  cv::Mat out;
+  cv::sepFilter2D(g, out, CV_32F, box, box, cv::Point(-1, -1), 0, cv::BORDER_CONSTANT);
+  return out;
+}
+
+// One sphere's contribution (minus background) at the pixels of its window,
+// rendered at its own position (light direction and sub-pixel offset).
+struct Window {
+  std::vector<int> pixel;     // i * width + j
+  std::vector<double> du, dv;  // offset of the pixel from the window's reference centre
+};
+
+void render_window(const ShadedParams& s, double cx, double cy, const Window& w, std::vector<double>& out) {
+  // A lattice at h = 1/4 px around the sphere, sampled at the pixels.
+  constexpr double h = 0.25;
+  const double reach = s.radius + 3.0 * s.blur + 2.0;
+  const int n = 2 * static_cast<int>(std::ceil(reach / h)) + 1;
+  const cv::Mat lat = render_lattice(s, light_at(s, cx, cy), h, n);
+  const double o = 0.5 * (n - 1);
+  out.resize(w.pixel.size());
+  for (std::size_t q = 0; q < w.pixel.size(); ++q) {
+    const double fx = w.du[q] / h + o, fy = w.dv[q] / h + o;
+    if (!(fx >= 0 && fy >= 0 && fx < n - 1 && fy < n - 1)) {
+      out[q] = 0;
+      continue;
+    }
+    const int j = static_cast<int>(fx), i = static_cast<int>(fy);
+    const double ax = fx - j, ay = fy - i;
+    out[q] = (1 - ay) * ((1 - ax) * lat.at<float>(i, j) + ax * lat.at<float>(i, j + 1)) +
+             ay * ((1 - ax) * lat.at<float>(i + 1, j) + ax * lat.at<float>(i + 1, j + 1));
+  }
+}
+
+}  // namespace
+
+ShadedParams initial_shaded(const cv::Mat& image, const std::vector<Candidate>& particles, double r0) {
+  ShadedParams s;
+  s.radius = r0;
+  // Background: the dark gaps between front-lit spheres, a low percentile.
+  std::vector<float> v;
+  const int step = std::max(1, static_cast<int>(std::sqrt(image.total() / 40000.0)));
+  for (int i = 0; i < image.rows; i += step)
+    for (int j = 0; j < image.cols; j += step) v.push_back(image.at<float>(i, j));
+  std::nth_element(v.begin(), v.begin() + v.size() / 20, v.end());
+  s.background = v[v.size() / 20];
+  // Highlights: the brightest point inside each sphere (smoothed), whose offset
+  // from the centre is R h_xy; the light lies on the reflection of the view
+  // direction about h. The point nearest all those lines is the light.
+  cv::Mat smooth;
+  cv::GaussianBlur(image, smooth, cv::Size(), 1.0);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  std::vector<double> body, peak;
+  for (const auto& p : particles) {
+    double best = -1, bx = 0, by = 0, sum = 0;
+    int n = 0;
+    const int rr = static_cast<int>(0.8 * r0);
+    for (int di = -rr; di <= rr; ++di)
+      for (int dj = -rr; dj <= rr; ++dj) {
+        const int i = static_cast<int>(std::lround(p.y)) + di, j = static_cast<int>(std::lround(p.x)) + dj;
+        if (i < 0 || j < 0 || i >= image.rows || j >= image.cols || di * di + dj * dj > rr * rr) continue;
+        const float val = smooth.at<float>(i, j);
+        sum += val;
+        ++n;
+        if (val > best) {
+          best = val;
+          bx = j - p.x;
+          by = i - p.y;
+        }
+      }
+    if (n == 0) continue;
+    body.push_back(sum / n);
+    peak.push_back(best);
+    const double hx = bx / r0, hy = by / r0, h2 = hx * hx + hy * hy;
+    if (h2 >= 0.9) continue;
+    const double hz = std::sqrt(1 - h2);
+    const Eigen::Vector3d l(2 * hz * hx, 2 * hz * hy, 2 * hz * hz - 1);  // reflect (0,0,1) about h
+    if (l.z() <= 0.05) continue;
+    const Eigen::Vector3d d = l.normalized(), c(p.x, p.y, 0);
+    const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - d * d.transpose();
+    A += P;
+    b += P * c;
+  }
+  const Eigen::Vector3d L = A.ldlt().solve(b);
+  const double extent = std::max(image.cols, image.rows);
+  if (L.allFinite() && L.z() > 0.2 * extent && L.z() < 50 * extent) {
+    s.light_x = L.x();
+    s.light_y = L.y();
+    s.light_z = L.z();
+  } else {
+    s.light_x = 0.5 * image.cols;
+    s.light_y = 0.5 * image.rows;
+    s.light_z = 3 * extent;
+  }
+  auto median = [](std::vector<double> x) {
+    if (x.empty()) return 0.0;
+    std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+    return x[x.size() / 2];
+  };
+  const double m = std::max(1e-3, median(body) - s.background);
+  s.ambient = s.background + 0.3 * m;
+  s.diffuse = 0.8 * m;
+  s.specular = std::max(0.0, median(peak) - median(body));
+  return s;
+}
+
+ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& ps, const std::vector<int>& subset,
+                        const cv::Mat& others, const ShadedParams& start, bool fix_radius, int iterations) {
+  const double r0 = start.radius;
+  // Residual windows: pixels within R + 2 px of each subset sphere's centre
+  // (fixed pixel sets; the centres move inside them).
+  const std::size_t m = subset.size();
+  std::vector<Window> windows(m);
+  std::vector<std::vector<double>> target(m);  // image minus the other spheres' light
+  for (std::size_t q = 0; q < m; ++q) {
+    const auto& p = ps[static_cast<std::size_t>(subset[q])];
+    const double reach = r0 + 2.0;
+    for (int i = std::max(0, static_cast<int>(std::ceil(p.y - reach)));
+         i <= std::min(image.rows - 1, static_cast<int>(std::floor(p.y + reach))); ++i)
+      for (int j = std::max(0, static_cast<int>(std::ceil(p.x - reach)));
+           j <= std::min(image.cols - 1, static_cast<int>(std::floor(p.x + reach))); ++j) {
+        if (std::hypot(j - p.x, i - p.y) >= reach || !std::isfinite(image.at<float>(i, j))) continue;
+        windows[q].pixel.push_back(i * image.cols + j);
+        windows[q].du.push_back(j - p.x);
+        windows[q].dv.push_back(i - p.y);
+        target[q].push_back(image.at<float>(i, j) - others.at<float>(i, j));
+      }
+  }
+  // Unknowns: the shading parameters, then per subset sphere (ex, ey, g): its
+  // centre's offset from where its window was cut, and its gain. Fitting the
+  // centres together with the shading avoids a slow zig-zag between the two
+  // (centres biased by the old shading, shading adapted to biased centres).
+  constexpr int P = ShadedParams::kCount;
+  struct Local {
+    double ex = 0, ey = 0, g = 1;
+  };
+  std::vector<Local> local(m);
+  for (std::size_t q = 0; q < m; ++q) local[q].g = ps[static_cast<std::size_t>(subset[q])].g;
+  auto window_residual = [&](const ShadedParams& s, std::size_t q, const Local& l, std::vector<double>& r) {
+    const auto& p = ps[static_cast<std::size_t>(subset[q])];
+    Window w = windows[q];
+    for (std::size_t e = 0; e < w.du.size(); ++e) {
+      w.du[e] -= l.ex;
+      w.dv[e] -= l.ey;
+    }
+    std::vector<double> vals;
+    render_window(s, p.x + l.ex, p.y + l.ey, w, vals);
+    r.resize(vals.size());
+    for (std::size_t e = 0; e < vals.size(); ++e) r[e] = target[q][e] - s.background - l.g * vals[e];
+  };
+  std::vector<std::size_t> offset(m + 1, 0);
+  for (std::size_t q = 0; q < m; ++q) offset[q + 1] = offset[q] + windows[q].pixel.size();
+  const int n = static_cast<int>(offset[m]);
+  auto residuals = [&](const ShadedParams& s, const std::vector<Local>& L, Eigen::VectorXd& r) {
+    r.resize(n);
+    std::vector<double> rq;
+    for (std::size_t q = 0; q < m; ++q) {
+      window_residual(s, q, L[q], rq);
+      for (std::size_t e = 0; e < rq.size(); ++e) r[static_cast<Eigen::Index>(offset[q] + e)] = rq[e];
+    }
+  };
+  ShadedParams cur = clamp_params(start, r0);
+  Eigen::VectorXd r, r_try;
+  residuals(cur, local, r);
+  double cost = r.squaredNorm();
+  double lambda = 1e-2;
+  const int nu = P + 3 * static_cast<int>(m);
+  for (int it = 0; it < iterations; ++it) {
+    // Numeric Jacobian: global columns need every window, local ones only their own.
+    const auto base = cur.to_array();
+    const double scale[P] = {100, 100, 100, 0.05, 0.05, 0.05, 5, 0.05, 0.2, 0.05, 0.05, 0.01};
+    Eigen::MatrixXd Jg(n, P);
+    for (int c = 0; c < P; ++c) {
+      if (fix_radius && c == kRadius) {
+        Jg.col(c).setZero();
+        continue;
+      }
+      auto v = base;
+      const double step = 1e-3 * std::max(std::abs(v[c]), scale[c] * 10);
+      v[c] += step;
+      Eigen::VectorXd rc;
+      residuals(ShadedParams::from_array(v), local, rc);
+      Jg.col(c) = (rc - r) / step;
+    }
+    // Normal equations, block-arrow: [G  B; B^T  D] with D block diagonal (3 x 3).
+    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(nu, nu);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nu);
+    N.topLeftCorner(P, P) = Jg.transpose() * Jg;
+    if (fix_radius) N(kRadius, kRadius) = 1.0;  // held: its step solves to 0
+    rhs.head(P) = -Jg.transpose() * r;
+    std::vector<double> rq, rp;
+    for (std::size_t q = 0; q < m; ++q) {
+      const auto b0 = static_cast<Eigen::Index>(offset[q]);
+      const auto len = static_cast<Eigen::Index>(windows[q].pixel.size());
+      Eigen::MatrixXd Jl(len, 3);
+      for (int c = 0; c < 3; ++c) {
+        Local l = local[q];
+        const double step = c < 2 ? 1e-3 : 1e-4;
+        (c == 0 ? l.ex : c == 1 ? l.ey : l.g) += step;
+        window_residual(cur, q, l, rp);
+        for (Eigen::Index e = 0; e < len; ++e) Jl(e, c) = (rp[static_cast<std::size_t>(e)] - r[b0 + e]) / step;
+      }
+      const int u = P + 3 * static_cast<int>(q);
+      N.block(u, u, 3, 3) = Jl.transpose() * Jl;
+      N.block(0, u, P, 3) = Jg.middleRows(b0, len).transpose() * Jl;
+      N.block(u, 0, 3, P) = N.block(0, u, P, 3).transpose();
+      rhs.segment(u, 3) = -Jl.transpose() * r.segment(b0, len);
+    }
+    bool improved = false;
+    for (int attempt = 0; attempt < 6 && !improved; ++attempt) {
+      Eigen::MatrixXd Aug = N;
+      for (int c = 0; c < nu; ++c) Aug(c, c) += lambda * std::max(N(c, c), 1e-12);
+      const Eigen::VectorXd delta = Aug.ldlt().solve(rhs);
+      if (!delta.allFinite()) break;
+      auto v = base;
+      for (int c = 0; c < P; ++c) v[c] += delta[c];
+      const ShadedParams trial = clamp_params(ShadedParams::from_array(v), r0);
+      std::vector<Local> trial_local = local;
+      for (std::size_t q = 0; q < m; ++q) {
+        const int u = P + 3 * static_cast<int>(q);
+        trial_local[q].ex = std::clamp(local[q].ex + delta[u], -2.0, 2.0);
+        trial_local[q].ey = std::clamp(local[q].ey + delta[u + 1], -2.0, 2.0);
+        trial_local[q].g = std::clamp(local[q].g + delta[u + 2], 0.2, 5.0);
+      }
+      residuals(trial, trial_local, r_try);
+      const double c_try = r_try.squaredNorm();
+      if (c_try < cost) {
+        const double gain = (cost - c_try) / cost;
+        cur = trial;
+        local = trial_local;
+        r = r_try;
+        cost = c_try;
+        lambda = std::max(1e-6, lambda / 3);
+        improved = true;
+        if (gain < 1e-7) it = iterations;  // converged
+      } else {
+        lambda *= 4;
+      }
+    }
+    if (!improved) break;
+  }
+  for (std::size_t q = 0; q < m; ++q) {
+    auto& p = ps[static_cast<std::size_t>(subset[q])];
+    p.x += local[q].ex;
+    p.y += local[q].ey;
+    p.g = local[q].g;
+  }
+  return cur;
+}
+
+Appearance rendered_appearance(const ShadedParams& s, const cv::Size& frame, int tiles, double rmax_px) {
+  Appearance a;
+  a.has_shaded = true;
+  a.shaded = s;
+  a.tiles = std::max(1, tiles);
+  a.frame_w = frame.width;
+  a.frame_h = frame.height;
+  a.background = s.background;
+  a.grid_h = 0.125;
+  a.h = 0.25;
+  a.n_knots = static_cast<int>(std::ceil(rmax_px / a.h)) + 1;
+  const int n = 2 * static_cast<int>(std::ceil((rmax_px + 1.0) / a.grid_h)) + 1;
+  for (int ty = 0; ty < a.tiles; ++ty)
+    for (int tx = 0; tx < a.tiles; ++tx) {
+      // Tile centres where tile_weights puts them.
+      const double cx = (tx + 0.5) * frame.width / a.tiles, cy = (ty + 0.5) * frame.height / a.tiles;
+      cv::Mat v = render_lattice(s, light_at(s, cx, cy), a.grid_h, n);
+      cv::Mat gx, gy;
+      cv::Sobel(v, gx, CV_32F, 1, 0, 1, 0.5 / a.grid_h);  // central differences, per px
+      cv::Sobel(v, gy, CV_32F, 0, 1, 1, 0.5 / a.grid_h);
+      // Beyond rmax the template is zero (the fits' windows end there).
+      const double o = 0.5 * (n - 1);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          if (std::hypot(j - o, i - o) * a.grid_h >= rmax_px) v.at<float>(i, j) = gx.at<float>(i, j) = gy.at<float>(i, j) = 0;
+      cv::Mat g;
+      cv::merge(std::vector<cv::Mat>{v, gx, gy}, g);
+      a.grids.push_back(g);
+    }
+  // Radial profile (seeding, reporting): azimuthal mean of the central tile's grid.
+  const cv::Mat& centre = a.grids[static_cast<std::size_t>((a.tiles / 2) * a.tiles + a.tiles / 2)];
+  a.coef.assign(static_cast<std::size_t>(a.n_knots), 0.0);
+  const double o = 0.5 * (centre.cols - 1);
+  for (int k = 0; k + 1 < a.n_knots; ++k) {
+    const double rho = k * a.h;
+    double sum = 0;
+    constexpr int kAngles = 64;
+    for (int q = 0; q < kAngles; ++q) {
+      const double t = 2 * M_PI * q / kAngles;
+      const double fx = rho * std::cos(t) / a.grid_h + o, fy = rho * std::sin(t) / a.grid_h + o;
+      const int j = static_cast<int>(fx), i = static_cast<int>(fy);
+      if (j < 0 || i < 0 || j + 1 >= centre.cols || i + 1 >= centre.rows) continue;
+      const double ax = fx - j, ay = fy - i;
+      auto at = [&](int ii, int jj) { return centre.at<cv::Vec3f>(ii, jj)[0]; };
+      sum += (1 - ay) * ((1 - ax) * at(i, j) + ax * at(i, j + 1)) + ay * ((1 - ax) * at(i + 1, j) + ax * at(i + 1, j + 1));
+    }
+    a.coef[static_cast<std::size_t>(k)] = sum / kAngles;
+  }
+  // Characteristic radius and contrast from that profile.
+  double peak = 0;
+  for (double c : a.coef) peak = std::max(peak, std::abs(c));
+  a.contrast = peak;
+  a.radius_px = s.radius;
+  a.edge_width_px = 2.56 * s.blur;  // 10-90% width of a Gaussian-blurred step
+  return a;
+}
+
+}  // namespace ptv::imaging::detail
