@@ -35,60 +35,74 @@ std::optional<RunInfo> run_json_beside(const fs::path& tracks) {
   return run_info_from_json(j.contains("run") ? j["run"] : j, p.string());
 }
 
-struct Loaded {
-  Trajectories t;
-  calib::Calibration c;
-  nlohmann::json calibration_json;
-  std::string calibration_source;
-};
+}  // namespace
 
-Loaded load_tracks(const StatsOptions& o) {
+StatsInput calibrate_pixel_tracks(const PixelTracks& pixels, const nlohmann::json* stored, RunInfo info,
+                                  const StatsOptions& o, const std::string& where) {
+  StatsInput in;
+  in.calibration = calib::apply(stored ? calib::calibration_from_json(*stored, where + ": calibration")
+                                       : calib::load_calibration(o.config),
+                                o.calibration);
+  std::array<int, 2> size = stored ? frame_size_from(*stored) : std::array<int, 2>{0, 0};
+  if (size[0] <= 0) size = o.run.frame_size_px.value_or(std::array<int, 2>{0, 0});
+  if (!in.calibration.exit_px && size[0] <= 0)
+    throw ConfigError(describe(where, "tracks in pixels without a frame size: give --exit-px X,Y (or cell.exit_px in "
+                                      "the config) or --frame-size W,H for the bottom-centre default"));
+  if (info.source.empty()) info.source = where;
+  in.trajectories = calib::to_physical(pixels, in.calibration, size[0], size[1], info);
+  in.frame_size_px = size;
+  in.calibration_source = stored ? (any_override(o.calibration) ? "stored with the tracks, overridden by flags"
+                                                                 : "stored with the tracks")
+                          : o.config_path.empty() ? "flags and defaults"
+                                                  : "config " + o.config_path + " and flags";
+  return in;
+}
+
+StatsInput physical_stats_input(Trajectories t, const nlohmann::json* stored, const StatsOptions& o,
+                                const std::string& where) {
+  if (any_override(o.calibration))
+    throw InputError(describe(where, "calibration flags given but the tracks have no pixel positions to recalibrate"));
+  StatsInput in;
+  in.calibration = stored ? calib::calibration_from_json(*stored, where + ": calibration")
+                          : calib::load_calibration(o.config);
+  if (stored) in.frame_size_px = frame_size_from(*stored);
+  if (!(t.frame_interval_s > 0)) t.frame_interval_s = 1.0 / in.calibration.fps;
+  if (t.info.source.empty()) t.info.source = where;
+  in.trajectories = std::move(t);
+  in.calibration_source = stored ? "stored with the tracks"
+                          : o.config_path.empty() ? "defaults"
+                                                  : "config " + o.config_path;
+  return in;
+}
+
+StatsInput load_stats_input(const StatsOptions& o) {
   const fs::path& path = o.tracks;
   if (!fs::exists(path)) throw InputError(describe(path.string(), "no such file"));
-  Loaded l;
   const std::string ext = path.extension().string();
   if (ext == ".h5" || ext == ".hdf5") {
     auto h = io::read_trajectories_h5(path);
     const nlohmann::json stored =
         h.parameters.contains("calibration") ? h.parameters["calibration"] : nlohmann::json::object();
-    l.c = calib::calibration_from_json(stored, path.string() + ": /parameters/calibration");
-    const auto size = frame_size_from(stored);
-    if (any_override(o.calibration)) {
-      if (h.pixels.empty())
-        throw InputError(
-            describe(path.string(), "calibration flags given but the file has no pixel positions to recalibrate"));
-      l.c = calib::apply(l.c, o.calibration);
-      l.t = calib::to_physical(h.pixels, l.c, size[0], size[1], h.trajectories.info);
-      l.calibration_source = "stored in " + path.filename().string() + ", overridden by flags";
-    } else {
-      l.t = std::move(h.trajectories);
-      l.calibration_source = "stored in " + path.filename().string();
-    }
-    l.calibration_json = calib::to_json(l.c, size[0], size[1]);
-  } else if (ext == ".csv") {
-    auto csv = io::read_tracks_csv(path);
-    l.c = calib::apply(calib::load_calibration(o.config), o.calibration);
-    const std::array<int, 2> size = o.run.frame_size_px.value_or(std::array<int, 2>{0, 0});
-    if (!l.c.exit_px && size[0] <= 0)
-      throw ConfigError(describe(path.string(),
-                                 "a tracks.csv has no frame size: give --exit-px X,Y (or cell.exit_px in the "
-                                 "config) or --frame-size W,H for the bottom-centre default"));
-    RunInfo info = run_json_beside(path).value_or(RunInfo{});
-    if (info.source.empty()) info.source = path.string();
-    l.t = calib::to_physical(csv.pixels, l.c, size[0], size[1], info);
-    l.calibration_json = calib::to_json(l.c, size[0], size[1]);
-    l.calibration_source = o.config_path.empty() ? "flags and defaults" : "config " + o.config_path + " and flags";
-  } else {
-    throw InputError(describe(path.string(), "expected tracks.h5 or tracks.csv (extension '" + ext + "')"));
+    const std::string where = path.string();
+    StatsInput l = any_override(o.calibration) && !h.pixels.empty()
+                       ? calibrate_pixel_tracks(h.pixels, &stored, h.trajectories.info, o, where)
+                       : physical_stats_input(std::move(h.trajectories), &stored, o, where);
+    l.calibration_source = "stored in " + path.filename().string() +
+                           (any_override(o.calibration) ? ", overridden by flags" : "");
+    return l;
   }
-  return l;
+  if (ext == ".csv") {
+    auto csv = io::read_tracks_csv(path);
+    return calibrate_pixel_tracks(csv.pixels, nullptr, run_json_beside(path).value_or(RunInfo{}), o, path.string());
+  }
+  throw InputError(describe(path.string(), "expected tracks.h5 or tracks.csv (extension '" + ext + "')"));
 }
 
-}  // namespace
+StatsResult compute_stats(const StatsOptions& o) { return compute_stats(load_stats_input(o), o); }
 
-StatsResult compute_stats(const StatsOptions& o) {
-  Loaded l = load_tracks(o);
-  Trajectories& t = l.t;
+StatsResult compute_stats(StatsInput in, const StatsOptions& o) {
+  Trajectories& t = in.trajectories;
+  const nlohmann::json calibration_json = calib::to_json(in.calibration, in.frame_size_px[0], in.frame_size_px[1]);
   if (!o.run.shape.empty()) t.info.obstacle_shape = o.run.shape;
   if (o.run.shape == "none") t.info.obstacle_height_mm.reset();  // no obstacle: no L
   if (o.run.exit_width_mm) t.info.exit_width_mm = o.run.exit_width_mm;
@@ -96,11 +110,11 @@ StatsResult compute_stats(const StatsOptions& o) {
   validate(t, o.tracks.string());
 
   StatsResult r;
-  r.calibration = l.c;
-  r.frame_size_px = frame_size_from(l.calibration_json);
+  r.calibration = in.calibration;
+  r.frame_size_px = in.frame_size_px;
   r.params = analysis::stats_params(o.config, t.info);
   // Nominal disks use the calibration's bead diameter (flags included).
-  if (r.params.disk_diameter_mm) r.params.disk_diameter_mm = l.c.diameter_mm;
+  if (r.params.disk_diameter_mm) r.params.disk_diameter_mm = in.calibration.diameter_mm;
   // Time window: flags override the config, each bound on its own.
   r.window = analysis::time_window_params(o.config);
   if (o.run.t_min_s) r.window.t_min_s = o.run.t_min_s;
@@ -124,8 +138,8 @@ StatsResult compute_stats(const StatsOptions& o) {
   j = analysis::stats_json(r.stats, r.params, t.info);
   j["source"] = o.tracks.string();
   j["time_window_s"] = window_json;
-  j["calibration"] = l.calibration_json;
-  j["calibration_source"] = l.calibration_source;
+  j["calibration"] = calibration_json;
+  j["calibration_source"] = in.calibration_source;
   j["config"] = o.config.to_json();
   j["field"] = {{"bin_mm", r.field.bin_mm}, {"nx", r.field.nx},       {"ny", r.field.ny},
                 {"x0_mm", r.field.x0_mm},   {"y0_mm", r.field.y0_mm}, {"file", "stats.h5:/observables/field"}};

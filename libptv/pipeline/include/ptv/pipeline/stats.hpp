@@ -48,8 +48,43 @@ struct StatsResult {
   nlohmann::json json;  ///< the content of stats.json
 };
 
-/// Reads the tracks, applies calibration and run overrides and the time window
-/// (before velocities are formed), computes region A statistics and the field.
+/// What the statistics start from: physical trajectories and the calibration
+/// behind them. The load step makes it (from a file, or from pixel tracks in
+/// memory); the compute step takes it.
+struct StatsInput {
+  Trajectories trajectories;
+  calib::Calibration calibration;
+  std::array<int, 2> frame_size_px{0, 0};  ///< px; 0,0 when unknown
+  std::string calibration_source;          ///< echoed in stats.json ("stored in tracks.h5", ...)
+};
+
+/// Load step: reads o.tracks (tracks.h5, trajectories.h5 or tracks.csv) and
+/// calibrates it (the file's calibration, or for a CSV the config's, with
+/// o.calibration on top).
+StatsInput load_stats_input(const StatsOptions& o);
+
+/// Load step for pixel tracks in memory (a tracks.csv read, a DataFrame):
+/// the calibration `stored` (JSON as in tracks.h5 /parameters/calibration;
+/// nullptr: the config's) with o.calibration on top; the frame size from
+/// `stored`, else o.run.frame_size_px. ConfigError naming `where` when neither
+/// an exit position nor a frame size is known.
+StatsInput calibrate_pixel_tracks(const PixelTracks& pixels, const nlohmann::json* stored, RunInfo info,
+                                  const StatsOptions& o, const std::string& where);
+
+/// Load step for physical trajectories in memory (a trajectories table, a
+/// DataFrame in mm): the calibration `stored` (nullptr: the config's) gives
+/// the bead diameter and, when t.frame_interval_s is 0, the interval 1/fps.
+/// InputError when o.calibration has flags (nothing to recalibrate).
+StatsInput physical_stats_input(Trajectories t, const nlohmann::json* stored, const StatsOptions& o,
+                                const std::string& where);
+
+/// Compute step: applies the run overrides and the time window (before
+/// velocities are formed), computes region A statistics and the field of the
+/// trajectories in `in`. o.tracks names the source in stats.json and messages
+/// (it is not read).
+StatsResult compute_stats(StatsInput in, const StatsOptions& o);
+
+/// load_stats_input, then compute_stats.
 StatsResult compute_stats(const StatsOptions& o);
 
 /// stats.json, stats.h5 and the figures, into `out` (staged).
