@@ -179,11 +179,15 @@ void simulate() {
         }
       }
     }
-    h5.write_observable("exit_counts/time", r.exit_times_s, {r.exit_times_s.size()}, "s");
+    // H5MD time-dependent observables (docs/io.md): grains out so far at each
+    // exit time, the id of each grain out, the load-cell mass.
+    std::vector<std::int64_t> exited(r.exit_times_s.size());
+    for (std::size_t k = 0; k < exited.size(); ++k) exited[k] = static_cast<std::int64_t>(k + 1);
+    h5.write_observable_series("exited", r.exit_times_s, exited, "");
+    h5.write_observable_series("exit_grain_id", r.exit_times_s, r.exit_ids, "");
     std::vector<double> lc_t, lc_m;
     for (const auto& s : r.loadcell) { lc_t.push_back(s[0]); lc_m.push_back(s[1]); }
-    h5.write_observable("loadcell/time", lc_t, {lc_t.size()}, "s");
-    h5.write_observable("loadcell/mass", lc_m, {lc_m.size()}, "g");
+    h5.write_observable_series("loadcell_mass", lc_t, lc_m, "g");
     h5.close();
   }
 

@@ -92,15 +92,27 @@ hid_t string_memory_type(hid_t stored) {
   return t;
 }
 
+/// A scalar string attribute, variable-length or fixed-length (H5MD's own
+/// metadata is fixed-length).
 std::string string_attribute(hid_t file, const char* object, const char* name) {
   hid_t a = H5Aopen_by_name(file, object, name, H5P_DEFAULT, H5P_DEFAULT);
   if (a < 0) return "<missing>";
-  hid_t t = string_memory_type(H5Aget_type(a));
-  char* p = nullptr;
-  H5Aread(a, t, &p);
-  std::string s = p ? p : "";
-  H5free_memory(p);
-  H5Tclose(t);
+  hid_t stored = H5Aget_type(a);
+  std::string s;
+  if (H5Tis_variable_str(stored) > 0) {
+    hid_t t = string_memory_type(stored);
+    char* p = nullptr;
+    H5Aread(a, t, &p);
+    s = p ? p : "";
+    H5free_memory(p);
+    H5Tclose(t);
+  } else {
+    EXPECT_EQ(H5Tget_class(stored), H5T_STRING);
+    std::string buffer(H5Tget_size(stored), '\0');
+    H5Aread(a, stored, buffer.data());
+    s = buffer.substr(0, buffer.find('\0'));
+    H5Tclose(stored);
+  }
   H5Aclose(a);
   return s;
 }
@@ -210,7 +222,8 @@ TEST(H5md, LayoutSeenByTheHdf5CApi) {
   EXPECT_EQ(unit_of(h, "particles/grains/position/value"), "mm");
   EXPECT_EQ(unit_of(h, "particles/grains/position/time"), "s");
   EXPECT_EQ(unit_of(h, "particles/grains/radius/value"), "mm");
-  EXPECT_EQ(unit_of(h, "particles/grains/position_px/value"), "px");
+  EXPECT_EQ(unit_of(h, "particles/grains/position_px/value"), "<missing>");  // px is not an H5MD unit
+  EXPECT_NE(string_attribute(h, "particles/grains/position_px/value", "description").find("px"), std::string::npos);
   EXPECT_EQ(unit_of(h, "particles/grains/velocity_instantaneous/value"), "mm s-1");
   // step = frame numbers, time exact
   const auto steps = read_all<std::int64_t>(h, "particles/grains/position/step", H5T_NATIVE_INT64);
@@ -300,12 +313,28 @@ TEST(H5md, StreamingWriterObservablesAndTemporaryFile) {
   w.append_frame(2, 0.2, {});  // an empty frame is a row of -1
   w.write_observable("exit/count", {1, 2, 3, 4, 5, 6}, {3, 2}, "1");
   w.write_observable("flow_rate", {12.5}, {}, "g s-1");
+  w.write_observable_series("loadcell_mass", {0.0, 0.01, 0.02}, std::vector<double>{0.0, 1.5, 3.0}, "g");
+  w.write_observable_series("exits", {0.1, 0.1, 0.3}, std::vector<std::int64_t>{1, 2, 3}, "");
+  // step, time and value name the parts of a time-dependent element, not observables
+  EXPECT_THROW(w.write_observable("loadcell/time", {1}, {1}, "s"), ConfigError);
+  EXPECT_THROW(w.write_observable_series("bad", {0.2, 0.1}, std::vector<double>{1, 2}, ""), InputError);
   w.close();
   ASSERT_TRUE(std::filesystem::exists(path));
   H5File file(path);
   EXPECT_EQ(dims_of(file.id, "observables/exit/count"), (std::vector<hsize_t>{3, 2}));
   EXPECT_EQ(dims_of(file.id, "observables/flow_rate"), std::vector<hsize_t>{});
   EXPECT_EQ(unit_of(file.id, "observables/flow_rate"), "g s-1");
+  EXPECT_EQ(read_all<std::int64_t>(file.id, "observables/loadcell_mass/step", H5T_NATIVE_INT64),
+            (std::vector<std::int64_t>{0, 1, 2}));
+  EXPECT_EQ(read_all<double>(file.id, "observables/loadcell_mass/time", H5T_NATIVE_DOUBLE),
+            (std::vector<double>{0.0, 0.01, 0.02}));
+  EXPECT_EQ(read_all<double>(file.id, "observables/loadcell_mass/value", H5T_NATIVE_DOUBLE),
+            (std::vector<double>{0.0, 1.5, 3.0}));
+  EXPECT_EQ(unit_of(file.id, "observables/loadcell_mass/value"), "g");
+  EXPECT_EQ(unit_of(file.id, "observables/loadcell_mass/time"), "s");
+  EXPECT_EQ(read_all<std::int64_t>(file.id, "observables/exits/value", H5T_NATIVE_INT64),
+            (std::vector<std::int64_t>{1, 2, 3}));
+  EXPECT_EQ(H5Lexists(file.id, "observables/bad", H5P_DEFAULT), 0);
   EXPECT_EQ(dims_of(file.id, "particles/grains/id/value"), (std::vector<hsize_t>{2, 1}));
   const auto back = read_trajectories_h5(path);
   ASSERT_EQ(back.trajectories.points.size(), 1u);
@@ -318,12 +347,12 @@ TEST(H5md, ResultsFile) {
   const auto dir = scratch("results");
   const nlohmann::json params = {{"run", {{"source_kind", "footage"}}}, {"region_a", {{"h_mm", 30}}}};
   write_results_h5(dir / "stats.h5", params,
-                   {{"observables/region_a/tgx", {1234.5}, {}, "mm2 s-2"},
+                   {{"observables/region_a/tgx", {1234.5}, {}, "mm+2 s-2"},
                     {"observables/region_a/pdf_vx", {0.1, 0.2, 0.3, 0.4, 0.5, 0.6}, {2, 3}, "s mm-1"}});
   {
     H5File file(dir / "stats.h5");
     EXPECT_EQ(dims_of(file.id, "observables/region_a/tgx"), std::vector<hsize_t>{});
-    EXPECT_EQ(unit_of(file.id, "observables/region_a/tgx"), "mm2 s-2");
+    EXPECT_EQ(unit_of(file.id, "observables/region_a/tgx"), "mm+2 s-2");
     EXPECT_EQ(dims_of(file.id, "observables/region_a/pdf_vx"), (std::vector<hsize_t>{2, 3}));
     EXPECT_EQ(read_all<double>(file.id, "parameters/region_a/h_mm", H5T_NATIVE_DOUBLE).at(0), 30.0);
   }
@@ -343,7 +372,7 @@ TEST(H5md, ReadErrorsNameFileAndDataset) {
   auto m = message_of<InputError>([&] { read_trajectories_h5(dir / "text.h5"); });
   EXPECT_NE(m.find("text.h5"), std::string::npos) << m;
   EXPECT_NE(m.find("not an HDF5 file"), std::string::npos) << m;
-  write_results_h5(dir / "plain.h5", nlohmann::json::object(), {{"x", {1}, {}, ""}});
+  write_results_h5(dir / "plain.h5", nlohmann::json::object(), {{"observables/x", {1}, {}, ""}});
   m = message_of<InputError>([&] { read_trajectories_h5(dir / "plain.h5"); });
   EXPECT_NE(m.find("plain.h5"), std::string::npos) << m;
   EXPECT_NE(m.find("particles/grains"), std::string::npos) << m;

@@ -26,10 +26,10 @@ std::vector<NamedArray> region_arrays(const RegionStats& s) {
   std::vector<NamedArray> out;
   scalar(out, "phi", s.phi, "1");
   scalar(out, "phi_stderr", s.phi_stderr, "1");
-  scalar(out, "tgx_mm2_s2", s.tgx_mm2_s2, "mm2 s-2");
-  scalar(out, "tgx_stderr_mm2_s2", s.tgx_stderr_mm2_s2, "mm2 s-2");
-  scalar(out, "tgy_mm2_s2", s.tgy_mm2_s2, "mm2 s-2");
-  scalar(out, "tgy_stderr_mm2_s2", s.tgy_stderr_mm2_s2, "mm2 s-2");
+  scalar(out, "tgx_mm2_s2", s.tgx_mm2_s2, "mm+2 s-2");
+  scalar(out, "tgx_stderr_mm2_s2", s.tgx_stderr_mm2_s2, "mm+2 s-2");
+  scalar(out, "tgy_mm2_s2", s.tgy_mm2_s2, "mm+2 s-2");
+  scalar(out, "tgy_stderr_mm2_s2", s.tgy_stderr_mm2_s2, "mm+2 s-2");
   scalar(out, "mean_vx_mm_s", s.mean_vx_mm_s, "mm s-1");
   scalar(out, "mean_vy_mm_s", s.mean_vy_mm_s, "mm s-1");
   scalar(out, "n_samples", static_cast<double>(s.n_samples), "1");
@@ -57,8 +57,8 @@ std::vector<NamedArray> field_arrays(const VelocityField& f) {
   out.push_back({base + "count", as_doubles(f.count), shape, "1"});
   out.push_back({base + "mean_vx_mm_s", f.mean_vx_mm_s, shape, "mm s-1"});
   out.push_back({base + "mean_vy_mm_s", f.mean_vy_mm_s, shape, "mm s-1"});
-  out.push_back({base + "tgx_mm2_s2", f.tgx_mm2_s2, shape, "mm2 s-2"});
-  out.push_back({base + "tgy_mm2_s2", f.tgy_mm2_s2, shape, "mm2 s-2"});
+  out.push_back({base + "tgx_mm2_s2", f.tgx_mm2_s2, shape, "mm+2 s-2"});
+  out.push_back({base + "tgy_mm2_s2", f.tgy_mm2_s2, shape, "mm+2 s-2"});
   out.push_back({base + "phi", f.phi, shape, "1"});
   return out;
 }

@@ -1,5 +1,6 @@
 #include "h5_util.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -148,6 +149,73 @@ void write_double_attribute(hid_t obj, const std::string& name, double value, co
   check_status(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value), file, "cannot write attribute '" + name + "'");
 }
 
+void write_int_attribute(hid_t obj, const std::string& name, int value, const std::string& file) {
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle a(check(H5Acreate2(obj, name.c_str(), H5T_STD_I32LE, space.get(), H5P_DEFAULT, H5P_DEFAULT), file,
+                 "cannot create attribute '" + name + "'"));
+  check_status(H5Awrite(a.get(), H5T_NATIVE_INT, &value), file, "cannot write attribute '" + name + "'");
+}
+
+namespace {
+void write_fixed_strings(hid_t obj, const std::string& name, const std::vector<std::string>& values, bool scalar,
+                         const std::string& file) {
+  std::size_t size = 1;
+  for (const auto& v : values) size = std::max(size, v.size() + 1);
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), size);
+  H5Tset_strpad(type.get(), H5T_STR_NULLTERM);
+  H5Tset_cset(type.get(), H5T_CSET_ASCII);
+  auto space = scalar ? Handle(H5Screate(H5S_SCALAR)) : simple_space({values.size()});
+  Handle a(check(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), file,
+                 "cannot create attribute '" + name + "'"));
+  std::vector<char> buffer(size * values.size(), '\0');
+  for (std::size_t k = 0; k < values.size(); ++k) std::copy(values[k].begin(), values[k].end(), buffer.begin() + k * size);
+  check_status(H5Awrite(a.get(), type.get(), buffer.data()), file, "cannot write attribute '" + name + "'");
+}
+}  // namespace
+
+void write_fixed_string_attribute(hid_t obj, const std::string& name, const std::string& value, const std::string& file) {
+  write_fixed_strings(obj, name, {value}, true, file);
+}
+
+void write_fixed_string_array_attribute(hid_t obj, const std::string& name, const std::vector<std::string>& values,
+                                        const std::string& file) {
+  write_fixed_strings(obj, name, values, false, file);
+}
+
+void write_unit_attribute(hid_t obj, const std::string& unit, const std::string& file) {
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_ASCII);
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle a(check(H5Acreate2(obj, "unit", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), file,
+                 "cannot create attribute 'unit'"));
+  const char* p = unit.c_str();
+  check_status(H5Awrite(a.get(), type.get(), &p), file, "cannot write attribute 'unit'");
+}
+
+void write_h5md_metadata(hid_t file_id, const std::string& author, const std::string& creator,
+                         const std::string& creator_version, const std::string& file) {
+  auto h5md = create_groups(file_id, "h5md", file);
+  write_int_array_attribute(h5md.get(), "version", {1, 1}, file);
+  auto a = create_groups(h5md.get(), "author", file);
+  write_fixed_string_attribute(a.get(), "name", author, file);
+  auto c = create_groups(h5md.get(), "creator", file);
+  write_fixed_string_attribute(c.get(), "name", creator, file);
+  write_fixed_string_attribute(c.get(), "version", creator_version, file);
+  auto units = create_groups(h5md.get(), "modules/units", file);
+  write_int_array_attribute(units.get(), "version", {1, 0}, file);
+  // `system` is a variable-length string like `unit` (units module 1.0).
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), H5T_VARIABLE);
+  H5Tset_cset(type.get(), H5T_CSET_ASCII);
+  Handle space(H5Screate(H5S_SCALAR));
+  Handle s(check(H5Acreate2(units.get(), "system", type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), file,
+                 "cannot create attribute 'system'"));
+  const char* si = "SI";
+  check_status(H5Awrite(s.get(), type.get(), &si), file, "cannot write attribute 'system'");
+}
+
 Handle write_doubles(hid_t loc, const std::string& name, const std::vector<double>& values,
                      const std::vector<std::size_t>& shape, const std::string& file) {
   return write_numbers(loc, name, values, shape, H5T_NATIVE_DOUBLE, file);
@@ -244,6 +312,7 @@ std::string read_vlen_or_fixed(hid_t obj, bool attribute, const std::string& fil
   if (H5Sget_simple_extent_npoints(space.get()) != 1) throw InputError(describe(file, what + " is not a single string"));
   if (H5Tis_variable_str(type.get()) > 0) {
     Handle mem = utf8_string_type();
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));  // ASCII (H5MD units) or UTF-8, as stored
     char* p = nullptr;
     check_status(attribute ? H5Aread(obj, mem.get(), &p) : H5Dread(obj, mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), file,
                  "cannot read " + what);

@@ -54,6 +54,21 @@ void write_string_array_attribute(hid_t obj, const std::string& name, const std:
                                   const std::string& file);
 void write_int_array_attribute(hid_t obj, const std::string& name, const std::vector<int>& values, const std::string& file);
 void write_double_attribute(hid_t obj, const std::string& name, double value, const std::string& file);
+/// Scalar integer attribute (H5MD: box@dimension).
+void write_int_attribute(hid_t obj, const std::string& name, int value, const std::string& file);
+/// Fixed-length ASCII string attribute, scalar or 1-D (H5MD asks for these in
+/// its metadata: author and creator names, creator version, box boundary).
+void write_fixed_string_attribute(hid_t obj, const std::string& name, const std::string& value, const std::string& file);
+void write_fixed_string_array_attribute(hid_t obj, const std::string& name, const std::vector<std::string>& values,
+                                        const std::string& file);
+/// The H5MD units module's `unit` attribute: scalar variable-length ASCII string.
+void write_unit_attribute(hid_t obj, const std::string& unit, const std::string& file);
+
+/// /h5md of H5MD 1.1: version [1, 1], author (name), creator (name, version),
+/// and modules/units (version [1, 0], system "SI"), which every file declares
+/// because every file carries `unit` attributes.
+void write_h5md_metadata(hid_t file_id, const std::string& author, const std::string& creator,
+                         const std::string& creator_version, const std::string& file);
 
 /// A contiguous dataset of doubles with the given shape ({} = scalar).
 Handle write_doubles(hid_t loc, const std::string& name, const std::vector<double>& values,

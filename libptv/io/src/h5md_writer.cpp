@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <type_traits>
 #include <unordered_map>
 
 #include "h5_util.hpp"
@@ -74,12 +75,12 @@ struct H5mdWriter::Impl {
     const std::int64_t fill_id = -1;
     e.value = integer ? chunked(e.group.get(), "value", 2, chunk, H5T_NATIVE_INT64, &fill_id)
                       : chunked(e.group.get(), "value", components == 2 ? 3 : 2, chunk, H5T_NATIVE_DOUBLE, &kNaN);
-    if (!unit.empty()) h5::write_string_attribute(e.value.get(), "unit", unit, where());
+    if (!unit.empty()) h5::write_unit_attribute(e.value.get(), unit, where());
     if (!step) {  // the first element owns step and time; the others link to them
       const hsize_t c1[1] = {1024};
       step = chunked(e.group.get(), "step", 1, c1, H5T_NATIVE_INT64, nullptr);
       time = chunked(e.group.get(), "time", 1, c1, H5T_NATIVE_DOUBLE, nullptr);
-      h5::write_string_attribute(time.get(), "unit", "s", where());
+      h5::write_unit_attribute(time.get(), "s", where());
     } else {
       const std::string owner = "/particles/grains/position/";
       h5::check_status(H5Lcreate_hard(file.get(), (owner + "step").c_str(), e.group.get(), "step", H5P_DEFAULT, H5P_DEFAULT),
@@ -149,29 +150,32 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, const H5mdOptions& opt
   m.file = h5::Handle(h5::check(H5Fcreate(m.temp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), m.final_path,
                                 "cannot create file (" + m.temp_path + ")"));
   try {
-    auto h5md = h5::create_groups(m.file.get(), "h5md", m.final_path);
-    h5::write_int_array_attribute(h5md.get(), "version", {1, 1}, m.final_path);
-    auto author = h5::create_groups(h5md.get(), "author", m.final_path);
-    h5::write_string_attribute(author.get(), "name", options.author, m.final_path);
-    auto creator = h5::create_groups(h5md.get(), "creator", m.final_path);
-    h5::write_string_attribute(creator.get(), "name", options.creator, m.final_path);
-    h5::write_string_attribute(creator.get(), "version", options.creator_version, m.final_path);
+    h5::write_h5md_metadata(m.file.get(), options.author, options.creator, options.creator_version, m.final_path);
 
     auto grains = h5::create_groups(m.file.get(), "particles/grains", m.final_path);
     h5::write_double_attribute(grains.get(), "frame_interval_s", options.frame_interval_s, m.final_path);
     auto box = h5::create_groups(grains.get(), "box", m.final_path);
-    h5::write_int_array_attribute(box.get(), "dimension", {2}, m.final_path);
-    h5::write_string_array_attribute(box.get(), "boundary", {"none", "none"}, m.final_path);
+    h5::write_int_attribute(box.get(), "dimension", 2, m.final_path);
+    h5::write_fixed_string_array_attribute(box.get(), "boundary", {"none", "none"}, m.final_path);
     auto edges = h5::write_doubles(box.get(), "edges", {options.box_mm[0], options.box_mm[1]}, {2}, m.final_path);
-    h5::write_string_attribute(edges.get(), "unit", "mm", m.final_path);
+    h5::write_unit_attribute(edges.get(), "mm", m.final_path);
 
     m.add_element("position", 2, false, "mm");
     m.add_element("radius", 1, false, "mm");
     m.add_element("id", 1, true, "");
     if (options.with_pixels) {
-      m.add_element("position_px", 2, false, "px");
-      m.add_element("radius_px", 1, false, "px");
+      // Pixels are not a unit of the H5MD units module ("SI"): no `unit`
+      // attribute, the description says px.
+      m.add_element("position_px", 2, false, "");
+      m.add_element("radius_px", 1, false, "");
       m.add_element("quality", 1, false, "");
+      h5::write_string_attribute(m.elements.at("position_px").value.get(), "description",
+                                 "image position (x = column, y = row), px; pixel (row i, column j) has its centre "
+                                 "at x = j, y = i",
+                                 m.final_path);
+      h5::write_string_attribute(m.elements.at("radius_px").value.get(), "description", "radius, px", m.final_path);
+      h5::write_string_attribute(m.elements.at("quality").value.get(), "description",
+                                 "detection quality score in [0, 1]", m.final_path);
     }
     if (options.with_instantaneous_velocity) {
       m.add_element("velocity_instantaneous", 2, false, "mm s-1");
@@ -297,14 +301,81 @@ void H5mdWriter::append_frame(std::int64_t frame, double time_s, const std::vect
   if (m.buffered == kChunkFrames) m.flush();
 }
 
+namespace {
+
+// Observables are H5MD elements: NAME may hold subgroups ("region/count"),
+// and the names step, time and value are those of a time-dependent element's
+// parts, never an observable's.
+void check_observable_name(const std::string& name, const std::string& file) {
+  if (name.empty() || name.front() == '/' || name.back() == '/')
+    throw ConfigError(describe(file, "observable name '" + name + "' must be a relative path like 'exit/count'"));
+  std::size_t start = 0;
+  while (true) {
+    const auto slash = name.find('/', start);
+    const std::string part = name.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    if (part.empty() || part == "step" || part == "time" || part == "value")
+      throw ConfigError(describe(file, "observable name '" + name + "': '" + part +
+                                           "' is not a name for an observable (step, time and value are the parts of "
+                                           "a time-dependent H5MD element: use write_observable_series)"));
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+}
+
+template <class T>
+void write_series(hid_t file_id, const std::string& name, const std::vector<double>& time_s,
+                  const std::vector<T>& values, const std::string& unit, std::vector<std::int64_t> step,
+                  const std::string& where) {
+  check_observable_name(name, where);
+  const std::string w = where + ": observable '" + name + "'";
+  if (values.size() != time_s.size())
+    throw Error(describe(w, std::to_string(values.size()) + " values for " + std::to_string(time_s.size()) + " times"));
+  if (step.empty()) {
+    step.resize(time_s.size());
+    for (std::size_t k = 0; k < step.size(); ++k) step[k] = static_cast<std::int64_t>(k);
+  }
+  if (step.size() != time_s.size())
+    throw Error(describe(w, std::to_string(step.size()) + " steps for " + std::to_string(time_s.size()) + " times"));
+  for (std::size_t k = 0; k < time_s.size(); ++k) {
+    if (!std::isfinite(time_s[k])) throw InputError(describe(w, "time " + std::to_string(k) + " is not finite"));
+    if (k > 0 && (time_s[k] < time_s[k - 1] || step[k] <= step[k - 1]))
+      throw InputError(describe(w, "time and step must increase (sample " + std::to_string(k) + ")"));
+  }
+  auto g = h5::create_groups(file_id, "observables/" + name, where);
+  h5::write_int64s(g.get(), "step", step, {step.size()}, where);
+  auto t = h5::write_doubles(g.get(), "time", time_s, {time_s.size()}, where);
+  h5::write_unit_attribute(t.get(), "s", where);
+  h5::Handle v;
+  if constexpr (std::is_same_v<T, double>) v = h5::write_doubles(g.get(), "value", values, {values.size()}, where);
+  else v = h5::write_int64s(g.get(), "value", values, {values.size()}, where);
+  if (!unit.empty()) h5::write_unit_attribute(v.get(), unit, where);
+}
+
+}  // namespace
+
 void H5mdWriter::write_observable(const std::string& name, const std::vector<double>& values,
                                   const std::vector<std::size_t>& shape, const std::string& unit) {
   auto& m = *impl_;
   if (m.closed) throw Error(describe(m.final_path, "write_observable after close()"));
-  if (name.empty() || name.front() == '/' || name.back() == '/')
-    throw ConfigError(describe(m.final_path, "observable name '" + name + "' must be a relative path like 'exit/count'"));
+  check_observable_name(name, m.final_path);
   auto d = h5::write_doubles(m.file.get(), "observables/" + name, values, shape, m.final_path);
-  if (!unit.empty()) h5::write_string_attribute(d.get(), "unit", unit, m.final_path);
+  if (!unit.empty()) h5::write_unit_attribute(d.get(), unit, m.final_path);
+}
+
+void H5mdWriter::write_observable_series(const std::string& name, const std::vector<double>& time_s,
+                                         const std::vector<double>& values, const std::string& unit,
+                                         const std::vector<std::int64_t>& step) {
+  auto& m = *impl_;
+  if (m.closed) throw Error(describe(m.final_path, "write_observable_series after close()"));
+  write_series(m.file.get(), name, time_s, values, unit, step, m.final_path);
+}
+
+void H5mdWriter::write_observable_series(const std::string& name, const std::vector<double>& time_s,
+                                         const std::vector<std::int64_t>& values, const std::string& unit,
+                                         const std::vector<std::int64_t>& step) {
+  auto& m = *impl_;
+  if (m.closed) throw Error(describe(m.final_path, "write_observable_series after close()"));
+  write_series(m.file.get(), name, time_s, values, unit, step, m.final_path);
 }
 
 void H5mdWriter::close() {
@@ -365,7 +436,7 @@ void write_trajectories_h5(const std::filesystem::path& path, const Trajectories
 }
 
 void write_results_h5(const std::filesystem::path& path, const nlohmann::json& parameters,
-                      const std::vector<H5Dataset>& datasets) {
+                      const std::vector<H5Dataset>& datasets, const H5mdOptions& options) {
   h5::quiet_errors();
   const std::string where = path.string();
   const std::string temp = h5::temporary_name(where);
@@ -373,12 +444,15 @@ void write_results_h5(const std::filesystem::path& path, const nlohmann::json& p
     {
       h5::Handle file(h5::check(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), where,
                                 "cannot create file (" + temp + ")"));
+      h5::write_h5md_metadata(file.get(), options.author, options.creator, options.creator_version, where);
       h5::write_parameters(file.get(), parameters, where);
       for (const auto& d : datasets) {
-        if (d.path.empty() || d.path.front() == '/' || d.path == "parameters" || d.path.rfind("parameters/", 0) == 0)
-          throw ConfigError(describe(where, "dataset path '" + d.path + "' must be relative and outside /parameters"));
+        // Time-independent H5MD elements under /observables.
+        if (d.path.rfind("observables/", 0) != 0)
+          throw ConfigError(describe(where, "dataset path '" + d.path + "' must start with 'observables/'"));
+        check_observable_name(d.path.substr(std::string("observables/").size()), where);
         auto ds = h5::write_doubles(file.get(), d.path, d.values, d.shape, where);
-        if (!d.unit.empty()) h5::write_string_attribute(ds.get(), "unit", d.unit, where);
+        if (!d.unit.empty()) h5::write_unit_attribute(ds.get(), d.unit, where);
       }
       h5::check_status(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), where, "cannot flush");
     }

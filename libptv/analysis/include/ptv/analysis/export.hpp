@@ -14,7 +14,7 @@ struct NamedArray {
   std::string path;               ///< e.g. "observables/tgx_mm2_s2"
   std::vector<double> values;     ///< row-major
   std::vector<std::size_t> shape; ///< {} for a scalar
-  std::string unit;               ///< "mm2 s-2", "mm s-1", "mm", "s mm-1", "1"
+  std::string unit;               ///< H5MD units notation: "mm+2 s-2", "mm s-1", "mm", "s mm-1", "1"
 };
 
 /// /observables of stats.h5: the stats.json scalars (absent values are left

@@ -28,15 +28,18 @@ struct H5mdOptions {
   std::array<double, 2> box_mm{0, 0};        ///< mm; edges of the field, informational
 };
 
-/// Streaming H5MD 1.1 writer: /h5md (version [1,1], author, creator);
-/// /particles/grains/{box, position (mm, physical frame), radius (mm), id (int64,
-/// fill -1), [position_px (px)], [velocity_instantaneous (mm/s)]} each with
-/// step/time/value; time-dependent value datasets are chunked and extensible
-/// [n_frames, n_slots(, 2)]; slots reused: a particle keeps its slot while it is
-/// in view, a freed slot is reused by a new id, id/value maps slot->track id
-/// (fill -1), so memory and file size follow particles in view. Units in a `unit`
-/// attribute on value and time ("mm", "s", "mm s-1", "px"). Writes to PATH.tmp-*
-/// and renames on close() (a writer destroyed without close() removes the temporary).
+/// Streaming H5MD 1.1 writer: /h5md (version [1,1], author, creator, the units
+/// module); /particles/grains/{box, position (mm, physical frame), radius (mm),
+/// id (int64, fill -1), [position_px, radius_px (px), quality],
+/// [velocity_instantaneous (mm/s)]} each with step/time/value; time-dependent
+/// value datasets are chunked and extensible [n_frames, n_slots(, 2)]; slots
+/// reused: a particle keeps its slot while it is in view, a freed slot is
+/// reused by a new id, id/value maps slot->track id (fill -1), so memory and
+/// file size follow particles in view (docs/io.md says how to read a track
+/// back). Units in a `unit` attribute on value and time ("mm", "s", "mm s-1");
+/// pixel elements have none (px is not an H5MD unit) and say px in a
+/// `description`. Writes to PATH.tmp-* and renames on close() (a writer
+/// destroyed without close() removes the temporary).
 class H5mdWriter {
  public:
   H5mdWriter(const std::filesystem::path& path, const H5mdOptions& options);
@@ -54,10 +57,21 @@ class H5mdWriter {
                     const std::vector<PixelTrackPoint>* px = nullptr,
                     const std::vector<double>* vx_inst_mm_s = nullptr,
                     const std::vector<double>* vy_inst_mm_s = nullptr);
-  /// Extra datasets under /observables (e.g. a DEM exit-count time series):
-  /// name may contain '/'. values row-major with the given shape ({} = scalar).
+  /// A time-independent observable: the dataset /observables/NAME (an H5MD
+  /// element; NAME may contain '/' for subgroups, and no part of it may be
+  /// step, time or value). values row-major with the given shape ({} = scalar);
+  /// unit in the H5MD units module's notation ("mm s-1", "g", "" for none).
   void write_observable(const std::string& name, const std::vector<double>& values,
                         const std::vector<std::size_t>& shape, const std::string& unit);
+  /// A time-dependent observable: /observables/NAME/{step, time (s), value
+  /// (unit)}, one value per time (e.g. the load-cell mass, the grains out).
+  /// Times must not decrease; step defaults to the sample index 0, 1, ...
+  void write_observable_series(const std::string& name, const std::vector<double>& time_s,
+                               const std::vector<double>& values, const std::string& unit,
+                               const std::vector<std::int64_t>& step = {});
+  void write_observable_series(const std::string& name, const std::vector<double>& time_s,
+                               const std::vector<std::int64_t>& values, const std::string& unit,
+                               const std::vector<std::int64_t>& step = {});
   /// Flushes, closes and renames the temporary into place. Throws on failure.
   void close();
 
@@ -83,9 +97,11 @@ struct H5Trajectories {
 /// if present (run_info_from_json), frame_interval_s from the time step.
 H5Trajectories read_trajectories_h5(const std::filesystem::path& path);
 
-/// A plain results file (e.g. stats.h5): /parameters like above, then each
-/// dataset at its path (e.g. "observables/region_a/tgx") with shape and a unit
-/// attribute; scalars have shape {}.
+/// A results file (e.g. stats.h5), H5MD 1.1: /h5md (author and creator from
+/// `options`), /parameters like above, then each dataset at its path, which
+/// must be under observables/ (e.g. "observables/region_a/tgx": a
+/// time-independent H5MD element) with shape and a unit attribute (units
+/// module notation); scalars have shape {}.
 struct H5Dataset {
   std::string path;
   std::vector<double> values;
@@ -93,7 +109,7 @@ struct H5Dataset {
   std::string unit;
 };
 void write_results_h5(const std::filesystem::path& path, const nlohmann::json& parameters,
-                      const std::vector<H5Dataset>& datasets);
+                      const std::vector<H5Dataset>& datasets, const H5mdOptions& options = {});
 
 /// Reads back the datasets of a results file (all numeric datasets outside
 /// /parameters), for tests and the compare step. Errors name file and dataset.
