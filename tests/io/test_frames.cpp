@@ -76,7 +76,7 @@ TEST_P(ImageFolderRoundTrip, BitExactInNaturalOrderIgnoringOtherFiles) {
   const std::vector<int> expected = {1, 2, 9, 10, 33};
   ASSERT_EQ(frames.size(), expected.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    EXPECT_EQ(frames[i].index, static_cast<std::int64_t>(i));
+    EXPECT_EQ(frames[i].index, expected[i]);  // the number in the file name
     EXPECT_EQ(frames[i].origin, "f" + std::to_string(expected[i]) + ext);
     EXPECT_TRUE(identical(frames[i].image, pattern(expected[i], 12, 17, type))) << frames[i].origin;
   }
@@ -212,4 +212,60 @@ TEST(ImageFolder, MixedBitDepthIsRefused) {
   const auto m = message_of<ptv::InputError>([&] { s->next(f); });
   EXPECT_NE(m.find("d2.png"), std::string::npos) << m;
   EXPECT_NE(m.find("mixed bit depth"), std::string::npos) << m;
+}
+
+TEST(ImageFolder, FrameNumbersFollowTheFileNames) {
+  const auto dir = scratch("numbered");
+  // A recording saved from frame 300, every second frame, plus one name of another pattern.
+  for (int n : {300, 302, 304, 306})
+    ASSERT_TRUE(cv::imwrite((dir / ("frame_" + std::string(n < 1000 ? "000" : "00") + std::to_string(n) + ".png")).string(),
+                            pattern(n, 4, 5, CV_8U)));
+  auto frames = read_all(*open_frames(dir));
+  ASSERT_EQ(frames.size(), 4u);
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    EXPECT_EQ(frames[k].index, 300 + 2 * static_cast<std::int64_t>(k));
+    EXPECT_TRUE(identical(frames[k].image, pattern(300 + 2 * static_cast<int>(k), 4, 5, CV_8U)));
+  }
+  // --frames selects by those numbers: 302..306, every 4th number from 302 -> 302, 306.
+  FrameSourceOptions o;
+  o.selection.first = 302;
+  o.selection.step = 4;
+  auto s = open_frames(dir, o);
+  EXPECT_EQ(s->info().frame_count, 2);
+  EXPECT_EQ(s->info().last_origin, "frame_000306.png");
+  frames = read_all(*s);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].index, 302);
+  EXPECT_EQ(frames[1].index, 306);
+  o.selection = {};
+  o.selection.first = 0;
+  o.selection.last = 299;
+  auto m = message_of<ptv::ConfigError>([&] { open_frames(dir, o); });
+  EXPECT_NE(m.find("selects no frame"), std::string::npos) << m;
+  EXPECT_NE(m.find("300..306"), std::string::npos) << m;
+  o.selection = {};
+  o.selection.first = 307;
+  m = message_of<ptv::ConfigError>([&] { open_frames(dir, o); });
+  EXPECT_NE(m.find("first frame 307 is past the end"), std::string::npos) << m;
+
+  // One name without a number: positions 0, 1, ... in natural order, and the description says why.
+  ASSERT_TRUE(cv::imwrite((dir / "background.png").string(), pattern(1, 4, 5, CV_8U)));
+  s = open_frames(dir);
+  EXPECT_NE(s->info().description.find("background.png has no number"), std::string::npos) << s->info().description;
+  frames = read_all(*s);
+  ASSERT_EQ(frames.size(), 5u);
+  EXPECT_EQ(frames[0].origin, "background.png");
+  EXPECT_EQ(frames[4].index, 4);
+}
+
+TEST(ImageFolder, RepeatedFrameNumbersFallBackToPositions) {
+  const auto dir = scratch("repeated");
+  ASSERT_TRUE(cv::imwrite((dir / "cam1_0007.png").string(), pattern(1, 3, 3, CV_8U)));
+  ASSERT_TRUE(cv::imwrite((dir / "cam2_0007.png").string(), pattern(2, 3, 3, CV_8U)));
+  auto s = open_frames(dir);
+  EXPECT_NE(s->info().description.find("carry the same number 7"), std::string::npos) << s->info().description;
+  const auto frames = read_all(*s);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].index, 0);
+  EXPECT_EQ(frames[1].index, 1);
 }

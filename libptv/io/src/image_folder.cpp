@@ -1,6 +1,8 @@
-// A folder of image files read in natural numeric order, one at a time.
+// A folder of image files read one at a time, in the order of the frame
+// numbers their names carry (natural numeric order when not every name has one).
 #include <algorithm>
 #include <cctype>
+#include <optional>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -24,34 +26,87 @@ std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_s
 
 int bits_of(int depth) { return depth == CV_8U ? 8 : 16; }
 
+// The frame number a file name carries: its last run of digits ("frame_000300.png"
+// -> 300, "run2_0300.tif" -> 300); none when the name has no digit (or too many).
+std::optional<std::int64_t> number_in(const fs::path& file) {
+  const std::string stem = file.stem().string();
+  const auto end = stem.find_last_of("0123456789");
+  if (end == std::string::npos) return std::nullopt;
+  auto begin = end;
+  while (begin > 0 && std::isdigit(static_cast<unsigned char>(stem[begin - 1]))) --begin;
+  const std::string digits = stem.substr(begin, end + 1 - begin);
+  const auto first = digits.find_first_not_of('0');
+  if (first != std::string::npos && digits.size() - first > 18) return std::nullopt;
+  return std::stoll(digits);
+}
+
+// Frame numbers of a folder's files (in natural order): the numbers their
+// names carry when every name carries a distinct one (the files are then put in
+// that order), else the positions 0, 1, ... `how` says which, for messages.
+struct Numbering {
+  std::vector<std::int64_t> frames;
+  std::string how;
+};
+
+Numbering number_frames(std::vector<fs::path>& files, bool folder) {
+  Numbering by_position;
+  for (std::size_t k = 0; k < files.size(); ++k) by_position.frames.push_back(static_cast<std::int64_t>(k));
+  by_position.how = "numbered by position";
+  if (!folder) return by_position;  // a single image file is frame 0
+  std::vector<std::pair<std::int64_t, fs::path>> numbered;
+  for (const auto& f : files) {
+    const auto n = number_in(f);
+    if (!n) {
+      by_position.how += " (" + f.filename().string() + " has no number)";
+      return by_position;
+    }
+    numbered.emplace_back(*n, f);
+  }
+  std::stable_sort(numbered.begin(), numbered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t k = 1; k < numbered.size(); ++k)
+    if (numbered[k].first == numbered[k - 1].first) {
+      by_position.how += " (" + numbered[k - 1].second.filename().string() + " and " +
+                         numbered[k].second.filename().string() + " carry the same number " +
+                         std::to_string(numbered[k].first) + ")";
+      return by_position;
+    }
+  Numbering by_name{{}, "numbered by their file names"};
+  for (std::size_t k = 0; k < numbered.size(); ++k) {
+    files[k] = numbered[k].second;
+    by_name.frames.push_back(numbered[k].first);
+  }
+  return by_name;
+}
+
 class ImageFolder final : public FrameSource {
  public:
   // `files`: in frame order, not empty; `where` names the folder (or the file).
   ImageFolder(std::vector<fs::path> files, const fs::path& folder, const FrameSourceOptions& o)
       : channel_(check_channel(o.channel)), files_(std::move(files)) {
+    const auto [numbers, numbering] = number_frames(files_, fs::is_directory(folder));
+    select(o.selection, numbers, folder.string(), numbering);
 
-    plan_ = plan_selection(o.selection, static_cast<std::int64_t>(files_.size()), folder.string());
-    next_index_ = plan_.first;
     // The first selected image fixes size and depth for the whole sequence.
-    first_ = load(files_[static_cast<std::size_t>(plan_.first)]);
-    first_name_ = files_[static_cast<std::size_t>(plan_.first)].filename().string();
+    first_ = load(files_[picks_.front()]);
+    first_name_ = files_[picks_.front()].filename().string();
     info_.kind = files_.size() == 1 && !fs::is_directory(folder) ? "image" : "image-folder";
     info_.width = first_.cols;
     info_.height = first_.rows;
     info_.bit_depth = bits_of(first_.depth());
-    info_.frame_count = plan_.count;
-    info_.last_origin = files_[static_cast<std::size_t>(plan_.first + (plan_.count - 1) * plan_.step)].filename().string();
+    info_.frame_count = static_cast<std::int64_t>(picks_.size());
+    info_.last_origin = files_[picks_.back()].filename().string();
     info_.description = folder.string() + ": " + std::to_string(files_.size()) + (files_.size() == 1 ? " image, " : " images, ") +
                         size_text(first_.cols, first_.rows) + ", " + std::to_string(info_.bit_depth) + "-bit, first " +
                         files_.front().filename().string() + ", last " + files_.back().filename().string();
+    if (files_.size() > 1) info_.description += ", frames " + numbering;
     have_first_ = true;
   }
 
   const FrameSourceInfo& info() const override { return info_; }
 
   bool next(Frame& out) override {
-    if (next_index_ > *plan_.last) return false;
-    const auto& file = files_[static_cast<std::size_t>(next_index_)];
+    if (next_ >= picks_.size()) return false;
+    const auto& file = files_[picks_[next_]];
     cv::Mat image;
     if (have_first_) {
       image = first_;
@@ -68,10 +123,10 @@ class ImageFolder final : public FrameSource {
                                                      "-bit but the first image (" + first_name_ + ") is " +
                                                      std::to_string(info_.bit_depth) + "-bit (mixed bit depth)"));
     }
-    out.index = next_index_;
+    out.index = frames_[next_];
     out.image = image;
     out.origin = file.filename().string();
-    next_index_ += plan_.step;
+    ++next_;
     return true;
   }
 
@@ -93,10 +148,32 @@ class ImageFolder final : public FrameSource {
     }
   }
 
+  // Selection by frame number: first, first + step, ... up to last (inclusive).
+  void select(const FrameSelection& s, const std::vector<std::int64_t>& numbers, const std::string& where,
+              const std::string& numbering) {
+    plan_selection(s, -1, where);  // first >= 0, step >= 1, last >= first
+    const std::string w = where + ": frame selection";
+    const std::string range = "(the folder has " + std::to_string(numbers.size()) + " frames, " + numbering + ": " +
+                              std::to_string(numbers.front()) + ".." + std::to_string(numbers.back()) + ")";
+    if (s.first > numbers.back())
+      throw ConfigError(describe(w, "first frame " + std::to_string(s.first) + " is past the end " + range));
+    if (s.last && *s.last > numbers.back())
+      throw ConfigError(describe(w, "last frame " + std::to_string(*s.last) + " is past the end " + range));
+    for (std::size_t k = 0; k < numbers.size(); ++k) {
+      const auto n = numbers[k];
+      if (n >= s.first && (!s.last || n <= *s.last) && (n - s.first) % s.step == 0) {
+        picks_.push_back(k);
+        frames_.push_back(n);
+      }
+    }
+    if (picks_.empty()) throw ConfigError(describe(w, "selects no frame " + range));
+  }
+
   std::string channel_;
   std::vector<fs::path> files_;
-  SelectionPlan plan_;
-  std::int64_t next_index_ = 0;
+  std::vector<std::size_t> picks_;     // selected files, in order
+  std::vector<std::int64_t> frames_;   // their frame numbers
+  std::size_t next_ = 0;
   cv::Mat first_;
   std::string first_name_;
   bool have_first_ = false;
