@@ -43,3 +43,14 @@ if(PTV_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# API reference from the headers' comments: `cmake --build build --target docs`
+# (Doxygen, Debian package doxygen; not part of the default build).
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(docs COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/docs/api
+                    COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+                    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                    COMMENT "API reference -> ${CMAKE_CURRENT_BINARY_DIR}/docs/api/html/index.html" VERBATIM)
+endif()

@@ -3,6 +3,10 @@
 # OpenCVConfig.cmake (which comes with the libopencv-dev meta-package and its
 # VTK/Qt dependencies), so we locate them ourselves when no config is found and
 # expose the same target names OpenCV's config would: opencv_core, ...
+# Also used by the installed libptvConfig.cmake (once per project).
+if(TARGET opencv_core)
+  return()
+endif()
 find_package(OpenCV QUIET CONFIG COMPONENTS core imgproc imgcodecs videoio)
 if(OpenCV_FOUND)
   message(STATUS "OpenCV ${OpenCV_VERSION} (CMake config)")
