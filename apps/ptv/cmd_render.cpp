@@ -80,8 +80,7 @@ ptv::synth::RenderOptions render_options() {
   o.width = opt.width, o.height = opt.height, o.seed = opt.seed, o.supersample = opt.supersample;
   auto& a = o.appearance;
   if (opt.lighting == "frontlit") {
-    a.lighting = ptv::synth::Lighting::FrontLitSpecular;
-    a.background = 0.25, a.disk = 0.55, a.rim = 0.08, a.highlight = 0.95;
+    a = ptv::synth::default_appearance(ptv::synth::Lighting::FrontLitSpecular);
   } else if (opt.lighting != "backlit") {
     throw ptv::ConfigError(ptv::describe("--lighting", "expected backlit or frontlit (" + opt.lighting + ")"));
   }

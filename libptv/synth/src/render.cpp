@@ -195,6 +195,13 @@ std::uint64_t mix(std::uint64_t z) {
 
 }  // namespace
 
+Appearance default_appearance(Lighting lighting) {
+  Appearance a;
+  a.lighting = lighting;
+  if (lighting == Lighting::FrontLitSpecular) a.background = 0.25, a.disk = 0.55, a.rim = 0.08, a.highlight = 0.95;
+  return a;
+}
+
 void validate(const RenderOptions& o) {
   if (o.width <= 0 || o.height <= 0)
     throw ConfigError(describe("render options", "frame size must be positive (" + std::to_string(o.width) + " x " +

@@ -77,6 +77,11 @@ struct Disk {
   double vx = 0, vy = 0;
 };
 
+/// The appearance a lighting starts from (`ptv render --lighting`, ptv.render):
+/// BackLit is Appearance{}; FrontLitSpecular is grey steel (0.55) with a dark
+/// rim (0.08) and a highlight (0.95) on a dark background (0.25).
+Appearance default_appearance(Lighting lighting);
+
 /// Throws ConfigError naming the field when an option is out of range.
 void validate(const RenderOptions& options);
 
