@@ -16,6 +16,15 @@ endif()
 option(PTV_BUILD_TESTS "Build the test suite" ${PTV_TOP_LEVEL})
 option(PTV_BUILD_BENCH "Build the benchmarks" ${PTV_TOP_LEVEL})
 option(PTV_BUILD_APPS "Build the ptv command" ON)
+option(PTV_BUILD_PYTHON "Build the Python module ptv (pybind11, numpy; docs/python.md)" ON)
+set(PTV_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+    "Python the module is built and tested for (Debian's, with numpy and pandas)")
+if(PTV_BUILD_PYTHON)
+  # The static libraries are linked into a shared extension module. GCC then
+  # keeps calls between functions of one file interposable unless told not to.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/PtvOpenCV.cmake)
 find_package(Eigen3 REQUIRED NO_MODULE)
@@ -29,6 +38,9 @@ add_library(ptv_warnings INTERFACE)
 target_compile_options(ptv_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
 
 add_subdirectory(libptv)
+if(PTV_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 if(PTV_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_subdirectory(apps)

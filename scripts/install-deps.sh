@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs libptv's build and test dependencies from Debian 12 packages (run as root).
 # OpenCV comes as component packages: the libopencv-dev meta-package drags in VTK and Qt.
+# The Python module (python/) is built for Debian's python3 with pybind11-dev; its tests use
+# python3-pytest and python3-h5py. The API reference (`--target docs`) needs doxygen, not
+# installed here because the default build does not make it.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -9,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox fonts-dejavu-core
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-h5py
 )
 missing=()
 for p in "${packages[@]}"; do

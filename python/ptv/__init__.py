@@ -1,0 +1,307 @@
+"""libptv from Python: particle tracking velocimetry of 2D granular silo flows.
+
+    import ptv
+    tracks = ptv.track("sample_data/clip/frames", "sample_data/clip/config.toml")
+    s = ptv.stats(tracks)            # the content of stats.json, PDFs as numpy arrays
+    s["tgx_mm2_s2"], s["pdf_vx"]["density"]
+
+The work is done by the C++ library (the extension module ptv._ptv); this
+file only turns its results into pandas DataFrames and dicts. Units are in
+the column and key names: px (pixels), mm, s, mm_s (mm/s), g. Physical frame:
+origin at the exit centre, x to the right, y positive DOWNWARD.
+
+Errors are ptv.Error subclasses carrying the message the command line prints
+after "ptv: error: ": ptv.InputError (bad data; also a ValueError),
+ptv.ConfigError (bad setting; also a ValueError), ptv.NumericalError.
+Long calls release the GIL and print progress lines on stderr like the
+command (quiet=True silences them). Everything returned is a copy owned by
+Python. See docs/python.md.
+"""
+
+import json as _json
+import os as _os
+import sys as _sys
+
+import numpy as _np
+import pandas as _pd
+
+from . import _ptv
+from ._ptv import ConfigError, Error, InputError, NumericalError
+
+__version__ = _ptv.__version__
+
+__all__ = ["Tracks", "detect", "track", "stats", "read_h5md", "flowrate", "render", "simulate",
+           "Error", "InputError", "ConfigError", "NumericalError"]
+
+
+class Tracks(_pd.DataFrame):
+    """A track table: one row per particle per frame, trackpy's columns.
+
+    Columns: frame, particle (track id), x, y, r (px), quality ([0, 1]),
+    time_s (s), x_mm, y_mm, r_mm (mm, physical frame); tables read from an
+    H5MD file may lack the pixel columns. ``attrs`` holds the run's metadata:
+    ``calibration`` (mm_per_px, fps, diameter_mm, exit_px, frame_size_px),
+    ``run`` (obstacle shape, W, L, source), ``parameters`` (everything stored
+    with the tracks) and ``frame_interval_s``; ``.calibration`` and ``.run``
+    are shortcuts. ``ptv.stats`` uses the calibration stored here.
+    """
+
+    @property
+    def _constructor(self):
+        return Tracks
+
+    @property
+    def calibration(self):
+        """The calibration the tracks were made with (dict), or None."""
+        return self.attrs.get("calibration")
+
+    @property
+    def run(self):
+        """Run metadata (obstacle_shape, exit_width_mm, obstacle_height_mm, source...), or None."""
+        return self.attrs.get("run")
+
+
+def _flags(**kw):
+    return {k: v for k, v in kw.items() if v is not None}
+
+
+def _frames_text(frames):
+    if frames is None or isinstance(frames, str):
+        return frames
+    parts = list(frames)
+    if not 1 <= len(parts) <= 3:
+        raise ConfigError("frames: expected 'FIRST[:LAST[:STEP]]' or (first, last[, step]) (got %r)" % (frames,))
+    return ":".join("" if p is None else str(int(p)) for p in parts)
+
+
+def _table(columns, order):
+    names = [c for c in order if c in columns] + [c for c in columns if c not in order]
+    return Tracks({c: columns[c] for c in names})
+
+
+_TRACK_COLUMNS = ["frame", "particle", "x", "y", "r", "quality", "time_s", "x_mm", "y_mm", "r_mm",
+                  "vx_instantaneous_mm_s", "vy_instantaneous_mm_s"]
+
+
+def detect(image, config=None, *, frame=0, radius_px=None, method=None, polarity=None, min_quality=None,
+           mm_per_px=None, diameter_mm=None, **detect_keys):
+    """Detects the disks in one grey frame (numpy uint8 or uint16 array, rows x columns).
+
+    config: a TOML file path or a dict of TOML tables ([camera], [particles],
+    [mask], [detect] ...), as for the command line. The keywords are the
+    flags of ``ptv detect``: radius_px=(min, max) px, method
+    ("outline" | "centroid" | "none" | "model"), polarity ("auto" |
+    "dark-on-bright" | "bright-on-dark"), min_quality in [0, 1], mm_per_px,
+    diameter_mm (mm). Any other keyword is a [detect] key, e.g.
+    ``hough_param2=20``. Returns a DataFrame with frame, x, y, r (px) and
+    quality, one row per disk; pixel (row i, column j) has its centre at
+    x = j, y = i.
+    """
+    out = _ptv.detect(image, config, detect_keys,
+                      _flags(frame=frame, radius_px=radius_px, method=method, polarity=polarity,
+                             min_quality=min_quality, mm_per_px=mm_per_px, diameter_mm=diameter_mm))
+    return _pd.DataFrame({c: out[c] for c in ["frame", "x", "y", "r", "quality"]})
+
+
+def track(footage, config=None, *, frames=None, channel=None, auto_scale=False, mm_per_px=None, fps=None,
+          diameter_mm=None, exit_px=None, radius_px=None, method=None, polarity=None, min_quality=None,
+          output=None, overwrite=False, quiet=False, **sections):
+    """Detects and links the particles of footage (image folder, image file, video, Photron .cih/.cihx).
+
+    The chain and the options are those of ``ptv track``: config is a TOML
+    file path or a dict of TOML tables; frames="FIRST[:LAST[:STEP]]" (or a
+    tuple, inclusive; an image folder's frame numbers are those in the file
+    names); channel ("grey" | "red" | "green" | "blue"); auto_scale;
+    mm_per_px; fps (frames/s); diameter_mm (mm); exit_px=(x, y) px;
+    radius_px=(min, max) px; method; polarity; min_quality. Other keywords
+    are config tables laid over the config, e.g. ``link={"max_speed_mm_s": 800}``.
+    output: a folder to write tracks.csv, tracks.h5 and run.json into (as the
+    command; refused if it exists unless overwrite=True).
+
+    Returns a Tracks DataFrame (frame, particle, x, y, r, quality, time_s,
+    x_mm, y_mm, r_mm) sorted by (frame, particle), with the calibration,
+    run metadata, parameters and the tracking summary in ``attrs``.
+    Progress lines on stderr unless quiet=True.
+    """
+    out = _ptv.track(footage, config, sections,
+                     _flags(frames=_frames_text(frames), channel=channel, auto_scale=auto_scale,
+                            mm_per_px=mm_per_px, fps=fps, diameter_mm=diameter_mm, exit_px=exit_px,
+                            radius_px=radius_px, method=method, polarity=polarity, min_quality=min_quality,
+                            output=output, overwrite=overwrite, quiet=quiet))
+    t = _table(out["columns"], _TRACK_COLUMNS)
+    params = out["parameters"]
+    t.attrs.update(calibration=params.get("calibration"), run=params.get("run"), parameters=params,
+                   summary=out["summary"], frame_interval_s=out["frame_interval_s"], source=_os.fspath(footage))
+    return t
+
+
+def _stats_dict(out, quiet):
+    s = out["json"]
+    for name in ("pdf_vx", "pdf_vy"):
+        pdf = s.get(name)
+        if isinstance(pdf, dict):
+            for key in ("edges_mm_s", "density"):
+                if key in pdf and pdf[key] is not None:
+                    pdf[key] = _np.asarray(pdf[key], dtype=float)
+            if pdf.get("counts") is not None:
+                pdf["counts"] = _np.asarray(pdf["counts"], dtype=_np.int64)
+    s["observables"] = out["arrays"]
+    if not quiet:
+        print(out["description"], file=_sys.stderr)
+    return s
+
+
+def stats(tracks, config=None, *, mm_per_px=None, fps=None, diameter_mm=None, exit_px=None, frame_size=None,
+          shape=None, exit_width_mm=None, obstacle_height_mm=None, t_min_s=None, t_max_s=None, output=None,
+          overwrite=False, background=None, quiet=False, source=None, **sections):
+    """Region A statistics (PDFs of Vx and Vy, Tgx, Tgy, phi) and the velocity field of tracks.
+
+    tracks is one of
+      - a file: tracks.h5, trajectories.h5 or tracks.csv (as ``ptv stats``);
+      - a DataFrame with trackpy's columns frame, particle, x, y (px) [, r]:
+        calibrated with its ``attrs["calibration"]`` (a ``ptv.track`` result)
+        or else with config and the keywords (mm_per_px, fps, exit_px=(x, y)
+        px, or frame_size=(width, height) px for the bottom-centre exit);
+        time_s is frame / fps, as for a tracks.csv;
+      - a DataFrame in mm: frame, particle, time_s, x_mm, y_mm [, r_mm]
+        (``ptv.simulate``, ``ptv.read_h5md`` of a DEM run).
+    Velocities are always derived from positions and time (never read).
+    shape, exit_width_mm, obstacle_height_mm (mm) override the run metadata;
+    t_min_s / t_max_s (s) keep points inside a time window before velocities
+    are formed; other keywords are config tables, e.g.
+    ``stats={"region_height_mm": 20}``. output: a folder for stats.json,
+    stats.h5 and the figures (as the command).
+
+    Returns the content of stats.json as a dict (tgx_mm2_s2, phi, n_samples,
+    region_mm, pdf_vx / pdf_vy with edges_mm_s, density, counts as numpy
+    arrays, ...; null values are None), plus "observables": the arrays of
+    stats.h5 by path (e.g. "observables/field/mean_vx_mm_s", shape (ny, nx)).
+    """
+    flags = _flags(mm_per_px=mm_per_px, fps=fps, diameter_mm=diameter_mm, exit_px=exit_px, frame_size=frame_size,
+                   shape=shape, exit_width_mm=exit_width_mm, obstacle_height_mm=obstacle_height_mm,
+                   t_min_s=t_min_s, t_max_s=t_max_s, output=output, overwrite=overwrite, background=background)
+    if isinstance(tracks, (str, bytes, _os.PathLike)):
+        return _stats_dict(_ptv.stats_file(tracks, config, sections, flags), quiet)
+    if not isinstance(tracks, _pd.DataFrame):
+        raise TypeError("ptv.stats: tracks must be a file path or a pandas DataFrame, not %s" % type(tracks).__name__)
+    cols = set(tracks.columns)
+    pixels = {"x", "y"} <= cols
+    if not pixels and not {"time_s", "x_mm", "y_mm"} <= cols:
+        raise InputError("%s: expected columns frame, particle, x, y (px) or frame, particle, time_s, x_mm, y_mm "
+                         "(got %s)" % (source or "DataFrame", ", ".join(map(str, tracks.columns))))
+    wanted = ["frame", "particle"] + (["x", "y", "r", "quality"] if pixels else ["time_s", "x_mm", "y_mm", "r_mm"])
+    columns = {c: tracks[c].to_numpy() for c in wanted if c in cols}
+    attrs = tracks.attrs
+    src = source or attrs.get("source") or "DataFrame"
+    if not pixels and attrs.get("frame_interval_s"):
+        flags["frame_interval_s"] = attrs["frame_interval_s"]  # the table's own, as stored in its file
+    out = _ptv.stats_table(columns, pixels, attrs.get("calibration"), attrs.get("run"), str(src), config, sections,
+                           flags)
+    return _stats_dict(out, quiet)
+
+
+def read_h5md(path):
+    """Reads tracks.h5 or trajectories.h5 (H5MD 1.1, docs/io.md) into a Tracks DataFrame.
+
+    Columns frame, particle, time_s, x_mm, y_mm, r_mm (mm, s) and, when
+    stored, x, y, r (px), quality and the DEM's instantaneous velocities
+    vx/vy_instantaneous_mm_s (mm/s; not comparable with camera velocities).
+    The file's slots are resolved: one row per particle per frame, whatever
+    slot it was stored in. attrs: parameters (/parameters), calibration, run,
+    frame_interval_s (s).
+    """
+    out = _ptv.read_h5md(path)
+    t = _table(out["columns"], _TRACK_COLUMNS)
+    params = out["parameters"]
+    t.attrs.update(calibration=params.get("calibration"), run=out["run"], parameters=params,
+                   frame_interval_s=out["frame_interval_s"], source=_os.fspath(path))
+    return t
+
+
+def flowrate(series, config=None, *, time_column=None, mass_column=None, signal_column=None, offset=None, gain=None,
+             saturation_g=None, diameter_mm=None, density_kg_m3=None, total_mass_g=None, total_grains=None):
+    """Steady flow rate, flowing episodes and clogs of a load-cell series (as ``ptv flowrate``).
+
+    series: a CSV file (time_s, mass_g, or a raw signal column with offset
+    and gain: mass_g = gain * (raw - offset)), a DataFrame with a time
+    column (s, default "time_s") and a mass column (g, default "mass_g"), or
+    a pair (time_s, mass_g) of arrays. config: a TOML file or dict with
+    [loadcell] and [flow]. diameter_mm (mm), density_kg_m3 (kg/m^3),
+    total_mass_g (g) or total_grains tell an emptied silo from a final clog.
+    Returns the content of flowrate.json as a dict (q_g_s, q_g_s_stderr,
+    q_grains_s, window_start_s, clogged, clogs, episodes...; null -> None).
+    """
+    flags = _flags(time_column=time_column, mass_column=mass_column, signal_column=signal_column, offset=offset,
+                   gain=gain, saturation_g=saturation_g, diameter_mm=diameter_mm, density_kg_m3=density_kg_m3,
+                   total_mass_g=total_mass_g, total_grains=total_grains)
+    if isinstance(series, (str, bytes, _os.PathLike)):
+        return _ptv.flowrate(series, None, None, config, flags)
+    if isinstance(series, _pd.DataFrame):
+        tc, mc = time_column or "time_s", mass_column or "mass_g"
+        for c in (tc, mc):
+            if c not in series.columns:
+                raise InputError("DataFrame: missing column '%s' (columns: %s)"
+                                 % (c, ", ".join(map(str, series.columns))))
+        flags.pop("time_column", None)
+        flags.pop("mass_column", None)
+        flags["source"] = "DataFrame"
+        return _ptv.flowrate(None, series[tc].to_numpy(), series[mc].to_numpy(), config, flags)
+    time_s, mass_g = series
+    flags["source"] = "arrays"
+    return _ptv.flowrate(None, _np.asarray(time_s), _np.asarray(mass_g), config, flags)
+
+
+def render(tracks, config=None, *, width=832, height=880, lighting="backlit", background=None, disk=None, noise=None,
+           blur=None, gradient=None, gradient_angle_rad=None, exposure=None, bit_depth=8, supersample=0, seed=1,
+           mm_per_px=None, diameter_mm=None, exit_px=None, fps=None, quiet=False):
+    """Renders synthetic footage of tracks (as ``ptv render``); returns (images, frames).
+
+    tracks: a DataFrame in pixels (frame, particle, x, y, r px; e.g. a
+    truth.csv) or in mm (frame, particle, time_s, x_mm, y_mm, r_mm), drawn
+    through the camera of config and mm_per_px, diameter_mm, exit_px=(x, y)
+    px. width, height (px); lighting "backlit" | "frontlit"; background,
+    disk (intensities in [0, 1]); noise (sigma, intensity units); blur
+    (optical PSF sigma, px); gradient (relative); gradient_angle_rad (rad);
+    exposure (fraction of a frame interval); bit_depth 8 or 16; supersample
+    (0 = exact area coverage); seed (noise).
+    images: uint8 or uint16 array (n_frames, height, width); frames: the
+    frame number of each image (int64).
+    """
+    cols = set(tracks.columns)
+    pixels = {"x", "y"} <= cols
+    wanted = ["frame", "particle"] + (["x", "y", "r"] if pixels else ["time_s", "x_mm", "y_mm", "r_mm"])
+    columns = {c: tracks[c].to_numpy() for c in wanted if c in cols}
+    out = _ptv.render(columns, pixels, str(tracks.attrs.get("source", "DataFrame")), config,
+                      _flags(width=width, height=height, lighting=lighting, background=background, disk=disk,
+                             noise=noise, blur=blur, gradient=gradient, gradient_angle_rad=gradient_angle_rad,
+                             exposure=exposure, bit_depth=bit_depth, supersample=supersample, seed=seed,
+                             mm_per_px=mm_per_px, diameter_mm=diameter_mm, exit_px=exit_px, fps=fps, quiet=quiet))
+    return out["images"], out["frames"]
+
+
+def simulate(scene, *, seed=None, max_time_s=None, threads=1, quiet=False, **sections):
+    """Runs the embedded DEM of a scene (as ``ptv simulate``): pour, settle, open, discharge.
+
+    scene: a scene file (TOML, lengths in grain diameters d; docs/dem.md) or a
+    dict of its tables; other keywords are tables laid over it, e.g.
+    ``grains={"count": 120}``. seed, max_time_s (s of discharge) and threads
+    (of the force loop; results are deterministic for a given count) as the
+    command's flags. Progress lines on stderr unless quiet=True.
+
+    Returns (trajectories, result):
+      - trajectories: a Tracks DataFrame in the physical frame, frame, particle,
+        time_s (s after the exit opens), x_mm, y_mm, r_mm (mm), and the DEM's
+        instantaneous velocities vx/vy_instantaneous_mm_s (mm/s; NOT comparable
+        with camera velocities); attrs: run, scene, the nominal camera
+        (calibration) and frame_interval_s. ``ptv.stats(trajectories)`` gives
+        the statistics of the footage chain.
+      - result: the run's outcome as the library reports it: exit_times_s,
+        exit_ids, loadcell_time_s / loadcell_mass_g (numpy arrays), clogs,
+        flow_windows (t0_s, t1_s, exits), settled, end_reason, frames, steps,
+        frame_interval_s, wall_s, fill_time_sqrt_d_g (in sqrt(d/g)).
+    """
+    out = _ptv.simulate(scene, sections, _flags(seed=seed, max_time_s=max_time_s, threads=threads, quiet=quiet))
+    t = _table(out["columns"], _TRACK_COLUMNS)
+    t.attrs.update(calibration=out["calibration"], run=out["run"], scene=out["scene"],
+                   frame_interval_s=out["frame_interval_s"], source=str(out["run"].get("source", "")))
+    return t, out["result"]
