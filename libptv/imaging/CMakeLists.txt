@@ -7,6 +7,7 @@ add_library(ptv_imaging
   src/model.cpp
   src/detect_model.cpp
   src/shaded.cpp
+  src/detector.cpp
 )
 add_library(ptv::imaging ALIAS ptv_imaging)
 target_include_directories(ptv_imaging PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

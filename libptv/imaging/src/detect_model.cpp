@@ -9,8 +9,6 @@
 //   -> relearn from every fitted particle -> final fit -> accept
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "internal.hpp"
@@ -32,11 +30,8 @@ ModelAppearance appearance_kind(const DetectParams& p, Polarity polarity) {
 AppearanceOptions appearance_options(const DetectParams& p, ModelAppearance kind) {
   AppearanceOptions o;
   o.radius_px = nominal_radius(p);
-  const bool harmonic = kind == ModelAppearance::Harmonic;
-  o.harmonics = harmonic ? p.model_harmonics : 0;
-  o.tiles = kind == ModelAppearance::Radial ? 1 : p.model_tiles;
+  o.tiles = kind == ModelAppearance::Shaded ? p.model_tiles : 1;
   o.rmax_px = p.model_rmax_px > 0 ? p.model_rmax_px : o.radius_px + 3.0;
-  o.inner_px = harmonic ? p.model_inner_frac * o.radius_px : 0.0;
   return o;
 }
 
@@ -90,8 +85,7 @@ Appearance learn_shaded(const cv::Mat& image, const cv::Mat& plain, std::vector<
   }
   ShadedParams s = start ? *start : initial_shaded(plain, cands, o.radius_px);
   Appearance a;
-  const int rounds = std::getenv("PTV_SHADED_ROUNDS") ? std::atoi(std::getenv("PTV_SHADED_ROUNDS")) : 3;
-  for (int round = 0; round < rounds; ++round) {
+  for (int round = 0; round < 3; ++round) {
     const std::vector<int> subset = sparse_subset(ps, image.size(), o.radius_px, 100);
     if (subset.size() < 5) return {};
     a = rendered_appearance(s, image.size(), o.tiles, o.rmax_px);
@@ -101,13 +95,7 @@ Appearance learn_shaded(const cv::Mat& image, const cv::Mat& plain, std::vector<
     for (std::size_t k = 0; k < ps.size(); ++k)
       if (!in[k]) rest.push_back(ps[k]);
     const cv::Mat others = model_image(image.size(), a, rest) - a.background;
-    s = fit_shaded(image, ps, subset, others, s, std::getenv("PTV_FIX_R") != nullptr);
-    if (std::getenv("PTV_DEBUG_MODEL")) {
-      const auto v = s.to_array();
-      std::fprintf(stderr, "shaded round %d (%zu spheres):", round, subset.size());
-      for (double x : v) std::fprintf(stderr, " %.4g", x);
-      std::fprintf(stderr, "\n");
-    }
+    s = fit_shaded(image, ps, subset, others, s);
     a = rendered_appearance(s, image.size(), o.tiles, o.rmax_px);
     fit_particles(image, a, ps);
   }
@@ -166,66 +154,50 @@ FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const Det
   const ModelAppearance kind = appearance_kind(p, outline.polarity);
   const AppearanceOptions options = appearance_options(p, kind);
 
+  // 1. The appearance: carried over from earlier frames, or learned from this
+  //    frame's confident outline detections.
   Appearance learned;
   Appearance& a = carried ? *carried : learned;
-  if (a.empty()) {
-    std::vector<Candidate> confident;
+  const bool learn_here = a.empty();
+  if (learn_here) {
+    std::vector<ModelParticle> confident;
     for (const auto& c : outline.accepted)
-      if (c.quality >= 0.6) confident.push_back(c);
-    if (kind == ModelAppearance::Shaded) {
-      std::vector<ModelParticle> ps;
-      for (const auto& c : confident) ps.push_back({c.x, c.y, 1.0});
-      a = learn_shaded(fit_image, prep.fit, ps, options, nullptr);
-    } else {
-      a = learn_appearance(fit_image, confident, options);
-    }
+      if (c.quality >= 0.6) confident.push_back({c.x, c.y, 1.0});
+    a = kind == ModelAppearance::Shaded ? learn_shaded(fit_image, prep.fit, confident, options, nullptr)
+                                        : learn_appearance(fit_image, as_candidates(confident, 0), options);
     if (a.empty()) return result;  // fewer than 10 confident disks: nothing to learn from
   }
 
-  const bool debug = std::getenv("PTV_DEBUG_MODEL") != nullptr;
-  if (debug)
-    std::fprintf(stderr, "model: frame %lld outline %zu, appearance r %.3f w %.3f b %.3f contrast %.3f rmax %.2f M %d\n",
-                 static_cast<long long>(frame), outline.accepted.size(), a.radius_px, a.edge_width_px, a.background,
-                 a.contrast, a.rmax(), a.harmonics);
+  // 2. Seeds: the outline's detections and the template's correlation peaks; fit.
   std::vector<ModelParticle> ps;
   for (const auto& c : outline.accepted) ps.push_back({c.x, c.y, 1.0});
-  const auto seeds1 = template_seeds(prep.fit, a, p.model_seed_threshold, min_dist);
-  add_new(ps, seeds1, min_dist);
-  if (debug) std::fprintf(stderr, "model: template seeds %zu -> %zu particles\n", seeds1.size(), ps.size());
+  add_new(ps, template_seeds(prep.fit, a, p.model_seed_threshold, min_dist), min_dist);
   fit_particles(fit_image, a, ps);
   ps = plausible(ps, image.size(), p.min_quality);
-  if (debug) std::fprintf(stderr, "model: after fit %zu plausible\n", ps.size());
 
-  // What the model does not explain yet: disks Hough and the first correlation missed.
-  cv::Mat residual = prep.fit - model_image(image.size(), a, ps) + a.background;
+  // 3. What the model does not explain yet: disks that both seedings missed.
+  const cv::Mat residual = prep.fit - model_image(image.size(), a, ps) + a.background;
   const std::size_t before = ps.size();
   add_new(ps, template_seeds(residual, a, p.model_seed_threshold, min_dist), min_dist);
-  if (debug) std::fprintf(stderr, "model: residual seeds add %zu\n", ps.size() - before);
   if (ps.size() > before) {
     fit_particles(fit_image, a, ps);
     ps = plausible(ps, image.size(), p.min_quality);
   }
 
-  // Relearn from every fitted particle (centres and gains now better than the
-  // outline's), then the final fit.
-  if (!carried || p.model_relearn) {
+  // 4. Learned here: relearn from every fitted particle (centres and gains now
+  //    better than the outline's), then the final fit.
+  if (learn_here) {
     std::vector<double> gains;
     for (const auto& q : ps) gains.push_back(q.g);
     Appearance relearned = kind == ModelAppearance::Shaded
-                               ? learn_shaded(fit_image, prep.fit, ps, options, a.has_shaded ? &a.shaded : nullptr)
+                               ? learn_shaded(fit_image, prep.fit, ps, options, &a.shaded)
                                : learn_appearance(fit_image, as_candidates(ps, a.radius_px), options, gains);
-    if (!relearned.empty()) a = relearned;
+    if (!relearned.empty()) a = std::move(relearned);
     fit_particles(fit_image, a, ps);
     ps = plausible(ps, image.size(), p.min_quality);
   }
 
-  std::vector<Candidate> cands = as_candidates(ps, a.radius_px);
-  for (std::size_t k = 0; k < cands.size(); ++k) {
-    const auto t = particle_template(a, ps[k].x, ps[k].y);
-    cands[k].x += t.gauge[0];
-    cands[k].y += t.gauge[1];
-  }
-  cands = suppress_overlaps(std::move(cands), min_dist, p.max_overlap_frac);
+  std::vector<Candidate> cands = suppress_overlaps(as_candidates(ps, a.radius_px), min_dist, p.max_overlap_frac);
   for (const auto& c : cands) {
     if (masks && !masks->allows(c.x, c.y)) continue;
     result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});

@@ -84,13 +84,12 @@ void describe_profile(Appearance& a) {
   }
 }
 
-// One pixel covered by one particle: where it falls on the template.
+// One pixel covered by one particle: where it falls on the radial profile.
 struct Cover {
   int pixel;      // i * width + j
   int particle;
   int knot;       // lower knot
   float frac;     // position between knot and knot + 1
-  float c1, s1;   // cos phi, sin phi (harmonics by recurrence)
 };
 
 }  // namespace
@@ -98,22 +97,7 @@ struct Cover {
 ParticleTemplate particle_template(const Appearance& a, double x, double y) {
   ParticleTemplate p;
   p.a = &a;
-  if (!a.grids.empty()) {
-    p.n_grids = tile_weights(a, x, y, p.grid_weights);
-    return p;
-  }
-  const std::size_t per_tile = static_cast<std::size_t>(a.n_coef()) * a.n_knots;
-  p.coef.assign(per_tile, 0.0);
-  std::array<std::pair<int, double>, 4> w;
-  const int n = tile_weights(a, x, y, w);
-  for (int q = 0; q < n; ++q) {
-    const double* src = a.coef.data() + static_cast<std::size_t>(w[q].first) * per_tile;
-    for (std::size_t c = 0; c < per_tile; ++c) p.coef[c] += w[q].second * src[c];
-    if (!a.gauge.empty()) {
-      p.gauge[0] += w[q].second * a.gauge[static_cast<std::size_t>(w[q].first)][0];
-      p.gauge[1] += w[q].second * a.gauge[static_cast<std::size_t>(w[q].first)][1];
-    }
-  }
+  if (!a.grids.empty()) p.n_grids = tile_weights(a, x, y, p.grid_weights);
   return p;
 }
 
@@ -152,35 +136,17 @@ double ParticleTemplate::eval(double dx, double dy, double* gx, double* gy) cons
   }
   const int i = static_cast<int>(t);
   const double f = t - i;
-  const double* k = coef.data();
-  double v = k[i] + f * (k[i + 1] - k[i]);
-  double dv_drho = (k[i + 1] - k[i]) / A.h;
-  double dv_dphi = 0;
-  if (A.harmonics > 0 && rho > 1e-9) {
-    const double c1 = dx / rho, s1 = dy / rho;
-    double cm = 1, sm = 0;
-    for (int m = 1; m <= A.harmonics; ++m) {
-      const double cn = cm * c1 - sm * s1, sn = sm * c1 + cm * s1;
-      cm = cn;
-      sm = sn;
-      const double* ka = k + static_cast<std::size_t>(2 * m - 1) * nk;
-      const double* kb = ka + nk;
-      const double va = ka[i] + f * (ka[i + 1] - ka[i]), vb = kb[i] + f * (kb[i + 1] - kb[i]);
-      v += va * cm + vb * sm;
-      dv_drho += ((ka[i + 1] - ka[i]) * cm + (kb[i + 1] - kb[i]) * sm) / A.h;
-      dv_dphi += m * (-va * sm + vb * cm);
-    }
-  }
+  const double* k = A.coef.data();
   if (gx) {
+    const double d = (k[i + 1] - k[i]) / A.h;  // dT/drho
     if (rho > 1e-9) {
-      const double c1 = dx / rho, s1 = dy / rho;
-      *gx = dv_drho * c1 - dv_dphi * s1 / rho;
-      *gy = dv_drho * s1 + dv_dphi * c1 / rho;
+      *gx = d * dx / rho;
+      *gy = d * dy / rho;
     } else {
       *gx = *gy = 0;
     }
   }
-  return v;
+  return k[i] + f * (k[i + 1] - k[i]);
 }
 
 cv::Mat model_image(const cv::Size& size, const Appearance& a, const std::vector<ModelParticle>& particles) {
@@ -197,15 +163,12 @@ cv::Mat model_image(const cv::Size& size, const Appearance& a, const std::vector
 
 namespace {
 
-// Least squares for one tile's profiles (n_coef x free knots) and, for the
-// radial template, the background. `in_tile[k]`: particle k's template is an
-// unknown here; the others are known (their current template) and subtracted.
-void learn_tile(const cv::Mat& image, const std::vector<Cover>& covers, const std::vector<int>& cover_begin,
-                const std::vector<Candidate>& particles, const std::vector<double>& gains, const std::vector<char>& in_tile,
-                const std::vector<ParticleTemplate>& known, const std::vector<float>& weight, bool solve_background,
-                Appearance& a, int tile) {
-  const int nk = a.n_knots, nfree = nk - 1, nc = a.n_coef();
-  const int nu = nc * nfree + (solve_background ? 1 : 0);
+// Least squares for the radial profile (free knots: all but the last, which
+// is 0) and the background, given the centres and gains. `weight`: per pixel
+// (robust weights of an earlier round), empty: all 1.
+void solve_profile(const cv::Mat& image, const std::vector<Cover>& covers, const std::vector<int>& cover_begin,
+                   const std::vector<double>& gains, const std::vector<float>& weight, Appearance& a) {
+  const int nfree = a.n_knots - 1, nu = nfree + 1;  // knots, then the background
   Eigen::MatrixXd N = Eigen::MatrixXd::Zero(nu, nu);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nu);
   const float* img = image.ptr<float>(0);
@@ -213,68 +176,36 @@ void learn_tile(const cv::Mat& image, const std::vector<Cover>& covers, const st
   const int n_pixels = static_cast<int>(cover_begin.size()) - 1;
   for (int q = 0; q < n_pixels; ++q) {
     const int b0 = cover_begin[q], b1 = cover_begin[q + 1];
-    if (b0 == b1) continue;
-    bool any = false;
-    for (int e = b0; e < b1; ++e) any |= in_tile[covers[e].particle] != 0;
-    if (!any) continue;
     const int pix = covers[b0].pixel;
     const double w = weight.empty() ? 1.0 : weight[pix];
-    if (w <= 0) continue;
-    if (!std::isfinite(img[pix])) continue;  // clipped (saturated) pixels say nothing exact
-    double y = img[pix] - (solve_background ? 0.0 : a.background);
+    if (!(w > 0) || !std::isfinite(img[pix])) continue;  // clipped (saturated) pixels say nothing exact
     row.clear();
     for (int e = b0; e < b1; ++e) {
       const Cover& c = covers[e];
-      const Candidate& p = particles[c.particle];
-      if (!in_tile[c.particle]) {
-        const int jj = pix % image.cols, ii = pix / image.cols;
-        y -= gains[c.particle] * known[c.particle].eval(jj - p.x, ii - p.y);
-        continue;
-      }
       const double g = gains[c.particle];
-      double cm = 1, sm = 0;
-      for (int m = 0; m <= a.harmonics; ++m) {
-        if (m > 0) {
-          const double cn = cm * c.c1 - sm * c.s1, sn = sm * c.c1 + cm * c.s1;
-          cm = cn;
-          sm = sn;
-        }
-        for (int part = 0; part < (m == 0 ? 1 : 2); ++part) {
-          const int coef_index = m == 0 ? 0 : 2 * m - 1 + part;
-          const double basis = g * (m == 0 ? 1.0 : (part == 0 ? cm : sm));
-          if (c.knot < nfree) row.emplace_back(coef_index * nfree + c.knot, basis * (1 - c.frac));
-          if (c.knot + 1 < nfree) row.emplace_back(coef_index * nfree + c.knot + 1, basis * c.frac);
-        }
-      }
+      if (c.knot < nfree) row.emplace_back(c.knot, g * (1 - c.frac));
+      if (c.knot + 1 < nfree) row.emplace_back(c.knot + 1, g * c.frac);
     }
-    if (solve_background) row.emplace_back(nu - 1, 1.0);
+    row.emplace_back(nu - 1, 1.0);
     for (const auto& [u, v] : row) {
-      rhs[u] += w * v * y;
+      rhs[u] += w * v * img[pix];
       for (const auto& [u2, v2] : row) N(u, u2) += w * v * v2;
     }
   }
-  // Regularisation: smooth profiles (second differences), harmonics vanish at
-  // rho = 0 (the azimuth is undefined there), a small ridge for empty knots.
+  // A smooth profile (second differences) and a small ridge for knots no pixel reached.
   const double scale = std::max(1e-12, N.diagonal().mean());
-  for (int c = 0; c < nc; ++c) {
-    const double lambda = (c == 0 ? 1e-4 : 1e-2) * scale;
-    for (int i = 1; i + 1 < nfree; ++i) {
-      const int u[3] = {c * nfree + i - 1, c * nfree + i, c * nfree + i + 1};
-      const double d[3] = {1, -2, 1};
-      for (int r = 0; r < 3; ++r)
-        for (int s = 0; s < 3; ++s) N(u[r], u[s]) += lambda * d[r] * d[s];
-    }
-    if (c > 0) N(c * nfree, c * nfree) += 1e3 * scale;
-    for (int i = 0; i < nfree; ++i) N(c * nfree + i, c * nfree + i) += 1e-6 * scale;
+  for (int i = 1; i + 1 < nfree; ++i) {
+    const int u[3] = {i - 1, i, i + 1};
+    const double d[3] = {1, -2, 1};
+    for (int r = 0; r < 3; ++r)
+      for (int s = 0; s < 3; ++s) N(u[r], u[s]) += 1e-4 * scale * d[r] * d[s];
   }
+  for (int i = 0; i < nfree; ++i) N(i, i) += 1e-6 * scale;
   const Eigen::VectorXd sol = N.ldlt().solve(rhs);
   if (!sol.allFinite()) return;
-  double* dst = a.coef.data() + static_cast<std::size_t>(tile) * nc * nk;
-  for (int c = 0; c < nc; ++c) {
-    for (int i = 0; i < nfree; ++i) dst[c * nk + i] = sol[c * nfree + i];
-    dst[c * nk + nfree] = 0.0;
-  }
-  if (solve_background) a.background = sol[nu - 1];
+  for (int i = 0; i < nfree; ++i) a.coef[static_cast<std::size_t>(i)] = sol[i];
+  a.coef[static_cast<std::size_t>(nfree)] = 0.0;
+  a.background = sol[nu - 1];
 }
 
 // Covers of all particles, grouped by pixel (cover_begin: CSR offsets per
@@ -293,8 +224,6 @@ void build_covers(const cv::Size& size, const std::vector<Candidate>& particles,
       c.particle = static_cast<int>(k);
       c.knot = static_cast<int>(t);
       c.frac = static_cast<float>(t - c.knot);
-      c.c1 = rho > 1e-9 ? static_cast<float>(dx / rho) : 1.0f;
-      c.s1 = rho > 1e-9 ? static_cast<float>(dy / rho) : 0.0f;
       covers.push_back(c);
     });
   }
@@ -330,56 +259,16 @@ Appearance learn_appearance(const cv::Mat& image, const std::vector<Candidate>& 
   a.n_knots = static_cast<int>(std::ceil(rmax / a.h)) + 1;
   a.frame_w = image.cols;
   a.frame_h = image.rows;
-  a.inner_px = o.inner_px;
-  const std::vector<Candidate>& particles = seeds;
-  const std::vector<double>& gains = seed_gains.empty() ? std::vector<double>(seeds.size(), 1.0) : seed_gains;
+  a.coef.assign(static_cast<std::size_t>(a.n_knots), 0.0);
+  const std::vector<double> gains = seed_gains.empty() ? std::vector<double>(seeds.size(), 1.0) : seed_gains;
   std::vector<Cover> covers;
   std::vector<int> begin;
-  build_covers(image.size(), particles, a, covers, begin);
-
-  // 1. The radial template and the background, all particles at once.
-  a.harmonics = 0;
-  a.tiles = 1;
-  a.coef.assign(static_cast<std::size_t>(a.n_knots), 0.0);
-  std::vector<char> all(particles.size(), 1);
+  build_covers(image.size(), seeds, a, covers, begin);
   std::vector<float> weight;
   for (int round = 0; round < o.learn_rounds; ++round) {
-    learn_tile(image, covers, begin, particles, gains, all, {}, weight, true, a, 0);
+    solve_profile(image, covers, begin, gains, weight, a);
     describe_profile(a);
-    weight = robust_weights(image, a, particles, gains);
-  }
-  if (o.harmonics <= 0) return a;
-
-  // 2. Harmonics per tile, the background fixed; particles outside the tile
-  //    are modelled with the current templates.
-  const Appearance radial = a;
-  a.harmonics = o.harmonics;
-  a.tiles = std::max(1, o.tiles);
-  const std::size_t per_tile = static_cast<std::size_t>(a.n_coef()) * a.n_knots;
-  a.coef.assign(per_tile * a.tiles * a.tiles, 0.0);
-  for (int t = 0; t < a.tiles * a.tiles; ++t)
-    std::copy(radial.coef.begin(), radial.coef.end(), a.coef.begin() + static_cast<std::ptrdiff_t>(t * per_tile));
-  a.gauge.assign(static_cast<std::size_t>(a.tiles * a.tiles), {0.0, 0.0});
-  std::vector<int> tile_of(particles.size());
-  for (std::size_t k = 0; k < particles.size(); ++k) {
-    const int tx = std::clamp(static_cast<int>(particles[k].x / a.frame_w * a.tiles), 0, a.tiles - 1);
-    const int ty = std::clamp(static_cast<int>(particles[k].y / a.frame_h * a.tiles), 0, a.tiles - 1);
-    tile_of[k] = ty * a.tiles + tx;
-  }
-  for (int round = 0; round < 2; ++round) {
-    std::vector<ParticleTemplate> known;
-    known.reserve(particles.size());
-    for (const auto& p : particles) known.push_back(particle_template(a, p.x, p.y));
-    Appearance next = a;
-    for (int t = 0; t < a.tiles * a.tiles; ++t) {
-      std::vector<char> in_tile(particles.size());
-      int count = 0;
-      for (std::size_t k = 0; k < particles.size(); ++k) count += (in_tile[k] = tile_of[k] == t);
-      if (count < 10) continue;  // too few: keep the radial template there
-      learn_tile(image, covers, begin, particles, gains, in_tile, known, weight, false, next, t);
-    }
-    a = next;
-    weight = robust_weights(image, a, particles, gains);
+    weight = robust_weights(image, a, seeds, gains);
   }
   return a;
 }
@@ -387,7 +276,7 @@ Appearance learn_appearance(const cv::Mat& image, const std::vector<Candidate>& 
 void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& ps, int sweeps, int steps) {
   if (a.empty() || ps.empty()) return;
   cv::Mat model = model_image(image.size(), a, ps);
-  const double rmax = a.rmax(), inner2 = a.inner_px * a.inner_px;
+  const double rmax = a.rmax();
   const double c = 0.3 * a.contrast;
   const cv::Size size = image.size();
   std::vector<double> moved(ps.size(), 1.0);
@@ -401,7 +290,6 @@ void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelP
         Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
         Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
         for_window(size, p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
-          if (dx * dx + dy * dy < inner2) return;
           double gx, gy;
           const double v = t.eval(dx, dy, &gx, &gy);
           const double r = image.at<float>(i, j) - model.at<float>(i, j);
@@ -471,11 +359,8 @@ std::vector<Candidate> template_seeds(const cv::Mat& image, const Appearance& a,
   const double reach = std::min(a.rmax(), a.radius_px + 0.5 * a.edge_width_px + 1.0);
   const int half = std::max(2, static_cast<int>(std::ceil(reach)));
   if (image.rows <= 2 * half + 1 || image.cols <= 2 * half + 1) return out;
-  Appearance a0 = a;
-  a0.harmonics = 0;
-  a0.tiles = 1;
-  a0.gauge.clear();
-  a0.coef.assign(a.coef.begin(), a.coef.begin() + a.n_knots);
+  Appearance a0 = a;  // the radial profile alone (a rendered appearance keeps one for this)
+  a0.grids.clear();
   const ParticleTemplate radial = particle_template(a0, 0, 0);
   cv::Mat mask(2 * half + 1, 2 * half + 1, CV_32F, cv::Scalar(0)), tmpl = mask.clone();
   double n = 0, st = 0, stt = 0;

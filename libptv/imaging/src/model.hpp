@@ -9,13 +9,14 @@
 // this because the disks do not overlap: each pixel sees the background or one
 // disk, and the optics' blur is linear.
 //
-// T is a radial profile (back-lit disks look the same from every side), or a
-// radial profile with azimuthal harmonics up to order M learned per tile of the
-// frame and blended bilinearly by position (front-lit spheres: shading and a
-// highlight that move with the direction to the light). Learning is a linear
-// least-squares problem for the profile knots given the centres; fitting is
-// Gauss-Newton on (x, y, g) per particle, Gauss-Seidel over particles, with
-// Tukey weights so that walls, obstacles and other unmodelled things do not pull.
+// T is a radial profile learned from the footage (back-lit disks look the same
+// from every side, however blurred), or for front-lit spheres an image rendered
+// from a shaded-sphere model whose parameters are fitted to the footage, per
+// tile of the frame and blended by position (the highlight moves with the
+// direction to the light). Learning the profile is a linear least-squares
+// problem for its knots given the centres; fitting is Gauss-Newton on (x, y, g)
+// per particle, Gauss-Seidel over particles, with Tukey weights so that walls,
+// obstacles and other unmodelled things do not pull.
 #include <array>
 #include <vector>
 
@@ -28,9 +29,7 @@ namespace ptv::imaging::detail {
 struct AppearanceOptions {
   double radius_px = 12;       ///< nominal disk radius (calibration), px
   double rmax_px = 0;          ///< template support radius, px; 0: radius + 3 px
-  int harmonics = 0;           ///< azimuthal order M (0: radial template)
-  int tiles = 1;               ///< tiles per side for M > 0 (appearance varying over the field)
-  double inner_px = 0;         ///< fits ignore pixels nearer than this to the centre (highlights)
+  int tiles = 1;               ///< shaded spheres: tiles per side (the look varies over the field)
   int learn_rounds = 3;        ///< least-squares rounds (the later ones robustly weighted)
 };
 
@@ -56,19 +55,14 @@ struct ShadedParams {
 struct Appearance {
   double h = 0.25;   ///< px between radial knots; knot i at rho = i h
   int n_knots = 0;   ///< the last knot (rho = rmax) is 0
-  int harmonics = 0;
   int tiles = 1;
   double frame_w = 0, frame_h = 0;  ///< px, for the tile grid
-  /// Per tile, per coefficient (0: m=0; then cos 1, sin 1, ..., cos M, sin M), per knot.
+  /// The radial profile at the knots.
   std::vector<double> coef;
   double background = 0;  ///< b, prepared grey level
   double contrast = 0;    ///< largest |T| of the radial part: the robust-weight scale
   double radius_px = 0;   ///< where the radial part crosses half its centre value, px
   double edge_width_px = 0;  ///< 10-90% width of the radial part's edge, px
-  double inner_px = 0;
-  /// Per tile: offset added to fitted centres so that they are the disk's
-  /// centre, not the template's origin; empty: none.
-  std::vector<std::array<double, 2>> gauge;
   /// Rendered kind (front-lit spheres): per tile a grid of T on a fine lattice
   /// (spacing grid_h px, origin at the centre), rendered from `shaded`. When
   /// non-empty these replace the profiles; the radial profile (coef) stays for
@@ -79,16 +73,13 @@ struct Appearance {
   ShadedParams shaded;
   bool empty() const { return n_knots == 0; }
   double rmax() const { return h * (n_knots - 1); }
-  int n_coef() const { return 1 + 2 * harmonics; }
 };
 
-/// One particle's template: the tile blend at its position.
+/// One particle's template: the radial profile, or the tile blend of the rendered grids at its position.
 struct ParticleTemplate {
   const Appearance* a = nullptr;
-  std::vector<double> coef;  ///< n_coef x n_knots
   std::array<std::pair<int, double>, 4> grid_weights{};  ///< rendered kind: tiles and weights
   int n_grids = 0;
-  std::array<double, 2> gauge{0, 0};
   /// T(u) and its gradient d T / d u at offset u = (dx, dy) from the centre.
   double eval(double dx, double dy, double* gx = nullptr, double* gy = nullptr) const;
 };

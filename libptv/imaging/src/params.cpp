@@ -47,7 +47,6 @@ std::string to_string(ModelAppearance a) {
     case ModelAppearance::Auto: return "auto";
     case ModelAppearance::Radial: return "radial";
     case ModelAppearance::Shaded: return "shaded";
-    case ModelAppearance::Harmonic: return "harmonic";
   }
   return "?";
 }
@@ -56,8 +55,7 @@ ModelAppearance parse_model_appearance(const std::string& text, const std::strin
   if (text == "auto") return ModelAppearance::Auto;
   if (text == "radial") return ModelAppearance::Radial;
   if (text == "shaded") return ModelAppearance::Shaded;
-  if (text == "harmonic") return ModelAppearance::Harmonic;
-  throw ConfigError(describe(where, "'" + text + "': expected auto, radial, shaded or harmonic"));
+  throw ConfigError(describe(where, "'" + text + "': expected auto, radial or shaded"));
 }
 
 std::string to_string(OutlineEdge e) {
@@ -105,14 +103,12 @@ void validate(const DetectParams& p) {
   if (!(p.hole_test_min_agreement >= 0.5))
     throw ConfigError(describe(w + ".hole_test_min_agreement", std::to_string(p.hole_test_min_agreement) +
                                                                    ": must be >= 0.5 (a majority)"));
-  if (p.model_harmonics < 1 || p.model_harmonics > 12)
-    throw ConfigError(describe(w + ".model_harmonics", std::to_string(p.model_harmonics) + ": must be in [1, 12]"));
   if (p.model_tiles < 1 || p.model_tiles > 8)
     throw ConfigError(describe(w + ".model_tiles", std::to_string(p.model_tiles) + ": must be in [1, 8]"));
   require_non_negative(p.model_rmax_px, w + ".model_rmax_px");
   require_non_negative(p.model_flatten_radii, w + ".model_flatten_radii");
-  if (!(p.model_inner_frac >= 0 && p.model_inner_frac < 0.9))
-    throw ConfigError(describe(w + ".model_inner_frac", std::to_string(p.model_inner_frac) + ": must be in [0, 0.9)"));
+  if (p.model_relearn_frames < 0)
+    throw ConfigError(describe(w + ".model_relearn_frames", std::to_string(p.model_relearn_frames) + ": must be >= 0"));
   if (!(p.model_seed_threshold > 0 && p.model_seed_threshold < 1))
     throw ConfigError(describe(w + ".model_seed_threshold", std::to_string(p.model_seed_threshold) + ": must be in (0, 1)"));
 }
@@ -125,8 +121,8 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
       "detect.normalise_background", "detect.second_pass", "detect.n_rays", "detect.edge_search_frac",
       "detect.edge_outlier_px", "detect.edge_min_strength_frac", "detect.radius_tolerance", "detect.radius_px",
       "detect.outline_edge", "detect.hole_test_min_agreement", "detect.seed_from_previous",
-      "detect.hough_min_radius_px", "detect.model_harmonics", "detect.model_tiles", "detect.model_rmax_px",
-      "detect.model_inner_frac", "detect.model_seed_threshold", "detect.model_relearn", "detect.model_flatten_radii", "detect.model_appearance"};
+      "detect.hough_min_radius_px", "detect.model_tiles", "detect.model_rmax_px",
+      "detect.model_seed_threshold", "detect.model_relearn_frames", "detect.model_flatten_radii", "detect.model_appearance"};
   for (const auto& key : config.unknown_keys(known))
     if (key.rfind("detect.", 0) == 0)
       throw ConfigError(describe(config.where(key), "unknown key under [detect] (known: method, polarity, min_quality, "
@@ -168,12 +164,10 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
   p.edge_outlier_px = config.get_positive("detect.edge_outlier_px", p.edge_outlier_px);
   if (auto s = config.get_string("detect.model_appearance"))
     p.model_appearance = parse_model_appearance(*s, config.where("detect.model_appearance"));
-  p.model_harmonics = static_cast<int>(config.get_int("detect.model_harmonics", p.model_harmonics));
   p.model_tiles = static_cast<int>(config.get_int("detect.model_tiles", p.model_tiles));
   p.model_rmax_px = config.get_double("detect.model_rmax_px", p.model_rmax_px);
-  p.model_inner_frac = config.get_double("detect.model_inner_frac", p.model_inner_frac);
   p.model_seed_threshold = config.get_double("detect.model_seed_threshold", p.model_seed_threshold);
-  p.model_relearn = config.get_bool("detect.model_relearn", p.model_relearn);
+  p.model_relearn_frames = static_cast<int>(config.get_int("detect.model_relearn_frames", p.model_relearn_frames));
   p.model_flatten_radii = config.get_double("detect.model_flatten_radii", p.model_flatten_radii);
   try {
     validate(p);

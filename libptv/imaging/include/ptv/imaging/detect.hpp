@@ -34,7 +34,6 @@ enum class ModelAppearance {
   Auto,      ///< by polarity: dark-on-bright -> Radial, bright-on-dark -> Shaded
   Radial,    ///< a radial profile learned from the footage (back-lit disks, any blur)
   Shaded,    ///< front-lit spheres: light position, shading, rim, radius and blur fitted to the footage
-  Harmonic,  ///< a radial profile with azimuthal harmonics, learned per tile (non-radial looks)
 };
 
 enum class Polarity {
@@ -117,23 +116,19 @@ struct DetectParams {
 
   // Model refinement (method = "model"; docs/imaging.md "The particle's appearance").
   ModelAppearance model_appearance = ModelAppearance::Auto;
-  /// Harmonic appearance: azimuthal order of the learned template.
-  int model_harmonics = 4;
-  /// Shaded and harmonic appearances vary over the field: tiles per side, blended by position.
+  /// Shaded appearance: rendered per tile (tiles per side), blended by position.
   int model_tiles = 5;
   /// Template support radius, px (0: nominal radius + 3 px).
   double model_rmax_px = 0;
-  /// Shaded templates: pixels nearer the centre than this fraction of the
-  /// radius are not fitted (the highlight moves with the light, the outline does not).
-  double model_inner_frac = 0.0;
   /// Normalised cross-correlation a template seed must reach, in (0, 1).
   double model_seed_threshold = 0.5;
   /// Model fits see the image flattened over this many radii (slow illumination
   /// changes, vignetting) when normalise_background; 0: not flattened. The
   /// outline stage's flattening (3 radii) would bend the disks' own profiles.
   double model_flatten_radii = 0;
-  /// Sequences: relearn the appearance on every frame (else it is carried over).
-  bool model_relearn = true;
+  /// Sequences (Detector): relearn the appearance every this many frames;
+  /// 0: learn once, on the first frame with enough confident disks.
+  int model_relearn_frames = 0;
 };
 
 /// Detect disks in one frame (CV_8U or CV_16U, single channel). Detections
@@ -170,7 +165,7 @@ void validate(const DetectParams& params);
 /// returns Auto. `params.polarity` is ignored.
 Polarity estimate_polarity(const cv::Mat& image, const DetectParams& params);
 
-/// "auto", "radial", "shaded", "harmonic"; parse throws ConfigError naming `where`.
+/// "auto", "radial", "shaded"; parse throws ConfigError naming `where`.
 std::string to_string(ModelAppearance a);
 ModelAppearance parse_model_appearance(const std::string& text, const std::string& where);
 

@@ -1,0 +1,57 @@
+#include "ptv/imaging/detector.hpp"
+
+#include "internal.hpp"
+#include "model.hpp"
+
+namespace ptv::imaging {
+
+Detector::Detector(const DetectParams& params, const calib::Masks* masks)
+    : params_(params), masks_(masks), appearance_(std::make_unique<detail::Appearance>()) {
+  validate(params_);
+}
+
+Detector::~Detector() = default;
+Detector::Detector(Detector&&) noexcept = default;
+Detector& Detector::operator=(Detector&&) noexcept = default;
+
+FrameDetections Detector::detect(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& extra_seeds) {
+  if (params_.refinement != Refinement::Model) return imaging::detect(image, frame, params_, masks_, extra_seeds);
+  if (params_.model_relearn_frames > 0 && frames_since_learning_ >= params_.model_relearn_frames) {
+    *appearance_ = detail::Appearance{};
+    frames_since_learning_ = 0;
+  }
+  const bool had = !appearance_->empty();
+  FrameDetections d = detail::detect_model(image, frame, params_, masks_, extra_seeds, appearance_.get());
+  if (!had && !appearance_->empty()) learned_on_ = frame;
+  if (!appearance_->empty()) ++frames_since_learning_;
+  return d;
+}
+
+AppearanceReport Detector::appearance() const {
+  AppearanceReport r;
+  const detail::Appearance& a = *appearance_;
+  if (a.empty()) return r;
+  r.kind = a.has_shaded ? "shaded" : "radial";
+  r.learned_on_frame = learned_on_;
+  r.values = {{"radius_px", a.radius_px},
+              {"edge_width_px", a.edge_width_px},
+              {"background", a.background},
+              {"contrast", a.contrast},
+              {"support_radius_px", a.rmax()}};
+  if (a.has_shaded) {
+    const auto& s = a.shaded;
+    r.values.insert({{"light_x_px", s.light_x},
+                     {"light_y_px", s.light_y},
+                     {"light_z_px", s.light_z},
+                     {"ambient", s.ambient},
+                     {"diffuse", s.diffuse},
+                     {"specular", s.specular},
+                     {"shininess", s.shininess},
+                     {"rim", s.rim},
+                     {"rim_power", s.rim_power},
+                     {"blur_px", s.blur}});
+  }
+  return r;
+}
+
+}  // namespace ptv::imaging
