@@ -11,6 +11,7 @@
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/imaging/detect.hpp"
+#include "ptv/imaging/detector.hpp"
 #include "ptv/io/frames.hpp"
 #include "track_flags.hpp"
 
@@ -48,8 +49,9 @@ void run() {
   std::int64_t n_frames = 0, n_dets = 0;
   nlohmann::json per_frame = nlohmann::json::array();
   std::vector<ptv::Detection> previous;  // seeds for the next frame when [detect] seed_from_previous
+  ptv::imaging::Detector detector(params, &calibration.masks);
   while (source->next(frame)) {
-    const auto fd = ptv::imaging::detect(frame.image, frame.index, params, &calibration.masks, previous);
+    const auto fd = detector.detect(frame.image, frame.index, previous);
     if (params.seed_from_previous) previous = fd.detections;
     for (const auto& d : fd.detections) csv << fd.frame << ',' << d.x << ',' << d.y << ',' << d.r << ',' << d.quality << '\n';
     if (overlays) overlays(frame, fd);
@@ -79,6 +81,7 @@ void run() {
         {"hough_param2", params.hough_param2},
         {"second_pass", params.second_pass}}},
       {"per_frame", per_frame},
+      {"appearance", ptv::imaging::to_json(detector.appearance())},
       {"config", config.to_json()}};
   ptv::write_text_atomic(out.file("detect.json"), meta.dump(2) + "\n");
   out.commit();

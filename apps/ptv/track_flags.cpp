@@ -39,7 +39,7 @@ pipeline::DetectOverrides DetectFlags::overrides() const {
 
 void add_detect_flags(CLI::App& sub, DetectFlags& f) {
   sub.add_option("--radius-px", f.radius_px, "radius search range MIN,MAX in px (default: from the calibration +-15%)");
-  sub.add_option("--method", f.method, "sub-pixel refinement: outline|centroid|none (default outline)");
+  sub.add_option("--method", f.method, "sub-pixel refinement: outline|centroid|none|model (default outline)");
   sub.add_option("--polarity", f.polarity, "auto|dark-on-bright|bright-on-dark (default auto)");
   sub.add_option("--min-quality", f.min_quality, "drop detections below this quality, [0,1] (default 0.3)");
   sub.add_flag("--overlay", f.overlay, "write overlay_NNNNNN.png with the detected circles drawn");

@@ -112,7 +112,7 @@ cv::Mat saturation_mask(const cv::Mat& image) {
   double mx = 0;
   cv::minMaxLoc(image, nullptr, &mx);
   cv::Mat mask = image >= mx;
-  if (cv::countNonZero(mask) < std::max<std::size_t>(20, image.total() / 5000)) return {};
+  if (static_cast<std::size_t>(cv::countNonZero(mask)) < std::max<std::size_t>(20, image.total() / 5000)) return {};
   return mask;
 }
 

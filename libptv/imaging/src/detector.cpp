@@ -27,6 +27,13 @@ FrameDetections Detector::detect(const cv::Mat& image, std::int64_t frame, const
   return d;
 }
 
+nlohmann::json to_json(const AppearanceReport& a) {
+  if (a.kind.empty()) return nullptr;
+  nlohmann::json j = {{"kind", a.kind}, {"learned_on_frame", a.learned_on_frame}};
+  for (const auto& [k, v] : a.values) j[k] = v;
+  return j;
+}
+
 AppearanceReport Detector::appearance() const {
   AppearanceReport r;
   const detail::Appearance& a = *appearance_;

@@ -11,6 +11,7 @@
 #include "ptv/core/order_stats.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/io/h5md.hpp"
+#include "ptv/imaging/detector.hpp"
 #include "ptv/io/tracks_csv.hpp"
 #include "ptv/tracking/link.hpp"
 
@@ -113,6 +114,7 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
   }
 
   tracking::Linker linker(link_params);
+  imaging::Detector detector(detect_params, &r.calibration.masks);
   Progress progress("track", info.frame_count, "frames", !o.quiet);
   io::Frame frame;
   std::int64_t n_frames = 0, n_detections = 0;
@@ -122,7 +124,7 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
     // their particles (those missed within memory too), besides Hough's seeds.
     const std::vector<Detection> expected =
         detect_params.seed_from_previous ? linker.expected_positions(frame.index) : std::vector<Detection>{};
-    auto dets = imaging::detect(frame.image, frame.index, detect_params, &r.calibration.masks, expected);
+    auto dets = detector.detect(frame.image, frame.index, expected);
     n_detections += static_cast<std::int64_t>(dets.detections.size());
     if (on_frame) on_frame(frame, dets);
     linker.add_frame(dets);
@@ -156,6 +158,7 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
                {"track_points", r.pixels.size()},
                {"median_track_length_frames", json_or_null(median(len))},  // null: no tracks
                {"fps_source", fps_source}};
+  if (const auto a = imaging::to_json(detector.appearance()); !a.is_null()) r.summary["appearance"] = a;
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},
                   {"run", to_json(r.trajectories.info)},
                   {"config", r.config.to_json()},

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include "ptv/calib/calibration.hpp"
@@ -34,6 +35,9 @@ struct AppearanceReport {
   /// 1st-99th percentile scale).
   std::map<std::string, double> values;
 };
+
+/// {"kind", "learned_on_frame", values...}; null when nothing was learned.
+nlohmann::json to_json(const AppearanceReport& a);
 
 class Detector {
  public:
