@@ -1,5 +1,9 @@
-// Two-body physics of the contact laws against analytic values (DESIGN.md
-// "DEM facts": Hooke t_c = 1.5725e-4, e = 0.8646; Hertz e ~ 0.989 at v = 1).
+// Two-body physics of the contact laws against independent values: Hooke t_c
+// and e analytic (t_c = pi / sqrt(kn/m_eff - (gn/2)^2) = 1.5725e-4, e =
+// exp(-gn t_c/2) = 0.8646 at the paper's kn = 2e8, gn = 1850); Hertz, which has
+// no closed form with LAMMPS's damping, against a fine-step integration of the
+// two-body ODE written here (independent of collision.cpp), and the undamped
+// Hertz duration against its closed form.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,6 +42,7 @@ Bounce engine_bounce(const ContactParams& p, double v, double dt) {
   IntegratorOptions o;
   o.dt = dt;
   o.max_overlap = 0.5;
+  o.reference_speed = v;  // the dt check uses the collision time of this impact
   auto integ = make_integrator(w, p, o);
   const double e0 = integ->kinetic_energy();
   int touching = 0;
@@ -78,16 +83,91 @@ TEST(DemCollision, HookeThroughIntegratorMatchesAnalytic) {
   EXPECT_NEAR(b.e, 0.8646, 0.002);
 }
 
+namespace {
+/// The two-body normal ODE m_eff x'' = -f (kn x + m_eff gn x'), f = sqrt(x R_eff)
+/// (LAMMPS gran/hertz), x = overlap, x'(0) = v, integrated here with velocity
+/// Verlet in the overlap at a fixed step of t_c/2e6 (not collision.cpp's RK4),
+/// the end of contact found by linear interpolation of x = 0.
+Collision fine_step_hertz(double kn, double gn, double meff, double reff, double v) {
+  const double t_est = 3.2145 * std::pow(meff / (kn * std::sqrt(reff)), 0.4) * std::pow(v, -0.2);
+  const double h = t_est / 2e6;
+  auto acc = [&](double x, double u) { return -std::sqrt(std::max(x, 0.0) * reff) * (kn * x + meff * gn * u) / meff; };
+  double x = 0, u = v, t = 0, a = acc(0, v);
+  for (;;) {
+    const double uh = u + 0.5 * h * a;
+    const double xn = x + h * uh;
+    // Implicit in u through the damping: a(xn, u_n) with u_n = uh + h/2 a_n, solved by 3 fixed-point passes.
+    double an = acc(xn, uh);
+    for (int k = 0; k < 3; ++k) an = acc(xn, uh + 0.5 * h * an);
+    const double un = uh + 0.5 * h * an;
+    if (xn <= 0 && t > 0) {
+      const double s = x / (x - xn);
+      return {t + s * h, -(u + s * (un - u)) / v};
+    }
+    x = xn; u = un; a = an; t += h;
+  }
+}
+}  // namespace
+
+// Issue 15: the Hertz e = 0.989 was checked against the code's own output. Now:
+// target = the fine-step ODE above (relative 1e-6 on e and t_c: the RK4 of
+// collision.cpp with 1e5 steps per contact and this integration agree to
+// ~1e-9, measured), and the rounded 0.989 of the documentation.
 TEST(DemCollision, HertzRestitutionAndDurationAtUnitSpeed) {
   const Collision n = two_body_collision(Law::hertz, 2e8, 1850, 0.5, 0.25, 1.0);
-  EXPECT_NEAR(n.e, 0.989, 0.002);
-  // Undamped Hertz: t_c = 3.2145 (m_eff / (kn sqrt(R_eff)))^0.4 v^-0.2 = 1.537e-3.
+  const Collision ref = fine_step_hertz(2e8, 1850, 0.5, 0.25, 1.0);
+  std::printf("Hertz kn 2e8 gn 1850 v 1: e = %.9f (code) vs %.9f (fine-step ODE), t_c = %.7g vs %.7g\n", n.e, ref.e,
+              n.t_c, ref.t_c);
+  EXPECT_NEAR(n.e / ref.e, 1.0, 1e-6);
+  EXPECT_NEAR(n.t_c / ref.t_c, 1.0, 1e-6);
+  EXPECT_NEAR(ref.e, 0.989, 0.0005);  // the documented value, to its 3 digits
+  for (double v : {0.1, 3.0}) {       // and at other impact speeds (e depends on v for this damping)
+    const Collision a = two_body_collision(Law::hertz, 2e8, 1850, 0.5, 0.25, v);
+    const Collision b = fine_step_hertz(2e8, 1850, 0.5, 0.25, v);
+    EXPECT_NEAR(a.e / b.e, 1.0, 1e-6) << "v = " << v;
+    EXPECT_NEAR(a.t_c / b.t_c, 1.0, 1e-6) << "v = " << v;
+  }
+  // Undamped Hertz, closed form (F = k x^1.5, k = kn sqrt(R_eff)):
+  // t_c = 2 (5 m_eff / (4 k v))^0.4 I, I = int_0^1 (1 - x^2.5)^-0.5 dx = 0.4 B(0.4, 0.5)
+  //     = 3.2181 (m_eff / k)^0.4 v^-0.2.
+  const double I = 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9);
+  const double tc_closed = 2 * std::pow(5 * 0.5 / (4 * 2e8 * std::sqrt(0.25)), 0.4) * I;
+  const Collision u = fine_step_hertz(2e8, 0.0, 0.5, 0.25, 1.0);
+  std::printf("undamped Hertz: t_c = %.7g (fine-step ODE) vs %.7g (closed form, constant %.5f)\n", u.t_c, tc_closed,
+              tc_closed / std::pow(0.5 / (2e8 * 0.5), 0.4));
+  EXPECT_NEAR(u.t_c / tc_closed, 1.0, 1e-5);
+  EXPECT_NEAR(u.e, 1.0, 1e-6);
+  // Undamped Hertz (closed form below): t_c = 3.2181 (m_eff / (kn sqrt(R_eff)))^0.4 v^-0.2 = 1.539e-3.
   EXPECT_NEAR(n.t_c, 1.54e-3, 0.02e-3);
   const Collision n3 = two_body_collision(Law::hertz, 2e8, 1850, 0.5, 0.25, 3.0);
   EXPECT_NEAR(n3.t_c, 1.24e-3, 0.02e-3);
   const Bounce b = engine_bounce(normal_only(Law::hertz, 2e8, 1850), 1.0, n.t_c / 500);
   EXPECT_NEAR(b.t_c / n.t_c, 1.0, 0.005);
   EXPECT_NEAR(b.e / n.e, 1.0, 0.002);
+}
+
+// Issue 15: the scene check accepts t_c/dt >= 5; energy near that limit.
+// Undamped two-body collisions through the integrator at t_c/dt = 5, 6, 10.
+// Target: the energy after the collision within 5 % of the energy before (a
+// contact resolved well enough for a granular flow, where e is ~0.9);
+// regression guard: 1.5x the measured gain (2026-12-17: Hooke +3.31 %, +1.88 %,
+// +0.40 %; Hertz +2.11 %, +1.11 %, +0.19 % at t_c/dt = 5, 6, 10).
+TEST(DemCollision, UndampedEnergyNearTheStepLimit) {
+  struct Case { double steps, guard; };
+  for (Law law : {Law::hooke, Law::hertz}) {
+    const ContactParams p = normal_only(law, 2e5, 0.0);
+    const Collision c = two_body_collision(law, 2e5, 0.0, 0.5, 0.25, 1.0);
+    const bool hooke = law == Law::hooke;
+    for (const Case k : {Case{5, hooke ? 0.050 : 0.032}, Case{6, hooke ? 0.028 : 0.017},
+                         Case{10, hooke ? 0.006 : 0.0028}}) {
+      const Bounce b = engine_bounce(p, 1.0, c.t_c / k.steps);
+      const double drift = std::fabs(b.energy_ratio - 1.0);
+      std::printf("%s undamped, t_c/dt = %g: energy after / before = %.6f\n", law == Law::hooke ? "hooke" : "hertz",
+                  k.steps, b.energy_ratio);
+      EXPECT_LT(drift, 0.05) << "target";
+      EXPECT_LT(drift, k.guard) << "regression guard";
+    }
+  }
 }
 
 TEST(DemCollision, UndampedEnergyConserved) {

@@ -74,18 +74,45 @@ TEST(DemContactSearch, IntegratorListsCoverEveryTouchingPairAfterMotion) {
   }
 }
 
-TEST(DemInstability, TooLargeDtStopsWithMessage) {
-  // A small pile of touching grains on a floor of fixed spheres.
+// The paper's stiff kn = 2e8 with a soft run's dt = 4e-4 (t_c/dt = 3.1) is
+// refused where the integrator is made (issue 15), before any step.
+TEST(DemInstability, TooLargeDtIsRefusedWhenTheIntegratorIsMade) {
   World w;
   w.walls.x_left = 0;
   w.walls.x_right = 6;
   for (int k = 0; k < 6; ++k) w.fixed.add(0.5 + k, 0.5, 0.5, FixedSpheres::floor);
-  for (int row = 0; row < 4; ++row)
-    for (int k = 0; k < 5; ++k) w.grains.add(1.0 + k + 0.5 * (row % 2), 1.36 + 0.866 * row, 0.5, unit_density, 10 * row + k);
-  ContactParams p;  // paper's stiff kn = 2e8 with a soft run's dt
+  w.grains.add(1.0, 1.5, 0.5, unit_density, 0);
+  ContactParams p;  // paper's stiff kn = 2e8
   IntegratorOptions o;
   o.dt = 4e-4;
-  o.t_c = 1.24e-3;
+  for (double t_c : {0.0, 1.24e-3}) {  // computed by make_integrator, or the scene's value
+    o.t_c = t_c;
+    try {
+      make_integrator(w, p, o);
+      FAIL() << "dt = 4e-4 accepted at kn = 2e8 (t_c = " << t_c << ")";
+    } catch (const ptv::ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("t_c/5"), std::string::npos) << m;
+      EXPECT_NE(m.find("reduce dt"), std::string::npos) << m;
+    }
+  }
+  o.dt = 1.24e-3 / 5;  // at the limit: accepted
+  EXPECT_NO_THROW(make_integrator(w, p, o));
+}
+
+// A run that blows up all the same (here: grains started deep inside each
+// other at the paper's stiffness, with a valid dt) stops with a message naming
+// step, grain and remedy, never with NaN.
+TEST(DemInstability, BlowUpStopsWithMessage) {
+  World w;
+  w.walls.x_left = 0;
+  w.walls.x_right = 6;
+  for (int k = 0; k < 6; ++k) w.fixed.add(0.5 + k, 0.5, 0.5, FixedSpheres::floor);
+  for (int k = 0; k < 5; ++k) w.grains.add(1.0 + 0.7 * k, 1.4, 0.5, unit_density, k);  // overlaps of 0.3 d
+  ContactParams p;
+  IntegratorOptions o;
+  o.dt = 1.24e-3 / 50;
+  o.max_overlap = 0.5;  // the start is allowed; the explosion is not
   auto integ = make_integrator(w, p, o);
   try {
     integ->run(2000);
@@ -96,4 +123,5 @@ TEST(DemInstability, TooLargeDtStopsWithMessage) {
     EXPECT_NE(m.find("grain id"), std::string::npos) << m;
     EXPECT_NE(m.find("reduce dt"), std::string::npos) << m;
   }
+  for (double x : w.grains.x) EXPECT_FALSE(std::isnan(x));
 }

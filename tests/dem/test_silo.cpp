@@ -140,6 +140,7 @@ void expect_same_state(const World& a, const World& b) {
   EXPECT_EQ(a.grains.x, b.grains.x);
   EXPECT_EQ(a.grains.y, b.grains.y);
   EXPECT_EQ(a.grains.vx, b.grains.vx);
+  EXPECT_EQ(a.grains.vy, b.grains.vy);
   EXPECT_EQ(a.grains.omega, b.grains.omega);
 }
 const char* kShortRun = "\n[unclog]\nenabled = true\nspeed = 1.5\nmax_kicks = 3\n";
@@ -238,4 +239,29 @@ TEST(DemSilo, TwoThreadCheckpointResumeIsBitIdentical) {
   expect_same_state(ref.world(), resumed->world());
   EXPECT_EQ(ref.result().exit_times_s, resumed->result().exit_times_s);
   EXPECT_EQ(ref.result().frames, resumed->result().frames);
+}
+
+// A checkpoint belongs to its scene: resuming with another (e.g. another
+// --set obstacle.height_mm) is refused, naming the key that differs.
+TEST(DemSilo, ResumeWithAnotherSceneIsRefused) {
+  const Scene s = small_scene(kShortRun);
+  RunControl first;
+  first.work_dir = tmp("ck_other");
+  first.progress = false;
+  first.stop_after_steps = 2000;
+  {
+    SiloRun part(s, first);
+    EXPECT_FALSE(part.run());
+  }
+  const Scene other = scene_from_config(ptv::Config::parse(std::string(kSmallScene) + kShortRun +
+                                                               "\n[obstacle]\nshape = \"bar\"\nsize = 4.0\n",
+                                                           "small.toml"));
+  try {
+    SiloRun::resume(other, first);
+    FAIL() << "resumed a checkpoint of another scene";
+  } catch (const ptv::InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("/obstacle"), std::string::npos) << m;
+  }
+  EXPECT_NO_THROW(SiloRun::resume(s, first));
 }

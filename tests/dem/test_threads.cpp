@@ -13,6 +13,10 @@
 #include <cmath>
 #include <random>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "ptv/core/error.hpp"
 #include "ptv/dem/integrator.hpp"
 
@@ -111,4 +115,50 @@ TEST(DemThreads, RejectsZeroThreads) {
   IntegratorOptions o;
   o.threads = 0;
   EXPECT_THROW(make_integrator(w, hertz_friction(), o), ptv::ConfigError);
+}
+
+// Issue 14 (10): a thread that could not be created (under a memory limit)
+// aborted the process (std::terminate, SIGABRT). Now it is a ptv::Error,
+// raised when the integrator is made (before any run has started). Run in a
+// child process, whose address space is limited so that thread stacks
+// (8 MiB each) cannot be mapped: exit 3 = ptv::Error caught, anything else
+// (SIGABRT) = the old behaviour.
+TEST(DemThreads, ThreadThatCannotStartIsAnError) {
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    World w = falling_grains();
+    IntegratorOptions o;
+    o.dt = 4e-4;
+    o.threads = 1000;
+    rlimit lim{};
+    getrlimit(RLIMIT_AS, &lim);
+    lim.rlim_cur = rlim_t{1} << 30;  // 1 GiB: ~100 stacks at most, not 1000
+    setrlimit(RLIMIT_AS, &lim);
+    try {
+      auto integ = make_integrator(w, hertz_friction(), o);
+      _exit(2);  // all 1000 threads started: the limit did not bite
+    } catch (const ptv::Error& e) {
+      const std::string m = e.what();
+      _exit(m.find("cannot start thread") != std::string::npos && m.find("of 1000") != std::string::npos ? 3 : 4);
+    }
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "child killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 3) << "2: no failure under the limit; 4: wrong message";
+}
+
+// The integrator refuses a dt the contacts cannot resolve (issue 15): the
+// defaults kn = 2e8 (ContactParams) and dt = 4e-4 (IntegratorOptions) together.
+TEST(DemThreads, DefaultStiffnessWithDefaultDtIsRefused) {
+  World w = falling_grains();
+  try {
+    make_integrator(w, ContactParams{}, IntegratorOptions{});
+    FAIL() << "kn = 2e8 with dt = 4e-4 accepted";
+  } catch (const ptv::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("t_c/5"), std::string::npos) << m;
+    EXPECT_NE(m.find("reduce dt"), std::string::npos) << m;
+  }
 }

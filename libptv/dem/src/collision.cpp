@@ -30,7 +30,7 @@ Collision two_body_collision(Law law, double kn, double gn, double meff, double 
     const double f = law == Law::hertz ? std::sqrt(std::max(x, 0.0) * reff) : 1.0;
     return -f * (kn * x + meff * gn * u) / meff;
   };
-  // Undamped duration estimate, to choose the step.
+  // Undamped duration estimate, only to choose the step (the exact constant is 3.2181, see test_collision.cpp).
   const double t_est = law == Law::hertz
                            ? 3.2145 * std::pow(meff / (kn * std::sqrt(reff)), 0.4) * std::pow(v, -0.2)
                            : 3.14159265358979323846 * std::sqrt(meff / kn);

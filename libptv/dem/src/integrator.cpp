@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "cell_grid.hpp"
+#include "ptv/dem/collision.hpp"
 #include "ptv/core/error.hpp"
 #include "serialize.hpp"
 #include "thread_pool.hpp"
@@ -77,6 +78,9 @@ class Engine final : public Integrator {
       g.torque.clear();
     }
     update_inverse_masses();
+    // Threads start here, not at the first step: a thread that cannot start
+    // is reported before a run has begun.
+    if (threads_ > 1) pool_ = std::make_unique<detail::ThreadPool>(threads_);
   }
 
   const char* law_name() const override { return Normal::name; }
@@ -619,12 +623,29 @@ void pairs_by_cells(const World& w, double extra, bool fixed, std::vector<Pair>&
 }  // namespace
 
 std::unique_ptr<Integrator> make_integrator(World& world, const ContactParams& params,
-                                            const IntegratorOptions& options) {
-  require_positive(options.dt, "dem integrator: dt");
-  require_positive(options.skin, "dem integrator: skin");
-  if (options.threads < 1)
-    throw ConfigError(describe("dem integrator: threads", "must be >= 1 (" + std::to_string(options.threads) + ")"));
+                                            const IntegratorOptions& options_in) {
+  require_positive(options_in.dt, "dem integrator: dt");
+  require_positive(options_in.skin, "dem integrator: skin");
+  if (options_in.threads < 1)
+    throw ConfigError(describe("dem integrator: threads", "must be >= 1 (" + std::to_string(options_in.threads) + ")"));
+  IntegratorOptions options = options_in;
   auto& g = world.grains;
+  if (options.t_c <= 0 && !g.radius.empty()) {
+    // The shortest grain-grain contact: the smallest grains (mass ~ r^3).
+    const double r = *std::min_element(g.radius.begin(), g.radius.end());
+    const double m = unit_density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+    require_positive(options.reference_speed, "dem integrator: reference_speed");
+    options.t_c = two_body_collision(params.law, params.kn, params.gn, m / 2, r / 2, options.reference_speed).t_c;
+  }
+  if (options.t_c > 0 && options.t_c / options.dt < kMinStepsPerCollision * (1 - 1e-12)) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "dt = %.4g is more than t_c/%g (t_c = %.4g for kn = %.4g, %s): the contacts cannot be resolved; "
+                  "reduce dt to t_c/50 = %.4g or soften kn",
+                  options.dt, kMinStepsPerCollision, options.t_c, params.kn,
+                  params.law == Law::hertz ? "hertz" : "hooke", options.t_c / 50);
+    throw ConfigError(describe("dem integrator: dt", buf));
+  }
   g.fx.assign(g.size(), 0.0);
   g.fy.assign(g.size(), 0.0);
   if (params.law == Law::hooke) {

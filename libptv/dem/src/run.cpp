@@ -13,7 +13,7 @@
 
 namespace ptv::dem {
 namespace {
-constexpr char kMagic[] = "PTVDEMCHECKPOINT1";
+constexpr char kMagic[] = "PTVDEMCHECKPOINT2";  // 2: the effective scene is stored
 constexpr double kLoadcellInterval_s = 0.01;  // 100 samples/s
 
 double wall_now() {
@@ -24,9 +24,9 @@ double wall_now() {
 SiloRun::SiloRun(const Scene& scene, const RunControl& control)
     : scene_(scene), control_(control), geometry_(silo_geometry(scene)), rng_(scene.seed),
       recorder_(scene, geometry_) {
-  std::filesystem::create_directories(control_.work_dir);
   world_ = build_silo(scene_, rng_);
-  make_integrator_();
+  make_integrator_();  // before the work folder: a bad dt or a thread that cannot start leaves nothing behind
+  std::filesystem::create_directories(control_.work_dir);
   log_ = std::make_unique<FrameLogWriter>(frame_log_path(), 0);
 }
 
@@ -287,6 +287,7 @@ void SiloRun::save_checkpoint() const {
   write_pod(o, static_cast<std::int64_t>(scene_.n_grains));
   write_pod(o, scene_.dt);
   write_pod(o, scene_.contact.kn);
+  write_str(o, scene_.as_json.dump());
   write_pod(o, static_cast<std::uint8_t>(phase_));
   write_pod(o, t_open_);
   write_pod(o, last_exit_s_);
@@ -337,6 +338,14 @@ void SiloRun::load_checkpoint() {
   if (seed != scene_.seed || n != scene_.n_grains || dt != scene_.dt || kn != scene_.contact.kn)
     throw InputError(describe(checkpoint_path().string(),
                               "checkpoint was written for a different scene (seed, grains.count, dt or kn differ)"));
+  const auto saved_scene = nlohmann::json::parse(read_str(in), nullptr, false);
+  if (saved_scene != scene_.as_json) {
+    std::string keys;
+    for (const auto& d : nlohmann::json::diff(saved_scene, scene_.as_json))
+      keys += (keys.empty() ? "" : ", ") + d.value("path", std::string("?"));
+    throw InputError(describe(checkpoint_path().string(), "checkpoint was written for another scene (differs at " +
+                                                              keys + "; same file and --set as the interrupted run?)"));
+  }
   phase_ = static_cast<Phase>(read_pod<std::uint8_t>(in));
   t_open_ = read_pod<double>(in);
   last_exit_s_ = read_pod<double>(in);

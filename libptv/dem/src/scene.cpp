@@ -1,5 +1,6 @@
 #include "ptv/dem/scene.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -7,6 +8,7 @@
 #include "ptv/core/error.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/dem/collision.hpp"
+#include "ptv/dem/integrator.hpp"
 #include "ptv/dem/silo.hpp"
 
 namespace ptv::dem {
@@ -38,7 +40,13 @@ const std::vector<std::string> kKnownKeys = {
     "discharge.skip_initial_s", "discharge.min_grains_fraction", "clog.no_outflow_s", "clog.ke_per_grain",
     "unclog.enabled", "unclog.radius", "unclog.speed", "unclog.max_kicks", "output.fps",
     "output.instantaneous_velocity", "output.view_height_mm", "output.checkpoint_every_steps", "stability.skin",
-    "stability.max_overlap", "stability.max_speed"};
+    "stability.max_overlap", "stability.max_speed", "camera.mm_per_px", "camera.width_px", "camera.height_px"};
+
+// Bounds of the sizes a scene derives (docs/dem.md, "Bounds"): beyond them a
+// run would not end in any sensible time or would not fit in memory.
+constexpr double kMinDiameter_mm = 1e-3, kMaxDiameter_mm = 1e4;  // 1 um .. 10 m
+constexpr double kMaxBox_d = 1e4;                                 // box sides, d
+constexpr double kMaxDischargeSteps = 1e10;                       // discharge.max_time_s / dt
 
 ObstacleShape parse_shape(const std::string& s, const std::string& where) {
   if (s == "none") return ObstacleShape::none;
@@ -53,6 +61,12 @@ void check(bool ok, const std::string& where, const std::string& what) {
   if (!ok) throw ConfigError(describe(where, what));
 }
 
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 }  // namespace
 
 Scene scene_from_config(const Config& c) {
@@ -65,11 +79,16 @@ Scene scene_from_config(const Config& c) {
   }
   s.box_width = c.get_positive("box.width", s.box_width);
   s.box_height = c.get_positive("box.height", s.box_height);
+  for (const char* k : {"box.width", "box.height"})
+    if (c.has(k))
+      check(*c.get_double(k) <= kMaxBox_d, c.where(k), "must be at most 1e4 d (" + num(*c.get_double(k)) + ")");
   if (auto v = c.get_int("grains.count")) {
     check(*v > 0 && *v < 10000000, c.where("grains.count"), "must be in 1..1e7 (" + std::to_string(*v) + ")");
     s.n_grains = static_cast<int>(*v);
   }
   s.diameter_mm = c.get_positive("grains.diameter_mm", s.diameter_mm);
+  check(s.diameter_mm >= kMinDiameter_mm && s.diameter_mm <= kMaxDiameter_mm, c.where("grains.diameter_mm"),
+        "must be in [0.001, 10000] mm (" + num(s.diameter_mm) + ")");
   s.density_kg_m3 = c.get_positive("grains.density_kg_m3", s.density_kg_m3);
   s.exit_width_mm = c.get_positive("exit.width_mm", s.exit_width_mm);
   s.exit_spheres = static_cast<int>(std::lround(s.exit_width_mm / s.diameter_mm));
@@ -143,6 +162,12 @@ Scene scene_from_config(const Config& c) {
     check(*v >= 0, c.where("output.checkpoint_every_steps"), "must be >= 0 (0: never)");
     s.checkpoint_every_steps = *v;
   }
+  s.camera_mm_per_px = c.get_positive("camera.mm_per_px", s.camera_mm_per_px);
+  for (auto [k, v] : {std::pair{"camera.width_px", &s.camera_width_px}, std::pair{"camera.height_px", &s.camera_height_px}})
+    if (auto n = c.get_int(k)) {
+      check(*n > 0 && *n <= 100000, c.where(k), "must be in 1..100000 px (" + std::to_string(*n) + ")");
+      *v = static_cast<int>(*n);
+    }
   s.skin = c.get_positive("stability.skin", s.skin);
   s.max_overlap = c.get_positive("stability.max_overlap", s.max_overlap);
   s.max_speed = c.get_positive("stability.max_speed", s.max_speed);
@@ -151,9 +176,63 @@ Scene scene_from_config(const Config& c) {
   return s;
 }
 
-Scene load_scene(const std::filesystem::path& path) {
-  Scene s = scene_from_config(Config::load(path));
+Config with_overrides(const Config& config, const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return config;
+  toml::table t = config.table();
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    auto trim = [](std::string x) {
+      while (!x.empty() && std::isspace(static_cast<unsigned char>(x.back()))) x.pop_back();
+      while (!x.empty() && std::isspace(static_cast<unsigned char>(x.front()))) x.erase(0, 1);
+      return x;
+    };
+    const std::string key = eq == std::string::npos ? "" : trim(o.substr(0, eq));
+    const std::string value = eq == std::string::npos ? "" : trim(o.substr(eq + 1));
+    bool key_ok = !key.empty() && key.front() != '.' && key.back() != '.' && key.find("..") == std::string::npos;
+    for (char ch : key) key_ok = key_ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.');
+    if (!key_ok || value.empty())
+      throw ConfigError(describe("--set '" + o + "'", "expected KEY=VALUE with a dotted key, e.g. obstacle.height_mm=30"));
+    // VALUE as TOML (30, 2e5, true, "text", [1, 2]); anything else is a bare string.
+    toml::table holder;
+    try {
+      holder = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+      holder = toml::table{};
+      holder.insert("v", value);
+    }
+    // Walk the dotted key, making tables on the way; a non-table on the way is an error.
+    toml::table* at = &t;
+    std::string done;
+    std::size_t start = 0;
+    for (;;) {
+      const auto dot = key.find('.', start);
+      const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      if (dot == std::string::npos) {
+        at->insert_or_assign(part, *holder.get("v"));
+        break;
+      }
+      done += (done.empty() ? "" : ".") + part;
+      toml::node* n = at->get(part);
+      if (!n) n = &at->insert_or_assign(part, toml::table{}).first->second;
+      if (!n->is_table())
+        throw ConfigError(describe("--set '" + o + "'", "'" + done + "' is a value in " + config.name() + ", not a table"));
+      at = n->as_table();
+      start = dot + 1;
+    }
+  }
+  std::ostringstream text;
+  text << t;
+  return Config::parse(text.str(), config.name() + " with --set");
+}
+
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  const Config file = Config::load(path);
+  if (file.table().empty())
+    throw ConfigError(describe(path.string(), "empty scene (no keys): write at least the keys that differ from the "
+                                              "defaults, e.g. grains.count (docs/dem.md lists every key)"));
+  Scene s = scene_from_config(with_overrides(file, overrides));
   s.source = path.string();
+  s.overrides = overrides;
   return s;
 }
 
@@ -184,9 +263,26 @@ void finalize_scene(Scene& s, const std::string& where) {
   // Collision time at the reference speed (grain-grain, m_eff = 1/2, R_eff = 1/4).
   s.t_c = two_body_collision(s.contact.law, s.contact.kn, s.contact.gn, 0.5, 0.25, s.reference_speed).t_c;
   if (s.dt <= 0) s.dt = s.t_c / s.steps_per_collision;
-  check(s.t_c / s.dt >= 5, key("time.dt"),
+  check(s.t_c / s.dt >= kMinStepsPerCollision * (1 - 1e-12), key("time.dt"),
         "dt = " + std::to_string(s.dt) + " is more than t_c/5 (t_c = " + std::to_string(s.t_c) +
             " at v = " + std::to_string(s.reference_speed) + "): the contacts cannot be resolved; reduce dt");
+  // Derived sizes: the discharge's step count and the frame interval.
+  char buf[400];
+  const double step_s = s.dt * s.t_unit_s();
+  const double steps = s.max_time_s / step_s;
+  std::snprintf(buf, sizeof buf,
+                "%.4g s of discharge at dt = %.4g sqrt(d/g) = %.4g s (d = %.4g mm) is %.3g steps, more than 1e10: "
+                "shorten the discharge or check grains.diameter_mm and time.dt",
+                s.max_time_s, s.dt, step_s, s.diameter_mm, steps);
+  check(steps <= kMaxDischargeSteps, key("discharge.max_time_s"), buf);
+  std::snprintf(buf, sizeof buf,
+                "one frame every %.4g s is longer than clog.no_outflow_s = %.4g s: the discharge is checked once per "
+                "frame, so output.fps must be at least %.4g (%.4g)",
+                1.0 / s.fps, s.clog_no_outflow_s, 1.0 / s.clog_no_outflow_s, s.fps);
+  check(1.0 / s.fps <= s.clog_no_outflow_s, key("output.fps"), buf);
+  std::snprintf(buf, sizeof buf, "%.4g fps is more than one frame per step (%.4g fps at dt = %.4g s)", s.fps,
+                1.0 / step_s, step_s);
+  check(s.fps <= 1.0 / step_s * (1 + 1e-9), key("output.fps"), buf);
 }
 
 std::string describe_effects(const Scene& s) {

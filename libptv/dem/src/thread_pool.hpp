@@ -11,24 +11,32 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
+
+#include "ptv/core/error.hpp"
 
 namespace ptv::dem::detail {
 
 class ThreadPool {
  public:
-  /// `threads` >= 1 in total, counting the caller.
+  /// `threads` >= 1 in total, counting the caller. A thread the system
+  /// cannot start (e.g. under a memory limit) is a ptv::Error naming it; the
+  /// threads already started are stopped and joined first.
   explicit ThreadPool(int threads) : claimed_(new std::atomic<std::uint64_t>[static_cast<std::size_t>(threads)]) {
     for (int t = 0; t < threads; ++t) claimed_[static_cast<std::size_t>(t)].store(0);
-    for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
+    try {
+      for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
+    } catch (const std::system_error& e) {
+      const std::size_t started = workers_.size();
+      stop_all();
+      throw Error("dem: cannot start thread " + std::to_string(started + 2) + " of " + std::to_string(threads) +
+                  " for the force loop (" + e.what() + "): use fewer --threads");
+    }
   }
-  ~ThreadPool() {
-    stop_.store(true, std::memory_order_relaxed);
-    generation_.fetch_add(1, std::memory_order_release);
-    generation_.notify_all();
-    for (auto& w : workers_) w.join();
-  }
+  ~ThreadPool() { stop_all(); }
   ThreadPool(const ThreadPool&) = delete;
   ThreadPool& operator=(const ThreadPool&) = delete;
 
@@ -55,6 +63,14 @@ class ThreadPool {
   }
 
  private:
+  void stop_all() {
+    stop_.store(true, std::memory_order_relaxed);
+    generation_.fetch_add(1, std::memory_order_release);
+    generation_.notify_all();
+    for (auto& w : workers_) w.join();
+    workers_.clear();
+  }
+
   // Pause instructions before an idle thread sleeps: a few hundred
   // microseconds (10-40 ns per pause, by CPU), longer than the serial part of
   // a step and than the record/checkpoint work between steps of ~2000 grains,

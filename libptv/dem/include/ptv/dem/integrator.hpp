@@ -19,12 +19,19 @@
 
 namespace ptv::dem {
 
+/// Fewest time steps per collision a run accepts (t_c/dt): below it velocity
+/// Verlet does not resolve a contact (docs/dem.md, "Time step and softening").
+inline constexpr double kMinStepsPerCollision = 5;
+
 struct IntegratorOptions {
-  double dt = 4e-4;            ///< time step, sqrt(d/g)
+  double dt = 4e-4;            ///< time step, sqrt(d/g); checked against t_c by make_integrator
   double skin = 0.3;           ///< Verlet skin, d
   double max_overlap = 0.2;    ///< overlap beyond this (d) is an instability
   double max_speed = 100.0;    ///< speed beyond this (sqrt(g d)) is an instability
-  double t_c = 0;              ///< collision time (for the remedy message), sqrt(d/g); 0 = unknown
+  /// Grain-grain collision time, sqrt(d/g); 0: make_integrator computes it for
+  /// the smallest grains of the world at reference_speed.
+  double t_c = 0;
+  double reference_speed = 3;  ///< impact speed (sqrt(g d)) of the Hertz t_c when t_c = 0
   int check_every = 50;        ///< steps between NaN / speed checks
   /// Threads of the grain-grain force loop (>= 1). Results are deterministic
   /// for a given count; different counts differ by round-off only (the
@@ -75,7 +82,6 @@ class Integrator {
   virtual void load(std::istream& in) = 0;
 
   const IntegratorOptions& options() const { return options_; }
-  void set_dt(double dt) { options_.dt = dt; }
   World& world() { return world_; }
   const World& world() const { return world_; }
 
@@ -89,6 +95,9 @@ class Integrator {
 
 /// Chooses the compiled (Law x Friction) variant the parameters ask for.
 /// Allocates omega/torque only with friction. The world must outlive it.
+/// Refuses (ConfigError) a dt above t_c / kMinStepsPerCollision, with t_c from
+/// options.t_c or, when 0, from the contact law for the world's smallest
+/// grain pair; sets options().t_c to the value used.
 std::unique_ptr<Integrator> make_integrator(World& world, const ContactParams& params,
                                             const IntegratorOptions& options);
 

@@ -1,5 +1,5 @@
 #pragma once
-// The one place where DEM units become physical units (DESIGN.md):
+// The one place where DEM units become physical units (docs/dem.md, "Units and frames"):
 //   x_mm = (x - x_axis) d_mm              origin at the exit centre
 //   y_mm = -(y - y_floor_surface) d_mm    y DOWN, floor surface = top of the floor spheres
 //   t_s  = (t - t_open) sqrt(d/g)         time 0 when the exit opens

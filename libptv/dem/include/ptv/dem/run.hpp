@@ -82,6 +82,7 @@ class SiloRun {
   const RunResult& result() const { return result_; }
   const World& world() const { return world_; }
   const Scene& scene() const { return scene_; }
+  const RunControl& control() const { return control_; }
   const SiloGeometry& geometry() const { return geometry_; }
   const Integrator& integrator() const { return *integ_; }
   std::filesystem::path frame_log_path() const { return control_.work_dir / "frames.bin"; }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -86,18 +87,31 @@ struct Scene {
   double max_overlap = 0.2;        ///< d
   double max_speed = 50;           ///< sqrt(g d)
 
-  nlohmann::json as_json;          ///< the scene as read (echoed in outputs)
+  // [camera] the nominal camera the DEM is seen through (`ptv render`, pixel exit position)
+  double camera_mm_per_px = 0.26;  ///< mm per pixel (the paper's)
+  int camera_width_px = 832;       ///< frame width, px (the paper's)
+  int camera_height_px = 880;      ///< frame height, px (the paper's)
+
+  nlohmann::json as_json;          ///< the effective scene: the file with its --set overrides (echoed in outputs)
+  std::vector<std::string> overrides;  ///< the `--set KEY=VALUE` strings applied, in order
 
   // Derived helpers.
   double t_unit_s() const;         ///< sqrt(d/g) in s
   double v_unit_mm_s() const;      ///< sqrt(g d) in mm/s
   double grain_mass_g() const;
-  double exit_width_d() const { return exit_spheres; }
   double obstacle_height_d() const { return obstacle_height_mm / diameter_mm; }
 };
 
-/// Reads and validates a scene file. ConfigError names the file, key, value.
-Scene load_scene(const std::filesystem::path& path);
+/// Reads and validates a scene file, then applies `overrides` ("KEY=VALUE",
+/// as `ptv simulate --set`) before the same checks. An empty file (no key) is
+/// refused. ConfigError names the file (and "--set" when a key was set), the
+/// key and the value.
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
+/// `config` with "KEY=VALUE" overrides applied (KEY dotted, e.g.
+/// obstacle.height_mm; VALUE a TOML value such as 30, 2e5, true, "text", or a
+/// bare word taken as a string: obstacle.shape=circle). The result is named
+/// "<name> with --set"; keys are checked later by scene_from_config.
+Config with_overrides(const Config& config, const std::vector<std::string>& overrides);
 /// Same from a parsed config (tests use Config::parse).
 Scene scene_from_config(const Config& config);
 /// Derives exit_spheres, gn (softening), t_c and dt; checks ranges and that the
