@@ -9,6 +9,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox fonts-dejavu-core
+  snakemake                 # campaigns (workflow/Snakefile, tests/workflow)
+  slurm-wlm munge           # tests/workflow: the Slurm profile through a one-node Slurm on localhost
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,21 @@
+# The test suite's campaign (tests/workflow): 2 shapes x 2 L x 1 seed on a tiny
+# silo, plus the no-obstacle run; a few seconds per run.
+#   snakemake -s workflow/Snakefile --cores 2 --configfile sample_data/campaigns/tiny.yaml
+# Relative paths are relative to this file, except `output` and `ptv`
+# (relative to the working directory). docs/campaigns.md describes every key.
+name: tiny
+output: out/campaigns/tiny
+ptv: build/apps/ptv
+dem:
+  scene: ../scenes/campaign_tiny.toml
+  grid:
+    obstacle.shape: [circle, bar]
+    obstacle.height_mm: [10, 20]
+    seed: [1]
+  runs:
+    - {obstacle.shape: none, seed: 1}
+  threads: 1
+  runtime_min: 10
+  mem_mb: 500
+figures:
+  pdf_L_mm: 20

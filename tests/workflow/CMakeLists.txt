@@ -1,0 +1,18 @@
+# The campaign workflow (workflow/Snakefile) run as a user would, with Snakemake
+# (Debian package `snakemake`; the tests skip, exit 77, without it).
+#   workflow_tiny_campaign  sample_data/campaigns/tiny.yaml through `snakemake --cores 2`:
+#                           outputs, no redo, a failed run listed, a killed run resumed
+#   workflow_slurm          the Slurm profile: dry run always; a real run through a
+#                           one-node Slurm on localhost when the script can start one as root
+if(TARGET ptv)
+  set(_wf_tmp ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+  add_test(NAME workflow_tiny_campaign
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_tiny_campaign.sh $<TARGET_FILE:ptv> ${PROJECT_SOURCE_DIR}
+                   ${_wf_tmp}/tiny)
+  set_tests_properties(workflow_tiny_campaign PROPERTIES LABELS "workflow;accuracy" TIMEOUT 900 SKIP_RETURN_CODE 77)
+  add_test(NAME workflow_slurm
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:ptv> ${PROJECT_SOURCE_DIR}
+                   ${_wf_tmp}/slurm)
+  set_tests_properties(workflow_slurm PROPERTIES LABELS "workflow;slurm" TIMEOUT 900 SKIP_RETURN_CODE 77
+                       RUN_SERIAL TRUE)
+endif()

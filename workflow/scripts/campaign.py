@@ -1,0 +1,211 @@
+"""A campaign file (sample_data/campaigns/*.yaml, docs/campaigns.md) as a list of runs.
+
+A campaign names a base scene and a grid of scene keys for `ptv simulate --set`
+(every combination is one DEM run), and/or a list of footage runs. Each run
+gets a folder named by its parameters: circle_W25_L30_seed2. Errors name the
+campaign file, the key and the value, and stop the workflow before any run.
+Python standard library only (the workflow runs it inside Snakemake).
+"""
+from __future__ import annotations
+
+import itertools
+import json
+import os
+import re
+
+# Short names of the keys that name a run folder; other keys use their last part.
+ALIASES = {"obstacle.shape": "", "exit.width_mm": "W", "obstacle.height_mm": "L", "seed": "seed"}
+NAME_ORDER = ["obstacle.shape", "exit.width_mm", "obstacle.height_mm", "seed"]
+TOP_KEYS = {"name", "output", "ptv", "dem", "footage", "figures", "beverloo"}
+DEM_KEYS = {"scene", "grid", "set", "runs", "threads", "runtime_min", "mem_mb"}
+FOOTAGE_KEYS = {"name", "path", "config", "shape", "W_mm", "L_mm", "loadcell", "outcome", "flags"}
+SHAPES = {"none", "circle", "triangle", "inverted_triangle", "bar"}
+KEY_RE = re.compile(r"^[A-Za-z0-9_]+(\.[A-Za-z0-9_]+)*$")
+
+
+class CampaignError(ValueError):
+    pass
+
+
+def value_text(v) -> str:
+    """A YAML value as ptv simulate --set reads it (TOML, or a bare word)."""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return repr(int(v)) if v.is_integer() and abs(v) < 1e15 else repr(v)
+    if isinstance(v, str):
+        return v
+    raise CampaignError(f"value {v!r}: expected a number, true/false or a word")
+
+
+def name_part(key: str, v) -> str:
+    text = value_text(v)
+    alias = ALIASES.get(key, key.split(".")[-1] + "-")
+    return f"{alias}{text}"
+
+
+class Run:
+    def __init__(self, sets: dict):
+        self.sets = dict(sets)
+        keys = [k for k in NAME_ORDER if k in self.sets] + sorted(k for k in self.sets if k not in NAME_ORDER)
+        self.name = "_".join(name_part(k, self.sets[k]) for k in keys) or "base"
+        if not re.fullmatch(r"[A-Za-z0-9_.+=-]+", self.name):
+            raise CampaignError(f"run name {self.name!r} from {self.sets}: use numbers and plain words as values")
+
+    def set_flags(self) -> str:
+        return " ".join(f"--set '{k}={value_text(v)}'" for k, v in self.sets.items())
+
+
+class Footage:
+    def __init__(self, entry: dict, where: str):
+        unknown = set(entry) - FOOTAGE_KEYS
+        if unknown:
+            raise CampaignError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(FOOTAGE_KEYS)})")
+        if "path" not in entry:
+            raise CampaignError(f"{where}: 'path' is required")
+        self.path = entry["path"]
+        self.config = entry.get("config")
+        self.shape = entry.get("shape", "none")
+        if self.shape not in SHAPES:
+            raise CampaignError(f"{where}: shape = {self.shape!r}: expected one of {sorted(SHAPES)}")
+        self.W_mm = entry.get("W_mm")
+        self.L_mm = entry.get("L_mm")
+        for k in ("W_mm", "L_mm"):
+            v = entry.get(k)
+            if v is not None and (not isinstance(v, (int, float)) or isinstance(v, bool) or v <= 0):
+                raise CampaignError(f"{where}: {k} = {v!r}: must be a positive number (mm)")
+        self.loadcell = entry.get("loadcell")
+        self.outcome = entry.get("outcome")
+        self.flags = entry.get("flags", "")
+        self.name = entry.get("name") or os.path.splitext(os.path.basename(str(self.path).rstrip("/")))[0]
+        if not re.fullmatch(r"[A-Za-z0-9_.+=-]+", self.name):
+            raise CampaignError(f"{where}: name = {self.name!r}: letters, digits and _ . + = - only")
+
+    def stats_flags(self) -> str:
+        f = [f"--shape {self.shape}"]
+        if self.W_mm is not None:
+            f.append(f"--exit-width-mm {self.W_mm}")
+        if self.L_mm is not None:
+            f.append(f"--obstacle-height-mm {self.L_mm}")
+        if self.config:
+            f.append(f"--config '{self.config}'")
+        if self.flags:
+            f.append(self.flags)
+        return " ".join(f)
+
+
+class Campaign:
+    def __init__(self, config: dict, source: str, base_dir: str):
+        self.source = source
+        where = source
+        unknown = set(config) - TOP_KEYS
+        if unknown:
+            raise CampaignError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(TOP_KEYS)})")
+        self.name = str(config.get("name", "campaign"))
+        self.output = str(config.get("output", os.path.join("out", "campaigns", self.name)))
+        self.ptv = str(config.get("ptv", "ptv"))
+        self.base_dir = base_dir
+        self.runs: list[Run] = []
+        self.scene = None
+        self.threads = 1
+        self.runtime_min = 120
+        self.mem_mb = 2000
+        dem = config.get("dem")
+        if dem is not None:
+            self._read_dem(dem, f"{where}: dem")
+        self.footage = [Footage(e, f"{where}: footage[{i}]") for i, e in enumerate(config.get("footage") or [])]
+        names = [r.name for r in self.runs] + [f.name for f in self.footage]
+        dup = {n for n in names if names.count(n) > 1}
+        if dup:
+            raise CampaignError(f"{where}: two runs share the folder name(s) {sorted(dup)}")
+        if not names:
+            raise CampaignError(f"{where}: no runs (give dem.grid, dem.runs or footage)")
+        self.figures = config.get("figures") or {}
+        self.beverloo = config.get("beverloo")
+
+    def path(self, p: str) -> str:
+        """A path of the campaign file: relative paths are relative to the campaign file."""
+        return p if os.path.isabs(p) else os.path.normpath(os.path.join(self.base_dir, p))
+
+    def _read_dem(self, dem: dict, where: str):
+        if not isinstance(dem, dict):
+            raise CampaignError(f"{where}: expected a mapping")
+        unknown = set(dem) - DEM_KEYS
+        if unknown:
+            raise CampaignError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(DEM_KEYS)})")
+        if "scene" not in dem:
+            raise CampaignError(f"{where}: 'scene' (the base scene file) is required")
+        self.scene = self.path(str(dem["scene"]))
+        if not os.path.isfile(self.scene):
+            raise CampaignError(f"{where}: scene = {dem['scene']!r}: no such file ({self.scene})")
+        for k in ("threads", "runtime_min", "mem_mb"):
+            if k in dem:
+                v = dem[k]
+                if not isinstance(v, int) or isinstance(v, bool) or v < 1:
+                    raise CampaignError(f"{where}: {k} = {v!r}: must be an integer >= 1")
+                setattr(self, k, v)
+        common = dem.get("set") or {}
+        grid = dem.get("grid") or {}
+        for label, table in (("set", common), ("grid", grid)):
+            if not isinstance(table, dict):
+                raise CampaignError(f"{where}: {label}: expected a mapping of scene keys")
+            for k in table:
+                if not KEY_RE.match(str(k)):
+                    raise CampaignError(f"{where}: {label}: {k!r} is not a dotted scene key")
+        for k, values in grid.items():
+            if not isinstance(values, list) or not values:
+                raise CampaignError(f"{where}: grid: {k} = {values!r}: expected a non-empty list")
+            for v in values:
+                value_text(v)
+        seen = set()
+        def add(sets):
+            # Without an obstacle its height and size do nothing: one run, not one per L.
+            if sets.get("obstacle.shape") == "none":
+                sets = {k: v for k, v in sets.items() if k not in ("obstacle.height_mm", "obstacle.size")}
+            run = Run(sets)
+            if run.name not in seen:
+                seen.add(run.name)
+                self.runs.append(run)
+        keys = list(grid)
+        if keys:
+            for combo in itertools.product(*(grid[k] for k in keys)):
+                sets = dict(zip(keys, combo))
+                add({**{k: v for k, v in common.items() if k not in sets}, **sets})
+        for i, extra in enumerate(dem.get("runs") or []):
+            if not isinstance(extra, dict):
+                raise CampaignError(f"{where}: runs[{i}]: expected a mapping of scene keys")
+            add({**common, **extra})
+        self.common = common
+        if not self.runs:
+            add(dict(common))
+        # Keys of the common set that are not varied do not name the folders.
+        for r in self.runs:
+            varied = {k: v for k, v in r.sets.items() if k not in common or common[k] != v or k in grid}
+            r.name = Run(varied).name if varied else "base"
+
+
+def load(config: dict, configfiles: list) -> Campaign:
+    source = configfiles[-1] if configfiles else "(--config)"
+    base_dir = os.path.dirname(os.path.abspath(source)) if configfiles else os.getcwd()
+    return Campaign(config, source, base_dir)
+
+
+def window_flags(summary_path: str) -> str:
+    """--t-min-s/--t-max-s of a run's longest flow window (no clog, kick or emptying inside it)."""
+    with open(summary_path) as f:
+        s = json.load(f)
+    w = s.get("flow_windows") or []
+    if not w:
+        raise SystemExit(f"{summary_path}: no flow window (the run never flowed)")
+    longest = max(w, key=lambda x: x["t1_s"] - x["t0_s"])
+    return f"--t-min-s {longest['t0_s']!r} --t-max-s {longest['t1_s']!r}"
+
+
+if __name__ == "__main__":
+    import sys
+    if len(sys.argv) == 3 and sys.argv[1] == "window":
+        print(window_flags(sys.argv[2]))
+    else:
+        raise SystemExit("usage: campaign.py window SUMMARY.json")
