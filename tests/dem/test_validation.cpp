@@ -55,12 +55,28 @@ Measured run_scene(const std::string& name) {
 
 }  // namespace
 
+// Two tiers (docs/dem.md, "Test tolerances").
+// Target, from outside our code: the flow rate within 3 seed-to-seed sd of
+// LAMMPS's mean on the same scene (docs/lammps_seeds.md: no obstacle 213.7
+// grains/s over 8 seeds, sd ~4.5; bar 183.8 over 18 seeds, sd 5.5), phi ~ 0.75
+// without obstacle, and the paper's direction: the bar lowers phi and raises Tgx.
+// Regression guard: the values measured with seed 1 (docs/dem.md, "Full
+// discharges": q 211 / 180 grains/s, phi 0.753 / 0.640, Tgx 9950 / 24800
+// mm^2/s^2), margin 2 seed-to-seed sd (q 9 / 11 grains/s, phi 0.01 / 0.047,
+// Tgx 800 / 4800 mm^2/s^2): a change of the code that moves a seed's result by
+// more than the seed-to-seed spread is flagged.
 TEST(DemValidation, W25NoObstacleAndBar45) {
   const Measured none = run_scene("silo_W25_none.toml");
-  EXPECT_GT(none.q_grains_s, 50);
-  EXPECT_NEAR(none.phi, 0.75, 0.05);
+  EXPECT_NEAR(none.q_grains_s, 213.7, 3 * 4.5) << "target";
+  EXPECT_NEAR(none.phi, 0.75, 0.05) << "target";
+  EXPECT_NEAR(none.q_grains_s, 211, 9) << "regression guard";
+  EXPECT_NEAR(none.phi, 0.753, 0.01) << "regression guard";
+  EXPECT_NEAR(none.tgx, 9950, 800) << "regression guard";
   const Measured bar = run_scene("silo_W25_bar45.toml");
-  EXPECT_GT(bar.q_grains_s, 20);
-  EXPECT_LT(bar.phi, none.phi);
-  EXPECT_GT(bar.tgx, none.tgx);
+  EXPECT_NEAR(bar.q_grains_s, 183.8, 3 * 5.5) << "target";
+  EXPECT_LT(bar.phi, none.phi) << "target";
+  EXPECT_GT(bar.tgx, none.tgx) << "target";
+  EXPECT_NEAR(bar.q_grains_s, 180, 11) << "regression guard";
+  EXPECT_NEAR(bar.phi, 0.640, 0.047) << "regression guard";
+  EXPECT_NEAR(bar.tgx, 24800, 4800) << "regression guard";
 }

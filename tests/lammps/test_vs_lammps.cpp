@@ -4,9 +4,9 @@
 // spins) is given to both codes through their public inputs (our World +
 // make_integrator; a LAMMPS data file), both take 600 steps of dt = 4e-4
 // (several collisions each, including grain-fixed and grain-wall with
-// tangential slip), and the states every 50 steps must agree to 1e-12 d in
-// position, 1e-10 sqrt(gd) in velocity and 1e-9 sqrt(g/d) in spin (measured:
-// ~1e-16, round-off). The two
+// tangential slip), and the states every 50 steps must agree to the target
+// 1e-12 d in position, 1e-10 sqrt(gd) in velocity, 1e-9 sqrt(g/d) in spin, and
+// to a regression guard ~10x the measured round-off (below). The two
 // codes implement the same equations in the same order (LAMMPS gran/hertz/history,
 // fix wall/gran, fix nve/sphere), so the difference is floating-point round-off.
 #include <gtest/gtest.h>
@@ -149,13 +149,18 @@ TEST(DemVsLammps, SixGrainsWallsFixedSphereHertzFriction) {
       worst_x = std::max({worst_x, std::abs(w.grains.x[i] - r[i].x), std::abs(w.grains.y[i] - r[i].y)});
       worst_v = std::max({worst_v, std::abs(w.grains.vx[i] - r[i].vx), std::abs(w.grains.vy[i] - r[i].vy)});
       worst_w = std::max(worst_w, std::abs(w.grains.omega[i] - r[i].omega));
-      EXPECT_NEAR(w.grains.x[i], r[i].x, 1e-12) << "grain " << i << " step " << step;
-      EXPECT_NEAR(w.grains.y[i], r[i].y, 1e-12) << "grain " << i << " step " << step;
-      EXPECT_NEAR(w.grains.vx[i], r[i].vx, 1e-10) << "grain " << i << " step " << step;
-      EXPECT_NEAR(w.grains.vy[i], r[i].vy, 1e-10) << "grain " << i << " step " << step;
-      EXPECT_NEAR(w.grains.omega[i], r[i].omega, 1e-9) << "grain " << i << " step " << step;
     }
   }
+  // Two tiers (docs/dem.md, "Test tolerances"). Target: round-off level after
+  // 600 steps of a colliding, sliding scene (1e-12 d, 1e-10 sqrt(gd), 1e-9
+  // sqrt(g/d)). Regression guard: ~10x the measured worst (2026-12-17:
+  // 2.8e-18 d, 1.1e-16 sqrt(gd), 3.3e-16 sqrt(g/d)).
+  EXPECT_LE(worst_x, 1e-12) << "target";
+  EXPECT_LE(worst_v, 1e-10) << "target";
+  EXPECT_LE(worst_w, 1e-9) << "target";
+  EXPECT_LE(worst_x, 3e-17) << "regression guard";
+  EXPECT_LE(worst_v, 1.5e-15) << "regression guard";
+  EXPECT_LE(worst_w, 4e-15) << "regression guard";
   // The scene must actually collide: spins and velocities changed from the start.
   const auto& last = ref.at(kSteps);
   EXPECT_GT(std::abs(last[1].vx - kStart[1].vx), 0.5);      // grains 1, 2 collided
