@@ -14,9 +14,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// A folder per test: ctest runs the tests of this file in parallel processes.
 fs::path tmp() {
   static const fs::path t = [] {
-    fs::path p = fs::path(PTV_TEST_TMP) / "dem_cli";
+    fs::path p = fs::path(PTV_TEST_TMP) / "dem_cli" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(p);
     fs::create_directories(p);
     return p;
