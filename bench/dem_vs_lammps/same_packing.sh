@@ -27,6 +27,9 @@ STEPS=200000   # 80 sqrt(d/g) at dt 4e-4
 EVERY=197      # 1/500 s
 WINDOW=(--t-min-s 0.5 --t-max-s 2.032)
 mkdir -p "$OUT"
+OUT=$(cd "$OUT" && pwd)   # absolute: LAMMPS runs inside the seed's folder
+PTV=$(command -v "$PTV" || echo "$PTV"); PTV=$(cd "$(dirname "$PTV")" && pwd)/$(basename "$PTV")
+HELPER=$(cd "$(dirname "$HELPER")" && pwd)/$(basename "$HELPER")
 
 run_seed() {
   local s=$1 d=$OUT/s$1

@@ -25,7 +25,8 @@ dem:
   threads: 1
   runtime_min: 60
   mem_mb: 2000
-figures:
+figures:                 # seed-averaged figures at W = 25 mm, PDFs at L = 30 mm
+  W_mm: 25
   pdf_L_mm: 30
 beverloo:
   shape: none

@@ -18,4 +18,5 @@ dem:
   runtime_min: 10
   mem_mb: 500
 figures:
+  W_mm: 19
   pdf_L_mm: 20

@@ -1,8 +1,10 @@
 """Seed-averaged figures of a DEM campaign (docs/paper_figures.md).
 
-    python3 paper_figures.py OUTDIR PDF_L_MM RUN_DIR...   (each with sim/summary.json and stats/stats.json)
+    python3 paper_figures.py OUTDIR PDF_L_MM W_MM RUN_DIR...   (each with stats/stats.json)
 
-Per (shape, L): the mean over runs (seeds) of phi and Tgx in region A from
+Only the runs at the exit width nearest W_MM (within half a grain: W is
+rounded to whole floor spheres) are drawn; the others (a clogging diagram's
+other widths) are left out and counted. Per (shape, L): the mean over runs (seeds) of phi and Tgx in region A from
 `ptv stats` (each run's longest flow window), error bars = standard error of the mean over
 seeds (sd / sqrt(n), n >= 2; with one run, the run's own block standard error).
 Writes tgx_vs_L, phi_vs_L, phi_vs_tgx, pdf_vx, pdf_vy (PDFs pooled over the
@@ -50,11 +52,17 @@ HEAD = ('set terminal pngcairo size 800,600 font "DejaVu Sans,12"\nset output "{
 
 
 def main(argv):
-    if len(argv) < 4:
-        raise SystemExit("usage: paper_figures.py OUTDIR PDF_L_MM RUN_DIR...")
-    outdir, pdf_L = argv[1], float(argv[2])
+    if len(argv) < 5:
+        raise SystemExit("usage: paper_figures.py OUTDIR PDF_L_MM W_MM RUN_DIR...")
+    outdir, pdf_L, want_W = argv[1], float(argv[2]), float(argv[3])
     os.makedirs(outdir, exist_ok=True)
-    runs = [load(d) for d in argv[3:]]
+    every = [load(d) for d in argv[4:]]
+    widths = sorted({r["W"] for r in every if r["W"] is not None})
+    if not widths:
+        raise SystemExit("paper_figures.py: no run has an exit width")
+    W = min(widths, key=lambda w: abs(w - want_W))
+    runs = [r for r in every if r["W"] is not None and abs(r["W"] - W) < 1e-9]
+    print(f"W = {W:.4g} mm (asked {want_W:g}): {len(runs)} runs drawn, {len(every) - len(runs)} at other widths left out")
     groups = {}
     for r in runs:
         key = (r["shape"], None if r["shape"] == "none" else r["L"])
@@ -89,11 +97,11 @@ def main(argv):
             v = none[0]["tgx" if ycol == 4 else "phi"]
             plots.append(f'{v} with lines dt 2 lc rgb "black" title "no obstacle"')
         gnuplot(outdir, name, HEAD.format(name=name) + f'set xlabel "L (mm)"\nset ylabel "{ylabel}"\n'
-                'set title "DEM, mean over seeds, error bars: standard error"\nplot ' + ", \\\n  ".join(plots) + "\n")
+                f'set title "DEM, W = {W:.3g} mm, mean over seeds, error bars: standard error"\nplot ' + ", \\\n  ".join(plots) + "\n")
     plots = [f'"series.dat" index {i} using 4:2:5:3 with xyerrorbars pt {SHAPE_STYLE[s][0]} '
              f'lc rgb "{SHAPE_STYLE[s][1]}" title "{s.replace("_", " ")}"' for i, s in enumerate(shapes)]
     gnuplot(outdir, "phi_vs_tgx", HEAD.format(name="phi_vs_tgx") + 'set xlabel "T_{gx} (mm^2/s^2)"\n'
-            'set ylabel "{/Symbol f}"\nset title "DEM, one point per (shape, L)"\nplot ' + ", \\\n  ".join(plots) + "\n")
+            'set ylabel "{/Symbol f}"\n' f'set title "DEM, W = {W:.3g} mm, one point per (shape, L)"\nplot ' + ", \\\n  ".join(plots) + "\n")
     # PDFs at L = pdf_L (and without obstacle), pooled over seeds: counts summed, then normalised.
     for comp in ("vx", "vy"):
         blocks, titles = [], []
@@ -125,7 +133,7 @@ def main(argv):
         name = f"pdf_{comp}"
         gnuplot(outdir, name, HEAD.format(name=name) + 'set logscale y\n'
                 f'set xlabel "V{comp[1]} (mm/s)"\nset ylabel "PDF (s/mm)"\n'
-                f'set title "DEM, region A, L = {pdf_L:g} mm (no obstacle: the same region)"\nplot '
+                f'set title "DEM, W = {W:.3g} mm, region A, L = {pdf_L:g} mm (no obstacle: the same region)"\nplot '
                 + ", \\\n  ".join(plots) + "\n")
 
 
