@@ -1,5 +1,6 @@
 # The test suite's campaign (tests/workflow): 2 shapes x 2 L x 1 seed on a tiny
-# silo, plus the no-obstacle run; a few seconds per run.
+# silo, plus the no-obstacle run; a few seconds per run. And one footage run:
+# the bundled synthetic clip (30 frames) through ptv analyze, with a load cell.
 #   snakemake -s workflow/Snakefile --cores 2 --configfile sample_data/campaigns/tiny.yaml
 # Relative paths are relative to this file, except `output` and `ptv`
 # (relative to the working directory). docs/campaigns.md describes every key.
@@ -17,6 +18,13 @@ dem:
   threads: 1
   runtime_min: 10
   mem_mb: 500
+footage:
+  - name: clip
+    path: ../clip/frames
+    config: ../clip/config.toml
+    shape: none
+    W_mm: 25
+    loadcell: ../loadcell/series.csv
 figures:
   W_mm: 19
   pdf_L_mm: 20

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The tiny campaign (sample_data/campaigns/tiny.yaml) through Snakemake on this machine:
-#   1. it runs (5 DEM runs) and makes runs.csv, series.csv, the Tgx(L) / phi(L)
+#   1. it runs (5 DEM runs, 1 footage run) and makes runs.csv, series.csv, the Tgx(L) / phi(L)
 #      figures, the clogging diagram and the seed-averaged figures;
 #   2. a second invocation redoes nothing;
 #   3. a campaign with one bad run finishes the good one and lists the bad one with its log;
@@ -37,6 +37,8 @@ check "[ \$(tail -n +2 '$T/tiny/runs.csv' | wc -l) -eq 5 ]" "runs.csv has one ro
 check "python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s[\"set\"]==[\"obstacle.shape=circle\",\"obstacle.height_mm=10\",\"seed=1\"], s[\"set\"]; assert s[\"scene\"][\"obstacle\"][\"shape\"]==\"circle\"; assert s[\"run\"][\"obstacle_height_mm\"]==10' '$T/tiny/runs/circle_L10_seed1/sim/summary.json'" \
   "summary.json echoes --set and the effective scene"
 check "grep -q ',circle,' '$T/tiny/series/series.csv' && grep -q ',bar,' '$T/tiny/series/series.csv'" "series.csv has the circle and bar runs"
+check "[ -s '$T/tiny/footage/clip/stats/stats.json' ] && [ -s '$T/tiny/footage/clip/flowrate/flowrate.json' ] && grep -q '^clip,none,25,' '$T/tiny/series/series.csv'" \
+  "the footage run: ptv analyze, ptv flowrate of its load cell, in series.csv"
 
 # 2. Nothing is redone.
 "${SNAKE[@]}" --configfile "$REPO/sample_data/campaigns/tiny.yaml" --config output="$T/tiny" ptv="$PTV" \

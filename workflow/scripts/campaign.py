@@ -116,6 +116,13 @@ class Campaign:
         if dem is not None:
             self._read_dem(dem, f"{where}: dem")
         self.footage = [Footage(e, f"{where}: footage[{i}]") for i, e in enumerate(config.get("footage") or [])]
+        for i, f in enumerate(self.footage):  # paths of the campaign file are relative to it
+            for attr in ("path", "config", "loadcell"):
+                v = getattr(f, attr)
+                if v:
+                    setattr(f, attr, self.path(str(v)))
+                    if not os.path.exists(getattr(f, attr)):
+                        raise CampaignError(f"{where}: footage[{i}]: {attr} = {v!r}: no such file ({getattr(f, attr)})")
         names = [r.name for r in self.runs] + [f.name for f in self.footage]
         dup = {n for n in names if names.count(n) > 1}
         if dup:
