@@ -82,7 +82,8 @@ void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, 
   cam.fps = nc.fps;
   cam.mm_per_px = nc.mm_per_px;
   cam.diameter_mm = nc.diameter_mm;
-  cam.exit_px = nc.exit_px;
+  // No exit_px: the calibration's bottom-centre default is the nominal camera's
+  // exit_px (summary.json), and the file says it is the default.
   params["calibration"] = calib::to_json(cam, nc.width_px, nc.height_px);
   h5.set_parameters(params);
   dem::FrameLogReader log(run.frame_log_path());
