@@ -25,4 +25,5 @@ target_link_libraries(ptv_dem PRIVATE Threads::Threads)
 # camera): the one part of the DEM that uses the analysis module.
 add_library(ptv_dem_summary src/summary.cpp)
 add_library(ptv::dem_summary ALIAS ptv_dem_summary)
+target_include_directories(ptv_dem_summary PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)  # (summary.hpp; also for the install rules)
 target_link_libraries(ptv_dem_summary PUBLIC ptv::dem ptv::analysis PRIVATE ptv_warnings)
