@@ -13,6 +13,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox fonts-dejavu-core
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-h5py
+  snakemake                 # campaigns (workflow/Snakefile, tests/workflow)
+  slurm-wlm munge           # tests/workflow: the Slurm profile through a one-node Slurm on localhost
 )
 missing=()
 for p in "${packages[@]}"; do
