@@ -4,6 +4,7 @@
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/flow/figures.hpp"
@@ -30,9 +31,10 @@ void run() {
   std::string csv = "shape,W_mm,L_mm,n_runs,no_clog,clog_exit,clog_obstacle,no_flow,clogging,summary\n";
   for (const auto& c : conds) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%s,%.17g,%s,%d,%d,%d,%d,%d,%d,%s\n", ptv::flow::to_string(c.shape).c_str(), c.W_mm,
-                  c.L_mm ? std::to_string(*c.L_mm).c_str() : "inf", c.n_runs, c.counts[0], c.counts[1], c.counts[2],
-                  c.counts[3], c.clogging ? 1 : 0, ptv::flow::to_string(c.summary).c_str());
+    std::snprintf(buf, sizeof buf, "%s,%s,%s,%d,%d,%d,%d,%d,%d,%s\n", ptv::flow::to_string(c.shape).c_str(),
+                  ptv::format_exact(c.W_mm).c_str(), c.L_mm ? ptv::format_exact(*c.L_mm).c_str() : "inf", c.n_runs,
+                  c.counts[0], c.counts[1], c.counts[2], c.counts[3], c.clogging ? 1 : 0,
+                  ptv::flow::to_string(c.summary).c_str());
     csv += buf;
   }
   ptv::write_text_atomic(out.file("clogmap.csv"), csv);
@@ -45,7 +47,7 @@ void run() {
 }
 
 ptv::cli::Registrar reg{{"clogmap", "Clogging diagram (W against L per obstacle shape) from a runs table", [](CLI::App& sub) {
-  sub.add_option("runs", opt.runs, "runs table CSV: shape,W_mm,L_mm,repeat,outcome[,q_g_s]")->required()->check(CLI::ExistingFile);
+  sub.add_option("RUNS", opt.runs, "runs table CSV: shape,W_mm,L_mm,repeat,outcome[,q_g_s]")->required()->check(CLI::ExistingFile);
   ptv::cli::add_output_flags(sub, opt.out);
   sub.add_option("--diameter-mm", opt.diameter_mm, "grain diameter D, mm, for the W = 6D line (default 6.35)");
   sub.callback(run);

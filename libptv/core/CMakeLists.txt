@@ -6,6 +6,7 @@ add_library(ptv_core
   src/config.cpp
   src/geometry.cpp
   src/csv.cpp
+  src/format.cpp
 )
 add_library(ptv::core ALIAS ptv_core)
 target_include_directories(ptv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,6 +6,7 @@
 
 #include "ptv/analysis/accumulate.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/order_stats.hpp"
 
 namespace ptv::analysis {
 
@@ -21,8 +22,7 @@ double field_bin_mm(const Trajectories& t, const StatsParams& p) {
     if (q.r_mm > 0) r.push_back(q.r_mm);
   if (r.empty())
     throw InputError(describe("velocity_field", "no radii in the table and no nominal diameter: set stats.field_bin_mm"));
-  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-  return 2.0 * r[r.size() / 2];
+  return 2.0 * median(std::move(r));
 }
 
 VelocityField velocity_field(const Trajectories& t, const StatsParams& p) {

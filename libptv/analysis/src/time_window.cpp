@@ -2,20 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 
 namespace ptv::analysis {
 namespace {
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 
 std::int64_t count_frames(const Trajectories& t) {
   std::int64_t n = 0;
@@ -27,11 +20,11 @@ std::int64_t count_frames(const Trajectories& t) {
 
 void TimeWindow::validate(const std::string& min_name, const std::string& max_name) const {
   if (t_min_s && !std::isfinite(*t_min_s))
-    throw ConfigError(describe(min_name, "must be a finite time in s, got " + num(*t_min_s)));
+    throw ConfigError(describe(min_name, "must be a finite time in s, got " + format_exact(*t_min_s)));
   if (t_max_s && !std::isfinite(*t_max_s))
-    throw ConfigError(describe(max_name, "must be a finite time in s, got " + num(*t_max_s)));
+    throw ConfigError(describe(max_name, "must be a finite time in s, got " + format_exact(*t_max_s)));
   if (t_min_s && t_max_s && !(*t_min_s < *t_max_s))
-    throw ConfigError(describe(min_name, num(*t_min_s) + " s must be below " + max_name + " = " + num(*t_max_s) + " s"));
+    throw ConfigError(describe(min_name, format_exact(*t_min_s) + " s must be below " + max_name + " = " + format_exact(*t_max_s) + " s"));
 }
 
 TimeWindow time_window_params(const Config& config) {
@@ -61,18 +54,27 @@ Trajectories select_time_window(const Trajectories& t, const TimeWindow& w, cons
     if (!t.points.empty()) {
       const auto [lo, hi] = std::minmax_element(t.points.begin(), t.points.end(),
                                                 [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
-      range = "the table covers time_s " + num(lo->time_s) + " ... " + num(hi->time_s) + " s";
+      range = "the table covers time_s " + format_exact(lo->time_s) + " ... " + format_exact(hi->time_s) + " s";
     }
-    throw InputError(describe(where, "no trajectory point in the time window [" +
-                                         (w.t_min_s ? num(*w.t_min_s) : std::string("-inf")) + ", " +
-                                         (w.t_max_s ? num(*w.t_max_s) : std::string("inf")) + "] s; " + range));
+    std::string window = "[";  // appended piece by piece (GCC 12 warns about "[" + string)
+    window += w.t_min_s ? format_exact(*w.t_min_s) : std::string("-inf");
+    window += ", ";
+    window += w.t_max_s ? format_exact(*w.t_max_s) : std::string("inf");
+    window += "] s";
+    if (!w.intervals_s.empty())
+      window += " within " + std::to_string(w.intervals_s.size()) + " interval(s) (" + w.source + ")";
+    throw InputError(describe(where, "no trajectory point in the time window " + window + "; " + range));
   }
   return out;
 }
 
 nlohmann::json time_window_json(const TimeWindow& w, const Trajectories& all, const Trajectories& kept) {
+  nlohmann::json intervals = nlohmann::json::array();
+  for (const auto& i : w.intervals_s) intervals.push_back({i[0], i[1]});
   return {{"t_min_s", json_or_null(w.t_min_s)},
           {"t_max_s", json_or_null(w.t_max_s)},
+          {"intervals_s", intervals},
+          {"source", w.active() ? nlohmann::json(w.source) : nlohmann::json(nullptr)},
           {"points_total", all.points.size()},
           {"points_kept", kept.points.size()},
           {"frames_total", count_frames(all)},

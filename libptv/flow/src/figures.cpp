@@ -2,23 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
+#include "ptv/core/format.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/plot/gnuplot.hpp"
 
 namespace ptv::flow {
 
-using plot::num;
-
-namespace {
-std::string fmt(double v, const char* f = "%.4g") {
-  char b[48];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-}  // namespace
 
 bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::filesystem::path& png) {
   plot::Figure fig;
@@ -27,18 +18,18 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
   const std::string stem = png.stem().string();
   std::ostringstream series, fit, clogs, restarts;
   series << "# time_s mass_g\n";
-  for (std::size_t i = 0; i < s.size(); ++i) series << num(s.time_s[i]) << ' ' << num(s.mass_g[i]) << '\n';
+  for (std::size_t i = 0; i < s.size(); ++i) series << format_exact(s.time_s[i]) << ' ' << format_exact(s.mass_g[i]) << '\n';
   fit << "# time_s fitted_mass_g (steady window of the main episode; then each episode's fit)\n";
   for (const auto& e : r.episodes) {
     if (!e.fit) continue;
-    fit << num(e.start_s) << ' ' << num(e.fit->at(e.start_s)) << '\n'
-        << num(e.end_s) << ' ' << num(e.fit->at(e.end_s)) << "\n\n";
+    fit << format_exact(e.start_s) << ' ' << format_exact(e.fit->at(e.start_s)) << '\n'
+        << format_exact(e.end_s) << ' ' << format_exact(e.fit->at(e.end_s)) << "\n\n";
   }
   clogs << "# clog_time_s plateau_mass_g\n";
   restarts << "# restart_time_s mass_g\n";
   for (const auto& c : r.clogs) {
-    clogs << num(c.time_s) << ' ' << num(c.mass_g) << '\n';
-    if (c.restart_s) restarts << num(*c.restart_s) << ' ' << num(c.mass_g) << '\n';
+    clogs << format_exact(c.time_s) << ' ' << format_exact(c.mass_g) << '\n';
+    if (c.restart_s) restarts << format_exact(*c.restart_s) << ' ' << format_exact(c.mass_g) << '\n';
   }
   // Residuals about each episode's fit (noise, ringing, spikes made visible).
   std::ostringstream resid;
@@ -47,7 +38,7 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
     if (!e.fit) continue;
     for (std::size_t i = 0; i < s.size(); ++i)
       if (s.time_s[i] >= e.start_s && s.time_s[i] <= e.end_s && !s.saturated[i])
-        resid << num(s.time_s[i]) << ' ' << num(s.mass_g[i] - e.fit->at(s.time_s[i])) << '\n';
+        resid << format_exact(s.time_s[i]) << ' ' << format_exact(s.mass_g[i] - e.fit->at(s.time_s[i])) << '\n';
     resid << '\n';
   }
   const double scale = r.fit ? std::max(r.fit->residual_scale_g, 1e-6) : 1.0;
@@ -60,21 +51,21 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
   std::ostringstream b;
   std::string title = "Load-cell series";
   if (r.q_g_s)
-    title += ": Q = " + fmt(*r.q_g_s, "%.3f") + " {/Symbol \\261} " + fmt(*r.q_g_s_stderr, "%.2g") + " g/s (" +
-             fmt(*r.q_grains_s, "%.1f") + " grains/s)";
+    title += ": Q = " + format_fixed(*r.q_g_s, 3) + " {/Symbol \\261} " + format_sig(*r.q_g_s_stderr, 2) + " g/s (" +
+             format_fixed(*r.q_grains_s, 1) + " grains/s)";
   else
-    title += " (" + r.status + ")";
+    title += " (" + plot::literal(r.status) + ")";
   double t0 = s.time_s.front(), t1 = s.time_s.back();
-  b << "set multiplot\nset lmargin 12\nset rmargin 4\nset xrange [" << num(t0) << ":" << num(t1) << "]\n"
+  b << "set multiplot\nset lmargin 12\nset rmargin 4\nset xrange [" << format_exact(t0) << ":" << format_exact(t1) << "]\n"
     << "set size 1,0.68\nset origin 0,0.32\n"
     << "set title " << plot::quote(title) << "\n"
     << "set xlabel ''\nset ylabel 'discharged mass (g)'\nset key top left\nset grid\n";
   if (r.window_start_s && r.window_end_s)
-    b << "set object 1 rect from " << num(*r.window_start_s) << ", graph 0 to " << num(*r.window_end_s)
+    b << "set object 1 rect from " << format_exact(*r.window_start_s) << ", graph 0 to " << format_exact(*r.window_end_s)
       << ", graph 1 fc rgb '#dde8ff' fs solid 1.0 noborder behind\n";
   int a = 1;
   for (const auto& c : r.clogs)
-    b << "set arrow " << a++ << " from " << num(c.time_s) << ", graph 0 to " << num(c.time_s)
+    b << "set arrow " << a++ << " from " << format_exact(c.time_s) << ", graph 0 to " << format_exact(c.time_s)
       << ", graph 1 nohead dt 2 lc rgb '#cc0000'\n";
   b << "plot " << plot::quote(stem + "_series.dat") << " using 1:2 with lines lc rgb '#444444' title 'load cell', \\\n"
     << "  " << plot::quote(stem + "_fit.dat") << " using 1:2 with lines lw 2 lc rgb '#0055cc' title 'robust fit per episode', \\\n"
@@ -82,7 +73,7 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
     << "  " << plot::quote(stem + "_restarts.dat") << " using 1:2 with points pt 6 ps 2 lc rgb '#008800' title 'restart', \\\n"
     << "  NaN with boxes fs solid 1.0 fc rgb '#dde8ff' title 'steady window (Q)'\n";
   b << "set size 1,0.32\nset origin 0,0\nunset title\nset xlabel 'time (s)'\nset ylabel 'residual (g)'\n"
-    << "set yrange [" << num(-8 * scale) << ":" << num(8 * scale) << "]\nunset key\n"
+    << "set yrange [" << format_exact(-8 * scale) << ":" << format_exact(8 * scale) << "]\nunset key\n"
     << "plot " << plot::quote(stem + "_residuals.dat") << " using 1:2 with lines lc rgb '#444444'\n"
     << "unset multiplot\n";
   fig.body = b.str();
@@ -98,24 +89,24 @@ bool plot_beverloo(const std::vector<BeverlooPoint>& pts, const BeverlooFit& f, 
   data << "# W_mm q_grains_s sigma_grains_s(0: unknown)\n";
   double wmax = 0;
   for (const auto& p : pts) {
-    data << num(p.W_mm) << ' ' << num(p.q_grains_s) << ' ' << num(p.sigma.value_or(0.0)) << '\n';
+    data << format_exact(p.W_mm) << ' ' << format_exact(p.q_grains_s) << ' ' << format_exact(p.sigma.value_or(0.0)) << '\n';
     wmax = std::max(wmax, p.W_mm);
   }
-  curve << "# W_mm beverloo_q_grains_s (C = " << num(f.C) << ", k = " << num(f.k) << ")\n";
+  curve << "# W_mm beverloo_q_grains_s (C = " << format_exact(f.C) << ", k = " << format_exact(f.k) << ")\n";
   const double w0 = f.k * o.diameter_mm, w1 = 1.1 * wmax;
   for (int i = 0; i <= 200; ++i) {
     const double w = w0 + (w1 - w0) * i / 200.0;
-    curve << num(w) << ' ' << num(beverloo_q_grains_s(w, f.C, f.k, o)) << '\n';
+    curve << format_exact(w) << ' ' << format_exact(beverloo_q_grains_s(w, f.C, f.k, o)) << '\n';
   }
   fig.data = {{stem + "_points.dat", data.str()}, {stem + "_curve.dat", curve.str()}};
   std::ostringstream b;
   b << "set title " << plot::quote(title) << "\n"
     << "set xlabel 'exit width W (mm)'\nset ylabel 'flow rate Q (grains/s)'\nset key top left Left reverse\nset grid\n"
-    << "set xrange [0:" << num(w1) << "]\nset yrange [0:*]\n"
+    << "set xrange [0:" << format_exact(w1) << "]\nset yrange [0:*]\n"
     << "plot " << plot::quote(stem + "_points.dat") << " using 1:2 with points pt 7 lc rgb '#333333' title 'runs', \\\n"
     << "  " << plot::quote(stem + "_curve.dat") << " using 1:2 with lines lw 2 lc rgb '#0055cc' title "
-    << plot::quote("Beverloo: C = " + fmt(f.C, "%.3f") + " {/Symbol \\261} " + fmt(f.C_stderr, "%.2g") +
-                   ", k = " + fmt(f.k, "%.2f") + " {/Symbol \\261} " + fmt(f.k_stderr, "%.2g"))
+    << plot::quote("Beverloo: C = " + format_fixed(f.C, 3) + " {/Symbol \\261} " + format_sig(f.C_stderr, 2) +
+                   ", k = " + format_fixed(f.k, 2) + " {/Symbol \\261} " + format_sig(f.k_stderr, 2))
     << "\n";
   fig.body = b.str();
   return plot::render(fig);
@@ -135,11 +126,11 @@ bool plot_clogmap(const std::vector<ClogCondition>& conds, double d_mm, const st
   const std::string stem = png.stem().string();
   std::ostringstream data;
   data << "# panel W_mm L_plot_mm outcome_code (0 no_clog, 1 clog_exit, 2 clog_obstacle, 3 no_flow); "
-          "L_plot = " << num(l_inf) << " stands for L = infinity (no obstacle)\n";
+          "L_plot = " << format_exact(l_inf) << " stands for L = infinity (no obstacle)\n";
   for (std::size_t p = 0; p < panels.size(); ++p)
     for (const auto& c : conds)
       if (c.shape == panels[p] || c.shape == Shape::none)
-        data << p << ' ' << num(c.W_mm) << ' ' << num(c.L_mm ? *c.L_mm : l_inf) << ' '
+        data << p << ' ' << format_exact(c.W_mm) << ' ' << format_exact(c.L_mm ? *c.L_mm : l_inf) << ' '
              << static_cast<int>(c.summary) << '\n';
   plot::Figure fig;
   fig.png = png;
@@ -150,13 +141,13 @@ bool plot_clogmap(const std::vector<ClogCondition>& conds, double d_mm, const st
   std::ostringstream b;
   b << "set multiplot layout 1," << panels.size() << " title 'Clogging diagram (a condition clogs if any repeat clogged)'\n"
     << "set xlabel 'exit width W (mm)'\nset ylabel 'obstacle height L (mm)'\nset grid\n"
-    << "set xrange [" << num(std::max(0.0, std::min(w6, 20.0) - 5)) << ":" << num(std::max(wmax, w6) + 5) << "]\n"
-    << "set yrange [-5:" << num(l_inf + 10) << "]\n"
-    << "set ytics add ('{/:Italic L} = ∞' " << num(l_inf) << ")\n"
-    << "set arrow 1 from graph 0, first " << num(l_inf - 10) << " to graph 1, first " << num(l_inf - 10)
+    << "set xrange [" << format_exact(std::max(0.0, std::min(w6, 20.0) - 5)) << ":" << format_exact(std::max(wmax, w6) + 5) << "]\n"
+    << "set yrange [-5:" << format_exact(l_inf + 10) << "]\n"
+    << "set ytics add ('{/:Italic L} = ∞' " << format_exact(l_inf) << ")\n"
+    << "set arrow 1 from graph 0, first " << format_exact(l_inf - 10) << " to graph 1, first " << format_exact(l_inf - 10)
     << " nohead lc rgb '#999999'\n"
-    << "set arrow 2 from " << num(w6) << ", graph 0 to " << num(w6) << ", graph 1 nohead dt 2 lc rgb '#555555'\n"
-    << "set label 1 'W = 6D' at " << num(w6) << ", graph 0.96 offset 0.5,0 font ',9'\n"
+    << "set arrow 2 from " << format_exact(w6) << ", graph 0 to " << format_exact(w6) << ", graph 1 nohead dt 2 lc rgb '#555555'\n"
+    << "set label 1 'W = 6D' at " << format_exact(w6) << ", graph 0.96 offset 0.5,0 font ',9'\n"
     << "set key outside bottom center horizontal font ',9'\n";
   const std::string dat = plot::quote(stem + ".dat");
   for (std::size_t p = 0; p < panels.size(); ++p) {

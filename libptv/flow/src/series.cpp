@@ -1,22 +1,16 @@
 #include "ptv/flow/series.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
 #include "ptv/core/csv.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 
 namespace ptv::flow {
 
 namespace {
-
-std::string fmt(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
 
 struct RawRow {
   double t, m;
@@ -39,8 +33,8 @@ MassSeries finish(std::vector<RawRow>& rows, const std::string& source) {
     if (!s.time_s.empty() && !(r.t > s.time_s.back())) {
       const std::string where = r.line ? source + ":" + std::to_string(r.line)
                                        : source + " sample " + std::to_string(s.size());
-      throw InputError(describe(where, "time must increase strictly: time_s = " + fmt(r.t) +
-                                           " after " + fmt(s.time_s.back()) + " (sort the file or fix the clock)"));
+      throw InputError(describe(where, "time must increase strictly: time_s = " + format_exact(r.t) +
+                                           " after " + format_exact(s.time_s.back()) + " (sort the file or fix the clock)"));
     }
     s.time_s.push_back(r.t);
     s.mass_g.push_back(r.m);
@@ -60,7 +54,7 @@ MassSeries finish(std::vector<RawRow>& rows, const std::string& source) {
 
 MassSeries read_mass_series(const std::filesystem::path& path, const SeriesReadOptions& o) {
   if (!std::isfinite(o.gain) || o.gain == 0.0)
-    throw ConfigError(describe("loadcell.gain", "must be finite and non-zero, got " + fmt(o.gain)));
+    throw ConfigError(describe("loadcell.gain", "must be finite and non-zero, got " + format_exact(o.gain)));
   require_finite(o.offset, "loadcell.offset");
   const auto csv = csv::read_table(path);
   const std::size_t ct = csv.require(o.time_column);
@@ -123,11 +117,7 @@ SeriesReadOptions series_options_from_config(const Config& c) {
 
 void write_mass_series(const std::filesystem::path& path, const MassSeries& s) {
   std::string out = "time_s,mass_g\n";
-  char buf[96];
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%.17g,%.17g\n", s.time_s[i], s.mass_g[i]);
-    out += buf;
-  }
+  for (std::size_t i = 0; i < s.size(); ++i) out += format_exact(s.time_s[i]) + "," + format_exact(s.mass_g[i]) + "\n";
   write_text_atomic(path, out);
 }
 

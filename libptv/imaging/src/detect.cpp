@@ -6,6 +6,7 @@
 
 #include "internal.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/order_stats.hpp"
 
 namespace ptv::imaging {
 
@@ -187,11 +188,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
   // Weak-contrast candidates are texture or gaps, not disks.
   std::vector<double> contrasts;
   for (const auto& c : found) contrasts.push_back(c.contrast);
-  double median_contrast = 0;
-  if (!contrasts.empty()) {
-    std::nth_element(contrasts.begin(), contrasts.begin() + contrasts.size() / 2, contrasts.end());
-    median_contrast = contrasts[contrasts.size() / 2];
-  }
+  const double median_contrast = contrasts.empty() ? 0.0 : median(std::move(contrasts));
   for (const auto& c : found) {
     if (!(c.quality >= p.min_quality) || c.contrast < 0.25 * median_contrast) continue;
     // A hole in the packing is ringed by its neighbours' outlines and can pass

@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "ptv/core/format.hpp"  // frame rates in descriptions: format_sig(fps, 10)
 #include "ptv/io/frames.hpp"
 
 namespace ptv::io::detail {
@@ -26,9 +27,6 @@ SelectionPlan plan_selection(const FrameSelection& s, std::int64_t total, const 
 std::string check_channel(const std::string& channel);
 /// Reduces a 1, 3 or 4 channel image (BGR order) to one channel.
 cv::Mat to_single_channel(const cv::Mat& image, const std::string& channel);
-
-/// A frame rate as short text ("500", "29.97").
-std::string format_fps(double fps);
 
 /// True for the image file names an image folder reads (png, tif, tiff, bmp, jpg, jpeg).
 bool is_image_file(const std::filesystem::path& p);

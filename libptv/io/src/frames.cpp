@@ -35,11 +35,6 @@ SelectionPlan plan_selection(const FrameSelection& s, std::int64_t total, const 
   return p;
 }
 
-std::string format_fps(double fps) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", fps);
-  return buffer;
-}
 
 std::string check_channel(const std::string& channel) {
   if (channel == "grey" || channel == "gray") return "grey";

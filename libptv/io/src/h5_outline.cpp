@@ -4,6 +4,7 @@
 
 #include "h5_util.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/io/h5md.hpp"
 
 namespace ptv::io {
@@ -55,9 +56,8 @@ std::string attribute_value(hid_t obj, const char* name, const std::string& file
     std::vector<double> v(static_cast<std::size_t>(n));
     H5Aread(a.get(), H5T_NATIVE_DOUBLE, v.data());
     std::ostringstream s;
-    s.precision(10);
     if (n != 1) s << "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
+    for (std::size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << format_sig(v[i], 10);
     if (n != 1) s << "]";
     return s.str();
   }

@@ -229,7 +229,7 @@ class Photron final : public FrameSource {
     info_.fps = header_.fps;
     info_.frame_count = plan_.count;
     info_.last_origin = name_ + "#" + std::to_string(plan_.first + (plan_.count - 1) * plan_.step);
-    info_.description = header.string() + ": Photron " + geometry + (header_.fps ? ", " + format_fps(*header_.fps) + " fps" : "") +
+    info_.description = header.string() + ": Photron " + geometry + (header_.fps ? ", " + format_sig(*header_.fps, 10) + " fps" : "") +
                         (header_.start_frame ? ", start frame " + std::to_string(*header_.start_frame) : "");
   }
 

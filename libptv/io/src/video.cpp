@@ -58,7 +58,7 @@ class Video final : public FrameSource {
     info_.description = file.string() + ": video (" + cap_.getBackendName() + "), " + std::to_string(info_.width) + "x" +
                         std::to_string(info_.height) + ", " +
                         (std::isfinite(reported) && reported > 0 ? std::to_string(std::llround(reported)) : std::string("unknown")) +
-                        " frames reported" + (info_.fps ? ", " + format_fps(*info_.fps) + " fps" : std::string());
+                        " frames reported" + (info_.fps ? ", " + format_sig(*info_.fps, 10) + " fps" : std::string());
   }
 
   const FrameSourceInfo& info() const override { return info_; }

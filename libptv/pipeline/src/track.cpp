@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/order_stats.hpp"
 #include "ptv/core/progress.hpp"
@@ -15,16 +16,6 @@
 #include "ptv/tracking/link.hpp"
 
 namespace ptv::pipeline {
-
-namespace {
-
-std::string fmt(double v, const char* f = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-}  // namespace
 
 const std::vector<std::string>& track_config_sections() {
   static const std::vector<std::string> known = {"camera.", "particles.", "cell.", "mask.", "frames.",
@@ -38,7 +29,7 @@ imaging::DetectParams detection_params(const Config& config, const calib::Calibr
   if (o.radius_px) {
     const auto [lo, hi] = *o.radius_px;
     if (!(lo > 0 && hi >= lo && std::isfinite(hi)))
-      throw ConfigError(describe("--radius-px", "expected 0 < MIN <= MAX (px), got " + fmt(lo) + "," + fmt(hi)));
+      throw ConfigError(describe("--radius-px", "expected 0 < MIN <= MAX (px), got " + format_exact(lo) + "," + format_exact(hi)));
     p.r_min_px = lo;
     p.r_max_px = hi;
   }
@@ -180,9 +171,9 @@ std::string describe_tracking(const TrackResult& r) {
   const auto& s = r.summary;
   std::ostringstream o;
   o << "frames " << s["frames"].get<std::int64_t>() << " (" << s["first_frame"].get<std::int64_t>() << ".."
-    << s["last_frame"].get<std::int64_t>() << "), " << fmt(s["detections_per_frame"].get<double>())
+    << s["last_frame"].get<std::int64_t>() << "), " << format_sig(s["detections_per_frame"].get<double>(), 4)
     << " detections/frame, " << s["tracks"].get<std::size_t>() << " tracks, median length "
-    << (s["median_track_length_frames"].is_null() ? std::string("-") : fmt(s["median_track_length_frames"].get<double>()))
+    << (s["median_track_length_frames"].is_null() ? std::string("-") : format_sig(s["median_track_length_frames"].get<double>(), 4))
     << " frames\n"
     << "calibration: " << calib::summary(r.calibration, r.width, r.height);
   return o.str();

@@ -1,6 +1,5 @@
 #include "ptv/plot/gnuplot.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -17,11 +16,13 @@ bool gnuplot_available() {
   return ok;
 }
 
-std::string num(double v) {
-  if (std::isnan(v)) return "NaN";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+std::string literal(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '\\' || c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') out += '\\';
+    out += c;
+  }
+  return out;
 }
 
 std::string quote(const std::string& s) {

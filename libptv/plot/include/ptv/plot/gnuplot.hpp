@@ -30,10 +30,15 @@ bool gnuplot_available();
 /// On a gnuplot error the message (from FIG.gp.log) is printed as a warning.
 bool render(const Figure& fig);
 
-/// Formats doubles for data files at full precision ("%.17g"), NaN as "NaN".
-std::string num(double v);
-
 /// Quotes a string for use inside a gnuplot script ('...' with '' escaping).
+/// The text inside is still read as enhanced text (T_{gx}, {/Symbol f}).
 std::string quote(const std::string& s);
+
+/// Plain text (a run label, a status, a file name) escaped so that enhanced
+/// text shows it as written: "sim_stats" stays sim_stats, not sim with a
+/// subscript. Combine with markup and quote(): quote(literal(label) + " T_{gx}").
+std::string literal(const std::string& s);
+
+/// Numbers in data files and scripts: ptv::format_exact (ptv/core/format.hpp).
 
 }  // namespace ptv::plot
