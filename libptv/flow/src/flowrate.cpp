@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/core/order_stats.hpp"
@@ -13,12 +13,6 @@
 namespace ptv::flow {
 
 namespace {
-
-std::string fmt(double v, const char* f = "%.4g") {
-  char b[48];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
 
 struct Run {
   std::size_t a, b;  // sample indices, inclusive
@@ -42,6 +36,14 @@ class Analyser {
   std::optional<LineFit> steady_fit(double start, double end, double& ws, double& we) const;
   void local_slopes();
   void measure_drift(FlowResult& R, const std::vector<Run>& runs, std::optional<double> tau) const;
+  // The steps of run(), in order.
+  void sampling(FlowResult& R) const;
+  void usable_length(FlowResult& R);
+  void remove_spikes(FlowResult& R);
+  std::vector<Run> flowing_or_stopped(FlowResult& R);
+  FlowEpisode episode(const FlowResult& R, const std::vector<Run>& runs, std::size_t k) const;
+  void clogs(FlowResult& R) const;
+  void flow_rate(FlowResult& R, const std::vector<Run>& runs) const;
 
   const MassSeries& s_;
   const FlowOptions& o_;
@@ -171,36 +173,28 @@ void Analyser::measure_drift(FlowResult& R, const std::vector<Run>& runs, std::o
   }
 }
 
-FlowResult Analyser::run() {
-  FlowResult R;
-  R.source = s_.source;
-  R.n_samples = s_.size();
-  R.dropped_nan = s_.dropped_nan;
-  R.grain_mass_g = units::sphere_mass_g(o_.diameter_mm, o_.density_kg_m3);
-  h_ = o_.state_window_s / 2;
-  fit_options_.huber_k = o_.huber_k;
-  if (s_.dropped_nan > 0)
-    R.notes.push_back(std::to_string(s_.dropped_nan) + " rows with NaN/empty values were skipped");
+// Median step; gaps longer than gap_factor steps are reported (fits use the actual times).
+void Analyser::sampling(FlowResult& R) const {
   const auto& t = s_.time_s;
-  const auto& m = s_.mass_g;
   const std::size_t N = s_.size();
-
   std::vector<double> dts(N - 1);
   for (std::size_t i = 1; i < N; ++i) dts[i - 1] = t[i] - t[i - 1];
   R.sample_interval_s = median(dts);
   for (std::size_t i = 1; i < N; ++i)
     if (dts[i - 1] > o_.gap_factor * R.sample_interval_s) R.gaps_s.emplace_back(t[i - 1], t[i]);
-  if (!R.gaps_s.empty())
-    R.notes.push_back(std::to_string(R.gaps_s.size()) + " gap(s) in time (longest " +
-                      fmt(std::max_element(R.gaps_s.begin(), R.gaps_s.end(), [](auto a, auto b) {
-                            return a.second - a.first < b.second - b.first;
-                          })->second -
-                          std::max_element(R.gaps_s.begin(), R.gaps_s.end(), [](auto a, auto b) {
-                            return a.second - a.first < b.second - b.first;
-                          })->first) +
-                      " s); fits use the actual times");
+  if (R.gaps_s.empty()) return;
+  double longest = 0;
+  for (const auto& g : R.gaps_s) longest = std::max(longest, g.second - g.first);
+  R.notes.push_back(std::to_string(R.gaps_s.size()) + " gap(s) in time (longest " + format_sig(longest, 4) +
+                    " s); fits use the actual times");
+}
 
-  // Saturation: flagged samples, or a clipped top (>= 5 samples exactly at the maximum).
+// Saturation: flagged samples, or a clipped top (>= 5 samples exactly at the
+// maximum), ends the usable record (n_).
+void Analyser::usable_length(FlowResult& R) {
+  const auto& t = s_.time_s;
+  const auto& m = s_.mass_g;
+  const std::size_t N = s_.size();
   n_ = N;
   for (std::size_t i = 0; i < N; ++i)
     if (s_.saturated[i]) {
@@ -216,18 +210,16 @@ FlowResult Analyser::run() {
   if (n_ < N) {
     R.saturated = true;
     R.saturation_time_s = t[n_];
-    R.notes.push_back("load cell saturated from t = " + fmt(t[n_]) + " s (" + fmt(m[n_]) +
+    R.notes.push_back("load cell saturated from t = " + format_sig(t[n_], 4) + " s (" + format_sig(m[n_], 4) +
                       " g); later samples are not used");
   }
-  if (n_ < 11 || t[n_ - 1] - t[0] < o_.state_window_s) {
-    R.status = "too_short";
-    R.notes.push_back("series too short to analyse: " + std::to_string(n_) + " usable samples over " +
-                      fmt(n_ ? t[n_ - 1] - t[0] : 0.0) + " s");
-    return R;
-  }
+}
 
-  // Spikes against an 11-sample running median of the locally detrended
-  // series (a plain running median of a steep ramp is the sample itself).
+// Spikes against an 11-sample running median of the locally detrended
+// series (a plain running median of a steep ramp is the sample itself).
+void Analyser::remove_spikes(FlowResult& R) {
+  const auto& t = s_.time_s;
+  const auto& m = s_.mass_g;
   clean_.assign(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(n_));
   spike_.assign(n_, 0);
   std::vector<double> med(n_), resid(n_), buf;
@@ -249,8 +241,13 @@ FlowResult Analyser::run() {
         clean_[i] = med[i];
         ++R.spikes;
       }
+}
 
-  // Flowing / stopped.
+// Flowing and stopped stretches from the local slopes; short stops between
+// flowing stretches are hesitations, not clogs. Empty (status and a note set)
+// when the mass never rises: no flow, or a decreasing series.
+std::vector<Run> Analyser::flowing_or_stopped(FlowResult& R) {
+  const auto& t = s_.time_s;
   local_slopes();
   std::vector<double> finite, candidates;
   for (double v : slope_)
@@ -264,14 +261,14 @@ FlowResult Analyser::run() {
     const double p10 = quantile(finite, 0.1);
     if (p10 < -2 * o_.min_flow_g_s) {
       R.status = "decreasing";
-      R.notes.push_back("mass decreases (10th percentile of the local slope " + fmt(p10) +
+      R.notes.push_back("mass decreases (10th percentile of the local slope " + format_sig(p10, 4) +
                         " g/s): check the sign of the load-cell gain or the column");
     } else {
       R.status = "no_flow";
-      R.notes.push_back("no flow: the mass never rises faster than " + fmt(2 * o_.min_flow_g_s) +
+      R.notes.push_back("no flow: the mass never rises faster than " + format_sig(2 * o_.min_flow_g_s, 4) +
                         " g/s (the paper's 'no flow' outcome)");
     }
-    return R;
+    return {};
   }
   const double q_ref = quantile(candidates, 0.9);
   const double threshold = std::max(o_.stop_fraction * q_ref, o_.min_flow_g_s);
@@ -282,7 +279,6 @@ FlowResult Analyser::run() {
     if (runs.empty() || runs.back().flowing != state) runs.push_back({i, i, state});
     else runs.back().b = i;
   }
-  // Short stops between flowing stretches are hesitations, not clogs.
   auto duration = [&](const Run& r) { return t[r.b] - t[r.a] + R.sample_interval_s; };
   for (std::size_t k = 1; k + 1 < runs.size(); ++k)
     if (!runs[k].flowing && duration(runs[k]) < o_.clog_min_duration_s) runs[k].flowing = true;
@@ -291,57 +287,63 @@ FlowResult Analyser::run() {
     if (!merged.empty() && merged.back().flowing == r.flowing) merged.back().b = r.b;
     else merged.push_back(r);
   }
-  runs = std::move(merged);
+  return merged;
+}
 
-  // Episodes.
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    if (!runs[k].flowing) continue;
-    const Run& r = runs[k];
-    const Run* before = k > 0 ? &runs[k - 1] : nullptr;
-    const Run* after = k + 1 < runs.size() ? &runs[k + 1] : nullptr;
-    auto line = fit(t[r.a] + h_, t[r.b] - h_);
-    if (!line) line = fit(t[r.a], t[r.b]);
-    FlowEpisode e;
-    auto cross = [&](const LineFit& f, double lvl, double lo, double hi) {
-      if (!(f.slope_g_s > 0)) return std::clamp(0.5 * (lo + hi), lo, hi);
-      return std::clamp(f.t_ref_s + (lvl - f.intercept_g) / f.slope_g_s, lo, hi);
-    };
-    const double lb = before ? level(*before) : 0, la = after ? level(*after) : 0;
-    auto refine = [&](const LineFit& f) {
-      e.start_s = before ? cross(f, lb, t[before->a], t[r.b]) : t[r.a];
-      e.mass_start_g = before ? lb : f.at(t[r.a]);
-      e.end_s = after ? cross(f, la, t[r.a], t[after->b]) : t[r.b];
-      e.mass_end_g = after ? la : f.at(t[r.b]);
-    };
-    if (line) refine(*line);
-    else {
-      e.start_s = t[r.a];
-      e.end_s = t[r.b];
-      e.mass_start_g = before ? lb : clean_[r.a];
-      e.mass_end_g = after ? la : clean_[r.b];
-    }
-    double ws = 0, we = 0;
-    if (auto f = steady_fit(e.start_s, e.end_s, ws, we)) {
-      e.fit = f;
-      refine(*f);
-    }
-    if (!after) {
-      e.end_reason = (R.saturated && r.b + 1 == n_) ? "saturation" : "end_of_series";
-    } else if (k + 2 < runs.size()) {
-      e.end_reason = "clog";
-    } else if (o_.total_mass_g) {
-      e.end_reason = e.mass_end_g - (R.episodes.empty() ? e.mass_start_g : R.episodes.front().mass_start_g) >=
-                             (1 - o_.emptied_tolerance) * *o_.total_mass_g
-                         ? "emptied"
-                         : "clog";
-    } else {
-      e.end_reason = "final_stop";
-    }
-    R.episodes.push_back(e);
+// One flowing stretch as an episode: onset and stop refined as the crossings
+// of its fitted line with the plateau levels before and after it, the steady
+// fit, and why it ended.
+FlowEpisode Analyser::episode(const FlowResult& R, const std::vector<Run>& runs, std::size_t k) const {
+  const auto& t = s_.time_s;
+  const Run& r = runs[k];
+  const Run* before = k > 0 ? &runs[k - 1] : nullptr;
+  const Run* after = k + 1 < runs.size() ? &runs[k + 1] : nullptr;
+  auto line = fit(t[r.a] + h_, t[r.b] - h_);
+  if (!line) line = fit(t[r.a], t[r.b]);
+  FlowEpisode e;
+  auto cross = [&](const LineFit& f, double lvl, double lo, double hi) {
+    if (!(f.slope_g_s > 0)) return std::clamp(0.5 * (lo + hi), lo, hi);
+    return std::clamp(f.t_ref_s + (lvl - f.intercept_g) / f.slope_g_s, lo, hi);
+  };
+  const double lb = before ? level(*before) : 0, la = after ? level(*after) : 0;
+  auto refine = [&](const LineFit& f) {
+    e.start_s = before ? cross(f, lb, t[before->a], t[r.b]) : t[r.a];
+    e.mass_start_g = before ? lb : f.at(t[r.a]);
+    e.end_s = after ? cross(f, la, t[r.a], t[after->b]) : t[r.b];
+    e.mass_end_g = after ? la : f.at(t[r.b]);
+  };
+  if (line) {
+    refine(*line);
+  } else {
+    e.start_s = t[r.a];
+    e.end_s = t[r.b];
+    e.mass_start_g = before ? lb : clean_[r.a];
+    e.mass_end_g = after ? la : clean_[r.b];
   }
-  if (!R.episodes.empty()) R.flow_start_s = R.episodes.front().start_s;
+  double ws = 0, we = 0;
+  if (auto f = steady_fit(e.start_s, e.end_s, ws, we)) {
+    e.fit = f;
+    refine(*f);
+  }
+  if (!after) {
+    e.end_reason = (R.saturated && r.b + 1 == n_) ? "saturation" : "end_of_series";
+  } else if (k + 2 < runs.size()) {
+    e.end_reason = "clog";
+  } else if (o_.total_mass_g) {
+    e.end_reason = e.mass_end_g - (R.episodes.empty() ? e.mass_start_g : R.episodes.front().mass_start_g) >=
+                           (1 - o_.emptied_tolerance) * *o_.total_mass_g
+                       ? "emptied"
+                       : "clog";
+  } else {
+    e.end_reason = "final_stop";
+  }
+  return e;
+}
 
-  // Clogs and avalanches.
+// Clogs (episodes ended by a clog), the avalanches between two clogs, and
+// whether the run clogged at all (unknown after a final stop without the silo's content).
+void Analyser::clogs(FlowResult& R) const {
+  const auto& t = s_.time_s;
   for (std::size_t k = 0; k < R.episodes.size(); ++k) {
     const auto& e = R.episodes[k];
     if (e.end_reason != "clog") continue;
@@ -357,11 +359,13 @@ FlowResult Analyser::run() {
   if (!R.clogs.empty()) R.clogged = true;
   else if (!unknown_stop) R.clogged = false;
   if (unknown_stop)
-    R.notes.push_back("flow stopped at t = " + fmt(R.episodes.back().end_s) + " s (" +
-                      fmt(R.episodes.back().mass_g(), "%.1f") +
+    R.notes.push_back("flow stopped at t = " + format_sig(R.episodes.back().end_s, 4) + " s (" +
+                      format_fixed(R.episodes.back().mass_g(), 1) +
                       " g in the last episode): clog or emptied silo? set flow.total_mass_g (--total-mass-g) to tell");
+}
 
-  // Q from the longest fitted episode.
+// Q from the longest fitted episode, corrected for the plateaus' drift.
+void Analyser::flow_rate(FlowResult& R, const std::vector<Run>& runs) const {
   std::optional<std::size_t> best;
   for (std::size_t k = 0; k < R.episodes.size(); ++k) {
     const auto& f = R.episodes[k].fit;
@@ -373,9 +377,10 @@ FlowResult Analyser::run() {
     double longest = 0;
     for (const auto& e : R.episodes) longest = std::max(longest, e.end_s - e.start_s);
     R.status = "too_short";
-    R.notes.push_back("no steady window: longest flowing stretch " + fmt(longest) + " s, need transient_s + min_window_s + end_trim_s = " +
-                      fmt(o_.transient_s + o_.min_window_s + o_.end_trim_s) + " s");
-    return R;
+    R.notes.push_back("no steady window: longest flowing stretch " + format_sig(longest, 4) +
+                      " s, need transient_s + min_window_s + end_trim_s = " +
+                      format_sig(o_.transient_s + o_.min_window_s + o_.end_trim_s, 4) + " s");
+    return;
   }
   R.main_episode = *best;
   const LineFit& f = *R.episodes[*best].fit;
@@ -389,13 +394,42 @@ FlowResult Analyser::run() {
     var += *R.drift_stderr_g_s * *R.drift_stderr_g_s;
     R.drift_corrected = true;
   } else if (o_.correct_drift) {
-    R.notes.push_back("zero drift not measured (no plateau of " + fmt(o_.drift_min_duration_s) +
+    R.notes.push_back("zero drift not measured (no plateau of " + format_sig(o_.drift_min_duration_s, 4) +
                       " s); Q includes any drift of the load cell");
   }
   R.q_g_s = q;
   R.q_g_s_stderr = std::sqrt(var);
   R.q_grains_s = q / R.grain_mass_g;
   R.q_grains_s_stderr = *R.q_g_s_stderr / R.grain_mass_g;
+}
+
+FlowResult Analyser::run() {
+  FlowResult R;
+  R.source = s_.source;
+  R.n_samples = s_.size();
+  R.dropped_nan = s_.dropped_nan;
+  R.grain_mass_g = units::sphere_mass_g(o_.diameter_mm, o_.density_kg_m3);
+  h_ = o_.state_window_s / 2;
+  fit_options_.huber_k = o_.huber_k;
+  if (s_.dropped_nan > 0)
+    R.notes.push_back(std::to_string(s_.dropped_nan) + " rows with NaN/empty values were skipped");
+  const auto& t = s_.time_s;
+  sampling(R);
+  usable_length(R);
+  if (n_ < 11 || t[n_ - 1] - t[0] < o_.state_window_s) {
+    R.status = "too_short";
+    R.notes.push_back("series too short to analyse: " + std::to_string(n_) + " usable samples over " +
+                      format_sig(n_ ? t[n_ - 1] - t[0] : 0.0, 4) + " s");
+    return R;
+  }
+  remove_spikes(R);
+  const std::vector<Run> runs = flowing_or_stopped(R);
+  if (runs.empty()) return R;  // no flow, or decreasing
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    if (runs[k].flowing) R.episodes.push_back(episode(R, runs, k));
+  if (!R.episodes.empty()) R.flow_start_s = R.episodes.front().start_s;
+  clogs(R);
+  flow_rate(R, runs);
   return R;
 }
 
@@ -423,7 +457,7 @@ FlowResult analyse_flow(const MassSeries& series, const FlowOptions& o) {
   require_positive(o.density_kg_m3, "flow.density_kg_m3");
   require_positive(o.state_window_s, "flow.state_window_s");
   require_positive(o.stop_fraction, "flow.stop_fraction");
-  if (o.stop_fraction >= 1) throw ConfigError(describe("flow.stop_fraction", "must be < 1, got " + fmt(o.stop_fraction)));
+  if (o.stop_fraction >= 1) throw ConfigError(describe("flow.stop_fraction", "must be < 1, got " + format_exact(o.stop_fraction)));
   require_positive(o.min_flow_g_s, "flow.min_flow_g_s");
   require_positive(o.clog_min_duration_s, "flow.clog_min_duration_s");
   require_non_negative(o.transient_s, "flow.transient_s");
