@@ -11,6 +11,7 @@ add_library(ptv_analysis
   src/export.cpp
   src/figures.cpp
   src/series.cpp
+  src/observables.cpp
 )
 add_library(ptv::analysis ALIAS ptv_analysis)
 target_include_directories(ptv_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

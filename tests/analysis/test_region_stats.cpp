@@ -6,6 +6,8 @@
 #include <random>
 
 #include "helpers.hpp"
+#include "ptv/analysis/export.hpp"
+#include "ptv/analysis/observables.hpp"
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/units.hpp"
@@ -242,6 +244,53 @@ TEST(RegionStats, JsonHasTheDocumentedKeys) {
                         "n_samples", "n_frames", "region_mm", "pdf_vx", "pdf_vy", "warnings", "run", "method"})
     EXPECT_TRUE(j.contains(k)) << k;
   for (const char* k : {"x0", "x1", "y0", "y1"}) EXPECT_TRUE(j["region_mm"].contains(k)) << k;
-  for (const char* k : {"edges_mm_s", "density", "counts"}) EXPECT_TRUE(j["pdf_vx"].contains(k)) << k;
+  for (const char* k : {"edges_mm_s", "density", "density_stderr", "counts"}) EXPECT_TRUE(j["pdf_vx"].contains(k)) << k;
   EXPECT_TRUE(j["tgx_stderr_mm2_s2"].is_number());
+}
+
+// One table of observables: stats.json keys, stats.h5 names and units, and
+// the values read back, for every row.
+TEST(Observables, JsonH5AndReadBackAgree) {
+  auto t = ptv::test::make_tracks(5, 40, 0.002, [](int i, double s) { return std::pair{-10.0 + 4 * i + 20 * s * i, -5.0}; });
+  const auto s = region_stats(t, StatsParams{});
+  const auto j = stats_json(s, StatsParams{}, t.info);
+  const auto arrays = region_arrays(s);
+  const auto back = observables_from_json(j, "test");
+  auto unit_of = [&](const std::string& key) {
+    for (const auto& a : arrays)
+      if (a.path == "observables/" + key) return a.unit;
+    return std::string("(missing)");
+  };
+  for (const auto& o : kObservables) {
+    const std::string key(o.key);
+    ASSERT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(unit_of(key), std::string(o.unit)) << key;
+    EXPECT_EQ(back.*o.value, s.*o.value) << key;
+    if (o.stderr_) {
+      EXPECT_EQ(unit_of(std::string(o.stderr_key)), std::string(o.unit)) << o.stderr_key;
+      EXPECT_EQ(back.*o.stderr_, s.*o.stderr_) << o.stderr_key;
+    }
+  }
+  EXPECT_EQ(unit_of("tgx_mm2_s2"), "mm2 s-2");  // the one spelling
+  EXPECT_THROW(observables_from_json(nlohmann::json{{"phi", "high"}}, "x"), ptv::InputError);
+  EXPECT_EQ(describe_observables(s).substr(0, 6), "phi = ");
+}
+
+// Block standard errors of the PDF densities, worked by hand: 8 samples, bins
+// of 10 mm/s, block 0 holds 0, 0, 0, 0 and block 1 holds 0, 0, 10, 10. Bin 0:
+// Q = 6/8, Q_b = 1 and 1/2 with n_b/N = 1/2, so SE^2 = 2 (2 (1/4)^2 (1/4)^2) =
+// 1/16 and SE(density) = 0.25 / 10 = 0.025 s/mm; bin 1 (Q_b = 0, 1/2) the same.
+TEST(Histogram, DensityStandardErrorsFromBlocks) {
+  const std::vector<double> v{0, 0, 0, 0, 0, 0, 10, 10};
+  const std::vector<std::size_t> block_of{0, 0, 0, 0, 1, 1, 1, 1};
+  const auto h = histogram(v, 10.0, std::nullopt, &block_of, 2);
+  ASSERT_EQ(h.density.size(), 2u);
+  EXPECT_NEAR(h.density[0], 0.075, 1e-15);
+  ASSERT_EQ(h.density_stderr.size(), 2u);
+  EXPECT_NEAR(h.density_stderr[0], 0.025, 1e-15);
+  EXPECT_NEAR(h.density_stderr[1], 0.025, 1e-15);
+  // One block: no standard error (NaN, null in stats.json); none asked: none given.
+  const std::vector<std::size_t> one(8, 0);
+  EXPECT_TRUE(std::isnan(histogram(v, 10.0, std::nullopt, &one, 1).density_stderr[0]));
+  EXPECT_TRUE(histogram(v, 10.0, std::nullopt).density_stderr.empty());
 }

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "ptv/compare/compare.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
 
 using namespace ptv;
 
@@ -56,4 +58,38 @@ TEST(Compare, KolmogorovDistanceOfShiftedUniforms) {
 TEST(Compare, NeedsTwoRunsAndStatsFiles) {
   EXPECT_THROW(compare::compare_runs({{"a", stats(0.8, 0.01, 1, 0.1, {0.1}), "a"}}), ConfigError);
   EXPECT_THROW(compare::load_run("/nonexistent/stats.json", "x"), InputError);
+}
+
+TEST(Compare, UnitsAreThoseOfTheObservablesTable) {
+  std::vector<compare::Run> runs = {{"a", stats(0.8, 0.01, 1, 0.1, {0.1}), "a"}, {"b", stats(0.8, 0.01, 1, 0.1, {0.1}), "b"}};
+  const auto c = compare::compare_runs(runs);
+  EXPECT_EQ(c.quantities[1].name, "Tgx");
+  EXPECT_EQ(c.quantities[1].unit, "mm2 s-2");  // as in stats.h5, not "mm^2/s^2"
+  EXPECT_NE(compare::table(c).find("mm2 s-2"), std::string::npos);
+  // A value that is neither a number nor null is an error naming the file and key.
+  runs[1].stats["tgx_mm2_s2"] = "warm";
+  try {
+    compare::compare_runs(runs);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tgx_mm2_s2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Compare, FiguresShowLabelsAsWrittenWithErrorBars) {
+  const auto dir = std::filesystem::path(PTV_TEST_TMP) / "compare_figures";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto a = stats(0.8, 0.01, 1, 0.1, {0.06, 0.04});
+  a["pdf_vx"]["density_stderr"] = {0.01, 0.005};
+  std::vector<compare::Run> runs = {{"sim_stats", a, "a"}, {"too_short", stats(0.8, 0.01, 1, 0.1, {0.05, 0.05}), "b"}};
+  compare::write_figures(dir, runs);
+  const std::string gp = ptv::read_text(dir / "pdf_vx_compare.gp");
+  EXPECT_NE(gp.find("title 'sim\\_stats'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("title 'too\\_short'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("set format y '10^{%L}'"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("with yerrorbars"), std::string::npos) << gp;
+  // The standard errors reach the data file (NaN where a run has none).
+  EXPECT_NE(ptv::read_text(dir / "pdf_vx_compare_0.dat").find(" 0.01\n"), std::string::npos);
+  EXPECT_NE(ptv::read_text(dir / "pdf_vx_compare_1.dat").find(" NaN\n"), std::string::npos);
 }

@@ -1,5 +1,7 @@
 #include "ptv/analysis/export.hpp"
 
+#include "ptv/analysis/observables.hpp"
+
 namespace ptv::analysis {
 namespace {
 
@@ -18,20 +20,18 @@ void histogram(std::vector<NamedArray>& out, const std::string& name, const Hist
   out.push_back({base + "edges_mm_s", h.edges_mm_s, {h.edges_mm_s.size()}, "mm s-1"});
   out.push_back({base + "counts", as_doubles(h.counts), {h.counts.size()}, "1"});
   if (!h.density.empty()) out.push_back({base + "density", h.density, {h.density.size()}, "s mm-1"});
+  if (!h.density_stderr.empty())
+    out.push_back({base + "density_stderr", h.density_stderr, {h.density_stderr.size()}, "s mm-1"});
 }
 
 }  // namespace
 
 std::vector<NamedArray> region_arrays(const RegionStats& s) {
   std::vector<NamedArray> out;
-  scalar(out, "phi", s.phi, "1");
-  scalar(out, "phi_stderr", s.phi_stderr, "1");
-  scalar(out, "tgx_mm2_s2", s.tgx_mm2_s2, "mm2 s-2");
-  scalar(out, "tgx_stderr_mm2_s2", s.tgx_stderr_mm2_s2, "mm2 s-2");
-  scalar(out, "tgy_mm2_s2", s.tgy_mm2_s2, "mm2 s-2");
-  scalar(out, "tgy_stderr_mm2_s2", s.tgy_stderr_mm2_s2, "mm2 s-2");
-  scalar(out, "mean_vx_mm_s", s.mean_vx_mm_s, "mm s-1");
-  scalar(out, "mean_vy_mm_s", s.mean_vy_mm_s, "mm s-1");
+  for (const auto& o : kObservables) {
+    scalar(out, std::string(o.key), s.*o.value, std::string(o.unit));
+    if (o.stderr_) scalar(out, std::string(o.stderr_key), s.*o.stderr_, std::string(o.unit));
+  }
   scalar(out, "n_samples", static_cast<double>(s.n_samples), "1");
   scalar(out, "n_frames", static_cast<double>(s.n_frames), "1");
   scalar(out, "region_mm/x0", s.region_mm.x0, "mm");

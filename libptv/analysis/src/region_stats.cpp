@@ -2,27 +2,112 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <limits>
 
 #include "ptv/analysis/accumulate.hpp"
+#include "ptv/analysis/observables.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 
 namespace ptv::analysis {
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 nlohmann::json histogram_json(const Histogram& h) {
+  nlohmann::json se = nlohmann::json::array();
+  for (double v : h.density_stderr) se.push_back(json_or_null(v));
   return {{"edges_mm_s", h.edges_mm_s},
           {"density", h.density},
+          {"density_stderr", se},
           {"counts", h.counts},
           {"n_outside_range", h.n_outside_range},
           {"density_unit", "s/mm"}};
+}
+
+// Per-frame packing fraction; frames in ascending order (points are sorted by frame).
+void packing_per_frame(const Trajectories& t, const StatsParams& p, RegionStats& s) {
+  std::vector<TrajectoryPoint> frame_points;
+  for (std::size_t i = 0; i < t.points.size();) {
+    std::size_t j = i;
+    frame_points.clear();
+    while (j < t.points.size() && t.points[j].frame == t.points[i].frame) frame_points.push_back(t.points[j++]);
+    s.frames.push_back(t.points[i].frame);
+    s.phi_per_frame.push_back(packing_fraction(frame_points, p.region_mm, p.disk_diameter_mm));
+    i = j;
+  }
+  s.n_frames = static_cast<std::int64_t>(s.frames.size());
+}
+
+// The velocity samples inside region A, with the block of frames each belongs to.
+struct SamplesInA {
+  std::vector<double> vx, vy;
+  std::vector<std::size_t> block_of;
+};
+
+SamplesInA samples_in_region(const std::vector<VelocitySample>& samples, std::size_t block_length, RegionStats& s) {
+  SamplesInA a;
+  std::int64_t foreign = 0;
+  std::vector<char> frame_has_sample(s.frames.size(), 0);
+  for (const auto& v : samples) {
+    if (!s.region_mm.contains(v.x_mm, v.y_mm)) continue;
+    const auto it = std::lower_bound(s.frames.begin(), s.frames.end(), v.frame);
+    if (it == s.frames.end() || *it != v.frame) {
+      ++foreign;
+      continue;
+    }
+    if (!std::isfinite(v.vx_mm_s) || !std::isfinite(v.vy_mm_s))
+      throw NumericalError(describe("region_stats", "non-finite velocity at frame " + std::to_string(v.frame) +
+                                                        ", id " + std::to_string(v.id)));
+    const auto fi = static_cast<std::size_t>(it - s.frames.begin());
+    frame_has_sample[fi] = 1;
+    a.vx.push_back(v.vx_mm_s);
+    a.vy.push_back(v.vy_mm_s);
+    a.block_of.push_back(fi / block_length);
+  }
+  if (foreign > 0)
+    s.warnings.push_back(std::to_string(foreign) + " velocity samples at frames not in the table were ignored");
+  s.n_samples = static_cast<std::int64_t>(a.vx.size());
+  s.n_frames_with_samples = std::count(frame_has_sample.begin(), frame_has_sample.end(), 1);
+  return a;
+}
+
+// Block standard error of a population variance: per-sample squared
+// deviations from the global mean, summed per block of frames.
+std::optional<double> variance_stderr(const std::vector<double>& v, const std::optional<double>& mean,
+                                      const std::vector<std::size_t>& block_of, std::size_t n_blocks) {
+  if (!mean || v.size() < 2) return std::nullopt;
+  std::vector<double> sums(n_blocks, 0.0), counts(n_blocks, 0.0);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double d = v[i] - *mean;
+    sums[block_of[i]] += d * d;
+    counts[block_of[i]] += 1.0;
+  }
+  return block_standard_error(sums, counts);
+}
+
+void temperatures(const SamplesInA& a, RegionStats& s) {
+  Welford wx, wy;
+  for (std::size_t i = 0; i < a.vx.size(); ++i) {
+    wx.add(a.vx[i]);
+    wy.add(a.vy[i]);
+  }
+  s.mean_vx_mm_s = wx.mean();
+  s.mean_vy_mm_s = wy.mean();
+  s.tgx_mm2_s2 = wx.variance_population();
+  s.tgy_mm2_s2 = wy.variance_population();
+  if (s.n_samples == 0) {
+    s.warnings.push_back(s.n_velocity_samples_total == 0
+                             ? "no velocity samples at all (tracks shorter than the velocity stencil?): "
+                               "Tgx, Tgy and PDFs undefined"
+                             : "no velocity samples inside region A: Tgx, Tgy and PDFs undefined");
+  } else if (s.n_samples == 1) {
+    s.warnings.push_back("a single velocity sample in region A: Tgx and Tgy undefined");
+  }
+  const auto blocks = static_cast<std::size_t>(s.n_blocks);
+  s.tgx_stderr_mm2_s2 = variance_stderr(a.vx, s.mean_vx_mm_s, a.block_of, blocks);
+  s.tgy_stderr_mm2_s2 = variance_stderr(a.vy, s.mean_vy_mm_s, a.block_of, blocks);
+  if (s.tgx_mm2_s2 && !s.tgx_stderr_mm2_s2)
+    s.warnings.push_back("samples in fewer than 2 blocks of frames: Tgx/Tgy standard errors undefined");
 }
 
 }  // namespace
@@ -44,7 +129,8 @@ double packing_fraction(const std::vector<TrajectoryPoint>& frame_points, const 
   return area / region.area();
 }
 
-Histogram histogram(const std::vector<double>& values, double bin, std::optional<std::array<double, 2>> range) {
+Histogram histogram(const std::vector<double>& values, double bin, std::optional<std::array<double, 2>> range,
+                    const std::vector<std::size_t>* block_of, std::size_t n_blocks) {
   require_positive(bin, "stats.pdf_bin_mm_s");
   Histogram h;
   if (values.empty() && !range) return h;
@@ -53,7 +139,8 @@ Histogram histogram(const std::vector<double>& values, double bin, std::optional
     lo = (*range)[0];
     hi = (*range)[1];
     if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi))
-      throw ConfigError(describe("stats.pdf_range_mm_s", "needs lo < hi, got [" + fmt(lo) + ", " + fmt(hi) + "]"));
+      throw ConfigError(describe("stats.pdf_range_mm_s",
+                                 "needs lo < hi, got [" + format_exact(lo) + ", " + format_exact(hi) + "]"));
   } else {
     lo = *std::min_element(values.begin(), values.end());
     hi = *std::max_element(values.begin(), values.end());
@@ -62,23 +149,39 @@ Histogram histogram(const std::vector<double>& values, double bin, std::optional
   const double kmin = std::floor(lo / bin + 0.5), kmax = std::floor(hi / bin + 0.5);
   const double nbins = kmax - kmin + 1;
   if (nbins > 1e6)
-    throw ConfigError(describe("stats.pdf_bin_mm_s", "bin " + fmt(bin) + " mm/s gives " + fmt(nbins) +
-                                                         " bins over [" + fmt(lo) + ", " + fmt(hi) + "] mm/s"));
+    throw ConfigError(describe("stats.pdf_bin_mm_s", "bin " + format_exact(bin) + " mm/s gives " + format_sig(nbins) +
+                                                         " bins over [" + format_exact(lo) + ", " + format_exact(hi) +
+                                                         "] mm/s"));
   const auto n = static_cast<std::size_t>(nbins);
   for (std::size_t i = 0; i <= n; ++i) h.edges_mm_s.push_back((kmin + static_cast<double>(i) - 0.5) * bin);
   h.counts.assign(n, 0);
+  // Per block: in-range samples, and samples of each bin (for the standard errors).
+  std::vector<double> in_block(n_blocks, 0.0), bin_block(block_of ? n * n_blocks : 0, 0.0);
   std::int64_t inside = 0;
-  for (double v : values) {
-    const double k = std::floor(v / bin + 0.5) - kmin;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double k = std::floor(values[i] / bin + 0.5) - kmin;
     if (k < 0 || k >= nbins) {
       ++h.n_outside_range;
       continue;
     }
-    ++h.counts[static_cast<std::size_t>(k)];
+    const auto ki = static_cast<std::size_t>(k);
+    ++h.counts[ki];
     ++inside;
+    if (block_of) {
+      in_block[(*block_of)[i]] += 1.0;
+      bin_block[ki * n_blocks + (*block_of)[i]] += 1.0;
+    }
   }
-  if (inside > 0)
-    for (auto c : h.counts) h.density.push_back(static_cast<double>(c) / (static_cast<double>(inside) * bin));
+  if (inside == 0) return h;
+  for (auto c : h.counts) h.density.push_back(static_cast<double>(c) / (static_cast<double>(inside) * bin));
+  if (block_of) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::vector<double> sums(bin_block.begin() + static_cast<std::ptrdiff_t>(k * n_blocks),
+                                     bin_block.begin() + static_cast<std::ptrdiff_t>((k + 1) * n_blocks));
+      const auto se = block_standard_error(sums, in_block);
+      h.density_stderr.push_back(se ? *se / bin : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
   return h;
 }
 
@@ -94,25 +197,13 @@ RegionStats region_stats(const Trajectories& t, const std::vector<VelocitySample
   s.velocity_noise_gain = velocity_noise_gain(p.velocity);
   s.frame_interval_s = t.frame_interval_s;
   s.n_velocity_samples_total = static_cast<std::int64_t>(samples.size());
-  const Rect& A = p.region_mm;
 
-  // Packing fraction per frame (points are sorted by frame).
-  std::vector<TrajectoryPoint> frame_points;
-  for (std::size_t i = 0; i < t.points.size();) {
-    std::size_t j = i;
-    frame_points.clear();
-    while (j < t.points.size() && t.points[j].frame == t.points[i].frame) frame_points.push_back(t.points[j++]);
-    s.frames.push_back(t.points[i].frame);
-    s.phi_per_frame.push_back(packing_fraction(frame_points, A, p.disk_diameter_mm));
-    i = j;
-  }
-  s.n_frames = static_cast<std::int64_t>(s.frames.size());
+  packing_per_frame(t, p, s);
   const std::size_t F = s.frames.size();
   s.block_frames = p.block_frames ? *p.block_frames
                                   : static_cast<std::int64_t>(block_length_for(F, static_cast<std::size_t>(p.n_blocks)));
   const auto L = static_cast<std::size_t>(s.block_frames);
   s.n_blocks = static_cast<std::int64_t>(F == 0 ? 0 : (F + L - 1) / L);
-
   if (F == 0) {
     s.warnings.push_back("no frames: phi undefined");
   } else {
@@ -123,81 +214,18 @@ RegionStats region_stats(const Trajectories& t, const std::vector<VelocitySample
     if (!s.phi_stderr) s.warnings.push_back("fewer than 2 blocks of frames: phi_stderr undefined");
   }
 
-  // Velocity samples inside A.
-  std::vector<double> vx, vy;
-  std::vector<std::size_t> block_of;
-  Welford wx, wy;
-  std::int64_t foreign = 0;
-  std::vector<char> frame_has_sample(F, 0);
-  for (const auto& v : samples) {
-    if (!A.contains(v.x_mm, v.y_mm)) continue;
-    const auto it = std::lower_bound(s.frames.begin(), s.frames.end(), v.frame);
-    if (it == s.frames.end() || *it != v.frame) {
-      ++foreign;
-      continue;
-    }
-    if (!std::isfinite(v.vx_mm_s) || !std::isfinite(v.vy_mm_s))
-      throw NumericalError(describe("region_stats", "non-finite velocity at frame " + std::to_string(v.frame) +
-                                                        ", id " + std::to_string(v.id)));
-    const auto fi = static_cast<std::int64_t>(it - s.frames.begin());
-    frame_has_sample[static_cast<std::size_t>(fi)] = 1;
-    vx.push_back(v.vx_mm_s);
-    vy.push_back(v.vy_mm_s);
-    block_of.push_back(static_cast<std::size_t>(fi) / L);
-    wx.add(v.vx_mm_s);
-    wy.add(v.vy_mm_s);
-  }
-  if (foreign > 0)
-    s.warnings.push_back(std::to_string(foreign) + " velocity samples at frames not in the table were ignored");
-  s.n_samples = static_cast<std::int64_t>(vx.size());
-  s.n_frames_with_samples = std::count(frame_has_sample.begin(), frame_has_sample.end(), 1);
-  s.mean_vx_mm_s = wx.mean();
-  s.mean_vy_mm_s = wy.mean();
-  s.tgx_mm2_s2 = wx.variance_population();
-  s.tgy_mm2_s2 = wy.variance_population();
-  if (s.n_samples == 0) {
-    s.warnings.push_back(s.n_velocity_samples_total == 0
-                             ? "no velocity samples at all (tracks shorter than the velocity stencil?): "
-                               "Tgx, Tgy and PDFs undefined"
-                             : "no velocity samples inside region A: Tgx, Tgy and PDFs undefined");
-  } else if (s.n_samples == 1) {
-    s.warnings.push_back("a single velocity sample in region A: Tgx and Tgy undefined");
-  }
-
-  // Block standard errors of Tgx, Tgy: per-sample squared deviations from the
-  // global mean, summed per block of frames.
-  auto variance_se = [&](const std::vector<double>& v, const std::optional<double>& mean) -> std::optional<double> {
-    if (!mean || v.size() < 2) return std::nullopt;
-    std::vector<double> sums(static_cast<std::size_t>(s.n_blocks), 0.0), counts(sums.size(), 0.0);
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const double d = v[i] - *mean;
-      sums[block_of[i]] += d * d;
-      counts[block_of[i]] += 1.0;
-    }
-    return block_standard_error(sums, counts);
-  };
-  s.tgx_stderr_mm2_s2 = variance_se(vx, s.mean_vx_mm_s);
-  s.tgy_stderr_mm2_s2 = variance_se(vy, s.mean_vy_mm_s);
-  if (s.tgx_mm2_s2 && !s.tgx_stderr_mm2_s2)
-    s.warnings.push_back("samples in fewer than 2 blocks of frames: Tgx/Tgy standard errors undefined");
-
-  s.pdf_vx = histogram(vx, p.pdf_bin_mm_s, p.pdf_range_mm_s);
-  s.pdf_vy = histogram(vy, p.pdf_bin_mm_s, p.pdf_range_mm_s);
+  const SamplesInA a = samples_in_region(samples, L, s);
+  temperatures(a, s);
+  const auto blocks = static_cast<std::size_t>(s.n_blocks);
+  s.pdf_vx = histogram(a.vx, p.pdf_bin_mm_s, p.pdf_range_mm_s, &a.block_of, blocks);
+  s.pdf_vy = histogram(a.vy, p.pdf_bin_mm_s, p.pdf_range_mm_s, &a.block_of, blocks);
   if (s.pdf_vx.n_outside_range + s.pdf_vy.n_outside_range > 0)
     s.warnings.push_back("some velocity samples lie outside stats.pdf_range_mm_s (densities use the samples inside)");
   return s;
 }
 
 nlohmann::json stats_json(const RegionStats& s, const StatsParams& p, const RunInfo& run) {
-  nlohmann::json j;
-  j["phi"] = json_or_null(s.phi);
-  j["phi_stderr"] = json_or_null(s.phi_stderr);
-  j["tgx_mm2_s2"] = json_or_null(s.tgx_mm2_s2);
-  j["tgx_stderr_mm2_s2"] = json_or_null(s.tgx_stderr_mm2_s2);
-  j["tgy_mm2_s2"] = json_or_null(s.tgy_mm2_s2);
-  j["tgy_stderr_mm2_s2"] = json_or_null(s.tgy_stderr_mm2_s2);
-  j["mean_vx_mm_s"] = json_or_null(s.mean_vx_mm_s);
-  j["mean_vy_mm_s"] = json_or_null(s.mean_vy_mm_s);
+  nlohmann::json j = observables_json(s);
   j["n_samples"] = s.n_samples;
   j["n_frames"] = s.n_frames;
   j["n_frames_with_samples"] = s.n_frames_with_samples;
@@ -221,7 +249,7 @@ nlohmann::json stats_json(const RegionStats& s, const StatsParams& p, const RunI
       s.frame_interval_s > 0 ? nlohmann::json(s.velocity_noise_gain / (s.frame_interval_s * s.frame_interval_s))
                              : nlohmann::json(nullptr);
   method["variance"] = "Welford (shifted), divide by N";
-  method["stderr"] = "block averaging over consecutive frames";
+  method["stderr"] = "block averaging over consecutive frames (phi, Tgx, Tgy, PDF densities)";
   method["block_frames"] = s.block_frames;
   method["n_blocks"] = s.n_blocks;
   method["disk_diameter_mm"] = p.disk_diameter_mm ? nlohmann::json(*p.disk_diameter_mm) : nlohmann::json("measured r_mm");

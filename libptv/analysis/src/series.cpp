@@ -5,23 +5,24 @@
 #include <sstream>
 
 #include "ptv/analysis/accumulate.hpp"
+#include "ptv/analysis/observables.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/plot/gnuplot.hpp"
 
 namespace ptv::analysis {
 namespace fs = std::filesystem;
-using plot::num;
 using plot::quote;
 
 namespace {
 
-std::optional<double> number_or_null(const nlohmann::json& j, const char* key, const std::string& where) {
-  if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+std::int64_t count_or_zero(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.contains(key) || j[key].is_null()) return 0;
   if (!j[key].is_number()) throw InputError(describe(where, std::string("field '") + key + "' must be a number or null"));
-  return j[key].get<double>();
+  return j[key].get<std::int64_t>();
 }
 
-std::string cell(const std::optional<double>& v) { return v ? num(*v) : ""; }
+std::string cell(const std::optional<double>& v) { return v ? format_exact(*v) : ""; }
 
 // Points of one shape, sorted by x; columns x y dy [dx].
 struct Group {
@@ -34,12 +35,13 @@ std::vector<Group> groups(const std::vector<SeriesRun>& runs, bool phi_vs_tgx, b
   for (const auto& r : runs) {
     if (r.no_obstacle()) continue;
     std::array<double, 4> row{};
+    const RegionStats& o = r.observables;
     if (phi_vs_tgx) {
-      if (!r.tgx_mm2_s2 || !r.phi) continue;
-      row = {*r.tgx_mm2_s2, *r.phi, r.phi_stderr.value_or(0.0), r.tgx_stderr_mm2_s2.value_or(0.0)};
+      if (!o.tgx_mm2_s2 || !o.phi) continue;
+      row = {*o.tgx_mm2_s2, *o.phi, o.phi_stderr.value_or(0.0), o.tgx_stderr_mm2_s2.value_or(0.0)};
     } else {
-      const auto& v = tgx_on_y ? r.tgx_mm2_s2 : r.phi;
-      const auto& e = tgx_on_y ? r.tgx_stderr_mm2_s2 : r.phi_stderr;
+      const auto& v = tgx_on_y ? o.tgx_mm2_s2 : o.phi;
+      const auto& e = tgx_on_y ? o.tgx_stderr_mm2_s2 : o.phi_stderr;
       if (!v) continue;
       row = {*r.run.obstacle_height_mm, *v, e.value_or(0.0), 0.0};
     }
@@ -63,7 +65,9 @@ bool series_figure(const fs::path& dir, const std::string& name, const std::vect
   data << "# one block per shape (gnuplot index); x y dy dx\n";
   for (const auto& g : gs) {
     data << "# shape " << g.shape << "\n";
-    for (const auto& r : g.rows) data << num(r[0]) << " " << num(r[1]) << " " << num(r[2]) << " " << num(r[3]) << "\n";
+    for (const auto& r : g.rows)
+      data << format_exact(r[0]) << " " << format_exact(r[1]) << " " << format_exact(r[2]) << " "
+           << format_exact(r[3]) << "\n";
     data << "\n\n";
   }
   std::ostringstream b;
@@ -71,11 +75,11 @@ bool series_figure(const fs::path& dir, const std::string& name, const std::vect
     << "\nset grid\nset key outside right top\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
   if (level) {
     // A dashed line at the no-obstacle level of the y quantity.
-    b << "set arrow 1 from graph 0, first " << num(*level) << " to graph 1, first " << num(*level)
+    b << "set arrow 1 from graph 0, first " << format_exact(*level) << " to graph 1, first " << format_exact(*level)
       << " nohead dt 2 lw 1.5 lc rgb 'black'\n";
   }
   if (x_level)  // and of the x quantity (phi against Tgx)
-    b << "set arrow 2 from first " << num(*x_level) << ", graph 0 to first " << num(*x_level)
+    b << "set arrow 2 from first " << format_exact(*x_level) << ", graph 0 to first " << format_exact(*x_level)
       << ", graph 1 nohead dt 2 lw 1.5 lc rgb 'black'\n";
   b << "plot ";
   bool first = true;
@@ -84,7 +88,7 @@ bool series_figure(const fs::path& dir, const std::string& name, const std::vect
     if (!first) b << ", \\\n  ";
     first = false;
     b << quote(name + ".dat") << " index " << i << " using 1:2:" << (xy_errors ? "4:3 with xyerrorbars" : "3 with yerrorlines")
-      << " pt " << (4 + 2 * i) << " ps 1.3 lw 1.5 title " << quote(g.shape);
+      << " pt " << (4 + 2 * i) << " ps 1.3 lw 1.5 title " << quote(plot::literal(g.shape));
     ++i;
   }
   if (level || x_level) {
@@ -109,14 +113,9 @@ SeriesRun series_run_from_json(const nlohmann::json& j, const std::string& name,
   SeriesRun r;
   r.name = name;
   r.run = run_info_from_json(j["run"], where + ": run");
-  r.phi = number_or_null(j, "phi", where);
-  r.phi_stderr = number_or_null(j, "phi_stderr", where);
-  r.tgx_mm2_s2 = number_or_null(j, "tgx_mm2_s2", where);
-  r.tgx_stderr_mm2_s2 = number_or_null(j, "tgx_stderr_mm2_s2", where);
-  r.tgy_mm2_s2 = number_or_null(j, "tgy_mm2_s2", where);
-  r.tgy_stderr_mm2_s2 = number_or_null(j, "tgy_stderr_mm2_s2", where);
-  r.n_samples = static_cast<std::int64_t>(number_or_null(j, "n_samples", where).value_or(0));
-  r.n_frames = static_cast<std::int64_t>(number_or_null(j, "n_frames", where).value_or(0));
+  r.observables = observables_from_json(j, where);
+  r.n_samples = count_or_zero(j, "n_samples", where);
+  r.n_frames = count_or_zero(j, "n_frames", where);
   return r;
 }
 
@@ -129,13 +128,20 @@ std::string series_csv(std::vector<SeriesRun> runs) {
     return ka < kb;
   });
   std::ostringstream s;
-  s << "name,shape,W_mm,L_mm,phi,phi_stderr,tgx_mm2_s2,tgx_stderr_mm2_s2,tgy_mm2_s2,tgy_stderr_mm2_s2,n_samples,"
-       "n_frames\n";
+  s << "name,shape,W_mm,L_mm";
+  for (const auto& o : kObservables) {
+    s << "," << o.key;
+    if (o.stderr_) s << "," << o.stderr_key;
+  }
+  s << ",n_samples,n_frames\n";
   for (const auto& r : runs) {
     s << r.name << "," << r.run.obstacle_shape << "," << cell(r.run.exit_width_mm) << ","
-      << cell(r.run.obstacle_height_mm) << "," << cell(r.phi) << "," << cell(r.phi_stderr) << ","
-      << cell(r.tgx_mm2_s2) << "," << cell(r.tgx_stderr_mm2_s2) << "," << cell(r.tgy_mm2_s2) << ","
-      << cell(r.tgy_stderr_mm2_s2) << "," << r.n_samples << "," << r.n_frames << "\n";
+      << cell(r.run.obstacle_height_mm);
+    for (const auto& o : kObservables) {
+      s << "," << cell(r.observables.*o.value);
+      if (o.stderr_) s << "," << cell(r.observables.*o.stderr_);
+    }
+    s << "," << r.n_samples << "," << r.n_frames << "\n";
   }
   return s.str();
 }
@@ -144,7 +150,7 @@ std::optional<double> no_obstacle_level(const std::vector<SeriesRun>& runs, bool
   Welford w;
   for (const auto& r : runs) {
     if (!r.no_obstacle()) continue;
-    const auto& v = tgx ? r.tgx_mm2_s2 : r.phi;
+    const auto& v = tgx ? r.observables.tgx_mm2_s2 : r.observables.phi;
     if (v) w.add(*v);
   }
   return w.mean();
@@ -157,7 +163,7 @@ std::vector<fs::path> write_series_figures(const fs::path& dir, const std::vecto
     std::map<double, int> widths;
     for (const auto& r : runs)
       if (r.run.exit_width_mm) ++widths[*r.run.exit_width_mm];
-    if (widths.size() == 1) w_note = " at W = " + num(widths.begin()->first) + " mm";
+    if (widths.size() == 1) w_note = " at W = " + format_sig(widths.begin()->first, 4) + " mm";
   }
   const auto tgx0 = no_obstacle_level(runs, true), phi0 = no_obstacle_level(runs, false);
   if (series_figure(dir, "tgx_vs_L", groups(runs, false, true), tgx0, std::nullopt, "L (mm)", "T_{gx} (mm^2/s^2)",

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
+#include "ptv/analysis/observables.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/plot/gnuplot.hpp"
@@ -16,15 +19,8 @@ namespace ptv::compare {
 
 namespace {
 
-std::optional<double> number(const nlohmann::json& j, const char* key) {
-  if (!j.contains(key) || !j[key].is_number()) return std::nullopt;
-  const double v = j[key].get<double>();
-  if (!std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
 struct Pdf {
-  std::vector<double> edges, density;
+  std::vector<double> edges, density, density_stderr;  ///< density_stderr empty when the stats.json has none
 };
 
 std::optional<Pdf> pdf_of(const nlohmann::json& stats, const std::string& key) {
@@ -35,6 +31,9 @@ std::optional<Pdf> pdf_of(const nlohmann::json& stats, const std::string& key) {
   for (const auto& e : p["edges_mm_s"]) pdf.edges.push_back(e.get<double>());
   for (const auto& d : p["density"]) pdf.density.push_back(d.is_number() ? d.get<double>() : 0.0);
   if (pdf.edges.size() != pdf.density.size() + 1 || pdf.density.empty()) return std::nullopt;
+  if (p.contains("density_stderr") && p["density_stderr"].size() == pdf.density.size())
+    for (const auto& e : p["density_stderr"])
+      pdf.density_stderr.push_back(e.is_number() ? e.get<double>() : std::numeric_limits<double>::quiet_NaN());
   double total = 0;
   for (std::size_t i = 0; i < pdf.density.size(); ++i) total += pdf.density[i] * (pdf.edges[i + 1] - pdf.edges[i]);
   if (!(total > 0)) return std::nullopt;
@@ -64,12 +63,8 @@ std::optional<double> kolmogorov(const Pdf& a, const Pdf& b) {
   return d;
 }
 
-std::string fmt(const std::optional<double>& v, const char* f = "%.5g") {
-  if (!v) return "-";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, f, *v);
-  return buf;
-}
+// A table cell: the value to `digits` significant digits, "-" when undefined.
+std::string cell(const std::optional<double>& v, int digits) { return v ? format_sig(*v, digits) : "-"; }
 
 }  // namespace
 
@@ -80,6 +75,7 @@ Run load_run(const fs::path& path, const std::string& label) {
   if (j.is_discarded() || !j.is_object()) throw InputError(describe(file.string(), "not a JSON object"));
   for (const char* key : {"phi", "tgx_mm2_s2", "n_samples"})
     if (!j.contains(key)) throw InputError(describe(file.string(), std::string("missing key '") + key + "' (not a stats.json?)"));
+  analysis::observables_from_json(j, file.string());  // a value that is neither a number nor null names its key
   return {label.empty() ? path.string() : label, std::move(j), file.string()};
 }
 
@@ -87,18 +83,13 @@ Comparison compare_runs(const std::vector<Run>& runs) {
   if (runs.size() < 2) throw ConfigError("compare: need at least two runs, got " + std::to_string(runs.size()));
   Comparison c;
   for (const auto& r : runs) c.labels.push_back(r.label);
-  const struct {
-    const char *key, *err, *name, *unit;
-  } defs[] = {{"phi", "phi_stderr", "phi", "1"},
-              {"tgx_mm2_s2", "tgx_stderr_mm2_s2", "Tgx", "mm^2/s^2"},
-              {"tgy_mm2_s2", "tgy_stderr_mm2_s2", "Tgy", "mm^2/s^2"},
-              {"mean_vx_mm_s", "", "<Vx>", "mm/s"},
-              {"mean_vy_mm_s", "", "<Vy>", "mm/s"}};
-  for (const auto& d : defs) {
-    Quantity q{d.name, d.unit, {}, {}, {}, {}};
-    for (const auto& r : runs) {
-      q.value.push_back(number(r.stats, d.key));
-      q.stderr_.push_back(*d.err ? number(r.stats, d.err) : std::nullopt);
+  std::vector<analysis::RegionStats> values;
+  for (const auto& r : runs) values.push_back(analysis::observables_from_json(r.stats, r.where));
+  for (const auto& o : analysis::kObservables) {
+    Quantity q{std::string(o.label), std::string(o.unit), {}, {}, {}, {}};
+    for (const auto& v : values) {
+      q.value.push_back(v.*o.value);
+      q.stderr_.push_back(o.stderr_ ? v.*o.stderr_ : std::nullopt);
     }
     for (std::size_t k = 1; k < runs.size(); ++k) {
       std::optional<double> diff, z;
@@ -164,7 +155,7 @@ nlohmann::json to_json(const Comparison& c) {
 std::string table(const Comparison& c) {
   std::ostringstream s;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-10s %-10s", "quantity", "unit");
+  std::snprintf(buf, sizeof buf, "%-10s %-10s", "quantity", "unit");  // column layout, not number formatting
   s << buf;
   for (const auto& l : c.labels) {
     std::snprintf(buf, sizeof buf, " %24s", l.substr(0, 24).c_str());
@@ -175,16 +166,16 @@ std::string table(const Comparison& c) {
     std::snprintf(buf, sizeof buf, "%-10s %-10s", q.name.c_str(), q.unit.c_str());
     s << buf;
     for (std::size_t k = 0; k < q.value.size(); ++k) {
-      const std::string cell = fmt(q.value[k]) + (q.stderr_[k] ? " +- " + fmt(q.stderr_[k], "%.2g") : "");
-      std::snprintf(buf, sizeof buf, " %24s", cell.c_str());
+      const std::string text = cell(q.value[k], 5) + (q.stderr_[k] ? " +- " + cell(q.stderr_[k], 2) : "");
+      std::snprintf(buf, sizeof buf, " %24s", text.c_str());
       s << buf;
     }
-    for (const auto& z : q.z) s << "   " << fmt(z, "%+.2f");
+    for (const auto& z : q.z) s << "   " << (z ? (*z >= 0 ? "+" : "") + format_fixed(*z, 2) : "-");
     s << "\n";
   }
   for (const auto& p : c.pdfs) {
     s << "PDF " << p.component << " Kolmogorov distance vs " << c.labels.front() << ":";
-    for (const auto& v : p.ks) s << " " << fmt(v, "%.3f");
+    for (const auto& v : p.ks) s << " " << (v ? format_fixed(*v, 3) : "-");
     s << "\n";
   }
   for (const auto& n : c.notes) s << "note: " << n << "\n";
@@ -194,30 +185,41 @@ std::string table(const Comparison& c) {
 std::vector<fs::path> write_figures(const fs::path& dir, const std::vector<Run>& runs) {
   std::vector<fs::path> out;
   for (const char* comp : {"vx", "vy"}) {
+    const std::string axis = comp[1] == 'x' ? "V_x" : "V_y";
+    std::vector<std::pair<std::size_t, Pdf>> pdfs;  // (run, its PDF) for the runs that have one
+    double lowest = 0;  // smallest positive density of all runs: the bottom of the logarithmic axis
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      if (auto pdf = pdf_of(runs[k].stats, std::string("pdf_") + comp)) {
+        for (double d : pdf->density)
+          if (d > 0 && (lowest == 0 || d < lowest)) lowest = d;
+        pdfs.emplace_back(k, std::move(*pdf));
+      }
+    if (pdfs.empty()) continue;
+    const std::string floor = format_exact(lowest / 3);
     plot::Figure fig;
     fig.png = dir / (std::string("pdf_") + comp + "_compare.png");
-    std::ostringstream body;
-    body << "set logscale y\nset xlabel 'V_" << (comp[1] == 'x' ? "x" : "y") << " (mm/s)'\nset ylabel 'PDF (s/mm)'\n"
-         << "set key top right\nset grid\nset title 'PDF of V_" << (comp[1] == 'x' ? "x" : "y") << " in region A'\n";
-    std::string plot_cmd = "plot ";
-    bool any = false;
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      const auto pdf = pdf_of(runs[k].stats, std::string("pdf_") + comp);
-      if (!pdf) continue;
+    std::ostringstream b;
+    b << "set logscale y\nset format y '10^{%L}'\nset yrange [" << floor << ":*]\n"
+      << "set xlabel '" << axis << " (mm/s)'\nset ylabel 'PDF (s/mm)'\nset key top right\nset grid\n"
+      << "set title 'PDF of " << axis << " in region A (bars: standard errors)'\nplot ";
+    for (const auto& [k, pdf] : pdfs) {
+      const bool bars = !pdf.density_stderr.empty();
       std::ostringstream data;
-      data << "# " << runs[k].label << "\n# bin_centre_mm_s density_s_mm\n";
-      for (std::size_t i = 0; i < pdf->density.size(); ++i)
-        if (pdf->density[i] > 0)
-          data << plot::num(0.5 * (pdf->edges[i] + pdf->edges[i + 1])) << " " << plot::num(pdf->density[i]) << "\n";
-      const std::string name = fig.png.stem().string() + "_" + std::to_string(k) + ".dat";
-      fig.data.push_back({name, data.str()});
-      plot_cmd += std::string(any ? ", " : "") + plot::quote(name) + " using 1:2 with linespoints pt 7 ps 0.6 title " +
-                  plot::quote(runs[k].label);
-      any = true;
+      data << "# " << runs[k].label << "\n# bin_centre_mm_s density_s_mm density_stderr_s_mm (NaN: unknown)\n";
+      for (std::size_t i = 0; i < pdf.density.size(); ++i)
+        if (pdf.density[i] > 0)
+          data << format_exact(0.5 * (pdf.edges[i] + pdf.edges[i + 1])) << " " << format_exact(pdf.density[i]) << " "
+               << format_exact(bars ? pdf.density_stderr[i] : std::numeric_limits<double>::quiet_NaN()) << "\n";
+      const std::string name = plot::quote(fig.png.stem().string() + "_" + std::to_string(k) + ".dat");
+      fig.data.push_back({fig.png.stem().string() + "_" + std::to_string(k) + ".dat", data.str()});
+      const std::string colour = " lc " + std::to_string(k + 1);
+      // An error bar reaching below the axis (density consistent with zero) is drawn to the axis.
+      b << (k == pdfs.front().first ? "" : ", \\\n  ") << name << " using 1:2 with lines lw 1.5" << colour
+        << " notitle, \\\n  " << name << " using 1:2:($2 - $3 > " << floor << " ? $2 - $3 : " << floor
+        << "):($2 + $3) with yerrorbars pt 7 ps 0.6" << colour << " title " << plot::quote(plot::literal(runs[k].label));
     }
-    if (!any) continue;
-    body << plot_cmd << "\n";
-    fig.body = body.str();
+    b << "\n";
+    fig.body = b.str();
     if (plot::render(fig)) out.push_back(fig.png);
   }
   return out;

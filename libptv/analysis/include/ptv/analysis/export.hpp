@@ -17,9 +17,10 @@ struct NamedArray {
   std::string unit;               ///< "mm2 s-2", "mm s-1", "mm", "s mm-1", "1"
 };
 
-/// /observables of stats.h5: the stats.json scalars (absent values are left
-/// out; stats.json says null and why), region_mm/{x0,x1,y0,y1}, pdf_vx and
-/// pdf_vy/{edges_mm_s, density, counts}, phi_per_frame and frames.
+/// /observables of stats.h5: the observables of observables.hpp under their
+/// keys and units (absent values are left out; stats.json says null and why),
+/// n_samples, n_frames, region_mm/{x0,x1,y0,y1}, pdf_vx and
+/// pdf_vy/{edges_mm_s, density, density_stderr, counts}, phi_per_frame and frames.
 std::vector<NamedArray> region_arrays(const RegionStats& s);
 
 /// observables/field/...: x_edges_mm, y_edges_mm, count, mean_vx_mm_s,

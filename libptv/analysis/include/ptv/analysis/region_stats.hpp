@@ -60,6 +60,9 @@ struct Histogram {
   std::vector<double> edges_mm_s;      ///< bins + 1 edges, mm/s
   std::vector<std::int64_t> counts;    ///< samples per bin
   std::vector<double> density;         ///< counts / (n_in_range * width), s/mm
+  /// Standard error of each density, s/mm, from block averaging over frames
+  /// (as Tgx's); NaN where undefined (fewer than 2 blocks); empty when unknown.
+  std::vector<double> density_stderr;
   std::int64_t n_outside_range = 0;    ///< samples beyond the edges (not in density)
 };
 
@@ -95,12 +98,15 @@ double packing_fraction(const std::vector<TrajectoryPoint>& frame_points, const 
                         std::optional<double> disk_diameter_mm);
 
 /// Histogram of values with bins of `bin` centred on multiples of `bin`,
-/// covering `range` (widened to whole bins) or the data.
-Histogram histogram(const std::vector<double>& values, double bin, std::optional<std::array<double, 2>> range);
+/// covering `range` (widened to whole bins) or the data. With `block_of`
+/// (parallel to values: the block of frames each value belongs to, < n_blocks)
+/// the densities get block standard errors.
+Histogram histogram(const std::vector<double>& values, double bin, std::optional<std::array<double, 2>> range,
+                    const std::vector<std::size_t>* block_of = nullptr, std::size_t n_blocks = 0);
 
-/// stats.json content: the keys (phi, phi_stderr, tgx_mm2_s2, ...,
-/// region_mm, pdf_vx, pdf_vy), means, block settings, method, notes,
-/// warnings, and "run" (to_json(RunInfo)). Absent values are JSON null.
+/// stats.json content: the observables (observables.hpp: phi, phi_stderr,
+/// tgx_mm2_s2, ...), counts, region_mm, pdf_vx, pdf_vy, block settings,
+/// method, notes, warnings, and "run" (to_json(RunInfo)). Absent values are JSON null.
 nlohmann::json stats_json(const RegionStats& s, const StatsParams& p, const RunInfo& run);
 
 }  // namespace ptv::analysis

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/tables.hpp"
 
 namespace ptv::analysis {
@@ -17,8 +18,7 @@ namespace ptv::analysis {
 struct SeriesRun {
   std::string name;  ///< run folder name
   RunInfo run;
-  std::optional<double> phi, phi_stderr;
-  std::optional<double> tgx_mm2_s2, tgx_stderr_mm2_s2, tgy_mm2_s2, tgy_stderr_mm2_s2;
+  RegionStats observables;  ///< the rows of observables.hpp read from its stats.json (the rest left empty)
   std::int64_t n_samples = 0, n_frames = 0;
   /// No obstacle: shape "none" or L absent.
   bool no_obstacle() const { return run.obstacle_shape == "none" || !run.obstacle_height_mm; }
@@ -28,9 +28,10 @@ struct SeriesRun {
 /// InputError names `where` and the field.
 SeriesRun series_run_from_json(const nlohmann::json& stats, const std::string& name, const std::string& where);
 
-/// series.csv: name,shape,W_mm,L_mm,phi,phi_stderr,tgx_mm2_s2,tgx_stderr_mm2_s2,
-/// tgy_mm2_s2,tgy_stderr_mm2_s2,n_samples,n_frames; rows sorted by shape, W, L;
-/// absent values are empty cells.
+/// series.csv: name,shape,W_mm,L_mm, then each observable (observables.hpp)
+/// and its standard error (phi,phi_stderr,tgx_mm2_s2,tgx_stderr_mm2_s2,
+/// tgy_mm2_s2,tgy_stderr_mm2_s2,mean_vx_mm_s,mean_vy_mm_s), then
+/// n_samples,n_frames; rows sorted by shape, W, L; absent values are empty cells.
 std::string series_csv(std::vector<SeriesRun> runs);
 
 /// Mean of a quantity over the no-obstacle runs that have it (absent if none).
