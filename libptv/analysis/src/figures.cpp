@@ -5,46 +5,81 @@
 #include <numeric>
 #include <sstream>
 
+#include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/plot/gnuplot.hpp"
 
 namespace ptv::analysis {
 namespace fs = std::filesystem;
-using plot::num;
+using plot::literal;
 using plot::quote;
 
 namespace {
 
+
 std::string region_object(const Rect& r) {
   std::ostringstream s;
-  s << "set object 1 rect from " << num(r.x0) << "," << num(r.y0) << " to " << num(r.x1) << "," << num(r.y1)
+  s << "set object 1 rect from " << format_exact(r.x0) << "," << format_exact(r.y0) << " to " << format_exact(r.x1) << "," << format_exact(r.y1)
     << " front fillstyle empty border lc rgb '#e6c300' lw 2\n"
-    << "set label 1 'region A' at " << num(r.x1) << "," << num(r.y0)
+    << "set label 1 'region A' at " << format_exact(r.x1) << "," << format_exact(r.y0)
     << " right offset 0,0.7 front tc rgb '#b39700'\n";
+  return s.str();
+}
+
+// Walls (vertical lines), the floor on both sides of the exit, the obstacle's spheres.
+std::string outline_objects(const CellOutline& c) {
+  std::ostringstream s;
+  const std::string style = " nohead front lw 2.5 lc rgb 'gray25'\n";
+  int arrow = 10;
+  if (c.walls_x_mm)
+    for (double x : *c.walls_x_mm)
+      s << "set arrow " << arrow++ << " from first " << format_exact(x) << ", graph 0 to first " << format_exact(x) << ", graph 1"
+        << style;
+  if (c.exit_width_mm) {
+    const double h = 0.5 * *c.exit_width_mm;
+    const std::string left = c.walls_x_mm ? "first " + format_exact((*c.walls_x_mm)[0]) : "graph 0";
+    const std::string right = c.walls_x_mm ? "first " + format_exact((*c.walls_x_mm)[1]) : "graph 1";
+    s << "set arrow " << arrow++ << " from " << left << ", first 0 to first " << format_exact(-h) << ", first 0" << style;
+    s << "set arrow " << arrow++ << " from first " << format_exact(h) << ", first 0 to " << right << ", first 0" << style;
+  }
+  int object = 10;
+  for (const auto& o : c.obstacle_circles_mm)
+    s << "set object " << object++ << " circle at first " << format_exact(o[0]) << "," << format_exact(o[1]) << " size first "
+      << format_exact(o[2]) << " front fillstyle solid 1.0 border lc rgb 'gray25' fc rgb 'gray60'\n";
   return s.str();
 }
 
 bool pdf_figure(const fs::path& dir, const std::string& name, const Histogram& h, std::optional<double> mean,
                 std::optional<double> var, const std::string& axis, const std::string& title) {
   if (h.density.empty()) return false;
+  const bool bars = h.density_stderr.size() == h.density.size();
   std::ostringstream data;
-  data << "# " << axis << " bin centre (mm/s), density (s/mm), count\n";
-  for (std::size_t i = 0; i < h.density.size(); ++i)
-    data << num(0.5 * (h.edges_mm_s[i] + h.edges_mm_s[i + 1])) << " " << num(h.density[i]) << " " << h.counts[i]
-         << "\n";
+  data << "# " << axis << " bin centre (mm/s), density (s/mm), count, density standard error (s/mm; NaN: undefined)\n";
+  double lowest = 0;  // smallest positive density: the bottom of the logarithmic axis
+  for (std::size_t i = 0; i < h.density.size(); ++i) {
+    data << format_exact(0.5 * (h.edges_mm_s[i] + h.edges_mm_s[i + 1])) << " " << format_exact(h.density[i]) << " " << h.counts[i]
+         << " " << format_exact(bars ? h.density_stderr[i] : std::nan("")) << "\n";
+    if (h.density[i] > 0 && (lowest == 0 || h.density[i] < lowest)) lowest = h.density[i];
+  }
   const auto n = std::accumulate(h.counts.begin(), h.counts.end(), std::int64_t{0});
+  const std::string floor = format_exact(lowest / 3);
   std::ostringstream b;
   b << "set title " << quote(title) << "\n"
     << "set xlabel " << quote(axis + " (mm/s)") << "\nset ylabel 'PDF (s/mm)'\n"
-    << "set logscale y\nset format y '10^{%L}'\nset grid\nset key top right\n"
+    << "set logscale y\nset format y '10^{%L}'\nset yrange [" << floor << ":*]\nset grid\nset key top right\n"
     << "set samples 400\n";
-  // Empty bins have no logarithm: drawn as gaps.
-  b << "plot " << quote(name + ".dat") << " using 1:($2 > 0 ? $2 : 1/0) with linespoints pt 7 ps 0.6 lw 1.5 title "
-    << quote("measured, " + std::to_string(n) + " samples");
+  // Empty bins have no logarithm: drawn as gaps. An error bar reaching below
+  // the axis (density consistent with zero) is drawn to the axis.
+  const std::string file = quote(name + ".dat");
+  b << "plot " << file << " using 1:($2 > 0 ? $2 : 1/0) with lines lw 1.5 lc rgb '#1f4e9c' notitle, \\\n  " << file
+    << " using 1:($2 > 0 ? $2 : 1/0):($2 - $4 > " << floor << " ? $2 - $4 : " << floor
+    << "):($2 + $4) with yerrorbars pt 7 ps 0.6 lc rgb '#1f4e9c' title "
+    << quote("measured, " + std::to_string(n) + " samples (bars: standard errors)");
   if (mean && var && *var > 0) {
-    std::ostringstream g;
-    g << "Gaussian, mean " << std::lround(*mean) << " mm/s, variance " << std::lround(*var) << " mm^2/s^2";
-    b << ", \\\n  exp(-(x - (" << num(*mean) << "))**2 / (2 * " << num(*var) << ")) / sqrt(2 * pi * " << num(*var)
-      << ") with lines dt 2 lw 1.5 lc rgb 'gray40' title " << quote(g.str());
+    const std::string g = "Gaussian, mean " + format_sig(*mean, 3) + " mm/s, variance " + format_sig(*var, 3) +
+                          " mm^2/s^2";
+    b << ", \\\n  exp(-(x - (" << format_exact(*mean) << "))**2 / (2 * " << format_exact(*var) << ")) / sqrt(2 * pi * " << format_exact(*var)
+      << ") with lines dt 2 lw 1.5 lc rgb 'gray40' title " << quote(g);
   }
   b << "\n";
   plot::Figure fig;
@@ -54,16 +89,28 @@ bool pdf_figure(const fs::path& dir, const std::string& name, const Histogram& h
   return plot::render(fig);
 }
 
-std::string field_axes(const VelocityField& f, const Rect& region, const std::string& title) {
-  const Rect e = f.extent_mm();
+// The plotted area: the field's extent, widened to the walls and the floor when they are drawn.
+Rect plot_extent(const VelocityField& f, const CellOutline& c) {
+  Rect e = f.extent_mm();
+  if (c.walls_x_mm) {
+    e.x0 = std::min(e.x0, (*c.walls_x_mm)[0] - 0.5 * f.bin_mm);
+    e.x1 = std::max(e.x1, (*c.walls_x_mm)[1] + 0.5 * f.bin_mm);
+  }
+  if (c.exit_width_mm) e.y1 = std::max(e.y1, 0.5 * f.bin_mm);
+  return e;
+}
+
+// `top_margin_mm`: room above the field (the quiver's scale arrow).
+std::string field_axes(const Rect& e, const Rect& region, const CellOutline& outline, const std::string& title,
+                       double top_margin_mm = 0) {
   std::ostringstream b;
   b << "set title " << quote(title) << "\n"
     << "set xlabel 'x (mm)'\nset ylabel 'y (mm, downward)'\n"
     << "set size ratio -1\n"
-    << "set xrange [" << num(e.x0) << ":" << num(e.x1) << "]\n"
+    << "set xrange [" << format_exact(e.x0) << ":" << format_exact(e.x1) << "]\n"
     // Reversed: y grows downward, the exit (y = 0) at the bottom as in the paper.
-    << "set yrange [" << num(e.y1) << ":" << num(e.y0) << "]\n"
-    << region_object(region);
+    << "set yrange [" << format_exact(e.y1) << ":" << format_exact(e.y0 - top_margin_mm) << "]\n"
+    << region_object(region) << outline_objects(outline);
   return b.str();
 }
 
@@ -74,8 +121,8 @@ std::string grid_data(const VelocityField& f) {
     for (std::size_t ix = 0; ix < f.nx; ++ix) {
       const std::size_t c = iy * f.nx + ix;
       const double vx = f.mean_vx_mm_s[c], vy = f.mean_vy_mm_s[c];
-      d << num(f.x_center(ix)) << " " << num(f.y_center(iy)) << " " << num(vx) << " " << num(vy) << " "
-        << num(std::hypot(vx, vy)) << " " << f.count[c] << " " << num(f.tgx_mm2_s2[c]) << " " << num(f.phi[c])
+      d << format_exact(f.x_center(ix)) << " " << format_exact(f.y_center(iy)) << " " << format_exact(vx) << " " << format_exact(vy) << " "
+        << format_exact(std::hypot(vx, vy)) << " " << f.count[c] << " " << format_exact(f.tgx_mm2_s2[c]) << " " << format_exact(f.phi[c])
         << "\n";
     }
     d << "\n";
@@ -84,11 +131,12 @@ std::string grid_data(const VelocityField& f) {
 }
 
 bool colour_map(const fs::path& dir, const std::string& name, const VelocityField& f, const Rect& region,
-                const std::string& title, int column, const std::string& label, const std::string& palette) {
+                const CellOutline& outline, const std::string& title, int column, const std::string& label,
+                const std::string& palette) {
   plot::Figure fig;
   fig.png = dir / (name + ".png");
   std::ostringstream b;
-  b << field_axes(f, region, title) << "set cblabel " << quote(label) << "\n"
+  b << field_axes(plot_extent(f, outline), region, outline, title) << "set cblabel " << quote(label) << "\n"
     << palette << "\n"
     << "plot 'field_grid.dat' using 1:2:" << column << " with image notitle\n";
   fig.body = b.str();
@@ -96,21 +144,28 @@ bool colour_map(const fs::path& dir, const std::string& name, const VelocityFiel
   return plot::render(fig);
 }
 
-}  // namespace
-
-std::vector<fs::path> write_pdf_figures(const fs::path& dir, const RegionStats& s, const std::string& title) {
-  std::vector<fs::path> out;
-  if (pdf_figure(dir, "pdf_vx", s.pdf_vx, s.mean_vx_mm_s, s.tgx_mm2_s2, "V_x", title + " - V_x in region A"))
-    out.push_back(dir / "pdf_vx.png");
-  if (pdf_figure(dir, "pdf_vy", s.pdf_vy, s.mean_vy_mm_s, s.tgy_mm2_s2, "V_y", title + " - V_y in region A"))
-    out.push_back(dir / "pdf_vy.png");
-  return out;
+// The largest of 1, 2, 5 x 10^k not above v (v > 0): the scale arrow's speed.
+double round_speed_below(double v) {
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * p <= v) return m * p;
+  return p;
 }
 
-std::vector<fs::path> write_field_figures(const fs::path& dir, const VelocityField& f, const Rect& region,
-                                          const std::string& title, const std::optional<BackgroundImage>& bg) {
-  std::vector<fs::path> out;
-  if (f.nx == 0 || f.ny == 0) return out;
+// The background frame, copied beside the figure so that its script needs nothing outside the folder.
+std::string background_plot(const fs::path& dir, const BackgroundImage& bg) {
+  if (!fs::exists(bg.png)) throw InputError(describe(bg.png.string(), "no such file (background of the quiver plot)"));
+  const std::string name = "field_quiver_background.png";
+  std::error_code ec;
+  if (!fs::equivalent(bg.png, dir / name, ec)) fs::copy_file(bg.png, dir / name, fs::copy_options::overwrite_existing);
+  std::ostringstream b;
+  b << quote(name) << " binary filetype=png flipy dx=" << format_exact(bg.mm_per_px) << " dy=" << format_exact(bg.mm_per_px)
+    << " origin=(" << format_exact(bg.x0_mm) << "," << format_exact(bg.y0_mm) << ") with rgbimage notitle, \\\n  ";
+  return b.str();
+}
+
+bool quiver_figure(const fs::path& dir, const VelocityField& f, const Rect& region, const CellOutline& outline,
+                   const std::string& title, const std::optional<BackgroundImage>& bg) {
   // Arrows: the fastest cell's arrow is 0.9 bin long.
   double vmax = 0;
   std::ostringstream arrows;
@@ -120,36 +175,103 @@ std::vector<fs::path> write_field_figures(const fs::path& dir, const VelocityFie
       const std::size_t c = iy * f.nx + ix;
       if (f.count[c] == 0) continue;
       vmax = std::max(vmax, std::hypot(f.mean_vx_mm_s[c], f.mean_vy_mm_s[c]));
-      arrows << num(f.x_center(ix)) << " " << num(f.y_center(iy)) << " " << num(f.mean_vx_mm_s[c]) << " "
-             << num(f.mean_vy_mm_s[c]) << " " << f.count[c] << "\n";
+      arrows << format_exact(f.x_center(ix)) << " " << format_exact(f.y_center(iy)) << " " << format_exact(f.mean_vx_mm_s[c]) << " "
+             << format_exact(f.mean_vy_mm_s[c]) << " " << f.count[c] << "\n";
     }
-  const double k = vmax > 0 ? 0.9 * f.bin_mm / vmax : 0.0;
-  {
-    plot::Figure fig;
-    fig.png = dir / "field_quiver.png";
-    std::ostringstream b;
-    std::ostringstream t;
-    t << title << " - mean velocity (longest arrow " << std::lround(vmax) << " mm/s)";
-    b << field_axes(f, region, t.str()) << "unset colorbox\nset key outside bottom center horizontal\n";
-    b << "plot ";
-    if (bg) {
-      b << quote(bg->png.string()) << " binary filetype=png flipy dx=" << num(bg->mm_per_px)
-        << " dy=" << num(bg->mm_per_px) << " origin=(" << num(bg->x0_mm) << "," << num(bg->y0_mm)
-        << ") with rgbimage notitle, \\\n  ";
-    }
-    b << "'field_arrows.dat' using 1:2:($3*" << num(k) << "):($4*" << num(k)
-      << ") with vectors head filled size screen 0.008,20 lw 1.5 lc rgb "
-      << (bg ? "'#00e5ff'" : "'#1f4e9c'") << " title 'mean velocity'\n";
-    fig.body = b.str();
-    fig.data.push_back({"field_arrows.dat", arrows.str()});
-    if (plot::render(fig)) out.push_back(fig.png);
+  const double k = vmax > 0 ? 0.9 * f.bin_mm / vmax : 0.0;  // mm of arrow per mm/s
+  const Rect e = plot_extent(f, outline);
+  const double margin = 1.5 * f.bin_mm;  // a strip above the field for the scale arrow
+  std::ostringstream b;
+  b << field_axes(e, region, outline, title + " - mean velocity", margin) << "unset colorbox\nunset key\n";
+  if (vmax > 0) {
+    // Scale: an arrow of a round speed, drawn like the data, with its magnitude.
+    const double vref = round_speed_below(vmax), y = e.y0 - 0.75 * f.bin_mm, x0 = e.x0 + 0.5 * f.bin_mm;
+    b << "set arrow 2 from first " << format_exact(x0) << ", first " << format_exact(y) << " to first " << format_exact(x0 + vref * k)
+      << ", first " << format_exact(y) << " front head filled size screen 0.008,20 lw 1.5 lc rgb '#1f4e9c'\n"
+      << "set label 2 " << quote(format_sig(vref, 3) + " mm/s") << " at first " << format_exact(x0 + vref * k + 0.3 * f.bin_mm)
+      << ", first " << format_exact(y) << " left front\n";
   }
+  b << "plot ";
+  if (bg) b << background_plot(dir, *bg);
+  b << "'field_arrows.dat' using 1:2:($3*" << format_exact(k) << "):($4*" << format_exact(k)
+    << ") with vectors head filled size screen 0.008,20 lw 1.5 lc rgb " << (bg ? "'#00e5ff'" : "'#1f4e9c'")
+    << " notitle\n";
+  plot::Figure fig;
+  fig.png = dir / "field_quiver.png";
+  fig.body = b.str();
+  fig.data.push_back({"field_arrows.dat", arrows.str()});
+  return plot::render(fig);
+}
+
+std::optional<double> number_at(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+  if (!j[key].is_number()) throw InputError(describe(where, std::string("field '") + key + "' must be a number"));
+  return j[key].get<double>();
+}
+
+}  // namespace
+
+nlohmann::json to_json(const CellOutline& c) {
+  nlohmann::json j = nlohmann::json::object();
+  if (c.walls_x_mm) j["walls_x_mm"] = {(*c.walls_x_mm)[0], (*c.walls_x_mm)[1]};
+  if (c.exit_width_mm) j["exit_width_mm"] = *c.exit_width_mm;
+  nlohmann::json circles = nlohmann::json::array();
+  for (const auto& o : c.obstacle_circles_mm) circles.push_back({o[0], o[1], o[2]});
+  j["obstacle_circles_mm"] = circles;
+  j["frame"] = "mm, origin at the exit centre on the floor, x right, y down; circles x, y, r";
+  return j;
+}
+
+CellOutline cell_outline_from_json(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw InputError(describe(where, "cell outline is not a JSON object"));
+  auto numbers = [&](const nlohmann::json& a, std::size_t n, const std::string& field) {
+    if (!a.is_array() || a.size() != n) throw InputError(describe(where, field + ": expected " + std::to_string(n) + " numbers"));
+    std::vector<double> v;
+    for (const auto& e : a) {
+      if (!e.is_number()) throw InputError(describe(where, field + ": not a number"));
+      v.push_back(e.get<double>());
+    }
+    return v;
+  };
+  CellOutline c;
+  if (j.contains("walls_x_mm")) {
+    const auto w = numbers(j["walls_x_mm"], 2, "walls_x_mm");
+    c.walls_x_mm = std::array<double, 2>{w[0], w[1]};
+  }
+  c.exit_width_mm = number_at(j, "exit_width_mm", where);
+  if (j.contains("obstacle_circles_mm")) {
+    if (!j["obstacle_circles_mm"].is_array()) throw InputError(describe(where, "obstacle_circles_mm: not an array"));
+    for (const auto& o : j["obstacle_circles_mm"]) {
+      const auto v = numbers(o, 3, "obstacle_circles_mm");
+      c.obstacle_circles_mm.push_back({v[0], v[1], v[2]});
+    }
+  }
+  return c;
+}
+
+std::vector<fs::path> write_pdf_figures(const fs::path& dir, const RegionStats& s, const std::string& title) {
+  std::vector<fs::path> out;
+  const std::string t = literal(title);
+  if (pdf_figure(dir, "pdf_vx", s.pdf_vx, s.mean_vx_mm_s, s.tgx_mm2_s2, "V_x", t + " - V_x in region A"))
+    out.push_back(dir / "pdf_vx.png");
+  if (pdf_figure(dir, "pdf_vy", s.pdf_vy, s.mean_vy_mm_s, s.tgy_mm2_s2, "V_y", t + " - V_y in region A"))
+    out.push_back(dir / "pdf_vy.png");
+  return out;
+}
+
+std::vector<fs::path> write_field_figures(const fs::path& dir, const VelocityField& f, const Rect& region,
+                                          const std::string& title, const std::optional<BackgroundImage>& bg,
+                                          const CellOutline& outline) {
+  std::vector<fs::path> out;
+  if (f.nx == 0 || f.ny == 0) return out;
+  const std::string t = literal(title);
+  if (quiver_figure(dir, f, region, outline, t, bg)) out.push_back(dir / "field_quiver.png");
   const std::string seq = "set palette defined (0 '#fffbe6', 1 '#fdae61', 2 '#d7301f', 3 '#7f0000')";
-  if (colour_map(dir, "field_speed", f, region, title + " - mean speed", 5, "|<v>| (mm/s)", seq))
+  if (colour_map(dir, "field_speed", f, region, outline, t + " - mean speed", 5, "|<v>| (mm/s)", seq))
     out.push_back(dir / "field_speed.png");
-  if (colour_map(dir, "field_tgx", f, region, title + " - local T_{gx}", 7, "T_{gx} (mm^2/s^2)", seq))
+  if (colour_map(dir, "field_tgx", f, region, outline, t + " - local T_{gx}", 7, "T_{gx} (mm^2/s^2)", seq))
     out.push_back(dir / "field_tgx.png");
-  if (colour_map(dir, "field_phi", f, region, title + " - local packing fraction", 8, "{/Symbol f}",
+  if (colour_map(dir, "field_phi", f, region, outline, t + " - local packing fraction", 8, "{/Symbol f}",
                  "set palette defined (0 'white', 1 '#9ecae1', 2 '#08519c')\nset cbrange [0:1]"))
     out.push_back(dir / "field_phi.png");
   return out;

@@ -2,10 +2,13 @@
 // Figures of the statistics through ptv::plot (gnuplot; PNG + .gp + data).
 // Axes in mm with y down as in the paper (the y axis is drawn reversed so the
 // exit, y = 0, is at the bottom).
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "ptv/analysis/field.hpp"
 #include "ptv/analysis/region_stats.hpp"
@@ -14,22 +17,41 @@ namespace ptv::analysis {
 
 /// A raw frame to draw under the quiver plot: pixel (col j, row i) is at
 /// x_mm = x0_mm + j * mm_per_px, y_mm = y0_mm + i * mm_per_px (pixel centres).
+/// The image is copied beside the figure (field_quiver_background.png), so the
+/// script re-makes the figure from its own folder.
 struct BackgroundImage {
   std::filesystem::path png;
   double x0_mm = 0, y0_mm = 0;  ///< position of pixel (0, 0), mm
   double mm_per_px = 0.26;
 };
 
-/// pdf_vx.png and pdf_vy.png in `dir`: semilog PDFs with a Gaussian of the same
-/// mean and variance for reference. Returns the figures written (none when
-/// there are no samples or gnuplot is missing; scripts and data still written).
+/// The silo's walls, floor and obstacle in the physical frame (mm, y down,
+/// origin at the exit centre), drawn on the field figures. A DEM run knows
+/// them (trajectories.h5 /parameters/geometry_mm); footage draws none.
+struct CellOutline {
+  std::optional<std::array<double, 2>> walls_x_mm;        ///< side walls x = left, right
+  std::optional<double> exit_width_mm;                    ///< floor y = 0 with this gap centred on x = 0
+  std::vector<std::array<double, 3>> obstacle_circles_mm; ///< x, y, r of the obstacle's spheres
+  bool empty() const { return !walls_x_mm && !exit_width_mm && obstacle_circles_mm.empty(); }
+};
+nlohmann::json to_json(const CellOutline& c);
+/// InputError naming `where` and the field on a malformed object.
+CellOutline cell_outline_from_json(const nlohmann::json& j, const std::string& where);
+
+/// pdf_vx.png and pdf_vy.png in `dir`: semilog PDFs with their block standard
+/// errors as error bars, and a Gaussian of the same mean and variance for
+/// reference. `title` is plain text (shown as written). Returns the figures
+/// written (none when there are no samples or gnuplot is missing; scripts and
+/// data still written).
 std::vector<std::filesystem::path> write_pdf_figures(const std::filesystem::path& dir, const RegionStats& s,
                                                      const std::string& title);
 
-/// field_quiver.png (mean-velocity arrows, optionally over `background`),
-/// field_speed.png, field_tgx.png, field_phi.png colour maps; region A drawn.
+/// field_quiver.png (mean-velocity arrows with a scale arrow of a round
+/// speed, optionally over `background`), field_speed.png, field_tgx.png,
+/// field_phi.png colour maps; region A and `outline` drawn. `title` is plain text.
 std::vector<std::filesystem::path> write_field_figures(const std::filesystem::path& dir, const VelocityField& f,
                                                        const Rect& region_mm, const std::string& title,
-                                                       const std::optional<BackgroundImage>& background = {});
+                                                       const std::optional<BackgroundImage>& background = {},
+                                                       const CellOutline& outline = {});
 
 }  // namespace ptv::analysis
