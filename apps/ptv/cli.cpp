@@ -1,5 +1,9 @@
 #include "cli.hpp"
 
+#include <cstdio>
+
+#include "ptv/core/error.hpp"
+
 namespace ptv::cli {
 
 std::vector<Command>& commands() {
@@ -31,10 +35,26 @@ Calibration CalibrationFlags::calibration(Config& config_out) const {
   return calib::apply(calib::load_calibration(config_out), overrides());
 }
 
+void add_frame_size_flag(CLI::App& sub, std::string& text, const std::string& default_text) {
+  auto* o = sub.add_option("--frame-size-px", text,
+                           "size W,H in px of the frames the pixel coordinates refer to; its bottom centre is the "
+                           "default exit");
+  if (!default_text.empty()) o->default_val(default_text);
+}
+
+std::optional<std::array<int, 2>> parse_frame_size(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  int w = 0, h = 0;
+  char comma = 0, tail = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &comma, &h, &tail) != 3 || comma != ',' || w <= 0 || h <= 0)
+    throw ConfigError(describe("--frame-size-px", "expected W,H in px, positive integers, got '" + text + "'"));
+  return std::array<int, 2>{w, h};
+}
+
 void add_output_flags(CLI::App& sub, OutputFlags& f) {
   sub.add_option("-o,--output", f.outdir, "output folder (refused if it exists, unless --overwrite)")->required();
   sub.add_flag("--overwrite", f.overwrite, "replace an existing output folder");
-  sub.add_flag("-q,--quiet", f.quiet, "no progress lines");
+  sub.add_flag("-q,--quiet", f.quiet, "no progress lines or notes on stderr (results still go to stdout)");
 }
 
 }  // namespace ptv::cli

@@ -1,6 +1,7 @@
 #pragma once
 // Subcommand registry and flags shared by several subcommands.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -38,7 +39,14 @@ struct CalibrationFlags {
 };
 void add_calibration_flags(CLI::App& sub, CalibrationFlags& flags);
 
-/// Output folder flags: -o OUTDIR (required), --overwrite.
+/// --frame-size-px W,H: the size in pixels of the frames that pixel
+/// coordinates refer to; its bottom centre is the default exit (`ptv stats` on
+/// a tracks.csv, `ptv calib`; `ptv render` draws frames of this size).
+void add_frame_size_flag(CLI::App& sub, std::string& text, const std::string& default_text = "");
+/// Parses "W,H" (positive integers); nullopt for ""; ConfigError naming the flag.
+std::optional<std::array<int, 2>> parse_frame_size(const std::string& text);
+
+/// Output folder flags: -o OUTDIR (required), --overwrite, -q.
 struct OutputFlags {
   std::string outdir;
   bool overwrite = false;

@@ -60,9 +60,9 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
     ptv::pipeline::write_stats_outputs(stats, stats_options, stats_out);
     stats_out.commit();
     out.commit();
-    if (!opt.out.quiet) std::fprintf(stderr, "%s\n", ptv::pipeline::describe_stats(stats).c_str());
-    std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json,frame_first.png,stats/}\n",
-                ptv::pipeline::describe_tracking(result).c_str(), opt.out.outdir.c_str());
+    std::printf("%s\n%s\nwrote %s/{tracks.csv,tracks.h5,run.json,frame_first.png,stats/}\n",
+                ptv::pipeline::describe_stats(stats).c_str(), ptv::pipeline::describe_tracking(result).c_str(),
+                opt.out.outdir.c_str());
   });
 }}};
 }  // namespace

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "ptv/analysis/figures.hpp"
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/json.hpp"
@@ -23,6 +24,7 @@
 #include "ptv/dem/collision.hpp"
 #include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
+#include "ptv/dem/silo.hpp"
 #include "ptv/io/h5md.hpp"
 
 namespace fs = std::filesystem;
@@ -65,6 +67,19 @@ ptv::RunInfo run_info(const ptv::dem::Scene& s, int threads) {
                 {"threads", threads},
                 {"unclog", s.unclog}};
   return info;
+}
+
+// Walls, floor and obstacle spheres in the physical frame (mm, y down, origin at
+// the exit centre on the floor surface), for the field figures of `ptv stats`.
+ptv::analysis::CellOutline cell_outline(const ptv::dem::Scene& s) {
+  const auto g = ptv::dem::silo_geometry(s);
+  const double d = s.diameter_mm;
+  ptv::analysis::CellOutline c;
+  c.walls_x_mm = std::array<double, 2>{-g.x_axis * d, (s.box_width - g.x_axis) * d};
+  c.exit_width_mm = 2 * g.exit_half_width * d;
+  for (const auto& p : ptv::dem::obstacle_centres(s, g))
+    c.obstacle_circles_mm.push_back({(p[0] - g.x_axis) * d, -(p[1] - g.y_floor_surface) * d, 0.5 * d});
+  return c;
 }
 
 std::string csv_number(double v) {
@@ -155,6 +170,11 @@ void simulate() {
                      {"effective_fps", 1.0 / r.frame_interval_s}, {"t_unit_s", scene.t_unit_s()},
                      {"v_unit_mm_s", scene.v_unit_mm_s()},
                      {"velocity_instantaneous", "DEM velocities at the sample instant, NOT camera-comparable"}};
+    // The summary's window, so that `ptv stats` uses the same one by default.
+    nlohmann::json flow_windows = nlohmann::json::array();
+    for (const auto& w : r.windows) flow_windows.push_back({w.t0_s, w.t1_s});
+    params["dem"]["flow_windows_s"] = flow_windows;
+    params["geometry_mm"] = analysis::to_json(cell_outline(scene));
     // A nominal camera (paper's 0.26 mm/px, 832 x 880 px) at the DEM's exact sampling rate,
     // so `ptv render` and `ptv stats` use the right frame rate and bead size.
     calib::Calibration cam;

@@ -8,9 +8,14 @@ void add_run_flags(CLI::App& sub, RunFlags& f, bool all) {
   sub.add_option("--obstacle-height-mm", f.obstacle_height_mm,
                  "obstacle height L, mm (overrides the run metadata; sets region A's height when < 30 mm)");
   if (!all) return;
-  sub.add_option("--frame-size", f.frame_size, "frame size W,H in px (tracks.csv without --exit-px)");
+  add_frame_size_flag(sub, f.frame_size_px);
   sub.add_option("--t-min-s", f.t_min_s, "keep points with time_s >= T0, s, before velocities (overrides stats.t_min_s)");
   sub.add_option("--t-max-s", f.t_max_s, "keep points with time_s <= T1, s, before velocities (overrides stats.t_max_s)");
+  sub.add_flag("--all-times", f.all_times,
+               "every point, even where the input has a default window (a DEM run's flow windows)");
+  sub.add_flag("--recalibrate", f.recalibrate,
+               "let --mm-per-px, --fps, --exit-px, --diameter-mm override the input's calibration "
+               "(positions recomputed from its pixel columns); without it a contradicting flag is refused");
   sub.add_option("--background", f.background, "PNG frame drawn under the quiver plot")->check(CLI::ExistingFile);
 }
 
@@ -20,15 +25,14 @@ pipeline::StatsOptions stats_options(const std::string& tracks, const Calibratio
   o.config_path = cal.config_path;
   o.config = cal.config_path.empty() ? Config() : Config::load(cal.config_path);
   o.calibration = cal.overrides();
+  o.recalibrate = run.recalibrate;
   o.run.shape = run.shape;
   o.run.exit_width_mm = run.exit_width_mm;
   o.run.obstacle_height_mm = run.obstacle_height_mm;
-  if (!run.frame_size.empty()) {
-    const auto s = calib::parse_point(run.frame_size, "--frame-size");
-    o.run.frame_size_px = std::array<int, 2>{static_cast<int>(s[0]), static_cast<int>(s[1])};
-  }
+  o.run.frame_size_px = parse_frame_size(run.frame_size_px);
   o.run.t_min_s = run.t_min_s;
   o.run.t_max_s = run.t_max_s;
+  o.run.all_times = run.all_times;
   o.run.background_png = run.background;
   return o;
 }

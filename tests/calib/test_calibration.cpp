@@ -63,3 +63,41 @@ TEST(Calibration, AutoScaleFromMedianDiameter) {
   EXPECT_NEAR(auto_scale_mm_per_px(r, 6.35), 6.35 / 24.4, 1e-12);
   EXPECT_THROW(auto_scale_mm_per_px({}, 6.35), InputError);
 }
+
+// The columns written by to_physical give back the calibration that made them,
+// also when one axis has no spread (the scale is shared: square pixels).
+TEST(Calibration, ColumnsImplyTheirCalibration) {
+  Calibration c;
+  c.mm_per_px = 0.25;
+  c.fps = 1000;
+  c.exit_px = std::array<double, 2>{400.5, 860.0};
+  PixelTracks px;
+  for (int f = 0; f < 5; ++f)
+    for (int i = 0; i < 3; ++i) px.push_back({f, i, 100.0 + 50 * i + 0.5 * f, 700.0, 12.0, 1});  // y constant
+  const auto t = to_physical(px, c, 0, 0, {});
+  const auto got = calibration_of_columns(px, t);
+  ASSERT_TRUE(got.mm_per_px && got.fps && got.exit_px) << (got.problems.empty() ? "" : got.problems[0]);
+  EXPECT_NEAR(*got.mm_per_px, 0.25, 1e-12);
+  EXPECT_NEAR(*got.fps, 1000.0, 1e-9);
+  EXPECT_NEAR((*got.exit_px)[0], 400.5, 1e-9);
+  EXPECT_NEAR((*got.exit_px)[1], 860.0, 1e-9);
+  EXPECT_NEAR(got.t0_s, 0.0, 1e-15);
+  EXPECT_TRUE(got.problems.empty());
+
+  // A row off the law: no scale, and the row is named.
+  auto bent = t;
+  bent.points[7].x_mm += 1.0;
+  const auto off = calibration_of_columns(px, bent);
+  EXPECT_FALSE(off.mm_per_px);
+  ASSERT_FALSE(off.problems.empty());
+  EXPECT_NE(off.problems[0].find("row 7"), std::string::npos) << off.problems[0];
+  EXPECT_TRUE(off.fps);  // time_s still follows frame / fps
+
+  // One frame: no frame rate.
+  PixelTracks one(px.begin(), px.begin() + 3);
+  Trajectories t1 = t;
+  t1.points.resize(3);
+  const auto single = calibration_of_columns(one, t1);
+  EXPECT_FALSE(single.fps);
+  EXPECT_TRUE(single.mm_per_px);
+}

@@ -136,9 +136,9 @@ TEST(TracksCsv, MalformedFilesNameLineAndColumn) {
   m = error_of("trailing.csv", "frame,particle,x,y,r\n0,1,2.5x,3,4\n");
   EXPECT_NE(m.find("'2.5x'"), std::string::npos) << m;
 
-  m = error_of("missing.csv", "frame,particle,x,y\n0,1,2,3\n");
+  m = error_of("missing.csv", "frame,particle,x,r\n0,1,2,3\n");
   EXPECT_NE(m.find("missing.csv"), std::string::npos) << m;
-  EXPECT_NE(m.find("missing column 'r'"), std::string::npos) << m;
+  EXPECT_NE(m.find("missing column 'y'"), std::string::npos) << m;
 
   m = error_of("frame.csv", "frame,particle,x,y,r\n0.5,1,2,3,4\n");
   EXPECT_NE(m.find("column 'frame'"), std::string::npos) << m;

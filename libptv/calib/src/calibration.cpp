@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/order_stats.hpp"
 
 namespace ptv::calib {
@@ -50,10 +50,53 @@ std::vector<std::vector<double>> nested_numbers(const Config& config, std::strin
   return out;
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+// Fits v = a + b u through the rows of smallest and largest u and checks every
+// row against it: the law is exact up to the text precision of the columns.
+struct LineOfColumns {
+  std::optional<double> a, b;
+  std::string problem;
+};
+
+// Tolerance of a column against its law: 1e-6 of its range, 1e-12 of its size.
+double column_tolerance(const std::vector<double>& v) {
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  return 1e-6 * (*hi - *lo) + 1e-12 * std::max(std::fabs(*lo), std::fabs(*hi));
+}
+
+// The first row (if any) off v = a + b u by more than the tolerance.
+std::string off_the_line(const std::vector<double>& u, const std::vector<double>& v, double a, double b,
+                         const std::string& what) {
+  const double tol = column_tolerance(v);
+  for (std::size_t k = 0; k < u.size(); ++k)
+    if (std::fabs(v[k] - (a + b * u[k])) > tol)
+      return what + ": row " + std::to_string(k) + " is off the line through the others by " +
+             format_sig(v[k] - (a + b * u[k]), 3);
+  return "";
+}
+
+LineOfColumns line_of_columns(const std::vector<double>& u, const std::vector<double>& v, const std::string& what) {
+  LineOfColumns l;
+  if (u.empty()) return l;
+  const auto [lo, hi] = std::minmax_element(u.begin(), u.end());
+  const auto i = static_cast<std::size_t>(lo - u.begin()), j = static_cast<std::size_t>(hi - u.begin());
+  if (!(u[j] > u[i])) return l;  // no spread: the slope is unknown (not a problem by itself)
+  const double b = (v[j] - v[i]) / (u[j] - u[i]), a = v[i] - b * u[i];
+  l.problem = off_the_line(u, v, a, b, what);
+  if (l.problem.empty()) l.a = a, l.b = b;
+  return l;
+}
+
+// v = s (u - e) with a known scale s: e from the first row, every row checked.
+std::optional<double> offset_for_scale(const std::vector<double>& u, const std::vector<double>& v, double s,
+                                       const std::string& what, std::vector<std::string>& problems) {
+  if (u.empty()) return std::nullopt;
+  const double e = u[0] - v[0] / s;
+  const std::string p = off_the_line(u, v, -s * e, s, what);
+  if (!p.empty()) {
+    problems.push_back(p);
+    return std::nullopt;
+  }
+  return e;
 }
 
 }  // namespace
@@ -82,7 +125,7 @@ void Calibration::validate(const std::string& where) const {
     require_positive(r[0], describe(where, "diameter_range_mm[0]"));
     require_positive(r[1], describe(where, "diameter_range_mm[1]"));
     if (r[0] > r[1])
-      throw ConfigError(describe(where, "diameter_range_mm = [" + fmt(r[0]) + ", " + fmt(r[1]) + "]: lower bound exceeds upper"));
+      throw ConfigError(describe(where, "diameter_range_mm = [" + format_sig(r[0], 6) + ", " + format_sig(r[1], 6) + "]: lower bound exceeds upper"));
   }
   if (exit_px) {
     require_finite((*exit_px)[0], describe(where, "exit_px x"));
@@ -201,6 +244,55 @@ Calibration calibration_from_json(const nlohmann::json& j, const std::string& wh
   return c;
 }
 
+ColumnCalibration calibration_of_columns(const PixelTracks& px, const Trajectories& mm) {
+  if (px.size() != mm.points.size())
+    throw InputError(describe("calibration_of_columns", "pixel and physical tables differ in length"));
+  std::vector<double> x, y, f, xm, ym, t;
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    x.push_back(px[k].x);
+    y.push_back(px[k].y);
+    f.push_back(static_cast<double>(px[k].frame));
+    xm.push_back(mm.points[k].x_mm);
+    ym.push_back(mm.points[k].y_mm);
+    t.push_back(mm.points[k].time_s);
+  }
+  ColumnCalibration c;
+  // One scale for x and y (square pixels), from the axes with a spread.
+  const auto lx = line_of_columns(x, xm, "x_mm against x"), ly = line_of_columns(y, ym, "y_mm against y");
+  for (const auto* l : {&lx, &ly})
+    if (!l->problem.empty()) c.problems.push_back(l->problem);
+  std::optional<double> s = lx.b ? lx.b : ly.b;
+  if (lx.b && ly.b && std::fabs(*lx.b - *ly.b) > 1e-6 * std::fabs(*lx.b)) {
+    c.problems.push_back("x_mm and y_mm have different scales (" + format_sig(*lx.b, 6) + " and " +
+                         format_sig(*ly.b, 6) + " mm/px)");
+    s.reset();
+  } else if (s && !(*s > 0)) {
+    c.problems.push_back("x_mm or y_mm decreases with the pixel coordinate (not the physical frame)");
+    s.reset();
+  } else if (!s && c.problems.empty() && !x.empty()) {
+    c.problems.push_back("no spread in x or in y, so the rows cannot tell the scale");
+  }
+  if (s) {
+    const auto ex = lx.b ? std::optional<double>(-*lx.a / *lx.b) : offset_for_scale(x, xm, *s, "x_mm against x", c.problems);
+    const auto ey = ly.b ? std::optional<double>(-*ly.a / *ly.b) : offset_for_scale(y, ym, *s, "y_mm against y", c.problems);
+    if (ex && ey) {
+      c.mm_per_px = s;
+      c.exit_px = std::array<double, 2>{*ex, *ey};
+    }
+  }
+  const auto lt = line_of_columns(f, t, "time_s against frame");
+  if (!lt.problem.empty()) c.problems.push_back(lt.problem);
+  if (lt.b && *lt.b > 0) {
+    c.fps = 1.0 / *lt.b;
+    c.t0_s = *lt.a;
+  } else if (lt.b) {
+    c.problems.push_back("time_s does not increase with frame");
+  } else if (lt.problem.empty() && !f.empty()) {
+    c.problems.push_back("a single frame, so the rows cannot tell the frame rate");
+  }
+  return c;
+}
+
 double auto_scale_mm_per_px(const std::vector<double>& radii_px, double diameter_mm) {
   if (radii_px.empty()) throw InputError("auto-scale: no detections to measure the bead diameter from");
   require_positive(diameter_mm, "auto-scale: diameter_mm");
@@ -211,8 +303,8 @@ double auto_scale_mm_per_px(const std::vector<double>& radii_px, double diameter
 
 std::string summary(const Calibration& c, int frame_width, int frame_height) {
   const auto e = resolve_exit_px(c, frame_width, frame_height);
-  std::string s = "scale " + fmt(c.mm_per_px) + " mm/px, " + fmt(c.fps) + " fps, bead " + fmt(c.diameter_mm) +
-                  " mm (" + fmt(c.diameter_mm / c.mm_per_px) + " px), exit at (" + fmt(e[0]) + ", " + fmt(e[1]) + ") px";
+  std::string s = "scale " + format_sig(c.mm_per_px, 6) + " mm/px, " + format_sig(c.fps, 6) + " fps, bead " + format_sig(c.diameter_mm, 6) +
+                  " mm (" + format_sig(c.diameter_mm / c.mm_per_px, 6) + " px), exit at (" + format_sig(e[0], 6) + ", " + format_sig(e[1], 6) + ") px";
   if (!c.exit_px) s += " [bottom-centre default: no exit position given]";
   return s;
 }

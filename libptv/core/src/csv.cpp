@@ -83,6 +83,11 @@ Reader::Reader(const std::string& text, std::string where)
 void Reader::read_header() {
   if (!read_line()) throw InputError(describe(where_, "empty file (no header row)"));
   for (std::size_t i = 0; i < cells_.size(); ++i) {
+    // pandas' DataFrame.to_csv writes its index as an unnamed first column.
+    if (cells_[i].empty() && i == 0 && cells_.size() > 1) {
+      columns_.emplace_back("");
+      continue;
+    }
     if (cells_[i].empty()) throw InputError(at() + ": header column " + std::to_string(i + 1) + " is empty");
     if (index_of(columns_, std::string(cells_[i])))
       throw InputError(at() + ": duplicate column '" + std::string(cells_[i]) + "'");

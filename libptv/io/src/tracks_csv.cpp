@@ -120,7 +120,8 @@ TracksCsv read_tracks_csv(const std::filesystem::path& path) {
   // Streamed row by row: a tracks file can hold millions of rows.
   csv::Reader in(path);
   const std::size_t c_frame = in.require("frame"), c_particle = in.require("particle"), c_x = in.require("x"),
-                    c_y = in.require("y"), c_r = in.require("r");
+                    c_y = in.require("y");
+  const auto c_r = in.find("r");  // trackpy's tables have none
   const auto c_quality = in.find("quality");
   const auto c_time = in.find("time_s"), c_xmm = in.find("x_mm"), c_ymm = in.find("y_mm");
   const bool physical = c_time || c_xmm || c_ymm;
@@ -129,6 +130,8 @@ TracksCsv read_tracks_csv(const std::filesystem::path& path) {
     in.require(c_time ? (c_xmm ? "y_mm" : "x_mm") : "time_s");
   }
   TracksCsv result;
+  result.columns = in.columns();
+  result.has_radius = c_r.has_value();
   if (physical) result.physical.emplace();
   while (in.next()) {
     PixelTrackPoint p;
@@ -138,7 +141,7 @@ TracksCsv read_tracks_csv(const std::filesystem::path& path) {
       throw InputError(in.at() + ": column 'particle': negative particle id " + std::to_string(p.particle));
     p.x = in.number(c_x);
     p.y = in.number(c_y);
-    p.r = in.number(c_r);
+    if (c_r) p.r = in.number(*c_r);
     if (c_quality) p.quality = in.number(*c_quality);
     result.pixels.push_back(p);
     if (physical) {

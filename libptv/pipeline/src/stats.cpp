@@ -1,15 +1,17 @@
 #include "ptv/pipeline/stats.hpp"
 
-#include <cstdio>
+#include <algorithm>
+#include <cmath>
+#include <set>
 #include <sstream>
 
 #include "ptv/analysis/export.hpp"
-#include "ptv/analysis/figures.hpp"
+#include "ptv/analysis/observables.hpp"
 #include "ptv/analysis/velocity.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
-#include "ptv/plot/gnuplot.hpp"
 
 namespace fs = std::filesystem;
 
@@ -17,96 +19,297 @@ namespace ptv::pipeline {
 
 namespace {
 
-bool any_override(const calib::CalibrationOverrides& o) { return o.mm_per_px || o.fps || o.diameter_mm || o.exit_px; }
+const char* const kRecalibrate = "give --recalibrate (recalibrate = true) to recompute the positions from the pixel "
+                                 "columns with the flags";
 
 std::array<int, 2> frame_size_from(const nlohmann::json& calibration) {
   if (calibration.contains("frame_size_px") && calibration["frame_size_px"].is_array() &&
-      calibration["frame_size_px"].size() == 2)
+      calibration["frame_size_px"].size() == 2 && calibration["frame_size_px"][0].is_number_integer() &&
+      calibration["frame_size_px"][1].is_number_integer())
     return {calibration["frame_size_px"][0].get<int>(), calibration["frame_size_px"][1].get<int>()};
   return {0, 0};
 }
 
-// run.json beside a tracks.csv (as {"run": {...}} or the run object itself).
-std::optional<RunInfo> run_json_beside(const fs::path& tracks) {
-  const fs::path p = tracks.parent_path() / "run.json";
-  if (!fs::exists(p)) return std::nullopt;
-  const auto j = nlohmann::json::parse(read_text(p), nullptr, false);
-  if (j.is_discarded()) throw InputError(describe(p.string(), "not valid JSON"));
-  return run_info_from_json(j.contains("run") ? j["run"] : j, p.string());
-}
+bool differs(double a, double b) { return std::fabs(a - b) > 1e-6 * std::max({std::fabs(a), std::fabs(b), 1e-9}); }
 
-struct Loaded {
-  Trajectories t;
-  calib::Calibration c;
-  nlohmann::json calibration_json;
-  std::string calibration_source;
+// What the input says about each part of the calibration (absent: it does not say).
+struct Said {
+  std::optional<double> mm_per_px, fps, diameter_mm;
+  std::optional<std::array<double, 2>> exit_px;
 };
 
-Loaded load_tracks(const StatsOptions& o) {
-  const fs::path& path = o.tracks;
-  if (!fs::exists(path)) throw InputError(describe(path.string(), "no such file"));
-  Loaded l;
-  const std::string ext = path.extension().string();
-  if (ext == ".h5" || ext == ".hdf5") {
-    auto h = io::read_trajectories_h5(path);
-    const nlohmann::json stored =
-        h.parameters.contains("calibration") ? h.parameters["calibration"] : nlohmann::json::object();
-    l.c = calib::calibration_from_json(stored, path.string() + ": /parameters/calibration");
-    const auto size = frame_size_from(stored);
-    if (any_override(o.calibration)) {
-      if (h.pixels.empty())
-        throw InputError(
-            describe(path.string(), "calibration flags given but the file has no pixel positions to recalibrate"));
-      l.c = calib::apply(l.c, o.calibration);
-      l.t = calib::to_physical(h.pixels, l.c, size[0], size[1], h.trajectories.info);
-      l.calibration_source = "stored in " + path.filename().string() + ", overridden by flags";
-    } else {
-      l.t = std::move(h.trajectories);
-      l.calibration_source = "stored in " + path.filename().string();
-    }
-    l.calibration_json = calib::to_json(l.c, size[0], size[1]);
-  } else if (ext == ".csv") {
-    auto csv = io::read_tracks_csv(path);
-    l.c = calib::apply(calib::load_calibration(o.config), o.calibration);
-    const std::array<int, 2> size = o.run.frame_size_px.value_or(std::array<int, 2>{0, 0});
-    if (!l.c.exit_px && size[0] <= 0)
-      throw ConfigError(describe(path.string(),
-                                 "a tracks.csv has no frame size: give --exit-px X,Y (or cell.exit_px in the "
-                                 "config) or --frame-size W,H for the bottom-centre default"));
-    RunInfo info = run_json_beside(path).value_or(RunInfo{});
-    if (info.source.empty()) info.source = path.string();
-    l.t = calib::to_physical(csv.pixels, l.c, size[0], size[1], info);
-    l.calibration_json = calib::to_json(l.c, size[0], size[1]);
-    l.calibration_source = o.config_path.empty() ? "flags and defaults" : "config " + o.config_path + " and flags";
-  } else {
-    throw InputError(describe(path.string(), "expected tracks.h5 or tracks.csv (extension '" + ext + "')"));
+Said said_by(const calib::Calibration& c) { return {c.mm_per_px, c.fps, c.diameter_mm, c.exit_px}; }
+
+Said said_by(const calib::ColumnCalibration& c) { return {c.mm_per_px, c.fps, std::nullopt, c.exit_px}; }
+
+// "--fps 500 (tracks.h5 says 1000)" for each flag that disagrees with the input.
+std::vector<std::string> contradictions(const calib::CalibrationOverrides& f, const Said& s, const std::string& who) {
+  std::vector<std::string> out;
+  auto check = [&](const char* flag, const std::optional<double>& given, const std::optional<double>& known) {
+    if (given && known && differs(*given, *known))
+      out.push_back(std::string(flag) + " " + format_exact(*given) + " (" + who + " says " + format_exact(*known) + ")");
+  };
+  check("--mm-per-px", f.mm_per_px, s.mm_per_px);
+  check("--fps", f.fps, s.fps);
+  check("--diameter-mm", f.diameter_mm, s.diameter_mm);
+  if (f.exit_px && s.exit_px &&
+      (std::fabs((*f.exit_px)[0] - (*s.exit_px)[0]) > 1e-6 || std::fabs((*f.exit_px)[1] - (*s.exit_px)[1]) > 1e-6))
+    out.push_back("--exit-px " + format_exact((*f.exit_px)[0]) + "," + format_exact((*f.exit_px)[1]) + " (" + who +
+                  " says " + format_sig((*s.exit_px)[0], 9) + "," + format_sig((*s.exit_px)[1], 9) + ")");
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& v, const std::string& sep = "; ") {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : sep) + x;
+  return s;
+}
+
+void refuse(const std::vector<std::string>& clash, const std::string& where) {
+  if (!clash.empty()) throw ConfigError(describe(where, "flags contradict the input: " + joined(clash) + "; " + kRecalibrate));
+}
+
+// A flag that moves positions (scale, frame rate, exit) rather than only the bead size.
+bool moves_positions(const calib::CalibrationOverrides& f) { return f.mm_per_px || f.fps || f.exit_px; }
+
+// run.json beside a tracks.csv: {"run": {...}, "calibration": {...}} as `ptv track` writes it
+// (or the run object itself).
+struct Beside {
+  std::optional<RunInfo> run;
+  std::optional<calib::Calibration> calibration;
+  std::array<int, 2> frame_size_px{0, 0};
+};
+
+Beside run_json_beside(const fs::path& tracks) {
+  Beside b;
+  const fs::path p = tracks.parent_path() / "run.json";
+  if (!fs::exists(p)) return b;
+  const auto j = nlohmann::json::parse(read_text(p), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw InputError(describe(p.string(), "not a JSON object"));
+  b.run = run_info_from_json(j.contains("run") ? j["run"] : j, p.string());
+  if (j.contains("calibration")) {
+    b.calibration = calib::calibration_from_json(j["calibration"], p.string() + ": calibration");
+    b.frame_size_px = frame_size_from(j["calibration"]);
   }
+  return b;
+}
+
+std::optional<analysis::TimeWindow> flow_windows(const nlohmann::json& parameters, const std::string& where) {
+  if (!parameters.contains("dem") || !parameters["dem"].contains("flow_windows_s")) return std::nullopt;
+  const auto& w = parameters["dem"]["flow_windows_s"];
+  if (!w.is_array()) throw InputError(describe(where, "/parameters/dem/flow_windows_s is not an array"));
+  analysis::TimeWindow t;
+  for (const auto& e : w) {
+    if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number() || !(e[0].get<double>() <= e[1].get<double>()))
+      throw InputError(describe(where, "/parameters/dem/flow_windows_s: expected [t0, t1] pairs with t0 <= t1"));
+    t.intervals_s.push_back({e[0].get<double>(), e[1].get<double>()});
+  }
+  t.source = "the flow windows of the DEM run (/parameters/dem/flow_windows_s), as its summary.json";
+  return t;
+}
+
+LoadedTracks load_h5(const StatsOptions& o) {
+  const fs::path& path = o.tracks;
+  const std::string name = path.filename().string();
+  auto h = io::read_trajectories_h5(path);
+  LoadedTracks l;
+  const bool stored = h.parameters.contains("calibration");
+  const nlohmann::json calibration_json = stored ? h.parameters["calibration"] : nlohmann::json::object();
+  const calib::Calibration c = calib::calibration_from_json(calibration_json, path.string() + ": /parameters/calibration");
+  l.frame_size_px = frame_size_from(calibration_json);
+  if (!o.recalibrate) {
+    refuse(contradictions(o.calibration, stored ? said_by(c) : Said{}, name), path.string());
+    if (!stored && moves_positions(o.calibration))
+      throw ConfigError(describe(path.string(), "its positions are in mm already and it stores no calibration: "
+                                                "--mm-per-px, --fps and --exit-px change nothing; " +
+                                                    std::string(kRecalibrate)));
+  }
+  l.calibration = calib::apply(c, o.calibration);
+  l.calibration_source = stored ? "stored in " + name : "defaults (" + name + " stores none)";
+  calib::CalibrationOverrides position_flags = o.calibration;
+  position_flags.diameter_mm.reset();
+  if (o.recalibrate && !contradictions(position_flags, stored ? said_by(c) : Said{}, name).empty()) {
+    if (h.pixels.empty())
+      throw InputError(describe(path.string(), "--recalibrate with --mm-per-px, --fps or --exit-px, but the file has "
+                                               "no pixel positions to recompute"));
+    l.trajectories = calib::to_physical(h.pixels, l.calibration, l.frame_size_px[0], l.frame_size_px[1],
+                                        h.trajectories.info);
+    l.calibration_source += ", overridden by flags (--recalibrate)";
+    l.assumptions.push_back("positions recomputed from the pixel positions with the flags (--recalibrate)");
+  } else {
+    l.trajectories = std::move(h.trajectories);
+    if (o.calibration.diameter_mm) l.calibration_source += ", bead diameter from --diameter-mm";
+  }
+  l.default_window = flow_windows(h.parameters, path.string());
+  if (h.parameters.contains("geometry_mm"))
+    l.outline = analysis::cell_outline_from_json(h.parameters["geometry_mm"], path.string() + ": /parameters/geometry_mm");
   return l;
+}
+
+// Columns of a tracks CSV that the statistics do not use (trackpy's mass, size, ...).
+std::vector<std::string> ignored_columns(const io::TracksCsv& csv) {
+  static const std::set<std::string> used = {"frame", "particle", "x", "y", "r", "quality", "time_s", "x_mm", "y_mm"};
+  std::vector<std::string> out;
+  for (const auto& c : csv.columns)
+    if (!used.count(c)) out.push_back(c.empty() ? "(the unnamed index column)" : c);
+  return out;
+}
+
+// Parts of the calibration that nothing gave (no flag, no config key): their defaults.
+std::vector<std::string> defaults_used(const Config& config, const calib::CalibrationOverrides& f,
+                                       const calib::Calibration& c) {
+  std::vector<std::string> out;
+  if (!f.mm_per_px && !config.has("camera.mm_per_px")) out.push_back(format_sig(c.mm_per_px, 6) + " mm/px");
+  if (!f.fps && !config.has("camera.fps")) out.push_back(format_sig(c.fps, 6) + " fps");
+  if (!f.diameter_mm && !config.has("particles.diameter_mm")) out.push_back("bead diameter " + format_sig(c.diameter_mm, 6) + " mm");
+  return out;
+}
+
+// Without --recalibrate, a flag must agree with run.json and with the columns,
+// and run.json with the columns.
+void check_csv_flags(const StatsOptions& o, const Beside& beside, const std::optional<calib::ColumnCalibration>& columns) {
+  const std::string where = o.tracks.string();
+  const std::string the_columns = "its time_s, x_mm, y_mm columns";
+  if (beside.calibration) refuse(contradictions(o.calibration, said_by(*beside.calibration), "run.json"), where);
+  if (!columns) return;
+  refuse(contradictions(o.calibration, said_by(*columns), the_columns), where);
+  const auto& f = o.calibration;
+  if ((f.mm_per_px && !columns->mm_per_px) || (f.exit_px && !columns->exit_px) || (f.fps && !columns->fps))
+    throw ConfigError(describe(where, "a calibration flag cannot be checked against the time_s, x_mm, y_mm columns (" +
+                                          joined(columns->problems) + "), and the positions come from them; " +
+                                          kRecalibrate));
+  if (beside.calibration) {
+    const calib::Calibration& b = *beside.calibration;
+    const auto clash = contradictions(calib::CalibrationOverrides{b.mm_per_px, b.fps, std::nullopt, b.exit_px},
+                                      said_by(*columns), the_columns);
+    if (!clash.empty())
+      throw InputError(describe(where, "the calibration in " + (o.tracks.parent_path() / "run.json").string() +
+                                           " disagrees with the file's columns: " + joined(clash) + "; " + kRecalibrate));
+  }
+}
+
+// The calibration of a CSV: run.json beside it, else what its columns imply,
+// else the config; then the flags. Sets calibration, frame size and source.
+void csv_calibration(const StatsOptions& o, const Beside& beside, const calib::ColumnCalibration* columns,
+                     LoadedTracks& l) {
+  const std::string name = o.tracks.filename().string();
+  calib::Calibration base = beside.calibration ? *beside.calibration : calib::load_calibration(o.config);
+  l.frame_size_px = beside.calibration ? beside.frame_size_px : o.run.frame_size_px.value_or(std::array<int, 2>{0, 0});
+  if (beside.calibration) l.calibration_source = "run.json beside " + name;
+  else l.calibration_source = o.config_path.empty() ? "flags and defaults" : "config " + o.config_path + " and flags";
+  if (columns) {
+    if (!beside.calibration) {  // the columns' own calibration, where they tell it
+      if (columns->mm_per_px) base.mm_per_px = *columns->mm_per_px;
+      if (columns->fps) base.fps = *columns->fps;
+      if (columns->exit_px) base.exit_px = columns->exit_px;
+    }
+    l.calibration_source = "time_s, x_mm, y_mm columns of " + name + (beside.calibration ? " (agree with run.json)" : "");
+  }
+  l.calibration = calib::apply(base, o.calibration);
+  if (!beside.calibration && !columns)
+    if (const auto d = defaults_used(o.config, o.calibration, l.calibration); !d.empty())
+      l.assumptions.push_back("defaults (no flag or config key gave them): " + joined(d, ", "));
+}
+
+// The columns as they are, with radii from the pixel column and the scale.
+Trajectories columns_as_trajectories(io::TracksCsv& csv, const LoadedTracks& l, RunInfo info) {
+  const calib::Calibration& c = l.calibration;
+  Trajectories t = std::move(*csv.physical);
+  for (std::size_t k = 0; k < t.points.size(); ++k) t.points[k].r_mm = csv.pixels[k].r * c.mm_per_px;
+  if (!(t.frame_interval_s > 0)) t.frame_interval_s = 1.0 / c.fps;
+  info.extra["calibration"] = calib::to_json(c, l.frame_size_px[0], l.frame_size_px[1]);
+  t.info = std::move(info);
+  sort_canonical(t);
+  return t;
+}
+
+LoadedTracks load_csv(const StatsOptions& o) {
+  const fs::path& path = o.tracks;
+  auto csv = io::read_tracks_csv(path);
+  const Beside beside = run_json_beside(path);
+  std::optional<calib::ColumnCalibration> columns;
+  if (csv.physical) columns = calib::calibration_of_columns(csv.pixels, *csv.physical);
+  if (!o.recalibrate) check_csv_flags(o, beside, columns);
+  const bool use_columns = columns && !o.recalibrate;
+
+  LoadedTracks l;
+  auto& said = l.assumptions;
+  if (const auto ignored = ignored_columns(csv); !ignored.empty())
+    said.push_back("columns ignored: " + joined(ignored, ", "));
+  csv_calibration(o, beside, use_columns ? &*columns : nullptr, l);
+  const calib::Calibration& c = l.calibration;
+  if (!csv.has_radius) {  // trackpy: the bead radius
+    for (auto& p : csv.pixels) p.r = c.diameter_mm / 2 / c.mm_per_px;
+    said.push_back("no r column: every disk has the calibration's bead diameter " + format_sig(c.diameter_mm, 6) + " mm");
+  }
+  RunInfo info = beside.run.value_or(RunInfo{});
+  if (info.source.empty()) info.source = path.string();
+  if (use_columns) {
+    l.trajectories = columns_as_trajectories(csv, l, std::move(info));
+    std::string what = "positions and times from the time_s, x_mm, y_mm columns";
+    if (columns->mm_per_px && columns->fps)
+      what += " (they imply " + format_sig(*columns->mm_per_px, 6) + " mm/px, " + format_sig(*columns->fps, 6) + " fps)";
+    for (const auto& p : columns->problems) what += "; " + p;
+    said.push_back(what);
+    return l;
+  }
+  if (!c.exit_px && l.frame_size_px[0] <= 0)
+    throw ConfigError(describe(path.string(), "no exit position: give --exit-px X,Y (or cell.exit_px in the config), "
+                                              "--frame-size-px W,H for the bottom-centre default, or keep the "
+                                              "run.json that ptv track wrote beside it"));
+  l.trajectories = calib::to_physical(csv.pixels, c, l.frame_size_px[0], l.frame_size_px[1], info);
+  said.push_back(o.recalibrate && columns ? "positions recomputed from the pixel columns with the flags (--recalibrate)"
+                                          : "positions from the pixel columns x, y and the calibration");
+  return l;
+}
+
+// The window: flags (each bound on its own) over the config, else the input's default.
+analysis::TimeWindow resolve_window(const LoadedTracks& l, const StatsOptions& o) {
+  analysis::TimeWindow w = analysis::time_window_params(o.config);
+  if (w.active()) w.source = "config " + o.config.name();
+  if (o.run.t_min_s) w.t_min_s = o.run.t_min_s;
+  if (o.run.t_max_s) w.t_max_s = o.run.t_max_s;
+  if (o.run.t_min_s || o.run.t_max_s) w.source = "flags";
+  w.validate(o.run.t_min_s ? "--t-min-s" : o.config.where("stats.t_min_s"),
+             o.run.t_max_s ? "--t-max-s" : o.config.where("stats.t_max_s"));
+  if (!w.active() && !o.run.all_times && l.default_window) return *l.default_window;
+  return w;
+}
+
+void apply_run_overrides(RunInfo& info, const StatsOverrides& run) {
+  if (!run.shape.empty()) info.obstacle_shape = run.shape;
+  if (run.shape == "none") info.obstacle_height_mm.reset();  // no obstacle: no L
+  if (run.exit_width_mm) info.exit_width_mm = run.exit_width_mm;
+  if (run.obstacle_height_mm) info.obstacle_height_mm = run.obstacle_height_mm;
 }
 
 }  // namespace
 
-StatsResult compute_stats(const StatsOptions& o) {
-  Loaded l = load_tracks(o);
-  Trajectories& t = l.t;
-  if (!o.run.shape.empty()) t.info.obstacle_shape = o.run.shape;
-  if (o.run.shape == "none") t.info.obstacle_height_mm.reset();  // no obstacle: no L
-  if (o.run.exit_width_mm) t.info.exit_width_mm = o.run.exit_width_mm;
-  if (o.run.obstacle_height_mm) t.info.obstacle_height_mm = o.run.obstacle_height_mm;
+LoadedTracks load_tracks(const StatsOptions& o) {
+  const fs::path& path = o.tracks;
+  if (!fs::exists(path)) throw InputError(describe(path.string(), "no such file"));
+  const std::string ext = path.extension().string();
+  if (ext == ".h5" || ext == ".hdf5") return load_h5(o);
+  if (ext == ".csv") return load_csv(o);
+  throw InputError(describe(path.string(), "expected tracks.h5, trajectories.h5 or tracks.csv (extension '" + ext + "')"));
+}
+
+StatsResult compute_stats(const StatsOptions& o) { return compute_stats(load_tracks(o), o); }
+
+StatsResult compute_stats(LoadedTracks l, const StatsOptions& o) {
+  Trajectories& t = l.trajectories;
+  apply_run_overrides(t.info, o.run);
   validate(t, o.tracks.string());
 
   StatsResult r;
-  r.calibration = l.c;
-  r.frame_size_px = frame_size_from(l.calibration_json);
+  r.calibration = l.calibration;
+  r.frame_size_px = l.frame_size_px;
+  r.outline = l.outline;
+  r.assumptions = l.assumptions;
   r.params = analysis::stats_params(o.config, t.info);
   // Nominal disks use the calibration's bead diameter (flags included).
-  if (r.params.disk_diameter_mm) r.params.disk_diameter_mm = l.c.diameter_mm;
-  // Time window: flags override the config, each bound on its own.
-  r.window = analysis::time_window_params(o.config);
-  if (o.run.t_min_s) r.window.t_min_s = o.run.t_min_s;
-  if (o.run.t_max_s) r.window.t_max_s = o.run.t_max_s;
-  r.window.validate(o.run.t_min_s ? "--t-min-s" : o.config.where("stats.t_min_s"),
-                    o.run.t_max_s ? "--t-max-s" : o.config.where("stats.t_max_s"));
+  if (r.params.disk_diameter_mm) r.params.disk_diameter_mm = l.calibration.diameter_mm;
+  r.window = resolve_window(l, o);
   nlohmann::json window_json;
   if (r.window.active()) {
     // Before the velocities: no difference may reach outside the window (time_window.hpp).
@@ -124,8 +327,9 @@ StatsResult compute_stats(const StatsOptions& o) {
   j = analysis::stats_json(r.stats, r.params, t.info);
   j["source"] = o.tracks.string();
   j["time_window_s"] = window_json;
-  j["calibration"] = l.calibration_json;
+  j["calibration"] = calib::to_json(l.calibration, l.frame_size_px[0], l.frame_size_px[1]);
   j["calibration_source"] = l.calibration_source;
+  j["assumptions"] = l.assumptions;
   j["config"] = o.config.to_json();
   j["field"] = {{"bin_mm", r.field.bin_mm}, {"nx", r.field.nx},       {"ny", r.field.ny},
                 {"x0_mm", r.field.x0_mm},   {"y0_mm", r.field.y0_mm}, {"file", "stats.h5:/observables/field"}};
@@ -148,45 +352,39 @@ void write_stats_outputs(const StatsResult& r, const StatsOptions& o, const Outp
   io::write_results_h5(out.file("stats.h5"), parameters, datasets);
 
   std::string title = info.obstacle_shape;
-  if (info.exit_width_mm) title += ", W = " + plot::num(*info.exit_width_mm) + " mm";
-  if (info.obstacle_height_mm) title += ", L = " + plot::num(*info.obstacle_height_mm) + " mm";
+  if (info.exit_width_mm) title += ", W = " + format_sig(*info.exit_width_mm, 4) + " mm";
+  if (info.obstacle_height_mm) title += ", L = " + format_sig(*info.obstacle_height_mm, 4) + " mm";
   analysis::write_pdf_figures(out.staging(), r.stats, title);
   std::optional<analysis::BackgroundImage> bg;
   if (!o.run.background_png.empty()) {
     if (!fs::exists(o.run.background_png))
       throw InputError(describe(o.run.background_png.string(), "no such file (--background)"));
-    const auto e = j["calibration"]["exit_px"];
+    const auto e = calib::resolve_exit_px(r.calibration, r.frame_size_px[0], r.frame_size_px[1]);
     const double s = r.calibration.mm_per_px;
-    bg = analysis::BackgroundImage{fs::absolute(o.run.background_png), -e[0].get<double>() * s,
-                                   -e[1].get<double>() * s, s};
+    bg = analysis::BackgroundImage{fs::absolute(o.run.background_png), -e[0] * s, -e[1] * s, s};
   }
-  analysis::write_field_figures(out.staging(), r.field, r.params.region_mm, title, bg);
+  analysis::write_field_figures(out.staging(), r.field, r.params.region_mm, title, bg, r.outline);
 }
 
 std::string describe_stats(const StatsResult& r) {
-  auto show = [](const std::optional<double>& v, const std::optional<double>& e) {
-    if (!v) return std::string("undefined");
-    return plot::num(*v).substr(0, 8) + " +- " + (e ? plot::num(*e).substr(0, 6) : std::string("?"));
-  };
   const auto& s = r.stats;
   std::ostringstream out;
-  char line[512];
-  std::snprintf(line, sizeof line, "%s\nregion A x [%g, %g] y [%g, %g] mm: %lld samples in %lld frames\n",
-                calib::summary(r.calibration, r.frame_size_px[0], r.frame_size_px[1]).c_str(), s.region_mm.x0,
-                s.region_mm.x1, s.region_mm.y0, s.region_mm.y1, static_cast<long long>(s.n_samples),
-                static_cast<long long>(s.n_frames));
-  out << line;
+  out << calib::summary(r.calibration, r.frame_size_px[0], r.frame_size_px[1]) << "\n"
+      << "region A x [" << format_sig(s.region_mm.x0, 6) << ", " << format_sig(s.region_mm.x1, 6) << "] y ["
+      << format_sig(s.region_mm.y0, 6) << ", " << format_sig(s.region_mm.y1, 6) << "] mm: " << s.n_samples
+      << " samples in " << s.n_frames << " frames\n";
   if (r.window.active()) {
     const auto& w = r.json["time_window_s"];
-    std::snprintf(line, sizeof line, "time window %s ... %s s: %lld of %lld points\n",
-                  r.window.t_min_s ? plot::num(*r.window.t_min_s).c_str() : "-inf",
-                  r.window.t_max_s ? plot::num(*r.window.t_max_s).c_str() : "inf",
-                  static_cast<long long>(w["points_kept"].get<std::int64_t>()),
-                  static_cast<long long>(w["points_total"].get<std::int64_t>()));
-    out << line;
+    out << "time window";
+    if (r.window.t_min_s || r.window.t_max_s)
+      out << " " << (r.window.t_min_s ? format_sig(*r.window.t_min_s, 6) : "-inf") << " ... "
+          << (r.window.t_max_s ? format_sig(*r.window.t_max_s, 6) : "inf") << " s";
+    if (!r.window.intervals_s.empty()) out << " " << r.window.intervals_s.size() << " interval(s)";
+    if (!r.window.source.empty()) out << " (" << r.window.source << ")";
+    out << ": " << w["points_kept"].get<std::int64_t>() << " of " << w["points_total"].get<std::int64_t>()
+        << " points\n";
   }
-  out << "phi = " << show(s.phi, s.phi_stderr) << ", Tgx = " << show(s.tgx_mm2_s2, s.tgx_stderr_mm2_s2)
-      << " mm^2/s^2, Tgy = " << show(s.tgy_mm2_s2, s.tgy_stderr_mm2_s2) << " mm^2/s^2";
+  out << analysis::describe_observables(s);
   for (const auto& w : s.warnings) out << "\nwarning: " << w;
   return out.str();
 }

@@ -6,9 +6,11 @@
 // leaks into a sample; the cost is that the first and last frame of the
 // window carry no central-difference velocity. Filtering the velocity samples
 // of the whole file instead would let the edge samples straddle the window.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -20,9 +22,19 @@ namespace ptv::analysis {
 struct TimeWindow {
   std::optional<double> t_min_s;  ///< s, inclusive; absent: no lower bound
   std::optional<double> t_max_s;  ///< s, inclusive; absent: no upper bound
-  bool active() const { return t_min_s.has_value() || t_max_s.has_value(); }
+  /// Besides the bounds, only points inside one of these [t0, t1] intervals
+  /// (s, inclusive): a DEM run's flow windows. Empty: no such restriction.
+  /// Tracks are cut at the gaps between intervals (the steps across them are
+  /// longer than max_gap_frames), so no velocity spans a gap.
+  std::vector<std::array<double, 2>> intervals_s;
+  std::string source;  ///< where it comes from ("flags", "config FILE", ...), echoed
+  bool active() const { return t_min_s.has_value() || t_max_s.has_value() || !intervals_s.empty(); }
   bool contains(double time_s) const {
-    return (!t_min_s || time_s >= *t_min_s) && (!t_max_s || time_s <= *t_max_s);
+    if ((t_min_s && time_s < *t_min_s) || (t_max_s && time_s > *t_max_s)) return false;
+    if (intervals_s.empty()) return true;
+    for (const auto& i : intervals_s)
+      if (time_s >= i[0] && time_s <= i[1]) return true;
+    return false;
   }
   /// Throws ConfigError naming `min_name` / `max_name` (e.g. "--t-min-s") on a
   /// non-finite bound or t_min_s >= t_max_s.
@@ -38,8 +50,9 @@ TimeWindow time_window_params(const Config& config);
 /// `where`, when no point is left, naming the window and the table's time range.
 Trajectories select_time_window(const Trajectories& t, const TimeWindow& w, const std::string& where);
 
-/// Echo for stats.json: {"t_min_s", "t_max_s" (null when absent), "points_kept",
-/// "points_total", "frames_kept", "frames_total", "velocities"}.
+/// Echo for stats.json: {"t_min_s", "t_max_s" (null when absent), "intervals_s"
+/// ([[t0, t1], ...], empty when none), "source", "points_kept", "points_total",
+/// "frames_kept", "frames_total", "velocities"}.
 nlohmann::json time_window_json(const TimeWindow& w, const Trajectories& all, const Trajectories& kept);
 
 }  // namespace ptv::analysis

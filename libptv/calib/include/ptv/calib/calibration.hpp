@@ -1,8 +1,9 @@
 #pragma once
 // Camera and cell calibration: the one place where pixels become millimetres.
 //
-// The calibration is one point and two numbers (DESIGN.md): the exit centre in
-// pixels (the bottom wall is the horizontal line through it), mm per pixel, and
+// The calibration is one point and two numbers: the exit centre in pixels (the
+// bottom wall is the horizontal line through it; it is the origin of the
+// physical frame), mm per pixel (one scale for x and y: square pixels), and
 // frames per second. Image y and physical y both point down, so
 //   x_mm = (x_px - exit_x) * mm_per_px,   y_mm = (y_px - exit_y) * mm_per_px,
 //   time_s = frame / fps.
@@ -78,6 +79,22 @@ PixelTracks to_pixels(const Trajectories& t, const Calibration& c, int frame_wid
 nlohmann::json to_json(const Calibration& c, int frame_width, int frame_height);
 /// Reads back what to_json wrote (e.g. from tracks.h5 /parameters).
 Calibration calibration_from_json(const nlohmann::json& j, const std::string& where);
+
+/// What the physical columns of a track table say its calibration was: the
+/// rows fitted to x_mm = s (x - exit_x), y_mm = s (y - exit_y) with one scale
+/// s (from whichever axis has a spread; both must agree) and
+/// time_s = t0 + frame / fps (the law of to_physical, where t0 = 0). A part is
+/// absent when the rows cannot tell it (a single frame; no spread in x nor y)
+/// or do not follow the law (a residual above 1e-6 of the column's range);
+/// `problems` says which and why.
+struct ColumnCalibration {
+  std::optional<double> mm_per_px, fps;
+  std::optional<std::array<double, 2>> exit_px;
+  double t0_s = 0;  ///< time_s of frame 0 on the fitted line (0 as to_physical writes it)
+  std::vector<std::string> problems;
+};
+/// `mm` parallel to `px` (same rows, same order, as read_tracks_csv returns them).
+ColumnCalibration calibration_of_columns(const PixelTracks& px, const Trajectories& mm);
 
 /// Auto-scale: mm_per_px = diameter_mm / median detected diameter (px).
 /// Throws InputError when there are no detections.

@@ -5,7 +5,8 @@
 // Format: the first non-blank, non-'#' line is the header (a UTF-8 BOM is
 // ignored); cells are separated by ',' and trimmed of spaces, tabs and CR;
 // blank lines and lines starting with '#' are skipped; quotes are refused.
-// Header cells must be non-empty and distinct. A row with a different number
+// Header cells must be non-empty and distinct, except the first, which may be
+// empty: the unnamed index column that pandas' DataFrame.to_csv writes. A row with a different number
 // of cells than the header is an InputError. Every message starts with
 // "FILE:LINE" (as compilers write it) and names the column and the value.
 #include <cstdint>

@@ -22,10 +22,13 @@ void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& trac
 struct TracksCsv {
   PixelTracks pixels;
   std::optional<Trajectories> physical;  ///< when time_s,x_mm,y_mm columns present
+  std::vector<std::string> columns;      ///< the header as read ("" for pandas' unnamed index column)
+  bool has_radius = true;                ///< false: no r column (trackpy), PixelTrackPoint::r left 0
 };
 
-/// Reads columns by name (extra columns ignored; a "quality" column is read if
-/// present). physical->frame_interval_s is the smallest positive time step per
+/// Reads columns by name: frame, particle, x, y required; r optional (trackpy
+/// writes none); extra columns (trackpy's mass, size, ...; pandas' unnamed
+/// index column) ignored; a "quality" column is read if present. physical->frame_interval_s is the smallest positive time step per
 /// frame step found (0 if it cannot be known). physical radius r_mm is left 0
 /// (the CSV has no mm radius). Errors name file, line, column.
 TracksCsv read_tracks_csv(const std::filesystem::path& path);
