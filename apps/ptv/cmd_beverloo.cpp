@@ -6,17 +6,19 @@
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/flow/beverloo.hpp"
 #include "ptv/flow/figures.hpp"
 #include "ptv/flow/runs.hpp"
+#include "ptv/plot/gnuplot.hpp"
 
 namespace {
 struct Options {
   std::string runs, config, shape = "none";
   ptv::cli::OutputFlags out;
-  std::optional<double> diameter_mm, density, phi_b;
+  std::optional<double> diameter_mm, density_kg_m3, phi_b;
 } opt;
 
 void run() {
@@ -25,7 +27,7 @@ void run() {
   double density = config.get_positive("flow.density_kg_m3", ptv::units::steel_density_kg_m3);
   if (opt.diameter_mm) bo.diameter_mm = ptv::require_positive(*opt.diameter_mm, "--diameter-mm");
   if (opt.phi_b) bo.phi_b = ptv::require_positive(*opt.phi_b, "--phi-b");
-  if (opt.density) density = ptv::require_positive(*opt.density, "--density");
+  if (opt.density_kg_m3) density = ptv::require_positive(*opt.density_kg_m3, "--density-kg-m3");
   const auto shape = ptv::flow::parse_shape(opt.shape);
   if (!shape) throw ptv::ConfigError("--shape: unknown shape '" + opt.shape + "' (none, circle, triangle, inverted_triangle, bar)");
 
@@ -51,20 +53,20 @@ void run() {
   j["points"] = points;
   ptv::write_text_atomic(out.file("beverloo.json"), j.dump(2) + "\n");
   ptv::flow::plot_beverloo(pts, fit, bo, out.file("beverloo.png"),
-                           "Beverloo fit (" + opt.shape + ", d = " + std::to_string(bo.diameter_mm).substr(0, 4) +
-                               " mm, {/Symbol f}_b = " + std::to_string(bo.phi_b).substr(0, 4) + ")");
+                           "Beverloo fit (" + ptv::plot::literal(opt.shape) + ", d = " + ptv::format_sig(bo.diameter_mm, 4) +
+                               " mm, {/Symbol f}_b = " + ptv::format_sig(bo.phi_b, 3) + ")");
   out.commit();
   std::printf("C = %.4f +- %.4f, k = %.3f +- %.3f (corr %.2f) from %zu runs at %zu widths; wrote %s/beverloo.json\n",
               fit.C, fit.C_stderr, fit.k, fit.k_stderr, fit.corr_Ck, fit.n_points, fit.n_widths, opt.out.outdir.c_str());
 }
 
 ptv::cli::Registrar reg{{"beverloo", "Fit Beverloo's 2D law (C, k) to the flow rates of a runs table", [](CLI::App& sub) {
-  sub.add_option("runs", opt.runs, "runs table CSV: shape,W_mm,L_mm,repeat,outcome,q_g_s")->required()->check(CLI::ExistingFile);
+  sub.add_option("RUNS", opt.runs, "runs table CSV: shape,W_mm,L_mm,repeat,outcome,q_g_s")->required()->check(CLI::ExistingFile);
   ptv::cli::add_output_flags(sub, opt.out);
   sub.add_option("--config", opt.config, "TOML config ([beverloo] phi_b, diameter_mm; [flow] density_kg_m3)")->check(CLI::ExistingFile);
   sub.add_option("--shape", opt.shape, "which runs to fit (default none: no obstacle)");
   sub.add_option("--diameter-mm", opt.diameter_mm, "grain diameter d, mm (default 6.35)");
-  sub.add_option("--density", opt.density, "grain density, kg/m^3 (default 8000), converts g/s to grains/s");
+  sub.add_option("--density-kg-m3", opt.density_kg_m3, "grain density, kg/m^3 (default 8000), converts g/s to grains/s");
   sub.add_option("--phi-b", opt.phi_b, "bulk packing fraction phi_b (default 0.82)");
   sub.callback(run);
 }}};

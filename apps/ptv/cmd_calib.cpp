@@ -6,17 +6,20 @@
 namespace {
 struct Options {
   ptv::cli::CalibrationFlags cal;
-  int width = 832, height = 880;
+  std::string frame_size_px = "832,880";
+  bool quiet = false;
 } opt;
 
 ptv::cli::Registrar reg{{"calib", "Show the calibration resolved from --config and flags", [](CLI::App& sub) {
   ptv::cli::add_calibration_flags(sub, opt.cal);
-  sub.add_option("--frame-size", opt.width, "frame width (px) used to resolve a default exit")->default_val(832);
+  ptv::cli::add_frame_size_flag(sub, opt.frame_size_px, "832,880");
+  sub.add_flag("-q,--quiet", opt.quiet, "accepted as by every command (calib prints results only, on stdout)");
   sub.callback([] {
     ptv::Config config;
     auto c = opt.cal.calibration(config);
-    std::printf("%s\n%s\n", ptv::calib::summary(c, opt.width, opt.height).c_str(),
-                ptv::calib::to_json(c, opt.width, opt.height).dump(2).c_str());
+    const auto size = ptv::cli::parse_frame_size(opt.frame_size_px).value_or(std::array<int, 2>{832, 880});
+    std::printf("%s\n%s\n", ptv::calib::summary(c, size[0], size[1]).c_str(),
+                ptv::calib::to_json(c, size[0], size[1]).dump(2).c_str());
   });
 }}};
 }  // namespace

@@ -17,7 +17,7 @@ struct Options {
   std::string series, config, write_synthetic;
   ptv::cli::OutputFlags out;
   std::optional<std::string> time_column, mass_column, signal_column;
-  std::optional<double> offset, gain, saturation_g, diameter_mm, density, total_mass_g, total_grains;
+  std::optional<double> offset, gain, saturation_g, diameter_mm, density_kg_m3, total_mass_g, total_grains;
   std::uint64_t seed = 1;
 } opt;
 
@@ -58,7 +58,7 @@ void run() {
   if (opt.saturation_g) read.saturation_g = *opt.saturation_g;
   auto flow = ptv::flow::flow_options_from_config(config);
   if (opt.diameter_mm) flow.diameter_mm = ptv::require_positive(*opt.diameter_mm, "--diameter-mm");
-  if (opt.density) flow.density_kg_m3 = ptv::require_positive(*opt.density, "--density");
+  if (opt.density_kg_m3) flow.density_kg_m3 = ptv::require_positive(*opt.density_kg_m3, "--density-kg-m3");
   if (opt.total_mass_g && opt.total_grains) throw ptv::ConfigError("give --total-mass-g or --total-grains, not both");
   if (opt.total_mass_g) flow.total_mass_g = ptv::require_positive(*opt.total_mass_g, "--total-mass-g");
   if (opt.total_grains)
@@ -81,16 +81,18 @@ void run() {
                 *result.window_end_s, result.clogs.size());
   else
     std::printf("no flow rate: %s\n", result.status.c_str());
-  for (const auto& n : result.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
+  if (!opt.out.quiet)
+    for (const auto& n : result.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
   std::printf("wrote %s/flowrate.json\n", opt.out.outdir.c_str());
 }
 
 ptv::cli::Registrar reg{{"flowrate", "Steady flow rate (g/s, grains/s), clogs and avalanches from a load-cell series",
                          [](CLI::App& sub) {
-  sub.add_option("series", opt.series, "CSV with time_s, mass_g (or a raw signal column, see --signal-column)");
+  sub.add_option("SERIES", opt.series, "CSV with time_s, mass_g (or a raw signal column, see --signal-column)");
   sub.add_option("--config", opt.config, "TOML config ([loadcell], [flow], [synthetic])")->check(CLI::ExistingFile);
   sub.add_option("-o,--output", opt.out.outdir, "output folder (refused if it exists, unless --overwrite)");
   sub.add_flag("--overwrite", opt.out.overwrite, "replace an existing output folder");
+  sub.add_flag("-q,--quiet", opt.out.quiet, "no notes on stderr (results still go to stdout)");
   sub.add_option("--time-column", opt.time_column, "time column name (default time_s)");
   sub.add_option("--mass-column", opt.mass_column, "calibrated mass column name, g (default mass_g)");
   sub.add_option("--signal-column", opt.signal_column, "raw signal column; mass_g = gain * (raw - offset)");
@@ -98,7 +100,7 @@ ptv::cli::Registrar reg{{"flowrate", "Steady flow rate (g/s, grains/s), clogs an
   sub.add_option("--gain", opt.gain, "g per raw unit (default 1)");
   sub.add_option("--saturation-g", opt.saturation_g, "mass (g) at which the load cell saturates");
   sub.add_option("--diameter-mm", opt.diameter_mm, "grain diameter, mm (default 6.35)");
-  sub.add_option("--density", opt.density, "grain density, kg/m^3 (default 8000)");
+  sub.add_option("--density-kg-m3", opt.density_kg_m3, "grain density, kg/m^3 (default 8000)");
   sub.add_option("--total-mass-g", opt.total_mass_g, "mass in the silo, g: tells an emptied silo from a final clog");
   sub.add_option("--total-grains", opt.total_grains, "grains in the silo (alternative to --total-mass-g)");
   sub.add_option("--write-synthetic", opt.write_synthetic, "write a synthetic series ([synthetic] in --config) to this CSV and exit");

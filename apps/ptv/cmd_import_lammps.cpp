@@ -2,8 +2,8 @@
 // OUTDIR/trajectories.h5 (H5MD, physical frame) + run.json, so that
 // `ptv stats OUTDIR/trajectories.h5 -o ...` runs on LAMMPS output unchanged.
 //
-//   ptv import-lammps dump.silo.lammpstrj --dt 4e-4 -o runs/lammps_none
-//   ptv import-lammps dump.lammpstrj --dt 4e-4 --shape bar --exit-width-mm 30
+//   ptv import-lammps dump.silo.lammpstrj --dt-lj 4e-4 -o runs/lammps_none
+//   ptv import-lammps dump.lammpstrj --dt-lj 4e-4 --shape bar --exit-width-mm 30
 //       --obstacle-height-mm 31.75 -o runs/lammps_bar --overwrite   (one line)
 #include <algorithm>
 #include <cstdio>
@@ -42,7 +42,7 @@ void import_lammps() {
 
   OutputDir out(opt.out.outdir, opt.out.overwrite);  // refuses an existing OUTDIR before reading
   lammps::DumpOptions o;
-  o.dt = require_positive(opt.dt, "--dt");
+  o.dt = require_positive(opt.dt, "--dt-lj");
   o.d_mm = require_positive(opt.d_mm, "--diameter-mm");
   Trajectories t = lammps::read_dump(opt.dump, o);
   t.info.source = fs::absolute(opt.dump).string();
@@ -77,10 +77,12 @@ void import_lammps() {
 
 ptv::cli::Registrar reg{{"import-lammps", "Convert a LAMMPS dump of the silo to trajectories.h5 (physical frame)",
                          [](CLI::App& sub) {
-  sub.add_option("dump", opt.dump, "LAMMPS text dump (dump custom: id x y [vx vy] radius)")
+  sub.add_option("DUMP", opt.dump, "LAMMPS text dump (dump custom: id x y [vx vy] radius)")
       ->required()
       ->check(CLI::ExistingFile);
-  sub.add_option("--dt", opt.dt, "LAMMPS time step in sqrt(d/g) (printed by silo.in; not in the dump)")->required();
+  sub.add_option("--dt-lj", opt.dt,
+                 "LAMMPS time step in its lj time unit, sqrt(d/g) for the silo (printed by silo.in; not in the dump)")
+      ->required();
   sub.add_option("--diameter-mm", opt.d_mm, "grain diameter d in mm (LAMMPS length unit)")->default_val(6.35);
   sub.add_option("--shape", opt.shape, "obstacle: none, circle, triangle, inverted_triangle, bar")->default_val("none");
   sub.add_option("--exit-width-mm", opt.exit_width_mm, "exit width W, mm (metadata for stats and series)");

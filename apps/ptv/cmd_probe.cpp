@@ -14,9 +14,8 @@ namespace {
 struct Options {
   std::string input;
   std::string channel = "grey";
-  std::int64_t first = 0, step = 1;
-  std::optional<std::int64_t> last;
-  bool scan = false;
+  std::string frames;  ///< FIRST[:LAST[:STEP]], as for ptv track
+  bool scan = false, quiet = false;
 } opt;
 
 bool is_hdf5_name(const std::string& p) {
@@ -27,9 +26,7 @@ bool is_hdf5_name(const std::string& p) {
 void probe_frames() {
   ptv::io::FrameSourceOptions o;
   o.channel = opt.channel;
-  o.selection.first = opt.first;
-  o.selection.last = opt.last;
-  o.selection.step = opt.step;
+  o.selection = ptv::io::parse_frame_selection(opt.frames, "--frames");
   auto source = ptv::io::open_frames(opt.input, o);
   const auto& info = source->info();
   std::printf("input        %s\n", opt.input.c_str());
@@ -68,12 +65,11 @@ void probe_frames() {
 }
 
 ptv::cli::Registrar reg{{"probe", "Show what libptv reads from frames (folder, video, Photron) or an HDF5 file", [](CLI::App& sub) {
-  sub.add_option("input", opt.input, "image folder, video file, Photron .cih/.cihx/.mraw, or .h5 file")->required();
+  sub.add_option("INPUT", opt.input, "image folder, video file, Photron .cih/.cihx/.mraw, or .h5 file")->required();
   sub.add_option("--channel", opt.channel, "grey|red|green|blue for colour input")->default_val("grey");
-  sub.add_option("--first", opt.first, "first frame index")->default_val(0);
-  sub.add_option("--last", opt.last, "last frame index (inclusive)");
-  sub.add_option("--step", opt.step, "read every STEP-th frame")->default_val(1);
+  sub.add_option("--frames", opt.frames, "frame range FIRST[:LAST[:STEP]] (inclusive, default all)");
   sub.add_flag("--scan", opt.scan, "read every selected frame (checks the whole input, gives the exact count)");
+  sub.add_flag("-q,--quiet", opt.quiet, "accepted as by every command (probe prints results only, on stdout)");
   sub.callback([] {
     if (is_hdf5_name(opt.input)) {
       std::printf("%s", ptv::io::h5_outline(opt.input).c_str());

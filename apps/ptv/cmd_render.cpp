@@ -13,6 +13,7 @@
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/progress.hpp"
+#include "ptv/io/frames.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
 #include "ptv/synth/render.hpp"
@@ -21,7 +22,7 @@
 namespace {
 
 struct Options {
-  std::string input, scene, lighting = "backlit", frames;
+  std::string input, scene, lighting = "backlit", frames, frame_size_px = "832,880";
   ptv::cli::CalibrationFlags cal;
   ptv::cli::OutputFlags out;
   int width = 832, height = 880, n_frames = 40, bit_depth = 8, supersample = 0;
@@ -32,35 +33,9 @@ struct Options {
   std::vector<std::string> obstacle_circles;
 } opt;
 
-/// first:last:step, last inclusive; "first:last" uses step 1.
-struct FrameRange {
-  std::int64_t first = 0, last = -1, step = 1;
-  bool all = true;
-  bool contains(std::int64_t f) const { return all || (f >= first && f <= last && (f - first) % step == 0); }
-};
-
-FrameRange parse_frames(const std::string& text) {
-  FrameRange r;
-  if (text.empty()) return r;
-  std::vector<std::int64_t> parts;
-  std::size_t pos = 0;
-  try {
-    while (pos <= text.size()) {
-      const auto next = text.find(':', pos);
-      const std::string piece = text.substr(pos, next == std::string::npos ? std::string::npos : next - pos);
-      std::size_t used = 0;
-      parts.push_back(std::stoll(piece, &used));
-      if (used != piece.size()) throw std::invalid_argument(piece);
-      if (next == std::string::npos) break;
-      pos = next + 1;
-    }
-  } catch (const std::exception&) {
-    throw ptv::ConfigError(ptv::describe("--frames", "expected first:last[:step] integers (" + text + ")"));
-  }
-  if (parts.size() < 2 || parts.size() > 3 || parts[1] < parts[0] || (parts.size() == 3 && parts[2] <= 0))
-    throw ptv::ConfigError(ptv::describe("--frames", "expected first:last[:step] with last >= first, step > 0 (" + text + ")"));
-  r.first = parts[0], r.last = parts[1], r.step = parts.size() == 3 ? parts[2] : 1, r.all = false;
-  return r;
+/// A frame of the truth table selected by --frames (FIRST[:LAST[:STEP]], as for ptv track).
+bool selected_frame(const ptv::io::FrameSelection& r, std::int64_t f) {
+  return f >= r.first && (!r.last || f <= *r.last) && (f - r.first) % r.step == 0;
 }
 
 std::array<double, 3> parse_circle(const std::string& text) {
@@ -120,12 +95,14 @@ nlohmann::json appearance_json(const ptv::synth::RenderOptions& o) {
 }
 
 void run() {
+  const auto size = ptv::cli::parse_frame_size(opt.frame_size_px).value_or(std::array<int, 2>{832, 880});
+  opt.width = size[0], opt.height = size[1];
   if (opt.input.empty() == opt.scene.empty())
     throw ptv::ConfigError(ptv::describe("ptv render", "give either TRAJECTORIES or --scene dense|flow"));
   ptv::Config config;
   const auto cal = opt.cal.calibration(config);
   const auto options = render_options();
-  const FrameRange range = parse_frames(opt.frames);
+  const ptv::io::FrameSelection range = ptv::io::parse_frame_selection(opt.frames, "--frames");
 
   nlohmann::json source;
   ptv::PixelTracks truth;
@@ -160,7 +137,7 @@ void run() {
   const auto disks = ptv::synth::disks_by_frame(truth, &frames);
   std::vector<std::size_t> selected;
   for (std::size_t k = 0; k < frames.size(); ++k)
-    if (range.contains(frames[k])) selected.push_back(k);
+    if (selected_frame(range, frames[k])) selected.push_back(k);
   if (selected.empty()) throw ptv::ConfigError(ptv::describe("--frames", "selects no frame of the input (" + opt.frames + ")"));
   std::set<std::int64_t> chosen;
   for (auto k : selected) chosen.insert(frames[k]);
@@ -185,7 +162,7 @@ void run() {
                          {"width", opt.width},
                          {"height", opt.height},
                          {"frames", {{"first", frames[selected.front()]}, {"last", frames[selected.back()]},
-                                     {"count", selected.size()}, {"step", range.all ? 1 : range.step}}},
+                                     {"count", selected.size()}, {"step", range.step}}},
                          {"n_truth_rows", kept.size()},
                          {"noise_seed", opt.seed},
                          {"coverage", options.supersample == 0 ? "exact" : std::to_string(options.supersample) + "x" +
@@ -206,24 +183,23 @@ ptv::cli::Registrar reg{{"render", "Render synthetic frames with ground truth (t
   sub.add_option("--n-frames", opt.n_frames, "frames of a generated scene")->default_val(40)->check(CLI::PositiveNumber);
   sub.add_option("--seed", opt.seed, "seed of the scene and of the noise")->default_val(1);
   sub.add_option("--phi", opt.phi, "packing fraction of a generated scene")->default_val(0.80);
-  sub.add_option("--max-speed", opt.max_speed, "flow scene: largest speed, px/frame")->default_val(4.0);
+  sub.add_option("--max-speed-px-per-frame", opt.max_speed, "flow scene: largest speed, px/frame")->default_val(4.0);
   sub.add_option("--radius-px", opt.radius_px, "scene disk radius, px (default diameter_mm / 2 / mm_per_px)");
   sub.add_option("--lighting", opt.lighting, "backlit (dark disks on bright) or frontlit (steel disks with rim and highlight)")
       ->default_val("backlit");
   sub.add_option("--background", opt.background, "background intensity in [0,1] (default 0.85 backlit, 0.25 frontlit)");
   sub.add_option("--disk", opt.disk, "disk intensity in [0,1] (default 0.15 backlit, 0.55 frontlit)");
   sub.add_option("--noise", opt.noise, "Gaussian noise sigma, intensity units [0,1]")->default_val(0.0);
-  sub.add_option("--blur", opt.blur, "optical blur (Gaussian PSF) sigma, px")->default_val(0.0);
+  sub.add_option("--blur-px", opt.blur, "optical blur (Gaussian PSF) sigma, px")->default_val(0.0);
   sub.add_option("--gradient", opt.gradient, "illumination change across the frame (0.2 = 20%)")->default_val(0.0);
-  sub.add_option("--gradient-angle", opt.gradient_angle_deg, "direction of increasing illumination, degrees (0 = +x, 90 = down)")
+  sub.add_option("--gradient-angle-deg", opt.gradient_angle_deg, "direction of increasing illumination, degrees (0 = +x, 90 = down)")
       ->default_val(0.0);
   sub.add_option("--exposure", opt.exposure, "motion blur: shutter open fraction of a frame interval, centred on the frame time")
       ->default_val(0.0);
   sub.add_option("--bit-depth", opt.bit_depth, "8 or 16")->default_val(8);
   sub.add_option("--supersample", opt.supersample, "0 = exact area coverage; n = n x n subpixels")->default_val(0);
-  sub.add_option("--frames", opt.frames, "first:last[:step] frames to render (last inclusive; default all)");
-  sub.add_option("--width", opt.width, "frame width, px")->default_val(832)->check(CLI::PositiveNumber);
-  sub.add_option("--height", opt.height, "frame height, px")->default_val(880)->check(CLI::PositiveNumber);
+  sub.add_option("--frames", opt.frames, "frames to render FIRST[:LAST[:STEP]] (inclusive, default all)");
+  ptv::cli::add_frame_size_flag(sub, opt.frame_size_px, "832,880");
   sub.add_option("--obstacle-circle", opt.obstacle_circles, "draw a circular obstacle X,Y,R (px); repeatable");
   ptv::cli::add_calibration_flags(sub, opt.cal);
   ptv::cli::add_output_flags(sub, opt.out);

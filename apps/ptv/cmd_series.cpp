@@ -36,12 +36,10 @@ void run_series() {
   ptv::write_text_atomic(out.file("series.csv"), ptv::analysis::series_csv(runs));
   const auto figs = ptv::analysis::write_series_figures(out.staging(), runs);
   out.commit();
-  if (!opt.out.quiet) {
-    std::size_t none = 0;
-    for (const auto& r : runs) none += r.no_obstacle() ? 1 : 0;
-    std::fprintf(stderr, "%zu runs (%zu without obstacle), %zu figures; wrote %s\n", runs.size(), none, figs.size(),
-                 out.final_path().string().c_str());
-  }
+  std::size_t none = 0;
+  for (const auto& r : runs) none += r.no_obstacle() ? 1 : 0;
+  std::printf("%zu runs (%zu without obstacle), %zu figures; wrote %s\n", runs.size(), none, figs.size(),
+              out.final_path().string().c_str());
 }
 
 ptv::cli::Registrar reg{{"series", "Tables and figures of Tgx(L), phi(L), phi vs Tgx over runs (their stats.json)",

@@ -60,7 +60,7 @@ pipeline::TrackOptions TrackFlags::options(bool quiet) const {
 }
 
 void add_track_flags(CLI::App& sub, TrackFlags& f, bool with_auto_scale) {
-  sub.add_option("INPUT", f.input, "image folder, image file, video file, or Photron .cih/.cihx")->required();
+  sub.add_option("FOOTAGE", f.input, "image folder, image file, video file, or Photron .cih/.cihx")->required();
   add_calibration_flags(sub, f.calibration);
   sub.add_option("--channel", f.channel, "colour input: grey|red|green|blue (default grey)");
   sub.add_option("--frames", f.frames, "frame range FIRST[:LAST[:STEP]] (inclusive, default all)");

@@ -19,7 +19,7 @@ struct DetectFlags {
 };
 void add_detect_flags(CLI::App& sub, DetectFlags& flags);
 
-/// INPUT, calibration flags, --channel, --frames, detection flags (and --auto-scale for tracking).
+/// FOOTAGE, calibration flags, --channel, --frames, detection flags (and --auto-scale for tracking).
 struct TrackFlags {
   std::string input;
   CalibrationFlags calibration;

@@ -86,7 +86,7 @@ lammps() {
   (cd "$d" && "$LMP" -in silo.in -var nexit 4 "${LMP_OBSTACLE[@]}" -var seed "$s" -var settle_time 24 \
        -var run_time "$LMP_RUN_TIME" -var dumpfile "$d/dump.lammpstrj" -log "$d/log.lammps" > "$d/lmp.out")
   # whole dump (t = 0 ... 2.035 s after opening)
-  "$PTV" import-lammps "$d/dump.lammpstrj" --dt $DT --exit-width-mm 25 "${IMPORT_META[@]}" -o "$d/imp" -q --overwrite
+  "$PTV" import-lammps "$d/dump.lammpstrj" --dt-lj $DT --exit-width-mm 25 "${IMPORT_META[@]}" -o "$d/imp" -q --overwrite
 }
 lammps_post() {
   local d=$OUT/lmp_s$1
@@ -96,7 +96,7 @@ lammps_post() {
   awk -v smin="$(python3 -c "print($T_SKIP_S/($DT*0.02544641))")" '
     /^ITEM: TIMESTEP/ {getline st; keep = (st+0 >= smin); if (keep) {print; print st}; next}
     keep {print}' "$d/dump.lammpstrj" > "$d/dump_trim.lammpstrj"
-  "$PTV" import-lammps "$d/dump_trim.lammpstrj" --dt $DT --exit-width-mm 25 "${IMPORT_META[@]}" -o "$d/imp_trim" -q --overwrite
+  "$PTV" import-lammps "$d/dump_trim.lammpstrj" --dt-lj $DT --exit-width-mm 25 "${IMPORT_META[@]}" -o "$d/imp_trim" -q --overwrite
   "$PTV_STATS" stats "$d/imp_trim/trajectories.h5" -o "$d/imp_trim/stats" -q --overwrite
 }
 

@@ -47,11 +47,11 @@ TEST(ImportLammps, WritesTrajectoriesThatStatsReads) {
   fs::create_directories(tmp);
   write_dump(tmp / "dump.lammpstrj");
   const std::string out = (tmp / "imported").string();
-  ASSERT_EQ(ptv_cmd("import-lammps '" + (tmp / "dump.lammpstrj").string() + "' --dt 4e-4 --exit-width-mm 25 -o '" +
+  ASSERT_EQ(ptv_cmd("import-lammps '" + (tmp / "dump.lammpstrj").string() + "' --dt-lj 4e-4 --exit-width-mm 25 -o '" +
                     out + "'"), 0) << ptv::read_text(tmp / "last.log");
   // An existing folder is refused without --overwrite, accepted with it.
-  EXPECT_NE(ptv_cmd("import-lammps '" + (tmp / "dump.lammpstrj").string() + "' --dt 4e-4 -o '" + out + "'"), 0);
-  ASSERT_EQ(ptv_cmd("import-lammps '" + (tmp / "dump.lammpstrj").string() + "' --dt 4e-4 --exit-width-mm 25 -o '" +
+  EXPECT_NE(ptv_cmd("import-lammps '" + (tmp / "dump.lammpstrj").string() + "' --dt-lj 4e-4 -o '" + out + "'"), 0);
+  ASSERT_EQ(ptv_cmd("import-lammps '" + (tmp / "dump.lammpstrj").string() + "' --dt-lj 4e-4 --exit-width-mm 25 -o '" +
                     out + "' --overwrite"), 0) << ptv::read_text(tmp / "last.log");
 
   const auto h = ptv::io::read_trajectories_h5(fs::path(out) / "trajectories.h5");

@@ -1,6 +1,6 @@
 # Smoke test of `ptv render`: run with -DPTV=<exe> -DOUT=<folder>.
 file(REMOVE_RECURSE ${OUT})
-execute_process(COMMAND ${PTV} render --scene flow --n-frames 3 --width 120 --height 100 --radius-px 8
+execute_process(COMMAND ${PTV} render --scene flow --n-frames 3 --frame-size-px 120,100 --radius-px 8
                         --noise 0.01 --bit-depth 16 -q -o ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "ptv render failed (${rc})")
@@ -15,12 +15,12 @@ if(NOT header STREQUAL "frame,particle,x,y,r")
   message(FATAL_ERROR "truth.csv header: ${header}")
 endif()
 # Re-render from the truth table into the same folder: refused without --overwrite.
-execute_process(COMMAND ${PTV} render ${OUT}/truth.csv --width 120 --height 100 -q -o ${OUT}
+execute_process(COMMAND ${PTV} render ${OUT}/truth.csv --frame-size-px 120,100 -q -o ${OUT}
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc EQUAL 0 OR NOT err MATCHES "overwrite")
   message(FATAL_ERROR "existing output folder not refused: ${err}")
 endif()
-execute_process(COMMAND ${PTV} render ${OUT}/truth.csv --width 120 --height 100 --frames 1:2 -q --overwrite -o ${OUT}
+execute_process(COMMAND ${PTV} render ${OUT}/truth.csv --frame-size-px 120,100 --frames 1:2 -q --overwrite -o ${OUT}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0 OR EXISTS ${OUT}/frames/frame_000000.png OR NOT EXISTS ${OUT}/frames/frame_000002.png)
   message(FATAL_ERROR "--frames 1:2 with --overwrite did not give frames 1..2 only")
