@@ -110,6 +110,86 @@ std::vector<Disk> dense_packing(int width, int height, double r_px, double phi, 
   return packing_in_rect(-0.5, width - 0.5, -0.5, height - 0.5, r_px, phi, seed, r_spread_px);
 }
 
+namespace {
+
+// Non-overlap by pushes: Gauss-Seidel pair separation, then the speed cap
+// (displacement from `prev` clamped to max_speed); repeated until a sweep
+// changes nothing. Each sweep only visits particles moved in the previous one.
+// False when the disks could not be kept apart.
+bool separate(std::vector<Disk>& disks, const std::vector<Disk>& prev, Grid& grid, double max_speed) {
+  constexpr double kPushShare = 0.75;  // each disk moves this share of the overlap: 0.5 = just touching, 0.75 over-relaxes (2x faster settling, tiny extra gaps)
+  const double tol = 1e-2;  // target gap (px): the slack lets clusters settle fast
+  std::vector<char> active(disks.size(), 1), moved(disks.size(), 0);
+  bool settled = false;
+  for (int sweep = 0; sweep < 5000 && !settled; ++sweep) {
+    settled = true;
+    std::fill(moved.begin(), moved.end(), 0);
+    grid.build(disks);
+    for (std::size_t i = 0; i < disks.size(); ++i) {
+      if (!active[i]) continue;
+      grid.around(disks[i].x, disks[i].y, [&](int j) {
+        if (j == static_cast<int>(i) || (active[j] && j < static_cast<int>(i))) return;  // each pair once
+        Disk &a = disks[i], &b = disks[j];
+        double nx = b.x - a.x, ny = b.y - a.y;
+        const double dist = std::hypot(nx, ny), want = a.r + b.r + tol;
+        if (dist >= a.r + b.r) return;
+        settled = false;
+        moved[i] = moved[j] = 1;
+        if (dist > 0) nx /= dist, ny /= dist;
+        else nx = 1, ny = 0;
+        const double push = kPushShare * (want - dist);
+        a.x -= push * nx, a.y -= push * ny;
+        b.x += push * nx, b.y += push * ny;
+      });
+    }
+    for (std::size_t i = 0; i < disks.size(); ++i) {
+      const double dx = disks[i].x - prev[i].x, dy = disks[i].y - prev[i].y, m = std::hypot(dx, dy);
+      if (m > max_speed) {
+        const double k = max_speed / m * (1.0 - 1e-12);
+        disks[i].x = prev[i].x + dx * k, disks[i].y = prev[i].y + dy * k;
+        moved[i] = 1;
+        settled = false;
+      }
+    }
+    active.swap(moved);
+  }
+  return settled;
+}
+
+// The frames' rows: a disk is listed from the first frame it shows (even
+// partly) until it leaves through the bottom, so tracks have no gaps when a
+// disk at the side or top edge jiggles just out of view for a frame. Output
+// ids are numbered in order of first view.
+class TrackRecorder {
+ public:
+  TrackRecorder(int width, double frame_bottom) : width_(width), bottom_(frame_bottom) {}
+  void record(std::int64_t frame, const std::vector<Disk>& disks, const std::vector<std::int64_t>& id) {
+    std::vector<PixelTrackPoint> rows;
+    for (std::size_t i = 0; i < disks.size(); ++i) {
+      auto it = out_id_.find(id[i]);
+      if (it == out_id_.end()) {
+        if (!visible(disks[i])) continue;
+        it = out_id_.emplace(id[i], static_cast<std::int64_t>(out_id_.size())).first;
+      }
+      rows.push_back({frame, it->second, disks[i].x, disks[i].y, disks[i].r, 1.0});
+    }
+    std::sort(rows.begin(), rows.end(), [](auto& a, auto& b) { return a.particle < b.particle; });
+    tracks_.insert(tracks_.end(), rows.begin(), rows.end());
+  }
+  PixelTracks take() { return std::move(tracks_); }
+
+ private:
+  bool visible(const Disk& d) const {
+    return d.x > -0.5 - d.r && d.x < width_ - 0.5 + d.r && d.y > -0.5 - d.r && d.y < bottom_ + d.r;
+  }
+  int width_;
+  double bottom_;
+  std::unordered_map<std::int64_t, std::int64_t> out_id_;  // internal id -> id in order of first view
+  PixelTracks tracks_;
+};
+
+}  // namespace
+
 PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_frames, double max_speed, std::uint64_t seed) {
   const std::string where = "flow_tracks";
   if (width <= 0 || height <= 0)
@@ -120,7 +200,7 @@ PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_fr
 
   // Sink flow toward a point E below the frame's bottom centre: v = -Q (p - E) / |p - E|^2,
   // divergence-free away from E, so the packing keeps its density while it converges
-  // (rows stretch radially and squeeze sideways; the pushes below rearrange them).
+  // (rows stretch radially and squeeze sideways; the pushes rearrange them).
   const double frame_bottom = height - 0.5;
   const double ex = 0.5 * (width - 1), d0 = std::max(0.3 * height, 3.0 * r_px), ey = frame_bottom + d0;
   const double nominal = 0.8 * max_speed;  // room for fluctuations and pushes under the cap
@@ -139,76 +219,17 @@ PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_fr
   std::mt19937_64 rng(seed ^ 0x5eedf10bULL);
   std::normal_distribution<double> gauss(0.0, fluct);
   Grid grid(bx0 - 4 * r_px, by0 - 4 * r_px, bx1 + 4 * r_px, by1 + 4 * r_px, 2.0 * r_px + 1e-6);
-  constexpr double kPushShare = 0.75;  // each disk moves this share of the overlap: 0.5 = just touching, 0.75 over-relaxes (2x faster settling, tiny extra gaps)
-  const double tol = 1e-2;  // target gap (px): the slack lets clusters settle fast
-  auto visible = [&](const Disk& d) {
-    return d.x > -0.5 - d.r && d.x < width - 0.5 + d.r && d.y > -0.5 - d.r && d.y < frame_bottom + d.r;
-  };
-  std::unordered_map<std::int64_t, std::int64_t> out_id;  // internal id -> id in order of first view
-  PixelTracks tracks;
-  auto record = [&](std::int64_t frame) {
-    std::vector<PixelTrackPoint> rows;
-    for (std::size_t i = 0; i < disks.size(); ++i) {
-      // Listed from the first frame it shows (even partly) until it leaves
-      // through the bottom, so tracks have no gaps when a disk at the side or
-      // top edge jiggles just out of view for a frame.
-      auto it = out_id.find(id[i]);
-      if (it == out_id.end()) {
-        if (!visible(disks[i])) continue;
-        it = out_id.emplace(id[i], static_cast<std::int64_t>(out_id.size())).first;
-      }
-      rows.push_back({frame, it->second, disks[i].x, disks[i].y, disks[i].r, 1.0});
-    }
-    std::sort(rows.begin(), rows.end(), [](auto& a, auto& b) { return a.particle < b.particle; });
-    tracks.insert(tracks.end(), rows.begin(), rows.end());
-  };
-  record(0);
+  TrackRecorder recorder(width, frame_bottom);
+  recorder.record(0, disks, id);
   for (int f = 1; f < n_frames; ++f) {
-    std::vector<Disk> prev = disks;
-    for (auto& d : disks) {
+    const std::vector<Disk> prev = disks;
+    for (auto& d : disks) {  // the sink flow plus fluctuations
       const double dx = d.x - ex, dy = d.y - ey, rho2 = dx * dx + dy * dy;
       const double s = std::min(Q / std::sqrt(rho2), nominal) / std::sqrt(rho2);
       d.x += -s * dx + gauss(rng);
       d.y += -s * dy + gauss(rng);
     }
-    // Non-overlap by pushes: Gauss-Seidel pair separation, then the speed cap
-    // (displacement clamped to max_speed); repeated until a sweep changes
-    // nothing. Each sweep only visits particles moved in the previous one.
-    std::vector<char> active(disks.size(), 1), moved(disks.size(), 0);
-    bool settled = false;
-    for (int sweep = 0; sweep < 5000 && !settled; ++sweep) {
-      settled = true;
-      std::fill(moved.begin(), moved.end(), 0);
-      grid.build(disks);
-      for (std::size_t i = 0; i < disks.size(); ++i) {
-        if (!active[i]) continue;
-        grid.around(disks[i].x, disks[i].y, [&](int j) {
-          if (j == static_cast<int>(i) || (active[j] && j < static_cast<int>(i))) return;  // each pair once
-          Disk &a = disks[i], &b = disks[j];
-          double nx = b.x - a.x, ny = b.y - a.y;
-          const double dist = std::hypot(nx, ny), want = a.r + b.r + tol;
-          if (dist >= a.r + b.r) return;
-          settled = false;
-          moved[i] = moved[j] = 1;
-          if (dist > 0) nx /= dist, ny /= dist;
-          else nx = 1, ny = 0;
-          const double push = kPushShare * (want - dist);
-          a.x -= push * nx, a.y -= push * ny;
-          b.x += push * nx, b.y += push * ny;
-        });
-      }
-      for (std::size_t i = 0; i < disks.size(); ++i) {
-        const double dx = disks[i].x - prev[i].x, dy = disks[i].y - prev[i].y, m = std::hypot(dx, dy);
-        if (m > max_speed) {
-          const double k = max_speed / m * (1.0 - 1e-12);
-          disks[i].x = prev[i].x + dx * k, disks[i].y = prev[i].y + dy * k;
-          moved[i] = 1;
-          settled = false;
-        }
-      }
-      active.swap(moved);
-    }
-    if (!settled)
+    if (!separate(disks, prev, grid, max_speed))
       throw NumericalError(describe(where, "could not keep disks apart under the speed cap at frame " + std::to_string(f) +
                                                "; lower phi or max_speed_px_per_frame"));
     // Particles fully below the frame have left through the exit.
@@ -218,9 +239,9 @@ PixelTracks flow_tracks(int width, int height, double r_px, double phi, int n_fr
       if (disks[i].y < frame_bottom + disks[i].r) kept.push_back(disks[i]), kept_id.push_back(id[i]);
     disks.swap(kept);
     id.swap(kept_id);
-    record(f);
+    recorder.record(f, disks, id);
   }
-  return tracks;
+  return recorder.take();
 }
 
 }  // namespace ptv::synth
