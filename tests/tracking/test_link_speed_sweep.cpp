@@ -19,16 +19,7 @@ class TrackingSpeedSweep : public ::testing::TestWithParam<double> {};
 
 TEST_P(TrackingSpeedSweep, PredictionKeepsIdentities) {
   const double v = GetParam();
-  PixelTracks truth;
-  for (std::uint64_t seed : {21, 1, 5, 7, 9, 11}) {  // flow_tracks may fail to keep disks apart (see test_link_synth)
-    try {
-      truth = synth::flow_tracks(kSide, kSide, 12.2, 0.8, 50, v, seed);
-      break;
-    } catch (const NumericalError& e) {
-      std::cout << "synth::flow_tracks seed " << seed << " failed: " << e.what() << "\n";
-    }
-  }
-  if (truth.empty()) GTEST_SKIP() << "synth::flow_tracks could not produce the scene";
+  const PixelTracks truth = synth::flow_tracks(kSide, kSide, 12.2, 0.8, 50, v, 21);
   const test::NoisyDetections det = test::make_noisy_detections(truth, 0.15, 0.005, 3, kSide, kSide, 5);
   for (bool predict : {true, false}) {
     tracking::LinkParams p;

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
-#include <memory>
 
 #include "link_oracle.hpp"
 #include "noisy_detections.hpp"
@@ -17,25 +16,15 @@ using namespace ptv;
 
 namespace {
 
-constexpr int kSide = 600;  // px; see truth() for why not the full 832 x 880 frame
+constexpr int kSide = 600;  // px: the 600 px square the thresholds below were measured on
 
-// synth::flow_tracks at phi 0.8 and 4 px/frame sometimes cannot keep the disks
-// apart under its speed cap and throws (seen for 832 x 880 with seeds 1, 5, 21;
-// reported to synth). The first seed that works is used, once for all cases.
-const PixelTracks* truth() {
-  static const std::unique_ptr<PixelTracks> cached = []() -> std::unique_ptr<PixelTracks> {
-    for (std::uint64_t seed : {21, 1, 5, 7, 9}) {
-      try {
-        auto t = std::make_unique<PixelTracks>(synth::flow_tracks(kSide, kSide, 12.2, 0.8, 50, 4.0, seed));
-        std::cout << "synth::flow_tracks " << kSide << " x " << kSide << " px, seed " << seed << "\n";
-        return t;
-      } catch (const NumericalError& e) {
-        std::cout << "synth::flow_tracks seed " << seed << " failed: " << e.what() << "\n";
-      }
-    }
-    return nullptr;
-  }();
-  return cached.get();
+// synth::flow_tracks at phi 0.8 and 4 px/frame, seed 21 (the first seed this
+// test used to try in turn: seeds 1, 5 and 21 once failed to keep the disks
+// apart, which synth's relaxation fixed, test FlowTracks.PaperScaleSeeds; a
+// failure now fails the test). Made once for all cases.
+const PixelTracks& truth() {
+  static const PixelTracks cached = synth::flow_tracks(kSide, kSide, 12.2, 0.8, 50, 4.0, 21);
+  return cached;
 }
 
 class TrackingSynthFlow : public ::testing::TestWithParam<double> {};
@@ -46,8 +35,7 @@ class TrackingSynthFlow : public ::testing::TestWithParam<double> {};
 // 0.5% of detections dropped, 3 false detections per frame.
 TEST_P(TrackingSynthFlow, ReproducesLinksWithoutIdentitySwitches) {
   const double noise = GetParam();
-  if (!truth()) GTEST_SKIP() << "synth::flow_tracks could not produce the scene (synth bug, see above)";
-  const PixelTracks& truth = *::truth();
+  const PixelTracks& truth = ::truth();
   const test::NoisyDetections det = test::make_noisy_detections(truth, noise, 0.005, 3, kSide, kSide, 8);
   const tracking::LinkParams params;  // defaults: radius 6 px, prediction, memory 2
 
