@@ -1,5 +1,8 @@
 #pragma once
-// Velocities from positions and time_s (DESIGN.md "compare like with like").
+// Velocities from positions and time_s, never from a stored velocity column:
+// footage gives only positions, so a simulation is compared with it only
+// through velocities formed the same way from positions at the camera's rate
+// (docs/analysis.md, "Noise/bias trade-off").
 //
 // A sample exists at point k of a track when the neighbours it needs (k-1 and
 // k+1 for central differences, k-m..k+m for a Savitzky-Golay window of 2m+1)

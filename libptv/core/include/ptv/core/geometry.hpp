@@ -1,6 +1,7 @@
 #pragma once
 // Plane geometry shared by analysis and the DEM: axis-aligned rectangles and
-// the exact area of a disk inside one (packing fraction, DESIGN.md).
+// the exact area of a disk inside one (the packing fraction counts the part of
+// each disk inside region A, so disks on its edges count partially).
 //
 // Units are whatever the caller uses (mm in analysis); only ratios matter.
 

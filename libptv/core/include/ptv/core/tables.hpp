@@ -7,7 +7,8 @@
 //
 // Pixel and physical tables are distinct types so that mixing units is a
 // compile error. Velocities are never stored as the primary data: analysis
-// derives them from positions and time_s (DESIGN.md "compare like with like").
+// derives them from positions and time_s, the only thing footage has, so a
+// simulation goes through the same estimator as footage (compare like with like).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -61,9 +62,9 @@ nlohmann::json to_json(const RunInfo& info);
 /// Throws InputError naming `where` and the field when a field has the wrong type.
 RunInfo run_info_from_json(const nlohmann::json& j, const std::string& where);
 
-/// One sample of a physical trajectory. Physical frame (DESIGN.md): mm, origin at
-/// the exit centre on the bottom wall, x right, y positive DOWNWARD, so
-/// everything inside the silo has y < 0.
+/// One sample of a physical trajectory. Physical frame (as in the paper): mm,
+/// origin at the exit centre on the bottom wall, x right, y positive DOWNWARD
+/// (gravity), so everything inside the silo has y < 0.
 struct TrajectoryPoint {
   std::int64_t frame = 0;  ///< sample index (camera frame, or DEM record index)
   double time_s = 0;       ///< actual time of the sample, s
