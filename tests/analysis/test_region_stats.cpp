@@ -271,7 +271,7 @@ TEST(Observables, JsonH5AndReadBackAgree) {
       EXPECT_EQ(back.*o.stderr_, s.*o.stderr_) << o.stderr_key;
     }
   }
-  EXPECT_EQ(unit_of("tgx_mm2_s2"), "mm2 s-2");  // the one spelling
+  EXPECT_EQ(unit_of("tgx_mm2_s2"), "mm+2 s-2");  // the one spelling (H5MD units notation)
   EXPECT_THROW(observables_from_json(nlohmann::json{{"phi", "high"}}, "x"), ptv::InputError);
   EXPECT_EQ(describe_observables(s).substr(0, 6), "phi = ");
 }

@@ -64,8 +64,8 @@ TEST(Compare, UnitsAreThoseOfTheObservablesTable) {
   std::vector<compare::Run> runs = {{"a", stats(0.8, 0.01, 1, 0.1, {0.1}), "a"}, {"b", stats(0.8, 0.01, 1, 0.1, {0.1}), "b"}};
   const auto c = compare::compare_runs(runs);
   EXPECT_EQ(c.quantities[1].name, "Tgx");
-  EXPECT_EQ(c.quantities[1].unit, "mm2 s-2");  // as in stats.h5, not "mm^2/s^2"
-  EXPECT_NE(compare::table(c).find("mm2 s-2"), std::string::npos);
+  EXPECT_EQ(c.quantities[1].unit, "mm+2 s-2");  // as in stats.h5 (H5MD notation), not "mm^2/s^2"
+  EXPECT_NE(compare::table(c).find("mm+2 s-2"), std::string::npos);
   // A value that is neither a number nor null is an error naming the file and key.
   runs[1].stats["tgx_mm2_s2"] = "warm";
   try {

@@ -57,8 +57,8 @@ std::vector<NamedArray> field_arrays(const VelocityField& f) {
   out.push_back({base + "count", as_doubles(f.count), shape, "1"});
   out.push_back({base + "mean_vx_mm_s", f.mean_vx_mm_s, shape, "mm s-1"});
   out.push_back({base + "mean_vy_mm_s", f.mean_vy_mm_s, shape, "mm s-1"});
-  out.push_back({base + "tgx_mm2_s2", f.tgx_mm2_s2, shape, "mm2 s-2"});
-  out.push_back({base + "tgy_mm2_s2", f.tgy_mm2_s2, shape, "mm2 s-2"});
+  out.push_back({base + "tgx_mm2_s2", f.tgx_mm2_s2, shape, "mm+2 s-2"});
+  out.push_back({base + "tgy_mm2_s2", f.tgy_mm2_s2, shape, "mm+2 s-2"});
   out.push_back({base + "phi", f.phi, shape, "1"});
   return out;
 }

@@ -108,44 +108,6 @@ std::optional<analysis::TimeWindow> flow_windows(const nlohmann::json& parameter
   return t;
 }
 
-LoadedTracks load_h5(const StatsOptions& o) {
-  const fs::path& path = o.tracks;
-  const std::string name = path.filename().string();
-  auto h = io::read_trajectories_h5(path);
-  LoadedTracks l;
-  const bool stored = h.parameters.contains("calibration");
-  const nlohmann::json calibration_json = stored ? h.parameters["calibration"] : nlohmann::json::object();
-  const calib::Calibration c = calib::calibration_from_json(calibration_json, path.string() + ": /parameters/calibration");
-  l.frame_size_px = frame_size_from(calibration_json);
-  if (!o.recalibrate) {
-    refuse(contradictions(o.calibration, stored ? said_by(c) : Said{}, name), path.string());
-    if (!stored && moves_positions(o.calibration))
-      throw ConfigError(describe(path.string(), "its positions are in mm already and it stores no calibration: "
-                                                "--mm-per-px, --fps and --exit-px change nothing; " +
-                                                    std::string(kRecalibrate)));
-  }
-  l.calibration = calib::apply(c, o.calibration);
-  l.calibration_source = stored ? "stored in " + name : "defaults (" + name + " stores none)";
-  calib::CalibrationOverrides position_flags = o.calibration;
-  position_flags.diameter_mm.reset();
-  if (o.recalibrate && !contradictions(position_flags, stored ? said_by(c) : Said{}, name).empty()) {
-    if (h.pixels.empty())
-      throw InputError(describe(path.string(), "--recalibrate with --mm-per-px, --fps or --exit-px, but the file has "
-                                               "no pixel positions to recompute"));
-    l.trajectories = calib::to_physical(h.pixels, l.calibration, l.frame_size_px[0], l.frame_size_px[1],
-                                        h.trajectories.info);
-    l.calibration_source += ", overridden by flags (--recalibrate)";
-    l.assumptions.push_back("positions recomputed from the pixel positions with the flags (--recalibrate)");
-  } else {
-    l.trajectories = std::move(h.trajectories);
-    if (o.calibration.diameter_mm) l.calibration_source += ", bead diameter from --diameter-mm";
-  }
-  l.default_window = flow_windows(h.parameters, path.string());
-  if (h.parameters.contains("geometry_mm"))
-    l.outline = analysis::cell_outline_from_json(h.parameters["geometry_mm"], path.string() + ": /parameters/geometry_mm");
-  return l;
-}
-
 // Columns of a tracks CSV that the statistics do not use (trackpy's mass, size, ...).
 std::vector<std::string> ignored_columns(const io::TracksCsv& csv) {
   static const std::set<std::string> used = {"frame", "particle", "x", "y", "r", "quality", "time_s", "x_mm", "y_mm"};
@@ -163,6 +125,100 @@ std::vector<std::string> defaults_used(const Config& config, const calib::Calibr
   if (!f.fps && !config.has("camera.fps")) out.push_back(format_sig(c.fps, 6) + " fps");
   if (!f.diameter_mm && !config.has("particles.diameter_mm")) out.push_back("bead diameter " + format_sig(c.diameter_mm, 6) + " mm");
   return out;
+}
+
+// Pixel tracks -> trajectories with a calibration stored with them (`who` says
+// where, for messages; nullptr: the config's) and the flags on top.
+StatsInput calibrate_pixels(PixelTracks pixels, const calib::Calibration* stored, std::array<int, 2> stored_size,
+                            const std::string& who, RunInfo info, const StatsOptions& o, const std::string& where,
+                            bool has_radius) {
+  if (stored && !o.recalibrate) refuse(contradictions(o.calibration, said_by(*stored), who), where);
+  StatsInput in;
+  auto& said = in.assumptions;
+  in.calibration = calib::apply(stored ? *stored : calib::load_calibration(o.config), o.calibration);
+  const calib::Calibration& c = in.calibration;
+  in.frame_size_px = stored_size[0] > 0 ? stored_size : o.run.frame_size_px.value_or(std::array<int, 2>{0, 0});
+  const bool overridden = stored && o.recalibrate && !contradictions(o.calibration, said_by(*stored), who).empty();
+  if (stored) {
+    in.calibration_source = "stored with the tracks" + std::string(overridden ? ", overridden by flags (--recalibrate)" : "");
+  } else {
+    in.calibration_source = o.config_path.empty() ? "flags and defaults" : "config " + o.config_path + " and flags";
+    if (const auto d = defaults_used(o.config, o.calibration, c); !d.empty())
+      said.push_back("defaults (no flag or config key gave them): " + joined(d, ", "));
+  }
+  if (!has_radius) {  // trackpy: the bead radius
+    for (auto& p : pixels) p.r = c.diameter_mm / 2 / c.mm_per_px;
+    said.push_back("no r column: every disk has the calibration's bead diameter " + format_sig(c.diameter_mm, 6) + " mm");
+  }
+  if (!c.exit_px && in.frame_size_px[0] <= 0)
+    throw ConfigError(describe(where, "tracks in pixels without a frame size or an exit position: give --exit-px X,Y "
+                                      "(or cell.exit_px in the config) or --frame-size-px W,H for the bottom-centre "
+                                      "default (a tracks.csv: or keep the run.json that ptv track writes beside it)"));
+  if (info.source.empty()) info.source = where;
+  in.trajectories = calib::to_physical(pixels, c, in.frame_size_px[0], in.frame_size_px[1], info);
+  said.push_back(overridden ? "positions recomputed from the pixel positions with the flags (--recalibrate)"
+                            : "positions from the pixel columns x, y and the calibration");
+  return in;
+}
+
+// Trajectories in mm with a calibration stored with them (nullptr: the
+// config's): it gives the bead diameter and, when unknown, the frame interval.
+StatsInput physical_input(Trajectories t, const calib::Calibration* stored, std::array<int, 2> stored_size,
+                          const std::string& who, const StatsOptions& o, const std::string& where) {
+  calib::CalibrationOverrides position_flags = o.calibration;
+  position_flags.diameter_mm.reset();
+  std::vector<std::string> moved = stored ? contradictions(position_flags, said_by(*stored), who) : std::vector<std::string>{};
+  if (!stored && moves_positions(o.calibration)) moved.push_back("--mm-per-px, --fps or --exit-px");
+  if (!moved.empty())
+    throw InputError(describe(where, "calibration flags given but the tracks have no pixel positions to recalibrate "
+                                     "(they are in mm already): " + joined(moved)));
+  if (stored && !o.recalibrate) {
+    const auto clash = contradictions(o.calibration, said_by(*stored), who);
+    if (!clash.empty())
+      throw ConfigError(describe(where, "flags contradict the input: " + joined(clash) +
+                                            "; give --recalibrate (recalibrate = true) to use the flags"));
+  }
+  StatsInput in;
+  in.calibration = calib::apply(stored ? *stored : calib::load_calibration(o.config), o.calibration);
+  in.frame_size_px = stored_size;
+  if (!(t.frame_interval_s > 0)) t.frame_interval_s = 1.0 / in.calibration.fps;
+  if (t.info.source.empty()) t.info.source = where;
+  in.trajectories = std::move(t);
+  in.calibration_source = stored ? "stored with the tracks" : o.config_path.empty() ? "defaults" : "config " + o.config_path;
+  if (stored && o.calibration.diameter_mm) in.calibration_source += ", bead diameter from --diameter-mm";
+  return in;
+}
+
+StatsInput load_h5(const StatsOptions& o) {
+  const fs::path& path = o.tracks;
+  const std::string name = path.filename().string(), where = path.string();
+  auto h = io::read_trajectories_h5(path);
+  const bool stored = h.parameters.contains("calibration");
+  const nlohmann::json calibration_json = stored ? h.parameters["calibration"] : nlohmann::json::object();
+  const calib::Calibration c = calib::calibration_from_json(calibration_json, where + ": /parameters/calibration");
+  const std::array<int, 2> size = frame_size_from(calibration_json);
+  // With pixels stored, a contradiction can be resolved by --recalibrate;
+  // without (a DEM run), physical_input says why not.
+  if (!o.recalibrate && !h.pixels.empty()) refuse(contradictions(o.calibration, stored ? said_by(c) : Said{}, name), where);
+  calib::CalibrationOverrides position_flags = o.calibration;
+  position_flags.diameter_mm.reset();
+  const bool recompute = o.recalibrate && moves_positions(o.calibration) &&
+                         (!stored || !contradictions(position_flags, said_by(c), name).empty());
+  StatsInput l;
+  if (recompute) {
+    if (h.pixels.empty())
+      throw InputError(describe(where, "--recalibrate with --mm-per-px, --fps or --exit-px, but the file has no pixel "
+                                       "positions to recompute"));
+    l = calibrate_pixels(h.pixels, stored ? &c : nullptr, size, name, h.trajectories.info, o, where, true);
+  } else {
+    l = physical_input(std::move(h.trajectories), stored ? &c : nullptr, size, name, o, where);
+  }
+  l.calibration_source.replace(0, std::string("stored with the tracks").size(),
+                               stored ? "stored in " + name : "defaults (" + name + " stores none)");
+  l.default_window = flow_windows(h.parameters, where);
+  if (h.parameters.contains("geometry_mm"))
+    l.outline = analysis::cell_outline_from_json(h.parameters["geometry_mm"], where + ": /parameters/geometry_mm");
+  return l;
 }
 
 // Without --recalibrate, a flag must agree with run.json and with the columns,
@@ -188,31 +244,24 @@ void check_csv_flags(const StatsOptions& o, const Beside& beside, const std::opt
   }
 }
 
-// The calibration of a CSV: run.json beside it, else what its columns imply,
-// else the config; then the flags. Sets calibration, frame size and source.
-void csv_calibration(const StatsOptions& o, const Beside& beside, const calib::ColumnCalibration* columns,
-                     LoadedTracks& l) {
+// The calibration of a CSV whose columns are used: run.json beside it (which
+// agrees with them), else what the columns imply over the config; then the flags.
+void csv_calibration(const StatsOptions& o, const Beside& beside, const calib::ColumnCalibration& columns,
+                     StatsInput& l) {
   const std::string name = o.tracks.filename().string();
   calib::Calibration base = beside.calibration ? *beside.calibration : calib::load_calibration(o.config);
   l.frame_size_px = beside.calibration ? beside.frame_size_px : o.run.frame_size_px.value_or(std::array<int, 2>{0, 0});
-  if (beside.calibration) l.calibration_source = "run.json beside " + name;
-  else l.calibration_source = o.config_path.empty() ? "flags and defaults" : "config " + o.config_path + " and flags";
-  if (columns) {
-    if (!beside.calibration) {  // the columns' own calibration, where they tell it
-      if (columns->mm_per_px) base.mm_per_px = *columns->mm_per_px;
-      if (columns->fps) base.fps = *columns->fps;
-      if (columns->exit_px) base.exit_px = columns->exit_px;
-    }
-    l.calibration_source = "time_s, x_mm, y_mm columns of " + name + (beside.calibration ? " (agree with run.json)" : "");
+  if (!beside.calibration) {
+    if (columns.mm_per_px) base.mm_per_px = *columns.mm_per_px;
+    if (columns.fps) base.fps = *columns.fps;
+    if (columns.exit_px) base.exit_px = columns.exit_px;
   }
+  l.calibration_source = "time_s, x_mm, y_mm columns of " + name + (beside.calibration ? " (agree with run.json)" : "");
   l.calibration = calib::apply(base, o.calibration);
-  if (!beside.calibration && !columns)
-    if (const auto d = defaults_used(o.config, o.calibration, l.calibration); !d.empty())
-      l.assumptions.push_back("defaults (no flag or config key gave them): " + joined(d, ", "));
 }
 
 // The columns as they are, with radii from the pixel column and the scale.
-Trajectories columns_as_trajectories(io::TracksCsv& csv, const LoadedTracks& l, RunInfo info) {
+Trajectories columns_as_trajectories(io::TracksCsv& csv, const StatsInput& l, RunInfo info) {
   const calib::Calibration& c = l.calibration;
   Trajectories t = std::move(*csv.physical);
   for (std::size_t k = 0; k < t.points.size(); ++k) t.points[k].r_mm = csv.pixels[k].r * c.mm_per_px;
@@ -223,48 +272,45 @@ Trajectories columns_as_trajectories(io::TracksCsv& csv, const LoadedTracks& l, 
   return t;
 }
 
-LoadedTracks load_csv(const StatsOptions& o) {
+StatsInput load_csv(const StatsOptions& o) {
   const fs::path& path = o.tracks;
+  const std::string name = path.filename().string();
   auto csv = io::read_tracks_csv(path);
   const Beside beside = run_json_beside(path);
   std::optional<calib::ColumnCalibration> columns;
   if (csv.physical) columns = calib::calibration_of_columns(csv.pixels, *csv.physical);
   if (!o.recalibrate) check_csv_flags(o, beside, columns);
-  const bool use_columns = columns && !o.recalibrate;
-
-  LoadedTracks l;
-  auto& said = l.assumptions;
-  if (const auto ignored = ignored_columns(csv); !ignored.empty())
-    said.push_back("columns ignored: " + joined(ignored, ", "));
-  csv_calibration(o, beside, use_columns ? &*columns : nullptr, l);
-  const calib::Calibration& c = l.calibration;
-  if (!csv.has_radius) {  // trackpy: the bead radius
-    for (auto& p : csv.pixels) p.r = c.diameter_mm / 2 / c.mm_per_px;
-    said.push_back("no r column: every disk has the calibration's bead diameter " + format_sig(c.diameter_mm, 6) + " mm");
-  }
   RunInfo info = beside.run.value_or(RunInfo{});
   if (info.source.empty()) info.source = path.string();
-  if (use_columns) {
+
+  StatsInput l;
+  if (columns && !o.recalibrate) {  // the columns as they are
+    csv_calibration(o, beside, *columns, l);
+    const calib::Calibration& c = l.calibration;
+    if (!csv.has_radius) {
+      for (auto& p : csv.pixels) p.r = c.diameter_mm / 2 / c.mm_per_px;
+      l.assumptions.push_back("no r column: every disk has the calibration's bead diameter " +
+                              format_sig(c.diameter_mm, 6) + " mm");
+    }
     l.trajectories = columns_as_trajectories(csv, l, std::move(info));
     std::string what = "positions and times from the time_s, x_mm, y_mm columns";
     if (columns->mm_per_px && columns->fps)
       what += " (they imply " + format_sig(*columns->mm_per_px, 6) + " mm/px, " + format_sig(*columns->fps, 6) + " fps)";
     for (const auto& p : columns->problems) what += "; " + p;
-    said.push_back(what);
-    return l;
+    l.assumptions.push_back(what);
+  } else {  // the pixels, calibrated by run.json (or the config) and the flags
+    l = calibrate_pixels(std::move(csv.pixels), beside.calibration ? &*beside.calibration : nullptr,
+                         beside.frame_size_px, "run.json", std::move(info), o, path.string(), csv.has_radius);
+    if (beside.calibration)
+      l.calibration_source.replace(0, std::string("stored with the tracks").size(), "run.json beside " + name);
   }
-  if (!c.exit_px && l.frame_size_px[0] <= 0)
-    throw ConfigError(describe(path.string(), "no exit position: give --exit-px X,Y (or cell.exit_px in the config), "
-                                              "--frame-size-px W,H for the bottom-centre default, or keep the "
-                                              "run.json that ptv track wrote beside it"));
-  l.trajectories = calib::to_physical(csv.pixels, c, l.frame_size_px[0], l.frame_size_px[1], info);
-  said.push_back(o.recalibrate && columns ? "positions recomputed from the pixel columns with the flags (--recalibrate)"
-                                          : "positions from the pixel columns x, y and the calibration");
+  if (const auto ignored = ignored_columns(csv); !ignored.empty())
+    l.assumptions.insert(l.assumptions.begin(), "columns ignored: " + joined(ignored, ", "));
   return l;
 }
 
 // The window: flags (each bound on its own) over the config, else the input's default.
-analysis::TimeWindow resolve_window(const LoadedTracks& l, const StatsOptions& o) {
+analysis::TimeWindow resolve_window(const StatsInput& l, const StatsOptions& o) {
   analysis::TimeWindow w = analysis::time_window_params(o.config);
   if (w.active()) w.source = "config " + o.config.name();
   if (o.run.t_min_s) w.t_min_s = o.run.t_min_s;
@@ -285,7 +331,23 @@ void apply_run_overrides(RunInfo& info, const StatsOverrides& run) {
 
 }  // namespace
 
-LoadedTracks load_tracks(const StatsOptions& o) {
+StatsInput calibrate_pixel_tracks(PixelTracks pixels, const nlohmann::json* stored, RunInfo info,
+                                  const StatsOptions& o, const std::string& where, bool has_radius) {
+  std::optional<calib::Calibration> c;
+  if (stored) c = calib::calibration_from_json(*stored, where + ": calibration");
+  return calibrate_pixels(std::move(pixels), c ? &*c : nullptr, stored ? frame_size_from(*stored) : std::array<int, 2>{0, 0},
+                          "the stored calibration", std::move(info), o, where, has_radius);
+}
+
+StatsInput physical_stats_input(Trajectories t, const nlohmann::json* stored, const StatsOptions& o,
+                                const std::string& where) {
+  std::optional<calib::Calibration> c;
+  if (stored) c = calib::calibration_from_json(*stored, where + ": calibration");
+  return physical_input(std::move(t), c ? &*c : nullptr, stored ? frame_size_from(*stored) : std::array<int, 2>{0, 0},
+                        "the stored calibration", o, where);
+}
+
+StatsInput load_stats_input(const StatsOptions& o) {
   const fs::path& path = o.tracks;
   if (!fs::exists(path)) throw InputError(describe(path.string(), "no such file"));
   const std::string ext = path.extension().string();
@@ -294,9 +356,9 @@ LoadedTracks load_tracks(const StatsOptions& o) {
   throw InputError(describe(path.string(), "expected tracks.h5, trajectories.h5 or tracks.csv (extension '" + ext + "')"));
 }
 
-StatsResult compute_stats(const StatsOptions& o) { return compute_stats(load_tracks(o), o); }
+StatsResult compute_stats(const StatsOptions& o) { return compute_stats(load_stats_input(o), o); }
 
-StatsResult compute_stats(LoadedTracks l, const StatsOptions& o) {
+StatsResult compute_stats(StatsInput l, const StatsOptions& o) {
   Trajectories& t = l.trajectories;
   apply_run_overrides(t.info, o.run);
   validate(t, o.tracks.string());

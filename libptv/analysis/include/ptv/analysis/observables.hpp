@@ -21,7 +21,7 @@ namespace ptv::analysis {
 struct Observable {
   std::string_view key;    ///< "tgx_mm2_s2"
   std::string_view label;  ///< "Tgx"
-  std::string_view unit;   ///< "mm2 s-2" ("1" for a pure number)
+  std::string_view unit;   ///< H5MD units notation: "mm+2 s-2", "mm s-1" ("1" for a pure number)
   std::optional<double> RegionStats::*value;
   std::string_view stderr_key;                          ///< "tgx_stderr_mm2_s2"; "" when there is none
   std::optional<double> RegionStats::*stderr_ = nullptr;  ///< nullptr when there is none
@@ -29,8 +29,8 @@ struct Observable {
 
 inline constexpr std::array<Observable, 5> kObservables{{
     {"phi", "phi", "1", &RegionStats::phi, "phi_stderr", &RegionStats::phi_stderr},
-    {"tgx_mm2_s2", "Tgx", "mm2 s-2", &RegionStats::tgx_mm2_s2, "tgx_stderr_mm2_s2", &RegionStats::tgx_stderr_mm2_s2},
-    {"tgy_mm2_s2", "Tgy", "mm2 s-2", &RegionStats::tgy_mm2_s2, "tgy_stderr_mm2_s2", &RegionStats::tgy_stderr_mm2_s2},
+    {"tgx_mm2_s2", "Tgx", "mm+2 s-2", &RegionStats::tgx_mm2_s2, "tgx_stderr_mm2_s2", &RegionStats::tgx_stderr_mm2_s2},
+    {"tgy_mm2_s2", "Tgy", "mm+2 s-2", &RegionStats::tgy_mm2_s2, "tgy_stderr_mm2_s2", &RegionStats::tgy_stderr_mm2_s2},
     {"mean_vx_mm_s", "<Vx>", "mm s-1", &RegionStats::mean_vx_mm_s, "", nullptr},
     {"mean_vy_mm_s", "<Vy>", "mm s-1", &RegionStats::mean_vy_mm_s, "", nullptr},
 }};
@@ -45,7 +45,7 @@ nlohmann::json observables_json(const RegionStats& s);
 /// `where` and the key.
 RegionStats observables_from_json(const nlohmann::json& j, const std::string& where);
 
-/// "phi = 0.7531 +- 0.0015, Tgx = 9950 +- 280 mm2 s-2, ..." (4 significant
+/// "phi = 0.7531 +- 0.0015, Tgx = 9950 +- 280 mm+2 s-2, ..." (4 significant
 /// digits, 2 for standard errors; "undefined" for an absent value).
 std::string describe_observables(const RegionStats& s);
 

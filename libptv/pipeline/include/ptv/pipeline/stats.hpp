@@ -1,9 +1,10 @@
 #pragma once
 // Tracks (tracks.h5, tracks.csv, a trackpy CSV, trajectories.h5) -> region A
 // statistics, the velocity field and figures: the job `ptv stats`, `ptv
-// analyze` and the Python module share. Two steps: load_tracks (file ->
-// physical trajectories, saying what it assumed) and compute_stats (in-memory
-// trajectories -> results).
+// analyze` and the Python module share. Two steps: the load step (file ->
+// physical trajectories, saying what it assumed: load_stats_input, or
+// calibrate_pixel_tracks / physical_stats_input for tables in memory) and
+// compute_stats (StatsInput -> results).
 //
 // Calibration of the input, in this order:
 //   tracks.h5 / trajectories.h5: the calibration stored in /parameters;
@@ -56,11 +57,13 @@ struct StatsOptions {
   StatsOverrides run;
 };
 
-/// Physical trajectories read from a file, and what was assumed to get them.
-struct LoadedTracks {
+/// What the statistics start from: physical trajectories, the calibration
+/// behind them and what was assumed to get them. The load step makes it (from
+/// a file, or from tracks in memory); the compute step takes it.
+struct StatsInput {
   Trajectories trajectories;
   calib::Calibration calibration;
-  std::array<int, 2> frame_size_px{0, 0};  ///< 0,0 when unknown
+  std::array<int, 2> frame_size_px{0, 0};  ///< px; 0,0 when unknown
   std::string calibration_source;          ///< "stored in tracks.h5", "run.json beside tracks.csv", ...
   std::vector<std::string> assumptions;    ///< one sentence each, for stderr and stats.json
   /// The window the input asks for when none is given: a DEM run's flow
@@ -82,15 +85,35 @@ struct StatsResult {
   nlohmann::json json;  ///< the content of stats.json
 };
 
-/// Reads the tracks and makes them physical (calibration rules above).
+/// Load step: reads o.tracks (tracks.h5, trajectories.h5, tracks.csv, a
+/// trackpy CSV) and makes it physical (calibration rules above).
 /// InputError / ConfigError name the file, the field and the value.
-LoadedTracks load_tracks(const StatsOptions& o);
+StatsInput load_stats_input(const StatsOptions& o);
 
-/// Applies the run overrides and the time window (before velocities are
-/// formed; flags, else the config, else the input's default window), computes
-/// region A statistics and the field.
-StatsResult compute_stats(LoadedTracks tracks, const StatsOptions& o);
-/// load_tracks then compute_stats.
+/// Load step for pixel tracks in memory (a tracks.csv read, a DataFrame): the
+/// calibration `stored` (JSON as in tracks.h5 /parameters/calibration;
+/// nullptr: the config's) with o.calibration on top (a flag contradicting
+/// `stored` is refused unless o.recalibrate); the frame size from `stored`,
+/// else o.run.frame_size_px. Without `has_radius` (trackpy: no r column)
+/// every disk gets the calibration's bead radius. ConfigError naming `where`
+/// when neither an exit position nor a frame size is known.
+StatsInput calibrate_pixel_tracks(PixelTracks pixels, const nlohmann::json* stored, RunInfo info,
+                                  const StatsOptions& o, const std::string& where, bool has_radius = true);
+
+/// Load step for physical trajectories in memory (a trajectories table, a
+/// DataFrame in mm): the calibration `stored` (nullptr: the config's) gives
+/// the bead diameter and, when t.frame_interval_s is 0, the interval 1/fps.
+/// Flags that agree with `stored` are accepted, --diameter-mm with
+/// o.recalibrate too; any other is an InputError (no pixels to recalibrate).
+StatsInput physical_stats_input(Trajectories t, const nlohmann::json* stored, const StatsOptions& o,
+                                const std::string& where);
+
+/// Compute step: applies the run overrides and the time window (before
+/// velocities are formed; flags, else the config, else the input's default
+/// window), computes region A statistics and the field of the trajectories in
+/// `in`. o.tracks names the source in stats.json and messages (it is not read).
+StatsResult compute_stats(StatsInput in, const StatsOptions& o);
+/// load_stats_input, then compute_stats.
 StatsResult compute_stats(const StatsOptions& o);
 
 /// stats.json, stats.h5 and the figures, into `out` (staged).
