@@ -39,7 +39,7 @@ def test_flowrate_of_a_frame_and_of_arrays(cli_flowrate):
 
 
 def test_render_reproduces_the_committed_clip():
-    # The clip was made with ptv render --scene flow ... --noise 0.01 --blur 0.5 --seed 1
+    # The clip was made with ptv render --scene flow ... --noise 0.01 --blur-px 0.5 --seed 1
     # (sample_data/clip/README.md); rendering its truth again gives the same pixels.
     meta = json.loads((CLIP / "render.json").read_text())
     truth = pd.read_csv(CLIP / "truth.csv")
