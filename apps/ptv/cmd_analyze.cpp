@@ -38,7 +38,7 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
   ptv::cli::add_run_flags(sub, opt.run, /*all=*/false);
   sub.callback([] {
     const auto options = opt.track.options(opt.out.quiet);
-    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {options.input, opt.track.calibration.config_path});
     auto result = ptv::pipeline::track_footage(options, ptv::cli::overlay_writer(opt.track.detect, out));
     auto& info = result.trajectories.info;
     if (!opt.run.shape.empty()) info.obstacle_shape = opt.run.shape;

@@ -18,7 +18,7 @@ struct Options {
 
 void run() {
   ptv::require_positive(opt.diameter_mm, "--diameter-mm");
-  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.runs});
   const auto table = ptv::flow::read_runs_table(opt.runs);
   const auto conds = ptv::flow::clogging_diagram(table);
   nlohmann::json j;

@@ -27,7 +27,7 @@ ptv::cli::Registrar reg{{"compare", "Compare the statistics of runs (stats.json 
     for (std::size_t i = 0; i < opt.runs.size(); ++i)
       runs.push_back(ptv::compare::load_run(opt.runs[i], opt.labels.empty() ? "" : opt.labels[i]));
     const auto c = ptv::compare::compare_runs(runs);
-    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.runs.begin(), opt.runs.end()});
     auto j = ptv::compare::to_json(c);
     for (const auto& r : runs) j["sources"].push_back(r.where);
     ptv::write_text_atomic(out.file("compare.json"), j.dump(2) + "\n");

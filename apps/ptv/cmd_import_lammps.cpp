@@ -38,9 +38,9 @@ void import_lammps() {
   if (opt.shape != "none" && !opt.obstacle_height_mm)
     throw ConfigError(describe("--obstacle-height-mm", "needed with --shape " + opt.shape));
   if (opt.exit_width_mm) require_positive(*opt.exit_width_mm, "--exit-width-mm");
-  if (opt.obstacle_height_mm) require_non_negative(*opt.obstacle_height_mm, "--obstacle-height-mm");
+  if (opt.obstacle_height_mm) require_positive(*opt.obstacle_height_mm, "--obstacle-height-mm");
 
-  OutputDir out(opt.out.outdir, opt.out.overwrite);  // refuses an existing OUTDIR before reading
+  OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.dump});  // refuses an existing OUTDIR before reading
   lammps::DumpOptions o;
   o.dt = require_positive(opt.dt, "--dt");
   o.d_mm = require_positive(opt.d_mm, "--diameter-mm");

@@ -32,7 +32,7 @@ void run_series() {
     if (name.empty() || name == "stats") name = fs::path(d).lexically_normal().parent_path().filename().string();
     runs.push_back(ptv::analysis::series_run_from_json(j, name.empty() ? d : name, file.string()));
   }
-  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.rundirs.begin(), opt.rundirs.end()});
   ptv::write_text_atomic(out.file("series.csv"), ptv::analysis::series_csv(runs));
   const auto figs = ptv::analysis::write_series_figures(out.staging(), runs);
   out.commit();

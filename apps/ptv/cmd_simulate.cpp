@@ -79,7 +79,7 @@ void simulate() {
   if (opt.seed) scene.seed = *opt.seed;
   if (opt.max_time_s) scene.max_time_s = require_positive(*opt.max_time_s, "--max-time-s");
   if (opt.threads < 1) throw ConfigError(describe("--threads", "must be >= 1 (" + std::to_string(opt.threads) + ")"));
-  const fs::path outdir = opt.out.outdir;
+  const fs::path outdir = output_folder_path(opt.out.outdir);  // "-o run/" names run, not run/.partial
   const fs::path work = outdir.string() + ".partial";
 
   std::printf("ptv simulate %s (seed %llu)\n%s", opt.scene.c_str(), static_cast<unsigned long long>(scene.seed),
@@ -91,7 +91,7 @@ void simulate() {
   std::printf("state of the run: %s (removed when the run ends)\n", work.string().c_str());
   std::fflush(stdout);
 
-  OutputDir out(outdir, opt.out.overwrite);  // refuses an existing OUTDIR before any work
+  OutputDir out(outdir, opt.out.overwrite, {opt.scene});  // refuses an existing OUTDIR before any work
   dem::RunControl control;
   control.work_dir = work;
   control.progress = !opt.out.quiet;

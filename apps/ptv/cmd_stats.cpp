@@ -27,7 +27,7 @@ ptv::cli::Registrar reg{{"stats", "Region A statistics (PDFs, Tgx, phi) and velo
   sub.callback([] {
     const auto options = ptv::cli::stats_options(opt.tracks, opt.cal, opt.run);
     const auto result = ptv::pipeline::compute_stats(options);
-    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.tracks, opt.cal.config_path});
     ptv::pipeline::write_stats_outputs(result, options, out);
     out.commit();
     if (!opt.out.quiet) std::fprintf(stderr, "%s\nwrote %s\n", ptv::pipeline::describe_stats(result).c_str(), opt.out.outdir.c_str());

@@ -14,7 +14,7 @@ ptv::cli::Registrar reg{{"track", "Detect and link particles in footage: tracks.
   ptv::cli::add_output_flags(sub, opt.out);
   sub.callback([] {
     const auto options = opt.track.options(opt.out.quiet);
-    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+    ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {options.input, opt.track.calibration.config_path});
     auto result = ptv::pipeline::track_footage(options, ptv::cli::overlay_writer(opt.track.detect, out));
     ptv::pipeline::write_track_outputs(result, out);
     out.commit();

@@ -1,5 +1,5 @@
 # Smoke test of `ptv render`: run with -DPTV=<exe> -DOUT=<folder>.
-file(REMOVE_RECURSE ${OUT})
+file(REMOVE_RECURSE ${OUT} ${OUT}_truth.csv)
 execute_process(COMMAND ${PTV} render --scene flow --n-frames 3 --width 120 --height 100 --radius-px 8
                         --noise 0.01 --bit-depth 16 -q -o ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -20,7 +20,14 @@ execute_process(COMMAND ${PTV} render ${OUT}/truth.csv --width 120 --height 100 
 if(rc EQUAL 0 OR NOT err MATCHES "overwrite")
   message(FATAL_ERROR "existing output folder not refused: ${err}")
 endif()
+# --overwrite does not delete the run's own input (issue 14): render from a copy.
 execute_process(COMMAND ${PTV} render ${OUT}/truth.csv --width 120 --height 100 --frames 1:2 -q --overwrite -o ${OUT}
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "input")
+  message(FATAL_ERROR "--overwrite of the folder holding the input not refused: ${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy ${OUT}/truth.csv ${OUT}_truth.csv)
+execute_process(COMMAND ${PTV} render ${OUT}_truth.csv --width 120 --height 100 --frames 1:2 -q --overwrite -o ${OUT}
                 RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0 OR EXISTS ${OUT}/frames/frame_000000.png OR NOT EXISTS ${OUT}/frames/frame_000002.png)
   message(FATAL_ERROR "--frames 1:2 with --overwrite did not give frames 1..2 only")
