@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include "ptv/pipeline/track.hpp"
+
 namespace ptv::cli {
 
 std::vector<Command>& commands() {
@@ -28,6 +30,7 @@ calib::CalibrationOverrides CalibrationFlags::overrides() const {
 
 Calibration CalibrationFlags::calibration(Config& config_out) const {
   config_out = config_path.empty() ? Config() : Config::load(config_path);
+  config_out.reject_unknown_keys(pipeline::config_keys());
   return calib::apply(calib::load_calibration(config_out), overrides());
 }
 

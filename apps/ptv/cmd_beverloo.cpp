@@ -10,6 +10,7 @@
 #include "ptv/core/units.hpp"
 #include "ptv/flow/beverloo.hpp"
 #include "ptv/flow/figures.hpp"
+#include "ptv/flow/flowrate.hpp"
 #include "ptv/flow/runs.hpp"
 
 namespace {
@@ -21,6 +22,7 @@ struct Options {
 
 void run() {
   const ptv::Config config = opt.config.empty() ? ptv::Config() : ptv::Config::load(opt.config);
+  config.reject_unknown_keys(ptv::flow::known_keys());
   auto bo = ptv::flow::beverloo_options_from_config(config);
   double density = config.get_positive("flow.density_kg_m3", ptv::units::steel_density_kg_m3);
   if (opt.diameter_mm) bo.diameter_mm = ptv::require_positive(*opt.diameter_mm, "--diameter-mm");
@@ -29,7 +31,7 @@ void run() {
   const auto shape = ptv::flow::parse_shape(opt.shape);
   if (!shape) throw ptv::ConfigError("--shape: unknown shape '" + opt.shape + "' (none, circle, triangle, inverted_triangle, bar)");
 
-  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.runs, opt.config});
   const auto table = ptv::flow::read_runs_table(opt.runs);
   const double grain_g = ptv::units::sphere_mass_g(bo.diameter_mm, density);
   std::vector<ptv::flow::BeverlooPoint> pts;

@@ -21,24 +21,9 @@ struct Options {
   std::uint64_t seed = 1;
 } opt;
 
-// Typos in our own tables are errors; other modules' tables are theirs to check.
-void check_keys(const ptv::Config& c) {
-  auto known = ptv::flow::flow_config_keys();
-  known.push_back("synthetic.");
-  known.push_back("beverloo.");
-  std::vector<std::string> ours;
-  for (const auto& k : c.unknown_keys(known))
-    if (k.rfind("flow.", 0) == 0 || k.rfind("loadcell.", 0) == 0) ours.push_back(k);
-  if (!ours.empty()) {
-    std::string list;
-    for (const auto& k : ours) list += (list.empty() ? "'" : ", '") + k + "'";
-    throw ptv::ConfigError(ptv::describe(c.name(), "unknown key(s) " + list + " (misspelt?)"));
-  }
-}
-
 void run() {
   const ptv::Config config = opt.config.empty() ? ptv::Config() : ptv::Config::load(opt.config);
-  check_keys(config);
+  config.reject_unknown_keys(ptv::flow::known_keys());  // a typo, or a file of another kind (a DEM scene)
   if (!opt.write_synthetic.empty()) {
     const auto params = ptv::flow::synthetic_params_from_config(config);
     const auto s = ptv::flow::synthetic_series(params, opt.seed);
@@ -65,7 +50,7 @@ void run() {
     flow.total_mass_g = ptv::require_positive(*opt.total_grains, "--total-grains") *
                         ptv::units::sphere_mass_g(flow.diameter_mm, flow.density_kg_m3);
 
-  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.series, opt.config});
   const auto series = ptv::flow::read_mass_series(opt.series, read);
   const auto result = ptv::flow::analyse_flow(series, flow);
   auto j = ptv::flow::to_json(result);

@@ -16,7 +16,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are "errors" with exit code 0: CLI11 prints them.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    // Every other argument error reads like any other error: prefix, exit status 1.
+    std::fprintf(stderr, "ptv: error: %s\nRun 'ptv%s%s --help' for the options.\n", e.what(),
+                 app.get_subcommands().empty() ? "" : " ",
+                 app.get_subcommands().empty() ? "" : app.get_subcommands().front()->get_name().c_str());
+    return 1;
   } catch (const ptv::Error& e) {
     std::fprintf(stderr, "ptv: error: %s\n", e.what());
     return 1;

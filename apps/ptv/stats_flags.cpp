@@ -1,5 +1,7 @@
 #include "stats_flags.hpp"
 
+#include "ptv/core/error.hpp"
+
 namespace ptv::cli {
 
 void add_run_flags(CLI::App& sub, RunFlags& f, bool all) {
@@ -20,6 +22,14 @@ pipeline::StatsOptions stats_options(const std::string& tracks, const Calibratio
   o.config_path = cal.config_path;
   o.config = cal.config_path.empty() ? Config() : Config::load(cal.config_path);
   o.calibration = cal.overrides();
+  // Checked here, with the flags' names: the stored metadata is checked where it is read.
+  if (!run.shape.empty()) {
+    RunInfo shape_only;
+    shape_only.obstacle_shape = run.shape;
+    validate(shape_only, "--shape");
+  }
+  if (run.exit_width_mm) require_positive(*run.exit_width_mm, "--exit-width-mm");
+  if (run.obstacle_height_mm) require_positive(*run.obstacle_height_mm, "--obstacle-height-mm");
   o.run.shape = run.shape;
   o.run.exit_width_mm = run.exit_width_mm;
   o.run.obstacle_height_mm = run.obstacle_height_mm;

@@ -24,19 +24,18 @@ void StatsParams::validate() const {
     throw ConfigError(describe("stats.block_frames", "must be >= 1, got " + std::to_string(*block_frames)));
 }
 
-StatsParams stats_params(const Config& config, const RunInfo& run) {
-  // Only [stats] is ours: other sections of a shared config are left to their modules.
-  const std::vector<std::string> known = {
+const KnownKeys& known_keys() {
+  static const KnownKeys keys = {
       "stats.region_half_width_mm", "stats.region_height_mm", "stats.region_follows_L", "stats.pdf_bin_mm_s",
       "stats.pdf_range_mm_s", "stats.field_bin_mm", "stats.smoothing", "stats.sg_window", "stats.sg_order",
       "stats.max_gap_frames", "stats.n_blocks", "stats.block_frames", "stats.disk_radius",
-      "stats.t_min_s", "stats.t_max_s"};  // the time window: time_window.hpp
-  for (const auto& key : config.unknown_keys(known))
-    if (key.rfind("stats.", 0) == 0)
-      throw ConfigError(config.where(key) + ": unknown key (known: region_half_width_mm, region_height_mm, "
-                                            "region_follows_L, pdf_bin_mm_s, pdf_range_mm_s, field_bin_mm, smoothing, "
-                                            "sg_window, sg_order, max_gap_frames, n_blocks, block_frames, disk_radius, "
-                                            "t_min_s, t_max_s)");
+      "stats.t_min_s", "stats.t_max_s"};
+  return keys;
+}
+
+StatsParams stats_params(const Config& config, const RunInfo& run) {
+  // Only [stats] is ours: other sections of a shared config are left to their modules.
+  config.reject_unknown_keys(known_keys(), KeyScope::own_sections);
   StatsParams p;
   const double half_width = config.get_positive("stats.region_half_width_mm", 25.0);
   double height = config.get_positive("stats.region_height_mm", 30.0);

@@ -56,6 +56,17 @@ std::string fmt(double v) {
   return buf;
 }
 
+// 1 ns a frame: beyond any camera, and 1/fps stays a normal double, so that a
+// typo ("--fps 1e308") is named here, not later as an absurd velocity.
+constexpr double kMaxFps = 1e9;
+
+double checked_fps(double fps, const std::string& where) {
+  require_positive(fps, where);
+  if (fps > kMaxFps)
+    throw ConfigError(describe(where, "must be at most " + fmt(kMaxFps) + " frames per second, got " + fmt(fps)));
+  return fps;
+}
+
 }  // namespace
 
 bool Masks::allows(double x, double y) const {
@@ -75,7 +86,7 @@ std::array<double, 2> Calibration::radius_range_px() const {
 
 void Calibration::validate(const std::string& where) const {
   require_positive(mm_per_px, describe(where, "mm_per_px"));
-  require_positive(fps, describe(where, "fps"));
+  checked_fps(fps, describe(where, "fps"));
   require_positive(diameter_mm, describe(where, "diameter_mm"));
   if (diameter_range_mm) {
     const auto& r = *diameter_range_mm;
@@ -95,10 +106,18 @@ void Calibration::validate(const std::string& where) const {
   for (const auto& c : masks.exclude_circles_px) require_positive(c[2], describe(where, "exclusion circle radius"));
 }
 
+const KnownKeys& known_keys() {
+  static const KnownKeys keys = {"camera.mm_per_px",        "camera.fps",        "particles.diameter_mm",
+                                 "particles.diameter_range_mm", "cell.exit_px",  "cell.polygon_px",
+                                 "mask.exclude_circles_px", "mask.exclude_polygons_px"};
+  return keys;
+}
+
 Calibration load_calibration(const Config& config) {
+  config.reject_unknown_keys(known_keys(), KeyScope::own_sections);
   Calibration c;
   c.mm_per_px = config.get_positive("camera.mm_per_px", c.mm_per_px);
-  c.fps = config.get_positive("camera.fps", c.fps);
+  if (auto fps = config.get_double("camera.fps")) c.fps = checked_fps(*fps, config.where("camera.fps"));
   c.diameter_mm = config.get_positive("particles.diameter_mm", c.diameter_mm);
   if (auto r = config.get_doubles("particles.diameter_range_mm")) {
     if (r->size() != 2) throw ConfigError(describe(config.where("particles.diameter_range_mm"), "needs [min, max]"));
@@ -120,7 +139,7 @@ Calibration load_calibration(const Config& config) {
 
 Calibration apply(Calibration c, const CalibrationOverrides& o) {
   if (o.mm_per_px) c.mm_per_px = require_positive(*o.mm_per_px, "--mm-per-px");
-  if (o.fps) c.fps = require_positive(*o.fps, "--fps");
+  if (o.fps) c.fps = checked_fps(*o.fps, "--fps");
   if (o.diameter_mm) {
     c.diameter_mm = require_positive(*o.diameter_mm, "--diameter-mm");
     c.diameter_range_mm.reset();
@@ -185,18 +204,33 @@ nlohmann::json to_json(const Calibration& c, int frame_width, int frame_height) 
 }
 
 Calibration calibration_from_json(const nlohmann::json& j, const std::string& where) {
+  // Read back from files anyone can write: every field's type is checked.
+  if (!j.is_object()) throw InputError(describe(where, "calibration is not a JSON object"));
   Calibration c;
   auto num = [&](const char* key, double fallback) {
     if (!j.contains(key)) return fallback;
     if (!j[key].is_number()) throw InputError(describe(where, std::string("calibration field '") + key + "' is not a number"));
     return j[key].get<double>();
   };
+  auto pair = [&](const char* key) {
+    const auto& v = j[key];
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number())
+      throw InputError(describe(where, std::string("calibration field '") + key + "' is not a pair of numbers"));
+    return std::array<double, 2>{v[0].get<double>(), v[1].get<double>()};
+  };
   c.mm_per_px = num("mm_per_px", c.mm_per_px);
   c.fps = num("fps", c.fps);
   c.diameter_mm = num("diameter_mm", c.diameter_mm);
-  if (j.contains("diameter_range_mm"))
-    c.diameter_range_mm = std::array<double, 2>{j["diameter_range_mm"][0].get<double>(), j["diameter_range_mm"][1].get<double>()};
-  if (j.contains("exit_px")) c.exit_px = std::array<double, 2>{j["exit_px"][0].get<double>(), j["exit_px"][1].get<double>()};
+  if (j.contains("diameter_range_mm")) c.diameter_range_mm = pair("diameter_range_mm");
+  // A bottom-centre default was resolved from the frame size when written:
+  // keep it a default (resolve_exit_px gives the same point) so that the
+  // outputs made from this file say where it came from.
+  const bool defaulted = j.contains("exit_px_source") && j["exit_px_source"] == "bottom-centre default" &&
+                         j.contains("frame_size_px") && j["frame_size_px"].is_array() &&
+                         j["frame_size_px"].size() == 2 && j["frame_size_px"][0].is_number_integer() &&
+                         j["frame_size_px"][1].is_number_integer() && j["frame_size_px"][0].get<std::int64_t>() > 0 &&
+                         j["frame_size_px"][1].get<std::int64_t>() > 0;
+  if (j.contains("exit_px") && !defaulted) c.exit_px = pair("exit_px");
   c.validate(where);
   return c;
 }

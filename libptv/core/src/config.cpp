@@ -1,5 +1,6 @@
 #include "ptv/core/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -136,28 +137,107 @@ std::optional<std::vector<double>> Config::get_doubles(std::string_view key) con
   return out;
 }
 
-std::vector<std::string> Config::unknown_keys(const std::vector<std::string>& known) const {
-  std::vector<std::string> leaves, unknown;
-  collect_leaves(table_, "", leaves);
-  for (const auto& leaf : leaves) {
-    bool ok = false;
+namespace {
+
+bool is_known(const std::string& leaf, const KnownKeys& known) {
+  for (const auto& k : known)
+    if (leaf == k || (!k.empty() && k.back() == '.' && leaf.rfind(k, 0) == 0)) return true;
+  return false;
+}
+
+std::string section_of(const std::string& key) {
+  const auto dot = key.find('.');
+  return dot == std::string::npos ? std::string() : key.substr(0, dot);
+}
+
+std::string leaf_of(const std::string& key) {
+  const auto dot = key.find('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+// Edit distance (insertions, deletions, substitutions, adjacent swaps).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+// The known key nearest to `unknown`: first within its own section (a typo of
+// the name), then the same name in another section (a key put in the wrong
+// table). Empty when nothing is close enough to be a likely typo.
+std::string nearest_key(const std::string& unknown, const KnownKeys& known) {
+  const std::string section = section_of(unknown), leaf = leaf_of(unknown);
+  const std::size_t limit = std::max<std::size_t>(2, leaf.size() / 3);
+  std::string best;
+  std::size_t best_d = limit + 1;
+  for (int pass = 0; pass < 2 && best.empty(); ++pass)
     for (const auto& k : known) {
-      if (leaf == k || (!k.empty() && k.back() == '.' && leaf.rfind(k, 0) == 0)) {
-        ok = true;
-        break;
+      if (k.empty() || k.back() == '.') continue;
+      if ((section_of(k) == section) != (pass == 0)) continue;
+      const std::size_t d = edit_distance(leaf, leaf_of(k));
+      if (d < best_d) {
+        best_d = d;
+        best = k;
       }
     }
-    if (!ok) unknown.push_back(leaf);
-  }
+  return best;
+}
+
+}  // namespace
+
+KnownKeys join_keys(std::initializer_list<KnownKeys> lists) {
+  KnownKeys all;
+  for (const auto& l : lists) all.insert(all.end(), l.begin(), l.end());
+  return all;
+}
+
+std::vector<std::string> Config::unknown_keys(const KnownKeys& known) const {
+  std::vector<std::string> leaves, unknown;
+  collect_leaves(table_, "", leaves);
+  for (const auto& leaf : leaves)
+    if (!is_known(leaf, known)) unknown.push_back(leaf);
   return unknown;
 }
 
-void Config::reject_unknown_keys(const std::vector<std::string>& known) const {
-  auto unknown = unknown_keys(known);
-  if (unknown.empty()) return;
-  std::string list;
-  for (const auto& u : unknown) list += (list.empty() ? "'" : ", '") + u + "'";
-  throw ConfigError(describe(name_, "unknown key(s) " + list + " (misspelt?)"));
+void Config::reject_unknown_keys(const KnownKeys& known, KeyScope scope) const {
+  std::vector<std::string> sections;  // the sections `known` names ("" = top-level keys)
+  for (const auto& k : known) {
+    const std::string s = k.find('.') == std::string::npos ? std::string() : section_of(k);
+    if (std::find(sections.begin(), sections.end(), s) == sections.end()) sections.push_back(s);
+  }
+  auto known_section = [&](const std::string& s) {
+    return std::find(sections.begin(), sections.end(), s) != sections.end();
+  };
+  std::string problems;
+  std::vector<std::string> reported_sections;
+  for (const auto& key : unknown_keys(known)) {
+    const std::string section = key.find('.') == std::string::npos ? std::string() : section_of(key);
+    if (scope == KeyScope::own_sections && !known_section(section)) continue;
+    std::string what;
+    if (!known_section(section)) {
+      if (std::find(reported_sections.begin(), reported_sections.end(), section) != reported_sections.end()) continue;
+      reported_sections.push_back(section);
+      what = section.empty() ? "unknown top-level key '" + key + "'" : "unknown section [" + section + "] (key '" + key + "')";
+    } else {
+      what = "unknown key '" + key + "'";
+      if (const auto near = nearest_key(key, known); !near.empty()) what += " (did you mean '" + near + "'?)";
+    }
+    problems += (problems.empty() ? "" : "; ") + what;
+  }
+  if (problems.empty()) return;
+  if (!reported_sections.empty()) {  // perhaps a file of another kind: say what this one may hold
+    std::string list;
+    for (const auto& s : sections) list += (list.empty() ? "" : ", ") + (s.empty() ? std::string("top-level keys") : "[" + s + "]");
+    problems += "; this file may hold " + list;
+  }
+  throw ConfigError(describe(name_, problems));
 }
 
 nlohmann::json Config::to_json() const { return node_to_json(table_); }

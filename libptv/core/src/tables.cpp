@@ -10,6 +10,37 @@
 
 namespace ptv {
 
+const std::vector<std::string>& obstacle_shapes() {
+  static const std::vector<std::string> shapes = {"none", "circle", "triangle", "inverted_triangle", "bar"};
+  return shapes;
+}
+
+void validate(const RunInfo& info, const std::string& where) {
+  const auto& shapes = obstacle_shapes();
+  if (std::find(shapes.begin(), shapes.end(), info.obstacle_shape) == shapes.end()) {
+    std::string list;
+    for (const auto& s : shapes) list += (list.empty() ? "" : ", ") + s;
+    throw ConfigError(describe(where, "obstacle shape must be one of " + list + ", got '" + info.obstacle_shape + "'"));
+  }
+  if (info.exit_width_mm) require_positive(*info.exit_width_mm, describe(where, "exit width W (mm)"));
+  if (info.obstacle_height_mm) require_positive(*info.obstacle_height_mm, describe(where, "obstacle height L (mm)"));
+}
+
+const KnownKeys& run_info_known_keys() {
+  static const KnownKeys keys = {"run.obstacle_shape", "run.exit_width_mm", "run.obstacle_height_mm"};
+  return keys;
+}
+
+RunInfo run_info_from_config(const Config& config) {
+  config.reject_unknown_keys(run_info_known_keys(), KeyScope::own_sections);
+  RunInfo run;
+  if (auto s = config.get_string("run.obstacle_shape")) run.obstacle_shape = *s;
+  if (auto w = config.get_double("run.exit_width_mm")) run.exit_width_mm = w;
+  if (auto l = config.get_double("run.obstacle_height_mm")) run.obstacle_height_mm = l;
+  validate(run, config.name() + ": [run]");
+  return run;
+}
+
 nlohmann::json to_json(const RunInfo& info) {
   nlohmann::json j;
   j["source_kind"] = info.source_kind;
@@ -42,10 +73,15 @@ RunInfo run_info_from_json(const nlohmann::json& j, const std::string& where) {
   get_number("exit_width_mm", info.exit_width_mm);
   get_number("obstacle_height_mm", info.obstacle_height_mm);
   if (j.contains("seed") && !j["seed"].is_null()) {
-    if (!j["seed"].is_number_integer()) throw InputError(describe(where, "field 'seed' must be an integer"));
+    if (!j["seed"].is_number_unsigned()) throw InputError(describe(where, "field 'seed' must be an integer >= 0"));
     info.seed = j["seed"].get<std::uint64_t>();
   }
   if (j.contains("extra")) info.extra = j["extra"];
+  try {
+    validate(info, where);
+  } catch (const ConfigError& e) {
+    throw InputError(e.what());  // a file's content, not a setting
+  }
   return info;
 }
 
@@ -69,6 +105,11 @@ void sort_canonical(Trajectories& t) {
 }
 
 void validate(const Trajectories& t, const std::string& where) {
+  try {
+    validate(t.info, where + ": run metadata");
+  } catch (const ConfigError& e) {
+    throw InputError(e.what());
+  }
   if (!(t.frame_interval_s > 0) || !std::isfinite(t.frame_interval_s)) {
     std::ostringstream s;
     s << "frame interval must be a positive number of seconds, got " << t.frame_interval_s;
@@ -83,6 +124,12 @@ void validate(const Trajectories& t, const std::string& where) {
     };
     if (!std::isfinite(p.time_s)) bad("time_s is not finite");
     if (!std::isfinite(p.x_mm) || !std::isfinite(p.y_mm)) bad("position is not finite");
+    if (std::fabs(p.x_mm) > kMaxCoordinateMm || std::fabs(p.y_mm) > kMaxCoordinateMm) {
+      std::ostringstream s;
+      s << "position (" << p.x_mm << ", " << p.y_mm << ") mm is beyond " << kMaxCoordinateMm
+        << " mm (wrong units or calibration?)";
+      bad(s.str());
+    }
     if (!std::isfinite(p.r_mm) || p.r_mm < 0) bad("radius is negative or not finite");
     if (p.id < 0) bad("negative id");
     if (i > 0) {

@@ -28,7 +28,7 @@ double Scene::grain_mass_g() const { return units::sphere_mass_g(diameter_mm, de
 
 namespace {
 
-const std::vector<std::string> kKnownKeys = {
+const KnownKeys kKnownKeys = {
     "seed", "box.width", "box.height", "grains.count", "grains.diameter_mm", "grains.density_kg_m3",
     "exit.width_mm", "exit.spheres_removed", "obstacle.shape", "obstacle.height_mm", "obstacle.size",
     "contact.law", "contact.kn", "contact.kt", "contact.gn", "contact.gt", "contact.friction", "contact.mu",
@@ -54,6 +54,8 @@ void check(bool ok, const std::string& where, const std::string& what) {
 }
 
 }  // namespace
+
+const KnownKeys& known_keys() { return kKnownKeys; }
 
 Scene scene_from_config(const Config& c) {
   c.reject_unknown_keys(kKnownKeys);

@@ -466,14 +466,24 @@ FlowOptions flow_options_from_config(const Config& c) {
   return o;
 }
 
-std::vector<std::string> flow_config_keys() {
-  return {"flow.diameter_mm",   "flow.density_kg_m3",       "flow.state_window_s", "flow.stop_fraction",
-          "flow.min_flow_g_s",  "flow.clog_min_duration_s", "flow.transient_s",    "flow.end_trim_s",
-          "flow.min_window_s",  "flow.drift_min_duration_s", "flow.huber_k",       "flow.spike_sigmas",
-          "flow.gap_factor",    "flow.emptied_tolerance",   "flow.correct_drift",  "flow.detect_clipping",
-          "flow.total_mass_g",  "flow.total_grains",        "loadcell.time_column", "loadcell.mass_column",
-          "loadcell.signal_column", "loadcell.offset",      "loadcell.gain",       "loadcell.saturation_raw",
-          "loadcell.saturation_g"};
+const KnownKeys& known_keys() {
+  static const KnownKeys keys = {
+      "flow.diameter_mm", "flow.density_kg_m3", "flow.state_window_s", "flow.stop_fraction", "flow.min_flow_g_s",
+      "flow.clog_min_duration_s", "flow.transient_s", "flow.end_trim_s", "flow.min_window_s",
+      "flow.drift_min_duration_s", "flow.huber_k", "flow.spike_sigmas", "flow.gap_factor", "flow.emptied_tolerance",
+      "flow.correct_drift", "flow.detect_clipping", "flow.total_mass_g", "flow.total_grains",
+      "loadcell.time_column", "loadcell.mass_column", "loadcell.signal_column", "loadcell.offset", "loadcell.gain",
+      "loadcell.saturation_raw", "loadcell.saturation_g",
+      // synthetic_params_from_config (synthetic.hpp)
+      "synthetic.sample_rate_hz", "synthetic.duration_s", "synthetic.flow_start_s", "synthetic.q_g_s",
+      "synthetic.ramp_tau_s", "synthetic.total_mass_g", "synthetic.noise_g", "synthetic.ar1_noise_g",
+      "synthetic.ar1_tau_s", "synthetic.ringing_g", "synthetic.ringing_hz", "synthetic.onset_ringing_g",
+      "synthetic.onset_ringing_hz", "synthetic.onset_ringing_tau_s", "synthetic.drift_g_s", "synthetic.offset_g",
+      "synthetic.saturation_g", "synthetic.spike_probability", "synthetic.spike_g", "synthetic.clog_times_s",
+      "synthetic.restart_after_s",
+      // beverloo_options_from_config (beverloo.hpp)
+      "beverloo.diameter_mm", "beverloo.phi_b", "beverloo.c_start", "beverloo.k_start"};
+  return keys;
 }
 
 nlohmann::json to_json(const FlowResult& R) {

@@ -91,19 +91,20 @@ void validate(const DetectParams& p) {
     throw ConfigError(describe(w + ".method", "'model' (blurred-disk intensity fit) is not implemented; use outline"));
 }
 
-DetectParams detect_params(const Config& config, const calib::Calibration& calibration) {
-  // A typo under [detect] ("detect.methd") must not silently fall back to a default.
-  static const std::vector<std::string> known = {
+const KnownKeys& known_keys() {
+  static const KnownKeys keys = {
       "detect.method", "detect.polarity", "detect.min_quality", "detect.min_dist_frac", "detect.max_overlap_frac",
       "detect.hough_param1", "detect.hough_param2", "detect.hough_smooth_sigma_px", "detect.edge_smooth_sigma_px",
       "detect.normalise_background", "detect.second_pass", "detect.n_rays", "detect.edge_search_frac",
       "detect.edge_outlier_px", "detect.edge_min_strength_frac", "detect.radius_tolerance", "detect.radius_px",
       "detect.outline_edge", "detect.hole_test_min_agreement", "detect.seed_from_previous",
       "detect.hough_min_radius_px"};
-  for (const auto& key : config.unknown_keys(known))
-    if (key.rfind("detect.", 0) == 0)
-      throw ConfigError(describe(config.where(key), "unknown key under [detect] (known: method, polarity, min_quality, "
-                                                    "radius_px, radius_tolerance, ... see docs/imaging.md)"));
+  return keys;
+}
+
+DetectParams detect_params(const Config& config, const calib::Calibration& calibration) {
+  // A typo under [detect] ("detect.methd") must not silently fall back to a default.
+  config.reject_unknown_keys(known_keys(), KeyScope::own_sections);
   DetectParams p;
   const double tol = config.get_double("detect.radius_tolerance", 0.15);
   if (!(tol >= 0 && tol < 1))

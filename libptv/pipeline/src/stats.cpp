@@ -9,6 +9,7 @@
 #include "ptv/core/error.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
+#include "ptv/pipeline/track.hpp"
 #include "ptv/plot/gnuplot.hpp"
 
 namespace fs = std::filesystem;
@@ -20,9 +21,14 @@ namespace {
 bool any_override(const calib::CalibrationOverrides& o) { return o.mm_per_px || o.fps || o.diameter_mm || o.exit_px; }
 
 std::array<int, 2> frame_size_from(const nlohmann::json& calibration) {
-  if (calibration.contains("frame_size_px") && calibration["frame_size_px"].is_array() &&
-      calibration["frame_size_px"].size() == 2)
-    return {calibration["frame_size_px"][0].get<int>(), calibration["frame_size_px"][1].get<int>()};
+  if (!calibration.contains("frame_size_px")) return {0, 0};
+  const auto& s = calibration["frame_size_px"];  // from a file: anything may be there
+  auto side = [&](std::size_t k) {
+    return s[k].is_number_integer() && s[k].get<std::int64_t>() > 0 && s[k].get<std::int64_t>() <= 1 << 20
+               ? static_cast<int>(s[k].get<std::int64_t>())
+               : 0;
+  };
+  if (s.is_array() && s.size() == 2 && side(0) > 0 && side(1) > 0) return {side(0), side(1)};
   return {0, 0};
 }
 
@@ -87,6 +93,7 @@ Loaded load_tracks(const StatsOptions& o) {
 }  // namespace
 
 StatsResult compute_stats(const StatsOptions& o) {
+  o.config.reject_unknown_keys(config_keys());  // a typo anywhere in a PTV config, not only under [stats]
   Loaded l = load_tracks(o);
   Trajectories& t = l.t;
   if (!o.run.shape.empty()) t.info.obstacle_shape = o.run.shape;

@@ -27,14 +27,15 @@ int int_in_range(const Config& config, const char* key, int fallback, int lo, in
 }
 }  // namespace
 
-LinkParams link_params(const Config& config, const calib::Calibration& calibration) {
-  static const std::vector<std::string> known = {"link.max_speed_mm_s", "link.search_radius_px", "link.predict",
+const KnownKeys& known_keys() {
+  static const KnownKeys keys = {"link.max_speed_mm_s", "link.search_radius_px", "link.predict",
                                                  "link.memory",         "link.min_track_length",
                                                  "link.max_subnet_tracks"};
-  std::string unknown;
-  for (const std::string& k : config.unknown_keys(known))
-    if (k.rfind("link.", 0) == 0) unknown += (unknown.empty() ? "" : ", ") + k;
-  if (!unknown.empty()) throw ConfigError(describe(config.name(), "unknown key(s) " + unknown + " (misspelt?)"));
+  return keys;
+}
+
+LinkParams link_params(const Config& config, const calib::Calibration& calibration) {
+  config.reject_unknown_keys(known_keys(), KeyScope::own_sections);
 
   LinkParams p;
   if (config.has("link.search_radius_px")) {

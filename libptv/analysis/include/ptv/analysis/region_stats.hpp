@@ -54,6 +54,8 @@ struct StatsParams {
 ///   stats.disk_radius ("nominal" | "measured"; nominal uses particles.diameter_mm, 6.35).
 /// Unknown stats.* keys are refused.
 StatsParams stats_params(const Config& config, const RunInfo& run);
+/// The [stats] keys (these and the time window's, time_window.hpp), for Config::reject_unknown_keys.
+const KnownKeys& known_keys();
 
 /// Histogram normalised to unit area over the samples inside its range.
 struct Histogram {

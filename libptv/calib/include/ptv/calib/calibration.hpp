@@ -56,6 +56,8 @@ struct CalibrationOverrides {
 ///   cell.exit_px = [x, y], cell.polygon_px = [x0, y0, ...],
 ///   mask.exclude_circles_px = [[cx, cy, r], ...], mask.exclude_polygons_px = [[x0, y0, ...], ...]
 Calibration load_calibration(const Config& config);
+/// The keys above ([camera], [particles], [cell], [mask]), for Config::reject_unknown_keys.
+const KnownKeys& known_keys();
 Calibration apply(Calibration c, const CalibrationOverrides& o);
 /// Parses "X,Y" (pixels); throws ConfigError naming the flag.
 std::array<double, 2> parse_point(const std::string& text, const std::string& flag);

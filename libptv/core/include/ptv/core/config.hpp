@@ -6,6 +6,7 @@
 // an impossible value, e.g.
 //   calibration/default.toml: camera.fps = -500: must be a positive number
 #include <cstdint>
+#include <initializer_list>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -16,6 +17,16 @@
 #include <toml++/toml.h>
 
 namespace ptv {
+
+/// The keys a module reads, declared once by that module (e.g.
+/// calib::known_keys()): dotted keys ("camera.fps"); an entry ending in '.'
+/// accepts every key below it (a free-form table).
+using KnownKeys = std::vector<std::string>;
+
+/// Concatenation of several modules' keys.
+KnownKeys join_keys(std::initializer_list<KnownKeys> lists);
+
+enum class KeyScope { whole_file, own_sections };
 
 class Config {
  public:
@@ -43,9 +54,14 @@ class Config {
 
   /// Keys present in the file (dotted, leaves only) that are not in `known`
   /// and do not start with a prefix in `known` ending in '.'.
-  std::vector<std::string> unknown_keys(const std::vector<std::string>& known) const;
-  /// Throws ConfigError listing unknown keys (catches typos such as "camera.fsp").
-  void reject_unknown_keys(const std::vector<std::string>& known) const;
+  std::vector<std::string> unknown_keys(const KnownKeys& known) const;
+  /// The one check for typos ("camera.mm_per_pixel"): throws ConfigError naming
+  /// the file and every unknown key, each with the nearest known key when one
+  /// is close ("did you mean 'camera.mm_per_px'?"). `whole_file` checks every
+  /// key (a command's full set: a section no module reads is refused too);
+  /// `own_sections` only the keys under the sections `known` names (a module
+  /// checking its own tables of a shared file).
+  void reject_unknown_keys(const KnownKeys& known, KeyScope scope = KeyScope::whole_file) const;
 
   /// "file: key 'camera.fps'" — the prefix used in every message about a key.
   std::string where(std::string_view key) const;

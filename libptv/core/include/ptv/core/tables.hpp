@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ptv/core/config.hpp"
+
 namespace ptv {
 
 /// One detected particle in one frame. Pixel convention: pixel (row i, col j)
@@ -57,9 +59,21 @@ struct RunInfo {
   nlohmann::json extra = nlohmann::json::object();  ///< kn, dt, ... free-form, echoed verbatim
 };
 
+/// The obstacle shapes a run may have (none, circle, triangle, inverted_triangle, bar).
+const std::vector<std::string>& obstacle_shapes();
+
 nlohmann::json to_json(const RunInfo& info);
-/// Throws InputError naming `where` and the field when a field has the wrong type.
+/// Throws InputError naming `where` and the field when a field has the wrong type
+/// or an impossible value (validate below).
 RunInfo run_info_from_json(const nlohmann::json& j, const std::string& where);
+/// [run] obstacle_shape, exit_width_mm (W), obstacle_height_mm (L) of a
+/// config, validated (ConfigError naming the key). Absent keys keep the defaults.
+RunInfo run_info_from_config(const Config& config);
+/// The [run] keys above, for Config::reject_unknown_keys.
+const KnownKeys& run_info_known_keys();
+/// Throws ConfigError naming `where` and the field unless the shape is one of
+/// obstacle_shapes() and W and L, when known, are finite and > 0 mm.
+void validate(const RunInfo& info, const std::string& where);
 
 /// One sample of a physical trajectory. Physical frame (DESIGN.md): mm, origin at
 /// the exit centre on the bottom wall, x right, y positive DOWNWARD, so
@@ -89,7 +103,11 @@ struct Trajectories {
 /// Sorts by (frame, id), keeping any instantaneous-velocity columns aligned.
 void sort_canonical(Trajectories& t);
 
-/// Throws InputError (prefixed by `where`) on NaN/inf coordinates or times,
+/// Largest |x_mm|, |y_mm| a table may hold (1000 km): far beyond any silo, and
+/// small enough that differences over any frame interval stay finite.
+inline constexpr double kMaxCoordinateMm = 1e9;
+
+/// Throws InputError (prefixed by `where`) on NaN/inf or absurd (> kMaxCoordinateMm) coordinates or times,
 /// negative ids, duplicate (frame, id), non-positive frame interval, unsorted
 /// rows, or a frame whose points disagree on time_s.
 void validate(const Trajectories& t, const std::string& where);

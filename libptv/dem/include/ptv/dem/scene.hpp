@@ -100,6 +100,8 @@ struct Scene {
 Scene load_scene(const std::filesystem::path& path);
 /// Same from a parsed config (tests use Config::parse).
 Scene scene_from_config(const Config& config);
+/// Every key a scene file may hold, for Config::reject_unknown_keys.
+const KnownKeys& known_keys();
 /// Derives exit_spheres, gn (softening), t_c and dt; checks ranges and that the
 /// box can hold the grains. Throws ConfigError.
 void finalize_scene(Scene& scene, const std::string& where);

@@ -101,8 +101,9 @@ FlowResult analyse_flow(const MassSeries& series, const FlowOptions& options = {
 
 /// [flow] keys named like the FlowOptions fields.
 FlowOptions flow_options_from_config(const Config& config);
-/// Known config keys (for reject-unknown checks of the [flow]/[loadcell] tables).
-std::vector<std::string> flow_config_keys();
+/// Every key of a flow config: [flow], [loadcell], [synthetic], [beverloo], for
+/// Config::reject_unknown_keys.
+const KnownKeys& known_keys();
 
 /// JSON with q_g_s, q_g_s_stderr, q_grains_s, window_start_s, window_end_s,
 /// clogged, clog_times_s, ... ; absent values are null.

@@ -132,6 +132,8 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
 /// Radius range otherwise from the calibration (diameter_mm / mm_per_px / 2,
 /// or its diameter_range_mm), widened by +-radius_tolerance.
 DetectParams detect_params(const Config& config, const calib::Calibration& calibration);
+/// The [detect] keys above, for Config::reject_unknown_keys.
+const KnownKeys& known_keys();
 
 /// Throws ConfigError naming the field and value when a parameter is impossible.
 void validate(const DetectParams& params);

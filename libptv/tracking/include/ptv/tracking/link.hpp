@@ -46,6 +46,8 @@ struct LinkParams {
 ///   link.max_subnet_tracks tracks, >= 0 (default 8)
 /// Unknown link.* keys and bad values throw ConfigError naming key and value.
 LinkParams link_params(const Config& config, const calib::Calibration& calibration);
+/// The [link] keys above, for Config::reject_unknown_keys.
+const KnownKeys& known_keys();
 
 /// The noise margin added to max_speed / fps / mm_per_px by link_params, px.
 inline constexpr double kSpeedRadiusMarginPx = 1.0;
