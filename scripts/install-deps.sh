@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs libptv's build and test dependencies from Debian 12 packages (run as root).
 # OpenCV comes as component packages: the libopencv-dev meta-package drags in VTK and Qt.
+#   --fuzz   also clang and libFuzzer, for scripts/fuzz.sh
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -9,7 +10,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox fonts-dejavu-core
+  libjpeg62-turbo-dev
 )
+if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

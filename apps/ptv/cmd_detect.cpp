@@ -24,14 +24,14 @@ struct Options {
 void run() {
   const ptv::pipeline::TrackOptions options = opt.track.options(opt.out.quiet);
   const ptv::Config& config = options.config;
-  config.reject_unknown_keys(ptv::pipeline::track_config_sections());
+  config.reject_unknown_keys(ptv::pipeline::config_keys());
   const ptv::calib::Calibration calibration = ptv::calib::apply(ptv::calib::load_calibration(config), options.calibration);
   const ptv::imaging::DetectParams params = ptv::pipeline::detection_params(config, calibration, options.detect);
   const ptv::io::FrameSourceOptions fo = ptv::pipeline::frame_options(options);
   auto source = ptv::io::open_frames(options.input, fo);
   const auto& info = source->info();
 
-  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {options.input, opt.track.calibration.config_path});
   const auto overlays = ptv::cli::overlay_writer(opt.track.detect, out);
   std::ofstream csv(out.file("detections.csv"));
   if (!csv) throw ptv::InputError("ptv detect: cannot write " + out.file("detections.csv").string());

@@ -28,7 +28,8 @@ struct Options {
   std::uint64_t seed = 1;
   double noise = 0, blur = 0, gradient = 0, gradient_angle_deg = 0, exposure = 0;
   double background = -1, disk = -1;  // < 0: the lighting's default
-  double phi = 0.80, max_speed = 4.0, radius_px = 0;
+  double phi = 0.80, max_speed = 4.0;
+  std::optional<double> radius_px;
   std::vector<std::string> obstacle_circles;
 } opt;
 
@@ -130,7 +131,8 @@ void run() {
   nlohmann::json source;
   ptv::PixelTracks truth;
   if (!opt.scene.empty()) {
-    const double r = opt.radius_px > 0 ? opt.radius_px : cal.diameter_mm / 2.0 / cal.mm_per_px;
+    const double r = opt.radius_px ? ptv::require_positive(*opt.radius_px, "--radius-px")
+                                   : cal.diameter_mm / 2.0 / cal.mm_per_px;
     if (opt.scene == "dense") {
       // Independent packings, one per frame (no motion): detection tests.
       for (int f = 0; f < opt.n_frames; ++f) {
@@ -169,7 +171,7 @@ void run() {
     if (chosen.count(p.frame)) kept.push_back(p);
 
   std::printf("%s\n", ptv::calib::summary(cal, opt.width, opt.height).c_str());
-  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
+  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.input, opt.cal.config_path});
   std::filesystem::create_directories(out.file("frames"));
   ptv::Progress progress("render", static_cast<std::int64_t>(selected.size()), "frames", !opt.out.quiet);
   for (std::size_t n = 0; n < selected.size(); ++n) {

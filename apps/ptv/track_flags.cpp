@@ -54,6 +54,7 @@ pipeline::TrackOptions TrackFlags::options(bool quiet) const {
   o.channel = channel;
   o.frames = frames;
   o.auto_scale = auto_scale;
+  o.on_bad_frame = io::parse_on_bad_frame(on_bad_frame, "--on-bad-frame");
   o.detect = detect.overrides();
   o.quiet = quiet;
   return o;
@@ -64,6 +65,8 @@ void add_track_flags(CLI::App& sub, TrackFlags& f, bool with_auto_scale) {
   add_calibration_flags(sub, f.calibration);
   sub.add_option("--channel", f.channel, "colour input: grey|red|green|blue (default grey)");
   sub.add_option("--frames", f.frames, "frame range FIRST[:LAST[:STEP]] (inclusive, default all)");
+  sub.add_option("--on-bad-frame", f.on_bad_frame,
+                 "a frame that cannot be decoded: error (stop, naming it; default) or skip (go on, count it in run.json)");
   if (with_auto_scale)
     sub.add_flag("--auto-scale", f.auto_scale, "derive mm/px from the median detected bead diameter");
   add_detect_flags(sub, f.detect);

@@ -26,6 +26,7 @@ struct TrackFlags {
   std::string channel;  ///< empty: config frames.channel or "grey"
   std::string frames;   ///< "FIRST[:LAST[:STEP]]", empty: config or all
   bool auto_scale = false;
+  std::string on_bad_frame = "error";  ///< --on-bad-frame error|skip
   DetectFlags detect;
   /// The pipeline's options: the config loaded, the flags applied.
   pipeline::TrackOptions options(bool quiet) const;

@@ -230,3 +230,38 @@ TEST(Photron, SelectionSeeksFrames) {
   o.selection.first = 7;
   EXPECT_NE(message_of<ptv::ConfigError>([&] { open_frames(dir / "s.cih", o); }).find("past the end"), std::string::npos);
 }
+
+// ---- Issue 14.8: header sizes are claims; every product is checked ----
+
+TEST(Photron, TotalFrameOverflowIsRefused) {
+  // 2 x 2 px x 4611686018427387905 frames: 4 * that wraps to 4 bytes, the size of the .mraw.
+  const auto dir = scratch("overflow");
+  write_bytes(dir / "o.cih", "Image Width : 2\nImage Height : 2\nColor Bit : 8\nTotal Frame : 4611686018427387905\n");
+  write_bytes(dir / "o.mraw", std::string(4, '\0'));
+  const auto m = message_of<ptv::InputError>([&] { open_frames(dir / "o.cih"); });
+  EXPECT_NE(m.find("o.cih"), std::string::npos) << m;
+  EXPECT_NE(m.find("Total Frame 4611686018427387905"), std::string::npos) << m;
+}
+
+TEST(Photron, HugeImageSizeIsRefused) {
+  // 4294967296 x 4294967296 px: the product wraps to 0, as does an int cast of each side.
+  const auto dir = scratch("huge");
+  write_bytes(dir / "h.cih", "Image Width : 4294967296\nImage Height : 4294967296\nColor Bit : 8\nTotal Frame : 1\n");
+  write_bytes(dir / "h.mraw", "");
+  const auto m = message_of<ptv::InputError>([&] { open_frames(dir / "h.cih"); });
+  EXPECT_NE(m.find("4294967296x4294967296"), std::string::npos) << m;
+  EXPECT_NE(m.find("too large"), std::string::npos) << m;
+  // One side within int, the product not: 65536 x 65536 at 16 bits.
+  write_bytes(dir / "w.cih", "Image Width : 65536\nImage Height : 65536\nColor Bit : 16\nTotal Frame : 1\n");
+  write_bytes(dir / "w.mraw", "");
+  EXPECT_NE(message_of<ptv::InputError>([&] { open_frames(dir / "w.cih"); }).find("too large"), std::string::npos);
+}
+
+TEST(Photron, ColourBitBeyondIntIsNotTruncated) {
+  // 4294967304 = 2^32 + 8 would be "8" after a cast to int.
+  const auto dir = scratch("bits");
+  write_bytes(dir / "b.cih", "Image Width : 2\nImage Height : 2\nColor Bit : 4294967304\nTotal Frame : 1\n");
+  write_bytes(dir / "b.mraw", std::string(4, '\0'));
+  const auto m = message_of<ptv::InputError>([&] { open_frames(dir / "b.cih"); });
+  EXPECT_NE(m.find("Color Bit"), std::string::npos) << m;
+}

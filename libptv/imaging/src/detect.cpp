@@ -1,6 +1,7 @@
 // detect(): composes the stages in internal.hpp (see detect.hpp for the pipeline).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
@@ -11,6 +12,8 @@ namespace ptv::imaging {
 
 namespace {
 using detail::Candidate;
+
+constexpr int kMinFrameSidePx = 8;  // below this no disk outline can be fitted
 
 struct Prepared {
   cv::Mat hough;  // illumination-flattened, ~[0,1], smoothed for Hough
@@ -24,7 +27,23 @@ cv::Mat blurred(const cv::Mat& m, double sigma) {
   return out;
 }
 
+// Sizes first: on a frame smaller than a bead OpenCV asserts (a 1x1 frame)
+// or allocates without bound (a 1e6 px radius) instead of saying what is wrong.
+void check_frame_holds_a_bead(const cv::Mat& image, const DetectParams& p) {
+  const double bead_px = 2 * p.r_min_px;
+  if (image.empty() || (image.cols >= kMinFrameSidePx && image.rows >= kMinFrameSidePx &&
+                        bead_px <= std::min(image.cols, image.rows)))
+    return;
+  char what[256];
+  std::snprintf(what, sizeof what,
+                "frame is %dx%d px but a bead is %.4g px across (smallest radius searched %.4g px; frames need at "
+                "least %d px a side): check mm_per_px and diameter_mm (or --radius-px)",
+                image.cols, image.rows, bead_px, p.r_min_px, kMinFrameSidePx);
+  throw InputError(describe("imaging::detect", what));
+}
+
 Prepared prepare(const cv::Mat& image, const DetectParams& p) {
+  check_frame_holds_a_bead(image, p);
   Prepared out;
   cv::Mat unit = detail::to_unit_float(image);
   if (p.normalise_background) unit = detail::flatten_illumination(unit, 0.5 * (p.r_min_px + p.r_max_px));

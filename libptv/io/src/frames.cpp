@@ -9,6 +9,7 @@
 
 #include "frame_sources.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io {
 namespace detail {
@@ -65,6 +66,14 @@ cv::Mat to_single_channel(const cv::Mat& image, const std::string& channel) {
 
 }  // namespace detail
 
+OnBadFrame parse_on_bad_frame(const std::string& text, const std::string& where) {
+  if (text == "error") return OnBadFrame::error;
+  if (text == "skip") return OnBadFrame::skip;
+  throw ConfigError(describe(where, "expected error or skip, got '" + text + "'"));
+}
+
+const char* to_string(OnBadFrame policy) { return policy == OnBadFrame::skip ? "skip" : "error"; }
+
 FrameSelection parse_frame_selection(const std::string& text, const std::string& where) {
   FrameSelection s;
   if (text.empty()) return s;
@@ -105,7 +114,7 @@ FrameSelection parse_frame_selection(const std::string& text, const std::string&
 std::unique_ptr<FrameSource> open_frames(const std::filesystem::path& input, const FrameSourceOptions& options) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::exists(input, ec)) throw InputError(describe(input.string(), "no such file or folder"));
+  if (const auto why = unreadable_reason(input); !why.empty()) throw InputError(describe(input.string(), why));
   if (fs::is_directory(input, ec)) return detail::open_image_folder(input, options);
   std::string ext = input.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });

@@ -1,3 +1,4 @@
+#include <limits>
 #include "h5_util.hpp"
 
 #include <cmath>
@@ -252,6 +253,7 @@ std::string read_vlen_or_fixed(hid_t obj, bool attribute, const std::string& fil
     return s;
   }
   const std::size_t n = H5Tget_size(type.get());
+  if (n > kMaxReadValues) throw InputError(describe(file, what + " claims a string of " + std::to_string(n) + " bytes"));
   std::string s(n, '\0');
   check_status(attribute ? H5Aread(obj, type.get(), s.data()) : H5Dread(obj, type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()),
                file, "cannot read " + what);
@@ -292,10 +294,17 @@ std::vector<T> read_rows(hid_t dataset, hsize_t row0, hsize_t nrows, hid_t mem_t
     check_status(H5Dread(dataset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), file, "cannot read " + what);
     return v;
   }
-  if (row0 + nrows > dims[0]) throw InputError(describe(file, what + ": rows past the end of the dataset"));
-  std::size_t per_row = 1;
-  for (std::size_t k = 1; k < dims.size(); ++k) per_row *= dims[k];
-  std::vector<T> v(static_cast<std::size_t>(nrows) * per_row);
+  if (row0 > dims[0] || nrows > dims[0] - row0) throw InputError(describe(file, what + ": rows past the end of the dataset"));
+  // A file's dimensions are claims (an extensible dataset can say 2^60 rows of
+  // fill value): bound the allocation before making it.
+  hsize_t values = nrows;
+  for (std::size_t k = 1; k < dims.size(); ++k)
+    if (__builtin_mul_overflow(values, dims[k], &values)) values = std::numeric_limits<hsize_t>::max();
+  if (values > kMaxReadValues)
+    throw InputError(describe(file, what + " is too large to read: " + std::to_string(nrows) + " rows of " +
+                                        std::to_string(dims.size() > 1 ? values / std::max<hsize_t>(nrows, 1) : 1) +
+                                        " values (at most " + std::to_string(kMaxReadValues) + " values at once)"));
+  std::vector<T> v(static_cast<std::size_t>(values));
   if (v.empty()) return v;
   Handle file_space(H5Dget_space(dataset));
   std::vector<hsize_t> start(dims.size(), 0), count = dims;

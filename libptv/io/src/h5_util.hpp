@@ -38,6 +38,10 @@ class Handle {
   hid_t id_ = H5I_INVALID_HID;
 };
 
+/// The most values one read may allocate (2^27 doubles = 1 GiB): dimensions
+/// in a file are claims, checked against this before any allocation.
+inline constexpr hsize_t kMaxReadValues = hsize_t{1} << 27;
+
 /// Silences HDF5's own stderr error stack printing (we throw instead).
 void quiet_errors();
 

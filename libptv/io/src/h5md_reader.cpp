@@ -11,7 +11,10 @@ namespace ptv::io {
 
 namespace {
 
-constexpr hsize_t kRowsPerRead = 256;  // frames read at a time: memory stays bounded
+constexpr hsize_t kRowsPerRead = 256;       // frames read at a time: memory stays bounded...
+constexpr hsize_t kCellsPerRead = 1 << 20;  // ...however many slots a frame has
+// Bounds on what a file may claim (real runs are far below: 1e5 frames, 2e3 slots).
+constexpr hsize_t kMaxFrames = hsize_t{1} << 28, kMaxSlots = hsize_t{1} << 20;
 
 struct ElementReader {
   h5::Handle value;
@@ -65,7 +68,9 @@ std::vector<std::int64_t> read_steps(hid_t grains, hsize_t frames, const std::st
     std::int64_t offset = 0;
     if (h5::has_attribute(d.get(), "offset")) offset = std::llround(h5::read_double_attribute(d.get(), "offset", file));
     std::vector<std::int64_t> v(frames);
-    for (hsize_t i = 0; i < frames; ++i) v[i] = offset + static_cast<std::int64_t>(i) * delta;
+    for (hsize_t i = 0; i < frames; ++i)  // wrapping arithmetic: a hostile delta must not be UB
+      v[i] = static_cast<std::int64_t>(static_cast<std::uint64_t>(offset) +
+                                       static_cast<std::uint64_t>(i) * static_cast<std::uint64_t>(delta));
     return v;
   }
   if (dims.size() != 1 || dims[0] != frames)
@@ -101,6 +106,11 @@ H5Trajectories read_trajectories_h5(const std::filesystem::path& path) {
 
   auto position = *open_element(grains.get(), "position", file, true, 3);
   const hsize_t frames = position.dims[0], slots = position.dims[1];
+  if (frames > kMaxFrames || slots > kMaxSlots)
+    throw InputError(describe(file, position.what + " claims " + std::to_string(frames) + " frames x " +
+                                        std::to_string(slots) + " slots (at most " + std::to_string(kMaxFrames) +
+                                        " x " + std::to_string(kMaxSlots) + ")"));
+  const hsize_t rows_per_read = std::clamp<hsize_t>(kCellsPerRead / std::max<hsize_t>(slots, 1), 1, kRowsPerRead);
   auto check_like_position = [&](std::optional<ElementReader>& e) {
     if (e && (e->dims[0] != frames || e->dims[1] != slots))
       throw InputError(describe(file, e->what + " does not have the shape of position/value"));
@@ -124,7 +134,8 @@ H5Trajectories read_trajectories_h5(const std::filesystem::path& path) {
   if (h5::has_attribute(grains.get(), "frame_interval_s")) {
     t.frame_interval_s = h5::read_double_attribute(grains.get(), "frame_interval_s", file);
   } else if (frames >= 2 && steps.back() != steps.front()) {
-    t.frame_interval_s = (times.back() - times.front()) / static_cast<double>(steps.back() - steps.front());
+    t.frame_interval_s = (times.back() - times.front()) /
+                         (static_cast<double>(steps.back()) - static_cast<double>(steps.front()));
   }
 
   struct Row {
@@ -132,8 +143,8 @@ H5Trajectories read_trajectories_h5(const std::filesystem::path& path) {
     std::size_t slot;
   };
   std::vector<Row> rows;
-  for (hsize_t r0 = 0; r0 < frames; r0 += kRowsPerRead) {
-    const hsize_t nr = std::min(kRowsPerRead, frames - r0);
+  for (hsize_t r0 = 0; r0 < frames; r0 += rows_per_read) {
+    const hsize_t nr = std::min(rows_per_read, frames - r0);
     const auto pos = h5::read_doubles(position.value.get(), r0, nr, file, position.what);
     std::vector<std::int64_t> id_block;
     if (ids) id_block = h5::read_int64s(ids->value.get(), r0, nr, file, ids->what);

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "frame_sources.hpp"
+#include "jpeg.hpp"
 #include "ptv/core/error.hpp"
 
 namespace ptv::io::detail {
@@ -13,9 +14,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool is_image_name(const fs::path& p) {
+std::string lower_extension(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool is_image_name(const fs::path& p) {
+  const std::string ext = lower_extension(p);
   static const char* kinds[] = {".png", ".tif", ".tiff", ".bmp", ".jpg", ".jpeg"};
   return std::any_of(std::begin(kinds), std::end(kinds), [&](const char* k) { return ext == k; });
 }
@@ -28,13 +34,19 @@ class ImageFolder final : public FrameSource {
  public:
   // `files`: in frame order, not empty; `where` names the folder (or the file).
   ImageFolder(std::vector<fs::path> files, const fs::path& folder, const FrameSourceOptions& o)
-      : channel_(check_channel(o.channel)), files_(std::move(files)) {
+      : channel_(check_channel(o.channel)), skip_bad_(o.on_bad_frame == OnBadFrame::skip), files_(std::move(files)) {
 
     plan_ = plan_selection(o.selection, static_cast<std::int64_t>(files_.size()), folder.string());
     next_index_ = plan_.first;
-    // The first selected image fixes size and depth for the whole sequence.
-    first_ = load(files_[static_cast<std::size_t>(plan_.first)]);
-    first_name_ = files_[static_cast<std::size_t>(plan_.first)].filename().string();
+    // The first readable selected image fixes size and depth for the whole sequence.
+    while (!load_or_skip(next_index_, first_)) {
+      next_index_ += plan_.step;
+      if (next_index_ > *plan_.last)
+        throw InputError(describe(folder.string(), "every selected image is unreadable (" +
+                                                       std::to_string(skipped_.size()) + " skipped; first: " +
+                                                       skipped_.front().origin + ": " + skipped_.front().reason + ")"));
+    }
+    first_name_ = files_[static_cast<std::size_t>(next_index_)].filename().string();
     info_.kind = files_.size() == 1 && !fs::is_directory(folder) ? "image" : "image-folder";
     info_.width = first_.cols;
     info_.height = first_.rows;
@@ -50,15 +62,18 @@ class ImageFolder final : public FrameSource {
   const FrameSourceInfo& info() const override { return info_; }
 
   bool next(Frame& out) override {
-    if (next_index_ > *plan_.last) return false;
-    const auto& file = files_[static_cast<std::size_t>(next_index_)];
     cv::Mat image;
     if (have_first_) {
       image = first_;
       have_first_ = false;
       first_.release();
     } else {
-      image = load(file);
+      for (;;) {
+        if (next_index_ > *plan_.last) return false;
+        if (load_or_skip(next_index_, image)) break;
+        next_index_ += plan_.step;
+      }
+      const auto& file = files_[static_cast<std::size_t>(next_index_)];
       if (image.cols != info_.width || image.rows != info_.height)
         throw InputError(describe(file.string(), "image is " + size_text(image.cols, image.rows) +
                                                      " but the first image (" + first_name_ + ") is " +
@@ -70,16 +85,35 @@ class ImageFolder final : public FrameSource {
     }
     out.index = next_index_;
     out.image = image;
-    out.origin = file.filename().string();
+    out.origin = files_[static_cast<std::size_t>(next_index_)].filename().string();
     next_index_ += plan_.step;
     return true;
   }
 
  private:
+  // Loads file `index` into `image`; false when it is unreadable and bad
+  // frames are skipped (recorded in skipped_), InputError when they are not.
+  bool load_or_skip(std::int64_t index, cv::Mat& image) {
+    const auto& file = files_[static_cast<std::size_t>(index)];
+    try {
+      image = load(file);
+      return true;
+    } catch (const InputError& e) {
+      if (!skip_bad_) throw;
+      std::string reason = e.what();
+      const std::string prefix = file.string() + ": ";
+      if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+      skipped_.push_back({index, file.filename().string(), reason});
+      return false;
+    }
+  }
+
   cv::Mat load(const fs::path& file) const {
     cv::Mat raw;
+    const std::string ext = lower_extension(file);
     try {
-      raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+      // JPEG through libjpeg directly: imread accepts damaged data with only a warning on stderr.
+      raw = (ext == ".jpg" || ext == ".jpeg") ? read_jpeg_strict(file) : cv::imread(file.string(), cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
       throw InputError(describe(file.string(), std::string("cannot read image: ") + e.what()));
     }
@@ -94,6 +128,7 @@ class ImageFolder final : public FrameSource {
   }
 
   std::string channel_;
+  bool skip_bad_ = false;
   std::vector<fs::path> files_;
   SelectionPlan plan_;
   std::int64_t next_index_ = 0;

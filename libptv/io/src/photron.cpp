@@ -48,6 +48,13 @@ long long to_integer(const std::string& value, const std::string& where, const s
   throw InputError(describe(where, "field '" + key + "' is not an integer: '" + value + "'"));
 }
 
+// For fields that are small numbers (bits): a value beyond int must not wrap to a valid one.
+int to_int(const std::string& value, const std::string& where, const std::string& key) {
+  const long long v = to_integer(value, where, key);
+  if (v < -1000000 || v > 1000000) throw InputError(describe(where, "field '" + key + "' is out of range: '" + value + "'"));
+  return static_cast<int>(v);
+}
+
 double to_number(const std::string& value, const std::string& where, const std::string& key) {
   try {
     std::size_t used = 0;
@@ -103,10 +110,10 @@ PhotronHeader parse_cih(const std::string& text, const std::string& where) {
   PhotronHeader h;
   h.width = to_integer(need("Image Width"), where, "Image Width");
   h.height = to_integer(need("Image Height"), where, "Image Height");
-  h.color_bit = static_cast<int>(to_integer(need("Color Bit"), where, "Color Bit"));
+  h.color_bit = to_int(need("Color Bit"), where, "Color Bit");
   h.total_frames = to_integer(need("Total Frame"), where, "Total Frame");
   if (auto v = opt("Record Rate(fps)")) h.fps = to_number(*v, where, "Record Rate(fps)");
-  if (auto v = opt("EffectiveBit Depth")) h.effective_bits = static_cast<int>(to_integer(*v, where, "EffectiveBit Depth"));
+  if (auto v = opt("EffectiveBit Depth")) h.effective_bits = to_int(*v, where, "EffectiveBit Depth");
   if (auto v = opt("EffectiveBit Side")) h.effective_side = lower(*v);
   if (auto v = opt("Start Frame")) h.start_frame = to_integer(*v, where, "Start Frame");
   if (auto v = opt("File Format")) h.file_format = *v;
@@ -127,11 +134,11 @@ PhotronHeader parse_cihx(const std::string& text, const std::string& where) {
   PhotronHeader h;
   h.width = to_integer(need({"cih", "imageDataInfo", "resolution", "width"}, "imageDataInfo/resolution/width"), where, "width");
   h.height = to_integer(need({"cih", "imageDataInfo", "resolution", "height"}, "imageDataInfo/resolution/height"), where, "height");
-  h.color_bit = static_cast<int>(to_integer(need({"cih", "imageDataInfo", "colorInfo", "bit"}, "imageDataInfo/colorInfo/bit"), where, "colorInfo/bit"));
+  h.color_bit = to_int(need({"cih", "imageDataInfo", "colorInfo", "bit"}, "imageDataInfo/colorInfo/bit"), where, "colorInfo/bit");
   h.total_frames = to_integer(need({"cih", "frameInfo", "totalFrame"}, "frameInfo/totalFrame"), where, "totalFrame");
   if (auto v = xml_text(xml, {"cih", "recordInfo", "recordRate"}); v && !v->empty()) h.fps = to_number(*v, where, "recordRate");
   if (auto v = xml_text(xml, {"cih", "imageDataInfo", "effectiveBit", "depth"}); v && !v->empty())
-    h.effective_bits = static_cast<int>(to_integer(*v, where, "effectiveBit/depth"));
+    h.effective_bits = to_int(*v, where, "effectiveBit/depth");
   if (auto v = xml_text(xml, {"cih", "imageDataInfo", "effectiveBit", "side"}); v && !v->empty()) h.effective_side = lower(*v);
   if (auto v = xml_text(xml, {"cih", "frameInfo", "startFrame"}); v && !v->empty()) h.start_frame = to_integer(*v, where, "startFrame");
   if (auto v = xml_text(xml, {"cih", "imageFileInfo", "fileFormat"}); v && !v->empty()) h.file_format = *v;
@@ -139,12 +146,15 @@ PhotronHeader parse_cihx(const std::string& text, const std::string& where) {
   return h;
 }
 
-PhotronHeader read_photron_header(const fs::path& header) {
-  const std::string text = read_all(header);
-  const std::string where = header.string();
-  PhotronHeader h = lower(header.extension().string()) == ".cihx" ? parse_cihx(text, where) : parse_cih(text, where);
-  if (h.width <= 0 || h.height <= 0)
-    throw InputError(describe(where, "image size must be positive, got " + std::to_string(h.width) + "x" + std::to_string(h.height)));
+void check_photron_header(const PhotronHeader& h, const std::string& where) {
+  // Bounds first, so that every product below is small: a header is text
+  // anyone can write ("Total Frame : 4611686018427387905").
+  constexpr std::int64_t kMaxSide = 65535;
+  const std::string size = std::to_string(h.width) + "x" + std::to_string(h.height);
+  if (h.width <= 0 || h.height <= 0) throw InputError(describe(where, "image size must be positive, got " + size));
+  if (h.width > kMaxSide || h.height > kMaxSide || h.width * h.height > kMaxFramePixels)
+    throw InputError(describe(where, "image size " + size + " px is too large (at most " + std::to_string(kMaxSide) +
+                                         " px a side and " + std::to_string(kMaxFramePixels) + " px a frame)"));
   if (h.total_frames <= 0) throw InputError(describe(where, "Total Frame must be positive, got " + std::to_string(h.total_frames)));
   if (h.color_bit != 8 && h.color_bit != 12 && h.color_bit != 16)
     throw InputError(describe(where, "Color Bit " + std::to_string(h.color_bit) +
@@ -153,12 +163,28 @@ PhotronHeader read_photron_header(const fs::path& header) {
     throw InputError(describe(where, "12-bit packed frames need an even number of pixels per frame"));
   if (!h.file_format.empty() && lower(h.file_format) != "mraw")
     throw InputError(describe(where, "File Format '" + h.file_format + "' is not supported (only MRaw)"));
+  (void)mraw_bytes(h, where);
+}
+
+PhotronHeader read_photron_header(const fs::path& header) {
+  const std::string text = read_all(header);
+  const std::string where = header.string();
+  PhotronHeader h = lower(header.extension().string()) == ".cihx" ? parse_cihx(text, where) : parse_cih(text, where);
+  check_photron_header(h, where);
   return h;
 }
 
 std::int64_t frame_bytes(const PhotronHeader& h) {
-  const std::int64_t pixels = h.width * h.height;
+  const std::int64_t pixels = h.width * h.height;  // <= kMaxFramePixels (checked)
   return h.color_bit == 8 ? pixels : h.color_bit == 16 ? 2 * pixels : pixels / 2 * 3;
+}
+
+std::int64_t mraw_bytes(const PhotronHeader& h, const std::string& where) {
+  std::int64_t total = 0;
+  if (__builtin_mul_overflow(frame_bytes(h), h.total_frames, &total))
+    throw InputError(describe(where, "Total Frame " + std::to_string(h.total_frames) + " of " + std::to_string(h.width) +
+                                         "x" + std::to_string(h.height) + " px frames is more data than a file can hold"));
+  return total;
 }
 
 void unpack_frame(const std::uint8_t* data, const PhotronHeader& h, cv::Mat& out) {
@@ -198,7 +224,7 @@ class Photron final : public FrameSource {
     const auto actual = static_cast<std::int64_t>(fs::file_size(mraw_, ec));
     if (ec) throw InputError(describe(mraw_.string(), "cannot get file size: " + ec.message()));
     bytes_per_frame_ = frame_bytes(header_);
-    const std::int64_t expected = bytes_per_frame_ * header_.total_frames;
+    const std::int64_t expected = mraw_bytes(header_, header.string());
     const std::string geometry = std::to_string(header_.total_frames) + " frames of " + std::to_string(header_.width) + "x" +
                                  std::to_string(header_.height) + " at " + std::to_string(header_.color_bit) + " bits";
     // Any mismatch means the header does not describe this file (a truncated

@@ -24,10 +24,18 @@ struct PhotronHeader {
 /// Parse a .cih (Key : Value lines) or .cihx (XML) text; `where` names the file in errors.
 PhotronHeader parse_cih(const std::string& text, const std::string& where);
 PhotronHeader parse_cihx(const std::string& text, const std::string& where);
+/// Refuses a header libptv cannot read or whose sizes overflow: width and
+/// height in 1..65535 with at most kMaxFramePixels per frame, Color Bit 8, 12
+/// (even pixel count) or 16, Total Frame > 0, and a recording size (frames x
+/// frame bytes) that fits in a file offset. InputError names `where` and the field.
+void check_photron_header(const PhotronHeader& h, const std::string& where);
 /// Reads and checks a header file (by extension).
 PhotronHeader read_photron_header(const std::filesystem::path& header);
+/// Bytes of one stored frame and of the whole .mraw, of a checked header.
 std::int64_t frame_bytes(const PhotronHeader& h);
-/// Decodes one stored frame into CV_8U (8-bit) or CV_16U (12, 16-bit).
+std::int64_t mraw_bytes(const PhotronHeader& h, const std::string& where);
+/// Decodes one stored frame (frame_bytes(h) bytes) of a checked header into
+/// CV_8U (8-bit) or CV_16U (12, 16-bit).
 void unpack_frame(const std::uint8_t* data, const PhotronHeader& h, cv::Mat& out);
 
 }  // namespace ptv::io::detail

@@ -155,8 +155,9 @@ TracksCsv read_tracks_csv(const std::filesystem::path& path) {
     // Mean interval per frame step over the table (the CSV has no nominal value).
     const auto& pts = result.physical->points;
     if (pts.size() >= 2 && pts.back().frame != pts.front().frame)
-      result.physical->frame_interval_s =
-          (pts.back().time_s - pts.front().time_s) / static_cast<double>(pts.back().frame - pts.front().frame);
+      result.physical->frame_interval_s =  // frames in double: their difference may not fit in int64
+          (pts.back().time_s - pts.front().time_s) /
+          (static_cast<double>(pts.back().frame) - static_cast<double>(pts.front().frame));
   }
   return result;
 }

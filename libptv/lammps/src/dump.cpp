@@ -136,7 +136,8 @@ bool DumpReader::next(DumpFrame& frame) {
   frame.points.clear();
   frame.vx_mm_s.clear();
   frame.vy_mm_s.clear();
-  frame.points.reserve(static_cast<std::size_t>(n));
+  // The count is only a claim ("1e15 atoms"): reserve a bounded amount, let the rows prove the rest.
+  frame.points.reserve(static_cast<std::size_t>(std::min<std::int64_t>(n, 1 << 16)));
   for (std::int64_t a = 0; a < n; ++a) {
     if (!getline_(line))
       fail_("truncated block " + std::to_string(block_) + " (step " + std::to_string(step) + "): " +

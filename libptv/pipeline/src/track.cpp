@@ -12,6 +12,7 @@
 #include "ptv/core/progress.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
+#include "ptv/analysis/region_stats.hpp"
 #include "ptv/tracking/link.hpp"
 
 namespace ptv::pipeline {
@@ -24,12 +25,22 @@ std::string fmt(double v, const char* f = "%.4g") {
   return buf;
 }
 
+// The first frames skipped (OnBadFrame::skip), for run.json: which and why.
+nlohmann::json skipped_json(const std::vector<io::SkippedFrame>& skipped) {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t k = 0; k < skipped.size() && k < 100; ++k)
+    list.push_back({{"index", skipped[k].index}, {"origin", skipped[k].origin}, {"reason", skipped[k].reason}});
+  return list;
+}
+
 }  // namespace
 
-const std::vector<std::string>& track_config_sections() {
-  static const std::vector<std::string> known = {"camera.", "particles.", "cell.", "mask.", "frames.",
-                                                 "detect.", "link.",      "stats.", "run."};
-  return known;
+const KnownKeys& config_keys() {
+  static const KnownKeys keys = join_keys({calib::known_keys(),
+                                           {"frames.channel", "frames.first", "frames.last", "frames.step"},  // frame_options
+                                           imaging::known_keys(), tracking::known_keys(), analysis::known_keys(),
+                                           run_info_known_keys()});
+  return keys;
 }
 
 imaging::DetectParams detection_params(const Config& config, const calib::Calibration& calibration,
@@ -53,6 +64,7 @@ io::FrameSourceOptions frame_options(const TrackOptions& o) {
   const Config& config = o.config;
   io::FrameSourceOptions fo;
   fo.channel = o.channel.empty() ? config.get_string("frames.channel", "grey") : o.channel;
+  fo.on_bad_frame = o.on_bad_frame;
   if (!o.frames.empty()) {
     fo.selection = io::parse_frame_selection(o.frames, "--frames");
   } else {
@@ -69,7 +81,7 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
   TrackResult r;
   r.config = o.config;
   r.calibration = calib::apply(calib::load_calibration(r.config), o.calibration);
-  r.config.reject_unknown_keys(track_config_sections());
+  r.config.reject_unknown_keys(config_keys());
   const auto frame_opts = frame_options(o);
   auto source = io::open_frames(o.input, frame_opts);
   const auto& info = source->info();
@@ -131,15 +143,16 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
     progress.update(++n_frames);
   }
   progress.finish();
+  // Skipped frames are said, not only counted in run.json.
+  for (const auto& k : source->skipped())
+    std::fprintf(stderr, "warning: skipped frame %lld (%s): %s\n", static_cast<long long>(k.index), k.origin.c_str(),
+                 k.reason.c_str());
   if (n_frames == 0) throw InputError(describe(o.input.string(), "no frames in the selected range"));
   r.pixels = linker.finish();
 
-  RunInfo run;
+  RunInfo run = run_info_from_config(r.config);
   run.source_kind = "footage";
   run.source = o.input.string();
-  if (auto s = r.config.get_string("run.obstacle_shape")) run.obstacle_shape = *s;
-  if (auto w = r.config.get_double("run.exit_width_mm")) run.exit_width_mm = w;
-  if (auto l = r.config.get_double("run.obstacle_height_mm")) run.obstacle_height_mm = l;
   r.trajectories = calib::to_physical(r.pixels, r.calibration, r.width, r.height, run);
 
   // Track-length statistics for the summary.
@@ -155,7 +168,10 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
                {"tracks", lengths.size()},
                {"track_points", r.pixels.size()},
                {"median_track_length_frames", json_or_null(median(len))},  // null: no tracks
-               {"fps_source", fps_source}};
+               {"fps_source", fps_source},
+               {"on_bad_frame", io::to_string(o.on_bad_frame)},
+               {"frames_skipped", source->skipped().size()},
+               {"skipped_frames", skipped_json(source->skipped())}};
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},
                   {"run", to_json(r.trajectories.info)},
                   {"config", r.config.to_json()},

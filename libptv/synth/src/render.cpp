@@ -199,6 +199,12 @@ void validate(const RenderOptions& o) {
   if (o.width <= 0 || o.height <= 0)
     throw ConfigError(describe("render options", "frame size must be positive (" + std::to_string(o.width) + " x " +
                                                      std::to_string(o.height) + ")"));
+  // Before any allocation: a frame (and its supersampled and float copies) must fit in memory.
+  constexpr std::int64_t kMaxPixels = std::int64_t{1} << 28;  // as ptv::io::kMaxFramePixels
+  if (static_cast<std::int64_t>(o.width) * o.height > kMaxPixels)
+    throw ConfigError(describe("render options", "frame size " + std::to_string(o.width) + " x " +
+                                                     std::to_string(o.height) + " px is too large (at most " +
+                                                     std::to_string(kMaxPixels) + " px a frame)"));
   if (o.supersample < 0 || o.supersample > 64)
     throw ConfigError(describe("render option supersample", "must be 0 (exact) or 1..64 (" + std::to_string(o.supersample) + ")"));
   const Appearance& a = o.appearance;

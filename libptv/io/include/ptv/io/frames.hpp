@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -40,10 +41,32 @@ struct FrameSelection {
   std::int64_t step = 1;              ///< >= 1
 };
 
+/// What to do with a frame that cannot be decoded (a corrupt or truncated
+/// image file, a JPEG whose data libjpeg had to patch up, a video frame the
+/// decoder dropped): stop with an InputError naming the frame (the default),
+/// or skip it and record it in FrameSource::skipped().
+enum class OnBadFrame { error, skip };
+/// "error" or "skip"; ConfigError naming `where` otherwise.
+OnBadFrame parse_on_bad_frame(const std::string& text, const std::string& where);
+const char* to_string(OnBadFrame policy);
+
 struct FrameSourceOptions {
   std::string channel = "grey";  ///< grey|red|green|blue, used for colour input only
   FrameSelection selection;
+  OnBadFrame on_bad_frame = OnBadFrame::error;
 };
+
+/// A frame passed over under OnBadFrame::skip.
+struct SkippedFrame {
+  std::int64_t index = 0;  ///< frame number in the source (as Frame::index)
+  std::string origin;      ///< file name, or "video.mp4#12"
+  std::string reason;      ///< the decoder's complaint
+};
+
+/// The most pixels one frame may have (16384 x 16384): far beyond any camera,
+/// small enough that a frame and its float copies fit in memory. Headers that
+/// claim more are refused before anything is allocated.
+inline constexpr std::int64_t kMaxFramePixels = std::int64_t{1} << 28;
 
 /// A stream of frames. next() fills `out` and returns true, or returns false at the end.
 class FrameSource {
@@ -52,6 +75,11 @@ class FrameSource {
   virtual const FrameSourceInfo& info() const = 0;
   /// false at end
   virtual bool next(Frame& out) = 0;
+  /// Frames skipped so far (OnBadFrame::skip), in stream order.
+  const std::vector<SkippedFrame>& skipped() const { return skipped_; }
+
+ protected:
+  std::vector<SkippedFrame> skipped_;
 };
 
 /// Parses "FIRST[:LAST[:STEP]]" (LAST inclusive; any part may be empty: "10:",

@@ -33,8 +33,10 @@ struct DetectOverrides {
 imaging::DetectParams detection_params(const Config& config, const calib::Calibration& calibration,
                                        const DetectOverrides& o = {});
 
-/// Config sections the tracking chain reads; any other section is refused.
-const std::vector<std::string>& track_config_sections();
+/// Every key of a PTV config: what the tracking chain and the statistics read
+/// (calib, [frames], imaging, tracking, analysis, [run]). `ptv track`, `detect`,
+/// `stats` and `analyze` refuse any other key (Config::reject_unknown_keys).
+const KnownKeys& config_keys();
 
 struct TrackOptions {
   std::filesystem::path input;              ///< image folder, image file, video, Photron .cih/.cihx
@@ -43,6 +45,7 @@ struct TrackOptions {
   std::string channel;                      ///< empty: [frames] channel, else grey
   std::string frames;                       ///< "FIRST[:LAST[:STEP]]"; empty: [frames] first/last/step
   bool auto_scale = false;                  ///< measure mm_per_px from the median bead diameter
+  io::OnBadFrame on_bad_frame = io::OnBadFrame::error;  ///< undecodable frames: stop, or skip and count them
   DetectOverrides detect;
   bool quiet = false;                       ///< no progress or notes on stderr
 };
