@@ -45,9 +45,10 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
   resid << "# time_s residual_g (mass minus its episode's robust fit, inside episodes)\n";
   for (const auto& e : r.episodes) {
     if (!e.fit) continue;
-    for (std::size_t i = 0; i < s.size(); ++i)
-      if (s.time_s[i] >= e.start_s && s.time_s[i] <= e.end_s && !s.saturated[i])
-        resid << num(s.time_s[i]) << ' ' << num(s.mass_g[i] - e.fit->at(s.time_s[i])) << '\n';
+    // Only the episode's own samples (time is sorted): linear in the series, however many episodes.
+    auto i = static_cast<std::size_t>(std::lower_bound(s.time_s.begin(), s.time_s.end(), e.start_s) - s.time_s.begin());
+    for (; i < s.size() && s.time_s[i] <= e.end_s; ++i)
+      if (!s.saturated[i]) resid << num(s.time_s[i]) << ' ' << num(s.mass_g[i] - e.fit->at(s.time_s[i])) << '\n';
     resid << '\n';
   }
   const double scale = r.fit ? std::max(r.fit->residual_scale_g, 1e-6) : 1.0;

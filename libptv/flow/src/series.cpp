@@ -62,20 +62,21 @@ MassSeries read_mass_series(const std::filesystem::path& path, const SeriesReadO
   if (!std::isfinite(o.gain) || o.gain == 0.0)
     throw ConfigError(describe("loadcell.gain", "must be finite and non-zero, got " + fmt(o.gain)));
   require_finite(o.offset, "loadcell.offset");
-  const auto csv = csv::read_table(path);
+  // Streamed: only the two columns used are kept (DAQ exports have many).
+  csv::Reader csv(path);
   const std::size_t ct = csv.require(o.time_column);
   const bool raw = !o.signal_column.empty();
   const std::size_t cm = csv.require(raw ? o.signal_column : o.mass_column);
   std::vector<RawRow> rows;
-  rows.reserve(csv.rows.size());
-  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
-    RawRow r{0, 0, true, false, csv.lines[i]};
+  while (csv.next()) {
+    RawRow r{0, 0, true, false, csv.line()};
     double v = 0;
     for (std::size_t c : {ct, cm}) {
-      const auto kind = csv::classify(csv.rows[i][c], v);
+      const std::string_view cell = csv.cells()[c];
+      const auto kind = csv::classify(cell, v);
       if (kind == csv::Cell::bad)
-        throw InputError(describe(csv.at(i), "column '" + csv.columns[c] + "': not a finite number: '" +
-                                                 csv.rows[i][c] + "'"));
+        throw InputError(describe(csv.at(), "column '" + csv.columns()[c] + "': not a finite number: '" +
+                                                std::string(cell) + "'"));
       if (kind != csv::Cell::number) {
         r.valid = false;
         break;
@@ -86,7 +87,11 @@ MassSeries read_mass_series(const std::filesystem::path& path, const SeriesReadO
     if (r.valid) {
       if (raw) {
         if (o.saturation_raw) r.saturated = (o.gain > 0) ? r.m >= *o.saturation_raw : r.m <= *o.saturation_raw;
-        r.m = o.gain * (r.m - o.offset);
+        const double reading = r.m;
+        r.m = o.gain * (reading - o.offset);
+        if (!std::isfinite(r.m))
+          throw InputError(describe(csv.at(), "column '" + o.signal_column + "': gain * (raw - offset) overflows for " +
+                                                  fmt(reading)));
       }
       if (o.saturation_g && r.m >= *o.saturation_g) r.saturated = true;
     }
