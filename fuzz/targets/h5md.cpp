@@ -1,0 +1,17 @@
+// An HDF5 file as `ptv stats` and `ptv probe` read it: H5MD trajectories, the
+// calibration and run metadata in /parameters, the outline, a results file.
+#include "../common.hpp"
+#include "ptv/calib/calibration.hpp"
+#include "ptv/io/h5md.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const auto path = ptv::fuzz::write_scratch("tracks.h5", data, size);
+  ptv::fuzz::expect_clean([&] {
+    const auto h = ptv::io::read_trajectories_h5(path);
+    if (h.parameters.contains("calibration"))
+      (void)ptv::calib::calibration_from_json(h.parameters["calibration"], path.string());
+  });
+  ptv::fuzz::expect_clean([&] { (void)ptv::io::h5_outline(path); });
+  ptv::fuzz::expect_clean([&] { (void)ptv::io::read_results_h5(path); });
+  return 0;
+}
