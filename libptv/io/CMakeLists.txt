@@ -12,6 +12,7 @@ add_library(ptv_io
   src/h5md_reader.cpp
   src/h5_util.cpp
   src/h5_outline.cpp
+  src/h5_isolated.cpp
 )
 add_library(ptv::io ALIAS ptv_io)
 target_include_directories(ptv_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -49,7 +49,12 @@ fs::path fresh(const std::string& name) {
   return p;
 }
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string q(const fs::path& p) {  // quoted for the shell (appended: gcc 12 -Wrestrict is wrong on "'" + s)
+  std::string out(1, '\'');
+  out += p.string();
+  out += '\'';
+  return out;
+}
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
@@ -138,8 +143,9 @@ TEST(HostileCli, CorruptJpegIsNamedOrSkippedAndCounted) {  // 14.6
   const auto dir = fresh("jpeg");
   fs::create_directories(dir / "fr");
   for (int k = 0; k < 3; ++k) {
-    const cv::Mat m = cv::imread((kClip / ("frame_00000" + std::to_string(k) + ".png")).string(), cv::IMREAD_UNCHANGED);
-    ASSERT_TRUE(cv::imwrite((dir / "fr" / ("f" + std::to_string(k) + ".jpg")).string(), m));
+    const std::string n = std::to_string(k);
+    const cv::Mat m = cv::imread((kClip / ("frame_00000" + n + ".png")).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_TRUE(cv::imwrite((dir / "fr" / ("f" + n + ".jpg")).string(), m));
   }
   // Damage the middle of frame 1's entropy-coded data (no marker bytes).
   std::string bytes = ptv::read_text(dir / "fr" / "f1.jpg");

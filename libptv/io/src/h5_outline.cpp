@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "h5_isolated.hpp"
 #include "h5_util.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/io/h5md.hpp"
@@ -118,7 +119,7 @@ herr_t link_line(hid_t root, const char* name, const H5L_info_t* info, void* dat
 
 }  // namespace
 
-std::string h5_outline(const std::filesystem::path& path) {
+std::string detail::h5_outline_in_process(const std::filesystem::path& path) {
   h5::quiet_errors();
   const std::string file = path.string();
   if (H5Fis_hdf5(file.c_str()) <= 0) throw InputError(describe(file, "not an HDF5 file"));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "h5_isolated.hpp"
 #include "h5_util.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/io/h5md.hpp"
@@ -98,7 +99,7 @@ h5::Handle open_file(const std::string& file) {
 
 }  // namespace
 
-H5Trajectories read_trajectories_h5(const std::filesystem::path& path) {
+H5Trajectories detail::read_trajectories_h5_in_process(const std::filesystem::path& path) {
   const std::string file = path.string();
   auto f = open_file(file);
   if (!h5::exists(f.get(), "particles/grains")) throw InputError(describe(file, "missing group 'particles/grains'"));
@@ -199,7 +200,7 @@ H5Trajectories read_trajectories_h5(const std::filesystem::path& path) {
   return out;
 }
 
-std::vector<H5Dataset> read_results_h5(const std::filesystem::path& path, nlohmann::json* parameters) {
+std::vector<H5Dataset> detail::read_results_h5_in_process(const std::filesystem::path& path, nlohmann::json* parameters) {
   const std::string file = path.string();
   auto f = open_file(file);
   if (parameters) *parameters = read_parameters(f.get(), file);

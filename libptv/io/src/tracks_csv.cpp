@@ -10,6 +10,7 @@
 
 #include "ptv/core/csv.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io {
 namespace {
@@ -33,9 +34,10 @@ void append_integer(std::string& out, std::int64_t v) {
 class AtomicTextFile {
  public:
   explicit AtomicTextFile(const std::filesystem::path& path)
-      : final_(path), temp_(path.string() + ".tmp-" + std::to_string(std::random_device{}() % 1000000000u)) {
+      : final_(path), shown_(display_path(path).string()),
+        temp_(path.string() + ".tmp-" + std::to_string(std::random_device{}() % 1000000000u)) {
     out_.open(temp_, std::ios::binary | std::ios::trunc);
-    if (!out_) throw InputError(describe(final_.string(), "cannot create file (" + temp_.string() + ")"));
+    if (!out_) throw InputError(describe(shown_, "cannot create file"));
   }
   ~AtomicTextFile() {
     if (committed_) return;
@@ -47,19 +49,21 @@ class AtomicTextFile {
   AtomicTextFile& operator=(const AtomicTextFile&) = delete;
   void write(const std::string& text) {
     out_.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out_) throw InputError(describe(final_.string(), "write failed (disk full?)"));
+    if (!out_) throw InputError(describe(shown_, "write failed (disk full?)"));
   }
   void commit() {
     out_.close();
-    if (!out_) throw InputError(describe(final_.string(), "write failed on close"));
+    if (!out_) throw InputError(describe(shown_, "write failed on close (disk full?)"));
     std::error_code ec;
     std::filesystem::rename(temp_, final_, ec);
-    if (ec) throw InputError(describe(final_.string(), "cannot move the finished file into place: " + ec.message()));
+    if (ec) throw InputError(describe(shown_, "cannot move the finished file into place: " + ec.message()));
     committed_ = true;
   }
 
  private:
-  std::filesystem::path final_, temp_;
+  std::filesystem::path final_;
+  std::string shown_;  // the path as the user will see it (not the staging folder)
+  std::filesystem::path temp_;
   std::ofstream out_;
   bool committed_ = false;
 };

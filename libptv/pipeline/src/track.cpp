@@ -6,13 +6,13 @@
 #include <map>
 #include <sstream>
 
+#include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/order_stats.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
-#include "ptv/analysis/region_stats.hpp"
 #include "ptv/tracking/link.hpp"
 
 namespace ptv::pipeline {
