@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <jpeglib.h>
+#include <jerror.h>  // JWRN_* codes
 
 #include "frame_sources.hpp"
 #include "ptv/core/error.hpp"
@@ -27,6 +28,7 @@ struct Decoder {
   std::jmp_buf jump{};
   std::string message;  // libjpeg's text of the first error or warning
   bool created = false;
+  bool damaged = false;  // stopped at a warning about corrupt data
   std::vector<unsigned char> bytes;
   cv::Mat image;
 
@@ -50,11 +52,34 @@ void on_error(j_common_ptr info) {
   std::longjmp(owner(info)->jump, 1);
 }
 
-// msg_level -1 is a warning (corrupt data libjpeg recovered from); >= 0 are traces.
+// Warnings that mean the pixels are not what was recorded (libjpeg filled in
+// grey or resynchronised); the others are about metadata (an unknown JFIF
+// revision, an Adobe transform code, a bad ICC profile) and are let pass.
+bool pixels_damaged(int code) {
+  switch (code) {
+    case JWRN_ARITH_BAD_CODE:
+    case JWRN_BOGUS_PROGRESSION:
+    case JWRN_EXTRANEOUS_DATA:
+    case JWRN_HIT_MARKER:
+    case JWRN_HUFF_BAD_CODE:
+    case JWRN_JPEG_EOF:
+    case JWRN_MUST_RESYNC:
+    case JWRN_NOT_SEQUENTIAL:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// msg_level -1 is a warning; >= 0 are traces. A damaged frame stops the
+// decode at once: the rest would be grey fill, and on a header that claims a
+// huge image decoding it all takes seconds (found by fuzzing).
 void on_message(j_common_ptr info, int msg_level) {
-  if (msg_level >= 0) return;
+  if (msg_level >= 0 || !pixels_damaged(info->err->msg_code)) return;
   ++info->err->num_warnings;
   remember(info);
+  owner(info)->damaged = true;
+  std::longjmp(owner(info)->jump, 1);
 }
 
 // Returns an empty string on success, else what went wrong.
@@ -63,7 +88,10 @@ std::string decode(Decoder& d) {
   d.errors.error_exit = on_error;
   d.errors.emit_message = on_message;
   d.info.client_data = &d;
-  if (setjmp(d.jump)) return d.message.empty() ? "libjpeg error" : d.message;
+  if (setjmp(d.jump)) {
+    if (d.damaged) return "corrupt JPEG data: " + d.message;
+    return d.message.empty() ? "libjpeg error" : d.message;
+  }
   jpeg_create_decompress(&d.info);
   d.created = true;
   jpeg_mem_src(&d.info, d.bytes.data(), static_cast<unsigned long>(d.bytes.size()));
@@ -82,8 +110,7 @@ std::string decode(Decoder& d) {
     JSAMPROW row = d.image.ptr<unsigned char>(static_cast<int>(d.info.output_scanline));
     jpeg_read_scanlines(&d.info, &row, 1);
   }
-  jpeg_finish_decompress(&d.info);
-  if (d.errors.num_warnings > 0) return "corrupt JPEG data: " + d.message;
+  jpeg_finish_decompress(&d.info);  // may still warn (data after the last row): on_message jumps
   return "";
 }
 
