@@ -4,6 +4,7 @@
 # The Python module (python/) is built for Debian's python3 with pybind11-dev; its tests use
 # python3-pytest and python3-h5py. The API reference (`--target docs`) needs doxygen, not
 # installed here because the default build does not make it.
+#   --fuzz   also clang and libFuzzer, for scripts/fuzz.sh
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -15,7 +16,9 @@ packages=(
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-h5py
   snakemake                 # campaigns (workflow/Snakefile, tests/workflow)
   slurm-wlm munge           # tests/workflow: the Slurm profile through a one-node Slurm on localhost
+  libjpeg62-turbo-dev
 )
+if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -21,7 +21,8 @@ struct Options {
 
 void stats() {
   const auto options = ptv::cli::stats_options(opt.tracks, opt.cal, opt.run);
-  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);  // refuses an existing OUTDIR before any work
+  // Refuses an existing OUTDIR before any work, and one holding the input.
+  ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.tracks, opt.cal.config_path});
   const auto result = ptv::pipeline::compute_stats(options);
   if (!opt.out.quiet)
     for (const auto& a : result.assumptions) std::fprintf(stderr, "assumed: %s\n", a.c_str());

@@ -114,7 +114,7 @@ py::dict detect(py::handle image, py::handle config, py::dict detect_keys, py::d
   ptv::FrameDetections dets;
   {
     py::gil_scoped_release release;
-    cfg.reject_unknown_keys(ptv::pipeline::track_config_sections());
+    cfg.reject_unknown_keys(ptv::pipeline::config_keys());
     const auto cal = ptv::calib::apply(ptv::calib::load_calibration(cfg), cal_flags);
     const auto params = ptv::pipeline::detection_params(cfg, cal, det_flags);
     dets = ptv::imaging::detect(img, frame, params, &cal.masks);
@@ -320,15 +320,8 @@ py::dict flowrate(py::handle series, py::handle time_s, py::handle mass_g, py::h
   if (total_grains)
     flow.total_mass_g = ptv::require_positive(*total_grains, "total_grains") *
                         ptv::units::sphere_mass_g(flow.diameter_mm, flow.density_kg_m3);
-  // Our own tables only; other modules' tables are theirs to check (as `ptv flowrate`).
-  std::vector<std::string> unknown;
-  for (const auto& k : cfg.unknown_keys(ptv::flow::flow_config_keys()))
-    if (k.rfind("flow.", 0) == 0 || k.rfind("loadcell.", 0) == 0) unknown.push_back(k);
-  if (!unknown.empty()) {
-    std::string list;
-    for (const auto& k : unknown) list += (list.empty() ? "'" : ", '") + k + "'";
-    throw ptv::ConfigError(ptv::describe(cfg.name(), "unknown key(s) " + list + " (misspelt?)"));
-  }
+  // Our own tables only; other modules' tables are theirs to check.
+  cfg.reject_unknown_keys(ptv::flow::known_keys(), ptv::KeyScope::own_sections);
   std::optional<std::string> path;
   std::vector<double> t, m;
   if (!series.is_none()) {

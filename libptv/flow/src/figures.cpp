@@ -36,8 +36,10 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
   resid << "# time_s residual_g (mass minus its episode's robust fit, inside episodes)\n";
   for (const auto& e : r.episodes) {
     if (!e.fit) continue;
-    for (std::size_t i = 0; i < s.size(); ++i)
-      if (s.time_s[i] >= e.start_s && s.time_s[i] <= e.end_s && !s.saturated[i])
+    // Only the episode's own samples (time is sorted): linear in the series, however many episodes.
+    auto i = static_cast<std::size_t>(std::lower_bound(s.time_s.begin(), s.time_s.end(), e.start_s) - s.time_s.begin());
+    for (; i < s.size() && s.time_s[i] <= e.end_s; ++i)
+      if (!s.saturated[i])
         resid << format_exact(s.time_s[i]) << ' ' << format_exact(s.mass_g[i] - e.fit->at(s.time_s[i])) << '\n';
     resid << '\n';
   }

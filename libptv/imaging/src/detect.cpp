@@ -1,6 +1,7 @@
 // detect(): composes the stages in internal.hpp (see detect.hpp for the pipeline).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 
@@ -15,6 +16,8 @@ using detail::Candidate;
 
 using detail::Prepared;
 
+constexpr int kMinFrameSidePx = 8;  // below this no disk outline can be fitted
+
 cv::Mat blurred(const cv::Mat& m, double sigma) {
   if (sigma <= 0) return m;
   cv::Mat out;
@@ -22,6 +25,20 @@ cv::Mat blurred(const cv::Mat& m, double sigma) {
   return out;
 }
 
+// Sizes first: on a frame smaller than a bead OpenCV asserts (a 1x1 frame)
+// or allocates without bound (a 1e6 px radius) instead of saying what is wrong.
+void check_frame_holds_a_bead(const cv::Mat& image, const DetectParams& p) {
+  const double bead_px = 2 * p.r_min_px;
+  if (image.empty() || (image.cols >= kMinFrameSidePx && image.rows >= kMinFrameSidePx &&
+                        bead_px <= std::min(image.cols, image.rows)))
+    return;
+  char what[256];
+  std::snprintf(what, sizeof what,
+                "frame is %dx%d px but a bead is %.4g px across (smallest radius searched %.4g px; frames need at "
+                "least %d px a side): check mm_per_px and diameter_mm (or --radius-px)",
+                image.cols, image.rows, bead_px, p.r_min_px, kMinFrameSidePx);
+  throw InputError(describe("imaging::detect", what));
+}
 // Refines seeds with the chosen method; quality always from the outline check
 // except for None (Hough's own accept decision, quality 1).
 std::vector<Candidate> refine_all(const std::vector<Candidate>& seeds, const cv::Mat& smooth, const cv::Mat& weights,
@@ -118,6 +135,7 @@ cv::Mat saturation_mask(const cv::Mat& image) {
 }
 
 Prepared prepare(const cv::Mat& image, const DetectParams& p) {
+  check_frame_holds_a_bead(image, p);
   Prepared out;
   out.unit = to_unit_float(image);
   const double r = 0.5 * (p.r_min_px + p.r_max_px);

@@ -113,9 +113,8 @@ void validate(const DetectParams& p) {
     throw ConfigError(describe(w + ".model_seed_threshold", std::to_string(p.model_seed_threshold) + ": must be in (0, 1)"));
 }
 
-DetectParams detect_params(const Config& config, const calib::Calibration& calibration) {
-  // A typo under [detect] ("detect.methd") must not silently fall back to a default.
-  static const std::vector<std::string> known = {
+const KnownKeys& known_keys() {
+  static const KnownKeys keys = {
       "detect.method", "detect.polarity", "detect.min_quality", "detect.min_dist_frac", "detect.max_overlap_frac",
       "detect.hough_param1", "detect.hough_param2", "detect.hough_smooth_sigma_px", "detect.edge_smooth_sigma_px",
       "detect.normalise_background", "detect.second_pass", "detect.n_rays", "detect.edge_search_frac",
@@ -123,10 +122,12 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
       "detect.outline_edge", "detect.hole_test_min_agreement", "detect.seed_from_previous",
       "detect.hough_min_radius_px", "detect.model_tiles", "detect.model_rmax_px",
       "detect.model_seed_threshold", "detect.model_relearn_frames", "detect.model_flatten_radii", "detect.model_appearance"};
-  for (const auto& key : config.unknown_keys(known))
-    if (key.rfind("detect.", 0) == 0)
-      throw ConfigError(describe(config.where(key), "unknown key under [detect] (known: method, polarity, min_quality, "
-                                                    "radius_px, radius_tolerance, ... see docs/imaging.md)"));
+  return keys;
+}
+
+DetectParams detect_params(const Config& config, const calib::Calibration& calibration) {
+  // A typo under [detect] ("detect.methd") must not silently fall back to a default.
+  config.reject_unknown_keys(known_keys(), KeyScope::own_sections);
   DetectParams p;
   const double tol = config.get_double("detect.radius_tolerance", 0.15);
   if (!(tol >= 0 && tol < 1))

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "frame_sources.hpp"
+#include "jpeg.hpp"
 #include "ptv/core/error.hpp"
 
 namespace ptv::io::detail {
@@ -15,9 +16,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool is_image_name(const fs::path& p) {
+std::string lower_extension(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool is_image_name(const fs::path& p) {
+  const std::string ext = lower_extension(p);
   static const char* kinds[] = {".png", ".tif", ".tiff", ".bmp", ".jpg", ".jpeg"};
   return std::any_of(std::begin(kinds), std::end(kinds), [&](const char* k) { return ext == k; });
 }
@@ -82,13 +88,17 @@ class ImageFolder final : public FrameSource {
  public:
   // `files`: in frame order, not empty; `where` names the folder (or the file).
   ImageFolder(std::vector<fs::path> files, const fs::path& folder, const FrameSourceOptions& o)
-      : channel_(check_channel(o.channel)), files_(std::move(files)) {
+      : channel_(check_channel(o.channel)), skip_bad_(o.on_bad_frame == OnBadFrame::skip), files_(std::move(files)) {
     const auto [numbers, numbering] = number_frames(files_, fs::is_directory(folder));
     select(o.selection, numbers, folder.string(), numbering);
 
-    // The first selected image fixes size and depth for the whole sequence.
-    first_ = load(files_[picks_.front()]);
-    first_name_ = files_[picks_.front()].filename().string();
+    // The first readable selected image fixes size and depth for the whole sequence.
+    while (!load_or_skip(next_, first_))
+      if (++next_ >= picks_.size())
+        throw InputError(describe(folder.string(), "every selected image is unreadable (" +
+                                                       std::to_string(skipped_.size()) + " skipped; first: " +
+                                                       skipped_.front().origin + ": " + skipped_.front().reason + ")"));
+    first_name_ = files_[picks_[next_]].filename().string();
     info_.kind = files_.size() == 1 && !fs::is_directory(folder) ? "image" : "image-folder";
     info_.width = first_.cols;
     info_.height = first_.rows;
@@ -106,14 +116,15 @@ class ImageFolder final : public FrameSource {
 
   bool next(Frame& out) override {
     if (next_ >= picks_.size()) return false;
-    const auto& file = files_[picks_[next_]];
     cv::Mat image;
     if (have_first_) {
       image = first_;
       have_first_ = false;
       first_.release();
     } else {
-      image = load(file);
+      while (!load_or_skip(next_, image))
+        if (++next_ >= picks_.size()) return false;
+      const auto& file = files_[picks_[next_]];
       if (image.cols != info_.width || image.rows != info_.height)
         throw InputError(describe(file.string(), "image is " + size_text(image.cols, image.rows) +
                                                      " but the first image (" + first_name_ + ") is " +
@@ -125,16 +136,35 @@ class ImageFolder final : public FrameSource {
     }
     out.index = frames_[next_];
     out.image = image;
-    out.origin = file.filename().string();
+    out.origin = files_[picks_[next_]].filename().string();
     ++next_;
     return true;
   }
 
  private:
+  // Loads the selected file `pick` into `image`; false when it is unreadable and bad
+  // frames are skipped (recorded in skipped_), InputError when they are not.
+  bool load_or_skip(std::size_t pick, cv::Mat& image) {
+    const auto& file = files_[picks_[pick]];
+    try {
+      image = load(file);
+      return true;
+    } catch (const InputError& e) {
+      if (!skip_bad_) throw;
+      std::string reason = e.what();
+      const std::string prefix = file.string() + ": ";
+      if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+      skipped_.push_back({frames_[pick], file.filename().string(), reason});
+      return false;
+    }
+  }
+
   cv::Mat load(const fs::path& file) const {
     cv::Mat raw;
+    const std::string ext = lower_extension(file);
     try {
-      raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+      // JPEG through libjpeg directly: imread accepts damaged data with only a warning on stderr.
+      raw = (ext == ".jpg" || ext == ".jpeg") ? read_jpeg_strict(file) : cv::imread(file.string(), cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
       throw InputError(describe(file.string(), std::string("cannot read image: ") + e.what()));
     }
@@ -170,6 +200,7 @@ class ImageFolder final : public FrameSource {
   }
 
   std::string channel_;
+  bool skip_bad_ = false;
   std::vector<fs::path> files_;
   std::vector<std::size_t> picks_;     // selected files, in order
   std::vector<std::int64_t> frames_;   // their frame numbers

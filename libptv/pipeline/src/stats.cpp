@@ -12,6 +12,8 @@
 #include "ptv/core/format.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
+#include "ptv/pipeline/track.hpp"
+#include "ptv/plot/gnuplot.hpp"
 
 namespace fs = std::filesystem;
 
@@ -23,10 +25,14 @@ const char* const kRecalibrate = "give --recalibrate (recalibrate = true) to rec
                                  "columns with the flags";
 
 std::array<int, 2> frame_size_from(const nlohmann::json& calibration) {
-  if (calibration.contains("frame_size_px") && calibration["frame_size_px"].is_array() &&
-      calibration["frame_size_px"].size() == 2 && calibration["frame_size_px"][0].is_number_integer() &&
-      calibration["frame_size_px"][1].is_number_integer())
-    return {calibration["frame_size_px"][0].get<int>(), calibration["frame_size_px"][1].get<int>()};
+  if (!calibration.contains("frame_size_px")) return {0, 0};
+  const auto& s = calibration["frame_size_px"];  // from a file: anything may be there
+  auto side = [&](std::size_t k) {
+    return s[k].is_number_integer() && s[k].get<std::int64_t>() > 0 && s[k].get<std::int64_t>() <= 1 << 20
+               ? static_cast<int>(s[k].get<std::int64_t>())
+               : 0;
+  };
+  if (s.is_array() && s.size() == 2 && side(0) > 0 && side(1) > 0) return {side(0), side(1)};
   return {0, 0};
 }
 
@@ -348,6 +354,7 @@ StatsInput physical_stats_input(Trajectories t, const nlohmann::json* stored, co
 }
 
 StatsInput load_stats_input(const StatsOptions& o) {
+  o.config.reject_unknown_keys(config_keys());  // a typo anywhere in a PTV config, not only under [stats]
   const fs::path& path = o.tracks;
   if (!fs::exists(path)) throw InputError(describe(path.string(), "no such file"));
   const std::string ext = path.extension().string();
