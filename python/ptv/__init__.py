@@ -195,8 +195,8 @@ def stats(tracks, config=None, *, mm_per_px=None, fps=None, diameter_mm=None, ex
     src = source or attrs.get("source") or "DataFrame"
     if not pixels and attrs.get("frame_interval_s"):
         flags["frame_interval_s"] = attrs["frame_interval_s"]  # the table's own, as stored in its file
-    out = _ptv.stats_table(columns, pixels, attrs.get("calibration"), attrs.get("run"), str(src), config, sections,
-                           flags)
+    out = _ptv.stats_table(columns, pixels, attrs.get("calibration"), attrs.get("run"), attrs.get("parameters"),
+                           str(src), config, sections, flags)
     return _stats_dict(out, quiet)
 
 
@@ -293,8 +293,9 @@ def simulate(scene, *, seed=None, max_time_s=None, threads=1, quiet=False, **sec
         time_s (s after the exit opens), x_mm, y_mm, r_mm (mm), and the DEM's
         instantaneous velocities vx/vy_instantaneous_mm_s (mm/s; NOT comparable
         with camera velocities); attrs: run, scene, the nominal camera
-        (calibration) and frame_interval_s. ``ptv.stats(trajectories)`` gives
-        the statistics of the footage chain.
+        (calibration), parameters (dem.flow_windows_s, as trajectories.h5
+        stores them) and frame_interval_s. ``ptv.stats(trajectories)`` gives
+        the statistics of the footage chain, over the flow windows as ``ptv stats``.
       - result: the run's outcome as the library reports it: exit_times_s,
         exit_ids, loadcell_time_s / loadcell_mass_g (numpy arrays), clogs,
         flow_windows (t0_s, t1_s, exits), settled, end_reason, frames, steps,
@@ -302,6 +303,8 @@ def simulate(scene, *, seed=None, max_time_s=None, threads=1, quiet=False, **sec
     """
     out = _ptv.simulate(scene, sections, _flags(seed=seed, max_time_s=max_time_s, threads=threads, quiet=quiet))
     t = _table(out["columns"], _TRACK_COLUMNS)
+    windows = [[w["t0_s"], w["t1_s"]] for w in out["result"]["flow_windows"]]
     t.attrs.update(calibration=out["calibration"], run=out["run"], scene=out["scene"],
+                   parameters={"dem": {"flow_windows_s": windows}},
                    frame_interval_s=out["frame_interval_s"], source=str(out["run"].get("source", "")))
     return t, out["result"]

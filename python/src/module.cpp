@@ -239,8 +239,8 @@ py::dict stats_file(py::handle path, py::handle config, py::dict overlay, py::di
   return stats_result(r);
 }
 
-py::dict stats_table(py::dict columns, bool pixels, py::handle calibration, py::handle run, const std::string& source,
-                     py::handle config, py::dict overlay, py::dict flags) {
+py::dict stats_table(py::dict columns, bool pixels, py::handle calibration, py::handle run, py::handle parameters,
+                     const std::string& source, py::handle config, py::dict overlay, py::dict flags) {
   Flags f(flags);
   auto o = stats_options(f, make_config(config, overlay), config_path_of(config), source);
   const auto output = f.text("output");
@@ -249,6 +249,10 @@ py::dict stats_table(py::dict columns, bool pixels, py::handle calibration, py::
   f.done();
   const Columns c(columns, source);
   const nlohmann::json stored = from_python(calibration, source + ": calibration");
+  // A DEM run's flow windows (attrs["parameters"], as in its trajectories.h5): the default window.
+  const auto windows = parameters.is_none()
+                           ? std::nullopt
+                           : ptv::pipeline::dem_flow_windows(from_python(parameters, source + ": parameters"), source);
   ptv::RunInfo info;
   if (!run.is_none()) info = ptv::run_info_from_json(from_python(run, source + ": run"), source + ": run");
   ptv::PixelTracks px;
@@ -267,6 +271,7 @@ py::dict stats_table(py::dict columns, bool pixels, py::handle calibration, py::
       t.info = info;
       in = ptv::pipeline::physical_stats_input(std::move(t), s, o, source);
     }
+    if (windows) in.default_window = windows;
     r = run_stats(std::move(in), o, output, overwrite);
   }
   return stats_result(r);
@@ -518,7 +523,7 @@ PYBIND11_MODULE(_ptv, m) {
   m.def("track", &track, py::arg("input"), py::arg("config"), py::arg("overlay"), py::arg("flags"));
   m.def("stats_file", &stats_file, py::arg("path"), py::arg("config"), py::arg("overlay"), py::arg("flags"));
   m.def("stats_table", &stats_table, py::arg("columns"), py::arg("pixels"), py::arg("calibration"), py::arg("run"),
-        py::arg("source"), py::arg("config"), py::arg("overlay"), py::arg("flags"));
+        py::arg("parameters"), py::arg("source"), py::arg("config"), py::arg("overlay"), py::arg("flags"));
   m.def("read_h5md", &read_h5md, py::arg("path"));
   m.def("flowrate", &flowrate, py::arg("series"), py::arg("time_s"), py::arg("mass_g"), py::arg("config"),
         py::arg("flags"));

@@ -89,10 +89,10 @@ TEST(BadFrames, SkipPolicyRecordsTheFrame) {
   std::vector<std::int64_t> read;
   Frame f;
   while (s->next(f)) read.push_back(f.index);
-  EXPECT_EQ(read, (std::vector<std::int64_t>{1, 4}));
+  EXPECT_EQ(read, (std::vector<std::int64_t>{2, 5}));  // frame numbers from the names f1..f5
   ASSERT_EQ(s->skipped().size(), 3u);
   EXPECT_EQ(s->skipped()[0].origin, "f1.jpg");
-  EXPECT_EQ(s->skipped()[1].index, 2);
+  EXPECT_EQ(s->skipped()[1].index, 3);
   EXPECT_EQ(s->skipped()[2].origin, "f4.png");
   EXPECT_NE(s->skipped()[1].reason.find("JPEG"), std::string::npos) << s->skipped()[1].reason;
   // Nothing readable at all: an error even when skipping.

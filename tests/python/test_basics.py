@@ -64,7 +64,7 @@ def test_errors_are_ptv_exceptions_with_the_command_messages(tmp_path):
         ptv.detect(image.astype(np.float32))
     with pytest.raises(ptv.InputError, match=r"shape \(120, 160, 3\)"):
         ptv.detect(np.dstack([image] * 3))
-    with pytest.raises(ptv.ConfigError, match="unknown key under \\[detect\\]"):
+    with pytest.raises(ptv.ConfigError, match="unknown key 'detect.hough_parm2'"):
         ptv.detect(image, hough_parm2=15)
     with pytest.raises(ptv.ConfigError, match="radius_px"):
         ptv.detect(image, radius_px=(10,))

@@ -104,8 +104,9 @@ def is_numbers(v):
 
 def assert_same_stats(ours, theirs):
     """Every entry of the command's stats.json, equal in ours (numbers bit for bit),
-    except where the input was named (source, calibration_source, run.source)."""
-    skip = {"source", "calibration_source", "run.source"}
+    except where the input was named (source, calibration_source, run.source) and
+    what was assumed about its form (assumptions: a file's columns, a frame's attrs)."""
+    skip = {"source", "calibration_source", "run.source", "assumptions"}
     for name, value in leaves({k: v for k, v in theirs.items() if k not in skip}):
         if name in skip:
             continue

@@ -193,7 +193,7 @@ TEST(HostileCli, ArgumentErrorsReadLikeEveryOtherError) {  // 14.11
   expect_refused(run_ptv(dir, "simulate missing.toml -o x"), "missing.toml");
   expect_refused(run_ptv(dir, "calib --config " + q(dir)), "--config");
   expect_refused(run_ptv(dir, "compare only_one -o c"), "2 required");
-  expect_refused(run_ptv(dir, "track"), "INPUT");
+  expect_refused(run_ptv(dir, "track"), "FOOTAGE");
   expect_refused(run_ptv(dir, ""), "subcommand");
   EXPECT_EQ(run_ptv(dir, "--help").status, 0);
   EXPECT_EQ(run_ptv(dir, "stats --help").status, 0);

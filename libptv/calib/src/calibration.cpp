@@ -106,7 +106,7 @@ constexpr double kMaxFps = 1e9;
 double checked_fps(double fps, const std::string& where) {
   require_positive(fps, where);
   if (fps > kMaxFps)
-    throw ConfigError(describe(where, "must be at most " + fmt(kMaxFps) + " frames per second, got " + fmt(fps)));
+    throw ConfigError(describe(where, "must be at most " + format_sig(kMaxFps) + " frames per second, got " + format_sig(fps)));
   return fps;
 }
 

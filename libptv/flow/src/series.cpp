@@ -85,7 +85,7 @@ MassSeries read_mass_series(const std::filesystem::path& path, const SeriesReadO
         r.m = o.gain * (reading - o.offset);
         if (!std::isfinite(r.m))
           throw InputError(describe(csv.at(), "column '" + o.signal_column + "': gain * (raw - offset) overflows for " +
-                                                  fmt(reading)));
+                                                  format_sig(reading, 6)));
       }
       if (o.saturation_g && r.m >= *o.saturation_g) r.saturated = true;
     }

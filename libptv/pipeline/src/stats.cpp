@@ -100,19 +100,6 @@ Beside run_json_beside(const fs::path& tracks) {
   return b;
 }
 
-std::optional<analysis::TimeWindow> flow_windows(const nlohmann::json& parameters, const std::string& where) {
-  if (!parameters.contains("dem") || !parameters["dem"].contains("flow_windows_s")) return std::nullopt;
-  const auto& w = parameters["dem"]["flow_windows_s"];
-  if (!w.is_array()) throw InputError(describe(where, "/parameters/dem/flow_windows_s is not an array"));
-  analysis::TimeWindow t;
-  for (const auto& e : w) {
-    if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number() || !(e[0].get<double>() <= e[1].get<double>()))
-      throw InputError(describe(where, "/parameters/dem/flow_windows_s: expected [t0, t1] pairs with t0 <= t1"));
-    t.intervals_s.push_back({e[0].get<double>(), e[1].get<double>()});
-  }
-  t.source = "the flow windows of the DEM run (/parameters/dem/flow_windows_s), as its summary.json";
-  return t;
-}
 
 // Columns of a tracks CSV that the statistics do not use (trackpy's mass, size, ...).
 std::vector<std::string> ignored_columns(const io::TracksCsv& csv) {
@@ -221,7 +208,7 @@ StatsInput load_h5(const StatsOptions& o) {
   }
   l.calibration_source.replace(0, std::string("stored with the tracks").size(),
                                stored ? "stored in " + name : "defaults (" + name + " stores none)");
-  l.default_window = flow_windows(h.parameters, where);
+  l.default_window = dem_flow_windows(h.parameters, where);
   if (h.parameters.contains("geometry_mm"))
     l.outline = analysis::cell_outline_from_json(h.parameters["geometry_mm"], where + ": /parameters/geometry_mm");
   return l;
@@ -343,6 +330,20 @@ StatsInput calibrate_pixel_tracks(PixelTracks pixels, const nlohmann::json* stor
   if (stored) c = calib::calibration_from_json(*stored, where + ": calibration");
   return calibrate_pixels(std::move(pixels), c ? &*c : nullptr, stored ? frame_size_from(*stored) : std::array<int, 2>{0, 0},
                           "the stored calibration", std::move(info), o, where, has_radius);
+}
+
+std::optional<analysis::TimeWindow> dem_flow_windows(const nlohmann::json& parameters, const std::string& where) {
+  if (!parameters.contains("dem") || !parameters["dem"].contains("flow_windows_s")) return std::nullopt;
+  const auto& w = parameters["dem"]["flow_windows_s"];
+  if (!w.is_array()) throw InputError(describe(where, "/parameters/dem/flow_windows_s is not an array"));
+  analysis::TimeWindow t;
+  for (const auto& e : w) {
+    if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number() || !(e[0].get<double>() <= e[1].get<double>()))
+      throw InputError(describe(where, "/parameters/dem/flow_windows_s: expected [t0, t1] pairs with t0 <= t1"));
+    t.intervals_s.push_back({e[0].get<double>(), e[1].get<double>()});
+  }
+  t.source = "the flow windows of the DEM run (/parameters/dem/flow_windows_s), as its summary.json";
+  return t;
 }
 
 StatsInput physical_stats_input(Trajectories t, const nlohmann::json* stored, const StatsOptions& o,

@@ -100,6 +100,12 @@ StatsInput load_stats_input(const StatsOptions& o);
 StatsInput calibrate_pixel_tracks(PixelTracks pixels, const nlohmann::json* stored, RunInfo info,
                                   const StatsOptions& o, const std::string& where, bool has_radius = true);
 
+/// A DEM run's flow windows from its stored /parameters (dem.flow_windows_s,
+/// [[t0_s, t1_s], ...]): the window `ptv stats` uses by default, as the run's
+/// summary.json does. None when the parameters have none; InputError (prefixed
+/// by `where`) when they are malformed.
+std::optional<analysis::TimeWindow> dem_flow_windows(const nlohmann::json& parameters, const std::string& where);
+
 /// Load step for physical trajectories in memory (a trajectories table, a
 /// DataFrame in mm): the calibration `stored` (nullptr: the config's) gives
 /// the bead diameter and, when t.frame_interval_s is 0, the interval 1/fps.
