@@ -22,6 +22,7 @@
 #include "ptv/core/units.hpp"
 #include "ptv/dem/recorder.hpp"
 #include "ptv/dem/run.hpp"
+#include "ptv/dem/summary.hpp"
 #include "ptv/dem/scene.hpp"
 #include "ptv/flow/flowrate.hpp"
 #include "ptv/flow/series.hpp"
@@ -463,18 +464,13 @@ py::dict simulate(py::handle scene_source, py::dict overlay, py::dict flags) {
     }
   }
   // Run metadata and the nominal camera as `ptv simulate` stores them in
-  // trajectories.h5 (W = exit spheres x d; the paper's 0.26 mm/px, 832 x 880
-  // px at the DEM's sampling rate).
-  ptv::RunInfo info;
-  info.source_kind = "dem";
-  info.source = scene.source;
-  info.obstacle_shape = ptv::dem::to_string(scene.obstacle);
-  info.exit_width_mm = scene.exit_spheres * scene.diameter_mm;
-  if (scene.obstacle != ptv::dem::ObstacleShape::none) info.obstacle_height_mm = scene.obstacle_height_mm;
-  info.seed = scene.seed;
+  // trajectories.h5 (from the library, ptv::dem_summary).
+  const ptv::RunInfo info = ptv::dem::run_info(scene, static_cast<int>(threads));
+  const ptv::dem::NominalCamera nc = ptv::dem::nominal_camera(scene, r.frame_interval_s);
   ptv::calib::Calibration camera;
-  camera.fps = 1.0 / r.frame_interval_s;
-  camera.diameter_mm = scene.diameter_mm;
+  camera.fps = nc.fps;
+  camera.mm_per_px = nc.mm_per_px;
+  camera.diameter_mm = nc.diameter_mm;
 
   std::vector<double> lc_t, lc_m;
   for (const auto& s : r.loadcell) lc_t.push_back(s[0]), lc_m.push_back(s[1]);
@@ -508,7 +504,7 @@ py::dict simulate(py::handle scene_source, py::dict overlay, py::dict flags) {
   out["result"] = result;
   out["scene"] = to_python(scene.as_json);
   out["run"] = to_python(ptv::to_json(info));
-  out["calibration"] = to_python(ptv::calib::to_json(camera, 832, 880));
+  out["calibration"] = to_python(ptv::calib::to_json(camera, nc.width_px, nc.height_px));
   out["frame_interval_s"] = r.frame_interval_s;
   return out;
 }
