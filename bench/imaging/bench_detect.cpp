@@ -3,7 +3,9 @@
 // One synthetic 832 x 880 back-lit frame (the paper's camera) with a dense
 // packing (phi = 0.80, r = 12.2 px, ~950 disks), rendered once. Each benchmark
 // runs detect() on it; compare times within one run (the machine's speed
-// cancels): outline / none is the price of sub-pixel accuracy. Counters:
+// cancels): outline / none is the price of sub-pixel accuracy; model / none
+// the price of the learned-appearance fit (steady state, and a first frame,
+// where the appearance is learned). Counters:
 // disks = detections per frame, rmse_px = centre error against the truth.
 //
 //   bench_imaging --benchmark_min_time=2
@@ -12,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include "ptv/imaging/detect.hpp"
+#include "ptv/imaging/detector.hpp"
 #include "ptv/synth/render.hpp"
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
@@ -63,6 +66,34 @@ void run(benchmark::State& state, imaging::Refinement method, bool front_lit, bo
   state.counters["rmse_px"] = score.rmse_px;
 }
 
+// method = "model": a Detector learns the appearance on its first frame and
+// keeps it. `learned`: the steady state (learning done before timing);
+// otherwise every iteration is a first frame (learning included).
+void run_model(benchmark::State& state, bool front_lit, bool learned) {
+  const Scene& s = scene();
+  imaging::DetectParams p;
+  p.r_min_px = 0.85 * 12.2;
+  p.r_max_px = 1.15 * 12.2;
+  p.refinement = imaging::Refinement::Model;
+  const cv::Mat& img = front_lit ? s.front_lit : s.back_lit;
+  FrameDetections fd;
+  imaging::Detector warm(p);
+  if (learned) fd = warm.detect(img, 0);
+  for (auto _ : state) {
+    if (learned) {
+      fd = warm.detect(img, 0);
+    } else {
+      imaging::Detector fresh(p);
+      fd = fresh.detect(img, 0);
+    }
+    benchmark::DoNotOptimize(fd.detections.data());
+  }
+  const auto score = synth::score_detections({fd}, s.truth, img.cols, img.rows);
+  state.counters["disks"] = static_cast<double>(fd.detections.size());
+  state.counters["recall"] = score.recall;
+  state.counters["rmse_px"] = score.rmse_px;
+}
+
 void BM_HoughOnly(benchmark::State& st) { run(st, imaging::Refinement::None, false, false); }
 void BM_HoughTwoPasses(benchmark::State& st) { run(st, imaging::Refinement::None, false, true); }
 void BM_Centroid(benchmark::State& st) { run(st, imaging::Refinement::Centroid, false, true); }
@@ -76,6 +107,14 @@ BENCHMARK(BM_Centroid)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Outline)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OutlineOnePass)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OutlineFrontLit)->Unit(benchmark::kMillisecond);
+void BM_Model(benchmark::State& st) { run_model(st, false, true); }
+void BM_ModelFirstFrame(benchmark::State& st) { run_model(st, false, false); }
+void BM_ModelFrontLit(benchmark::State& st) { run_model(st, true, true); }
+void BM_ModelFrontLitFirstFrame(benchmark::State& st) { run_model(st, true, false); }
+BENCHMARK(BM_Model)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ModelFirstFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ModelFrontLit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ModelFrontLitFirstFrame)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

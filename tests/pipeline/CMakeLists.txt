@@ -4,3 +4,11 @@ ptv_add_test(test_chain SOURCES test_chain.cpp
 # Real footage (no ground truth; counts established by eye): discs.mp4 detected and linked.
 ptv_add_test(test_discs_footage SOURCES test_discs_footage.cpp
              LIBS ptv::io ptv::imaging ptv::tracking ptv::calib LABELS regression TIMEOUT 120)
+# Footage from an independent renderer (tests/data/independent): regression
+# guards always; the issue's targets in their own entry (label targets, opt-in
+# through -L validation or -L targets).
+ptv_add_test(test_independent_footage SOURCES test_independent_footage.cpp
+             LIBS ptv::pipeline ptv::synth opencv_imgcodecs opencv_imgproc LABELS accuracy TIMEOUT 900)
+add_test(NAME independent_footage_targets COMMAND test_independent_footage)
+set_tests_properties(independent_footage_targets PROPERTIES ENVIRONMENT PTV_ASSERT_TARGETS=1
+                     LABELS "validation;targets" TIMEOUT 1800)

@@ -29,6 +29,16 @@ TEST(ScoreDetections, MissedFalseAndBorderParticles) {
   EXPECT_DOUBLE_EQ(s.precision, 0.5);
   EXPECT_NEAR(s.rmse_px, 0.3, 1e-12);
   EXPECT_NEAR(s.max_error_px, 0.3, 1e-12);
+  EXPECT_NEAR(s.bias_x_px, 0.3, 1e-12);  // found - true, over the one match
+  EXPECT_NEAR(s.bias_y_px, 0.0, 1e-12);
+}
+
+TEST(ScoreDetections, BiasIsTheMeanSignedErrorPerAxis) {
+  PixelTracks truth = {{0, 1, 50, 50, 10, 1}, {0, 2, 100, 50, 10, 1}};
+  std::vector<FrameDetections> found = {{0, {{50.4, 49.0, 10, 1}, {99.8, 50.5, 10, 1}}}};
+  const auto s = score_detections(found, truth, W, H);
+  EXPECT_NEAR(s.bias_x_px, (0.4 - 0.2) / 2, 1e-12);
+  EXPECT_NEAR(s.bias_y_px, (-1.0 + 0.5) / 2, 1e-12);
 }
 
 TEST(ScoreDetections, MatchRadiusIsHalfADiameterOneToOne) {

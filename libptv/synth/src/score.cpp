@@ -99,7 +99,7 @@ DetectionScore score_detections(const std::vector<FrameDetections>& found, const
   for (const auto& [f, v] : found_frames) frames.insert(f);
 
   DetectionScore s;
-  double sum_sq = 0;
+  double sum_sq = 0, sum_dx = 0, sum_dy = 0;
   for (std::int64_t f : frames) {
     static const std::vector<const PixelTrackPoint*> no_truth;
     auto it = truth_frames.find(f);
@@ -117,12 +117,18 @@ DetectionScore score_detections(const std::vector<FrameDetections>& found, const
       ++s.n_matched;
       const double e = std::hypot(pts[k].x - tr[t]->x, pts[k].y - tr[t]->y);
       sum_sq += e * e;
+      sum_dx += pts[k].x - tr[t]->x;
+      sum_dy += pts[k].y - tr[t]->y;
       s.max_error_px = std::max(s.max_error_px, e);
     }
   }
   if (s.n_true > 0) s.recall = static_cast<double>(s.n_matched) / s.n_true;
   if (s.n_found > 0) s.precision = static_cast<double>(s.n_matched) / s.n_found;
-  if (s.n_matched > 0) s.rmse_px = std::sqrt(sum_sq / s.n_matched);
+  if (s.n_matched > 0) {
+    s.rmse_px = std::sqrt(sum_sq / s.n_matched);
+    s.bias_x_px = sum_dx / s.n_matched;
+    s.bias_y_px = sum_dy / s.n_matched;
+  }
   return s;
 }
 

@@ -15,6 +15,8 @@ struct DetectionScore {
   double precision = 0;       ///< n_matched / n_found (0 when n_found = 0)
   double rmse_px = 0;         ///< RMS of the 2D centre error over matches, px
   double max_error_px = 0;    ///< largest 2D centre error over matches, px
+  double bias_x_px = 0;       ///< mean (found - true) x over matches, px (0 without matches)
+  double bias_y_px = 0;       ///< mean (found - true) y over matches, px (y down)
 };
 
 /// A detection matches a true particle when their centres are within half the

@@ -1,0 +1,189 @@
+// Detection and linking on footage from a renderer that is NOT ours
+// (tests/data/independent/README.md): touching disks in a triangular lattice,
+// soft defocused edges, shaded front-lit steel with a point light. Ground
+// truth comes with the frames; scored as that footage's README says (one-to-one
+// matches within half a diameter, 15 px border left out; greedy by distance
+// here, which equals the Hungarian assignment when, as here, every match is
+// far closer than the next disk).
+//
+// Two tiers (docs/imaging.md, "Accuracy"):
+//   target  the issue's numbers for the product; asserted in the `targets`
+//           ctest entry (label validation: `ctest -L targets`), printed here;
+//   guard   a regression guard near today's measured value, asserted always.
+// Plus: the pipeline never finds fewer disks than plain cv::HoughCircles at its
+// best settings on the same frame (its parameters swept with the truth).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "ptv/core/config.hpp"
+#include "ptv/pipeline/track.hpp"
+#include "ptv/synth/score.hpp"
+
+namespace fs = std::filesystem;
+using namespace ptv;
+
+namespace {
+
+constexpr int kW = 832, kH = 880;
+
+fs::path data(const std::string& kind) { return fs::path(PTV_SOURCE_DIR) / "tests/data/independent" / kind; }
+
+bool targets_asserted() { return std::getenv("PTV_ASSERT_TARGETS") != nullptr; }
+
+/// A target of the issue: asserted in the `targets` run, reported otherwise.
+void target(bool met, const std::string& what) {
+  if (targets_asserted()) EXPECT_TRUE(met) << "target: " << what;
+  std::printf("  target %s: %s\n", met ? "met" : "NOT MET", what.c_str());
+}
+
+PixelTracks read_truth(const fs::path& csv) {
+  std::ifstream in(csv);
+  EXPECT_TRUE(in.good()) << csv;
+  std::string line;
+  std::getline(in, line);  // frame,id,x_px,y_px,r_px
+  PixelTracks t;
+  while (std::getline(in, line)) {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream s(line);
+    PixelTrackPoint p;
+    s >> p.frame >> p.particle >> p.x >> p.y >> p.r;
+    p.quality = 1;
+    t.push_back(p);
+  }
+  return t;
+}
+
+struct Tracked {
+  std::vector<FrameDetections> detections;
+  pipeline::TrackResult result;
+};
+
+Tracked track(const std::string& kind, const std::string& method) {
+  pipeline::TrackOptions o;
+  o.input = data(kind);
+  o.quiet = true;
+  o.detect.method = method;  // the default calibration: 0.26 mm/px, 6.35 mm beads = 24.4 px
+  Tracked r;
+  r.result = pipeline::track_footage(o, [&](const io::Frame&, const FrameDetections& d) { r.detections.push_back(d); });
+  return r;
+}
+
+synth::DetectionScore score(const Tracked& r, const PixelTracks& truth, const char* label) {
+  const auto s = synth::score_detections(r.detections, truth, kW, kH);
+  std::printf("[%s] true %zu found %zu matched %zu recall %.4f precision %.4f rmse %.4f px bias (%+.3f, %+.3f) px\n",
+              label, s.n_true, s.n_found, s.n_matched, s.recall, s.precision, s.rmse_px, s.bias_x_px, s.bias_y_px);
+  return s;
+}
+
+/// The most true disks plain cv::HoughCircles matches on frame 0 over a sweep
+/// of its parameters (both gradient methods), the radius range the pipeline
+/// searches (calibration +-15 %).
+std::size_t hough_best_matched(const std::string& kind, const PixelTracks& truth) {
+  const cv::Mat image = cv::imread((data(kind) / "frame_00000.png").string(), cv::IMREAD_GRAYSCALE);
+  EXPECT_FALSE(image.empty());
+  PixelTracks truth0;
+  for (const auto& p : truth)
+    if (p.frame == 0) truth0.push_back(p);
+  std::size_t best = 0;
+  std::string best_setting;
+  for (double sigma : {1.0, 2.0}) {
+    cv::Mat smooth;
+    cv::GaussianBlur(image, smooth, cv::Size(), sigma);
+    auto attempt = [&](int method, double p1, double p2) {
+      std::vector<cv::Vec3f> circles;
+      cv::HoughCircles(smooth, circles, method, 1, 0.7 * 24.42, p1, p2, 10, 14);
+      FrameDetections fd{0, {}};
+      for (const auto& c : circles) fd.detections.push_back({c[0], c[1], c[2], 1});
+      const auto s = synth::score_detections({fd}, truth0, kW, kH);
+      if (s.n_matched > best) {
+        best = s.n_matched;
+        char text[160];
+        std::snprintf(text, sizeof text, "blur sigma %.3g px, %s, param1 %.3g, param2 %.3g", sigma,
+                      method == cv::HOUGH_GRADIENT ? "HOUGH_GRADIENT" : "HOUGH_GRADIENT_ALT", p1, p2);
+        best_setting = text;
+      }
+    };
+    for (double p1 : {10.0, 20.0, 40.0, 80.0})
+      for (double p2 : {3.0, 5.0, 8.0, 12.0, 20.0}) attempt(cv::HOUGH_GRADIENT, p1, p2);
+    for (double p2 : {0.5, 0.7, 0.85}) attempt(cv::HOUGH_GRADIENT_ALT, 150, p2);
+  }
+  std::printf("[%s] plain HoughCircles at its best (%s): %zu matched on frame 0\n", kind.c_str(), best_setting.c_str(),
+              best);
+  return best;
+}
+
+std::size_t matched_on_frame0(const Tracked& r, const PixelTracks& truth) {
+  PixelTracks truth0;
+  for (const auto& p : truth)
+    if (p.frame == 0) truth0.push_back(p);
+  return synth::score_detections({r.detections.at(0)}, truth0, kW, kH).n_matched;
+}
+
+}  // namespace
+
+// Back-lit, touching disks in large crystalline regions, light read noise.
+TEST(IndependentFootage, BackLitDenseCrystal) {
+  const auto truth = read_truth(data("backlit_dense") / "gt.csv");
+  const Tracked model = track("backlit_dense", "model");
+  const auto s = score(model, truth, "backlit_dense, model");
+  const auto links = synth::score_links(model.result.pixels, truth, kW, kH);
+  std::printf("[backlit_dense, model] links %zu/%zu (%.4f), %zu identity switches\n", links.reproduced,
+              links.true_links, links.fraction_reproduced, links.identity_switches);
+  target(s.recall >= 0.995 && s.precision >= 0.995, "recall and precision >= 0.995");
+  target(s.rmse_px <= 0.05, "centre RMSE <= 0.05 px (clean)");
+  target(links.fraction_reproduced >= 0.995 && links.identity_switches == 0, "link recall >= 0.995, no switch");
+  // guard (measured: recall 1.000, precision 1.000, RMSE 0.023 px, links 1.000, 0 switches)
+  EXPECT_GE(s.recall, 0.999);
+  EXPECT_GE(s.precision, 0.999);
+  EXPECT_LE(s.rmse_px, 0.03);
+  EXPECT_GE(links.fraction_reproduced, 0.999);
+  EXPECT_EQ(links.identity_switches, 0u);
+  EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("backlit_dense", truth));
+  // The default (outline) method, for the README's table; it misses touching disks.
+  score(track("backlit_dense", "outline"), truth, "backlit_dense, outline (default)");
+}
+
+// Back-lit, strongly defocused (edge sigma 2 px + 1.2 px PSF), shot and read noise.
+TEST(IndependentFootage, BackLitStronglyDefocused) {
+  const auto truth = read_truth(data("backlit_soft") / "gt.csv");
+  const Tracked model = track("backlit_soft", "model");
+  const auto s = score(model, truth, "backlit_soft, model");
+  target(s.recall >= 0.99, "recall >= 0.99");
+  target(s.rmse_px <= 0.3, "centre RMSE <= 0.3 px");
+  // guard (measured: recall 1.000, precision 1.000, RMSE 0.257 px)
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.28);
+  EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("backlit_soft", truth));
+  score(track("backlit_soft", "outline"), truth, "backlit_soft, outline (default)");
+}
+
+// Front-lit steel: shaded body, dark rim, highlight displaced towards a point
+// light (so the offset varies over the field), shot noise, vignetting.
+TEST(IndependentFootage, FrontLitShadedSteel) {
+  const auto truth = read_truth(data("frontlit_specular") / "gt.csv");
+  const Tracked model = track("frontlit_specular", "model");
+  const auto s = score(model, truth, "frontlit_specular, model");
+  target(s.rmse_px <= 0.15, "centre RMSE <= 0.15 px");
+  target(std::abs(s.bias_x_px) <= 0.05 && std::abs(s.bias_y_px) <= 0.05, "bias <= 0.05 px on each axis");
+  // guard (measured: recall 1.000, RMSE 0.162 px, bias (-0.048, -0.132) px)
+  EXPECT_GE(s.recall, 0.995);
+  EXPECT_GE(s.precision, 0.995);
+  EXPECT_LE(s.rmse_px, 0.18);
+  EXPECT_LE(std::abs(s.bias_x_px), 0.07);
+  EXPECT_LE(std::abs(s.bias_y_px), 0.15);
+  EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("frontlit_specular", truth));
+  score(track("frontlit_specular", "outline"), truth, "frontlit_specular, outline (default)");
+}
