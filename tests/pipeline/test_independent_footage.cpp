@@ -128,7 +128,9 @@ std::size_t matched_on_frame0(const Tracked& r, const PixelTracks& truth) {
   PixelTracks truth0;
   for (const auto& p : truth)
     if (p.frame == 0) truth0.push_back(p);
-  return synth::score_detections({r.detections.at(0)}, truth0, kW, kH).n_matched;
+  const auto s = synth::score_detections({r.detections.at(0)}, truth0, kW, kH);
+  std::printf("  the pipeline matches %zu of %zu on frame 0\n", s.n_matched, s.n_true);
+  return s.n_matched;
 }
 
 }  // namespace

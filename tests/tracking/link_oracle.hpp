@@ -12,7 +12,7 @@
 namespace ptv::test {
 
 inline constexpr int kWidth = 832, kHeight = 880;  // the paper's camera frame, px
-inline constexpr double kBorder = 15.0;            // px, DESIGN.md scoring margin
+inline constexpr double kBorder = 15.0;            // px, the scoring margin (docs/synth.md, "Scoring rules")
 
 struct OracleScore {
   std::size_t true_links = 0;         // truth p in consecutive frames, both detected, both inside the border

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "ptv/imaging/detect.hpp"
@@ -26,6 +27,18 @@ struct Prepared {
   cv::Mat edges;  // the same, lightly smoothed, for edges and centroids
 };
 Prepared prepare(const cv::Mat& image, const DetectParams& p);
+
+/// A circle fitted to edge points, px; ok = false when the points do not
+/// determine one (fewer than 6 used, collinear, singular, non-finite).
+struct CircleFit {
+  double x = 0, y = 0, r = 0;
+  bool ok = false;
+};
+/// Weighted algebraic (Kasa) fit of the points with use[i] and w[i] > 0,
+/// centred on `start` for conditioning, then Gauss-Newton on the geometric
+/// distances. Never returns start's ok: a failed fit is ok = false.
+CircleFit fit_circle(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>& w, const std::vector<char>& use,
+                     const CircleFit& start);
 /// Pixels at the frame's maximum when there are many (a clipped sensor), else empty.
 cv::Mat saturation_mask(const cv::Mat& image);
 

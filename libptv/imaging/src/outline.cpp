@@ -22,6 +22,63 @@
 
 namespace ptv::imaging::detail {
 
+CircleFit fit_circle(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>& w, const std::vector<char>& use,
+                     const CircleFit& start) {
+  CircleFit f = start;
+  f.ok = false;  // a copy of the start is returned by every early exit: never as a success
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!use[i] || !(w[i] > 0)) continue;
+    const double x = pts[i].x() - start.x, y = pts[i].y() - start.y;  // centred for conditioning
+    const Eigen::Vector3d row(x, y, 1.0);
+    A += w[i] * row * row.transpose();
+    b += w[i] * row * (-(x * x + y * y));
+    ++n;
+  }
+  if (n < 6) return f;
+  // Collinear (or coincident) points determine no circle: their scatter has a
+  // vanishing smallest principal spread (A's top-left block is the weighted
+  // second moments, A(2, 2) the total weight, A(0..1, 2) the first moments).
+  const Eigen::Vector2d mean = A.block<2, 1>(0, 2) / A(2, 2);
+  const Eigen::Matrix2d scatter = A.block<2, 2>(0, 0) / A(2, 2) - mean * mean.transpose();
+  const Eigen::Vector2d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(scatter).eigenvalues();
+  if (!(spread[1] > 0) || !(spread[0] > 1e-10 * spread[1])) return f;
+  const auto ldlt = A.ldlt();
+  if (ldlt.info() != Eigen::Success) return f;
+  const Eigen::Vector3d sol = ldlt.solve(b);
+  double cx = -sol[0] / 2, cy = -sol[1] / 2;
+  const double r2 = cx * cx + cy * cy - sol[2];
+  if (!(r2 > 0) || !std::isfinite(r2)) return f;
+  double r = std::sqrt(r2);
+  for (int it = 0; it < 5; ++it) {
+    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!use[i] || !(w[i] > 0)) continue;
+      const double dx = pts[i].x() - start.x - cx, dy = pts[i].y() - start.y - cy;
+      const double dist = std::hypot(dx, dy);
+      if (dist <= 1e-9) continue;
+      const Eigen::Vector3d J(-dx / dist, -dy / dist, -1.0);
+      const double res = dist - r;
+      JtJ += w[i] * J * J.transpose();
+      Jtr += w[i] * J * res;
+    }
+    const Eigen::Vector3d step = JtJ.ldlt().solve(-Jtr);
+    if (!step.allFinite()) return f;
+    cx += step[0];
+    cy += step[1];
+    r += step[2];
+    if (step.norm() < 1e-6) break;
+  }
+  f.x = start.x + cx;
+  f.y = start.y + cy;
+  f.r = r;
+  f.ok = std::isfinite(f.x) && std::isfinite(f.y) && r > 0 && std::isfinite(r);
+  return f;
+}
+
 namespace {
 
 constexpr double kStep = 0.5;  // px between profile samples
@@ -121,59 +178,6 @@ double consensus_radius(const std::vector<RayEdge>& rays, double lo, double hi, 
   return h[best] > 0 ? lo + (best + 0.5) * bin : -1;
 }
 
-struct Fit {
-  double x = 0, y = 0, r = 0;
-  bool ok = false;
-};
-
-// Algebraic (Kasa) fit, then Gauss-Newton on the geometric distances.
-Fit fit_circle(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>& w, const std::vector<char>& use,
-               const Fit& start) {
-  Fit f = start;
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
-  int n = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (!use[i]) continue;
-    const double x = pts[i].x() - start.x, y = pts[i].y() - start.y;  // centred for conditioning
-    const Eigen::Vector3d row(x, y, 1.0);
-    A += w[i] * row * row.transpose();
-    b += w[i] * row * (-(x * x + y * y));
-    ++n;
-  }
-  if (n < 6) return f;
-  const Eigen::Vector3d sol = A.ldlt().solve(b);
-  double cx = -sol[0] / 2, cy = -sol[1] / 2;
-  const double r2 = cx * cx + cy * cy - sol[2];
-  if (!(r2 > 0) || !std::isfinite(r2)) return f;
-  double r = std::sqrt(r2);
-  for (int it = 0; it < 5; ++it) {
-    Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (!use[i]) continue;
-      const double dx = pts[i].x() - start.x - cx, dy = pts[i].y() - start.y - cy;
-      const double dist = std::hypot(dx, dy);
-      if (dist <= 1e-9) continue;
-      const Eigen::Vector3d J(-dx / dist, -dy / dist, -1.0);
-      const double res = dist - r;
-      JtJ += w[i] * J * J.transpose();
-      Jtr += w[i] * J * res;
-    }
-    const Eigen::Vector3d step = JtJ.ldlt().solve(-Jtr);
-    if (!step.allFinite()) return f;
-    cx += step[0];
-    cy += step[1];
-    r += step[2];
-    if (step.norm() < 1e-6) break;
-  }
-  f.x = start.x + cx;
-  f.y = start.y + cy;
-  f.r = r;
-  f.ok = std::isfinite(f.x) && std::isfinite(f.y) && r > 0;
-  return f;
-}
-
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
@@ -191,7 +195,7 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
     cs[k] = std::cos(2 * M_PI * k / n_rays);
     sn[k] = std::sin(2 * M_PI * k / n_rays);
   }
-  Fit cur{seed.x, seed.y, seed.r, true};
+  CircleFit cur{seed.x, seed.y, seed.r, true};
   Candidate out = seed;
   out.ok = false;
   std::vector<Eigen::Vector2d> pts(n_rays);
@@ -248,7 +252,7 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
       if (use[k] && strength[k] < p.edge_min_strength_frac * typical) use[k] = 0;
       w[k] = strength[k] * strength[k];
     }
-    Fit f = fit_circle(pts, w, use, cur);
+    CircleFit f = fit_circle(pts, w, use, cur);
     if (!f.ok) return out;
     // Trim rays far from the circle (neighbours, highlights), twice.
     double rms = 0;
@@ -272,7 +276,7 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
         }
       }
       if (n_in < 6) return out;
-      Fit g = fit_circle(pts, w, use, f);
+      CircleFit g = fit_circle(pts, w, use, f);
       if (!g.ok) return out;
       f = g;
     }

@@ -1,6 +1,6 @@
 #pragma once
 // Reader of LAMMPS text dumps (`dump custom ... id x y vx vy radius`) of the
-// silo of bench/lammps/silo.in, converted to the physical frame of DESIGN.md.
+// silo of bench/lammps/silo.in, converted to the physical frame (mm, origin at the exit centre, y down; ARCHITECTURE.md).
 //
 // LAMMPS runs in units lj with d = m = g = 1 and y up, the floor surface at
 // y = 0 and the exit centred on x = 0. The conversion (bench/lammps/README.md):
@@ -42,7 +42,7 @@ struct DumpFrame {
   double time_s = 0;              ///< step * dt * sqrt(d/g), s
   std::vector<TrajectoryPoint> points;  ///< frame = block index (0, 1, ...), id = LAMMPS atom id
   /// Instantaneous DEM velocities, mm/s, parallel to points; empty when the
-  /// dump has no vx/vy columns. Not camera-comparable (DESIGN.md).
+  /// dump has no vx/vy columns. Not camera-comparable: a camera sees displacements between frames, not instantaneous velocities.
   std::vector<double> vx_mm_s, vy_mm_s;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // Nearest-neighbour linking of per-frame detections into pixel tracks.
 //
-// Units: pixels and frames (DESIGN.md). See docs/tracking.md for the algorithm:
+// Units: pixels and frames (ARCHITECTURE.md, "Units by layer"). See docs/tracking.md for the algorithm:
 // uniform grid candidate search around each track's (predicted) position,
 // global greedy assignment by increasing distance, small conflict subnetworks
 // solved exactly, memory for short gaps.
