@@ -1,6 +1,6 @@
 # Imaging: unit (analytic single disks, params), accuracy (synth ground truth),
 # regression (a real photo's count, verified by eye).
-ptv_add_test(test_imaging_unit SOURCES test_detect_unit.cpp test_params.cpp test_outline_fit.cpp
+ptv_add_test(test_imaging_unit SOURCES test_detect_unit.cpp test_params.cpp test_outline_fit.cpp test_suppress.cpp
              LIBS ptv::imaging ptv::synth LABELS unit)
 ptv_add_test(test_imaging_accuracy SOURCES test_detect_accuracy.cpp
              LIBS ptv::imaging ptv::synth LABELS accuracy)

@@ -345,3 +345,34 @@ TEST(TrackingFilter, MinLengthAndJumpSplit) {
   }
   EXPECT_THROW(split_at_jumps(t, 0.0), ConfigError);
 }
+
+TEST(TrackingLink, DuplicateDetectionNeitherSplitsNorDoublesATrack) {
+  // One particle moving +2 px/frame; in frame 3 the detector reports it twice
+  // (0.4 px apart, as an unsuppressed duplicate would be). With prediction
+  // (the default) the track takes the nearer one and goes on with one id: in
+  // frame 4 its prediction (18) is exact while the duplicate's one-point track
+  // has no velocity (16.4, 1.6 px off). The duplicate stays a one-point track
+  // (dropped by min_track_length); no track holds two points of one frame.
+  std::vector<FrameDetections> frames;
+  for (int f = 0; f < 9; ++f) {
+    const double x = 10.0 + 2 * f;
+    frames.push_back(f == 3 ? frame_of(f, {{x + 0.4, 10.0}, {x, 10.0}}) : frame_of(f, {{x, 10.0}}));
+  }
+  LinkParams p;
+  p.search_radius_px = 3;
+  p.memory = 1;
+  const PixelTracks t = link(frames, p);
+  const std::int64_t main_id = id_at(t, 0, 10.0, 10.0);
+  ASSERT_GE(main_id, 0);
+  for (int f = 0; f < 9; ++f) EXPECT_EQ(id_at(t, f, 10.0 + 2 * f, 10.0), main_id) << "frame " << f;
+  const auto tracks = by_id(t);
+  for (const auto& [id, pts] : tracks)
+    for (std::size_t k = 1; k < pts.size(); ++k) EXPECT_LT(pts[k - 1].frame, pts[k].frame) << "track " << id;
+  const std::int64_t dup = id_at(t, 3, 16.4, 10.0);
+  ASSERT_GE(dup, 0);
+  EXPECT_NE(dup, main_id);
+  EXPECT_EQ(tracks.at(dup).size(), 1u);
+  EXPECT_EQ(t.size(), 10u);  // 9 + the duplicate, none lost
+  p.min_track_length = 2;
+  EXPECT_EQ(link(frames, p).size(), 9u);
+}

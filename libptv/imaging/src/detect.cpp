@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <unordered_map>
 
 #include <opencv2/imgproc.hpp>
 
@@ -67,27 +68,36 @@ std::vector<Candidate> refine_all(const std::vector<Candidate>& seeds, const cv:
 
 // Greedy non-maximum suppression: best quality first, drop any candidate
 // closer than min_dist to one already kept, or overlapping it by more than
-// max_overlap_frac of the radii (disks are hard). Grid buckets keep it ~O(N).
+// max_overlap_frac of the radii (disks are hard). Kept disks are bucketed in a
+// grid of cells at least as large as any clash distance, so each candidate
+// looks at the kept disks of its 3 x 3 cells only: O(N) for a frame of disks.
 std::vector<Candidate> suppress(std::vector<Candidate> cands, double min_dist, double max_overlap_frac) {
   std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.quality > b.quality; });
-  std::vector<Candidate> kept;
   double r_max = 0;
   for (const auto& c : cands) r_max = std::max(r_max, c.r);
   const double cell = std::max({min_dist, 2 * (1 - max_overlap_frac) * r_max, 1.0});
-  std::vector<std::vector<std::size_t>> grid;
-  auto key = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
-  std::vector<std::pair<long, long>> keys;
+  auto key = [&](double v) { return static_cast<std::int64_t>(std::floor(v / cell)); };
+  auto bucket = [](std::int64_t gx, std::int64_t gy) { return (gx << 32) ^ (gy & 0xffffffff); };
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;  // cell -> indices into kept
+  std::vector<Candidate> kept;
   for (const auto& c : cands) {
-    const long gx = key(c.x), gy = key(c.y);
+    const std::int64_t gx = key(c.x), gy = key(c.y);
     bool clash = false;
-    for (std::size_t k = 0; k < kept.size() && !clash; ++k) {
-      if (std::abs(keys[k].first - gx) > 1 || std::abs(keys[k].second - gy) > 1) continue;
-      const double d = std::hypot(kept[k].x - c.x, kept[k].y - c.y);
-      clash = d < min_dist || d < (1 - max_overlap_frac) * (kept[k].r + c.r);
-    }
+    for (std::int64_t ix = gx - 1; ix <= gx + 1 && !clash; ++ix)
+      for (std::int64_t iy = gy - 1; iy <= gy + 1 && !clash; ++iy) {
+        const auto it = grid.find(bucket(ix, iy));
+        if (it == grid.end()) continue;
+        for (std::size_t k : it->second) {
+          const double d = std::hypot(kept[k].x - c.x, kept[k].y - c.y);
+          if (d < min_dist || d < (1 - max_overlap_frac) * (kept[k].r + c.r)) {
+            clash = true;
+            break;
+          }
+        }
+      }
     if (!clash) {
+      grid[bucket(gx, gy)].push_back(kept.size());
       kept.push_back(c);
-      keys.emplace_back(gx, gy);
     }
   }
   return kept;
