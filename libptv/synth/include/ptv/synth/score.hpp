@@ -1,5 +1,5 @@
 #pragma once
-// Scores detections and links against ground truth (DESIGN.md "Detection scores").
+// Scores detections and links against ground truth (rules in docs/synth.md, "Scoring rules").
 #include <cstddef>
 #include <vector>
 
