@@ -27,6 +27,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ptv/analysis/region_stats.hpp"
+#include "ptv/calib/calibration.hpp"
 #include "ptv/core/config.hpp"
 #include "ptv/pipeline/track.hpp"
 #include "ptv/synth/score.hpp"
@@ -153,6 +155,26 @@ TEST(IndependentFootage, BackLitDenseCrystal) {
   EXPECT_GE(links.fraction_reproduced, 0.999);
   EXPECT_EQ(links.identity_switches, 0u);
   EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("backlit_dense", truth));
+
+  // The whole chain: region A statistics of the tracks against those of the
+  // true tracks, through the same analysis code (exit at (416, 858) px, meta.json).
+  calib::Calibration cal = model.result.calibration;
+  cal.exit_px = std::array<double, 2>{416.0, 858.0};
+  RunInfo info;
+  info.source_kind = "synthetic";
+  const auto params = analysis::stats_params(Config(), info);
+  const auto measured = analysis::region_stats(calib::to_physical(model.result.pixels, cal, kW, kH, info), params);
+  const auto reference = analysis::region_stats(calib::to_physical(truth, cal, kW, kH, info), params);
+  ASSERT_TRUE(measured.phi && reference.phi && measured.tgx_mm2_s2 && reference.tgx_mm2_s2);
+  const double tgx_rel = *measured.tgx_mm2_s2 / *reference.tgx_mm2_s2 - 1;
+  std::printf("[backlit_dense, model] chain: phi %.5f vs %.5f true, Tgx %.2f vs %.2f mm^2/s^2 (%+.2f%%)\n",
+              *measured.phi, *reference.phi, *measured.tgx_mm2_s2, *reference.tgx_mm2_s2, 100 * tgx_rel);
+  target(std::abs(*measured.phi - *reference.phi) <= 0.01, "phi in region A within 0.01 of the true tracks'");
+  target(std::abs(tgx_rel) <= 0.05, "Tgx within 5% of the true tracks'");
+  // guard (measured over these 3 frames: phi -9e-5, Tgx -0.46 %)
+  EXPECT_NEAR(*measured.phi, *reference.phi, 0.001);
+  EXPECT_LE(std::abs(tgx_rel), 0.015);
+
   // The default (outline) method, for the README's table; it misses touching disks.
   score(track("backlit_dense", "outline"), truth, "backlit_dense, outline (default)");
 }
