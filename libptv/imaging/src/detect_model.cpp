@@ -139,6 +139,16 @@ std::vector<ModelParticle> plausible(const std::vector<ModelParticle>& ps, const
   return out;
 }
 
+// Candidates inside the mask -> detections, in reading order (row, then column).
+void emit(FrameDetections& result, const std::vector<Candidate>& cands, const calib::Masks* masks) {
+  for (const auto& c : cands) {
+    if (masks && !masks->allows(c.x, c.y)) continue;
+    result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});
+  }
+  std::sort(result.detections.begin(), result.detections.end(),
+            [](const Detection& x, const Detection& y) { return x.y != y.y ? x.y < y.y : x.x < y.x; });
+}
+
 }  // namespace
 
 FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks,
@@ -165,7 +175,13 @@ FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const Det
       if (c.quality >= 0.6) confident.push_back({c.x, c.y, 1.0});
     a = kind == ModelAppearance::Shaded ? learn_shaded(fit_image, prep.fit, confident, options, nullptr)
                                         : learn_appearance(fit_image, as_candidates(confident, 0), options);
-    if (a.empty()) return result;  // fewer than 10 confident disks: nothing to learn from
+    if (a.empty()) {
+      // Nothing to learn from (too few confident disks, or a shading fit that
+      // failed): the outline's detections stand for this frame, and the next
+      // frame tries to learn again.
+      emit(result, outline.accepted, masks);
+      return result;
+    }
   }
 
   // 2. Seeds: the outline's detections and the template's correlation peaks; fit.
@@ -197,13 +213,7 @@ FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const Det
     ps = plausible(ps, image.size(), p.min_quality);
   }
 
-  std::vector<Candidate> cands = suppress_overlaps(as_candidates(ps, a.radius_px), min_dist, p.max_overlap_frac);
-  for (const auto& c : cands) {
-    if (masks && !masks->allows(c.x, c.y)) continue;
-    result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});
-  }
-  std::sort(result.detections.begin(), result.detections.end(),
-            [](const Detection& x, const Detection& y) { return x.y != y.y ? x.y < y.y : x.x < y.x; });
+  emit(result, suppress_overlaps(as_candidates(ps, a.radius_px), min_dist, p.max_overlap_frac), masks);
   return result;
 }
 
