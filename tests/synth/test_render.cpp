@@ -275,3 +275,122 @@ TEST(Render, SequenceWritesFramesAndTruth) {
   EXPECT_EQ(header, "frame,particle,x,y,r");
   EXPECT_EQ(row, "0,1,10,12,5");
 }
+
+namespace {
+
+RenderOptions point_lit(int w, int h, std::array<double, 3> light_px) {
+  auto o = clean16(w, h);
+  o.appearance = default_appearance(Lighting::FrontLitPointLight);
+  o.appearance.bit_depth = 16;
+  o.appearance.light_px = light_px;
+  return o;
+}
+
+/// (row, col) of the brightest pixel within `r` of (cx, cy).
+std::array<int, 2> brightest(const cv::Mat& img, double cx, double cy, double r) {
+  double best = -1;
+  std::array<int, 2> at{0, 0};
+  for (int i = 0; i < img.rows; ++i)
+    for (int j = 0; j < img.cols; ++j)
+      if (std::hypot(j - cx, i - cy) < r && value(img, i, j) > best) best = value(img, i, j), at = {i, j};
+  return at;
+}
+
+/// (x, y) centroid of the pixels within `r` of (cx, cy) brighter than half
+/// the brightest there, weighted by how much brighter.
+std::array<double, 2> highlight_centre(const cv::Mat& img, double cx, double cy, double r) {
+  const auto at = brightest(img, cx, cy, r);
+  const double half = 0.5 * value(img, at[0], at[1]);
+  double m = 0, mx = 0, my = 0;
+  for (int i = 0; i < img.rows; ++i)
+    for (int j = 0; j < img.cols; ++j)
+      if (std::hypot(j - cx, i - cy) < r && value(img, i, j) > half) {
+        const double w = value(img, i, j) - half;
+        m += w, mx += w * j, my += w * i;
+      }
+  return {mx / m, my / m};
+}
+
+}  // namespace
+
+TEST(Render, PointLightHighlightIsWhereTheNormalHalvesLightAndView) {
+  // A (nearly) distant light 60 degrees from the camera axis, toward +x: the
+  // Blinn-Phong peak is where the normal is tilted by 30 degrees, r sin 30 = 6 px.
+  const double r = 12.0, theta = std::numbers::pi / 3, far = 1e7;
+  const auto o = point_lit(64, 64, {32 + far * std::sin(theta), 32, far * std::cos(theta)});
+  const auto img = render_frame({{32, 32, r}}, o, 0);
+  const auto at = brightest(img, 32, 32, r);
+  EXPECT_EQ(at[0], 32);
+  EXPECT_EQ(at[1], 38);
+}
+
+TEST(Render, PointLightAtAFiniteDistanceMovesTheHighlightAcrossTheField) {
+  // Light 120 px above the middle of a wide frame: each sphere's highlight is
+  // offset toward the light, the far ones the most.
+  const double r = 12.0;
+  const auto o = point_lit(200, 40, {100, 20, 120});
+  const auto img = render_frame({{20, 20, r}, {100, 20, r}, {180, 20, r}}, o, 0);
+  const auto left = highlight_centre(img, 20, 20, r), mid = highlight_centre(img, 100, 20, r),
+             right = highlight_centre(img, 180, 20, r);
+  EXPECT_NEAR(mid[0], 100, 1e-6);
+  EXPECT_NEAR(mid[1], 20, 1e-6);
+  EXPECT_NEAR(left[1], 20, 1e-6);
+  EXPECT_GT(left[0] - 20, 2.0);  // toward +x (the light)
+  EXPECT_LT(left[0] - 20, r);
+  EXPECT_NEAR(left[0] - 20, 180 - right[0], 1e-6);  // mirror images
+}
+
+TEST(Render, PointLightRimFallsNearlyToTheBackground) {
+  const double r = 12.0;
+  const auto o = point_lit(64, 64, {32, 32, 1500});
+  const auto& a = o.appearance;
+  const auto img = render_frame({{32, 32, r}}, o, 0);
+  // The outermost pixels (11.5..12.5 px out, half covered) are within 0.03 of
+  // the background; the centre, facing the light, is far brighter.
+  for (auto [i, j] : {std::array<int, 2>{32, 20}, {32, 44}, {20, 32}, {44, 32}})
+    EXPECT_NEAR(value(img, i, j), a.background, 0.03) << i << "," << j;
+  EXPECT_GT(value(img, 32, 32), a.ambient + a.diffuse + 0.5 * a.specular);
+  EXPECT_NEAR(value(img, 32, 50), a.background, 1e-4);
+}
+
+TEST(Render, PointLightAboveTheCentreKeepsTheGeometricCentre) {
+  // Light straight above a sphere at a sub-pixel position: the image is
+  // symmetric about the true centre, so any symmetric weighting of it (here
+  // the signed departure from the background) has its centroid there.
+  const double cx = 31.3, cy = 32.6, r = 12.2;
+  const auto o = point_lit(64, 64, {cx, cy, 800});
+  const auto img = render_frame({{cx, cy, r}}, o, 0);
+  double m = 0, mx = 0, my = 0;
+  for (int i = 0; i < 64; ++i)
+    for (int j = 0; j < 64; ++j) {
+      const double w = value(img, i, j) - o.appearance.background;
+      m += w, mx += w * j, my += w * i;
+    }
+  EXPECT_GT(m, 10.0);
+  EXPECT_NEAR(mx / m, cx, 0.003);
+  EXPECT_NEAR(my / m, cy, 0.003);
+}
+
+TEST(Render, PointLightOptionsAreValidated) {
+  auto o = point_lit(32, 32, {16, 16, 0});
+  EXPECT_THROW(render_frame({}, o, 0), ptv::ConfigError);  // light not above the spheres
+  o = point_lit(32, 32, {16, 16, 100});
+  o.appearance.shininess = 0;
+  EXPECT_THROW(render_frame({}, o, 0), ptv::ConfigError);
+  o = point_lit(32, 32, {16, 16, 100});
+  o.appearance.specular = -1;
+  EXPECT_THROW(render_frame({}, o, 0), ptv::ConfigError);
+}
+
+TEST(Render, StrongDefocusWiderThanTheEdgeKeepsTheCentre) {
+  // sigma 2.5 px: the edge spreads over ~10 px, yet the blur is symmetric so
+  // the darkness centroid stays at the truth.
+  auto o = clean16(80, 80);
+  o.appearance.blur_sigma_px = 2.5;
+  const auto img = render_frame({{40.3, 39.6, 12.2}}, o, 0);
+  const auto m = darkness_centroid(img, 0.85);
+  EXPECT_NEAR(m.x, 40.3, 0.005);
+  EXPECT_NEAR(m.y, 39.6, 0.005);
+  EXPECT_LT(value(img, 40, 40 + 15), 0.84);  // 2.7 px outside the outline: still darkened
+  EXPECT_NEAR(value(img, 40, 40), 0.15, 1e-3);  // 12 px = 4.9 sigma from the edge: the disk level
+}

@@ -31,6 +31,7 @@ struct Layer {
 /// the premultiplied intensity of a pixel is v1 c1 + sum_k (v_k - v_{k-1}) c_k.
 std::vector<Layer> appearance_layers(double r, const Appearance& a) {
   std::vector<Layer> layers;
+  if (a.lighting == Lighting::FrontLitPointLight) return layers;  // shaded per subpixel instead
   if (a.lighting == Lighting::BackLit) {
     layers.push_back({0, 0, r, a.disk});
     return layers;
@@ -53,6 +54,69 @@ std::vector<Layer> appearance_layers(double r, const Appearance& a) {
     layers.push_back({ox, oy, hr * k / steps, a.disk + (a.highlight - a.disk) * (steps - k + 1) / steps});
   }
   return layers;
+}
+
+/// Brightness of the sphere of radius r centred at (cx, cy, 0) seen at the
+/// point (x, y) of its image (inside the outline), lit by a point light.
+/// Orthographic camera: the view direction is +z everywhere. Lambert diffuse
+/// + Blinn-Phong specular (half vector of light and view), as for a polished
+/// steel bead with a little diffuse scatter.
+double point_light_shade(double x, double y, double cx, double cy, double r, const Appearance& a) {
+  const double dx = x - cx, dy = y - cy;
+  const double nz2 = std::max(0.0, 1.0 - (dx * dx + dy * dy) / (r * r));
+  const double nx = dx / r, ny = dy / r, nz = std::sqrt(nz2);
+  // Surface point (x, y, r nz); light direction from it.
+  double lx = a.light_px[0] - x, ly = a.light_px[1] - y, lz = a.light_px[2] - r * nz;
+  const double ln = std::sqrt(lx * lx + ly * ly + lz * lz);
+  lx /= ln, ly /= ln, lz /= ln;
+  const double ndotl = nx * lx + ny * ly + nz * lz;
+  double value = a.ambient;
+  if (ndotl > 0) {
+    value += a.diffuse * ndotl;
+    double hx = lx, hy = ly, hz = lz + 1.0;  // light + view (0, 0, 1)
+    const double hn = std::sqrt(hx * hx + hy * hy + hz * hz);
+    const double ndoth = (nx * hx + ny * hy + nz * hz) / hn;
+    if (ndoth > 0) value += a.specular * std::pow(ndoth, a.shininess);
+  }
+  return value;
+}
+
+/// Premultiplied intensity (coverage x mean shading) of a point-lit sphere
+/// over a block, given the block's coverage `cov`. The shading is averaged on
+/// ss x ss subpixel centres that fall inside the outline; a pixel the outline
+/// only grazes (no centre inside) takes the shading of the outline point
+/// nearest to the pixel centre (nz = 0 there, the darkest rim).
+std::vector<double> point_light_premult(double cx, double cy, double r, const Appearance& a, const std::vector<double>& cov,
+                                        int col0, int row0, int cols, int rows, int ss) {
+  std::vector<double> out(cov.size(), 0.0);
+  const double r2 = r * r;
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) {
+      const std::size_t k = static_cast<std::size_t>(i) * cols + j;
+      if (cov[k] <= 0) continue;
+      const double px = col0 + j, py = row0 + i;
+      double sum = 0;
+      int n_in = 0;
+      for (int u = 0; u < ss; ++u) {
+        const double y = py - 0.5 + (u + 0.5) / ss;
+        for (int v = 0; v < ss; ++v) {
+          const double x = px - 0.5 + (v + 0.5) / ss;
+          if ((x - cx) * (x - cx) + (y - cy) * (y - cy) >= r2) continue;
+          sum += point_light_shade(x, y, cx, cy, r, a);
+          ++n_in;
+        }
+      }
+      double mean = 0;
+      if (n_in > 0) {
+        mean = sum / n_in;
+      } else {
+        const double d = std::hypot(px - cx, py - cy);
+        const double ex = d > 0 ? cx + (px - cx) * r / d : cx + r, ey = d > 0 ? cy + (py - cy) * r / d : cy;
+        mean = point_light_shade(ex, ey, cx, cy, r, a);
+      }
+      out[k] = cov[k] * mean;
+    }
+  return out;
 }
 
 /// Paints `value` with coverage `cov` (row-major block at col0,row0) onto canvas.
@@ -107,6 +171,12 @@ void draw_disk(cv::Mat& coverage, cv::Mat& premult_sum, const Disk& d, const Ren
   for (int p = 0; p < n_pos; ++p) {
     const double t = n_pos == 1 ? 0.0 : -0.5 + static_cast<double>(p) / (n_pos - 1);
     const double px = d.x + t * sx, py = d.y + t * sy;
+    if (a.lighting == Lighting::FrontLitPointLight) {
+      const auto c = disk_coverage(px, py, d.r, c0, r0, cols, rows, o.supersample);
+      const auto pre = point_light_premult(px, py, d.r, a, c, c0, r0, cols, rows, std::max(o.supersample, 8));
+      for (std::size_t k = 0; k < n; ++k) cov[k] += c[k] / n_pos, premult[k] += pre[k] / n_pos;
+      continue;
+    }
     double below = 0.0;  // value of the enclosing layer
     for (std::size_t l = 0; l < layers.size(); ++l) {
       const Layer& L = layers[l];
@@ -199,6 +269,7 @@ Appearance default_appearance(Lighting lighting) {
   Appearance a;
   a.lighting = lighting;
   if (lighting == Lighting::FrontLitSpecular) a.background = 0.25, a.disk = 0.55, a.rim = 0.08, a.highlight = 0.95;
+  if (lighting == Lighting::FrontLitPointLight) a.background = 0.1;
   return a;
 }
 
@@ -227,6 +298,14 @@ void validate(const RenderOptions& o) {
   require_finite(a.gradient_angle_rad, "render option gradient_angle_rad");
   require_finite(a.highlight_offset_frac[0], "render option highlight_offset_frac[0]");
   require_finite(a.highlight_offset_frac[1], "render option highlight_offset_frac[1]");
+  for (int k = 0; k < 3; ++k) require_finite(a.light_px[k], "render option light_px[" + std::to_string(k) + "]");
+  if (a.lighting == Lighting::FrontLitPointLight && !(a.light_px[2] > 0))
+    throw ConfigError(describe("render option light_px[2]", "the light must be above the spheres, z > 0 px (" +
+                                                                std::to_string(a.light_px[2]) + ")"));
+  require_unit(a.ambient, "ambient");
+  require_non_negative(a.diffuse, "render option diffuse");
+  require_non_negative(a.specular, "render option specular");
+  require_positive(a.shininess, "render option shininess");
   if (!std::isfinite(a.gradient) || std::abs(a.gradient) >= 2.0)
     throw ConfigError(describe("render option gradient", "must be in (-2, 2) so the illumination stays positive (" +
                                                              std::to_string(a.gradient) + ")"));

@@ -26,6 +26,12 @@ namespace ptv::synth {
 enum class Lighting {
   BackLit,           ///< dark disks on a bright background (shadowgraph)
   FrontLitSpecular,  ///< grey steel disks with a dark rim and a specular highlight on a dark-ish background
+  /// Spheres shaded by a point light at a finite distance (Lambert diffuse +
+  /// Blinn-Phong specular, orthographic camera looking down -z): the highlight
+  /// sits where the sphere's normal halves the light and view directions, so
+  /// its offset from the centre changes across the field, and the rim (normal
+  /// nz -> 0) falls to ambient + the little diffuse light that grazes it.
+  FrontLitPointLight,
 };
 
 /// Grey levels and optics. Intensities are in [0, 1] (scaled to the bit depth on output).
@@ -40,6 +46,14 @@ struct Appearance {
   /// front-lit: highlight centre offset (x, y) as a fraction of the disk radius
   /// (off-centre when the light is off-axis).
   std::array<double, 2> highlight_offset_frac{0.25, -0.2};
+  /// point light: position (x, y, z) px; x, y in pixel coordinates of the
+  /// frame (may lie outside it), z the height above the plane of the sphere
+  /// centres, toward the camera (> 0).
+  std::array<double, 3> light_px{416.0, 440.0, 1500.0};
+  double ambient = 0.05;    ///< point light: intensity of a surface lit by nothing, [0,1]
+  double diffuse = 0.3;    ///< point light: Lambert term weight (intensity at n.l = 1), >= 0
+  double specular = 0.6;    ///< point light: Blinn-Phong term weight (intensity at n.h = 1), >= 0
+  double shininess = 40.0;  ///< point light: Blinn-Phong exponent (larger = smaller highlight), > 0
   double gradient = 0.0;            ///< illumination gradient: relative change across the frame (0.2 = 20%)
   double gradient_angle_rad = 0.0;  ///< direction of increasing illumination (0 = +x, pi/2 = +y down), rad
   double noise_sigma = 0.0;         ///< additive Gaussian noise sigma, intensity units [0,1]
@@ -66,7 +80,9 @@ struct RenderOptions {
   std::vector<Obstacle> obstacles;
   /// 0 (default): exact analytic area coverage; n > 0: n x n subpixel samples
   /// per pixel instead (n >= 4 for accurate centres). Polygon obstacles always
-  /// use max(n, 8) x max(n, 8) subpixels.
+  /// use max(n, 8) x max(n, 8) subpixels. FrontLitPointLight: the shading
+  /// (which varies inside a pixel) is averaged over max(n, 8) x max(n, 8)
+  /// subpixel centres inside the disk, its outline coverage stays as above.
   int supersample = 0;
   std::uint64_t seed = 1; ///< noise seed (combined with the frame index)
 };
@@ -79,7 +95,11 @@ struct Disk {
 
 /// The appearance a lighting starts from (`ptv render --lighting`, ptv.render):
 /// BackLit is Appearance{}; FrontLitSpecular is grey steel (0.55) with a dark
-/// rim (0.08) and a highlight (0.95) on a dark background (0.25).
+/// rim (0.08) and a highlight (0.95) on a dark background (0.25);
+/// FrontLitPointLight is a light 1500 px above the 832 x 880 frame's centre,
+/// ambient 0.05, diffuse 0.3, specular 0.6 (a highlight facing the light peaks
+/// at 0.95, unsaturated), shininess 40 on a dark background (0.1), so the rim
+/// ends near the background level.
 Appearance default_appearance(Lighting lighting);
 
 /// Throws ConfigError naming the field when an option is out of range.
