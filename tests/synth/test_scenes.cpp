@@ -1,6 +1,7 @@
 // Ground-truth generators: geometry checked by brute force.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -127,4 +128,111 @@ TEST(FlowTracks, BadArgumentsThrow) {
   EXPECT_THROW(flow_tracks(300, 300, 12.2, 0.8, 0, 4.0, 1), ptv::ConfigError);
   EXPECT_THROW(flow_tracks(300, 300, 12.2, 0.8, 10, -1.0, 1), ptv::ConfigError);
   EXPECT_THROW(flow_tracks(300, 300, 12.2, 0.95, 10, 4.0, 1), ptv::ConfigError);
+}
+
+namespace {
+
+/// Centre distances of each disk to its nearest neighbour.
+std::vector<double> nearest_distances(const std::vector<Disk>& d) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    double best = 1e300;
+    for (std::size_t j = 0; j < d.size(); ++j)
+      if (j != i) best = std::min(best, std::hypot(d[i].x - d[j].x, d[i].y - d[j].y));
+    out.push_back(best);
+  }
+  return out;
+}
+
+/// Number of neighbours within `dist` of each disk.
+std::vector<int> contact_counts(const std::vector<Disk>& d, double dist) {
+  std::vector<int> out(d.size(), 0);
+  for (std::size_t i = 0; i < d.size(); ++i)
+    for (std::size_t j = 0; j < d.size(); ++j)
+      if (j != i && std::hypot(d[i].x - d[j].x, d[i].y - d[j].y) <= dist) ++out[i];
+  return out;
+}
+
+}  // namespace
+
+TEST(LatticePacking, TangentNeighboursAtTheRequestedSpacing) {
+  LatticeOptions o;
+  o.r_px = 12.2, o.gap_px = 0.0, o.seed = 5;
+  const auto d = lattice_packing(300, 300, o);
+  EXPECT_GE(min_gap(d), -1e-9);
+  // A perfect triangular crystal: every nearest distance is 2 r, and an inner
+  // disk touches six neighbours.
+  for (double dist : nearest_distances(d)) EXPECT_NEAR(dist, 2 * o.r_px, 1e-9);
+  const auto counts = contact_counts(d, 2 * o.r_px + 1e-6);
+  int inner = 0;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d[i].x > 40 && d[i].x < 260 && d[i].y > 40 && d[i].y < 260) {
+      EXPECT_EQ(counts[i], 6);
+      ++inner;
+    }
+  EXPECT_GT(inner, 40);
+  // Hexagonal packing fraction pi / (2 sqrt 3) = 0.9069, to the border's share.
+  EXPECT_NEAR(phi_of(d, 300, 300), 0.9069, 0.02);
+}
+
+TEST(LatticePacking, GapAndJitterKeepDisksApart) {
+  LatticeOptions o;
+  o.r_px = 12.2, o.gap_px = 0.3, o.jitter_px = 5.0, o.seed = 9;  // jitter is capped at gap / 2
+  const auto d = lattice_packing(300, 300, o);
+  EXPECT_GE(min_gap(d), -1e-9);
+  const auto near = nearest_distances(d);
+  const double lo = *std::min_element(near.begin(), near.end()), hi = *std::max_element(near.begin(), near.end());
+  EXPECT_GE(lo, 2 * 12.2 - 1e-9);
+  EXPECT_LE(hi, 2 * 12.2 + 0.3 + 0.3 + 1e-9);
+  EXPECT_GT(hi - lo, 0.05);  // the jitter did move the centres
+}
+
+TEST(LatticePacking, GrainsVacanciesAndFaults) {
+  LatticeOptions o;
+  o.r_px = 12.2, o.gap_px = 0.1, o.grains = 4, o.vacancy_frac = 0.05, o.faults = 2, o.seed = 3;
+  const auto d = lattice_packing(500, 500, o);
+  EXPECT_GE(min_gap(d), -1e-9);
+  LatticeOptions full = o;
+  full.vacancy_frac = 0;
+  const auto f = lattice_packing(500, 500, full);
+  // Vacancies are a share of the sites: 5 % +- 3 sigma of a binomial draw.
+  const double share = 1.0 - double(d.size()) / f.size();
+  EXPECT_NEAR(share, 0.05, 3 * std::sqrt(0.05 * 0.95 / f.size()) + 1e-3);
+  // Grain boundaries and faults: not every inner disk has six contacts, but most do (crystals).
+  const auto counts = contact_counts(f, 2 * o.r_px + o.gap_px + 1e-6);
+  int inner = 0, six = 0;
+  for (std::size_t i = 0; i < f.size(); ++i)
+    if (f[i].x > 40 && f[i].x < 460 && f[i].y > 40 && f[i].y < 460) ++inner, six += counts[i] == 6;
+  EXPECT_GT(six, inner * 6 / 10);
+  EXPECT_LT(six, inner);
+  // Deterministic for a seed.
+  const auto again = lattice_packing(500, 500, o);
+  ASSERT_EQ(again.size(), d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_EQ(again[i].x, d[i].x);
+}
+
+TEST(LatticePacking, FaultMakesSquareContacts) {
+  LatticeOptions o;
+  o.r_px = 10, o.gap_px = 0.0, o.faults = 1, o.seed = 2;
+  const auto d = lattice_packing(400, 400, o);
+  EXPECT_GE(min_gap(d), -1e-9);
+  // Across the fault a disk has 4 or 5 contacts (two rows square stacked); with none, all inner have 6.
+  const auto counts = contact_counts(d, 2 * o.r_px + 1e-6);
+  int fewer = 0;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d[i].x > 40 && d[i].x < 360 && d[i].y > 40 && d[i].y < 360) fewer += counts[i] < 6;
+  EXPECT_GE(fewer, 10);
+}
+
+TEST(LatticePacking, RejectsBadOptions) {
+  LatticeOptions o;
+  o.gap_px = -0.1;
+  EXPECT_THROW(lattice_packing(100, 100, o), ptv::ConfigError);
+  o = {};
+  o.grains = 0;
+  EXPECT_THROW(lattice_packing(100, 100, o), ptv::ConfigError);
+  o = {};
+  o.vacancy_frac = 0.9;
+  EXPECT_THROW(lattice_packing(100, 100, o), ptv::ConfigError);
+  EXPECT_THROW(lattice_packing(0, 100, LatticeOptions{}), ptv::ConfigError);
 }

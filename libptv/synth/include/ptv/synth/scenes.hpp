@@ -19,6 +19,30 @@ namespace ptv::synth {
 std::vector<Disk> dense_packing(int width, int height, double r_px, double phi,
                                 std::uint64_t seed, double r_spread_px = 0.0);
 
+/// Crystalline packing: triangular lattices whose neighbours (nearly) touch.
+struct LatticeOptions {
+  double r_px = 12.2;       ///< disk radius, px (monodisperse, as a crystal needs)
+  double gap_px = 0.1;      ///< surface gap between lattice neighbours, px: centre spacing 2 r + gap (0 = tangent)
+  /// Random displacement of each centre, px, uniform in a disk of this radius
+  /// but at most gap_px / 2, so neighbours never overlap (0 = perfect lattice).
+  double jitter_px = 0.0;
+  int grains = 1;             ///< crystalline domains (Voronoi cells of random seeds, random orientations)
+  double vacancy_frac = 0.0;  ///< share of lattice sites left empty, [0, 0.5]
+  /// Stacking faults: in a random grain, the rows beyond a random row slip by
+  /// half a spacing along the row and move apart to one spacing, so one line
+  /// of square (4-neighbour) contacts runs through the crystal.
+  int faults = 0;
+  std::uint64_t seed = 1;
+};
+
+/// Disks of a width x height frame (px) filled by `o.grains` triangular
+/// crystals with centre spacing 2 r + gap, plus vacancies, stacking faults
+/// and jitter as `o` says. Where two grains meet, a disk that would overlap
+/// one already kept is dropped (loose grain boundaries, as in real
+/// monolayers). Keeps every disk that shows in the frame, even partly; sorted
+/// by (y, x). Seeded and deterministic. ConfigError on out-of-range options.
+std::vector<Disk> lattice_packing(int width, int height, const LatticeOptions& o);
+
 /// A packing that flows for n_frames frames toward an exit below the frame.
 /// Velocity field: a 2D point sink at E = ((width-1)/2, height-0.5+d0),
 /// d0 = max(0.3 height, 3 r_px): v = -Q (p - E) / |p - E|^2 (divergence-free,
