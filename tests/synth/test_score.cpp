@@ -52,6 +52,18 @@ TEST(ScoreDetections, RmseOverSeveralFramesAndMissingFrame) {
   EXPECT_NEAR(s.rmse_px, std::sqrt((1.0 + 9.0) / 2), 1e-12);
   EXPECT_DOUBLE_EQ(s.max_error_px, 3.0);
   EXPECT_DOUBLE_EQ(s.precision, 1.0);
+  // Signed mean over the two matches: (+1, 0) and (0, +3).
+  EXPECT_NEAR(s.bias_x_px, 0.5, 1e-12);
+  EXPECT_NEAR(s.bias_y_px, 1.5, 1e-12);
+}
+
+TEST(ScoreDetections, OppositeErrorsHaveNoBiasButAnRmse) {
+  PixelTracks truth = {{0, 1, 50, 50, 10, 1}, {0, 2, 100, 50, 10, 1}};
+  std::vector<FrameDetections> found = {{0, {{50.4, 49.8, 10, 1}, {99.6, 50.2, 10, 1}}}};
+  const auto s = score_detections(found, truth, W, H);
+  EXPECT_NEAR(s.bias_x_px, 0.0, 1e-12);
+  EXPECT_NEAR(s.bias_y_px, 0.0, 1e-12);
+  EXPECT_NEAR(s.rmse_px, std::hypot(0.4, 0.2), 1e-12);
 }
 
 TEST(ScoreLinks, PerfectTracksReproduceEveryLink) {

@@ -99,7 +99,7 @@ DetectionScore score_detections(const std::vector<FrameDetections>& found, const
   for (const auto& [f, v] : found_frames) frames.insert(f);
 
   DetectionScore s;
-  double sum_sq = 0;
+  double sum_sq = 0, sum_dx = 0, sum_dy = 0;
   for (std::int64_t f : frames) {
     static const std::vector<const PixelTrackPoint*> no_truth;
     auto it = truth_frames.find(f);
@@ -115,14 +115,18 @@ DetectionScore score_detections(const std::vector<FrameDetections>& found, const
       const long t = r.true_of_found[k];
       if (t < 0) continue;
       ++s.n_matched;
-      const double e = std::hypot(pts[k].x - tr[t]->x, pts[k].y - tr[t]->y);
-      sum_sq += e * e;
+      const double dx = pts[k].x - tr[t]->x, dy = pts[k].y - tr[t]->y;
+      const double e = std::hypot(dx, dy);
+      sum_sq += e * e, sum_dx += dx, sum_dy += dy;
       s.max_error_px = std::max(s.max_error_px, e);
     }
   }
   if (s.n_true > 0) s.recall = static_cast<double>(s.n_matched) / s.n_true;
   if (s.n_found > 0) s.precision = static_cast<double>(s.n_matched) / s.n_found;
-  if (s.n_matched > 0) s.rmse_px = std::sqrt(sum_sq / s.n_matched);
+  if (s.n_matched > 0) {
+    s.rmse_px = std::sqrt(sum_sq / s.n_matched);
+    s.bias_x_px = sum_dx / s.n_matched, s.bias_y_px = sum_dy / s.n_matched;
+  }
   return s;
 }
 

@@ -15,6 +15,10 @@ struct DetectionScore {
   double precision = 0;       ///< n_matched / n_found (0 when n_found = 0)
   double rmse_px = 0;         ///< RMS of the 2D centre error over matches, px
   double max_error_px = 0;    ///< largest 2D centre error over matches, px
+  /// Mean signed centre error (found - true) over matches, px: a systematic
+  /// shift (e.g. towards a light) that the RMSE alone cannot tell from scatter.
+  double bias_x_px = 0;
+  double bias_y_px = 0;
 };
 
 /// A detection matches a true particle when their centres are within half the
