@@ -1,5 +1,5 @@
 // ptv render: synthetic footage with ground truth, from a track table, a DEM
-// trajectories.h5, or a generated scene (--scene dense|flow).
+// trajectories.h5, or a generated scene (--scene dense|lattice|flow).
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -30,6 +30,10 @@ struct Options {
   double noise = 0, blur = 0, gradient = 0, gradient_angle_deg = 0, exposure = 0;
   double background = -1, disk = -1;  // < 0: the lighting's default
   double phi = 0.80, max_speed = 4.0;
+  double gap_px = 0.1, jitter_px = 0.0, vacancy_frac = 0.0;
+  int grains = 1, faults = 0;
+  std::string light_px;  // X,Y,Z; empty: above the frame centre
+  std::optional<double> ambient, diffuse, specular, shininess;
   std::optional<double> radius_px;
   std::vector<std::string> obstacle_circles;
 } opt;
@@ -47,6 +51,23 @@ std::array<double, 3> parse_circle(const std::string& text) {
   return c;
 }
 
+std::array<double, 3> parse_light(const std::string& text) {
+  std::array<double, 3> c{};
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &c[0], &c[1], &c[2], &tail) != 3 || !(c[2] > 0))
+    throw ptv::ConfigError(ptv::describe("--light-px", "expected X,Y,Z in px with Z > 0 (" + text + ")"));
+  return c;
+}
+
+const char* lighting_name(ptv::synth::Lighting l) {
+  switch (l) {
+    case ptv::synth::Lighting::BackLit: return "backlit";
+    case ptv::synth::Lighting::FrontLitSpecular: return "frontlit";
+    case ptv::synth::Lighting::FrontLitPointLight: return "pointlight";
+  }
+  return "?";
+}
+
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -57,9 +78,21 @@ ptv::synth::RenderOptions render_options() {
   auto& a = o.appearance;
   if (opt.lighting == "frontlit") {
     a = ptv::synth::default_appearance(ptv::synth::Lighting::FrontLitSpecular);
+  } else if (opt.lighting == "pointlight") {
+    a = ptv::synth::default_appearance(ptv::synth::Lighting::FrontLitPointLight);
+    // Above the middle of this frame (the library's default is the 832 x 880 camera's).
+    a.light_px = {(opt.width - 1) / 2.0, (opt.height - 1) / 2.0, a.light_px[2]};
+    if (!opt.light_px.empty()) a.light_px = parse_light(opt.light_px);
+    if (opt.ambient) a.ambient = *opt.ambient;
+    if (opt.diffuse) a.diffuse = *opt.diffuse;
+    if (opt.specular) a.specular = *opt.specular;
+    if (opt.shininess) a.shininess = *opt.shininess;
   } else if (opt.lighting != "backlit") {
-    throw ptv::ConfigError(ptv::describe("--lighting", "expected backlit or frontlit (" + opt.lighting + ")"));
+    throw ptv::ConfigError(ptv::describe("--lighting", "expected backlit, frontlit or pointlight (" + opt.lighting + ")"));
   }
+  if (opt.lighting != "pointlight" && (!opt.light_px.empty() || opt.ambient || opt.diffuse || opt.specular || opt.shininess))
+    throw ptv::ConfigError(ptv::describe("--light-px, --ambient, --diffuse, --specular, --shininess",
+                                         "apply to --lighting pointlight only (" + opt.lighting + ")"));
   if (opt.background >= 0) a.background = opt.background;
   if (opt.disk >= 0) a.disk = opt.disk;
   a.noise_sigma = opt.noise, a.blur_sigma_px = opt.blur, a.gradient = opt.gradient;
@@ -77,7 +110,7 @@ ptv::synth::RenderOptions render_options() {
 
 nlohmann::json appearance_json(const ptv::synth::RenderOptions& o) {
   const auto& a = o.appearance;
-  nlohmann::json j = {{"lighting", a.lighting == ptv::synth::Lighting::BackLit ? "backlit" : "frontlit"},
+  nlohmann::json j = {{"lighting", lighting_name(a.lighting)},
                       {"background", a.background},
                       {"disk", a.disk},
                       {"noise_sigma", a.noise_sigma},
@@ -91,6 +124,10 @@ nlohmann::json appearance_json(const ptv::synth::RenderOptions& o) {
     j["highlight_radius_frac"] = a.highlight_radius_frac;
     j["highlight_offset_frac"] = {a.highlight_offset_frac[0], a.highlight_offset_frac[1]};
   }
+  if (a.lighting == ptv::synth::Lighting::FrontLitPointLight) {
+    j["light_px"] = {a.light_px[0], a.light_px[1], a.light_px[2]};
+    j["ambient"] = a.ambient, j["diffuse"] = a.diffuse, j["specular"] = a.specular, j["shininess"] = a.shininess;
+  }
   return j;
 }
 
@@ -98,7 +135,7 @@ void run() {
   const auto size = ptv::cli::parse_frame_size(opt.frame_size_px).value_or(std::array<int, 2>{832, 880});
   opt.width = size[0], opt.height = size[1];
   if (opt.input.empty() == opt.scene.empty())
-    throw ptv::ConfigError(ptv::describe("ptv render", "give either TRAJECTORIES or --scene dense|flow"));
+    throw ptv::ConfigError(ptv::describe("ptv render", "give either TRAJECTORIES or --scene dense|lattice|flow"));
   ptv::Config config;
   const auto cal = opt.cal.calibration(config);
   const auto options = render_options();
@@ -116,13 +153,28 @@ void run() {
         for (std::size_t i = 0; i < disks.size(); ++i)
           truth.push_back({f, static_cast<std::int64_t>(f) * 1000000 + static_cast<std::int64_t>(i), disks[i].x, disks[i].y, disks[i].r, 1});
       }
+    } else if (opt.scene == "lattice") {
+      // Independent crystals, one per frame (no motion): dense-packing detection tests.
+      for (int f = 0; f < opt.n_frames; ++f) {
+        ptv::synth::LatticeOptions lo;
+        lo.r_px = r, lo.gap_px = opt.gap_px, lo.jitter_px = opt.jitter_px, lo.grains = opt.grains;
+        lo.vacancy_frac = opt.vacancy_frac, lo.faults = opt.faults, lo.seed = opt.seed + f;
+        const auto disks = ptv::synth::lattice_packing(opt.width, opt.height, lo);
+        for (std::size_t i = 0; i < disks.size(); ++i)
+          truth.push_back({f, static_cast<std::int64_t>(f) * 1000000 + static_cast<std::int64_t>(i), disks[i].x, disks[i].y, disks[i].r, 1});
+      }
     } else if (opt.scene == "flow") {
       truth = ptv::synth::flow_tracks(opt.width, opt.height, r, opt.phi, opt.n_frames, opt.max_speed, opt.seed);
     } else {
-      throw ptv::ConfigError(ptv::describe("--scene", "expected dense or flow (" + opt.scene + ")"));
+      throw ptv::ConfigError(ptv::describe("--scene", "expected dense, lattice or flow (" + opt.scene + ")"));
     }
     source = {{"kind", "scene"}, {"scene", opt.scene}, {"n_frames", opt.n_frames}, {"seed", opt.seed},
               {"phi", opt.phi},  {"radius_px", r},     {"max_speed_px_per_frame", opt.max_speed}};
+    if (opt.scene == "lattice") {
+      source.erase("phi"), source.erase("max_speed_px_per_frame");
+      source["gap_px"] = opt.gap_px, source["jitter_px"] = opt.jitter_px, source["grains"] = opt.grains;
+      source["vacancy_frac"] = opt.vacancy_frac, source["faults"] = opt.faults;
+    }
   } else if (ends_with(opt.input, ".h5") || ends_with(opt.input, ".hdf5")) {
     const auto h5 = ptv::io::read_trajectories_h5(opt.input);
     truth = ptv::calib::to_pixels(h5.trajectories, cal, opt.width, opt.height);
@@ -180,16 +232,28 @@ void run() {
 
 ptv::cli::Registrar reg{{"render", "Render synthetic frames with ground truth (tracks CSV, DEM .h5, or --scene)", [](CLI::App& sub) {
   sub.add_option("TRAJECTORIES", opt.input, "tracks CSV (frame,particle,x,y,r px) or DEM trajectories .h5 (mm)");
-  sub.add_option("--scene", opt.scene, "generate the truth instead: dense (static packings) or flow (silo-like sink flow)");
+  sub.add_option("--scene", opt.scene, "generate the truth instead: dense (static packings), lattice (crystals of touching disks) or flow (silo-like sink flow)");
   sub.add_option("--n-frames", opt.n_frames, "frames of a generated scene")->default_val(40)->check(CLI::PositiveNumber);
   sub.add_option("--seed", opt.seed, "seed of the scene and of the noise")->default_val(1);
   sub.add_option("--phi", opt.phi, "packing fraction of a generated scene")->default_val(0.80);
   sub.add_option("--max-speed-px-per-frame", opt.max_speed, "flow scene: largest speed, px/frame")->default_val(4.0);
+  sub.add_option("--gap-px", opt.gap_px, "lattice scene: surface gap between neighbours, px (0 = tangent)")->default_val(0.1);
+  sub.add_option("--jitter-px", opt.jitter_px, "lattice scene: random centre displacement, px (at most gap/2)")->default_val(0.0);
+  sub.add_option("--grains", opt.grains, "lattice scene: crystalline domains of random orientation")->default_val(1);
+  sub.add_option("--vacancy-frac", opt.vacancy_frac, "lattice scene: share of empty lattice sites, [0, 0.5]")->default_val(0.0);
+  sub.add_option("--faults", opt.faults, "lattice scene: stacking faults (slip lines)")->default_val(0);
   sub.add_option("--radius-px", opt.radius_px, "scene disk radius, px (default diameter_mm / 2 / mm_per_px)");
-  sub.add_option("--lighting", opt.lighting, "backlit (dark disks on bright) or frontlit (steel disks with rim and highlight)")
+  sub.add_option("--lighting", opt.lighting,
+                 "backlit (dark disks on bright), frontlit (steel disks with rim and highlight) or pointlight "
+                 "(spheres shaded by a point light: Lambert + Blinn-Phong)")
       ->default_val("backlit");
   sub.add_option("--background", opt.background, "background intensity in [0,1] (default 0.85 backlit, 0.25 frontlit)");
   sub.add_option("--disk", opt.disk, "disk intensity in [0,1] (default 0.15 backlit, 0.55 frontlit)");
+  sub.add_option("--light-px", opt.light_px, "pointlight: light position X,Y,Z px (Z above the sphere centres; default above the frame centre, Z 1500)");
+  sub.add_option("--ambient", opt.ambient, "pointlight: ambient intensity [0,1] (default 0.05)");
+  sub.add_option("--diffuse", opt.diffuse, "pointlight: Lambert weight (default 0.3)");
+  sub.add_option("--specular", opt.specular, "pointlight: Blinn-Phong weight (default 0.6)");
+  sub.add_option("--shininess", opt.shininess, "pointlight: Blinn-Phong exponent (default 40)");
   sub.add_option("--noise", opt.noise, "Gaussian noise sigma, intensity units [0,1]")->default_val(0.0);
   sub.add_option("--blur-px", opt.blur, "optical blur (Gaussian PSF) sigma, px")->default_val(0.0);
   sub.add_option("--gradient", opt.gradient, "illumination change across the frame (0.2 = 20%)")->default_val(0.0);
