@@ -1,9 +1,11 @@
 // Accuracy of detection on the kinds of footage the independent renderer
 // showed ours lacked (issue 10), rendered by synth with known truth (label
-// accuracy): triangular crystals of (nearly) touching disks, back-lit; the
-// same crystals front-lit by a point light at a finite distance (shaded
-// spheres, highlight offset varying across the field, rim near the
-// background); back-lit and strongly defocused (PSF sigma wider than the edge).
+// accuracy): triangular crystals of (nearly) touching disks, back-lit, clean
+// and noisy; the same crystals front-lit by a point light at a finite
+// distance (shaded spheres, highlight offset varying across the field, rim
+// near the background); back-lit and strongly defocused (PSF sigma wider than
+// the edge). The point-lit model cases take ~25 s each: learning the shaded
+// appearance on the first frame is that slow.
 //
 // Frames: 300 x 300 px crops, r = 12.2 px (24.4 px beads), three frames per
 // sequence through one imaging::Detector (method "model" learns the
@@ -128,6 +130,14 @@ constexpr std::array<double, 3> kLightOverCameraCentre{416, 440, 1500};
 // centres toward the light by ~0.35 px).
 constexpr std::array<double, 3> kLightUpperLeft{-300, -300, 600};
 
+const Bounds kBackLitNoisy{0.995, 0.995, 0.15, std::nullopt};
+
+Footage noisy_crystal() {
+  Footage f{synth::Appearance{}, crystal(500)};
+  f.look.noise_sigma = 0.03;  // 7.7 grey levels at 8 bit
+  return f;
+}
+
 Footage defocused_crystal() {
   Footage f{synth::Appearance{}, crystal(400)};
   f.look.blur_sigma_px = 2.0;
@@ -142,6 +152,14 @@ TEST(DetectFootage, BackLitCrystalOutline) {
 TEST(DetectFootage, BackLitCrystalModel) {
   // Measured: recall 1, precision 1, rmse 0.013 px.
   check(run(back_lit_crystal(), Refinement::Model, "back-lit crystal"), kBackLitClean, {0.99, 0.99, 0.03, std::nullopt});
+}
+TEST(DetectFootage, NoisyBackLitCrystalOutline) {
+  // Measured: recall 0.639, precision 1, rmse 0.050 px.
+  check(run(noisy_crystal(), Refinement::Outline, "noisy back-lit crystal"), kBackLitNoisy, {0.60, 0.99, 0.07, std::nullopt});
+}
+TEST(DetectFootage, NoisyBackLitCrystalModel) {
+  // Measured: recall 1, precision 1, rmse 0.013 px.
+  check(run(noisy_crystal(), Refinement::Model, "noisy back-lit crystal"), kBackLitNoisy, {0.99, 0.99, 0.03, std::nullopt});
 }
 TEST(DetectFootage, PointLitCrystalOutline) {
   // Measured: recall 1, precision 1, rmse 0.61 px, bias (+0.40, +0.44) px: the
