@@ -259,7 +259,8 @@ def render(tracks, config=None, *, width=832, height=880, lighting="backlit", ba
     tracks: a DataFrame in pixels (frame, particle, x, y, r px; e.g. a
     truth.csv) or in mm (frame, particle, time_s, x_mm, y_mm, r_mm), drawn
     through the camera of config and mm_per_px, diameter_mm, exit_px=(x, y)
-    px. width, height (px); lighting "backlit" | "frontlit"; background,
+    px. width, height (px); lighting "backlit" | "frontlit" | "pointlight"
+    (spheres shaded by a point light above the frame centre); background,
     disk (intensities in [0, 1]); noise (sigma, intensity units); blur
     (optical PSF sigma, px); gradient (relative); gradient_angle_rad (rad);
     exposure (fraction of a frame interval); bit_depth 8 or 16; supersample

@@ -367,9 +367,15 @@ py::dict render(py::dict columns, bool pixels, const std::string& source, py::ha
   o.supersample = static_cast<int>(f.integer("supersample").value_or(0));
   auto& a = o.appearance;
   const std::string lighting = f.text("lighting").value_or("backlit");
-  if (lighting == "frontlit") a = ptv::synth::default_appearance(ptv::synth::Lighting::FrontLitSpecular);
-  else if (lighting != "backlit")
-    throw ptv::ConfigError(ptv::describe("lighting", "expected backlit or frontlit (" + lighting + ")"));
+  if (lighting == "frontlit") {
+    a = ptv::synth::default_appearance(ptv::synth::Lighting::FrontLitSpecular);
+  } else if (lighting == "pointlight") {
+    // As `ptv render --lighting pointlight`: the light above this frame's centre.
+    a = ptv::synth::default_appearance(ptv::synth::Lighting::FrontLitPointLight);
+    a.light_px = {(o.width - 1) / 2.0, (o.height - 1) / 2.0, a.light_px[2]};
+  } else if (lighting != "backlit") {
+    throw ptv::ConfigError(ptv::describe("lighting", "expected backlit, frontlit or pointlight (" + lighting + ")"));
+  }
   if (auto v = f.number("background")) a.background = *v;
   if (auto v = f.number("disk")) a.disk = *v;
   if (auto v = f.number("noise")) a.noise_sigma = *v;

@@ -64,3 +64,14 @@ def test_render_then_detect_finds_the_rendered_disks():
     np.testing.assert_allclose(d[["x", "y"]].to_numpy(), truth[["x", "y"]].to_numpy(), atol=0.05)
     with pytest.raises(ptv.ConfigError, match="lighting"):
         ptv.render(truth, lighting="sunny")
+
+
+def test_render_pointlight_shades_spheres_as_ptv_render():
+    # One sphere under the light (above the frame centre): bright where it faces
+    # the light, its outermost pixels near the dark background (docs/synth.md).
+    truth = pd.DataFrame({"frame": [0], "particle": [0], "x": [50.0], "y": [40.0], "r": [12.0]})
+    images, _ = ptv.render(truth, width=101, height=81, lighting="pointlight", bit_depth=16, quiet=True)
+    img = images[0] / 65535.0
+    assert img[40, 50] > 0.9
+    assert abs(img[40, 38] - 0.1) < 0.03 and abs(img[40, 62] - 0.1) < 0.03
+    assert abs(img[5, 5] - 0.1) < 1e-4
