@@ -61,7 +61,7 @@ std::vector<Layer> appearance_layers(double r, const Appearance& a) {
 /// Orthographic camera: the view direction is +z everywhere. Lambert diffuse
 /// + Blinn-Phong specular (half vector of light and view), as for a polished
 /// steel bead with a little diffuse scatter.
-double point_light_shade(double x, double y, double cx, double cy, double r, const Appearance& a) {
+double point_light_shade(double x, double y, double cx, double cy, double r, const Appearance& a, double min_ndoth) {
   const double dx = x - cx, dy = y - cy;
   const double nz2 = std::max(0.0, 1.0 - (dx * dx + dy * dy) / (r * r));
   const double nx = dx / r, ny = dy / r, nz = std::sqrt(nz2);
@@ -76,25 +76,31 @@ double point_light_shade(double x, double y, double cx, double cy, double r, con
     double hx = lx, hy = ly, hz = lz + 1.0;  // light + view (0, 0, 1)
     const double hn = std::sqrt(hx * hx + hy * hy + hz * hz);
     const double ndoth = (nx * hx + ny * hy + nz * hz) / hn;
-    if (ndoth > 0) value += a.specular * std::pow(ndoth, a.shininess);
+    if (ndoth > min_ndoth) value += a.specular * std::pow(ndoth, a.shininess);
   }
   return value;
 }
 
 /// Premultiplied intensity (coverage x mean shading) of a point-lit sphere
 /// over a block, given the block's coverage `cov`. The shading is averaged on
-/// ss x ss subpixel centres that fall inside the outline; a pixel the outline
-/// only grazes (no centre inside) takes the shading of the outline point
-/// nearest to the pixel centre (nz = 0 there, the darkest rim).
+/// ss x ss subpixel centres that fall inside the outline (ss_inside x
+/// ss_inside in pixels wholly inside it, where the shading is smooth and the
+/// cost is); a pixel the outline only grazes (no centre inside) takes the
+/// shading of the outline point nearest to the pixel centre (nz = 0 there,
+/// the darkest rim).
 std::vector<double> point_light_premult(double cx, double cy, double r, const Appearance& a, const std::vector<double>& cov,
-                                        int col0, int row0, int cols, int rows, int ss) {
+                                        int col0, int row0, int cols, int rows, int ss_edge, int ss_inside) {
   std::vector<double> out(cov.size(), 0.0);
   const double r2 = r * r;
+  // Below this n.h the specular term is under 1e-9 of `specular` (invisible
+  // even at 16 bit): skip its pow(), the bulk of the cost.
+  const double min_ndoth = std::pow(1e-9, 1.0 / a.shininess);
   for (int i = 0; i < rows; ++i)
     for (int j = 0; j < cols; ++j) {
       const std::size_t k = static_cast<std::size_t>(i) * cols + j;
       if (cov[k] <= 0) continue;
       const double px = col0 + j, py = row0 + i;
+      const int ss = cov[k] >= 1.0 ? ss_inside : ss_edge;
       double sum = 0;
       int n_in = 0;
       for (int u = 0; u < ss; ++u) {
@@ -102,7 +108,7 @@ std::vector<double> point_light_premult(double cx, double cy, double r, const Ap
         for (int v = 0; v < ss; ++v) {
           const double x = px - 0.5 + (v + 0.5) / ss;
           if ((x - cx) * (x - cx) + (y - cy) * (y - cy) >= r2) continue;
-          sum += point_light_shade(x, y, cx, cy, r, a);
+          sum += point_light_shade(x, y, cx, cy, r, a, min_ndoth);
           ++n_in;
         }
       }
@@ -112,7 +118,7 @@ std::vector<double> point_light_premult(double cx, double cy, double r, const Ap
       } else {
         const double d = std::hypot(px - cx, py - cy);
         const double ex = d > 0 ? cx + (px - cx) * r / d : cx + r, ey = d > 0 ? cy + (py - cy) * r / d : cy;
-        mean = point_light_shade(ex, ey, cx, cy, r, a);
+        mean = point_light_shade(ex, ey, cx, cy, r, a, min_ndoth);
       }
       out[k] = cov[k] * mean;
     }
@@ -173,7 +179,8 @@ void draw_disk(cv::Mat& coverage, cv::Mat& premult_sum, const Disk& d, const Ren
     const double px = d.x + t * sx, py = d.y + t * sy;
     if (a.lighting == Lighting::FrontLitPointLight) {
       const auto c = disk_coverage(px, py, d.r, c0, r0, cols, rows, o.supersample);
-      const auto pre = point_light_premult(px, py, d.r, a, c, c0, r0, cols, rows, std::max(o.supersample, 8));
+      const auto pre = point_light_premult(px, py, d.r, a, c, c0, r0, cols, rows, std::max(o.supersample, 8),
+                                           std::max(o.supersample, 4));
       for (std::size_t k = 0; k < n; ++k) cov[k] += c[k] / n_pos, premult[k] += pre[k] / n_pos;
       continue;
     }

@@ -82,7 +82,8 @@ struct RenderOptions {
   /// per pixel instead (n >= 4 for accurate centres). Polygon obstacles always
   /// use max(n, 8) x max(n, 8) subpixels. FrontLitPointLight: the shading
   /// (which varies inside a pixel) is averaged over max(n, 8) x max(n, 8)
-  /// subpixel centres inside the disk, its outline coverage stays as above.
+  /// subpixel centres inside the disk in the outline's pixels, max(n, 4) x
+  /// max(n, 4) in pixels wholly inside it; the outline's coverage stays as above.
   int supersample = 0;
   std::uint64_t seed = 1; ///< noise seed (combined with the frame index)
 };
