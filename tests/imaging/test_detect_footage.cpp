@@ -162,24 +162,24 @@ TEST(DetectFootage, NoisyBackLitCrystalModel) {
   check(run(noisy_crystal(), Refinement::Model, "noisy back-lit crystal"), kBackLitNoisy, {0.99, 0.99, 0.03, std::nullopt});
 }
 TEST(DetectFootage, PointLitCrystalOutline) {
-  // Measured: recall 1, precision 1, rmse 0.61 px, bias (+0.40, +0.44) px: the
+  // Measured: recall 1, precision 1, rmse 0.609 px, bias (+0.400, +0.436) px: the
   // outline follows the lit side, toward the light (lower right of the crop).
   check(run(point_lit_crystal(kLightOverCameraCentre), Refinement::Outline, "point-lit crystal"), kFrontLitShaded,
         {0.99, 0.99, 0.70, 0.50});
 }
 TEST(DetectFootage, PointLitCrystalModel) {
-  // Measured: recall 1, precision 1, rmse 0.128 px, bias (+0.084, +0.089) px.
+  // Measured: recall 1, precision 1, rmse 0.130 px, bias (+0.086, +0.091) px.
   check(run(point_lit_crystal(kLightOverCameraCentre), Refinement::Model, "point-lit crystal"), kFrontLitShaded,
         {0.99, 0.99, 0.16, 0.11});
 }
 TEST(DetectFootage, PointLitFromUpperLeftOutline) {
-  // Measured: recall 1, precision 1, rmse 0.26 px, bias (-0.128, -0.122) px.
+  // Measured: recall 0.997, precision 1, rmse 0.263 px, bias (-0.129, -0.121) px.
   check(run(point_lit_crystal(kLightUpperLeft), Refinement::Outline, "point-lit upper left"), kFrontLitShaded,
         {0.99, 0.99, 0.32, 0.16});
 }
 TEST(DetectFootage, PointLitFromUpperLeftModel) {
   // Measured: recall 0.339 (most shaded spheres are dropped), precision 1,
-  // rmse 0.039 px, bias (-0.025, -0.022) px on those it keeps.
+  // rmse 0.022 px, bias (-0.009, -0.006) px on those it keeps.
   check(run(point_lit_crystal(kLightUpperLeft), Refinement::Model, "point-lit upper left"), kFrontLitShaded,
         {0.30, 0.99, 0.06, 0.04});
 }
