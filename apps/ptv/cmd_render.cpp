@@ -93,6 +93,9 @@ ptv::synth::RenderOptions render_options() {
   if (opt.lighting != "pointlight" && (!opt.light_px.empty() || opt.ambient || opt.diffuse || opt.specular || opt.shininess))
     throw ptv::ConfigError(ptv::describe("--light-px, --ambient, --diffuse, --specular, --shininess",
                                          "apply to --lighting pointlight only (" + opt.lighting + ")"));
+  if (opt.lighting == "pointlight" && opt.disk >= 0)
+    throw ptv::ConfigError(ptv::describe("--disk", "the point light shades the spheres itself: set --ambient, --diffuse, "
+                                                   "--specular, --shininess instead"));
   if (opt.background >= 0) a.background = opt.background;
   if (opt.disk >= 0) a.disk = opt.disk;
   a.noise_sigma = opt.noise, a.blur_sigma_px = opt.blur, a.gradient = opt.gradient;
@@ -125,6 +128,7 @@ nlohmann::json appearance_json(const ptv::synth::RenderOptions& o) {
     j["highlight_offset_frac"] = {a.highlight_offset_frac[0], a.highlight_offset_frac[1]};
   }
   if (a.lighting == ptv::synth::Lighting::FrontLitPointLight) {
+    j.erase("disk");  // not used: the shading gives the spheres' grey levels
     j["light_px"] = {a.light_px[0], a.light_px[1], a.light_px[2]};
     j["ambient"] = a.ambient, j["diffuse"] = a.diffuse, j["specular"] = a.specular, j["shininess"] = a.shininess;
   }

@@ -76,7 +76,9 @@ synth::DetectionScore run(const Footage& f, Refinement method, const std::string
     for (std::size_t i = 0; i < disks.size(); ++i)
       truth.push_back({k, static_cast<std::int64_t>(i), disks[i].x, disks[i].y, disks[i].r, 1.0});
     found.push_back(det.detect(img, k));
+    std::printf("  frame %d: %zu disks, %zu detections\n", k, disks.size(), found.back().detections.size());
   }
+  if (method == Refinement::Model) std::printf("  learned: %s\n", to_json(det.appearance()).dump().c_str());
   const auto s = synth::score_detections(found, truth, kSize, kSize);
   std::printf("[%s, %s] true %zu found %zu matched %zu recall %.4f precision %.4f rmse %.4f px "
               "bias (%+.4f, %+.4f) px max %.3f px\n",
@@ -178,8 +180,10 @@ TEST(DetectFootage, PointLitFromUpperLeftOutline) {
         {0.99, 0.99, 0.32, 0.16});
 }
 TEST(DetectFootage, PointLitFromUpperLeftModel) {
-  // Measured: recall 0.339 (most shaded spheres are dropped), precision 1,
-  // rmse 0.022 px, bias (-0.009, -0.006) px on those it keeps.
+  // Measured: recall 0.339, precision 1, rmse 0.022 px, bias (-0.009,
+  // -0.006) px. Frames 0 and 1 give no detection at all (the shaded
+  // appearance is not learned there); frame 2 learns it (light fitted at
+  // (-301, -302, 596) px) and finds 152 of its 186 disks.
   check(run(point_lit_crystal(kLightUpperLeft), Refinement::Model, "point-lit upper left"), kFrontLitShaded,
         {0.30, 0.99, 0.06, 0.04});
 }
