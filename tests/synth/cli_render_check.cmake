@@ -53,3 +53,8 @@ execute_process(COMMAND ${PTV} render --scene lattice --n-frames 1 --frame-size-
 if(rc EQUAL 0 OR NOT err MATCHES "pointlight")
   message(FATAL_ERROR "--ambient with --lighting backlit not refused: ${err}")
 endif()
+execute_process(COMMAND ${PTV} render --scene lattice --n-frames 1 --frame-size-px 120,100 --radius-px 8 --lighting pointlight
+                        --disk 0.5 -q -o ${OUT}_refused RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "--disk")
+  message(FATAL_ERROR "--disk with --lighting pointlight not refused: ${err}")
+endif()
