@@ -115,9 +115,10 @@ DetectionScore score_detections(const std::vector<FrameDetections>& found, const
       const long t = r.true_of_found[k];
       if (t < 0) continue;
       ++s.n_matched;
-      const double dx = pts[k].x - tr[t]->x, dy = pts[k].y - tr[t]->y;
-      const double e = std::hypot(dx, dy);
-      sum_sq += e * e, sum_dx += dx, sum_dy += dy;
+      const double e = std::hypot(pts[k].x - tr[t]->x, pts[k].y - tr[t]->y);
+      sum_sq += e * e;
+      sum_dx += pts[k].x - tr[t]->x;
+      sum_dy += pts[k].y - tr[t]->y;
       s.max_error_px = std::max(s.max_error_px, e);
     }
   }
@@ -125,7 +126,8 @@ DetectionScore score_detections(const std::vector<FrameDetections>& found, const
   if (s.n_found > 0) s.precision = static_cast<double>(s.n_matched) / s.n_found;
   if (s.n_matched > 0) {
     s.rmse_px = std::sqrt(sum_sq / s.n_matched);
-    s.bias_x_px = sum_dx / s.n_matched, s.bias_y_px = sum_dy / s.n_matched;
+    s.bias_x_px = sum_dx / s.n_matched;
+    s.bias_y_px = sum_dy / s.n_matched;
   }
   return s;
 }
