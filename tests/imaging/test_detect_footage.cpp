@@ -180,12 +180,12 @@ TEST(DetectFootage, PointLitFromUpperLeftOutline) {
         {0.99, 0.99, 0.32, 0.16});
 }
 TEST(DetectFootage, PointLitFromUpperLeftModel) {
-  // Measured: recall 0.339, precision 1, rmse 0.022 px, bias (-0.009,
-  // -0.006) px. Frames 0 and 1 give no detection at all (the shaded
-  // appearance is not learned there); frame 2 learns it (light fitted at
-  // (-301, -302, 596) px) and finds 152 of its 186 disks.
+  // Measured: recall 0.997, precision 1, rmse 0.197 px, bias (-0.068,
+  // -0.067) px. The shaded appearance is not learned on frames 0 and 1: there
+  // the outline's detections stand (before, the model gave none: recall
+  // 0.339); frame 2 learns it (light fitted at (-301, -302, 596) px).
   check(run(point_lit_crystal(kLightUpperLeft), Refinement::Model, "point-lit upper left"), kFrontLitShaded,
-        {0.30, 0.99, 0.06, 0.04});
+        {0.99, 0.99, 0.21, 0.08});
 }
 TEST(DetectFootage, DefocusedCrystalOutline) {
   // Measured: recall 0.369, rmse 0.356 px.
