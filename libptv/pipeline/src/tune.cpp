@@ -1,0 +1,538 @@
+#include "ptv/pipeline/tune.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
+#include "ptv/core/json.hpp"
+#include "ptv/core/order_stats.hpp"
+#include "ptv/core/progress.hpp"
+#include "ptv/imaging/detector.hpp"
+#include "ptv/pipeline/overlay.hpp"
+#include "ptv/pipeline/track.hpp"
+#include "ptv/tracking/link.hpp"
+
+namespace ptv::pipeline {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// A track is long when it has points in at least this share of the frames.
+constexpr double kLongTrackShare = 0.8;
+/// Candidates whose coverage is within this fraction of the best are ranked by jitter.
+constexpr double kCoverageTolerance = 0.005;
+/// Detections this confident make the radius and displacement scans.
+constexpr double kScanMinQuality = 0.5;
+
+double rel_std(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  if (mean <= 0) return 0;
+  double ss = 0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1)) / mean;
+}
+
+double round_to(double v, double step) { return std::round(v / step) * step; }
+
+// Residuals of a quadratic fitted to 7 equally spaced samples t = -3..3, by
+// the orthogonal polynomials 1, t, t^2 - 4 (sum t^2 = 28, sum (t^2-4)^2 = 84).
+double quadratic_residual_ss(const double* x) {
+  double s0 = 0, s1 = 0, s2 = 0;
+  for (int k = 0; k < 7; ++k) {
+    const double t = k - 3;
+    s0 += x[k];
+    s1 += x[k] * t;
+    s2 += x[k] * (t * t - 4);
+  }
+  const double a = s0 / 7, b = s1 / 28, c = s2 / 84;
+  double ss = 0;
+  for (int k = 0; k < 7; ++k) {
+    const double t = k - 3, r = x[k] - a - b * t - c * (t * t - 4);
+    ss += r * r;
+  }
+  return ss;
+}
+
+struct Evaluation {
+  TuneCandidate candidate;
+  imaging::DetectParams params;
+  FrameDetections first;  // detections on the first frame
+};
+
+std::string candidate_label(const TuneCandidate& c) {
+  return "method=" + c.method + " hough_param2=" + format_sig(c.hough_param2, 3) + " polarity=" + c.polarity +
+         " outline_edge=" + c.outline_edge;
+}
+
+// Nearest other point's distance for each of `a` among `b` (brute force: a few
+// thousand points at most here), skipping the same index when a == b.
+std::vector<double> nearest_distances(const std::vector<Detection>& a, const std::vector<Detection>& b, bool same) {
+  std::vector<double> out;
+  out.reserve(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      if (same && i == j) continue;
+      const double dx = a[i].x - b[j].x, dy = a[i].y - b[j].y;
+      best = std::min(best, dx * dx + dy * dy);
+    }
+    if (std::isfinite(best)) out.push_back(std::sqrt(best));
+  }
+  return out;
+}
+
+std::vector<Detection> confident(const std::vector<Detection>& d) {
+  std::vector<Detection> out;
+  for (const auto& x : d)
+    if (x.quality >= kScanMinQuality) out.push_back(x);
+  return out;
+}
+
+class Tuner {
+ public:
+  Tuner(const TuneOptions& o, std::vector<io::Frame> frames, calib::Calibration cal)
+      : o_(o), frames_(std::move(frames)), cal_(std::move(cal)) {}
+
+  // Detects and links every frame with `p` (as track_footage does, with the
+  // previous frame's expected positions as seeds when seed_from_previous).
+  Evaluation evaluate(const std::string& stage, const imaging::DetectParams& p, const tracking::LinkParams& lp) {
+    Evaluation e;
+    e.params = p;
+    auto& c = e.candidate;
+    c.stage = stage;
+    c.method = imaging::to_string(p.refinement);
+    c.polarity = imaging::to_string(p.polarity);
+    c.outline_edge = imaging::to_string(p.outline_edge);
+    c.hough_param2 = p.hough_param2;
+    const auto t0 = std::chrono::steady_clock::now();
+    imaging::Detector detector(p, &cal_.masks);
+    tracking::Linker linker(lp);
+    std::vector<FrameDetections> dets;
+    for (const auto& f : frames_) {
+      const std::vector<Detection> expected =
+          p.seed_from_previous ? linker.expected_positions(f.index) : std::vector<Detection>{};
+      dets.push_back(detector.detect(f.image, f.index, expected));
+      linker.add_frame(dets.back());
+      if (progress_) progress_->update(++frames_done_);
+    }
+    const PixelTracks tracks = linker.finish();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    c.scores = score_tracking(dets, tracks);
+    c.scores.seconds_per_frame = seconds / static_cast<double>(frames_.size());
+    e.first = dets.front();
+    if (!o_.quiet)
+      std::fprintf(stderr, "tune: %-60s %7.1f det/frame, long %.3f, jitter %.3f px (%.2f s/frame)\n",
+                   (stage + ": " + candidate_label(c)).c_str(), c.scores.detections_per_frame, c.scores.long_track_share,
+                   c.scores.jitter_px, c.scores.seconds_per_frame);
+    return e;
+  }
+
+  void set_progress(Progress* p) { progress_ = p; }
+  const std::vector<io::Frame>& frames() const { return frames_; }
+
+ private:
+  const TuneOptions& o_;
+  std::vector<io::Frame> frames_;
+  calib::Calibration cal_;
+  Progress* progress_ = nullptr;
+  std::int64_t frames_done_ = 0;
+};
+
+// The index of the choice among `cands` (those with eligible[i]) by the rule:
+// best coverage, then among those within kCoverageTolerance of it the lowest jitter.
+std::size_t choose(const std::vector<TuneCandidate>& cands, const std::vector<bool>& eligible, std::string* reason) {
+  double best_cov = -1;
+  std::size_t best_cov_i = 0;
+  for (std::size_t i = 0; i < cands.size(); ++i)
+    if (eligible[i] && cands[i].scores.coverage > best_cov) {
+      best_cov = cands[i].scores.coverage;
+      best_cov_i = i;
+    }
+  const auto jitter = [&](std::size_t i) {
+    const double j = cands[i].scores.jitter_px;
+    return std::isfinite(j) ? j : std::numeric_limits<double>::infinity();
+  };
+  std::size_t chosen = best_cov_i;
+  int close = 0;
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    if (!eligible[i] || cands[i].scores.coverage < (1 - kCoverageTolerance) * best_cov) continue;
+    ++close;
+    if (jitter(i) < jitter(chosen)) chosen = i;
+  }
+  if (reason) {
+    const auto& c = cands[chosen].scores;
+    std::ostringstream s;
+    s << "coverage " << format_sig(c.coverage, 5) << " detections in long tracks per frame (best "
+      << format_sig(best_cov, 5) << ", " << candidate_label(cands[best_cov_i]) << ")";
+    if (close > 1)
+      s << "; of the " << close << " candidates within " << format_sig(100 * kCoverageTolerance, 2)
+        << " % of the best, the lowest jitter: " << format_sig(c.jitter_px, 3) << " px";
+    else
+      s << "; no other candidate within " << format_sig(100 * kCoverageTolerance, 2) << " % of it";
+    s << " (detections/frame " << format_sig(c.detections_per_frame, 5) << ", relative std "
+      << format_sig(c.detections_rel_std, 2) << ", long-track share " << format_sig(c.long_track_share, 4)
+      << ", radius relative std " << format_sig(c.radius_rel_std, 2) << ")";
+    *reason = s.str();
+  }
+  return chosen;
+}
+
+toml::table& subtable(toml::table& root, const char* name) {
+  if (!root.contains(name) || !root[name].is_table()) root.insert_or_assign(name, toml::table{});
+  return *root[name].as_table();
+}
+
+}  // namespace
+
+TuneScores score_tracking(const std::vector<FrameDetections>& frames, const PixelTracks& tracks) {
+  TuneScores s;
+  const std::size_t n = frames.size();
+  if (n == 0) return s;
+  std::vector<double> counts, radii;
+  std::map<std::int64_t, std::size_t> position;  // frame number -> position in `frames`
+  for (std::size_t k = 0; k < n; ++k) {
+    counts.push_back(static_cast<double>(frames[k].detections.size()));
+    for (const auto& d : frames[k].detections) radii.push_back(d.r);
+    position[frames[k].frame] = k;
+  }
+  double total = 0;
+  for (double c : counts) total += c;
+  s.detections_per_frame = total / static_cast<double>(n);
+  s.detections_rel_std = rel_std(counts);
+  s.radius_rel_std = rel_std(radii);
+
+  std::map<std::int64_t, std::vector<const PixelTrackPoint*>> by_id;
+  for (const auto& p : tracks) by_id[p.particle].push_back(&p);
+  const auto long_min = static_cast<std::size_t>(std::ceil(kLongTrackShare * static_cast<double>(n) - 1e-9));
+  std::size_t in_long = 0;
+  std::vector<double> track_rms;
+  for (auto& [id, pts] : by_id) {
+    if (pts.size() < long_min) continue;
+    in_long += pts.size();
+    // Positions by frame position; windows of 7 consecutive frames all present.
+    std::vector<const PixelTrackPoint*> at(n, nullptr);
+    for (const auto* p : pts)
+      if (auto it = position.find(p->frame); it != position.end()) at[it->second] = p;
+    double ss = 0;
+    std::size_t m = 0;
+    for (std::size_t k = 0; k + 7 <= n; ++k) {
+      double x[7], y[7];
+      bool full = true;
+      for (int j = 0; j < 7 && full; ++j) {
+        if (!at[k + j]) full = false;
+        else {
+          x[j] = at[k + j]->x;
+          y[j] = at[k + j]->y;
+        }
+      }
+      if (!full) continue;
+      ss += quadratic_residual_ss(x) + quadratic_residual_ss(y);
+      m += 7;
+    }
+    if (m > 0) track_rms.push_back(std::sqrt(ss / static_cast<double>(m)));
+  }
+  s.long_track_share = total > 0 ? static_cast<double>(in_long) / total : 0;
+  s.long_per_frame = static_cast<double>(in_long) / static_cast<double>(n);
+  s.coverage = s.long_per_frame * (1 - std::min(1.0, s.detections_rel_std));
+  s.jitter_px = track_rms.empty() ? kNaN : median(track_rms);
+  return s;
+}
+
+nlohmann::json TuneCandidate::to_json() const {
+  return {{"stage", stage},
+          {"settings",
+           {{"method", method}, {"polarity", polarity}, {"outline_edge", outline_edge}, {"hough_param2", hough_param2}}},
+          {"scores",
+           {{"detections_per_frame", scores.detections_per_frame},
+            {"detections_rel_std", scores.detections_rel_std},
+            {"long_track_share", scores.long_track_share},
+            {"long_track_detections_per_frame", scores.long_per_frame},
+            {"coverage", scores.coverage},
+            {"jitter_px", json_or_null(scores.jitter_px)},
+            {"radius_rel_std", scores.radius_rel_std},
+            {"seconds_per_frame", scores.seconds_per_frame}}}};
+}
+
+TuneResult tune(const TuneOptions& o) {
+  TuneResult r;
+  Config config = o.config;
+  r.calibration = calib::apply(calib::load_calibration(config), o.calibration);
+  config.reject_unknown_keys(config_keys());
+  if (o.methods.empty()) throw ConfigError("tune: no refinement method to try");
+  if (o.hough_param2.empty()) throw ConfigError("tune: no hough_param2 to try");
+  for (const auto& m : o.methods) imaging::parse_refinement(m, "tune method");
+
+  // Frames: read once, kept.
+  TrackOptions to;
+  to.input = o.input;
+  to.config = config;
+  to.channel = o.channel;
+  to.frames = o.frames;
+  to.on_bad_frame = o.on_bad_frame;
+  auto fo = frame_options(to);
+  if (o.frames.empty()) fo.selection.last = fo.selection.first + (kDefaultTuneFrames - 1) * fo.selection.step;
+  auto source = io::open_frames(o.input, fo);
+  std::vector<io::Frame> frames;
+  io::Frame f;
+  while (source->next(f)) {
+    frames.push_back(f);
+    f = io::Frame{};
+  }
+  if (static_cast<int>(frames.size()) < kMinTuneFrames) {
+    const std::string what = "gives " + std::to_string(frames.size()) + " frame(s); ptv tune needs at least " +
+                             std::to_string(kMinTuneFrames) + " (jitter is a 7-frame fit)";
+    if (!o.frames.empty()) throw ConfigError(describe("--frames", "'" + o.frames + "' " + what));
+    throw InputError(describe(o.input.string(), what));
+  }
+  for (const auto& fr : frames) r.frame_indices.push_back(fr.index);
+  const int width = frames.front().image.cols, height = frames.front().image.rows;
+  const auto& info = source->info();
+
+  imaging::DetectParams base = detection_params(config, r.calibration);
+  const tracking::LinkParams given_link = tracking::link_params(config, r.calibration);
+  if (!o.quiet) std::fprintf(stderr, "tune: %s, %zu frames\n", info.description.c_str(), frames.size());
+
+  // 1. Radius range from frame 0.
+  DetectOverrides scan_overrides;
+  scan_overrides.radius_px = o.radius_px;
+  if (o.radius_px) base = detection_params(config, r.calibration, scan_overrides);
+  const bool size_given = o.radius_px || config.has("detect.radius_px") || config.has("particles.diameter_mm") ||
+                          config.has("particles.diameter_range_mm") || o.calibration.diameter_mm.has_value();
+  std::vector<std::array<double, 2>> scan_ranges;
+  if (size_given) {
+    scan_ranges.push_back({base.r_min_px, base.r_max_px});
+  } else {
+    // The bead size is unknown: octaves of radius, the one whose confident
+    // disks cover most of the frame wins.
+    const double r_cap = std::min(width, height) / 6.0;
+    for (double lo = 4; lo * 1.5 < r_cap; lo *= 2) scan_ranges.push_back({lo, std::min(lo * 2.25, r_cap)});
+  }
+  std::vector<double> radii;
+  nlohmann::json scans = nlohmann::json::array();
+  double best_area = -1;
+  for (const auto& [lo, hi] : scan_ranges) {
+    imaging::DetectParams p = base;
+    p.r_min_px = lo;
+    p.r_max_px = hi;
+    p.refinement = imaging::Refinement::Outline;
+    const auto d = confident(imaging::detect(frames.front().image, frames.front().index, p, &r.calibration.masks).detections);
+    double area = 0;
+    std::vector<double> rs;
+    for (const auto& x : d) {
+      area += x.quality * x.r * x.r;
+      rs.push_back(x.r);
+    }
+    scans.push_back({{"r_min_px", lo}, {"r_max_px", hi}, {"confident_detections", d.size()},
+                     {"median_radius_px", json_or_null(median(rs))}, {"quality_weighted_area_px2", area}});
+    if (area > best_area) {
+      best_area = area;
+      radii = rs;
+    }
+  }
+  if (radii.size() < 3)
+    throw InputError(describe(o.input.string(), "tune found " + std::to_string(radii.size()) +
+                                                    " confident disks in frame " + std::to_string(frames.front().index) +
+                                                    " (give the bead size: --diameter-mm and --mm-per-px, or detect.radius_px)"));
+  const double r_med = median(radii);
+  r.r_min_px = round_to(std::min(quantile(radii, 0.05) / 1.1, r_med * 0.87), 0.25);
+  r.r_max_px = round_to(std::max(quantile(radii, 0.95) * 1.1, r_med * 1.15), 0.25);
+  r.radius_scan = {{"scans", scans},
+                   {"bead_size_given", size_given},
+                   {"median_radius_px", r_med},
+                   {"p05_radius_px", quantile(radii, 0.05)},
+                   {"p95_radius_px", quantile(radii, 0.95)},
+                   {"rule", "[min(p05 / 1.1, 0.87 median), max(p95 * 1.1, 1.15 median)] of the confident radii"}};
+  base.r_min_px = r.r_min_px;
+  base.r_max_px = r.r_max_px;
+  if (!o.quiet)
+    std::fprintf(stderr, "tune: radius range %.1f..%.1f px (median %.2f px over %zu disks in frame %lld)\n", r.r_min_px,
+                 r.r_max_px, r_med, radii.size(), static_cast<long long>(frames.front().index));
+
+  // 2. Link search radius from the displacement to the nearest detection in the next frame.
+  {
+    imaging::DetectParams p = base;
+    p.refinement = imaging::Refinement::Outline;
+    std::vector<std::vector<Detection>> d;
+    for (const auto& fr : frames)
+      d.push_back(confident(imaging::detect(fr.image, fr.index, p, &r.calibration.masks).detections));
+    const double spacing = median(nearest_distances(d.front(), d.front(), true));
+    std::vector<double> disp;
+    for (std::size_t k = 0; k + 1 < d.size(); ++k)
+      for (double x : nearest_distances(d[k], d[k + 1], false))
+        if (!std::isfinite(spacing) || x < 0.5 * spacing) disp.push_back(x);
+    const double p95 = disp.empty() ? 0 : quantile(disp, 0.95), diameter = 2 * r_med;
+    double radius = std::max(3 * p95, 0.3 * diameter);
+    if (std::isfinite(spacing)) radius = std::min(radius, 0.45 * spacing);
+    r.search_radius_px = round_to(std::max(radius, 1.0), 0.25);
+    r.link_scan = {{"median_displacement_px", json_or_null(median(disp))},
+                   {"p95_displacement_px", json_or_null(p95)},
+                   {"median_neighbour_spacing_px", json_or_null(spacing)},
+                   {"rule", "max(3 p95 displacement, 0.3 d), at most 0.45 of the median neighbour spacing"}};
+    if (!o.quiet)
+      std::fprintf(stderr, "tune: link search radius %.1f px (displacement p95 %.3f px, neighbour spacing %.2f px)\n",
+                   r.search_radius_px, p95, spacing);
+  }
+  tracking::LinkParams lp = given_link;
+  lp.search_radius_px = r.search_radius_px;
+
+  // 3. Candidates.
+  const bool with_model = std::find(o.methods.begin(), o.methods.end(), "model") != o.methods.end();
+  std::vector<std::string> plain_methods;
+  for (const auto& m : o.methods)
+    if (m != "model") plain_methods.push_back(m);
+  const std::int64_t evaluations = 1 + static_cast<std::int64_t>(plain_methods.size() * o.hough_param2.size()) +
+                                   (o.try_polarity ? 4 : 0) + (with_model ? 1 : 0);
+  Tuner tuner(o, frames, r.calibration);
+  Progress progress("tune", evaluations * static_cast<std::int64_t>(frames.size()), "frames", !o.quiet);
+  tuner.set_progress(&progress);
+
+  std::vector<Evaluation> evals;
+  std::vector<bool> eligible;
+  // The settings as given (config or defaults), for reference: not chosen.
+  evals.push_back(tuner.evaluate("as given", detection_params(config, r.calibration), given_link));
+  eligible.push_back(false);
+  const auto add = [&](const std::string& stage, const imaging::DetectParams& p) {
+    evals.push_back(tuner.evaluate(stage, p, lp));
+    eligible.push_back(true);
+  };
+  const auto candidates = [&] {
+    std::vector<TuneCandidate> c;
+    for (const auto& e : evals) c.push_back(e.candidate);
+    return c;
+  };
+  for (const auto& m : plain_methods)
+    for (double p2 : o.hough_param2) {
+      imaging::DetectParams p = base;
+      p.refinement = imaging::parse_refinement(m, "tune method");
+      p.hough_param2 = p2;
+      add("method x hough_param2", p);
+    }
+  if (plain_methods.empty()) {
+    imaging::DetectParams p = base;
+    p.refinement = imaging::Refinement::Outline;
+    add("method x hough_param2", p);
+  }
+  if (o.try_polarity) {
+    const imaging::DetectParams best = evals[choose(candidates(), eligible, nullptr)].params;
+    for (auto pol : {imaging::Polarity::DarkOnBright, imaging::Polarity::BrightOnDark}) {
+      imaging::DetectParams p = best;
+      p.polarity = pol;
+      add("polarity", p);
+    }
+    for (auto edge : {imaging::OutlineEdge::Rising, imaging::OutlineEdge::Falling}) {
+      imaging::DetectParams p = best;
+      p.outline_edge = edge;
+      add("outline edge", p);
+    }
+  }
+  if (with_model) {
+    imaging::DetectParams p = evals[choose(candidates(), eligible, nullptr)].params;
+    p.refinement = imaging::Refinement::Model;
+    add("model", p);
+  }
+  progress.finish();
+
+  r.candidates = candidates();
+  r.chosen = choose(r.candidates, eligible, &r.reason);
+  const Evaluation& chosen = evals[r.chosen];
+  r.chosen_params = chosen.params;
+  r.first_frame = frames.front();
+  r.first_detections = chosen.first;
+
+  // config.toml: the base config with the chosen keys.
+  toml::table table = config.table();
+  auto& detect = subtable(table, "detect");
+  toml::array range;
+  range.push_back(r.r_min_px);
+  range.push_back(r.r_max_px);
+  detect.insert_or_assign("radius_px", std::move(range));
+  detect.insert_or_assign("method", imaging::to_string(chosen.params.refinement));
+  detect.insert_or_assign("polarity", imaging::to_string(chosen.params.polarity));
+  detect.insert_or_assign("outline_edge", imaging::to_string(chosen.params.outline_edge));
+  detect.insert_or_assign("hough_param2", chosen.params.hough_param2);
+  detect.erase("radius_tolerance");  // radius_px is explicit now
+  subtable(table, "link").insert_or_assign("search_radius_px", r.search_radius_px);
+  std::ostringstream toml_text;
+  toml_text << "# Written by ptv tune from " << o.input.string() << ", frames " << r.frame_indices.front() << ".."
+            << r.frame_indices.back() << " (" << frames.size() << "); the candidates and the choice are in tune.json.\n"
+            << "# Chosen: " << candidate_label(chosen.candidate) << ", radius_px " << format_sig(r.r_min_px, 4) << ".."
+            << format_sig(r.r_max_px, 4) << ", link search radius " << format_sig(r.search_radius_px, 4) << " px.\n"
+            << "#   ptv track " << o.input.string() << " --config config.toml -o OUT\n\n"
+            << toml::toml_formatter{table} << "\n";
+  r.config_toml = toml_text.str();
+  // What is written must read back as a config ptv track accepts.
+  Config::parse(r.config_toml, "tune config.toml").reject_unknown_keys(config_keys());
+
+  r.parameters = {{"input", {{"path", o.input.string()}, {"description", info.description}, {"width_px", width},
+                             {"height_px", height}}},
+                  {"frames", r.frame_indices},
+                  {"calibration", calib::to_json(r.calibration, width, height)},
+                  {"config_file", config.name()},
+                  {"config", config.to_json()},
+                  {"hough_param2_tried", o.hough_param2},
+                  {"methods_tried", o.methods}};
+  return r;
+}
+
+void write_tune_outputs(const TuneResult& r, const OutputDir& out) {
+  write_text_atomic(out.file("config.toml"), r.config_toml);
+  nlohmann::json cands = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    auto c = r.candidates[i].to_json();
+    c["index"] = i;
+    cands.push_back(std::move(c));
+  }
+  nlohmann::json j = {
+      {"candidates", cands},
+      {"chosen", r.chosen},
+      {"chosen_settings", r.candidates[r.chosen].to_json()["settings"]},
+      {"reason", r.reason},
+      {"radius_px", {r.r_min_px, r.r_max_px}},
+      {"radius_scan", r.radius_scan},
+      {"search_radius_px", r.search_radius_px},
+      {"link_scan", r.link_scan},
+      {"selection_rule",
+       "coverage = detections in tracks with points in >= 80 % of the frames, per frame, times (1 - relative std of "
+       "the per-frame count); of the candidates within 0.5 % of the best coverage, the lowest jitter (median over "
+       "long tracks of the RMS residual of quadratic fits over 7-frame windows, 2D, px). Candidate 0 (as given) is "
+       "scored for reference and never chosen."},
+      {"parameters", r.parameters}};
+  write_text_atomic(out.file("tune.json"), j.dump(2) + "\n");
+  char name[64];
+  std::snprintf(name, sizeof name, "overlay_%06lld.png", static_cast<long long>(r.first_frame.index));
+  write_overlay(out.file(name), r.first_frame.image, r.first_detections.detections);
+}
+
+std::string describe_tune(const TuneResult& r) {
+  std::ostringstream s;
+  char line[256];
+  std::snprintf(line, sizeof line, "%3s %-22s %-8s %-14s %-8s %5s %9s %7s %6s %9s %9s %7s %7s\n", "#", "stage", "method",
+                "polarity", "edge", "p2", "det/frame", "rel.std", "long", "coverage", "jitter_px", "r.std", "s/frame");
+  s << line;
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    const auto& c = r.candidates[i];
+    std::snprintf(line, sizeof line, "%3zu %-22s %-8s %-14s %-8s %5.3g %9.1f %7.4f %6.3f %9.1f %9.4f %7.4f %7.2f%s\n", i,
+                  c.stage.c_str(), c.method.c_str(), c.polarity.c_str(), c.outline_edge.c_str(), c.hough_param2,
+                  c.scores.detections_per_frame, c.scores.detections_rel_std, c.scores.long_track_share,
+                  c.scores.coverage, c.scores.jitter_px, c.scores.radius_rel_std, c.scores.seconds_per_frame,
+                  i == r.chosen ? "  <- chosen" : "");
+    s << line;
+  }
+  s << "radius_px " << format_sig(r.r_min_px, 4) << ".." << format_sig(r.r_max_px, 4) << ", link search radius "
+    << format_sig(r.search_radius_px, 4) << " px\n"
+    << "chosen #" << r.chosen << ": " << r.reason;
+  return s.str();
+}
+
+}  // namespace ptv::pipeline
