@@ -12,3 +12,12 @@ ptv_add_test(test_independent_footage SOURCES test_independent_footage.cpp
 add_test(NAME independent_footage_targets COMMAND test_independent_footage)
 set_tests_properties(independent_footage_targets PROPERTIES ENVIRONMENT PTV_ASSERT_TARGETS=1
                      LABELS "validation;targets" TIMEOUT 1800)
+# ptv tune (issue 10): scores, and the choice on rendered soft-edged footage with truth.
+ptv_add_test(test_tune SOURCES test_tune.cpp
+             LIBS ptv::pipeline ptv::synth ptv::imaging ptv::tracking ptv::calib ptv::io LABELS accuracy TIMEOUT 300)
+if(TARGET ptv)
+  # ptv tune end to end: its config.toml through ptv track --config.
+  ptv_add_test(test_tune_cli SOURCES test_tune_cli.cpp LIBS ptv::core nlohmann_json::nlohmann_json LABELS unit TIMEOUT 300)
+  add_dependencies(test_tune_cli ptv)
+  target_compile_definitions(test_tune_cli PRIVATE PTV_BIN="$<TARGET_FILE:ptv>")
+endif()

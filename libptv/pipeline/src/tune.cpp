@@ -72,7 +72,8 @@ struct Evaluation {
 
 std::string candidate_label(const TuneCandidate& c) {
   return "method=" + c.method + " hough_param2=" + format_sig(c.hough_param2, 3) + " polarity=" + c.polarity +
-         " outline_edge=" + c.outline_edge;
+         " outline_edge=" + c.outline_edge + (c.seed_from_previous ? " seed_from_previous" : "") + " radius_px=" +
+         format_sig(c.r_min_px, 4) + ".." + format_sig(c.r_max_px, 4);
 }
 
 // Nearest other point's distance for each of `a` among `b` (brute force: a few
@@ -115,6 +116,9 @@ class Tuner {
     c.polarity = imaging::to_string(p.polarity);
     c.outline_edge = imaging::to_string(p.outline_edge);
     c.hough_param2 = p.hough_param2;
+    c.seed_from_previous = p.seed_from_previous;
+    c.r_min_px = p.r_min_px;
+    c.r_max_px = p.r_max_px;
     const auto t0 = std::chrono::steady_clock::now();
     imaging::Detector detector(p, &cal_.masks);
     tracking::Linker linker(lp);
@@ -252,7 +256,8 @@ TuneScores score_tracking(const std::vector<FrameDetections>& frames, const Pixe
 nlohmann::json TuneCandidate::to_json() const {
   return {{"stage", stage},
           {"settings",
-           {{"method", method}, {"polarity", polarity}, {"outline_edge", outline_edge}, {"hough_param2", hough_param2}}},
+           {{"method", method}, {"polarity", polarity}, {"outline_edge", outline_edge}, {"hough_param2", hough_param2},
+            {"seed_from_previous", seed_from_previous}, {"radius_px", {r_min_px, r_max_px}}}},
           {"scores",
            {{"detections_per_frame", scores.detections_per_frame},
             {"detections_rel_std", scores.detections_rel_std},
@@ -281,11 +286,12 @@ TuneResult tune(const TuneOptions& o) {
   to.frames = o.frames;
   to.on_bad_frame = o.on_bad_frame;
   auto fo = frame_options(to);
-  if (o.frames.empty()) fo.selection.last = fo.selection.first + (kDefaultTuneFrames - 1) * fo.selection.step;
+  // Without --frames: the first kDefaultTuneFrames of the selection (fewer if the footage is short).
+  const std::size_t limit = o.frames.empty() ? kDefaultTuneFrames : std::numeric_limits<std::size_t>::max();
   auto source = io::open_frames(o.input, fo);
   std::vector<io::Frame> frames;
   io::Frame f;
-  while (source->next(f)) {
+  while (frames.size() < limit && source->next(f)) {
     frames.push_back(f);
     f = io::Frame{};
   }
@@ -392,7 +398,7 @@ TuneResult tune(const TuneOptions& o) {
   for (const auto& m : o.methods)
     if (m != "model") plain_methods.push_back(m);
   const std::int64_t evaluations = 1 + static_cast<std::int64_t>(plain_methods.size() * o.hough_param2.size()) +
-                                   (o.try_polarity ? 4 : 0) + (with_model ? 1 : 0);
+                                   (o.try_polarity ? 4 : 0) + (o.try_sequence ? 2 : 0) + (with_model ? 1 : 0);
   Tuner tuner(o, frames, r.calibration);
   Progress progress("tune", evaluations * static_cast<std::int64_t>(frames.size()), "frames", !o.quiet);
   tuner.set_progress(&progress);
@@ -436,6 +442,20 @@ TuneResult tune(const TuneOptions& o) {
       add("outline edge", p);
     }
   }
+  if (o.try_sequence) {
+    // Of the best so far: seeds from the previous frame's tracks (a disk whose
+    // Hough vote drops in one frame is refined from where its track expects
+    // it), and a radius range 10 % wider each way (the scan's outline edge may
+    // not be the one chosen).
+    const imaging::DetectParams best = evals[choose(candidates(), eligible, nullptr)].params;
+    imaging::DetectParams p = best;
+    p.seed_from_previous = !best.seed_from_previous;
+    add("seed from previous", p);
+    p = best;
+    p.r_min_px = round_to(best.r_min_px / 1.1, 0.25);
+    p.r_max_px = round_to(best.r_max_px * 1.1, 0.25);
+    add("radius range", p);
+  }
   if (with_model) {
     imaging::DetectParams p = evals[choose(candidates(), eligible, nullptr)].params;
     p.refinement = imaging::Refinement::Model;
@@ -454,6 +474,8 @@ TuneResult tune(const TuneOptions& o) {
   toml::table table = config.table();
   auto& detect = subtable(table, "detect");
   toml::array range;
+  r.r_min_px = chosen.params.r_min_px;
+  r.r_max_px = chosen.params.r_max_px;
   range.push_back(r.r_min_px);
   range.push_back(r.r_max_px);
   detect.insert_or_assign("radius_px", std::move(range));
@@ -461,6 +483,7 @@ TuneResult tune(const TuneOptions& o) {
   detect.insert_or_assign("polarity", imaging::to_string(chosen.params.polarity));
   detect.insert_or_assign("outline_edge", imaging::to_string(chosen.params.outline_edge));
   detect.insert_or_assign("hough_param2", chosen.params.hough_param2);
+  detect.insert_or_assign("seed_from_previous", chosen.params.seed_from_previous);
   detect.erase("radius_tolerance");  // radius_px is explicit now
   subtable(table, "link").insert_or_assign("search_radius_px", r.search_radius_px);
   std::ostringstream toml_text;
@@ -516,17 +539,19 @@ void write_tune_outputs(const TuneResult& r, const OutputDir& out) {
 
 std::string describe_tune(const TuneResult& r) {
   std::ostringstream s;
-  char line[256];
-  std::snprintf(line, sizeof line, "%3s %-22s %-8s %-14s %-8s %5s %9s %7s %6s %9s %9s %7s %7s\n", "#", "stage", "method",
-                "polarity", "edge", "p2", "det/frame", "rel.std", "long", "coverage", "jitter_px", "r.std", "s/frame");
+  char line[320];
+  std::snprintf(line, sizeof line, "%3s %-21s %-8s %-14s %-7s %5s %4s %-13s %9s %7s %6s %9s %9s %7s %7s\n", "#", "stage",
+                "method", "polarity", "edge", "p2", "seed", "radius_px", "det/frame", "rel.std", "long", "coverage",
+                "jitter_px", "r.std", "s/frame");
   s << line;
   for (std::size_t i = 0; i < r.candidates.size(); ++i) {
     const auto& c = r.candidates[i];
-    std::snprintf(line, sizeof line, "%3zu %-22s %-8s %-14s %-8s %5.3g %9.1f %7.4f %6.3f %9.1f %9.4f %7.4f %7.2f%s\n", i,
-                  c.stage.c_str(), c.method.c_str(), c.polarity.c_str(), c.outline_edge.c_str(), c.hough_param2,
-                  c.scores.detections_per_frame, c.scores.detections_rel_std, c.scores.long_track_share,
-                  c.scores.coverage, c.scores.jitter_px, c.scores.radius_rel_std, c.scores.seconds_per_frame,
-                  i == r.chosen ? "  <- chosen" : "");
+    const std::string range = format_sig(c.r_min_px, 4) + ".." + format_sig(c.r_max_px, 4);
+    std::snprintf(line, sizeof line, "%3zu %-21s %-8s %-14s %-7s %5.3g %4s %-13s %9.1f %7.4f %6.3f %9.1f %9.4f %7.4f %7.2f%s\n",
+                  i, c.stage.c_str(), c.method.c_str(), c.polarity.c_str(), c.outline_edge.c_str(), c.hough_param2,
+                  c.seed_from_previous ? "yes" : "no", range.c_str(), c.scores.detections_per_frame,
+                  c.scores.detections_rel_std, c.scores.long_track_share, c.scores.coverage, c.scores.jitter_px,
+                  c.scores.radius_rel_std, c.scores.seconds_per_frame, i == r.chosen ? "  <- chosen" : "");
     s << line;
   }
   s << "radius_px " << format_sig(r.r_min_px, 4) << ".." << format_sig(r.r_max_px, 4) << ", link search radius "

@@ -7,9 +7,10 @@
 //      bead size is not given), then the 5th-95th percentile of the fitted radii
 //   -> link search radius: max(3 x p95 nearest displacement, 0.3 d), below half
 //      the neighbour spacing
-//   -> candidates (method x hough_param2, then polarity / outline edge of the
-//      best, then `model` on the best's settings), each detected and linked on
-//      every frame and scored
+//   -> candidates (method x hough_param2; then the best with each explicit
+//      polarity and outline edge; then the best with seed_from_previous
+//      toggled and with a 10 % wider radius range; then `model` on the best's
+//      settings), each detected and linked on every frame and scored
 //   -> chosen: the best coverage (detections in long tracks per frame, times
 //      1 - the count's frame-to-frame relative std); of those within 0.5 % of
 //      it, the lowest jitter.
@@ -49,6 +50,8 @@ struct TuneOptions {
   std::vector<double> hough_param2 = {8, 11, 15, 20};
   /// Also try the best candidate with each explicit polarity and outline edge.
   bool try_polarity = true;
+  /// Also try the best with seed_from_previous toggled and a 10 % wider radius range.
+  bool try_sequence = true;
   bool quiet = false;  ///< no progress or notes on stderr
 };
 
@@ -73,9 +76,11 @@ struct TuneScores {
 TuneScores score_tracking(const std::vector<FrameDetections>& frames, const PixelTracks& tracks);
 
 struct TuneCandidate {
-  std::string stage;  ///< "method x hough_param2", "polarity", "outline edge", "model"
+  std::string stage;  ///< "as given", "method x hough_param2", "polarity", "outline edge", "seed from previous", "radius range", "model"
   std::string method, polarity, outline_edge;
   double hough_param2 = 0;
+  bool seed_from_previous = false;
+  double r_min_px = 0, r_max_px = 0;
   TuneScores scores;
   nlohmann::json to_json() const;
 };
@@ -84,7 +89,7 @@ struct TuneResult {
   std::vector<TuneCandidate> candidates;
   std::size_t chosen = 0;
   std::string reason;  ///< why `chosen`, naming the deciding scores
-  double r_min_px = 0, r_max_px = 0;
+  double r_min_px = 0, r_max_px = 0;  ///< the chosen radius range, px
   nlohmann::json radius_scan;  ///< how the radius range was found
   double search_radius_px = 0;
   nlohmann::json link_scan;    ///< displacement and spacing measured
