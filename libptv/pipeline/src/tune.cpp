@@ -7,6 +7,8 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include <toml++/toml.h>
 
@@ -325,6 +327,7 @@ TuneResult tune(const TuneOptions& o) {
     for (double lo = 4; lo * 1.5 < r_cap; lo *= 2) scan_ranges.push_back({lo, std::min(lo * 2.25, r_cap)});
   }
   std::vector<double> radii;
+  std::array<double, 2> scan_range{};
   nlohmann::json scans = nlohmann::json::array();
   double best_area = -1;
   for (const auto& [lo, hi] : scan_ranges) {
@@ -344,6 +347,7 @@ TuneResult tune(const TuneOptions& o) {
     if (area > best_area) {
       best_area = area;
       radii = rs;
+      scan_range = {lo, hi};
     }
   }
   if (radii.size() < 3)
@@ -351,8 +355,12 @@ TuneResult tune(const TuneOptions& o) {
                                                     " confident disks in frame " + std::to_string(frames.front().index) +
                                                     " (give the bead size: --diameter-mm and --mm-per-px, or detect.radius_px)"));
   const double r_med = median(radii);
-  r.r_min_px = round_to(std::min(quantile(radii, 0.05) / 1.1, r_med * 0.87), 0.25);
-  r.r_max_px = round_to(std::max(quantile(radii, 0.95) * 1.1, r_med * 1.15), 0.25);
+  const auto range_of = [](const std::vector<double>& rs) {
+    const double m = median(rs);
+    return std::array<double, 2>{round_to(std::min(quantile(rs, 0.05) / 1.1, m * 0.87), 0.25),
+                                 round_to(std::max(quantile(rs, 0.95) * 1.1, m * 1.15), 0.25)};
+  };
+  std::tie(r.r_min_px, r.r_max_px) = std::pair{range_of(radii)[0], range_of(radii)[1]};
   r.radius_scan = {{"scans", scans},
                    {"bead_size_given", size_given},
                    {"median_radius_px", r_med},
@@ -437,8 +445,20 @@ TuneResult tune(const TuneOptions& o) {
       add("polarity", p);
     }
     for (auto edge : {imaging::OutlineEdge::Rising, imaging::OutlineEdge::Falling}) {
+      // Another edge is another outline (a rim's inner or outer edge): its
+      // radius range is measured again, as the first one was.
       imaging::DetectParams p = best;
       p.outline_edge = edge;
+      p.r_min_px = scan_range[0];
+      p.r_max_px = scan_range[1];
+      p.refinement = imaging::Refinement::Outline;
+      std::vector<double> rs;
+      for (const auto& x :
+           confident(imaging::detect(frames.front().image, frames.front().index, p, &r.calibration.masks).detections))
+        rs.push_back(x.r);
+      p = best;
+      p.outline_edge = edge;
+      if (rs.size() >= 3) std::tie(p.r_min_px, p.r_max_px) = std::pair{range_of(rs)[0], range_of(rs)[1]};
       add("outline edge", p);
     }
   }
