@@ -446,7 +446,7 @@ TuneResult tune(const TuneOptions& o) {
     }
     for (auto edge : {imaging::OutlineEdge::Rising, imaging::OutlineEdge::Falling}) {
       // Another edge is another outline (a rim's inner or outer edge): its
-      // radius range is measured again, as the first one was.
+      // radius range is measured again, as the first one was, and joined to it.
       imaging::DetectParams p = best;
       p.outline_edge = edge;
       p.r_min_px = scan_range[0];
@@ -458,7 +458,11 @@ TuneResult tune(const TuneOptions& o) {
         rs.push_back(x.r);
       p = best;
       p.outline_edge = edge;
-      if (rs.size() >= 3) std::tie(p.r_min_px, p.r_max_px) = std::pair{range_of(rs)[0], range_of(rs)[1]};
+      // The union with the first range: the new edge may fit some disks only.
+      if (rs.size() >= 3) {
+        p.r_min_px = std::min(best.r_min_px, range_of(rs)[0]);
+        p.r_max_px = std::max(best.r_max_px, range_of(rs)[1]);
+      }
       add("outline edge", p);
     }
   }
