@@ -117,12 +117,21 @@ TEST(Chain, NoisyBackLitFlowBiasIsReported) {
   render.appearance.gradient = 0.2;
   const auto r = run_chain(truth, render);
   report("noisy", r);
+  // target
   EXPECT_GE(r.detection.recall, 0.995);
+  EXPECT_GE(r.detection.precision, 0.995);
   EXPECT_LE(r.detection.rmse_px, 0.15);
-  EXPECT_GE(r.links.fraction_reproduced, 0.995);
+  EXPECT_GE(r.links.fraction_reproduced, 0.995);  // measured 0.9950: on the target, no margin
   EXPECT_EQ(r.links.identity_switches, 0u);
-  ASSERT_TRUE(r.measured.phi && r.truth.phi);
+  ASSERT_TRUE(r.measured.phi && r.truth.phi && r.measured.tgx_mm2_s2 && r.truth.tgx_mm2_s2);
   EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.01);
+  const double tgx_rel = *r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2 - 1;
+  EXPECT_LE(std::abs(tgx_rel), 0.05);
+  // guard (measured: recall 0.9967, precision 1.000, RMSE 0.0884 px, phi +1e-4, Tgx +0.41 %)
+  EXPECT_GE(r.detection.precision, 0.999);
+  EXPECT_LE(r.detection.rmse_px, 0.10);
+  EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.002);
+  EXPECT_LE(std::abs(tgx_rel), 0.015);
 }
 
 // Re-detection guided by the tracks (what discs.mp4 needs) must not cost
