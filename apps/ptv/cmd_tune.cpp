@@ -29,7 +29,7 @@ ptv::cli::Registrar reg{{"tune", "Choose detection and linking settings from the
   sub.add_option("FOOTAGE", opt.input, "image folder, image file, video file, or Photron .cih/.cihx")->required();
   ptv::cli::add_calibration_flags(sub, opt.calibration);
   sub.add_option("--channel", opt.channel, "colour input: grey|red|green|blue (default grey)");
-  sub.add_option("--frames", opt.frames, "frames to tune on, FIRST[:LAST[:STEP]] (inclusive; default the first 10; >= 7)");
+  sub.add_option("--frames", opt.frames, "frames to tune on, FIRST[:LAST[:STEP]] (inclusive; default the first 10; >= 5)");
   sub.add_option("--on-bad-frame", opt.on_bad_frame, "a frame that cannot be decoded: error (default) or skip");
   sub.add_option("--radius-px", opt.radius_px,
                  "radius range MIN,MAX in px scanned in the first frame (default: the bead size given, else octaves)");

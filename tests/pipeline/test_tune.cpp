@@ -3,6 +3,8 @@
 // footage whose truth the tuner never sees (~10 s).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -20,6 +22,10 @@ namespace fs = std::filesystem;
 
 namespace ptv {
 namespace {
+
+// A folder per process: ctest runs this binary's tests in parallel processes,
+// which must not remove each other's footage.
+fs::path scratch() { return fs::path(PTV_TEST_TMP) / ("tune-" + std::to_string(::getpid())); }
 
 PixelTrackPoint point(std::int64_t frame, std::int64_t id, double x, double y) {
   PixelTrackPoint p;
@@ -64,17 +70,24 @@ TEST(TuneScores, QuadraticPathsHaveNoJitterAndShortTracksAreNotLong) {
 }
 
 TEST(TuneScores, JitterIsTheResidualOfWhiteNoise) {
-  // sigma per coordinate; a quadratic fit to 7 points leaves 4/7 of the
-  // variance: 2D RMS residual sigma * sqrt(2 * 4 / 7).
+  // sigma per coordinate; the quadratic's residual per degree of freedom
+  // (w - 3 of a w-frame window) estimates sigma^2: 2D RMS sigma * sqrt(2),
+  // whether the windows have 7 frames (10-frame tracks) or 5 (5-frame tracks).
   const double sigma = 0.1;
-  std::mt19937 rng(3);
-  std::normal_distribution<double> noise(0, sigma);
-  PixelTracks t;
-  for (int id = 0; id < 400; ++id)
-    for (int k = 0; k < 10; ++k) t.push_back(point(k, id, 20 * id + 0.7 * k + noise(rng), 3 + noise(rng)));
-  const auto s = pipeline::score_tracking(frames_of(t, 10), t);
-  EXPECT_NEAR(s.jitter_px, sigma * std::sqrt(8.0 / 7.0), 0.1 * sigma);
-  EXPECT_DOUBLE_EQ(s.long_track_share, 1.0);
+  for (int frames : {10, 5}) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0, sigma);
+    PixelTracks t;
+    for (int id = 0; id < 400; ++id)
+      for (int k = 0; k < frames; ++k) t.push_back(point(k, id, 20 * id + 0.7 * k + noise(rng), 3 + noise(rng)));
+    const auto s = pipeline::score_tracking(frames_of(t, frames), t);
+    // The score is a median over tracks: a 5-frame track's residual has 4
+    // degrees of freedom (2 per coordinate), whose chi-square median is
+    // 3.357, so the median RMS is sqrt(3.357 / 4) of the mean-square one.
+    const double expected = sigma * std::sqrt(2.0) * (frames == 5 ? std::sqrt(3.357 / 4) : 1.0);
+    EXPECT_NEAR(s.jitter_px, expected, 0.1 * sigma) << frames << " frames";
+    EXPECT_DOUBLE_EQ(s.long_track_share, 1.0);
+  }
 }
 
 // Soft-edged back-lit flow (blur 2.5 px on r = 10 px disks, noise), rendered
@@ -88,7 +101,7 @@ struct SoftFootage {
 const SoftFootage& soft_footage() {
   static const SoftFootage f = [] {
     SoftFootage s;
-    s.folder = fs::path(PTV_TEST_TMP) / "tune" / "soft";
+    s.folder = scratch() / "soft";
     fs::remove_all(s.folder);
     s.truth = synth::flow_tracks(s.width, s.height, 10, 0.7, 10, 2, 5);
     synth::RenderOptions ro;
@@ -164,23 +177,23 @@ TEST(Tune, SoftEdgesFindAtLeastTheDefaultsAndChooseASmootherMethodThanOutline) {
   EXPECT_DOUBLE_EQ(tracking::link_params(back, calib::load_calibration(back)).search_radius_px, r.search_radius_px);
 }
 
-TEST(Tune, RefusesFewerThanSevenFrames) {
+TEST(Tune, RefusesFewerThanFiveFrames) {
   const auto& footage = soft_footage();
   pipeline::TuneOptions o;
   o.input = footage.folder;
   o.quiet = true;
-  o.frames = "0:5";
+  o.frames = "0:3";
   try {
     pipeline::tune(o);
-    FAIL() << "6 frames accepted";
+    FAIL() << "4 frames accepted";
   } catch (const ConfigError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("--frames"), std::string::npos) << what;
-    EXPECT_NE(what.find("0:5"), std::string::npos) << what;
-    EXPECT_NE(what.find("at least 7"), std::string::npos) << what;
+    EXPECT_NE(what.find("0:3"), std::string::npos) << what;
+    EXPECT_NE(what.find("at least 5"), std::string::npos) << what;
   }
   // Footage that is too short, without --frames: the footage is named.
-  const fs::path short_clip = fs::path(PTV_TEST_TMP) / "tune" / "short";
+  const fs::path short_clip = scratch() / "short";
   fs::remove_all(short_clip);
   fs::create_directories(short_clip);
   for (int k = 0; k < 4; ++k)

@@ -47,20 +47,23 @@ double rel_std(const std::vector<double>& v) {
 
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
-// Residuals of a quadratic fitted to 7 equally spaced samples t = -3..3, by
-// the orthogonal polynomials 1, t, t^2 - 4 (sum t^2 = 28, sum (t^2-4)^2 = 84).
-double quadratic_residual_ss(const double* x) {
-  double s0 = 0, s1 = 0, s2 = 0;
-  for (int k = 0; k < 7; ++k) {
-    const double t = k - 3;
+// Residual sum of squares of a quadratic fitted to w equally spaced samples
+// (t centred on the window), by the orthogonal polynomials 1, t, t^2 - mean(t^2).
+double quadratic_residual_ss(const double* x, int w) {
+  const double mid = 0.5 * (w - 1), mean_t2 = (static_cast<double>(w) * w - 1) / 12;
+  double s0 = 0, s1 = 0, s2 = 0, n1 = 0, n2 = 0;
+  for (int k = 0; k < w; ++k) {
+    const double t = k - mid, q = t * t - mean_t2;
     s0 += x[k];
     s1 += x[k] * t;
-    s2 += x[k] * (t * t - 4);
+    s2 += x[k] * q;
+    n1 += t * t;
+    n2 += q * q;
   }
-  const double a = s0 / 7, b = s1 / 28, c = s2 / 84;
+  const double a = s0 / w, b = s1 / n1, c = s2 / n2;
   double ss = 0;
-  for (int k = 0; k < 7; ++k) {
-    const double t = k - 3, r = x[k] - a - b * t - c * (t * t - 4);
+  for (int k = 0; k < w; ++k) {
+    const double t = k - mid, r = x[k] - a - b * t - c * (t * t - mean_t2);
     ss += r * r;
   }
   return ss;
@@ -226,25 +229,29 @@ TuneScores score_tracking(const std::vector<FrameDetections>& frames, const Pixe
   for (auto& [id, pts] : by_id) {
     if (pts.size() < long_min) continue;
     in_long += pts.size();
-    // Positions by frame position; windows of 7 consecutive frames all present.
+    // Positions by frame position; windows of w consecutive frames all present
+    // (w = 7, or all the frames when there are 5 or 6).
     std::vector<const PixelTrackPoint*> at(n, nullptr);
     for (const auto* p : pts)
       if (auto it = position.find(p->frame); it != position.end()) at[it->second] = p;
+    const int w = static_cast<int>(std::min<std::size_t>(kJitterWindowFrames, n));
     double ss = 0;
     std::size_t m = 0;
-    for (std::size_t k = 0; k + 7 <= n; ++k) {
-      double x[7], y[7];
+    for (std::size_t k = 0; k + static_cast<std::size_t>(w) <= n; ++k) {
+      double x[kJitterWindowFrames], y[kJitterWindowFrames];
       bool full = true;
-      for (int j = 0; j < 7 && full; ++j) {
-        if (!at[k + j]) full = false;
+      for (int j = 0; j < w && full; ++j) {
+        if (!at[k + static_cast<std::size_t>(j)]) full = false;
         else {
-          x[j] = at[k + j]->x;
-          y[j] = at[k + j]->y;
+          x[j] = at[k + static_cast<std::size_t>(j)]->x;
+          y[j] = at[k + static_cast<std::size_t>(j)]->y;
         }
       }
       if (!full) continue;
-      ss += quadratic_residual_ss(x) + quadratic_residual_ss(y);
-      m += 7;
+      // Normalised by the residual's degrees of freedom (w - 3 per coordinate),
+      // so windows of 5, 6 and 7 frames measure the same noise.
+      ss += (quadratic_residual_ss(x, w) + quadratic_residual_ss(y, w)) * w / (w - 3.0);
+      m += static_cast<std::size_t>(w);
     }
     if (m > 0) track_rms.push_back(std::sqrt(ss / static_cast<double>(m)));
   }
@@ -299,7 +306,7 @@ TuneResult tune(const TuneOptions& o) {
   }
   if (static_cast<int>(frames.size()) < kMinTuneFrames) {
     const std::string what = "gives " + std::to_string(frames.size()) + " frame(s); ptv tune needs at least " +
-                             std::to_string(kMinTuneFrames) + " (jitter is a 7-frame fit)";
+                             std::to_string(kMinTuneFrames) + " (jitter is a quadratic fit over 5 to 7 frames)";
     if (!o.frames.empty()) throw ConfigError(describe("--frames", "'" + o.frames + "' " + what));
     throw InputError(describe(o.input.string(), what));
   }

@@ -2,7 +2,7 @@
 // `ptv tune`: detection and linking settings chosen from the footage itself,
 // without ground truth (docs/imaging.md, "Tuning from the footage").
 //
-//   frames (the first 10 by default, >= 7) read once, kept in memory
+//   frames (the first 10 by default, >= 5) read once, kept in memory
 //   -> radius range: a scan of frame 0 (the given range, or octaves when the
 //      bead size is not given), then the 5th-95th percentile of the fitted radii
 //   -> link search radius: max(3 x p95 nearest displacement, 0.3 d), below half
@@ -57,8 +57,10 @@ struct TuneOptions {
 
 /// Frames read when --frames is not given.
 inline constexpr int kDefaultTuneFrames = 10;
-/// Jitter needs one 7-frame window.
-inline constexpr int kMinTuneFrames = 7;
+/// Jitter is a quadratic fit over windows of 7 frames (all the frames when
+/// there are only 5 or 6: short sequences can still be tuned).
+inline constexpr int kJitterWindowFrames = 7;
+inline constexpr int kMinTuneFrames = 5;
 
 /// What one candidate's detections and tracks give on the tuning frames.
 struct TuneScores {
@@ -67,7 +69,7 @@ struct TuneScores {
   double long_track_share = 0;       ///< of detections, those in tracks spanning >= 80 % of the frames
   double long_per_frame = 0;         ///< detections in long tracks per frame
   double coverage = 0;               ///< long_per_frame * (1 - min(1, detections_rel_std)): the primary score
-  double jitter_px = 0;              ///< median over long tracks of the RMS residual of 7-frame quadratic fits (2D), px; NaN: none
+  double jitter_px = 0;              ///< median over long tracks of the RMS residual of quadratic fits over 7-frame windows (5-6 on shorter sequences; per degree of freedom), 2D, px; NaN: none
   double radius_rel_std = 0;         ///< std / mean of the fitted radii
   double seconds_per_frame = 0;      ///< detection + linking time
 };
