@@ -29,6 +29,7 @@ std::array<double, 2> parse_pair(const std::string& text, const std::string& fla
 pipeline::DetectOverrides DetectFlags::overrides() const {
   pipeline::DetectOverrides o;
   if (!radius_px.empty()) o.radius_px = parse_pair(radius_px, "--radius-px");
+  o.mode = mode;
   o.method = method;
   o.polarity = polarity;
   o.min_quality = min_quality;
@@ -38,6 +39,9 @@ pipeline::DetectOverrides DetectFlags::overrides() const {
 }
 
 void add_detect_flags(CLI::App& sub, DetectFlags& f) {
+  sub.add_option("--mode", f.mode,
+                 "detection preset fast|balanced|accurate (default: [detect] mode, else balanced); "
+                 "--method and explicit [detect] keys win over it");
   sub.add_option("--radius-px", f.radius_px, "radius search range MIN,MAX in px (default: from the calibration +-15%)");
   sub.add_option("--method", f.method, "sub-pixel refinement: outline|centroid|none|model (default outline)");
   sub.add_option("--polarity", f.polarity, "auto|dark-on-bright|bright-on-dark (default auto)");

@@ -9,9 +9,9 @@
 
 namespace ptv::cli {
 
-/// --radius-px, --method, --polarity, --min-quality, --overlay, --overlay-frames
+/// --mode, --radius-px, --method, --polarity, --min-quality, --overlay, --overlay-frames
 struct DetectFlags {
-  std::string radius_px, method, polarity;
+  std::string mode, radius_px, method, polarity;
   std::optional<double> min_quality;
   bool overlay = false;
   int overlay_frames = 5;

@@ -5,8 +5,9 @@ add_library(ptv_pipeline
   src/track.cpp
   src/overlay.cpp
   src/stats.cpp
+  src/tradeoff.cpp
 )
 add_library(ptv::pipeline ALIAS ptv_pipeline)
 target_include_directories(ptv_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ptv_pipeline PUBLIC ptv::core ptv::calib ptv::io ptv::imaging ptv::tracking ptv::analysis ptv::plot
-                                   PRIVATE opencv_imgproc opencv_imgcodecs ptv_warnings)
+                                   PRIVATE ptv::synth opencv_imgproc opencv_imgcodecs ptv_warnings)

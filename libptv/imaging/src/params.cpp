@@ -74,6 +74,37 @@ OutlineEdge parse_outline_edge(const std::string& text, const std::string& where
   throw ConfigError(describe(where, "'" + text + "': expected auto, rising or falling"));
 }
 
+std::string to_string(DetectMode m) {
+  switch (m) {
+    case DetectMode::Fast: return "fast";
+    case DetectMode::Balanced: return "balanced";
+    case DetectMode::Accurate: return "accurate";
+  }
+  return "?";
+}
+
+DetectMode parse_detect_mode(const std::string& text, const std::string& where) {
+  if (text == "fast") return DetectMode::Fast;
+  if (text == "balanced") return DetectMode::Balanced;
+  if (text == "accurate") return DetectMode::Accurate;
+  throw ConfigError(describe(where, "'" + text + "': expected fast, balanced or accurate"));
+}
+
+void apply_mode(DetectParams& p, DetectMode mode) {
+  const DetectParams defaults;  // balanced is the defaults
+  p.refinement = defaults.refinement;
+  p.second_pass = defaults.second_pass;
+  p.n_rays = defaults.n_rays;
+  switch (mode) {
+    case DetectMode::Fast:
+      p.second_pass = false;
+      p.n_rays = 24;
+      break;
+    case DetectMode::Balanced: break;
+    case DetectMode::Accurate: p.refinement = Refinement::Model; break;
+  }
+}
+
 void validate(const DetectParams& p) {
   const std::string w = "detect";
   require_positive(p.r_min_px, w + ".r_min_px");
@@ -115,7 +146,7 @@ void validate(const DetectParams& p) {
 
 const KnownKeys& known_keys() {
   static const KnownKeys keys = {
-      "detect.method", "detect.polarity", "detect.min_quality", "detect.min_dist_frac", "detect.max_overlap_frac",
+      "detect.mode", "detect.method", "detect.polarity", "detect.min_quality", "detect.min_dist_frac", "detect.max_overlap_frac",
       "detect.hough_param1", "detect.hough_param2", "detect.hough_smooth_sigma_px", "detect.edge_smooth_sigma_px",
       "detect.normalise_background", "detect.second_pass", "detect.n_rays", "detect.edge_search_frac",
       "detect.edge_outlier_px", "detect.edge_min_strength_frac", "detect.radius_tolerance", "detect.radius_px",
@@ -125,7 +156,8 @@ const KnownKeys& known_keys() {
   return keys;
 }
 
-DetectParams detect_params(const Config& config, const calib::Calibration& calibration) {
+DetectParams detect_params(const Config& config, const calib::Calibration& calibration,
+                           std::optional<DetectMode> mode_override) {
   // A typo under [detect] ("detect.methd") must not silently fall back to a default.
   config.reject_unknown_keys(known_keys(), KeyScope::own_sections);
   DetectParams p;
@@ -143,6 +175,11 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
     p.r_min_px = range[0] * (1 - tol);
     p.r_max_px = range[1] * (1 + tol);
   }
+  // The mode first: the keys below (and the caller's flags after them) win over it.
+  DetectMode mode = DetectMode::Balanced;
+  if (auto m = config.get_string("detect.mode")) mode = parse_detect_mode(*m, config.where("detect.mode"));
+  if (mode_override) mode = *mode_override;
+  apply_mode(p, mode);
   if (auto m = config.get_string("detect.method")) p.refinement = parse_refinement(*m, config.where("detect.method"));
   if (auto s = config.get_string("detect.polarity")) p.polarity = parse_polarity(*s, config.where("detect.polarity"));
   if (auto s = config.get_string("detect.outline_edge"))

@@ -1,6 +1,7 @@
 #include "ptv/pipeline/track.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -35,7 +36,29 @@ nlohmann::json skipped_json(const std::vector<io::SkippedFrame>& skipped) {
   return list;
 }
 
+// Seconds and frames/s of each stage (null rate when a stage took no measurable time).
+nlohmann::json timing_json(std::chrono::steady_clock::duration read, std::chrono::steady_clock::duration detect_link,
+                           std::int64_t n_frames) {
+  const auto stage = [n_frames](std::chrono::steady_clock::duration d) {
+    const double s = std::chrono::duration<double>(d).count();
+    return nlohmann::json{{"seconds", s},
+                          {"frames_per_s", s > 0 ? nlohmann::json(static_cast<double>(n_frames) / s) : nlohmann::json()}};
+  };
+  return {{"read_decode", stage(read)}, {"detect_link", stage(detect_link)}};
+}
+
 }  // namespace
+
+FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
+                                std::int64_t frame) {
+  // [detect] seed_from_previous: re-detect where the active tracks expect
+  // their particles (those missed within memory too), besides Hough's seeds.
+  const std::vector<Detection> expected =
+      detector.params().seed_from_previous ? linker.expected_positions(frame) : std::vector<Detection>{};
+  auto dets = detector.detect(image, frame, expected);
+  linker.add_frame(dets);
+  return dets;
+}
 
 const KnownKeys& config_keys() {
   static const KnownKeys keys = join_keys({calib::known_keys(),
@@ -47,7 +70,9 @@ const KnownKeys& config_keys() {
 
 imaging::DetectParams detection_params(const Config& config, const calib::Calibration& calibration,
                                        const DetectOverrides& o) {
-  imaging::DetectParams p = imaging::detect_params(config, calibration);
+  std::optional<imaging::DetectMode> mode;
+  if (!o.mode.empty()) mode = imaging::parse_detect_mode(o.mode, "--mode");
+  imaging::DetectParams p = imaging::detect_params(config, calibration, mode);
   if (o.radius_px) {
     const auto [lo, hi] = *o.radius_px;
     if (!(lo > 0 && hi >= lo && std::isfinite(hi)))
@@ -132,15 +157,19 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
   io::Frame frame;
   std::int64_t n_frames = 0, n_detections = 0;
   std::optional<std::int64_t> first_frame, last_frame;
-  while (source->next(frame)) {
-    // [detect] seed_from_previous: re-detect where the active tracks expect
-    // their particles (those missed within memory too), besides Hough's seeds.
-    const std::vector<Detection> expected =
-        detect_params.seed_from_previous ? linker.expected_positions(frame.index) : std::vector<Detection>{};
-    auto dets = detector.detect(frame.image, frame.index, expected);
+  // Reading+decoding is timed apart from detection+linking (the on_frame
+  // callback, overlays, is in neither).
+  using Clock = std::chrono::steady_clock;
+  Clock::duration read_time{}, detect_link_time{};
+  for (;;) {
+    const auto t0 = Clock::now();
+    if (!source->next(frame)) break;
+    const auto t1 = Clock::now();
+    auto dets = detect_and_link(detector, linker, frame.image, frame.index);
+    detect_link_time += Clock::now() - t1;
+    read_time += t1 - t0;
     n_detections += static_cast<std::int64_t>(dets.detections.size());
     if (on_frame) on_frame(frame, dets);
-    linker.add_frame(dets);
     if (!first_frame) first_frame = frame.index;
     last_frame = frame.index;
     progress.update(++n_frames);
@@ -174,7 +203,9 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
                {"fps_source", fps_source},
                {"on_bad_frame", io::to_string(o.on_bad_frame)},
                {"frames_skipped", source->skipped().size()},
-               {"skipped_frames", skipped_json(source->skipped())}};
+               {"skipped_frames", skipped_json(source->skipped())},
+               {"detect_mode", o.detect.mode.empty() ? r.config.get_string("detect.mode", "balanced") : o.detect.mode},
+               {"timing", timing_json(read_time, detect_link_time, n_frames)}};
   if (const auto a = imaging::to_json(detector.appearance()); !a.is_null()) r.summary["appearance"] = a;
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},
                   {"run", to_json(r.trajectories.info)},

@@ -11,6 +11,7 @@
 // Units: pixels. Pixel convention of core/tables.hpp: pixel (row i, col j) has
 // its centre at x = j, y = i (origin top-left, y down). See docs/imaging.md.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,16 @@ enum class OutlineEdge {
   Auto,     ///< decided per frame from the seeds (the strongest radial edge, majority)
   Rising,   ///< darker inside, brighter outside (back-lit disks)
   Falling,  ///< brighter inside, darker outside (front-lit disks; bright rings/rims on a dark gap)
+};
+
+/// Presets of detection settings: what accuracy costs in time (docs/imaging.md
+/// "Modes"; `ptv tradeoff` measures them). A mode is applied to the defaults
+/// first; every explicit [detect] key or command-line flag is applied after it
+/// and wins (e.g. mode = "fast" with method = "model" fits the model).
+enum class DetectMode {
+  Fast,      ///< outline with 24 rays, one Hough pass (no second pass for misses)
+  Balanced,  ///< the defaults: outline with 64 rays, two Hough passes
+  Accurate,  ///< method = "model": the learned appearance fitted to every disk (~3-4x balanced's time)
 };
 
 struct DetectParams {
@@ -146,6 +157,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
                        const std::vector<Detection>& extra_seeds);
 
 /// Keys under [detect] (all optional):
+///   mode = "fast"|"balanced"|"accurate" (a preset, applied before the other keys),
 ///   method = "outline"|"centroid"|"none"|"model", polarity = "auto"|"dark-on-bright"|"bright-on-dark",
 ///   outline_edge = "auto"|"rising"|"falling", hole_test_min_agreement, seed_from_previous, hough_min_radius_px,
 ///   min_quality, min_dist_frac, max_overlap_frac, hough_param1, hough_param2, hough_smooth_sigma_px,
@@ -154,7 +166,10 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
 ///   radius_tolerance (fraction, default 0.15), radius_px = [min, max] (overrides the calibration).
 /// Radius range otherwise from the calibration (diameter_mm / mm_per_px / 2,
 /// or its diameter_range_mm), widened by +-radius_tolerance.
-DetectParams detect_params(const Config& config, const calib::Calibration& calibration);
+/// `mode` = "fast"|"balanced"|"accurate" (default balanced) is applied first;
+/// `mode_override` (a --mode flag) replaces the config's mode.
+DetectParams detect_params(const Config& config, const calib::Calibration& calibration,
+                           std::optional<DetectMode> mode_override = std::nullopt);
 /// The [detect] keys above, for Config::reject_unknown_keys.
 const KnownKeys& known_keys();
 
@@ -174,6 +189,13 @@ ModelAppearance parse_model_appearance(const std::string& text, const std::strin
 /// "auto", "rising", "falling"; parse throws ConfigError naming `where`.
 std::string to_string(OutlineEdge e);
 OutlineEdge parse_outline_edge(const std::string& text, const std::string& where);
+
+/// Sets the fields a mode decides (refinement, second_pass, n_rays) to the
+/// mode's values; every other field is left as it is.
+void apply_mode(DetectParams& params, DetectMode mode);
+/// "fast", "balanced", "accurate"; parse throws ConfigError naming `where` and the value.
+std::string to_string(DetectMode m);
+DetectMode parse_detect_mode(const std::string& text, const std::string& where);
 
 /// "outline", "centroid", "none", "model"; parse throws ConfigError naming `where`.
 std::string to_string(Refinement r);

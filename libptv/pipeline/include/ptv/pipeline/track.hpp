@@ -15,13 +15,18 @@
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/tables.hpp"
 #include "ptv/imaging/detect.hpp"
+#include "ptv/imaging/detector.hpp"
+#include "ptv/tracking/link.hpp"
 #include "ptv/io/frames.hpp"
 
 namespace ptv::pipeline {
 
 /// Detection settings from the caller (command-line flags), applied over the
 /// config's [detect] section. Empty/absent: the config (or its default) holds.
+/// Precedence, lowest first: defaults, the mode (`mode` here, else the
+/// config's [detect] mode), the config's other [detect] keys, the fields below.
 struct DetectOverrides {
+  std::string mode;                                ///< fast|balanced|accurate (replaces [detect] mode)
   std::optional<std::array<double, 2>> radius_px;  ///< [min, max], px
   std::string method;                              ///< none|centroid|outline|model
   std::string polarity;                            ///< auto|dark-on-bright|bright-on-dark
@@ -57,9 +62,17 @@ struct TrackResult {
   Config config;
   imaging::DetectParams detect_params;
   int width = 0, height = 0;
-  nlohmann::json summary;     ///< counts and rates, printed and stored in run.json
+  /// Counts and rates, printed and stored in run.json; "timing": seconds and
+  /// frames/s spent reading+decoding frames, and in detection+linking.
+  nlohmann::json summary;
   nlohmann::json parameters;  ///< calibration, run, config, detection/linking params
 };
+
+/// One frame of the chain: detect (with the linker's expected positions as
+/// extra seeds when the detector's params say seed_from_previous), then link.
+/// Returns the frame's detections.
+FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
+                                std::int64_t frame);
 
 /// Frame source options from `o` (channel, frames) over the config's [frames].
 io::FrameSourceOptions frame_options(const TrackOptions& o);

@@ -1,0 +1,56 @@
+#pragma once
+// What accuracy costs in time (`ptv tradeoff`): footage with known truth is
+// rendered here (libptv/synth: a flowing dense packing, back-lit and
+// front-lit), each detection mode runs the detect+link chain on it, and each
+// is scored against the truth and timed (CPU and wall, this machine, this run).
+// Times are compared as ratios to `balanced` in the same run.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "ptv/core/output_dir.hpp"
+
+namespace ptv::pipeline {
+
+struct TradeoffOptions {
+  int width_px = 832, height_px = 880;  ///< rendered frame size
+  int n_frames = 10;                    ///< frames per appearance
+  double r_px = 12.2;                   ///< disk radius (the default calibration's 6.35 mm at 0.26 mm/px)
+  double phi = 0.80;                    ///< area fraction of the packing
+  double max_speed_px_per_frame = 2.0;  ///< flow speed near the exit
+  double noise_sigma = 0.01;            ///< additive noise, intensity units [0, 1]
+  std::uint64_t seed = 1;
+  bool quiet = false;                   ///< no progress on stderr
+  /// --quick: 320 x 320 px, 4 frames (seconds, for the test suite).
+  static TradeoffOptions quick();
+};
+
+/// One setting on one footage: accuracy against the truth and its cost.
+struct TradeoffRow {
+  std::string stage = "detection";  ///< what is varied (detect+link per frame)
+  std::string appearance;           ///< back-lit | front-lit
+  std::string setting;              ///< fast | balanced | accurate | hough-only (method none, one pass: the baseline of Hough alone)
+  int frames = 0;
+  double particles_per_frame = 0;   ///< true particles in view (mean)
+  double cpu_ms_per_frame = 0;      ///< process CPU time (all threads) in detect+link, per frame
+  double wall_ms_per_frame = 0;     ///< wall time in detect+link, per frame
+  double first_frame_wall_ms = 0;   ///< the first frame alone (accurate learns the appearance there)
+  double frames_per_s = 0;          ///< 1000 / wall_ms_per_frame
+  double recall = 0, precision = 0;
+  double rmse_px = 0;               ///< centre RMSE over matches, px
+  double bias_x_px = 0, bias_y_px = 0;
+  double cpu_time_vs_balanced = 0;  ///< cpu_ms_per_frame / balanced's on the same appearance
+};
+
+/// Renders the footage and measures every setting on each appearance.
+std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& options);
+
+nlohmann::json to_json(const TradeoffRow& row);
+
+/// OUT/tradeoff.csv, OUT/tradeoff.json (options and rows) and OUT/tradeoff.png
+/// (centre RMSE against CPU ms/frame, log x; skipped with a warning without gnuplot).
+void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions& options, const OutputDir& out);
+
+}  // namespace ptv::pipeline

@@ -1,0 +1,221 @@
+#include "ptv/pipeline/tradeoff.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <sstream>
+
+#include "ptv/core/format.hpp"
+#include "ptv/core/progress.hpp"
+#include "ptv/imaging/detector.hpp"
+#include "ptv/pipeline/track.hpp"
+#include "ptv/plot/gnuplot.hpp"
+#include "ptv/synth/render.hpp"
+#include "ptv/synth/scenes.hpp"
+#include "ptv/synth/score.hpp"
+#include "ptv/tracking/link.hpp"
+
+namespace ptv::pipeline {
+
+TradeoffOptions TradeoffOptions::quick() {
+  TradeoffOptions o;
+  o.width_px = 320;
+  o.height_px = 320;
+  o.n_frames = 4;
+  return o;
+}
+
+namespace {
+
+struct Footage {
+  std::string name;
+  std::vector<cv::Mat> frames;
+};
+
+synth::Appearance appearance_for(synth::Lighting lighting, double noise_sigma) {
+  auto a = synth::default_appearance(lighting);
+  a.noise_sigma = noise_sigma;
+  return a;
+}
+
+// The settings measured: the three modes, and Hough alone as the baseline.
+struct Setting {
+  std::string name;
+  DetectOverrides overrides;
+};
+
+std::vector<Setting> settings() {
+  std::vector<Setting> s;
+  for (const char* m : {"fast", "balanced", "accurate"}) {
+    Setting x{m, {}};
+    x.overrides.mode = m;
+    s.push_back(x);
+  }
+  Setting hough{"hough-only", {}};
+  hough.overrides.mode = "fast";
+  hough.overrides.method = "none";
+  s.push_back(hough);
+  return s;
+}
+
+TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const std::vector<std::int64_t>& frame_numbers,
+                    const Setting& setting, const TradeoffOptions& o) {
+  // The default calibration: 6.35 mm beads at 0.26 mm/px (r = 12.2 px), so the
+  // radius range and the link search radius are what `ptv track` would use.
+  const Config config;
+  const calib::Calibration calibration;
+  const auto params = detection_params(config, calibration, setting.overrides);
+  imaging::Detector detector(params);
+  tracking::Linker linker(tracking::link_params(config, calibration));
+  std::vector<FrameDetections> found;
+  using Clock = std::chrono::steady_clock;
+  Clock::duration wall{}, first{};
+  std::clock_t cpu = 0;
+  for (std::size_t k = 0; k < footage.frames.size(); ++k) {
+    const std::clock_t c0 = std::clock();
+    const auto t0 = Clock::now();
+    found.push_back(detect_and_link(detector, linker, footage.frames[k], frame_numbers[k]));
+    const auto dt = Clock::now() - t0;
+    cpu += std::clock() - c0;
+    wall += dt;
+    if (k == 0) first = dt;
+  }
+  const auto score = synth::score_detections(found, truth, o.width_px, o.height_px);
+  TradeoffRow r;
+  r.appearance = footage.name;
+  r.setting = setting.name;
+  r.frames = static_cast<int>(footage.frames.size());
+  r.particles_per_frame = static_cast<double>(truth.size()) / static_cast<double>(r.frames);
+  const double n = static_cast<double>(r.frames);
+  r.cpu_ms_per_frame = 1000.0 * static_cast<double>(cpu) / CLOCKS_PER_SEC / n;
+  r.wall_ms_per_frame = std::chrono::duration<double, std::milli>(wall).count() / n;
+  r.first_frame_wall_ms = std::chrono::duration<double, std::milli>(first).count();
+  r.frames_per_s = r.wall_ms_per_frame > 0 ? 1000.0 / r.wall_ms_per_frame : 0;
+  r.recall = score.recall;
+  r.precision = score.precision;
+  r.rmse_px = score.rmse_px;
+  r.bias_x_px = score.bias_x_px;
+  r.bias_y_px = score.bias_y_px;
+  return r;
+}
+
+const char* kColumns =
+    "stage,appearance,setting,frames,particles_per_frame,cpu_ms_per_frame,wall_ms_per_frame,first_frame_wall_ms,"
+    "frames_per_s,recall,precision,rmse_px,bias_x_px,bias_y_px,cpu_time_vs_balanced";
+
+}  // namespace
+
+std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
+  const PixelTracks truth =
+      synth::flow_tracks(o.width_px, o.height_px, o.r_px, o.phi, o.n_frames, o.max_speed_px_per_frame, o.seed);
+  std::vector<std::int64_t> frame_numbers;
+  const auto disks = synth::disks_by_frame(truth, &frame_numbers);
+  std::vector<Footage> footage;
+  for (const auto& [name, lighting] : {std::pair{"back-lit", synth::Lighting::BackLit},
+                                       std::pair{"front-lit", synth::Lighting::FrontLitSpecular}}) {
+    synth::RenderOptions ro;
+    ro.width = o.width_px;
+    ro.height = o.height_px;
+    ro.appearance = appearance_for(lighting, o.noise_sigma);
+    ro.seed = o.seed;
+    Footage f{name, {}};
+    for (std::size_t k = 0; k < disks.size(); ++k) f.frames.push_back(synth::render_frame(disks[k], ro, frame_numbers[k]));
+    footage.push_back(std::move(f));
+  }
+  const auto all = settings();
+  std::vector<TradeoffRow> rows;
+  Progress progress("tradeoff", static_cast<std::int64_t>(footage.size() * all.size()), "settings", !o.quiet, 0.0);
+  for (const auto& f : footage) {
+    const std::size_t begin = rows.size();
+    for (const auto& s : all) {
+      rows.push_back(measure(f, truth, frame_numbers, s, o));
+      progress.update(static_cast<std::int64_t>(rows.size()), f.name + " " + s.name);
+    }
+    double balanced = 0;
+    for (std::size_t k = begin; k < rows.size(); ++k)
+      if (rows[k].setting == "balanced") balanced = rows[k].cpu_ms_per_frame;
+    for (std::size_t k = begin; k < rows.size(); ++k)
+      rows[k].cpu_time_vs_balanced = balanced > 0 ? rows[k].cpu_ms_per_frame / balanced : 0;
+  }
+  progress.finish();
+  return rows;
+}
+
+nlohmann::json to_json(const TradeoffRow& r) {
+  return {{"stage", r.stage},
+          {"appearance", r.appearance},
+          {"setting", r.setting},
+          {"frames", r.frames},
+          {"particles_per_frame", r.particles_per_frame},
+          {"cpu_ms_per_frame", r.cpu_ms_per_frame},
+          {"wall_ms_per_frame", r.wall_ms_per_frame},
+          {"first_frame_wall_ms", r.first_frame_wall_ms},
+          {"frames_per_s", r.frames_per_s},
+          {"recall", r.recall},
+          {"precision", r.precision},
+          {"rmse_px", r.rmse_px},
+          {"bias_x_px", r.bias_x_px},
+          {"bias_y_px", r.bias_y_px},
+          {"cpu_time_vs_balanced", r.cpu_time_vs_balanced}};
+}
+
+void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions& o, const OutputDir& out) {
+  std::ostringstream csv;
+  csv << kColumns << "\n";
+  for (const auto& r : rows)
+    csv << r.stage << "," << r.appearance << "," << r.setting << "," << r.frames << ","
+        << format_exact(r.particles_per_frame) << "," << format_exact(r.cpu_ms_per_frame) << ","
+        << format_exact(r.wall_ms_per_frame) << "," << format_exact(r.first_frame_wall_ms) << ","
+        << format_exact(r.frames_per_s) << "," << format_exact(r.recall) << "," << format_exact(r.precision) << ","
+        << format_exact(r.rmse_px) << "," << format_exact(r.bias_x_px) << "," << format_exact(r.bias_y_px) << ","
+        << format_exact(r.cpu_time_vs_balanced) << "\n";
+  write_text_atomic(out.file("tradeoff.csv"), csv.str());
+
+  nlohmann::json j;
+  j["footage"] = {{"scene", "synth::flow_tracks (flowing dense packing), rendered back-lit and front-lit"},
+                  {"width_px", o.width_px}, {"height_px", o.height_px}, {"frames", o.n_frames},
+                  {"r_px", o.r_px}, {"phi", o.phi}, {"max_speed_px_per_frame", o.max_speed_px_per_frame},
+                  {"noise_sigma", o.noise_sigma}, {"seed", o.seed}};
+  j["timing"] = "detect+link per frame in this process on this machine; CPU = std::clock (all threads); "
+                "compare settings through cpu_time_vs_balanced, not across machines";
+  j["rows"] = nlohmann::json::array();
+  for (const auto& r : rows) j["rows"].push_back(to_json(r));
+  write_text_atomic(out.file("tradeoff.json"), j.dump(2) + "\n");
+
+  // One block per appearance: cpu ms, rmse px, recall, label.
+  plot::Figure fig;
+  fig.png = out.file("tradeoff.png");
+  std::ostringstream dat, body;
+  std::vector<std::string> appearances;
+  for (const auto& r : rows)
+    if (appearances.empty() || appearances.back() != r.appearance) appearances.push_back(r.appearance);
+  for (const auto& a : appearances) {
+    dat << "# " << a << ": cpu_ms_per_frame rmse_px recall setting\n";
+    for (const auto& r : rows)
+      if (r.appearance == a)
+        dat << format_exact(r.cpu_ms_per_frame) << " " << format_exact(r.rmse_px) << " " << format_exact(r.recall)
+            << " " << r.setting << "\n";
+    dat << "\n\n";
+  }
+  fig.data.push_back({"tradeoff.dat", dat.str()});
+  body << "set logscale x\nset logscale y\nset grid\n"
+       << "set xlabel 'CPU time per frame, detect+link (ms)'\nset ylabel 'centre RMSE (px)'\n"
+       << "set title " << plot::quote(plot::literal("accuracy vs time: " + std::to_string(o.width_px) + "x" +
+                                                    std::to_string(o.height_px) + " px, " +
+                                                    std::to_string(o.n_frames) + " frames"))
+       << "\nset key top right\nplot ";
+  const char* colours[] = {"#0055cc", "#cc5500"};
+  for (std::size_t k = 0; k < appearances.size(); ++k) {
+    const std::string c = colours[k % 2];
+    body << (k ? ", \\\n  " : "") << "'tradeoff.dat' index " << k << " using 1:2 with linespoints pt 7 ps 1.5 lc rgb '"
+         << c << "' title " << plot::quote(plot::literal(appearances[k])) << ", \\\n  'tradeoff.dat' index " << k
+         << " using 1:2:(sprintf('%s %.4f', stringcolumn(4), $3)) with labels offset 1,0.8 left font ',9' tc rgb '"
+         << c << "' notitle";
+  }
+  body << "\n";
+  fig.body = body.str();
+  plot::render(fig);
+}
+
+}  // namespace ptv::pipeline
