@@ -95,5 +95,47 @@ TEST(DetectParamsTest, ValidateRejectsImpossibleParams) {
   EXPECT_THROW(validate(p), ConfigError);
 }
 
+// Modes: a preset applied before the explicit keys; the flag's mode replaces the config's.
+TEST(DetectModeTest, ModesSetTheirFields) {
+  const calib::Calibration c;
+  const DetectParams balanced = detect_params(Config(), c);
+  EXPECT_EQ(balanced.refinement, Refinement::Outline);
+  EXPECT_TRUE(balanced.second_pass);
+  EXPECT_EQ(balanced.n_rays, DetectParams{}.n_rays);
+  const DetectParams fast = detect_params(Config::parse("[detect]\nmode = \"fast\"\n", "t.toml"), c);
+  EXPECT_EQ(fast.refinement, Refinement::Outline);
+  EXPECT_FALSE(fast.second_pass);
+  EXPECT_LT(fast.n_rays, balanced.n_rays);
+  const DetectParams accurate = detect_params(Config::parse("[detect]\nmode = \"accurate\"\n", "t.toml"), c);
+  EXPECT_EQ(accurate.refinement, Refinement::Model);
+  EXPECT_EQ(fast.r_min_px, balanced.r_min_px);  // the radius range is not the mode's
+}
+
+TEST(DetectModeTest, ExplicitKeysWinOverTheMode) {
+  const Config cfg = Config::parse("[detect]\nmode = \"fast\"\nmethod = \"model\"\nn_rays = 40\n", "t.toml");
+  const DetectParams p = detect_params(cfg, calib::Calibration());
+  EXPECT_EQ(p.refinement, Refinement::Model);  // method wins
+  EXPECT_EQ(p.n_rays, 40);                     // n_rays wins
+  EXPECT_FALSE(p.second_pass);                 // the rest of fast holds
+  // The override (a --mode flag) replaces the config's mode, not its keys.
+  const DetectParams q = detect_params(cfg, calib::Calibration(), DetectMode::Balanced);
+  EXPECT_TRUE(q.second_pass);
+  EXPECT_EQ(q.refinement, Refinement::Model);
+}
+
+TEST(DetectModeTest, UnknownModeNamesKeyAndValue) {
+  try {
+    detect_params(Config::parse("[detect]\nmode = \"turbo\"\n", "t.toml"), calib::Calibration());
+    FAIL() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("detect.mode"), std::string::npos) << m;
+    EXPECT_NE(m.find("turbo"), std::string::npos) << m;
+  }
+  EXPECT_THROW(parse_detect_mode("Fast", "--mode"), ConfigError);
+  for (auto m : {DetectMode::Fast, DetectMode::Balanced, DetectMode::Accurate})
+    EXPECT_EQ(parse_detect_mode(to_string(m), "x"), m);
+}
+
 }  // namespace
 }  // namespace ptv::imaging

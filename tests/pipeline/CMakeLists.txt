@@ -12,3 +12,9 @@ ptv_add_test(test_independent_footage SOURCES test_independent_footage.cpp
 add_test(NAME independent_footage_targets COMMAND test_independent_footage)
 set_tests_properties(independent_footage_targets PROPERTIES ENVIRONMENT PTV_ASSERT_TARGETS=1
                      LABELS "validation;targets" TIMEOUT 1800)
+# Detection modes (fast|balanced|accurate) and `ptv tradeoff --quick`.
+ptv_add_test(test_modes SOURCES test_modes.cpp LIBS ptv::pipeline ptv::synth LABELS accuracy TIMEOUT 300)
+if(TARGET ptv)
+  add_dependencies(test_modes ptv)
+  target_compile_definitions(test_modes PRIVATE PTV_BIN="$<TARGET_FILE:ptv>")
+endif()

@@ -208,9 +208,9 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   const char* colours[] = {"#0055cc", "#cc5500"};
   for (std::size_t k = 0; k < appearances.size(); ++k) {
     const std::string c = colours[k % 2];
-    body << (k ? ", \\\n  " : "") << "'tradeoff.dat' index " << k << " using 1:2 with linespoints pt 7 ps 1.5 lc rgb '"
+    body << (k ? ", \\\n  " : "") << "'tradeoff.dat' index " << k << " using 1:2 with points pt 7 ps 1.5 lc rgb '"
          << c << "' title " << plot::quote(plot::literal(appearances[k])) << ", \\\n  'tradeoff.dat' index " << k
-         << " using 1:2:(sprintf('%s %.4f', stringcolumn(4), $3)) with labels offset 1,0.8 left font ',9' tc rgb '"
+         << " using 1:2:(sprintf('%s (recall %.4f)', stringcolumn(4), $3)) with labels offset 1,0.8 left font ',9' tc rgb '"
          << c << "' notitle";
   }
   body << "\n";
