@@ -28,7 +28,10 @@ def test_track_equals_the_commands_tracks_csv(tracks, cli_track):
     # the calibration and summary the command stores in run.json
     run = json.loads((cli_track / "run.json").read_text())
     assert tracks.calibration == run["calibration"]
-    assert tracks.attrs["summary"] == run["tracking_summary"]
+    # equal but for the measured times (timing: seconds and frames/s of this run)
+    without_timing = lambda d: {k: v for k, v in d.items() if k != "timing"}
+    assert without_timing(tracks.attrs["summary"]) == without_timing(run["tracking_summary"])
+    assert set(tracks.attrs["summary"]["timing"]) == {"read_decode", "detect_link"}
     assert tracks.run == run["run"]
 
 
