@@ -25,3 +25,6 @@ if(TARGET ptv)
   add_dependencies(test_modes ptv)
   target_compile_definitions(test_modes PRIVATE PTV_BIN="$<TARGET_FILE:ptv>")
 endif()
+# ptv track's warnings about detections that look little like disks (issue 14).
+ptv_add_test(test_track_warnings SOURCES test_track_warnings.cpp
+             LIBS ptv::pipeline ptv::synth opencv_imgcodecs LABELS unit TIMEOUT 300)

@@ -22,12 +22,6 @@ namespace ptv::pipeline {
 
 namespace {
 
-std::string fmt(double v, const char* f = "%.4g") {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 // The first frames skipped (OnBadFrame::skip), for run.json: which and why.
 nlohmann::json skipped_json(const std::vector<io::SkippedFrame>& skipped) {
   nlohmann::json list = nlohmann::json::array();
@@ -45,6 +39,31 @@ nlohmann::json timing_json(std::chrono::steady_clock::duration read, std::chrono
                           {"frames_per_s", s > 0 ? nlohmann::json(static_cast<double>(n_frames) / s) : nlohmann::json()}};
   };
   return {{"read_decode", stage(read)}, {"detect_link", stage(detect_link)}};
+}
+
+// Detections whose typical quality is this low look little like disks: on
+// frames of pure noise the median quality is ~0.5, on footage of disks 0.8-0.98
+// (0.58 on strongly defocused back-lit footage with the default method).
+constexpr double kWeakMedianQuality = 0.55;
+
+// What a run should be told about its detections (none: an empty list).
+nlohmann::json tracking_warnings(const PixelTracks& points) {
+  nlohmann::json warnings = nlohmann::json::array();
+  std::vector<double> quality;
+  quality.reserve(points.size());
+  for (const auto& p : points) quality.push_back(p.quality);
+  if (quality.empty()) {
+    warnings.push_back("no particle detected in any frame: check the radius range (--radius-px, mm_per_px, "
+                       "diameter_mm) and the polarity");
+  } else if (const double q = median(quality); q < kWeakMedianQuality) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "the detections look little like disks (median quality %.2f < %.2f): is this footage of "
+                  "particles of this size? Check the radius range and the polarity, or let `ptv tune` choose",
+                  q, kWeakMedianQuality);
+    warnings.push_back(text);
+  }
+  return warnings;
 }
 
 }  // namespace
@@ -207,6 +226,8 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
                {"detect_mode", o.detect.mode.empty() ? r.config.get_string("detect.mode", "balanced") : o.detect.mode},
                {"timing", timing_json(read_time, detect_link_time, n_frames)}};
   if (const auto a = imaging::to_json(detector.appearance()); !a.is_null()) r.summary["appearance"] = a;
+  r.summary["warnings"] = tracking_warnings(r.pixels);
+  for (const auto& w : r.summary["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},
                   {"run", to_json(r.trajectories.info)},
                   {"config", r.config.to_json()},
