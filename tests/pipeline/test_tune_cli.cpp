@@ -2,13 +2,13 @@
 // holds every candidate and the reason, and too few frames are refused.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
+#include "../common/ptv_cli.hpp"
 #include "ptv/core/output_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -19,38 +19,12 @@ const fs::path kSource = PTV_SOURCE_DIR;
 const fs::path kClip = kSource / "sample_data" / "clip" / "frames";
 const fs::path kClipConfig = kSource / "sample_data" / "clip" / "config.toml";
 
-struct Outcome {
-  int status = -1;
-  std::string output;
-};
+using ptv::test::has;
+using ptv::test::Outcome;
+using ptv::test::q;
+using ptv::test::run_ptv;
 
-Outcome run_ptv(const fs::path& dir, const std::string& args) {
-  fs::create_directories(dir);
-  const fs::path log = dir / ".ptv.log";
-  const std::string cmd = "cd '" + dir.string() + "' && '" PTV_BIN "' " + args + " >'" + log.string() + "' 2>&1";
-  const int raw = std::system(cmd.c_str());
-  Outcome r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.output = ptv::read_text(log);
-  fs::remove(log);
-  return r;
-}
-
-fs::path fresh(const std::string& name) {
-  const fs::path p = fs::path(PTV_TEST_TMP) / "tune_cli" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::string q(const fs::path& p) {
-  std::string out(1, '\'');
-  out += p.string();
-  out += '\'';
-  return out;
-}
-
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+fs::path fresh(const std::string& name) { return ptv::test::fresh_folder("tune_cli", name); }
 
 TEST(TuneCli, ConfigDrivesPtvTrackAndTuneJsonExplainsTheChoice) {
   const fs::path dir = fresh("roundtrip");

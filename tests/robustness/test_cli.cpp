@@ -4,7 +4,6 @@
 // internal error: an exception that escaped) and must leave no output behind.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -14,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "../common/ptv_cli.hpp"
 #include "ptv/core/output_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -24,39 +24,12 @@ const fs::path kSource = PTV_SOURCE_DIR;
 const fs::path kClip = kSource / "sample_data" / "clip" / "frames";
 const fs::path kClipConfig = kSource / "sample_data" / "clip" / "config.toml";
 
-struct Outcome {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using ptv::test::has;
+using ptv::test::Outcome;
+using ptv::test::q;
+using ptv::test::run_ptv;
 
-/// Runs `ptv ARGS` in `dir` (created), output captured.
-Outcome run_ptv(const fs::path& dir, const std::string& args) {
-  fs::create_directories(dir);
-  const fs::path log = dir / ".ptv.log";
-  const std::string cmd = "cd '" + dir.string() + "' && '" PTV_BIN "' " + args + " >'" + log.string() + "' 2>&1";
-  const int raw = std::system(cmd.c_str());
-  Outcome r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.output = ptv::read_text(log);
-  fs::remove(log);
-  return r;
-}
-
-fs::path fresh(const std::string& name) {
-  const fs::path p = fs::path(PTV_TEST_TMP) / "cli" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-std::string q(const fs::path& p) {  // quoted for the shell (appended: gcc 12 -Wrestrict is wrong on "'" + s)
-  std::string out(1, '\'');
-  out += p.string();
-  out += '\'';
-  return out;
-}
-
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+fs::path fresh(const std::string& name) { return ptv::test::fresh_folder("cli", name); }
 
 /// A refusal: exit status 1, the common prefix, and `part` in the message.
 void expect_refused(const Outcome& r, const std::string& part) {
