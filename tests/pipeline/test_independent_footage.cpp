@@ -19,8 +19,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -30,6 +28,7 @@
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/config.hpp"
+#include "ptv/core/csv.hpp"
 #include "ptv/pipeline/track.hpp"
 #include "ptv/synth/score.hpp"
 
@@ -46,24 +45,20 @@ bool targets_asserted() { return std::getenv("PTV_ASSERT_TARGETS") != nullptr; }
 
 /// A target of the issue: asserted in the `targets` run, reported otherwise.
 void target(bool met, const std::string& what) {
-  if (targets_asserted()) EXPECT_TRUE(met) << "target: " << what;
+  if (targets_asserted()) {
+    EXPECT_TRUE(met) << "target: " << what;
+  }
   std::printf("  target %s: %s\n", met ? "met" : "NOT MET", what.c_str());
 }
 
-PixelTracks read_truth(const fs::path& csv) {
-  std::ifstream in(csv);
-  EXPECT_TRUE(in.good()) << csv;
-  std::string line;
-  std::getline(in, line);  // frame,id,x_px,y_px,r_px
+PixelTracks read_truth(const fs::path& file) {
+  csv::Reader in(file);  // frame,id,x_px,y_px,r_px
+  const std::size_t frame = in.require("frame"), id = in.require("id"), x = in.require("x_px"),
+                    y = in.require("y_px"), r = in.require("r_px");
   PixelTracks t;
-  while (std::getline(in, line)) {
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream s(line);
-    PixelTrackPoint p;
-    s >> p.frame >> p.particle >> p.x >> p.y >> p.r;
-    p.quality = 1;
-    t.push_back(p);
-  }
+  while (in.next())
+    t.push_back({static_cast<std::int64_t>(in.number(frame)), static_cast<std::int64_t>(in.number(id)), in.number(x),
+                 in.number(y), in.number(r), 1.0});
   return t;
 }
 
