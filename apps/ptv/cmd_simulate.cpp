@@ -25,7 +25,6 @@
 #include "ptv/core/output_dir.hpp"
 #include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
-#include "ptv/dem/silo.hpp"
 #include "ptv/dem/summary.hpp"
 #include "ptv/io/h5md.hpp"
 
@@ -60,19 +59,6 @@ void check_threads(int threads) {
                                                      std::to_string(cores) + " cores of this machine"));
 }
 
-// Walls, floor and obstacle spheres in the physical frame (mm, y down, origin at
-// the exit centre on the floor surface), for the field figures of `ptv stats`.
-ptv::analysis::CellOutline cell_outline(const ptv::dem::Scene& s) {
-  const auto g = ptv::dem::silo_geometry(s);
-  const double d = s.diameter_mm;
-  ptv::analysis::CellOutline c;
-  c.walls_x_mm = std::array<double, 2>{-g.x_axis * d, (s.box_width - g.x_axis) * d};
-  c.exit_width_mm = 2 * g.exit_half_width * d;
-  for (const auto& p : ptv::dem::obstacle_centres(s, g))
-    c.obstacle_circles_mm.push_back({(p[0] - g.x_axis) * d, -(p[1] - g.y_floor_surface) * d, 0.5 * d});
-  return c;
-}
-
 void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, const fs::path& file) {
   using namespace ptv;
   const dem::Scene& scene = run.scene();
@@ -94,7 +80,7 @@ void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, 
   nlohmann::json flow_windows = nlohmann::json::array();
   for (const auto& w : r.windows) flow_windows.push_back({w.t0_s, w.t1_s});
   params["dem"]["flow_windows_s"] = flow_windows;
-  params["geometry_mm"] = analysis::to_json(cell_outline(scene));
+  params["geometry_mm"] = analysis::to_json(dem::cell_outline(scene));
   // The nominal camera at the DEM's exact sampling rate, so `ptv render` and
   // `ptv stats` use the right frame rate, bead size and exit position.
   const dem::NominalCamera nc = dem::nominal_camera(scene, r.frame_interval_s);

@@ -7,6 +7,7 @@
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/dem/collision.hpp"
+#include "ptv/dem/silo.hpp"
 
 namespace ptv::dem {
 
@@ -176,6 +177,19 @@ nlohmann::json summarise(const SiloRun& run) {
   s["scene"] = scene.as_json;
   s["set"] = scene.overrides;
   return s;
+}
+
+// Walls, floor and obstacle spheres in the physical frame (mm, y down, origin at
+// the exit centre on the floor surface), for the field figures of `ptv stats`.
+analysis::CellOutline cell_outline(const Scene& s) {
+  const auto g = silo_geometry(s);
+  const double d = s.diameter_mm;
+  analysis::CellOutline c;
+  c.walls_x_mm = std::array<double, 2>{-g.x_axis * d, (s.box_width - g.x_axis) * d};
+  c.exit_width_mm = 2 * g.exit_half_width * d;
+  for (const auto& p : obstacle_centres(s, g))
+    c.obstacle_circles_mm.push_back({(p[0] - g.x_axis) * d, -(p[1] - g.y_floor_surface) * d, 0.5 * d});
+  return c;
 }
 
 }  // namespace ptv::dem

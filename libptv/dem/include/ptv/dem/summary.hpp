@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ptv/analysis/figures.hpp"
 #include "ptv/core/tables.hpp"
 #include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
@@ -50,5 +51,10 @@ FlowRate flow_rate(const RunResult& result, double grain_mass_g);
 /// run's frame log for the statistics; echoes the effective scene and its
 /// --set overrides.
 nlohmann::json summarise(const SiloRun& run);
+
+/// Walls, floor and obstacle spheres in the physical frame (mm, y down, origin
+/// at the exit centre on the floor surface), for the field figures of `ptv stats`
+/// (trajectories.h5 /parameters/geometry_mm).
+analysis::CellOutline cell_outline(const Scene& scene);
 
 }  // namespace ptv::dem
