@@ -18,7 +18,7 @@ target_link_libraries(ptv_dem PUBLIC ptv::core PRIVATE ptv_warnings)
 # shuffles and register spills that is larger than the gain (measured 9%
 # slower). Neither flag changes a result bit.
 target_compile_options(ptv_dem PRIVATE -fno-math-errno -fno-tree-slp-vectorize)
-# Threads of the force loop (IntegratorOptions::threads, src/thread_pool.hpp).
+# Threads of the force loop (IntegratorOptions::threads, ptv/core/thread_pool.hpp).
 target_link_libraries(ptv_dem PRIVATE Threads::Threads)
 
 # What a finished run gives its user (summary.json content, RunInfo, nominal

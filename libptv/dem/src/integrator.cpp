@@ -12,7 +12,7 @@
 #include "ptv/dem/collision.hpp"
 #include "ptv/core/error.hpp"
 #include "serialize.hpp"
-#include "thread_pool.hpp"
+#include "ptv/core/thread_pool.hpp"
 
 namespace ptv::dem {
 namespace {
@@ -80,7 +80,7 @@ class Engine final : public Integrator {
     update_inverse_masses();
     // Threads start here, not at the first step: a thread that cannot start
     // is reported before a run has begun.
-    if (threads_ > 1) pool_ = std::make_unique<detail::ThreadPool>(threads_);
+    if (threads_ > 1) pool_ = std::make_unique<ThreadPool>(threads_, "the DEM force loop");
   }
 
   const char* law_name() const override { return Normal::name; }
@@ -463,7 +463,7 @@ class Engine final : public Integrator {
     }
     thread_forces_.resize(static_cast<std::size_t>(nt));
     std::vector<std::exception_ptr> error(static_cast<std::size_t>(nt));
-    if (!pool_ || pool_->size() != nt) pool_ = std::make_unique<detail::ThreadPool>(nt);
+    if (!pool_ || pool_->size() != nt) pool_ = std::make_unique<ThreadPool>(nt, "the DEM force loop");
     pool_->run([&](int t) {
       try {
         auto& b = thread_forces_[static_cast<std::size_t>(t)];
@@ -587,7 +587,7 @@ class Engine final : public Integrator {
     std::vector<double> fx, fy, tq;      ///< per grain, m g and m g d
   };
   std::vector<ThreadForces> thread_forces_;
-  std::unique_ptr<detail::ThreadPool> pool_;  ///< made at the first threaded step
+  std::unique_ptr<ThreadPool> pool_;  ///< made at the first threaded step
   std::vector<double> x0_, y0_;     ///< positions at the last rebuild
   std::vector<double> inv_mass_, inv_inertia_;
   detail::CellGrid grid_, fixed_grid_;

@@ -1,12 +1,12 @@
 #pragma once
-// A fixed team of threads that runs the tasks 0..size()-1 of one call, for
-// the force loop (private to the dem module). Task t is claimed by worker t,
+// A fixed team of threads that runs the tasks 0..size()-1 of one call: the
+// DEM's force loop, the detector's track-guided refinement. Task t is claimed by worker t,
 // or by the caller when worker t has not started it yet: on a machine shared
 // with other jobs a worker may not be scheduled for milliseconds, and the
 // caller then does its task instead of waiting. Which thread runs a task
 // does not change its result. Idle workers spin briefly, then sleep on an
-// atomic (C++20 wait/notify, a futex on Linux): a step lasts ~0.1 ms, too
-// short to start threads per step.
+// atomic (C++20 wait/notify, a futex on Linux): a DEM step lasts ~0.1 ms,
+// a guided frame ~1-5 ms, too short to start threads for each.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -18,22 +18,23 @@
 
 #include "ptv/core/error.hpp"
 
-namespace ptv::dem::detail {
+namespace ptv {
 
 class ThreadPool {
  public:
   /// `threads` >= 1 in total, counting the caller. A thread the system
-  /// cannot start (e.g. under a memory limit) is a ptv::Error naming it; the
-  /// threads already started are stopped and joined first.
-  explicit ThreadPool(int threads) : claimed_(new std::atomic<std::uint64_t>[static_cast<std::size_t>(threads)]) {
+  /// cannot start (e.g. under a memory limit) is a ptv::Error naming it and
+  /// `purpose` ("the force loop"); the threads already started are stopped and
+  /// joined first.
+  explicit ThreadPool(int threads, const std::string& purpose = "the worker team") : claimed_(new std::atomic<std::uint64_t>[static_cast<std::size_t>(threads)]) {
     for (int t = 0; t < threads; ++t) claimed_[static_cast<std::size_t>(t)].store(0);
     try {
       for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
     } catch (const std::system_error& e) {
       const std::size_t started = workers_.size();
       stop_all();
-      throw Error("dem: cannot start thread " + std::to_string(started + 2) + " of " + std::to_string(threads) +
-                  " for the force loop (" + e.what() + "): use fewer --threads");
+      throw Error("cannot start thread " + std::to_string(started + 2) + " of " + std::to_string(threads) + " for " +
+                  purpose + " (" + e.what() + "): use fewer --threads");
     }
   }
   ~ThreadPool() { stop_all(); }
@@ -123,4 +124,4 @@ class ThreadPool {
   std::atomic<bool> stop_{false};
 };
 
-}  // namespace ptv::dem::detail
+}  // namespace ptv
