@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
-#include <thread>
 
 #include "cli.hpp"
 #include "ptv/analysis/figures.hpp"
@@ -46,17 +45,6 @@ std::string csv_number(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
-}
-
-/// --threads: at least 1, at most the cores of this machine (more only
-/// slows the force loop down, and each thread costs a stack).
-void check_threads(int threads) {
-  using ptv::describe;
-  const unsigned cores = std::thread::hardware_concurrency();
-  if (threads < 1) throw ptv::ConfigError(describe("--threads", "must be >= 1 (" + std::to_string(threads) + ")"));
-  if (cores > 0 && static_cast<unsigned>(threads) > cores)
-    throw ptv::ConfigError(describe("--threads", std::to_string(threads) + " is more than the " +
-                                                     std::to_string(cores) + " cores of this machine"));
 }
 
 void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, const fs::path& file) {
@@ -114,7 +102,7 @@ void simulate() {
   dem::Scene scene = dem::load_scene(opt.scene, opt.sets);
   if (opt.seed) scene.seed = *opt.seed;
   if (opt.max_time_s) scene.max_time_s = require_positive(*opt.max_time_s, "--max-time-s");
-  check_threads(opt.threads);
+  ptv::cli::check_thread_count(opt.threads);
   const fs::path outdir = output_folder_path(opt.out.outdir);  // "-o run/" names run, not run/.partial
   const fs::path work = outdir.string() + ".partial";
   const fs::path checkpoint = work / "checkpoint.bin";

@@ -60,6 +60,8 @@ pipeline::TrackOptions TrackFlags::options(bool quiet) const {
   o.auto_scale = auto_scale;
   o.on_bad_frame = io::parse_on_bad_frame(on_bad_frame, "--on-bad-frame");
   o.detect = detect.overrides();
+  check_thread_count(threads);
+  o.threads = threads;
   o.quiet = quiet;
   return o;
 }
@@ -71,6 +73,9 @@ void add_track_flags(CLI::App& sub, TrackFlags& f, bool with_auto_scale) {
   sub.add_option("--frames", f.frames, "frame range FIRST[:LAST[:STEP]] (inclusive, default all)");
   sub.add_option("--on-bad-frame", f.on_bad_frame,
                  "a frame that cannot be decoded: error (stop, naming it; default) or skip (go on, count it in run.json)");
+  sub.add_option("--threads", f.threads,
+                 "threads for detection (the track-guided frames of --mode fast; results do not depend on it), "
+                 "at most the cores (default 1)");
   if (with_auto_scale)
     sub.add_flag("--auto-scale", f.auto_scale, "derive mm/px from the median detected bead diameter");
   add_detect_flags(sub, f.detect);

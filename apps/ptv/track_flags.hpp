@@ -27,6 +27,7 @@ struct TrackFlags {
   std::string frames;   ///< "FIRST[:LAST[:STEP]]", empty: config or all
   bool auto_scale = false;
   std::string on_bad_frame = "error";  ///< --on-bad-frame error|skip
+  int threads = 1;                     ///< --threads (track-guided refinement, mode fast)
   DetectFlags detect;
   /// The pipeline's options: the config loaded, the flags applied.
   pipeline::TrackOptions options(bool quiet) const;

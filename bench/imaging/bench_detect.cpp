@@ -94,6 +94,33 @@ void run_model(benchmark::State& state, bool front_lit, bool learned) {
   state.counters["rmse_px"] = score.rmse_px;
 }
 
+// Track-guided frames (mode fast between full detections): every disk refined
+// near an expected position (the truth moved by 0.3 px, as a constant-velocity
+// prediction at 500 fps is off), the unexplained pixels searched; 24 rays.
+// The first, full, detection is done before timing.
+void run_guided(benchmark::State& state, int threads) {
+  const Scene& s = scene();
+  imaging::DetectParams p;
+  p.r_min_px = 0.85 * 12.2;
+  p.r_max_px = 1.15 * 12.2;
+  imaging::apply_mode(p, imaging::DetectMode::Fast);
+  p.full_detect_every = 1 << 30;
+  std::vector<Detection> expected;
+  for (const auto& d : s.disks) expected.push_back({d.x + 0.3, d.y - 0.2, d.r, 1.0});
+  imaging::Detector det(p, nullptr, threads);
+  std::int64_t frame = 0;
+  FrameDetections fd = det.detect_guided(s.back_lit, frame++, expected);
+  for (auto _ : state) {
+    fd = det.detect_guided(s.back_lit, frame++, expected);
+    benchmark::DoNotOptimize(fd.detections.data());
+  }
+  fd.frame = 0;  // the truth's frame
+  const auto score = synth::score_detections({fd}, s.truth, s.back_lit.cols, s.back_lit.rows);
+  state.counters["disks"] = static_cast<double>(fd.detections.size());
+  state.counters["recall"] = score.recall;
+  state.counters["rmse_px"] = score.rmse_px;
+}
+
 void BM_HoughOnly(benchmark::State& st) { run(st, imaging::Refinement::None, false, false); }
 void BM_HoughTwoPasses(benchmark::State& st) { run(st, imaging::Refinement::None, false, true); }
 void BM_Centroid(benchmark::State& st) { run(st, imaging::Refinement::Centroid, false, true); }
@@ -101,7 +128,12 @@ void BM_Outline(benchmark::State& st) { run(st, imaging::Refinement::Outline, fa
 void BM_OutlineOnePass(benchmark::State& st) { run(st, imaging::Refinement::Outline, false, false); }
 void BM_OutlineFrontLit(benchmark::State& st) { run(st, imaging::Refinement::Outline, true, true); }
 
+void BM_Guided(benchmark::State& st) { run_guided(st, 1); }
+void BM_Guided2Threads(benchmark::State& st) { run_guided(st, 2); }
+
 BENCHMARK(BM_HoughOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Guided)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Guided2Threads)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_HoughTwoPasses)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Centroid)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Outline)->Unit(benchmark::kMillisecond);

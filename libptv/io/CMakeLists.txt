@@ -7,6 +7,7 @@ add_library(ptv_io
   src/jpeg.cpp
   src/video.cpp
   src/photron.cpp
+  src/photron_writer.cpp
   src/tracks_csv.cpp
   src/h5md_writer.cpp
   src/h5md_reader.cpp

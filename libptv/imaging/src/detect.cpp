@@ -197,6 +197,7 @@ OutlineStage outline_stage(const Prepared& prep, const DetectParams& p, const st
   st.polarity = p.polarity == Polarity::Auto ? polarity_from_seeds(prep.edges, deciding, &agreement) : p.polarity;
   st.hole_test = p.polarity != Polarity::Auto || agreement >= p.hole_test_min_agreement;
   const int edge_sign = edge_sign_for(prep.edges, deciding, p);
+  st.edge_sign = edge_sign;
   cv::Mat weights;  // centroid weights: ~1 inside disks, ~0 on the background
   if (p.refinement == Refinement::Centroid) {
     if (st.polarity == Polarity::DarkOnBright)
@@ -245,6 +246,19 @@ OutlineStage outline_stage(const Prepared& prep, const DetectParams& p, const st
   return st;
 }
 
+FrameDetections to_frame_detections(const std::vector<Candidate>& cands, std::int64_t frame, const calib::Masks* masks) {
+  FrameDetections result;
+  result.frame = frame;
+  result.detections.reserve(cands.size());
+  for (const auto& c : cands) {
+    if (masks && !masks->allows(c.x, c.y)) continue;
+    result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});
+  }
+  std::sort(result.detections.begin(), result.detections.end(),
+            [](const Detection& a, const Detection& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  return result;
+}
+
 std::vector<Candidate> suppress_overlaps(std::vector<Candidate> cands, double min_dist, double max_overlap_frac) {
   return suppress(std::move(cands), min_dist, max_overlap_frac);
 }
@@ -255,17 +269,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
                        const std::vector<Detection>& extra_seeds) {
   validate(p);
   if (p.refinement == Refinement::Model) return detail::detect_model(image, frame, p, masks, extra_seeds, nullptr);
-  FrameDetections result;
-  result.frame = frame;
-  const Prepared prep = prepare(image, p);
-  for (const auto& c : detail::outline_stage(prep, p, extra_seeds).accepted) {
-    if (masks && !masks->allows(c.x, c.y)) continue;
-    result.detections.push_back({c.x, c.y, c.r, std::clamp(c.quality, 0.0, 1.0)});
-  }
-  // Deterministic order: by row, then column.
-  std::sort(result.detections.begin(), result.detections.end(),
-            [](const Detection& a, const Detection& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
-  return result;
+  return detail::to_frame_detections(detail::outline_stage(prepare(image, p), p, extra_seeds).accepted, frame, masks);
 }
 
 }  // namespace ptv::imaging

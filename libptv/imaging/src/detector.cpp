@@ -1,13 +1,21 @@
 #include "ptv/imaging/detector.hpp"
 
+#include "guided.hpp"
 #include "internal.hpp"
 #include "model.hpp"
+#include "ptv/core/error.hpp"
 
 namespace ptv::imaging {
 
-Detector::Detector(const DetectParams& params, const calib::Masks* masks)
-    : params_(params), masks_(masks), appearance_(std::make_unique<detail::Appearance>()) {
+Detector::Detector(const DetectParams& params, const calib::Masks* masks, int threads)
+    : params_(params),
+      masks_(masks),
+      appearance_(std::make_unique<detail::Appearance>()),
+      guided_(std::make_unique<detail::GuidedState>()) {
   validate(params_);
+  if (threads < 1)
+    throw ConfigError(describe("imaging::Detector", "threads must be >= 1, got " + std::to_string(threads)));
+  if (threads > 1) guided_->pool = std::make_unique<ThreadPool>(threads, "track-guided detection");
 }
 
 Detector::~Detector() = default;
@@ -25,6 +33,30 @@ FrameDetections Detector::detect(const cv::Mat& image, std::int64_t frame, const
   if (!had && !appearance_->empty()) learned_on_ = frame;
   if (!appearance_->empty()) ++frames_since_learning_;
   return d;
+}
+
+FrameDetections Detector::detect_guided(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& expected) {
+  const std::vector<Detection> none;
+  const std::vector<Detection>& seeds = params_.seed_from_previous ? expected : none;
+  if (params_.full_detect_every <= 1 || params_.refinement != Refinement::Outline) return detect(image, frame, seeds);
+  detail::GuidedState& s = *guided_;
+  const bool full = !s.ready || s.force_full || expected.empty() || s.frames_since_full + 1 >= params_.full_detect_every;
+  if (!full) {
+    ++s.frames_since_full;
+    return detail::to_frame_detections(detail::detect_guided_frame(image, expected, params_, s), frame, masks_);
+  }
+  validate(params_);
+  detail::OutlineStage stage = detail::outline_stage(detail::prepare(image, params_), params_, seeds);
+  detail::learn_guided(image, stage, params_, s);
+  ++s.report.full_frames;
+  return detail::to_frame_detections(stage.accepted, frame, masks_);
+}
+
+GuidedReport Detector::guided() const { return guided_->report; }
+
+nlohmann::json to_json(const GuidedReport& g) {
+  return {{"full_frames", g.full_frames}, {"guided_frames", g.guided_frames}, {"refined", g.refined},
+          {"lost", g.lost}, {"found_new", g.found_new}, {"searched", g.searched}};
 }
 
 nlohmann::json to_json(const AppearanceReport& a) {

@@ -47,8 +47,13 @@ struct OutlineStage {
   std::vector<Candidate> accepted;  ///< passed quality, contrast and hole tests (no masks)
   Polarity polarity = Polarity::DarkOnBright;
   bool hole_test = false;
+  int edge_sign = 1;  ///< +1 / -1: the outline's edge sign the stage used (see refine_outline)
 };
 OutlineStage outline_stage(const Prepared& prep, const DetectParams& p, const std::vector<Detection>& extra_seeds);
+
+/// Candidates as a frame's detections: outside the masks dropped, quality
+/// clamped to [0, 1], ordered by row then column (deterministic).
+FrameDetections to_frame_detections(const std::vector<Candidate>& cands, std::int64_t frame, const calib::Masks* masks);
 
 /// Greedy suppression, best quality first: closer than min_dist or
 /// overlapping by more than max_overlap_frac of the radii.

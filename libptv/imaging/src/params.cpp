@@ -8,6 +8,13 @@
 
 namespace ptv::imaging {
 
+namespace {
+// Mode fast: frames between full detections. Entering and lost particles are
+// found in every frame by the guided search, so the full pass is a safety net
+// for what it misses; at 500 fps this is 2 per second of footage.
+constexpr int kFastFullDetectEvery = 250;
+}  // namespace
+
 std::string to_string(Refinement r) {
   switch (r) {
     case Refinement::None: return "none";
@@ -95,10 +102,12 @@ void apply_mode(DetectParams& p, DetectMode mode) {
   p.refinement = defaults.refinement;
   p.second_pass = defaults.second_pass;
   p.n_rays = defaults.n_rays;
+  p.full_detect_every = defaults.full_detect_every;
   switch (mode) {
     case DetectMode::Fast:
       p.second_pass = false;
       p.n_rays = 24;
+      p.full_detect_every = kFastFullDetectEvery;
       break;
     case DetectMode::Balanced: break;
     case DetectMode::Accurate: p.refinement = Refinement::Model; break;
@@ -126,6 +135,8 @@ void validate(const DetectParams& p) {
   require_positive(p.edge_min_strength_frac, w + ".edge_min_strength_frac");
   if (p.edge_min_strength_frac >= 1)
     throw ConfigError(describe(w + ".edge_min_strength_frac", std::to_string(p.edge_min_strength_frac) + ": must be < 1"));
+  if (p.full_detect_every < 0)
+    throw ConfigError(describe(w + ".full_detect_every", std::to_string(p.full_detect_every) + ": must be >= 0 (frames)"));
   if (p.n_rays < 8) throw ConfigError(describe(w + ".n_rays", std::to_string(p.n_rays) + ": must be >= 8"));
   require_positive(p.edge_search_frac, w + ".edge_search_frac");
   if (p.edge_search_frac >= 0.9)
@@ -152,7 +163,8 @@ const KnownKeys& known_keys() {
       "detect.edge_outlier_px", "detect.edge_min_strength_frac", "detect.radius_tolerance", "detect.radius_px",
       "detect.outline_edge", "detect.hole_test_min_agreement", "detect.seed_from_previous",
       "detect.hough_min_radius_px", "detect.model_tiles", "detect.model_rmax_px",
-      "detect.model_seed_threshold", "detect.model_relearn_frames", "detect.model_flatten_radii", "detect.model_appearance"};
+      "detect.model_seed_threshold", "detect.model_relearn_frames", "detect.model_flatten_radii", "detect.model_appearance",
+      "detect.full_detect_every"};
   return keys;
 }
 
@@ -198,6 +210,12 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
   p.normalise_background = config.get_bool("detect.normalise_background", p.normalise_background);
   p.second_pass = config.get_bool("detect.second_pass", p.second_pass);
   p.n_rays = static_cast<int>(config.get_int("detect.n_rays", p.n_rays));
+  if (const auto every = config.get_int("detect.full_detect_every")) {
+    if (*every < 0 || *every > 1000000000)
+      throw ConfigError(describe(config.where("detect.full_detect_every"),
+                                 std::to_string(*every) + ": must be in [0, 1e9] (frames; 0 = every frame)"));
+    p.full_detect_every = static_cast<int>(*every);
+  }
   p.edge_search_frac = config.get_positive("detect.edge_search_frac", p.edge_search_frac);
   p.edge_outlier_px = config.get_positive("detect.edge_outlier_px", p.edge_outlier_px);
   if (auto s = config.get_string("detect.model_appearance"))

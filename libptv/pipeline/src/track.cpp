@@ -70,11 +70,12 @@ nlohmann::json tracking_warnings(const PixelTracks& points) {
 
 FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
                                 std::int64_t frame) {
-  // [detect] seed_from_previous: re-detect where the active tracks expect
-  // their particles (those missed within memory too), besides Hough's seeds.
-  const std::vector<Detection> expected =
-      detector.params().seed_from_previous ? linker.expected_positions(frame) : std::vector<Detection>{};
-  auto dets = detector.detect(image, frame, expected);
+  // Where the active tracks expect their particles (those missed within
+  // memory too): refined there on track-guided frames (full_detect_every),
+  // extra seeds with seed_from_previous.
+  const auto& p = detector.params();
+  const bool uses_tracks = p.seed_from_previous || p.full_detect_every > 1;
+  auto dets = detector.detect_guided(image, frame, uses_tracks ? linker.expected_positions(frame) : std::vector<Detection>{});
   linker.add_frame(dets);
   return dets;
 }
@@ -171,7 +172,7 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
   }
 
   tracking::Linker linker(link_params);
-  imaging::Detector detector(detect_params, &r.calibration.masks);
+  imaging::Detector detector(detect_params, &r.calibration.masks, o.threads);
   Progress progress("track", info.frame_count, "frames", !o.quiet);
   io::Frame frame;
   std::int64_t n_frames = 0, n_detections = 0;
@@ -224,8 +225,10 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
                {"frames_skipped", source->skipped().size()},
                {"skipped_frames", skipped_json(source->skipped())},
                {"detect_mode", o.detect.mode.empty() ? r.config.get_string("detect.mode", "balanced") : o.detect.mode},
+               {"threads", o.threads},
                {"timing", timing_json(read_time, detect_link_time, n_frames)}};
   if (const auto a = imaging::to_json(detector.appearance()); !a.is_null()) r.summary["appearance"] = a;
+  if (const auto g = detector.guided(); g.guided_frames > 0) r.summary["guided"] = imaging::to_json(g);
   r.summary["warnings"] = tracking_warnings(r.pixels);
   for (const auto& w : r.summary["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},

@@ -55,7 +55,7 @@ enum class OutlineEdge {
 /// first; every explicit [detect] key or command-line flag is applied after it
 /// and wins (e.g. mode = "fast" with method = "model" fits the model).
 enum class DetectMode {
-  Fast,      ///< outline with 24 rays, one Hough pass (no second pass for misses)
+  Fast,      ///< outline with 24 rays, one Hough pass; in sequences with tracks, track-guided frames between full detections
   Balanced,  ///< the defaults: outline with 64 rays, two Hough passes
   Accurate,  ///< method = "model": the learned appearance fitted to every disk (~3-4x balanced's time)
 };
@@ -80,6 +80,15 @@ struct DetectParams {
   /// so a disk whose Hough vote drops in one frame is still found when its
   /// outline is. Off by default.
   bool seed_from_previous = false;
+  /// Sequences with tracks (Detector::detect_guided; `ptv track`), method
+  /// outline only: a full detection every this many frames; in the frames
+  /// between, each particle is refined where its track expects it and new
+  /// particles are looked for only where particle-like pixels are left
+  /// unexplained (docs/imaging.md "Track-guided frames"). A full detection also
+  /// runs when nothing is expected and after a frame that lost > 10% of the
+  /// expected particles. 0: a full detection in every frame (the default;
+  /// mode fast: 250). 1 is the same as 0.
+  int full_detect_every = 0;
   /// Minimum distance between two centres as a fraction of 2 * r_min_px
   /// (< 1 so that touching disks, 2 r apart, are both kept). Also the
   /// non-maximum-suppression distance after refinement.
@@ -162,7 +171,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
 ///   outline_edge = "auto"|"rising"|"falling", hole_test_min_agreement, seed_from_previous, hough_min_radius_px,
 ///   min_quality, min_dist_frac, max_overlap_frac, hough_param1, hough_param2, hough_smooth_sigma_px,
 ///   edge_smooth_sigma_px, normalise_background, second_pass, n_rays, edge_search_frac,
-///   edge_outlier_px, edge_min_strength_frac,
+///   edge_outlier_px, edge_min_strength_frac, full_detect_every,
 ///   radius_tolerance (fraction, default 0.15), radius_px = [min, max] (overrides the calibration).
 /// Radius range otherwise from the calibration (diameter_mm / mm_per_px / 2,
 /// or its diameter_range_mm), widened by +-radius_tolerance.
@@ -190,7 +199,7 @@ ModelAppearance parse_model_appearance(const std::string& text, const std::strin
 std::string to_string(OutlineEdge e);
 OutlineEdge parse_outline_edge(const std::string& text, const std::string& where);
 
-/// Sets the fields a mode decides (refinement, second_pass, n_rays) to the
+/// Sets the fields a mode decides (refinement, second_pass, n_rays, full_detect_every) to the
 /// mode's values; every other field is left as it is.
 void apply_mode(DetectParams& params, DetectMode mode);
 /// "fast", "balanced", "accurate"; parse throws ConfigError naming `where` and the value.

@@ -23,6 +23,7 @@ namespace ptv::imaging {
 
 namespace detail {
 struct Appearance;
+struct GuidedState;
 }
 
 /// What the model learned about the particle's look, for reports.
@@ -36,13 +37,28 @@ struct AppearanceReport {
   std::map<std::string, double> values;
 };
 
+/// Track-guided detection over a sequence (DetectParams::full_detect_every > 0).
+struct GuidedReport {
+  std::int64_t full_frames = 0;    ///< frames given a full detection
+  std::int64_t guided_frames = 0;  ///< frames refined near the expected positions
+  std::int64_t refined = 0;        ///< disks found near an expected position
+  std::int64_t lost = 0;           ///< expected positions with no disk there (left the view, missed)
+  std::int64_t found_new = 0;      ///< disks found where particle-like pixels were unexplained
+  std::int64_t searched = 0;       ///< unexplained blobs given a full detection on a crop around them
+};
+
+/// {"full_frames", ..., "found_new"}.
+nlohmann::json to_json(const GuidedReport& g);
+
 /// {"kind", "learned_on_frame", values...}; null when nothing was learned.
 nlohmann::json to_json(const AppearanceReport& a);
 
 class Detector {
  public:
   /// `masks` (may be nullptr) must outlive the detector. Validates `params`.
-  explicit Detector(const DetectParams& params, const calib::Masks* masks = nullptr);
+  /// `threads` (>= 1, counting the caller): threads for the track-guided
+  /// refinement (detect_guided); results do not depend on the count.
+  explicit Detector(const DetectParams& params, const calib::Masks* masks = nullptr, int threads = 1);
   ~Detector();
   Detector(Detector&&) noexcept;
   Detector& operator=(Detector&&) noexcept;
@@ -52,13 +68,26 @@ class Detector {
   /// detections and kept (relearned every model_relearn_frames frames if > 0).
   FrameDetections detect(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& extra_seeds = {});
 
+  /// Sequences with tracks: `expected` are where the active tracks expect
+  /// their particles in this frame (tracking::Linker::expected_positions).
+  /// With full_detect_every > 0 and method outline, a full detection runs every
+  /// full_detect_every frames (and when needed, see DetectParams); in the
+  /// frames between, the expected disks are refined near their expected
+  /// positions and new ones searched for where particle-like pixels are left
+  /// unexplained. Otherwise as detect() (the expected positions as extra seeds
+  /// when seed_from_previous).
+  FrameDetections detect_guided(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& expected);
+
   const DetectParams& params() const { return params_; }
   AppearanceReport appearance() const;
+  /// Counts of the track-guided frames so far (zeros without them).
+  GuidedReport guided() const;
 
  private:
   DetectParams params_;
   const calib::Masks* masks_ = nullptr;
   std::unique_ptr<detail::Appearance> appearance_;
+  std::unique_ptr<detail::GuidedState> guided_;
   std::int64_t learned_on_ = -1, frames_since_learning_ = 0;
 };
 

@@ -52,6 +52,9 @@ struct TrackOptions {
   bool auto_scale = false;                  ///< measure mm_per_px from the median bead diameter
   io::OnBadFrame on_bad_frame = io::OnBadFrame::error;  ///< undecodable frames: stop, or skip and count them
   DetectOverrides detect;
+  /// Threads for detection, >= 1: the track-guided frames of mode fast share
+  /// their disks among them (the detections do not depend on the count).
+  int threads = 1;
   bool quiet = false;                       ///< no progress or notes on stderr
 };
 
@@ -68,8 +71,8 @@ struct TrackResult {
   nlohmann::json parameters;  ///< calibration, run, config, detection/linking params
 };
 
-/// One frame of the chain: detect (with the linker's expected positions as
-/// extra seeds when the detector's params say seed_from_previous), then link.
+/// One frame of the chain: detect (given the linker's expected positions when
+/// the detector's params use them: seed_from_previous, full_detect_every), then link.
 /// Returns the frame's detections.
 FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
                                 std::int64_t frame);

@@ -1,0 +1,152 @@
+// bench_realtime: can `ptv track --mode fast` keep up with the camera?
+//
+// The paper's camera: 832 x 880 px, 8 bits, 500 fps, 6.35 mm beads at
+// 0.26 mm/px (r = 12.2 px), a dense flowing packing (synth::flow_tracks, phi
+// 0.8, ~1200 disks in view, grains entering from the top), rendered back-lit
+// with noise and written as a Photron .cih/.mraw pair. In one process:
+//   - the baseline: plain cv::HoughCircles on every frame (read from the
+//     .mraw, same radius range), no refinement, no linking;
+//   - pipeline::track_footage (reading + detection + linking, what `ptv
+//     track` runs) in each mode.
+// Reported: frames/s of each (wall, this process), the ratio to the baseline,
+// detection recall / RMSE against the truth and link recall. Compare within
+// one run: the machine's speed cancels in the ratios.
+//
+//   bench_realtime [--frames N] [--modes fast,balanced] [--keep DIR]
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "ptv/core/error.hpp"
+#include "ptv/io/frames.hpp"
+#include "ptv/io/photron_writer.hpp"
+#include "ptv/pipeline/track.hpp"
+#include "ptv/synth/render.hpp"
+#include "ptv/synth/scenes.hpp"
+#include "ptv/synth/score.hpp"
+
+namespace fs = std::filesystem;
+using namespace ptv;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+struct Args {
+  int frames = 300;
+  std::vector<std::string> modes = {"fast", "balanced"};
+  std::string keep;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw ConfigError("bench_realtime: " + s + " needs a value");
+      return argv[++i];
+    };
+    if (s == "--frames") {
+      a.frames = std::stoi(value());
+    } else if (s == "--modes") {
+      a.modes.clear();
+      std::string list = value(), item;
+      for (char c : list + ",")
+        if (c == ',') {
+          if (!item.empty()) a.modes.push_back(item);
+          item.clear();
+        } else {
+          item += c;
+        }
+    } else if (s == "--keep") {
+      a.keep = value();
+    } else {
+      throw ConfigError("bench_realtime: unknown argument " + s + " (--frames N, --modes a,b, --keep DIR)");
+    }
+  }
+  if (a.frames < 10) throw ConfigError("bench_realtime: --frames must be >= 10");
+  return a;
+}
+
+double hough_frames_per_s(const fs::path& cih, double r_min, double r_max, double* per_frame_seeds) {
+  auto source = io::open_frames(cih, {});
+  io::Frame frame;
+  std::size_t seeds = 0;
+  std::int64_t n = 0;
+  const auto t0 = Clock::now();
+  while (source->next(frame)) {
+    std::vector<cv::Vec3f> circles;
+    cv::HoughCircles(frame.image, circles, cv::HOUGH_GRADIENT, 1.0, 1.4 * r_min, 100, 15, static_cast<int>(r_min),
+                     static_cast<int>(std::ceil(r_max)));
+    seeds += circles.size();
+    ++n;
+  }
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  *per_frame_seeds = static_cast<double>(seeds) / static_cast<double>(n);
+  return static_cast<double>(n) / s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const Args args = parse(argc, argv);
+  const int W = 832, H = 880;
+  const double r = 6.35 / 2 / 0.26;
+  std::fprintf(stderr, "bench_realtime: making %d frames of flowing dense packing (%dx%d px, r %.1f px)...\n",
+               args.frames, W, H, r);
+  const PixelTracks truth = synth::flow_tracks(W, H, r, 0.8, args.frames, 4.0, 7);
+  std::vector<std::int64_t> frame_numbers;
+  const auto disks = synth::disks_by_frame(truth, &frame_numbers);
+  const fs::path dir = args.keep.empty() ? fs::temp_directory_path() / ("bench_realtime_" + std::to_string(::getpid()))
+                                         : fs::path(args.keep);
+  fs::create_directories(dir);
+  const fs::path cih = dir / "flow.cih";
+  {
+    synth::RenderOptions ro;
+    ro.width = W;
+    ro.height = H;
+    ro.appearance.noise_sigma = 0.01;
+    ro.seed = 7;
+    io::PhotronWriter writer(cih, W, H, 8, 500.0);
+    for (std::size_t k = 0; k < disks.size(); ++k) writer.add(synth::render_frame(disks[k], ro, frame_numbers[k]));
+    writer.finish();
+  }
+  if (!args.keep.empty()) synth::write_truth_csv(truth, dir / "truth.csv");
+  const double in_view = static_cast<double>(truth.size()) / static_cast<double>(disks.size());
+
+  double seeds = 0;
+  const double hough_fps = hough_frames_per_s(cih, 0.85 * r, 1.15 * r, &seeds);
+  std::printf("footage: %d frames, %dx%d px 8-bit .mraw, %.0f particles per frame in view\n", args.frames, W, H, in_view);
+  std::printf("%-22s %10s %10s %12s %10s %10s %8s %12s\n", "setting", "frames/s", "x_hough", "read_fps", "recall",
+              "rmse_px", "links", "switches");
+  std::printf("%-22s %10.1f %10.2f %12s %10s %10s %8s %12s\n", "hough-only (baseline)", hough_fps, 1.0, "-", "-", "-",
+              "-", "-");
+  for (const auto& mode : args.modes) {
+    pipeline::TrackOptions o;
+    o.input = cih;
+    o.quiet = true;
+    o.detect.mode = mode;
+    std::vector<FrameDetections> found;
+    const auto t0 = Clock::now();
+    const auto result = pipeline::track_footage(o, [&](const io::Frame&, const FrameDetections& d) { found.push_back(d); });
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double fps = static_cast<double>(found.size()) / s;
+    const auto score = synth::score_detections(found, truth, W, H);
+    const auto links = synth::score_links(result.pixels, truth, W, H);
+    const auto& timing = result.summary["timing"];
+    std::printf("%-22s %10.1f %10.2f %12.1f %10.4f %10.4f %8.4f %12zu\n", ("track --mode " + mode).c_str(), fps,
+                fps / hough_fps, timing["read_decode"]["frames_per_s"].get<double>(), score.recall, score.rmse_px,
+                links.fraction_reproduced, links.identity_switches);
+    if (result.summary.contains("guided")) std::printf("  guided: %s\n", result.summary["guided"].dump().c_str());
+  }
+  std::printf("frames/s: wall time of track_footage over the whole sequence (reading + detection + linking) in this "
+              "process; x_hough: ratio to plain HoughCircles per frame in the same process\n");
+  if (args.keep.empty()) fs::remove_all(dir);
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "bench_realtime: %s\n", e.what());
+  return 1;
+}

@@ -1,0 +1,57 @@
+#pragma once
+// Track-guided frames (DetectParams::full_detect_every > 0), private to the
+// imaging module: see guided.cpp and docs/imaging.md "Track-guided frames".
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "internal.hpp"
+#include "ptv/core/thread_pool.hpp"
+#include "ptv/imaging/detector.hpp"
+
+namespace ptv::imaging::detail {
+
+/// What the last full detection tells the guided frames after it, and the
+/// buffers they reuse (no allocation per frame once the sizes settle).
+struct GuidedState {
+  bool ready = false;          ///< a full pass has set the fields below
+  int edge_sign = 1;           ///< outline edge sign of the full pass
+  Polarity polarity = Polarity::DarkOnBright;
+  bool hole_test = true;       ///< the full pass applied the hole test
+  double full_scale = 255;     ///< grey level mapped to 1 in the guided image (the full pass frame's maximum)
+  double threshold = 128;      ///< half-resolution 8-bit level between disks and background (Otsu, full pass)
+  double reference_contrast = 0;  ///< median edge strength of refine_near on the full pass's disks (grey / full_scale per px)
+  int frames_since_full = 0;
+  bool force_full = false;     ///< the last guided frame lost too many particles
+  GuidedReport report;
+  std::unique_ptr<ThreadPool> pool;  ///< refinement threads (none: the caller's thread only)
+  std::vector<std::vector<Candidate>> chunk_found;
+  std::vector<std::int64_t> chunk_lost;
+  cv::Mat smooth, half_native, half, particle_like, eroded, labels, stats, centroids;
+};
+
+/// The frame lightly smoothed (3 x 3 Gaussian), in its own pixel type.
+void guided_image(const cv::Mat& image, GuidedState& s);
+
+/// One disk refined near where its track expects it: `expected` gives the
+/// centre and radius (px). Rays from the expected centre, the edge searched
+/// within +-2 px (x r/12 for large disks) of the expected radius, weighted
+/// algebraic circle fit with the far rays trimmed; rays recast from the new
+/// centre when it moved by more than 0.3 px. Same edge rule, tolerances and
+/// quality as refine_outline. `image`: CV_8U, CV_16U or CV_32F; edge
+/// strengths (the contrast) are grey levels x level_scale per px. ok = false
+/// when the disk is not there (or the pixel type is another).
+Candidate refine_near(const cv::Mat& image, const Candidate& expected, int edge_sign, const DetectParams& p,
+                      double level_scale = 1.0);
+
+/// Learns the guided state from a full pass (its stage result) on `image`.
+void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectParams& p, GuidedState& s);
+
+/// A guided frame: the expected disks refined, new ones searched for where
+/// particle-like pixels are unexplained. Candidates, not yet masked.
+std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vector<Detection>& expected,
+                                           const DetectParams& p, GuidedState& s);
+
+}  // namespace ptv::imaging::detail

@@ -1,0 +1,217 @@
+// Track-guided frames (DetectParams::full_detect_every, mode fast): the narrow
+// refinement near an expected position (white-box, libptv/imaging/src/guided.hpp),
+// and the Detector's schedule of full and guided frames, on rendered frames
+// whose disk positions are known.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "../../libptv/imaging/src/guided.hpp"
+#include "ptv/core/error.hpp"
+#include "ptv/imaging/detector.hpp"
+#include "ptv/synth/render.hpp"
+#include "ptv/synth/scenes.hpp"
+#include "ptv/synth/score.hpp"
+
+using namespace ptv;
+using imaging::detail::Candidate;
+using imaging::detail::refine_near;
+
+namespace {
+
+imaging::DetectParams fast_params() {
+  imaging::DetectParams p;
+  p.r_min_px = 0.85 * 12.2;
+  p.r_max_px = 1.15 * 12.2;
+  imaging::apply_mode(p, imaging::DetectMode::Fast);
+  return p;
+}
+
+cv::Mat render(const std::vector<synth::Disk>& disks, int w, int h, double noise = 0.01) {
+  synth::RenderOptions ro;
+  ro.width = w;
+  ro.height = h;
+  ro.appearance.noise_sigma = noise;
+  return synth::render_frame(disks, ro, 0);
+}
+
+Candidate at(double x, double y, double r) {
+  Candidate c;
+  c.x = x;
+  c.y = y;
+  c.r = r;
+  return c;
+}
+
+struct Scene {
+  std::vector<synth::Disk> disks;
+  cv::Mat image;
+  PixelTracks truth;
+};
+
+Scene dense_scene(int w, int h, std::uint64_t seed) {
+  Scene s;
+  s.disks = synth::dense_packing(w, h, 12.2, 0.8, seed);
+  s.image = render(s.disks, w, h);
+  for (std::size_t i = 0; i < s.disks.size(); ++i)
+    s.truth.push_back({0, static_cast<std::int64_t>(i), s.disks[i].x, s.disks[i].y, s.disks[i].r, 1.0});
+  return s;
+}
+
+std::vector<Detection> expected_from(const std::vector<synth::Disk>& disks, double dx, double dy) {
+  std::vector<Detection> e;
+  for (const auto& d : disks) e.push_back({d.x + dx, d.y + dy, d.r, 1.0});
+  return e;
+}
+
+synth::DetectionScore score(FrameDetections d, const Scene& s) {
+  d.frame = 0;  // the truth's frame
+  return synth::score_detections({d}, s.truth, s.image.cols, s.image.rows);
+}
+
+}  // namespace
+
+TEST(RefineNear, FindsARenderedDiskFromAnOffsetStart) {
+  const synth::Disk disk{40.3, 37.7, 12.2, 0, 0};
+  const cv::Mat img = render({disk}, 80, 80, 0.0);
+  const auto p = fast_params();
+  for (const auto& [dx, dy] : {std::pair{0.6, -0.4}, std::pair{-0.9, 0.2}, std::pair{0.0, 0.0}}) {
+    const Candidate c = refine_near(img, at(disk.x + dx, disk.y + dy, 12.0), +1, p, 1.0 / 255);
+    ASSERT_TRUE(c.ok) << dx << "," << dy;
+    // Noise-free: what is left is the edge's pixel locking (bilinear samples
+    // of an 8-bit frame), ~0.02 px.
+    EXPECT_NEAR(c.x, disk.x, 0.05) << dx << "," << dy;
+    EXPECT_NEAR(c.y, disk.y, 0.05) << dx << "," << dy;
+    EXPECT_NEAR(c.r, disk.r, 0.15);
+    EXPECT_GT(c.quality, 0.9);
+  }
+}
+
+TEST(RefineNear, FailsWhereNoDiskIsOrWithTheWrongEdgeSign) {
+  const synth::Disk disk{40.0, 40.0, 12.2, 0, 0};
+  const cv::Mat img = render({disk}, 80, 80, 0.0);
+  const auto p = fast_params();
+  const cv::Mat blank(80, 80, CV_8U, cv::Scalar(200));
+  EXPECT_FALSE(refine_near(blank, at(40, 40, 12.2), +1, p).ok);
+  // A dark disk on a bright background rises going outward (+1); -1 finds no outline.
+  EXPECT_FALSE(refine_near(img, at(40, 40, 12.2), -1, p).ok);
+  // Expected half a disk away: the fit may not walk over to it.
+  EXPECT_FALSE(refine_near(img, at(53, 40, 12.2), +1, p).ok);
+  // Other pixel types are refused, not misread.
+  cv::Mat f64;
+  img.convertTo(f64, CV_64F);
+  EXPECT_FALSE(refine_near(f64, at(40, 40, 12.2), +1, p).ok);
+}
+
+TEST(DetectGuided, RefinesEveryExpectedDiskOfADensePacking) {
+  const Scene s = dense_scene(416, 440, 4);
+  auto p = fast_params();
+  p.full_detect_every = 1000;
+  imaging::Detector det(p);
+  const auto first = det.detect_guided(s.image, 0, {});  // nothing expected: a full detection
+  const auto full = score(first, s);
+  // Expected where a constant-velocity prediction would be: 0.3 px off.
+  const auto guided = det.detect_guided(s.image, 1, expected_from(s.disks, 0.3, -0.2));
+  const auto g = score(guided, s);
+  std::printf("guided frame, %zu disks: recall %.4f precision %.4f rmse %.4f px (full pass: %.4f, %.4f px)\n",
+              s.disks.size(), g.recall, g.precision, g.rmse_px, full.recall, full.rmse_px);
+  EXPECT_EQ(det.guided().full_frames, 1);
+  EXPECT_EQ(det.guided().guided_frames, 1);
+  EXPECT_GE(g.recall, 0.995);
+  EXPECT_GE(g.precision, 0.995);
+  EXPECT_LE(g.rmse_px, 0.1);
+}
+
+TEST(DetectGuided, FindsADiskNoTrackExpectsInItsUnexplainedPixels) {
+  const Scene s = dense_scene(320, 320, 6);
+  auto p = fast_params();
+  p.full_detect_every = 1000;
+  imaging::Detector det(p);
+  det.detect_guided(s.image, 0, {});
+  // Leave out a disk well inside the frame: a particle whose track was lost.
+  std::vector<Detection> expected = expected_from(s.disks, 0, 0);
+  std::size_t gone = 0;
+  for (std::size_t i = 0; i < s.disks.size(); ++i)
+    if (std::abs(s.disks[i].x - 160) < 40 && std::abs(s.disks[i].y - 160) < 40) gone = i;
+  expected.erase(expected.begin() + static_cast<std::ptrdiff_t>(gone));
+  const auto d = det.detect_guided(s.image, 1, expected);
+  bool found = false;
+  for (const auto& x : d.detections)
+    if (std::hypot(x.x - s.disks[gone].x, x.y - s.disks[gone].y) < 0.2) found = true;
+  EXPECT_TRUE(found) << "disk at " << s.disks[gone].x << "," << s.disks[gone].y;
+  EXPECT_GE(det.guided().found_new, 1);
+  EXPECT_GE(det.guided().searched, 1);
+  EXPECT_GE(score(d, s).recall, 0.995);
+}
+
+TEST(DetectGuided, FullPassEveryNFramesAndAfterManyLosses) {
+  const Scene s = dense_scene(240, 240, 8);
+  auto p = fast_params();
+  p.full_detect_every = 3;
+  imaging::Detector det(p);
+  // Expected: what was found, as a tracker expects it (disks cut by the border
+  // that no fit finds are not expected).
+  const auto expected = det.detect_guided(s.image, 0, {}).detections;
+  for (int k = 1; k < 7; ++k) det.detect_guided(s.image, k, expected);
+  EXPECT_EQ(det.guided().full_frames, 3);  // frames 0, 3, 6
+  EXPECT_EQ(det.guided().guided_frames, 4);
+  // Every expected position 7 px off (a jump of the camera): most are lost,
+  // and the next frame is detected afresh.
+  p.full_detect_every = 1000;
+  imaging::Detector jumpy(p);
+  jumpy.detect_guided(s.image, 0, {});
+  jumpy.detect_guided(s.image, 1, expected_from(s.disks, 7, 0));
+  EXPECT_GT(jumpy.guided().lost, static_cast<std::int64_t>(s.disks.size() / 2));
+  jumpy.detect_guided(s.image, 2, expected);
+  EXPECT_EQ(jumpy.guided().full_frames, 2);
+  jumpy.detect_guided(s.image, 3, expected);  // and guided again after it
+  EXPECT_EQ(jumpy.guided().full_frames, 2);
+}
+
+TEST(DetectGuided, ThreadsDoNotChangeTheDetections) {
+  const Scene s = dense_scene(320, 320, 9);
+  auto p = fast_params();
+  p.full_detect_every = 1000;
+  const auto expected = expected_from(s.disks, 0.2, 0.1);
+  imaging::Detector one(p, nullptr, 1), two(p, nullptr, 2);
+  one.detect_guided(s.image, 0, {});
+  two.detect_guided(s.image, 0, {});
+  const auto a = one.detect_guided(s.image, 1, expected), b = two.detect_guided(s.image, 1, expected);
+  ASSERT_EQ(a.detections.size(), b.detections.size());
+  for (std::size_t i = 0; i < a.detections.size(); ++i) {
+    EXPECT_EQ(a.detections[i].x, b.detections[i].x);
+    EXPECT_EQ(a.detections[i].y, b.detections[i].y);
+  }
+  EXPECT_THROW(imaging::Detector(p, nullptr, 0), ConfigError);
+}
+
+TEST(DetectGuided, OtherMethodsDetectEveryFrameInFull) {
+  const Scene s = dense_scene(240, 240, 10);
+  auto p = fast_params();
+  p.full_detect_every = 1000;
+  p.refinement = imaging::Refinement::Centroid;
+  imaging::Detector det(p);
+  for (int k = 0; k < 3; ++k) det.detect_guided(s.image, k, expected_from(s.disks, 0, 0));
+  EXPECT_EQ(det.guided().guided_frames, 0);
+}
+
+TEST(DetectGuidedParams, ModeKeyAndBadValues) {
+  const calib::Calibration c;
+  EXPECT_EQ(imaging::detect_params(Config(), c).full_detect_every, 0);
+  EXPECT_EQ(imaging::detect_params(Config(), c, imaging::DetectMode::Fast).full_detect_every, 250);
+  const Config mine = Config::parse("[detect]\nmode = \"fast\"\nfull_detect_every = 40\n", "t.toml");
+  EXPECT_EQ(imaging::detect_params(mine, c).full_detect_every, 40);
+  for (const char* bad : {"-1", "10000000000"}) {
+    const Config cfg = Config::parse(std::string("[detect]\nfull_detect_every = ") + bad + "\n", "bad.toml");
+    try {
+      imaging::detect_params(cfg, c);
+      FAIL() << bad;
+    } catch (const ConfigError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("full_detect_every"), std::string::npos) << m;
+      EXPECT_NE(m.find(bad), std::string::npos) << m;
+    }
+  }
+}
