@@ -104,8 +104,8 @@ def detect(image, config=None, *, frame=0, radius_px=None, method=None, polarity
 
 
 def track(footage, config=None, *, frames=None, channel=None, auto_scale=False, mm_per_px=None, fps=None,
-          diameter_mm=None, exit_px=None, radius_px=None, method=None, polarity=None, min_quality=None,
-          output=None, overwrite=False, quiet=False, **sections):
+          diameter_mm=None, exit_px=None, radius_px=None, mode=None, method=None, polarity=None, min_quality=None,
+          threads=None, output=None, overwrite=False, quiet=False, **sections):
     """Detects and links the particles of footage (image folder, image file, video, Photron .cih/.cihx).
 
     The chain and the options are those of ``ptv track``: config is a TOML
@@ -113,7 +113,9 @@ def track(footage, config=None, *, frames=None, channel=None, auto_scale=False, 
     tuple, inclusive; an image folder's frame numbers are those in the file
     names); channel ("grey" | "red" | "green" | "blue"); auto_scale;
     mm_per_px; fps (frames/s); diameter_mm (mm); exit_px=(x, y) px;
-    radius_px=(min, max) px; method; polarity; min_quality. Other keywords
+    radius_px=(min, max) px; mode ("fast" | "balanced" | "accurate");
+    method; polarity; min_quality; threads (detection threads, at most the
+    cores: the track-guided frames of mode "fast"). Other keywords
     are config tables laid over the config, e.g. ``link={"max_speed_mm_s": 800}``.
     output: a folder to write tracks.csv, tracks.h5 and run.json into (as the
     command; refused if it exists unless overwrite=True).
@@ -126,8 +128,9 @@ def track(footage, config=None, *, frames=None, channel=None, auto_scale=False, 
     out = _ptv.track(footage, config, sections,
                      _flags(frames=_frames_text(frames), channel=channel, auto_scale=auto_scale,
                             mm_per_px=mm_per_px, fps=fps, diameter_mm=diameter_mm, exit_px=exit_px,
-                            radius_px=radius_px, method=method, polarity=polarity, min_quality=min_quality,
-                            output=output, overwrite=overwrite, quiet=quiet))
+                            radius_px=radius_px, mode=mode, method=method, polarity=polarity,
+                            min_quality=min_quality, threads=threads, output=output, overwrite=overwrite,
+                            quiet=quiet))
     t = _table(out["columns"], _TRACK_COLUMNS)
     params = out["parameters"]
     t.attrs.update(calibration=params.get("calibration"), run=params.get("run"), parameters=params,

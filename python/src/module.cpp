@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <mutex>
 #include <random>
+#include <thread>
 
 #include "convert.hpp"
 #include "ptv/calib/calibration.hpp"
@@ -90,6 +91,7 @@ ptv::calib::CalibrationOverrides calibration_flags(Flags& f) {
 ptv::pipeline::DetectOverrides detect_flags(Flags& f) {
   ptv::pipeline::DetectOverrides o;
   o.radius_px = f.pair("radius_px");
+  o.mode = f.text("mode").value_or("");
   o.method = f.text("method").value_or("");
   o.polarity = f.text("polarity").value_or("");
   o.min_quality = f.number("min_quality");
@@ -140,6 +142,12 @@ py::dict track(py::handle input, py::handle config, py::dict overlay, py::dict f
   o.channel = f.text("channel").value_or("");
   o.frames = f.text("frames").value_or("");
   o.auto_scale = f.flag("auto_scale");
+  const std::int64_t threads = f.integer("threads").value_or(1);
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (threads < 1 || (cores > 0 && threads > static_cast<std::int64_t>(cores)))
+    throw ptv::ConfigError(ptv::describe("threads", std::to_string(threads) + ": must be in [1, " +
+                                                       std::to_string(cores) + "] (the cores of this machine)"));
+  o.threads = static_cast<int>(threads);
   o.quiet = f.flag("quiet");
   const auto output = f.text("output");
   const bool overwrite = f.flag("overwrite");

@@ -4,6 +4,7 @@
 
 #include "ptv/core/error.hpp"
 #include "ptv/io/frames.hpp"
+#include "ptv/io/photron_writer.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -264,4 +265,48 @@ TEST(Photron, ColourBitBeyondIntIsNotTruncated) {
   write_bytes(dir / "b.mraw", std::string(4, '\0'));
   const auto m = message_of<ptv::InputError>([&] { open_frames(dir / "b.cih"); });
   EXPECT_NE(m.find("Color Bit"), std::string::npos) << m;
+}
+
+// io::PhotronWriter: what it writes reads back bit-exact through open_frames
+// (the reader itself is tested above against hand-packed files).
+TEST(PhotronWriter, WritesFootageTheReaderReadsBack) {
+  for (int bits : {8, 16}) {
+    const auto dir = scratch("writer" + std::to_string(bits));
+    const auto truth = random_frames(3, 6, 4, bits, 17);
+    {
+      PhotronWriter w(dir / "run.cih", 6, 4, bits, 1000.0);
+      for (const auto& f : truth) {
+        cv::Mat m(4, 6, bits == 8 ? CV_8U : CV_16U);
+        for (int i = 0; i < 4; ++i)
+          for (int j = 0; j < 6; ++j) {
+            const auto v = f[static_cast<std::size_t>(i * 6 + j)];
+            if (bits == 8) m.at<std::uint8_t>(i, j) = static_cast<std::uint8_t>(v);
+            else m.at<std::uint16_t>(i, j) = v;
+          }
+        w.add(m);
+      }
+      EXPECT_FALSE(fs::exists(dir / "run.cih"));  // nothing appears before finish()
+      w.finish();
+    }
+    auto s = open_frames(dir / "run.cih");
+    EXPECT_EQ(s->info().frame_count, 3);
+    ASSERT_TRUE(s->info().fps);
+    EXPECT_EQ(*s->info().fps, 1000.0);
+    expect_frames(*s, truth, 6, 4, bits == 8 ? CV_8U : CV_16U);
+  }
+}
+
+TEST(PhotronWriter, RefusesWrongFramesAndLeavesNothingUnfinished) {
+  const auto dir = scratch("writer_bad");
+  {
+    PhotronWriter w(dir / "bad.cih", 6, 4, 8, 500.0);
+    w.add(cv::Mat(4, 6, CV_8U, cv::Scalar(1)));
+    const std::string m = message_of<ptv::InputError>([&] { w.add(cv::Mat(5, 6, CV_8U, cv::Scalar(1))); });
+    EXPECT_NE(m.find("bad.mraw"), std::string::npos) << m;
+    EXPECT_NE(m.find("6x5"), std::string::npos) << m;
+    EXPECT_NE(message_of<ptv::InputError>([&] { w.add(cv::Mat(4, 6, CV_16U, cv::Scalar(1))); }).find("8-bit"), std::string::npos);
+  }  // never finished
+  EXPECT_TRUE(fs::is_empty(dir));
+  EXPECT_THROW(PhotronWriter(dir / "x.cih", 6, 4, 12, 500.0), ptv::ConfigError);
+  EXPECT_THROW(PhotronWriter(dir / "x.cih", 6, 4, 8, 0.0), ptv::ConfigError);
 }

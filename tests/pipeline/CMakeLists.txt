@@ -23,7 +23,7 @@ if(TARGET ptv)
   add_dependencies(test_tune_cli ptv)
   target_compile_definitions(test_tune_cli PRIVATE PTV_BIN="$<TARGET_FILE:ptv>")
   add_dependencies(test_modes ptv)
-  target_compile_definitions(test_modes PRIVATE PTV_BIN="$<TARGET_FILE:ptv>")
+  target_compile_definitions(test_modes PRIVATE PTV_BIN="$<TARGET_FILE:ptv>" PTV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 # ptv track's warnings about detections that look little like disks (issue 14).
 ptv_add_test(test_track_warnings SOURCES test_track_warnings.cpp

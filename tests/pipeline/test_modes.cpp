@@ -2,6 +2,7 @@
 // accuracy on a rendered back-lit frame, run.json's timing, and `ptv tradeoff --quick`.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
+#include "ptv/io/photron_writer.hpp"
 #include "ptv/pipeline/track.hpp"
 #include "ptv/synth/render.hpp"
 #include "ptv/synth/scenes.hpp"
@@ -74,6 +76,65 @@ TEST(ModeAccuracy, FastModeOnBackLitFrame) {
   EXPECT_LE(s.rmse_px, 0.1);
 }
 
+// The same targets over a sequence, where fast mode refines each particle near
+// where its track expects it (track-guided frames) and finds the grains that
+// enter from the top in the unexplained pixels: a flowing dense packing
+// (416 x 440 px, ~330 disks, up to 4 px/frame, noise 0.01), written as 8-bit
+// Photron footage, through track_footage. Targets: recall >= 0.995, RMSE <=
+// 0.1 px; guards near the measured values (recall 1.0000, RMSE 0.066 px,
+// link recall 1.000 on this sequence): RMSE <= 0.08 px, links >= 0.995.
+TEST(ModeAccuracy, FastModeTracksAFlowingPackingWithGuidedFrames) {
+  const int w = 416, h = 440, n = 40;
+  const auto truth = synth::flow_tracks(w, h, 12.2, 0.8, n, 4.0, 11);
+  std::vector<std::int64_t> frames;
+  const auto disks = synth::disks_by_frame(truth, &frames);
+  const fs::path dir = fresh_dir("guided");
+  fs::create_directories(dir);
+  {
+    synth::RenderOptions ro;
+    ro.width = w;
+    ro.height = h;
+    ro.appearance.noise_sigma = 0.01;
+    io::PhotronWriter writer(dir / "flow.cih", w, h, 8, 500.0);
+    for (std::size_t k = 0; k < disks.size(); ++k) writer.add(synth::render_frame(disks[k], ro, frames[k]));
+    writer.finish();
+  }
+  std::map<int, PixelTracks> tracks;
+  for (int threads : {1, 2}) {
+    pipeline::TrackOptions o;
+    o.input = dir / "flow.cih";
+    o.quiet = true;
+    o.detect.mode = "fast";
+    o.threads = threads;
+    std::vector<FrameDetections> found;
+    const auto r = pipeline::track_footage(o, [&](const io::Frame&, const FrameDetections& d) { found.push_back(d); });
+    tracks[threads] = r.pixels;
+    if (threads == 2) continue;
+    const auto s = synth::score_detections(found, truth, w, h);
+    const auto links = synth::score_links(r.pixels, truth, w, h);
+    const auto& g = r.summary.at("guided");
+    std::printf("fast mode, flowing packing %dx%d, %d frames: recall %.5f precision %.5f rmse %.4f px, links %.4f, "
+                "switches %zu; guided %s\n",
+                w, h, n, s.recall, s.precision, s.rmse_px, links.fraction_reproduced, links.identity_switches,
+                g.dump().c_str());
+    EXPECT_EQ(g.at("full_frames"), 1);
+    EXPECT_EQ(g.at("guided_frames"), n - 1);
+    EXPECT_GT(g.at("found_new").get<int>(), 0);  // grains came in from the top
+    EXPECT_GE(s.recall, 0.995);
+    EXPECT_GE(s.precision, 0.995);
+    EXPECT_LE(s.rmse_px, 0.1);
+    EXPECT_LE(s.rmse_px, 0.08);  // guard
+    EXPECT_GE(links.fraction_reproduced, 0.995);
+  }
+  // The threads share the disks; the tracks do not depend on their number.
+  ASSERT_EQ(tracks[1].size(), tracks[2].size());
+  for (std::size_t k = 0; k < tracks[1].size(); ++k) {
+    EXPECT_EQ(tracks[1][k].particle, tracks[2][k].particle);
+    EXPECT_EQ(tracks[1][k].x, tracks[2][k].x);
+  }
+  fs::remove_all(dir);
+}
+
 TEST(ModePipeline, RunSummaryTimesReadingApartFromDetection) {
   const fs::path dir = fresh_dir("footage");
   const auto truth = synth::flow_tracks(240, 240, 12.2, 0.7, 3, 2.0, 5);
@@ -96,6 +157,24 @@ TEST(ModePipeline, RunSummaryTimesReadingApartFromDetection) {
 }
 
 #ifdef PTV_BIN
+// --threads: at least 1, at most the cores; the message names the flag and value.
+TEST(TrackCli, ThreadsOutOfRangeAreRefused) {
+  const fs::path dir = fresh_dir("threads");
+  const std::string clip = std::string(PTV_SOURCE_DIR) + "/sample_data/clip/frames";
+  for (const char* bad : {"0", "4096"}) {
+    const std::string log = dir.string() + ".log";
+    const std::string cmd = std::string("'") + PTV_BIN + "' track '" + clip + "' --mode fast --threads " + bad +
+                            " -q -o '" + dir.string() + "' >'" + log + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1) << bad;
+    const std::string m = read_text(log);
+    EXPECT_NE(m.find("--threads"), std::string::npos) << m;
+    EXPECT_NE(m.find(bad), std::string::npos) << m;
+    EXPECT_FALSE(fs::exists(dir)) << bad;
+  }
+}
+
 TEST(TradeoffCli, QuickWritesRowsInTheMeasuredOrder) {
   const fs::path out = fresh_dir("tradeoff");
   const std::string cmd = std::string("'") + PTV_BIN + "' tradeoff --quick -q -o '" + out.string() + "' >'" +

@@ -191,3 +191,20 @@ def test_stats_bad_input(tmp_path):
     with pytest.raises(ptv.InputError) as e:
         ptv.stats(missing, quiet=True)
     assert str(e.value) == cli_error("stats", missing, "-q", "-o", tmp_path / "never")
+
+
+def test_mode_and_threads_are_the_commands(tmp_path):
+    # mode="fast" tracks with the track-guided frames, as `ptv track --mode fast`.
+    out = tmp_path / "fast"
+    run_ptv("track", CLIP / "frames", "--config", CONFIG, "--frames", "0:9", "--mode", "fast", "--threads", "2",
+            "-q", "-o", out)
+    t = ptv.track(CLIP / "frames", CONFIG, frames=(0, 9), mode="fast", threads=2, quiet=True)
+    csv = read_csv_table(out / "tracks.csv")
+    for name in ("frame", "particle", "x", "y"):
+        np.testing.assert_array_equal(t[name].to_numpy(dtype=float), csv[name], err_msg=name)
+    assert t.attrs["summary"]["detect_mode"] == "fast" and t.attrs["summary"]["threads"] == 2
+    assert t.attrs["summary"]["guided"]["guided_frames"] == 9
+    with pytest.raises(ptv.ConfigError, match="threads"):
+        ptv.track(CLIP / "frames", CONFIG, frames=(0, 1), threads=0, quiet=True)
+    with pytest.raises(ptv.ConfigError, match="--mode"):
+        ptv.track(CLIP / "frames", CONFIG, frames=(0, 1), mode="quick", quiet=True)

@@ -129,10 +129,7 @@ class Tuner {
     tracking::Linker linker(lp);
     std::vector<FrameDetections> dets;
     for (const auto& f : frames_) {
-      const std::vector<Detection> expected =
-          p.seed_from_previous ? linker.expected_positions(f.index) : std::vector<Detection>{};
-      dets.push_back(detector.detect(f.image, f.index, expected));
-      linker.add_frame(dets.back());
+      dets.push_back(detect_and_link(detector, linker, f.image, f.index));
       if (progress_) progress_->update(++frames_done_);
     }
     const PixelTracks tracks = linker.finish();
