@@ -1,7 +1,7 @@
 // ptv tradeoff: what accuracy costs in time. Renders footage with known truth
 // (back-lit and front-lit), runs each detection mode's detect+link on it, and
 // writes accuracy against time per frame.
-//   ptv tradeoff -o OUT [--quick] [--frames N] [--seed N]
+//   ptv tradeoff -o OUT [--quick] [--frames N] [--seed N] [--footage DIR --truth CSV]
 #include <cstdio>
 #include <optional>
 
@@ -17,6 +17,7 @@ struct Options {
   bool quick = false;
   std::optional<int> frames;
   std::uint64_t seed = 1;
+  std::string footage, truth;
 } opt;
 
 void run() {
@@ -27,6 +28,8 @@ void run() {
     o.n_frames = *opt.frames;
   }
   o.seed = opt.seed;
+  o.footage = opt.footage;
+  o.truth = opt.truth;
   o.quiet = opt.out.quiet;
   ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
   const auto rows = ptv::pipeline::run_tradeoff(o);
@@ -47,6 +50,8 @@ ptv::cli::Registrar reg{{"tradeoff", "What accuracy costs in time: each detectio
   sub.add_flag("--quick", opt.quick, "320x320 px, 4 frames (seconds); default 832x880 px, 10 frames");
   sub.add_option("--frames", opt.frames, "frames rendered per appearance (default 10, --quick 4)");
   sub.add_option("--seed", opt.seed, "seed of the rendered scene and noise (default 1)");
+  sub.add_option("--footage", opt.footage, "measure on this footage instead (any input of ptv track); needs --truth");
+  sub.add_option("--truth", opt.truth, "true positions of --footage: a tracks CSV (frame, particle, x, y px)");
   sub.callback(run);
 }}};
 }  // namespace

@@ -12,7 +12,14 @@
 // detection recall / RMSE against the truth and link recall. Compare within
 // one run: the machine's speed cancels in the ratios.
 //
-//   bench_realtime [--frames N] [--modes fast,balanced] [--keep DIR]
+// Peak memory: --repeat-to M plays the rendered frames forward and backward
+// (0..N-1, N-2..1, ...) into an M-frame file and reports the resident set
+// size of tracking it (scores are then not computed: the truth is of one pass).
+//
+//   bench_realtime [--frames N] [--modes fast,balanced] [--threads T] [--repeat-to M] [--keep DIR]
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -39,6 +46,8 @@ struct Args {
   int frames = 300;
   std::vector<std::string> modes = {"fast", "balanced"};
   std::string keep;
+  int threads = 1;
+  std::int64_t repeat_to = 0;
 };
 
 Args parse(int argc, char** argv) {
@@ -61,14 +70,43 @@ Args parse(int argc, char** argv) {
         } else {
           item += c;
         }
+    } else if (s == "--threads") {
+      a.threads = std::stoi(value());
+    } else if (s == "--repeat-to") {
+      a.repeat_to = std::stoll(value());
     } else if (s == "--keep") {
       a.keep = value();
     } else {
-      throw ConfigError("bench_realtime: unknown argument " + s + " (--frames N, --modes a,b, --keep DIR)");
+      throw ConfigError("bench_realtime: unknown argument " + s + " (--frames N, --modes a,b, --threads T, --repeat-to M, --keep DIR)");
     }
   }
   if (a.frames < 10) throw ConfigError("bench_realtime: --frames must be >= 10");
   return a;
+}
+
+// The frames of `cih` played forward and backward into an `total`-frame file.
+fs::path ping_pong(const fs::path& cih, std::int64_t total, int w, int h) {
+  std::vector<cv::Mat> frames;
+  {
+    auto source = io::open_frames(cih, {});
+    io::Frame f;
+    while (source->next(f)) frames.push_back(f.image.clone());
+  }
+  const fs::path out = fs::path(cih).replace_filename("long.cih");
+  io::PhotronWriter writer(out, w, h, 8, 500.0);
+  const auto n = static_cast<std::int64_t>(frames.size()), period = 2 * (n - 1);
+  for (std::int64_t k = 0; k < total; ++k) {
+    const std::int64_t q = k % period;
+    writer.add(frames[static_cast<std::size_t>(q < n ? q : period - q)]);
+  }
+  writer.finish();
+  return out;
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
 }
 
 double hough_frames_per_s(const fs::path& cih, double r_min, double r_max, double* per_frame_seeds) {
@@ -117,6 +155,26 @@ int main(int argc, char** argv) try {
   if (!args.keep.empty()) synth::write_truth_csv(truth, dir / "truth.csv");
   const double in_view = static_cast<double>(truth.size()) / static_cast<double>(disks.size());
 
+  if (args.repeat_to > 0) {
+    const fs::path long_cih = ping_pong(cih, args.repeat_to, W, H);
+    std::printf("peak RSS before tracking: %.0f MB\n", peak_rss_mb());
+    for (const auto& mode : args.modes) {
+      pipeline::TrackOptions o;
+      o.input = long_cih;
+      o.quiet = true;
+      o.detect.mode = mode;
+      o.threads = args.threads;
+      const auto t0 = Clock::now();
+      const auto result = pipeline::track_footage(o);
+      const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::printf("track --mode %s, %lld frames (ping-pong of %d): %.1f frames/s, %zu track points, peak RSS %.0f MB\n",
+                  mode.c_str(), static_cast<long long>(args.repeat_to), args.frames,
+                  static_cast<double>(args.repeat_to) / s, result.pixels.size(), peak_rss_mb());
+    }
+    if (args.keep.empty()) fs::remove_all(dir);
+    return 0;
+  }
+
   double seeds = 0;
   const double hough_fps = hough_frames_per_s(cih, 0.85 * r, 1.15 * r, &seeds);
   std::printf("footage: %d frames, %dx%d px 8-bit .mraw, %.0f particles per frame in view\n", args.frames, W, H, in_view);
@@ -129,6 +187,7 @@ int main(int argc, char** argv) try {
     o.input = cih;
     o.quiet = true;
     o.detect.mode = mode;
+    o.threads = args.threads;
     std::vector<FrameDetections> found;
     const auto t0 = Clock::now();
     const auto result = pipeline::track_footage(o, [&](const io::Frame&, const FrameDetections& d) { found.push_back(d); });
@@ -142,6 +201,7 @@ int main(int argc, char** argv) try {
                 links.fraction_reproduced, links.identity_switches);
     if (result.summary.contains("guided")) std::printf("  guided: %s\n", result.summary["guided"].dump().c_str());
   }
+  std::printf("threads: %d; ", args.threads);
   std::printf("frames/s: wall time of track_footage over the whole sequence (reading + detection + linking) in this "
               "process; x_hough: ratio to plain HoughCircles per frame in the same process\n");
   if (args.keep.empty()) fs::remove_all(dir);

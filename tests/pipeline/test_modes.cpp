@@ -175,6 +175,38 @@ TEST(TrackCli, ThreadsOutOfRangeAreRefused) {
   }
 }
 
+// --footage DIR --truth CSV: the same measurements on footage the user gives
+// (here rendered as PNG frames with their truth.csv, as `ptv render` writes).
+TEST(TradeoffCli, GivenFootageAndTruth) {
+  const fs::path dir = fresh_dir("given");
+  const auto truth = synth::flow_tracks(240, 240, 12.2, 0.75, 3, 2.0, 13);
+  synth::RenderOptions ro;
+  ro.width = ro.height = 240;
+  ro.appearance.noise_sigma = 0.01;
+  synth::render_sequence(truth, ro, dir / "clip");
+  const fs::path out = dir / "out";
+  const std::string cmd = std::string("'") + PTV_BIN + "' tradeoff -q -o '" + out.string() + "' --footage '" +
+                          (dir / "clip").string() + "' --truth '" + (dir / "clip" / "truth.csv").string() + "' >'" +
+                          dir.string() + "/log' 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(dir / "log");
+  const auto j = nlohmann::json::parse(read_text(out / "tradeoff.json"));
+  EXPECT_EQ(j.at("footage").at("frames"), 3);
+  ASSERT_EQ(j.at("rows").size(), 4u);
+  for (const auto& r : j.at("rows")) {
+    EXPECT_EQ(r.at("appearance"), "clip");
+    if (r.at("setting") != "hough-only") {
+      EXPECT_GE(r.at("recall").get<double>(), 0.99) << r.dump();
+    }
+  }
+  // One without the other is refused, naming the missing flag.
+  const std::string half = std::string("'") + PTV_BIN + "' tradeoff -q -o '" + (dir / "x").string() + "' --footage '" +
+                           (dir / "clip").string() + "' >'" + dir.string() + "/log2' 2>&1";
+  const int status = std::system(half.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1);
+  EXPECT_NE(read_text(dir / "log2").find("--truth"), std::string::npos) << read_text(dir / "log2");
+  fs::remove_all(dir);
+}
+
 TEST(TradeoffCli, QuickWritesRowsInTheMeasuredOrder) {
   const fs::path out = fresh_dir("tradeoff");
   const std::string cmd = std::string("'") + PTV_BIN + "' tradeoff --quick -q -o '" + out.string() + "' >'" +

@@ -386,8 +386,15 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
     else
       pc.hole_test_min_agreement = 1.01;
     const int pad = static_cast<int>(std::ceil(p.r_max_px + 4));
+    // Full-resolution px: a blob whose centroid is this close to the frame's
+    // border is a grain with its centre outside or at the edge (a half disk's
+    // centroid lies 0.42 r from its cut): not fittable yet, tried again as it
+    // comes in.
+    const double border = 0.5 * p.r_min_px;
     for (int k = 1; k < n; ++k) {
       if (s.stats.at<int>(k, cv::CC_STAT_AREA) < min_area) continue;
+      const double bx = 2 * s.centroids.at<double>(k, 0) + 0.5, by = 2 * s.centroids.at<double>(k, 1) + 0.5;
+      if (bx < border || by < border || bx > image.cols - 1 - border || by > image.rows - 1 - border) continue;
       cv::Rect box(2 * s.stats.at<int>(k, cv::CC_STAT_LEFT) - pad, 2 * s.stats.at<int>(k, cv::CC_STAT_TOP) - pad,
                    2 * s.stats.at<int>(k, cv::CC_STAT_WIDTH) + 2 * pad, 2 * s.stats.at<int>(k, cv::CC_STAT_HEIGHT) + 2 * pad);
       box &= cv::Rect(0, 0, image.cols, image.rows);

@@ -6,7 +6,10 @@
 #include <map>
 #include <sstream>
 
+#include "ptv/core/error.hpp"
 #include "ptv/core/format.hpp"
+#include "ptv/io/frames.hpp"
+#include "ptv/io/tracks_csv.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/imaging/detector.hpp"
 #include "ptv/pipeline/track.hpp"
@@ -31,6 +34,7 @@ namespace {
 struct Footage {
   std::string name;
   std::vector<cv::Mat> frames;
+  std::vector<std::int64_t> numbers;  ///< frame numbers (the truth's)
 };
 
 synth::Appearance appearance_for(synth::Lighting lighting, double noise_sigma) {
@@ -59,8 +63,8 @@ std::vector<Setting> settings() {
   return s;
 }
 
-TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const std::vector<std::int64_t>& frame_numbers,
-                    const Setting& setting, const TradeoffOptions& o) {
+TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const Setting& setting, int width, int height) {
+  const auto& frame_numbers = footage.numbers;
   // The default calibration: 6.35 mm beads at 0.26 mm/px (r = 12.2 px), so the
   // radius range and the link search radius are what `ptv track` would use.
   const Config config;
@@ -81,7 +85,7 @@ TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const std:
     wall += dt;
     if (k == 0) first = dt;
   }
-  const auto score = synth::score_detections(found, truth, o.width_px, o.height_px);
+  const auto score = synth::score_detections(found, truth, width, height);
   TradeoffRow r;
   r.appearance = footage.name;
   r.setting = setting.name;
@@ -106,22 +110,56 @@ const char* kColumns =
 
 }  // namespace
 
+namespace {
+
+// The given footage (at most o.n_frames frames) and its truth, in view of the frames read.
+std::vector<Footage> given_footage(const TradeoffOptions& o, PixelTracks& truth, int& width, int& height) {
+  Footage f{o.footage.filename().string(), {}, {}};
+  auto source = io::open_frames(o.footage, {});
+  width = source->info().width;
+  height = source->info().height;
+  io::Frame frame;
+  while (static_cast<int>(f.frames.size()) < o.n_frames && source->next(frame)) {
+    f.frames.push_back(frame.image.clone());
+    f.numbers.push_back(frame.index);
+  }
+  if (f.frames.empty()) throw InputError(describe(o.footage.string(), "no frames"));
+  const auto csv = io::read_tracks_csv(o.truth);
+  for (const auto& p : csv.pixels)
+    if (p.frame >= f.numbers.front() && p.frame <= f.numbers.back()) truth.push_back(p);
+  if (truth.empty())
+    throw InputError(describe(o.truth.string(), "no true position in the frames measured (" +
+                                                    std::to_string(f.numbers.front()) + ".." +
+                                                    std::to_string(f.numbers.back()) + " of " + o.footage.string() + ")"));
+  return {std::move(f)};
+}
+
+}  // namespace
+
 std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
-  const PixelTracks truth =
-      synth::flow_tracks(o.width_px, o.height_px, o.r_px, o.phi, o.n_frames, o.max_speed_px_per_frame, o.seed);
-  std::vector<std::int64_t> frame_numbers;
-  const auto disks = synth::disks_by_frame(truth, &frame_numbers);
+  if (o.footage.empty() != o.truth.empty())
+    throw ConfigError(describe(o.footage.empty() ? "--truth" : "--footage",
+                               "needs " + std::string(o.footage.empty() ? "--footage" : "--truth") + " too"));
+  PixelTracks truth;
   std::vector<Footage> footage;
-  for (const auto& [name, lighting] : {std::pair{"back-lit", synth::Lighting::BackLit},
-                                       std::pair{"front-lit", synth::Lighting::FrontLitSpecular}}) {
-    synth::RenderOptions ro;
-    ro.width = o.width_px;
-    ro.height = o.height_px;
-    ro.appearance = appearance_for(lighting, o.noise_sigma);
-    ro.seed = o.seed;
-    Footage f{name, {}};
-    for (std::size_t k = 0; k < disks.size(); ++k) f.frames.push_back(synth::render_frame(disks[k], ro, frame_numbers[k]));
-    footage.push_back(std::move(f));
+  int width = o.width_px, height = o.height_px;
+  if (!o.footage.empty()) {
+    footage = given_footage(o, truth, width, height);
+  } else {
+    truth = synth::flow_tracks(o.width_px, o.height_px, o.r_px, o.phi, o.n_frames, o.max_speed_px_per_frame, o.seed);
+    std::vector<std::int64_t> frame_numbers;
+    const auto disks = synth::disks_by_frame(truth, &frame_numbers);
+    for (const auto& [name, lighting] : {std::pair{"back-lit", synth::Lighting::BackLit},
+                                         std::pair{"front-lit", synth::Lighting::FrontLitSpecular}}) {
+      synth::RenderOptions ro;
+      ro.width = o.width_px;
+      ro.height = o.height_px;
+      ro.appearance = appearance_for(lighting, o.noise_sigma);
+      ro.seed = o.seed;
+      Footage f{name, {}, frame_numbers};
+      for (std::size_t k = 0; k < disks.size(); ++k) f.frames.push_back(synth::render_frame(disks[k], ro, frame_numbers[k]));
+      footage.push_back(std::move(f));
+    }
   }
   const auto all = settings();
   std::vector<TradeoffRow> rows;
@@ -129,7 +167,7 @@ std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
   for (const auto& f : footage) {
     const std::size_t begin = rows.size();
     for (const auto& s : all) {
-      rows.push_back(measure(f, truth, frame_numbers, s, o));
+      rows.push_back(measure(f, truth, s, width, height));
       progress.update(static_cast<std::int64_t>(rows.size()), f.name + " " + s.name);
     }
     double balanced = 0;
@@ -173,10 +211,14 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   write_text_atomic(out.file("tradeoff.csv"), csv.str());
 
   nlohmann::json j;
-  j["footage"] = {{"scene", "synth::flow_tracks (flowing dense packing), rendered back-lit and front-lit"},
-                  {"width_px", o.width_px}, {"height_px", o.height_px}, {"frames", o.n_frames},
-                  {"r_px", o.r_px}, {"phi", o.phi}, {"max_speed_px_per_frame", o.max_speed_px_per_frame},
-                  {"noise_sigma", o.noise_sigma}, {"seed", o.seed}};
+  if (!o.footage.empty())
+    j["footage"] = {{"given", o.footage.string()}, {"truth", o.truth.string()},
+                    {"frames", rows.empty() ? 0 : rows.front().frames}};
+  else
+    j["footage"] = {{"scene", "synth::flow_tracks (flowing dense packing), rendered back-lit and front-lit"},
+                    {"width_px", o.width_px}, {"height_px", o.height_px}, {"frames", o.n_frames},
+                    {"r_px", o.r_px}, {"phi", o.phi}, {"max_speed_px_per_frame", o.max_speed_px_per_frame},
+                    {"noise_sigma", o.noise_sigma}, {"seed", o.seed}};
   j["timing"] = "detect+link per frame in this process on this machine; CPU = std::clock (all threads); "
                 "compare settings through cpu_time_vs_balanced, not across machines";
   j["rows"] = nlohmann::json::array();

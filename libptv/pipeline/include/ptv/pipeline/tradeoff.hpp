@@ -5,6 +5,7 @@
 // is scored against the truth and timed (CPU and wall, this machine, this run).
 // Times are compared as ratios to `balanced` in the same run.
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,12 @@ struct TradeoffOptions {
   double noise_sigma = 0.01;            ///< additive noise, intensity units [0, 1]
   std::uint64_t seed = 1;
   bool quiet = false;                   ///< no progress on stderr
+  /// Given footage instead of rendered (`--footage DIR --truth CSV`): any
+  /// frame source open_frames reads, and its true positions (a tracks CSV:
+  /// frame, particle, x, y px; the frame numbers of the source). Both or
+  /// neither; the rendered-scene fields above are then unused but n_frames
+  /// (at most this many frames are measured).
+  std::filesystem::path footage, truth;
   /// --quick: 320 x 320 px, 4 frames (seconds, for the test suite).
   static TradeoffOptions quick();
 };
@@ -30,7 +37,7 @@ struct TradeoffOptions {
 /// One setting on one footage: accuracy against the truth and its cost.
 struct TradeoffRow {
   std::string stage = "detection";  ///< what is varied (detect+link per frame)
-  std::string appearance;           ///< back-lit | front-lit
+  std::string appearance;           ///< back-lit | front-lit | the given footage's file name
   std::string setting;              ///< fast | balanced | accurate | hough-only (method none, one pass: the baseline of Hough alone)
   int frames = 0;
   double particles_per_frame = 0;   ///< true particles in view (mean)
@@ -44,7 +51,8 @@ struct TradeoffRow {
   double cpu_time_vs_balanced = 0;  ///< cpu_ms_per_frame / balanced's on the same appearance
 };
 
-/// Renders the footage and measures every setting on each appearance.
+/// Renders the footage (or reads the given one) and measures every setting on
+/// each appearance. ConfigError when only one of footage / truth is given.
 std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& options);
 
 nlohmann::json to_json(const TradeoffRow& row);
