@@ -233,6 +233,20 @@ TEST(TradeoffCli, QuickWritesRowsInTheMeasuredOrder) {
       EXPECT_GE(row.at("recall").get<double>(), 0.99) << name;
       EXPECT_GT(row.at("frames_per_s").get<double>(), 0) << name;
     }
+    // The Pareto front: a row is on it exactly when no other row is as cheap,
+    // as accurate and finds as much, and better in one of these.
+    const auto num = [](const nlohmann::json& r, const char* k) { return r.at(k).get<double>(); };
+    for (const auto& [name, a] : s) {
+      bool dominated = false;
+      for (const auto& [other, b] : s)
+        if (other != name && num(b, "cpu_ms_per_frame") <= num(a, "cpu_ms_per_frame") &&
+            num(b, "rmse_px") <= num(a, "rmse_px") && num(b, "recall") >= num(a, "recall") &&
+            (num(b, "cpu_ms_per_frame") < num(a, "cpu_ms_per_frame") || num(b, "rmse_px") < num(a, "rmse_px") ||
+             num(b, "recall") > num(a, "recall")))
+          dominated = true;
+      EXPECT_EQ(a.at("pareto").get<bool>(), !dominated) << name;
+    }
+    EXPECT_TRUE(s.at("accurate").at("pareto").get<bool>());  // the most accurate is never dominated
   }
   // csv: a header and one line per row
   const std::string csv = read_text(out / "tradeoff.csv");

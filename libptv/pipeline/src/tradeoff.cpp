@@ -1,5 +1,6 @@
 #include "ptv/pipeline/tradeoff.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -106,7 +107,7 @@ TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const Sett
 
 const char* kColumns =
     "stage,appearance,setting,frames,particles_per_frame,cpu_ms_per_frame,wall_ms_per_frame,first_frame_wall_ms,"
-    "frames_per_s,recall,precision,rmse_px,bias_x_px,bias_y_px,cpu_time_vs_balanced";
+    "frames_per_s,recall,precision,rmse_px,bias_x_px,bias_y_px,cpu_time_vs_balanced,pareto";
 
 }  // namespace
 
@@ -175,6 +176,15 @@ std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
       if (rows[k].setting == "balanced") balanced = rows[k].cpu_ms_per_frame;
     for (std::size_t k = begin; k < rows.size(); ++k)
       rows[k].cpu_time_vs_balanced = balanced > 0 ? rows[k].cpu_ms_per_frame / balanced : 0;
+    for (std::size_t k = begin; k < rows.size(); ++k) {
+      const auto dominates = [&](const TradeoffRow& a, const TradeoffRow& b) {  // a at least as good everywhere, better somewhere
+        const bool no_worse = a.cpu_ms_per_frame <= b.cpu_ms_per_frame && a.rmse_px <= b.rmse_px && a.recall >= b.recall;
+        return no_worse && (a.cpu_ms_per_frame < b.cpu_ms_per_frame || a.rmse_px < b.rmse_px || a.recall > b.recall);
+      };
+      rows[k].pareto = true;
+      for (std::size_t m = begin; m < rows.size(); ++m)
+        if (m != k && dominates(rows[m], rows[k])) rows[k].pareto = false;
+    }
   }
   progress.finish();
   return rows;
@@ -195,7 +205,8 @@ nlohmann::json to_json(const TradeoffRow& r) {
           {"rmse_px", r.rmse_px},
           {"bias_x_px", r.bias_x_px},
           {"bias_y_px", r.bias_y_px},
-          {"cpu_time_vs_balanced", r.cpu_time_vs_balanced}};
+          {"cpu_time_vs_balanced", r.cpu_time_vs_balanced},
+          {"pareto", r.pareto}};
 }
 
 void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions& o, const OutputDir& out) {
@@ -207,7 +218,7 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
         << format_exact(r.wall_ms_per_frame) << "," << format_exact(r.first_frame_wall_ms) << ","
         << format_exact(r.frames_per_s) << "," << format_exact(r.recall) << "," << format_exact(r.precision) << ","
         << format_exact(r.rmse_px) << "," << format_exact(r.bias_x_px) << "," << format_exact(r.bias_y_px) << ","
-        << format_exact(r.cpu_time_vs_balanced) << "\n";
+        << format_exact(r.cpu_time_vs_balanced) << "," << (r.pareto ? "true" : "false") << "\n";
   write_text_atomic(out.file("tradeoff.csv"), csv.str());
 
   nlohmann::json j;
@@ -238,6 +249,13 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
       if (r.appearance == a)
         dat << format_exact(r.cpu_ms_per_frame) << " " << format_exact(r.rmse_px) << " " << format_exact(r.recall)
             << " " << r.setting << "\n";
+    dat << "\n\n# " << a << ", Pareto front (by CPU time): cpu_ms_per_frame rmse_px\n";
+    std::vector<const TradeoffRow*> front;
+    for (const auto& r : rows)
+      if (r.appearance == a && r.pareto) front.push_back(&r);
+    std::sort(front.begin(), front.end(),
+              [](const TradeoffRow* x, const TradeoffRow* y) { return x->cpu_ms_per_frame < y->cpu_ms_per_frame; });
+    for (const auto* r : front) dat << format_exact(r->cpu_ms_per_frame) << " " << format_exact(r->rmse_px) << "\n";
     dat << "\n\n";
   }
   fig.data.push_back({"tradeoff.dat", dat.str()});
@@ -250,8 +268,10 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   const char* colours[] = {"#0055cc", "#cc5500"};
   for (std::size_t k = 0; k < appearances.size(); ++k) {
     const std::string c = colours[k % 2];
-    body << (k ? ", \\\n  " : "") << "'tradeoff.dat' index " << k << " using 1:2 with points pt 7 ps 1.5 lc rgb '"
-         << c << "' title " << plot::quote(plot::literal(appearances[k])) << ", \\\n  'tradeoff.dat' index " << k
+    body << (k ? ", \\\n  " : "") << "'tradeoff.dat' index " << 2 * k << " using 1:2 with points pt 7 ps 1.5 lc rgb '"
+         << c << "' title " << plot::quote(plot::literal(appearances[k])) << ", \\\n  'tradeoff.dat' index " << 2 * k + 1
+         << " using 1:2 with lines dt 2 lc rgb '" << c << "' title "
+         << plot::quote(plot::literal(appearances[k] + ": Pareto front")) << ", \\\n  'tradeoff.dat' index " << 2 * k
          << " using 1:2:(sprintf('%s (recall %.4f)', stringcolumn(4), $3)) with labels offset 1,0.8 left font ',9' tc rgb '"
          << c << "' notitle";
   }

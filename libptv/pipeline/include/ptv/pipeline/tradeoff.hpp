@@ -49,6 +49,9 @@ struct TradeoffRow {
   double rmse_px = 0;               ///< centre RMSE over matches, px
   double bias_x_px = 0, bias_y_px = 0;
   double cpu_time_vs_balanced = 0;  ///< cpu_ms_per_frame / balanced's on the same appearance
+  /// On the Pareto front of its appearance: no other setting there is both
+  /// cheaper (CPU ms/frame) and more accurate (centre RMSE) at no lower recall.
+  bool pareto = false;
 };
 
 /// Renders the footage (or reads the given one) and measures every setting on
