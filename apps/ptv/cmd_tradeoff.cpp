@@ -38,9 +38,15 @@ void run() {
   std::printf("%-10s %-10s %9s %9s %8s %8s %9s %8s %7s\n", "appearance", "setting", "cpu_ms", "wall_ms", "frames/s",
               "recall", "precision", "rmse_px", "x_bal");
   for (const auto& r : rows)
-    std::printf("%-10s %-10s %9.2f %9.2f %8.2f %8.4f %9.4f %8.4f %7.2f\n", r.appearance.c_str(), r.setting.c_str(),
-                r.cpu_ms_per_frame, r.wall_ms_per_frame, r.frames_per_s, r.recall, r.precision, r.rmse_px,
-                r.cpu_time_vs_balanced);
+    if (r.stage == "detection")
+      std::printf("%-10s %-10s %9.2f %9.2f %8.2f %8.4f %9.4f %8.4f %7.2f\n", r.appearance.c_str(), r.setting.c_str(),
+                  r.cpu_ms_per_frame, r.wall_ms_per_frame, r.frames_per_s, r.recall, r.precision, r.rmse_px,
+                  r.cpu_time_vs_balanced);
+  std::printf("\nlinking (balanced's detections)          cpu_ms link_recall switches pareto\n");
+  for (const auto& r : rows)
+    if (r.stage == "linking")
+      std::printf("%-10s %-30s %9.3f %11.4f %8zu %6s\n", r.appearance.c_str(), r.setting.c_str(), r.cpu_ms_per_frame,
+                  r.link_recall, r.identity_switches, r.pareto ? "yes" : "no");
   std::printf("wrote %s/tradeoff.csv, tradeoff.json, tradeoff.png\n", opt.out.outdir.c_str());
 }
 

@@ -191,10 +191,10 @@ TEST(TradeoffCli, GivenFootageAndTruth) {
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(dir / "log");
   const auto j = nlohmann::json::parse(read_text(out / "tradeoff.json"));
   EXPECT_EQ(j.at("footage").at("frames"), 3);
-  ASSERT_EQ(j.at("rows").size(), 4u);
+  ASSERT_EQ(j.at("rows").size(), 4u + 12u);  // 4 detection settings, 12 linking
   for (const auto& r : j.at("rows")) {
     EXPECT_EQ(r.at("appearance"), "clip");
-    if (r.at("setting") != "hough-only") {
+    if (r.at("stage") == "detection" && r.at("setting") != "hough-only") {
       EXPECT_GE(r.at("recall").get<double>(), 0.99) << r.dump();
     }
   }
@@ -214,9 +214,19 @@ TEST(TradeoffCli, QuickWritesRowsInTheMeasuredOrder) {
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(out.string() + ".log");
   ASSERT_TRUE(fs::exists(out / "tradeoff.csv"));
   const auto j = nlohmann::json::parse(read_text(out / "tradeoff.json"));
-  std::map<std::string, std::map<std::string, nlohmann::json>> by;  // appearance -> setting -> row
-  for (const auto& r : j.at("rows")) by[r.at("appearance")][r.at("setting")] = r;
+  std::map<std::string, std::map<std::string, nlohmann::json>> by, linking;  // appearance -> setting -> row
+  for (const auto& r : j.at("rows")) (r.at("stage") == "linking" ? linking : by)[r.at("appearance")][r.at("setting")] = r;
   ASSERT_EQ(by.size(), 2u);
+  // The linking stage: prediction x memory x every 1st / 2nd / 3rd frame, on balanced's detections.
+  for (const auto& [appearance, s] : linking) {
+    SCOPED_TRACE(appearance);
+    ASSERT_EQ(s.size(), 12u);
+    const auto& r = s.at("predict, memory 2, every 1");
+    EXPECT_GE(r.at("link_recall").get<double>(), 0.99);
+    EXPECT_EQ(r.at("identity_switches"), 0);
+    EXPECT_TRUE(r.at("rmse_px").is_null());  // a detection measure: not applicable
+    EXPECT_EQ(s.at("no-predict, memory 0, every 3").at("frame_step"), 3);
+  }
   for (const auto& [appearance, s] : by) {
     SCOPED_TRACE(appearance);
     ASSERT_EQ(s.size(), 4u);

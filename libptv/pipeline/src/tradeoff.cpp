@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <ctime>
 #include <map>
@@ -9,6 +11,7 @@
 
 #include "ptv/core/error.hpp"
 #include "ptv/core/format.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/io/frames.hpp"
 #include "ptv/io/tracks_csv.hpp"
 #include "ptv/core/progress.hpp"
@@ -64,7 +67,8 @@ std::vector<Setting> settings() {
   return s;
 }
 
-TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const Setting& setting, int width, int height) {
+TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const Setting& setting, int width, int height,
+                    std::vector<FrameDetections>* detections = nullptr) {
   const auto& frame_numbers = footage.numbers;
   // The default calibration: 6.35 mm beads at 0.26 mm/px (r = 12.2 px), so the
   // radius range and the link search radius are what `ptv track` would use.
@@ -87,6 +91,7 @@ TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const Sett
     if (k == 0) first = dt;
   }
   const auto score = synth::score_detections(found, truth, width, height);
+  if (detections) *detections = found;
   TradeoffRow r;
   r.appearance = footage.name;
   r.setting = setting.name;
@@ -102,12 +107,87 @@ TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const Sett
   r.rmse_px = score.rmse_px;
   r.bias_x_px = score.bias_x_px;
   r.bias_y_px = score.bias_y_px;
+  const auto links = synth::score_links(linker.finish(), truth, width, height);
+  r.link_recall = links.fraction_reproduced;
+  r.identity_switches = links.identity_switches;
   return r;
+}
+
+// The linker alone on one detection sequence: prediction and memory on and
+// off, every frame and every 2nd / 3rd (the truth thinned alike).
+std::vector<TradeoffRow> measure_linking(const std::string& appearance, const std::vector<FrameDetections>& found,
+                                         const PixelTracks& truth, int width, int height) {
+  std::vector<TradeoffRow> rows;
+  const auto base = tracking::link_params(Config(), calib::Calibration());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int step : {1, 2, 3}) {
+    // Renumbered 0, 1, 2, ...: as a camera at 1/step the frame rate numbers
+    // them (the scorer's true links join consecutive frame numbers).
+    const std::int64_t first = found.front().frame;
+    std::vector<FrameDetections> frames;
+    for (std::size_t k = 0; k < found.size(); k += static_cast<std::size_t>(step)) {
+      frames.push_back(found[k]);
+      frames.back().frame = (found[k].frame - first) / step;
+    }
+    PixelTracks thinned;
+    for (auto p : truth)
+      if ((p.frame - first) % step == 0) {
+        p.frame = (p.frame - first) / step;
+        thinned.push_back(p);
+      }
+    for (const bool predict : {true, false})
+      for (const int memory : {2, 0}) {
+        auto lp = base;
+        lp.predict = predict;
+        lp.memory = memory;
+        lp.search_radius_px = base.search_radius_px * step;  // the same speeds at a lower frame rate
+        const std::clock_t c0 = std::clock();
+        const PixelTracks tracks = tracking::link(frames, lp);
+        const double cpu = static_cast<double>(std::clock() - c0);
+        const auto links = synth::score_links(tracks, thinned, width, height);
+        TradeoffRow r;
+        r.stage = "linking";
+        r.appearance = appearance;
+        r.setting = std::string(predict ? "predict" : "no-predict") + ", memory " + std::to_string(memory) + ", every " +
+                    std::to_string(step);
+        r.frames = static_cast<int>(frames.size());
+        r.particles_per_frame = static_cast<double>(thinned.size()) / static_cast<double>(frames.size());
+        r.cpu_ms_per_frame = 1000.0 * cpu / CLOCKS_PER_SEC / static_cast<double>(frames.size());
+        r.wall_ms_per_frame = r.first_frame_wall_ms = r.frames_per_s = nan;
+        r.recall = r.precision = r.rmse_px = r.bias_x_px = r.bias_y_px = r.cpu_time_vs_balanced = nan;
+        r.frame_step = step;
+        r.link_recall = links.fraction_reproduced;
+        r.identity_switches = links.identity_switches;
+        rows.push_back(r);
+      }
+  }
+  return rows;
+}
+
+// Marks the rows of [begin, end) that no other row of the range dominates.
+void mark_pareto(std::vector<TradeoffRow>& rows, std::size_t begin, std::size_t end) {
+  const auto dominates = [](const TradeoffRow& a, const TradeoffRow& b) {  // a at least as good everywhere, better somewhere
+    if (a.stage == "linking") {
+      if (a.frame_step != b.frame_step) return false;
+      const bool no_worse = a.cpu_ms_per_frame <= b.cpu_ms_per_frame && a.link_recall >= b.link_recall &&
+                            a.identity_switches <= b.identity_switches;
+      return no_worse && (a.cpu_ms_per_frame < b.cpu_ms_per_frame || a.link_recall > b.link_recall ||
+                          a.identity_switches < b.identity_switches);
+    }
+    const bool no_worse = a.cpu_ms_per_frame <= b.cpu_ms_per_frame && a.rmse_px <= b.rmse_px && a.recall >= b.recall;
+    return no_worse && (a.cpu_ms_per_frame < b.cpu_ms_per_frame || a.rmse_px < b.rmse_px || a.recall > b.recall);
+  };
+  for (std::size_t k = begin; k < end; ++k) {
+    rows[k].pareto = true;
+    for (std::size_t m = begin; m < end; ++m)
+      if (m != k && dominates(rows[m], rows[k])) rows[k].pareto = false;
+  }
 }
 
 const char* kColumns =
     "stage,appearance,setting,frames,particles_per_frame,cpu_ms_per_frame,wall_ms_per_frame,first_frame_wall_ms,"
-    "frames_per_s,recall,precision,rmse_px,bias_x_px,bias_y_px,cpu_time_vs_balanced,pareto";
+    "frames_per_s,recall,precision,rmse_px,bias_x_px,bias_y_px,cpu_time_vs_balanced,frame_step,link_recall,"
+    "identity_switches,pareto";
 
 }  // namespace
 
@@ -167,8 +247,9 @@ std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
   Progress progress("tradeoff", static_cast<std::int64_t>(footage.size() * all.size()), "settings", !o.quiet, 0.0);
   for (const auto& f : footage) {
     const std::size_t begin = rows.size();
+    std::vector<FrameDetections> balanced_found;
     for (const auto& s : all) {
-      rows.push_back(measure(f, truth, s, width, height));
+      rows.push_back(measure(f, truth, s, width, height, s.name == "balanced" ? &balanced_found : nullptr));
       progress.update(static_cast<std::int64_t>(rows.size()), f.name + " " + s.name);
     }
     double balanced = 0;
@@ -176,36 +257,35 @@ std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
       if (rows[k].setting == "balanced") balanced = rows[k].cpu_ms_per_frame;
     for (std::size_t k = begin; k < rows.size(); ++k)
       rows[k].cpu_time_vs_balanced = balanced > 0 ? rows[k].cpu_ms_per_frame / balanced : 0;
-    for (std::size_t k = begin; k < rows.size(); ++k) {
-      const auto dominates = [&](const TradeoffRow& a, const TradeoffRow& b) {  // a at least as good everywhere, better somewhere
-        const bool no_worse = a.cpu_ms_per_frame <= b.cpu_ms_per_frame && a.rmse_px <= b.rmse_px && a.recall >= b.recall;
-        return no_worse && (a.cpu_ms_per_frame < b.cpu_ms_per_frame || a.rmse_px < b.rmse_px || a.recall > b.recall);
-      };
-      rows[k].pareto = true;
-      for (std::size_t m = begin; m < rows.size(); ++m)
-        if (m != k && dominates(rows[m], rows[k])) rows[k].pareto = false;
-    }
+    mark_pareto(rows, begin, rows.size());
+    const std::size_t link_begin = rows.size();
+    for (auto& r : measure_linking(f.name, balanced_found, truth, width, height)) rows.push_back(std::move(r));
+    mark_pareto(rows, link_begin, rows.size());
   }
   progress.finish();
   return rows;
 }
 
 nlohmann::json to_json(const TradeoffRow& r) {
+  const auto num = [](double v) { return json_or_null(v); };
   return {{"stage", r.stage},
           {"appearance", r.appearance},
           {"setting", r.setting},
           {"frames", r.frames},
           {"particles_per_frame", r.particles_per_frame},
-          {"cpu_ms_per_frame", r.cpu_ms_per_frame},
-          {"wall_ms_per_frame", r.wall_ms_per_frame},
-          {"first_frame_wall_ms", r.first_frame_wall_ms},
-          {"frames_per_s", r.frames_per_s},
-          {"recall", r.recall},
-          {"precision", r.precision},
-          {"rmse_px", r.rmse_px},
-          {"bias_x_px", r.bias_x_px},
-          {"bias_y_px", r.bias_y_px},
-          {"cpu_time_vs_balanced", r.cpu_time_vs_balanced},
+          {"cpu_ms_per_frame", num(r.cpu_ms_per_frame)},
+          {"wall_ms_per_frame", num(r.wall_ms_per_frame)},
+          {"first_frame_wall_ms", num(r.first_frame_wall_ms)},
+          {"frames_per_s", num(r.frames_per_s)},
+          {"recall", num(r.recall)},
+          {"precision", num(r.precision)},
+          {"rmse_px", num(r.rmse_px)},
+          {"bias_x_px", num(r.bias_x_px)},
+          {"bias_y_px", num(r.bias_y_px)},
+          {"cpu_time_vs_balanced", num(r.cpu_time_vs_balanced)},
+          {"frame_step", r.frame_step},
+          {"link_recall", r.link_recall},
+          {"identity_switches", r.identity_switches},
           {"pareto", r.pareto}};
 }
 
@@ -213,12 +293,14 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   std::ostringstream csv;
   csv << kColumns << "\n";
   for (const auto& r : rows)
-    csv << r.stage << "," << r.appearance << "," << r.setting << "," << r.frames << ","
-        << format_exact(r.particles_per_frame) << "," << format_exact(r.cpu_ms_per_frame) << ","
-        << format_exact(r.wall_ms_per_frame) << "," << format_exact(r.first_frame_wall_ms) << ","
-        << format_exact(r.frames_per_s) << "," << format_exact(r.recall) << "," << format_exact(r.precision) << ","
-        << format_exact(r.rmse_px) << "," << format_exact(r.bias_x_px) << "," << format_exact(r.bias_y_px) << ","
-        << format_exact(r.cpu_time_vs_balanced) << "," << (r.pareto ? "true" : "false") << "\n";
+  {
+    const auto num = [](double v) { return std::isfinite(v) ? format_exact(v) : std::string(); };  // empty: not applicable
+    csv << r.stage << "," << r.appearance << "," << r.setting << "," << r.frames << "," << num(r.particles_per_frame)
+        << "," << num(r.cpu_ms_per_frame) << "," << num(r.wall_ms_per_frame) << "," << num(r.first_frame_wall_ms) << ","
+        << num(r.frames_per_s) << "," << num(r.recall) << "," << num(r.precision) << "," << num(r.rmse_px) << ","
+        << num(r.bias_x_px) << "," << num(r.bias_y_px) << "," << num(r.cpu_time_vs_balanced) << "," << r.frame_step
+        << "," << num(r.link_recall) << "," << r.identity_switches << "," << (r.pareto ? "true" : "false") << "\n";
+  }
   write_text_atomic(out.file("tradeoff.csv"), csv.str());
 
   nlohmann::json j;
@@ -242,17 +324,18 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   std::ostringstream dat, body;
   std::vector<std::string> appearances;
   for (const auto& r : rows)
-    if (appearances.empty() || appearances.back() != r.appearance) appearances.push_back(r.appearance);
+    if (r.stage == "detection" && (appearances.empty() || appearances.back() != r.appearance))
+      appearances.push_back(r.appearance);
   for (const auto& a : appearances) {
     dat << "# " << a << ": cpu_ms_per_frame rmse_px recall setting\n";
     for (const auto& r : rows)
-      if (r.appearance == a)
+      if (r.appearance == a && r.stage == "detection")
         dat << format_exact(r.cpu_ms_per_frame) << " " << format_exact(r.rmse_px) << " " << format_exact(r.recall)
             << " " << r.setting << "\n";
     dat << "\n\n# " << a << ", Pareto front (by CPU time): cpu_ms_per_frame rmse_px\n";
     std::vector<const TradeoffRow*> front;
     for (const auto& r : rows)
-      if (r.appearance == a && r.pareto) front.push_back(&r);
+      if (r.appearance == a && r.stage == "detection" && r.pareto) front.push_back(&r);
     std::sort(front.begin(), front.end(),
               [](const TradeoffRow* x, const TradeoffRow* y) { return x->cpu_ms_per_frame < y->cpu_ms_per_frame; });
     for (const auto* r : front) dat << format_exact(r->cpu_ms_per_frame) << " " << format_exact(r->rmse_px) << "\n";

@@ -1,9 +1,11 @@
 #pragma once
 // What accuracy costs in time (`ptv tradeoff`): footage with known truth is
 // rendered here (libptv/synth: a flowing dense packing, back-lit and
-// front-lit), each detection mode runs the detect+link chain on it, and each
-// is scored against the truth and timed (CPU and wall, this machine, this run).
-// Times are compared as ratios to `balanced` in the same run.
+// front-lit) or given, each detection mode runs the detect+link chain on it,
+// and each is scored against the truth and timed (CPU and wall, this machine,
+// this run); then the linker alone, with prediction and memory on and off, at
+// the footage's frame rate and a half and a third of it. Times are compared as
+// ratios to `balanced` in the same run.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -35,8 +37,12 @@ struct TradeoffOptions {
 };
 
 /// One setting on one footage: accuracy against the truth and its cost.
+/// Stage "detection": a mode's detect+link per frame. Stage "linking": the
+/// linker alone (prediction and memory on or off) on `balanced`'s detections
+/// of the same footage, every frame or every 2nd / 3rd (a slower camera: larger
+/// displacements); the detection fields are then NaN (null in JSON, empty in CSV).
 struct TradeoffRow {
-  std::string stage = "detection";  ///< what is varied (detect+link per frame)
+  std::string stage = "detection";  ///< what is varied: detection | linking
   std::string appearance;           ///< back-lit | front-lit | the given footage's file name
   std::string setting;              ///< fast | balanced | accurate | hough-only (method none, one pass: the baseline of Hough alone)
   int frames = 0;
@@ -48,9 +54,13 @@ struct TradeoffRow {
   double recall = 0, precision = 0;
   double rmse_px = 0;               ///< centre RMSE over matches, px
   double bias_x_px = 0, bias_y_px = 0;
-  double cpu_time_vs_balanced = 0;  ///< cpu_ms_per_frame / balanced's on the same appearance
-  /// On the Pareto front of its appearance: no other setting there is both
-  /// cheaper (CPU ms/frame) and more accurate (centre RMSE) at no lower recall.
+  double cpu_time_vs_balanced = 0;  ///< cpu_ms_per_frame / balanced's on the same appearance (detection stage)
+  int frame_step = 1;               ///< linking: every this many frames of the footage
+  double link_recall = 0;           ///< true links reproduced (synth::score_links), [0, 1]
+  std::size_t identity_switches = 0;
+  /// On the Pareto front of its appearance and stage: no other setting there is
+  /// both cheaper (CPU ms/frame) and more accurate (detection: centre RMSE at no
+  /// lower recall; linking: link recall at no more switches, same frame step).
   bool pareto = false;
 };
 
