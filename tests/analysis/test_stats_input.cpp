@@ -143,10 +143,11 @@ TEST_F(StatsInput, TracksH5RefusesAContradictingFlagUnlessRecalibrating) {
 // (the shortest text that reads back).
 TEST_F(StatsInput, TrackpyCsvWithIndexAndNoRadius) {
   std::string text = ",y,x,mass,size,ecc,signal,raw_mass,ep,frame,particle\n";
+  const auto px = alternating();
   std::size_t row = 0;
   for (int f = 0; f < 50; ++f)
     for (int i = 19; i >= 0; --i) {
-      const auto& p = alternating()[static_cast<std::size_t>(f * 20 + i)];
+      const auto& p = px[static_cast<std::size_t>(f * 20 + i)];
       text += std::to_string(row++) + "," + ptv::format_exact(p.y) + "," + ptv::format_exact(p.x) +
               ",1000.5,3.1,0.02,40.0,9000.0,0.01," + std::to_string(f) + "," + std::to_string(i) + "\n";
     }
