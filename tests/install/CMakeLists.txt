@@ -17,12 +17,21 @@ set(_launcher "")
 if(CMAKE_CXX_COMPILER_LAUNCHER)
   set(_launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER})
 endif()
+# The build's own flags: the installed libraries of an instrumented build
+# (scripts/sanitize.sh) link only with the same -fsanitize flags.
+set(_flags "")
+if(CMAKE_CXX_FLAGS)
+  list(APPEND _flags "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}")
+endif()
+if(CMAKE_EXE_LINKER_FLAGS)
+  list(APPEND _flags "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}")
+endif()
 add_test(NAME install_consumer
          COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
                  ${CMAKE_CURRENT_BINARY_DIR}/consumer
                  --build-generator ${CMAKE_GENERATOR}
                  --build-options -DCMAKE_PREFIX_PATH=${_prefix} -DCMAKE_BUILD_TYPE=Release
-                                 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} ${_launcher}
+                                 -DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER} ${_launcher} ${_flags}
                  --test-command ptv_consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_tmp)
 set_tests_properties(install_consumer PROPERTIES LABELS unit FIXTURES_REQUIRED ptv_installed TIMEOUT 900)
 
