@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include <sys/resource.h>
@@ -122,7 +123,9 @@ TEST(DemThreads, RejectsZeroThreads) {
 // raised when the integrator is made (before any run has started). Run in a
 // child process, whose address space is limited so that thread stacks
 // (8 MiB each) cannot be mapped: exit 3 = ptv::Error caught, anything else
-// (SIGABRT) = the old behaviour.
+// (SIGABRT) = the old behaviour. The limit is 1 GiB beyond what the child has
+// mapped already: under ASan that is ~20 TiB of shadow memory, and a limit
+// below it fails every mmap, the sanitizer's own before any thread's.
 TEST(DemThreads, ThreadThatCannotStartIsAnError) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -131,9 +134,12 @@ TEST(DemThreads, ThreadThatCannotStartIsAnError) {
     IntegratorOptions o;
     o.dt = 4e-4;
     o.threads = 1000;
+    long pages = 0;
+    std::ifstream("/proc/self/statm") >> pages;  // first field: the address space, in pages
     rlimit lim{};
     getrlimit(RLIMIT_AS, &lim);
-    lim.rlim_cur = rlim_t{1} << 30;  // 1 GiB: ~100 stacks at most, not 1000
+    // 1 GiB more: ~100 stacks at most, not 1000
+    lim.rlim_cur = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (rlim_t{1} << 30);
     setrlimit(RLIMIT_AS, &lim);
     try {
       auto integ = make_integrator(w, hertz_friction(), o);
