@@ -1,7 +1,6 @@
 #include "cli.hpp"
 
 #include <cstdio>
-#include <thread>
 
 #include "ptv/core/error.hpp"
 #include "ptv/pipeline/track.hpp"
@@ -60,12 +59,5 @@ void add_output_flags(CLI::App& sub, OutputFlags& f) {
   sub.add_flag("-q,--quiet", f.quiet, "no progress lines or notes on stderr (results still go to stdout)");
 }
 
-void check_thread_count(int threads) {
-  const unsigned cores = std::thread::hardware_concurrency();
-  if (threads < 1) throw ConfigError(describe("--threads", "must be >= 1 (" + std::to_string(threads) + ")"));
-  if (cores > 0 && static_cast<unsigned>(threads) > cores)
-    throw ConfigError(describe("--threads", std::to_string(threads) + " is more than the " + std::to_string(cores) +
-                                                 " cores of this machine"));
-}
 
 }  // namespace ptv::cli

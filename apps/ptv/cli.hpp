@@ -54,8 +54,5 @@ struct OutputFlags {
 };
 void add_output_flags(CLI::App& sub, OutputFlags& flags);
 
-/// --threads: at least 1, at most the cores of this machine (more only slows
-/// the work down, and each thread costs a stack); ConfigError naming the flag.
-void check_thread_count(int threads);
 
 }  // namespace ptv::cli

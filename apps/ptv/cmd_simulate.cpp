@@ -22,6 +22,7 @@
 #include "ptv/core/error.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/output_dir.hpp"
+#include "ptv/core/thread_pool.hpp"
 #include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
 #include "ptv/dem/summary.hpp"
@@ -102,7 +103,7 @@ void simulate() {
   dem::Scene scene = dem::load_scene(opt.scene, opt.sets);
   if (opt.seed) scene.seed = *opt.seed;
   if (opt.max_time_s) scene.max_time_s = require_positive(*opt.max_time_s, "--max-time-s");
-  ptv::cli::check_thread_count(opt.threads);
+  ptv::check_thread_count(opt.threads, "--threads");
   const fs::path outdir = output_folder_path(opt.out.outdir);  // "-o run/" names run, not run/.partial
   const fs::path work = outdir.string() + ".partial";
   const fs::path checkpoint = work / "checkpoint.bin";

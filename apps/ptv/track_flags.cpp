@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/thread_pool.hpp"
 #include "ptv/pipeline/overlay.hpp"
 
 namespace ptv::cli {
@@ -60,7 +61,7 @@ pipeline::TrackOptions TrackFlags::options(bool quiet) const {
   o.auto_scale = auto_scale;
   o.on_bad_frame = io::parse_on_bad_frame(on_bad_frame, "--on-bad-frame");
   o.detect = detect.overrides();
-  check_thread_count(threads);
+  check_thread_count(threads, "--threads");
   o.threads = threads;
   o.quiet = quiet;
   return o;

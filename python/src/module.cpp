@@ -13,13 +13,13 @@
 #include <filesystem>
 #include <mutex>
 #include <random>
-#include <thread>
 
 #include "convert.hpp"
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/progress.hpp"
+#include "ptv/core/thread_pool.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/dem/recorder.hpp"
 #include "ptv/dem/run.hpp"
@@ -143,10 +143,7 @@ py::dict track(py::handle input, py::handle config, py::dict overlay, py::dict f
   o.frames = f.text("frames").value_or("");
   o.auto_scale = f.flag("auto_scale");
   const std::int64_t threads = f.integer("threads").value_or(1);
-  const unsigned cores = std::thread::hardware_concurrency();
-  if (threads < 1 || (cores > 0 && threads > static_cast<std::int64_t>(cores)))
-    throw ptv::ConfigError(ptv::describe("threads", std::to_string(threads) + ": must be in [1, " +
-                                                       std::to_string(cores) + "] (the cores of this machine)"));
+  ptv::check_thread_count(threads, "threads");
   o.threads = static_cast<int>(threads);
   o.quiet = f.flag("quiet");
   const auto output = f.text("output");

@@ -20,6 +20,17 @@
 
 namespace ptv {
 
+/// A thread count a user asked for (`where`: the flag or keyword): at least 1,
+/// at most the cores of this machine (more only slows the work down, and each
+/// thread costs a stack). ConfigError naming `where` and the value otherwise.
+inline void check_thread_count(long long threads, const std::string& where) {
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (threads < 1) throw ConfigError(describe(where, "must be >= 1 (" + std::to_string(threads) + ")"));
+  if (cores > 0 && static_cast<unsigned long long>(threads) > cores)
+    throw ConfigError(describe(where, std::to_string(threads) + " is more than the " + std::to_string(cores) +
+                                          " cores of this machine"));
+}
+
 class ThreadPool {
  public:
   /// `threads` >= 1 in total, counting the caller. A thread the system
