@@ -38,19 +38,24 @@ FrameDetections Detector::detect(const cv::Mat& image, std::int64_t frame, const
 FrameDetections Detector::detect_guided(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& expected) {
   const std::vector<Detection> none;
   const std::vector<Detection>& seeds = params_.seed_from_previous ? expected : none;
-  if (params_.full_detect_every <= 1 || params_.refinement != Refinement::Outline) return detect(image, frame, seeds);
+  if (!guided_frames()) return detect(image, frame, seeds);
   detail::GuidedState& s = *guided_;
   const bool full = !s.ready || s.force_full || expected.empty() || s.frames_since_full + 1 >= params_.full_detect_every;
   if (!full) {
     ++s.frames_since_full;
     return detail::to_frame_detections(detail::detect_guided_frame(image, expected, params_, s), frame, masks_);
   }
-  validate(params_);
   detail::OutlineStage stage = detail::outline_stage(detail::prepare(image, params_), params_, seeds);
   detail::learn_guided(image, stage, params_, s);
   ++s.report.full_frames;
   return detail::to_frame_detections(stage.accepted, frame, masks_);
 }
+
+bool Detector::guided_frames() const {
+  return params_.full_detect_every > 1 && params_.refinement == Refinement::Outline;
+}
+
+bool Detector::uses_expected_positions() const { return params_.seed_from_previous || guided_frames(); }
 
 GuidedReport Detector::guided() const { return guided_->report; }
 

@@ -73,9 +73,8 @@ FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& l
   // Where the active tracks expect their particles (those missed within
   // memory too): refined there on track-guided frames (full_detect_every),
   // extra seeds with seed_from_previous.
-  const auto& p = detector.params();
-  const bool uses_tracks = p.seed_from_previous || p.full_detect_every > 1;
-  auto dets = detector.detect_guided(image, frame, uses_tracks ? linker.expected_positions(frame) : std::vector<Detection>{});
+  auto dets = detector.detect_guided(
+      image, frame, detector.uses_expected_positions() ? linker.expected_positions(frame) : std::vector<Detection>{});
   linker.add_frame(dets);
   return dets;
 }

@@ -78,12 +78,17 @@ class Detector {
   /// when seed_from_previous).
   FrameDetections detect_guided(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& expected);
 
+  /// Whether detect_guided uses the expected positions it is given (track-guided
+  /// frames, or seed_from_previous): a caller may skip computing them otherwise.
+  bool uses_expected_positions() const;
+
   const DetectParams& params() const { return params_; }
   AppearanceReport appearance() const;
   /// Counts of the track-guided frames so far (zeros without them).
   GuidedReport guided() const;
 
  private:
+  bool guided_frames() const;  ///< full_detect_every > 1 with method outline
   DetectParams params_;
   const calib::Masks* masks_ = nullptr;
   std::unique_ptr<detail::Appearance> appearance_;
