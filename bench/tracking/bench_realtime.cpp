@@ -103,6 +103,15 @@ fs::path ping_pong(const fs::path& cih, std::int64_t total, int w, int h) {
   return out;
 }
 
+pipeline::TrackOptions track_options(const fs::path& input, const std::string& mode, int threads) {
+  pipeline::TrackOptions o;
+  o.input = input;
+  o.quiet = true;
+  o.detect.mode = mode;
+  o.threads = threads;
+  return o;
+}
+
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -159,13 +168,8 @@ int main(int argc, char** argv) try {
     const fs::path long_cih = ping_pong(cih, args.repeat_to, W, H);
     std::printf("peak RSS before tracking: %.0f MB\n", peak_rss_mb());
     for (const auto& mode : args.modes) {
-      pipeline::TrackOptions o;
-      o.input = long_cih;
-      o.quiet = true;
-      o.detect.mode = mode;
-      o.threads = args.threads;
       const auto t0 = Clock::now();
-      const auto result = pipeline::track_footage(o);
+      const auto result = pipeline::track_footage(track_options(long_cih, mode, args.threads));
       const double s = std::chrono::duration<double>(Clock::now() - t0).count();
       std::printf("track --mode %s, %lld frames (ping-pong of %d): %.1f frames/s, %zu track points, peak RSS %.0f MB\n",
                   mode.c_str(), static_cast<long long>(args.repeat_to), args.frames,
@@ -183,14 +187,9 @@ int main(int argc, char** argv) try {
   std::printf("%-22s %10.1f %10.2f %12s %10s %10s %8s %12s\n", "hough-only (baseline)", hough_fps, 1.0, "-", "-", "-",
               "-", "-");
   for (const auto& mode : args.modes) {
-    pipeline::TrackOptions o;
-    o.input = cih;
-    o.quiet = true;
-    o.detect.mode = mode;
-    o.threads = args.threads;
     std::vector<FrameDetections> found;
     const auto t0 = Clock::now();
-    const auto result = pipeline::track_footage(o, [&](const io::Frame&, const FrameDetections& d) { found.push_back(d); });
+    const auto result = pipeline::track_footage(track_options(cih, mode, args.threads), [&](const io::Frame&, const FrameDetections& d) { found.push_back(d); });
     const double s = std::chrono::duration<double>(Clock::now() - t0).count();
     const double fps = static_cast<double>(found.size()) / s;
     const auto score = synth::score_detections(found, truth, W, H);
