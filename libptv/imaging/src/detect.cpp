@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <unordered_map>
 
 #include <opencv2/imgproc.hpp>
 
@@ -69,34 +68,50 @@ std::vector<Candidate> refine_all(const std::vector<Candidate>& seeds, const cv:
 // Greedy non-maximum suppression: best quality first, drop any candidate
 // closer than min_dist to one already kept, or overlapping it by more than
 // max_overlap_frac of the radii (disks are hard). Kept disks are bucketed in a
-// grid of cells at least as large as any clash distance, so each candidate
-// looks at the kept disks of its 3 x 3 cells only: O(N) for a frame of disks.
+// flat grid of cells at least as large as any clash distance, so each
+// candidate looks at the kept disks of its 3 x 3 cells only: O(N) for a frame
+// of disks. Candidates with a non-finite centre are dropped.
 std::vector<Candidate> suppress(std::vector<Candidate> cands, double min_dist, double max_overlap_frac) {
-  std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.quality > b.quality; });
-  double r_max = 0;
-  for (const auto& c : cands) r_max = std::max(r_max, c.r);
-  const double cell = std::max({min_dist, 2 * (1 - max_overlap_frac) * r_max, 1.0});
-  auto key = [&](double v) { return static_cast<std::int64_t>(std::floor(v / cell)); };
-  auto bucket = [](std::int64_t gx, std::int64_t gy) { return (gx << 32) ^ (gy & 0xffffffff); };
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;  // cell -> indices into kept
+  cands.erase(std::remove_if(cands.begin(), cands.end(),
+                             [](const Candidate& c) { return !std::isfinite(c.x) || !std::isfinite(c.y); }),
+              cands.end());
   std::vector<Candidate> kept;
+  if (cands.empty()) return kept;
+  std::stable_sort(cands.begin(), cands.end(), [](const Candidate& a, const Candidate& b) { return a.quality > b.quality; });
+  double r_max = 0, x0 = cands[0].x, x1 = x0, y0 = cands[0].y, y1 = y0;
   for (const auto& c : cands) {
-    const std::int64_t gx = key(c.x), gy = key(c.y);
+    r_max = std::max(r_max, c.r);
+    x0 = std::min(x0, c.x);
+    x1 = std::max(x1, c.x);
+    y0 = std::min(y0, c.y);
+    y1 = std::max(y1, c.y);
+  }
+  // At most 2048 cells a side: cells larger than the clash distance only cost time.
+  constexpr int kMaxCells = 2048;
+  const double cell = std::max({min_dist, 2 * (1 - max_overlap_frac) * r_max, 1.0, (x1 - x0) / (kMaxCells - 1),
+                                (y1 - y0) / (kMaxCells - 1)});
+  const int nx = static_cast<int>((x1 - x0) / cell) + 1, ny = static_cast<int>((y1 - y0) / cell) + 1;
+  std::vector<int> head(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny), -1), next;
+  auto cell_of = [&](double v, double v0, int n) { return std::min(n - 1, static_cast<int>((v - v0) / cell)); };
+  kept.reserve(cands.size());
+  next.reserve(cands.size());
+  for (const auto& c : cands) {
+    const int gx = cell_of(c.x, x0, nx), gy = cell_of(c.y, y0, ny);
     bool clash = false;
-    for (std::int64_t ix = gx - 1; ix <= gx + 1 && !clash; ++ix)
-      for (std::int64_t iy = gy - 1; iy <= gy + 1 && !clash; ++iy) {
-        const auto it = grid.find(bucket(ix, iy));
-        if (it == grid.end()) continue;
-        for (std::size_t k : it->second) {
-          const double d = std::hypot(kept[k].x - c.x, kept[k].y - c.y);
-          if (d < min_dist || d < (1 - max_overlap_frac) * (kept[k].r + c.r)) {
+    for (int iy = std::max(0, gy - 1); iy <= std::min(ny - 1, gy + 1) && !clash; ++iy)
+      for (int ix = std::max(0, gx - 1); ix <= std::min(nx - 1, gx + 1) && !clash; ++ix)
+        for (int k = head[static_cast<std::size_t>(iy) * nx + ix]; k >= 0; k = next[static_cast<std::size_t>(k)]) {
+          const double dx = kept[static_cast<std::size_t>(k)].x - c.x, dy = kept[static_cast<std::size_t>(k)].y - c.y;
+          const double d = std::sqrt(dx * dx + dy * dy);
+          if (d < min_dist || d < (1 - max_overlap_frac) * (kept[static_cast<std::size_t>(k)].r + c.r)) {
             clash = true;
             break;
           }
         }
-      }
     if (!clash) {
-      grid[bucket(gx, gy)].push_back(kept.size());
+      int& h = head[static_cast<std::size_t>(gy) * nx + gx];
+      next.push_back(h);
+      h = static_cast<int>(kept.size());
       kept.push_back(c);
     }
   }
