@@ -9,6 +9,7 @@
 // disks = detections per frame, rmse_px = centre error against the truth.
 //
 //   bench_imaging --benchmark_min_time=2
+#include <algorithm>
 #include <cmath>
 
 #include <benchmark/benchmark.h>
@@ -116,6 +117,13 @@ void run_guided(benchmark::State& state, int threads) {
   }
   fd.frame = 0;  // the truth's frame
   const auto score = synth::score_detections({fd}, s.truth, s.back_lit.cols, s.back_lit.rows);
+  // Where a guided frame's time goes (wall ms per frame, Detector's report).
+  const auto g = det.guided();
+  const double per_frame_ms = 1e3 / static_cast<double>(std::max<std::int64_t>(1, g.guided_frames));
+  state.counters["refine_ms"] = g.refine_s * per_frame_ms;
+  state.counters["search_ms"] = g.search_s * per_frame_ms;
+  state.counters["crops_ms"] = g.crops_s * per_frame_ms;
+  state.counters["merge_ms"] = g.merge_s * per_frame_ms;
   state.counters["disks"] = static_cast<double>(fd.detections.size());
   state.counters["recall"] = score.recall;
   state.counters["rmse_px"] = score.rmse_px;

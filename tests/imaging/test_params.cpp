@@ -65,6 +65,7 @@ TEST(DetectParamsTest, BadValuesNameTheKey) {
   EXPECT_NE(message("[detect]\nradius_px = [30, 20]\n").find("radius_px"), std::string::npos);
   EXPECT_NE(message("[detect]\nradius_tolerance = -1\n").find("radius_tolerance"), std::string::npos);
   EXPECT_NE(message("[detect]\nn_rays = 3\n").find("n_rays"), std::string::npos);
+  EXPECT_NE(message("[detect]\nn_rays = 361\n").find("[8, 360]"), std::string::npos);
   EXPECT_NE(message("[detect]\noutline_edge = \"up\"\n").find("detect.outline_edge"), std::string::npos);
   EXPECT_NE(message("[detect]\nhole_test_min_agreement = 0.2\n").find("hole_test_min_agreement"), std::string::npos);
   EXPECT_NE(message("[detect]\nmethd = \"outline\"\n").find("detect.methd"), std::string::npos);  // typo

@@ -1,5 +1,7 @@
 #include "ptv/imaging/detector.hpp"
 
+#include <chrono>
+
 #include "guided.hpp"
 #include "internal.hpp"
 #include "model.hpp"
@@ -45,9 +47,11 @@ FrameDetections Detector::detect_guided(const cv::Mat& image, std::int64_t frame
     ++s.frames_since_full;
     return detail::to_frame_detections(detail::detect_guided_frame(image, expected, params_, s), frame, masks_);
   }
+  const auto t0 = std::chrono::steady_clock::now();
   detail::OutlineStage stage = detail::outline_stage(detail::prepare(image, params_), params_, seeds);
   detail::learn_guided(image, stage, params_, s);
   ++s.report.full_frames;
+  s.report.full_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return detail::to_frame_detections(stage.accepted, frame, masks_);
 }
 
@@ -61,7 +65,9 @@ GuidedReport Detector::guided() const { return guided_->report; }
 
 nlohmann::json to_json(const GuidedReport& g) {
   return {{"full_frames", g.full_frames}, {"guided_frames", g.guided_frames}, {"refined", g.refined},
-          {"lost", g.lost}, {"found_new", g.found_new}, {"searched", g.searched}};
+          {"lost", g.lost}, {"found_new", g.found_new}, {"searched", g.searched},
+          {"seconds", {{"refine", g.refine_s}, {"search", g.search_s}, {"crops", g.crops_s}, {"merge", g.merge_s},
+                       {"full", g.full_s}}}};
 }
 
 nlohmann::json to_json(const AppearanceReport& a) {

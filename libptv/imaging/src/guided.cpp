@@ -16,10 +16,11 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <functional>
+#include <type_traits>
 
-#include <Eigen/Dense>
 #include <opencv2/imgproc.hpp>
 
 namespace ptv::imaging::detail {
@@ -28,6 +29,26 @@ namespace {
 
 constexpr double kStep = 0.5;  // px between profile samples (as refine_outline)
 constexpr double kMinEdgeOfFullScale = 0.002;  // per px
+constexpr int kMaxSamples = 64;  // per ray
+constexpr int kMaxRays = 360;    // DetectParams::n_rays' bound (validate)
+
+// How a frame of pixel type T is sampled along a ray. Integer frames use
+// fixed point: positions with 16 fractional bits (the 0.5 px steps along a
+// ray stay exact to 2^-16 px over its length), bilinear weights with 8 bits
+// (1/256 px), so a sample is the grey level x 65536 as an integer, with no
+// float conversion in the ~300 samples per disk. Float frames interpolate in
+// float.
+template <class T>
+struct Sampling {
+  static constexpr bool fixed = std::is_integral_v<T>;
+  using Value = std::conditional_t<!fixed, float, std::conditional_t<sizeof(T) == 1, std::int32_t, std::int64_t>>;
+  static constexpr double scale = fixed ? 65536.0 : 1.0;  // sample units per grey level
+};
+
+// Nearest integer of a value well inside int32's range (inlined, unlike std::lround).
+inline std::int32_t round_to_int(double v) {
+  return v >= 0 ? static_cast<std::int32_t>(v + 0.5) : -static_cast<std::int32_t>(-v + 0.5);
+}
 
 // A frame as plain pointer arithmetic: the sampling below runs ~10^6 times
 // per frame, and cv::Mat's accessors are not all inlined. T is the frame's
@@ -38,119 +59,163 @@ struct View {
   const T* data;
   std::size_t stride;  // elements per row
   double max_x, max_y;  // cols - 1, rows - 1
-  int last_col, last_row;  // cols - 2, rows - 2: top-left corner of the last 2 x 2 cell
 };
 
 template <class T>
 View<T> view_of(const cv::Mat& f) {
-  return {f.ptr<T>(0), f.step1(), f.cols - 1.0, f.rows - 1.0, f.cols - 2, f.rows - 2};
+  return {f.ptr<T>(0), f.step1(), f.cols - 1.0, f.rows - 1.0};
 }
 
+// n samples from (x0, y0) in steps (dx, dy), all inside [0, cols - 1) x [0, rows - 1).
 template <class T>
-inline float bilinear(const View<T>& f, int i, int j, float a, float b) {
-  const T* r0 = f.data + static_cast<std::size_t>(i) * f.stride + j;
-  const T* r1 = r0 + f.stride;
-  return (1 - b) * ((1 - a) * static_cast<float>(r0[0]) + a * static_cast<float>(r0[1])) +
-         b * ((1 - a) * static_cast<float>(r1[0]) + a * static_cast<float>(r1[1]));
-}
-
-template <class T>
-inline bool sample_at(const View<T>& f, double x, double y, float& value) {
-  if (!(x >= 0 && y >= 0 && x <= f.max_x && y <= f.max_y)) return false;
-  const int j = std::min(static_cast<int>(x), f.last_col), i = std::min(static_cast<int>(y), f.last_row);
-  value = bilinear(f, i, j, static_cast<float>(x - j), static_cast<float>(y - i));
-  return true;
+void sample_ray(const View<T>& f, double x0, double y0, double dx, double dy, int n,
+                typename Sampling<T>::Value* out) {
+  using V = typename Sampling<T>::Value;
+  // Fixed point holds positions below 2^15 px (int32, 16 fractional bits).
+  if (Sampling<T>::fixed && f.max_x < 32000 && f.max_y < 32000) {
+    constexpr double one = 65536.0;  // 1 px
+    std::int32_t x = round_to_int(x0 * one), y = round_to_int(y0 * one);
+    const std::int32_t sx = round_to_int(dx * one), sy = round_to_int(dy * one);
+    for (int i = 0; i < n; ++i, x += sx, y += sy) {
+      const T* r0 = f.data + static_cast<std::size_t>(y >> 16) * f.stride + (x >> 16);
+      const T* r1 = r0 + f.stride;
+      const V a = (x >> 8) & 255, b = (y >> 8) & 255;
+      const V top = static_cast<V>(r0[0]) * (256 - a) + static_cast<V>(r0[1]) * a;
+      const V bottom = static_cast<V>(r1[0]) * (256 - a) + static_cast<V>(r1[1]) * a;
+      out[i] = top * (256 - b) + bottom * b;
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const double x = x0 + i * dx, y = y0 + i * dy;
+      const int j = static_cast<int>(x), k = static_cast<int>(y);
+      const float a = static_cast<float>(x - j), b = static_cast<float>(y - k);
+      const T* r0 = f.data + static_cast<std::size_t>(k) * f.stride + j;
+      const T* r1 = r0 + f.stride;
+      const float v = (1 - b) * ((1 - a) * static_cast<float>(r0[0]) + a * static_cast<float>(r0[1])) +
+                      b * ((1 - a) * static_cast<float>(r1[0]) + a * static_cast<float>(r1[1]));
+      out[i] = static_cast<V>(Sampling<T>::fixed ? std::lround(v * Sampling<T>::scale) : v);
+    }
+  }
 }
 
 struct Edge {
-  double rho = 0, strength = 0;
+  double rho = 0, strength = 0;  // px from the ray's origin; grey levels per px
   bool found = false, inside = false;
 };
 
 // The outermost derivative peak of our sign at least half as strong as the
-// strongest in [lo, hi] along one ray, at sub-sample precision (centroid of
-// the peak), as refine_outline's narrow rounds find it.
+// strongest in [lo, hi] along one ray, at sub-sample precision (vertex of the
+// parabola through the peak and its neighbours), as refine_outline's narrow
+// rounds find it. n_samples (<= kMaxSamples): profile samples from lo - 2 steps,
+// covering [lo, hi] and two more on each side. min_strength: grey levels per px.
 template <class T>
-Edge ray_edge_near(const View<T>& f, double cx, double cy, double c, double s, double lo, double hi, int sign,
-                   float min_strength) {
-  constexpr int kMax = 64;
-  std::array<float, kMax> prof, d;  // not zeroed: every element read is written first
+Edge ray_edge_near(const View<T>& f, double cx, double cy, double c, double s, double lo, double hi, int n_samples,
+                   int sign, double min_strength) {
+  using V = typename Sampling<T>::Value;
+  std::array<V, kMaxSamples> prof, d;  // not zeroed: every element read is written first
   Edge e;
-  int n = std::min(kMax, static_cast<int>(std::ceil((hi - lo) / kStep)) + 5);
+  int n = n_samples;
   const double x0 = cx + (lo - 2 * kStep) * c, y0 = cy + (lo - 2 * kStep) * s, dx = kStep * c, dy = kStep * s;
-  const double x1 = x0 + (n - 1) * dx, y1 = y0 + (n - 1) * dy;
-  if (std::min(x0, x1) >= 0 && std::min(y0, y1) >= 0 && std::max(x0, x1) < f.max_x && std::max(y0, y1) < f.max_y) {
-    // The whole ray inside (its ends are): no bounds checks.
-    for (int i = 0; i < n; ++i) {
-      const double x = x0 + i * dx, y = y0 + i * dy;
-      const int jj = static_cast<int>(x), ii = static_cast<int>(y);
-      prof[i] = bilinear(f, ii, jj, static_cast<float>(x - jj), static_cast<float>(y - ii));
-    }
-  } else {
-    for (int i = 0; i < n; ++i)
-      if (!sample_at(f, x0 + i * dx, y0 + i * dy, prof[i])) {
-        n = i;
-        break;
-      }
+  // The samples inside the frame: all when both ends are (the segment is
+  // convex), else up to the first one outside. A sample needs its 2 x 2 cell,
+  // so x < cols - 1, with a margin for the fixed point's rounding.
+  auto in_frame = [&](int i) {
+    const double x = x0 + i * dx, y = y0 + i * dy;
+    return x >= 0 && y >= 0 && x < f.max_x - 1e-3 && y < f.max_y - 1e-3;
+  };
+  if (!in_frame(0)) return e;
+  if (!in_frame(n - 1)) {
+    int m = 1;
+    while (m < n && in_frame(m)) ++m;
+    n = m;
   }
   if (n < 7 || lo + (n - 3) * kStep < 0.5 * (lo + hi)) return e;  // cut short before the expected edge
+  sample_ray(f, x0, y0, dx, dy, n, prof.data());
   e.inside = true;
-  for (int i = 1; i + 1 < n; ++i) d[i] = static_cast<float>(sign) * (prof[i + 1] - prof[i - 1]) / static_cast<float>(2 * kStep);
-  float strongest = 0;
+  for (int i = 1; i + 1 < n; ++i) d[i] = sign * (prof[i + 1] - prof[i - 1]);
+  V strongest = 0;
   for (int i = 2; i + 2 < n; ++i)
     if (d[i] > 0 && d[i] >= d[i - 1] && d[i] > d[i + 1]) strongest = std::max(strongest, d[i]);
-  if (!(strongest > min_strength)) return e;
+  // d is the difference over two samples (2 kStep px), in sample units.
+  const double to_grey_per_px = 1.0 / (Sampling<T>::scale * 2 * kStep);
+  if (!(strongest * to_grey_per_px > min_strength)) return e;
   for (int i = n - 3; i >= 2; --i) {
-    if (!(d[i] >= 0.5f * strongest && d[i] >= d[i - 1] && d[i] > d[i + 1])) continue;
-    // Sub-sample position: vertex of the parabola through the peak and its
-    // neighbours. The 3 x 3 smoothing leaves the peak round, where the
-    // parabola's phase bias (~0.01 px) is below the centroid's (~0.03 px,
-    // depending on where the 0.5 px samples fall on the edge).
-    const float b = d[i];
-    const double den = d[i - 1] - 2.0 * d[i] + d[i + 1];
-    const double off = den < 0 ? std::clamp(0.5 * (d[i - 1] - d[i + 1]) / den, -0.5, 0.5) : 0.0;
+    if (!(2 * d[i] >= strongest && d[i] >= d[i - 1] && d[i] > d[i + 1])) continue;
+    // The 3 x 3 smoothing leaves the peak round, where the parabola's phase
+    // bias (~0.01 px) is below the centroid's (~0.03 px, depending on where
+    // the 0.5 px samples fall on the edge).
+    const double den = static_cast<double>(d[i - 1]) - 2.0 * d[i] + d[i + 1];
+    const double off = den < 0 ? std::clamp(0.5 * static_cast<double>(d[i - 1] - d[i + 1]) / den, -0.5, 0.5) : 0.0;
     e.rho = lo + (i + off - 2) * kStep;
-    e.strength = b;
+    e.strength = d[i] * to_grey_per_px;
     e.found = true;
     break;
   }
   return e;
 }
 
-// Weighted algebraic (Kasa) circle fit of the used points, centred on (ox, oy).
+// Weighted algebraic (Kasa) circle fit of the used points, centred on (ox, oy):
+// x^2 + y^2 + D x + E y + F = 0 in least squares, its 3 x 3 normal equations
+// solved by cofactors (the fit runs 3 times per disk).
 bool kasa_fit(const double* px, const double* py, const double* w, const char* use, int n, double ox, double oy,
               double& fx, double& fy, double& fr) {
-  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double s = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, sxz = 0, syz = 0;
   int m = 0;
   for (int k = 0; k < n; ++k) {
     if (!use[k]) continue;
-    const double x = px[k] - ox, y = py[k] - oy;
-    const Eigen::Vector3d row(x, y, 1.0);
-    A.noalias() += w[k] * row * row.transpose();
-    b.noalias() -= w[k] * (x * x + y * y) * row;
+    const double x = px[k] - ox, y = py[k] - oy, z = x * x + y * y, wk = w[k];
+    s += wk;
+    sx += wk * x;
+    sy += wk * y;
+    sxx += wk * x * x;
+    sxy += wk * x * y;
+    syy += wk * y * y;
+    sz += wk * z;
+    sxz += wk * x * z;
+    syz += wk * y * z;
     ++m;
   }
-  if (m < 6) return false;
-  // Collinear points determine no circle: their scatter (A's second moments
-  // about their mean) has a vanishing smaller principal spread (as fit_circle).
-  const double sw = A(2, 2), mx = A(0, 2) / sw, my = A(1, 2) / sw;
-  const double sxx = A(0, 0) / sw - mx * mx, syy = A(1, 1) / sw - my * my, sxy = A(0, 1) / sw - mx * my;
-  const double half_trace = 0.5 * (sxx + syy), gap = std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+  if (m < 6 || !(s > 0)) return false;
+  // Collinear points determine no circle: their scatter (second moments about
+  // their mean) has a vanishing smaller principal spread (as fit_circle).
+  const double mx = sx / s, my = sy / s;
+  const double cxx = sxx / s - mx * mx, cyy = syy / s - my * my, cxy = sxy / s - mx * my;
+  const double half_trace = 0.5 * (cxx + cyy), gap = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
   if (!(half_trace + gap > 0) || !(half_trace - gap > 1e-10 * (half_trace + gap))) return false;
-  const Eigen::Vector3d sol = A.ldlt().solve(b);
-  const double cx = -sol[0] / 2, cy = -sol[1] / 2, r2 = cx * cx + cy * cy - sol[2];
-  if (!(r2 > 0) || !sol.allFinite()) return false;
+  // [sxx sxy sx; sxy syy sy; sx sy s] (D, E, F) = -(sxz, syz, sz)
+  const double a00 = syy * s - sy * sy, a01 = sx * sy - sxy * s, a02 = sxy * sy - syy * sx;
+  const double a11 = sxx * s - sx * sx, a12 = sxy * sx - sxx * sy, a22 = sxx * syy - sxy * sxy;
+  const double det = sxx * a00 + sxy * a01 + sx * a02;
+  if (!(std::abs(det) > 0)) return false;
+  const double D = -(a00 * sxz + a01 * syz + a02 * sz) / det;
+  const double E = -(a01 * sxz + a11 * syz + a12 * sz) / det;
+  const double F = -(a02 * sxz + a12 * syz + a22 * sz) / det;
+  const double cx = -D / 2, cy = -E / 2, r2 = cx * cx + cy * cy - F;
+  if (!(r2 > 0) || !std::isfinite(cx) || !std::isfinite(cy) || !std::isfinite(r2)) return false;
   fx = ox + cx;
   fy = oy + cy;
   fr = std::sqrt(r2);
   return true;
 }
 
-double median_in_place(double* v, int n) {
-  std::nth_element(v, v + n / 2, v + n);
-  return v[n / 2];
+// The k-th smallest of v[0..n) (v reordered). A disk has a few dozen rays and
+// needs four such ranks: insertion sort beats nth_element's set-up there.
+double select_in_place(double* v, int n, int k) {
+  if (n > 48) {
+    std::nth_element(v, v + k, v + n);
+    return v[k];
+  }
+  for (int i = 1; i < n; ++i) {
+    const double x = v[i];
+    int j = i;
+    for (; j > 0 && v[j - 1] > x; --j) v[j] = v[j - 1];
+    v[j] = x;
+  }
+  return v[k];
 }
+
+double median_in_place(double* v, int n) { return select_in_place(v, n, n / 2); }
+
 
 }  // namespace
 
@@ -162,22 +227,25 @@ template <class T>
 Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_sign, const DetectParams& p,
                          double level_scale) {
   const int n = p.n_rays;
-  thread_local std::vector<double> cs, sn, px, py, w, strength, res;
-  thread_local std::vector<char> use;
-  if (static_cast<int>(cs.size()) != n) {
-    cs.resize(n);
-    sn.resize(n);
-    for (int k = 0; k < n; ++k) {
-      cs[k] = std::cos(2 * M_PI * k / n);
-      sn[k] = std::sin(2 * M_PI * k / n);
-    }
-    px.resize(n);
-    py.resize(n);
-    w.resize(n);
-    strength.resize(n);
-    res.resize(n);
-    use.resize(n);
+  if (n > kMaxRays) {
+    Candidate none = expected;
+    none.ok = false;
+    return none;
   }
+  // The rays' directions, computed once per thread and ray count.
+  thread_local std::vector<double> directions;
+  if (static_cast<int>(directions.size()) != 2 * n) {
+    directions.resize(2 * static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      directions[2 * k] = std::cos(2 * M_PI * k / n);
+      directions[2 * k + 1] = std::sin(2 * M_PI * k / n);
+    }
+  }
+  const double* const dir = directions.data();
+  // Per ray: edge point (px), weight, edge strength, distance to the fitted
+  // circle, used; res: scratch for ranks. Not zeroed: written before read.
+  std::array<double, kMaxRays> px, py, w, strength, dist, res;
+  std::array<char, kMaxRays> use;
   Candidate out = expected;
   out.ok = false;
   const double rho_a = (1 - p.edge_search_frac) * p.r_min_px, rho_b = (1 + p.edge_search_frac) * p.r_max_px;
@@ -190,28 +258,35 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
   double fx = cx, fy = cy, fr = cr, rms = 0, typical = 0;
   const View<T> view = view_of<T>(f);
   // An edge weaker than 0.2% of the full scale per px is no edge (a flat
-  // patch's rounding); real outlines are ~100x stronger.
-  const auto min_strength = static_cast<float>(kMinEdgeOfFullScale / level_scale);
+  // patch's rounding); real outlines are ~100x stronger. Grey levels per px.
+  const double min_strength = kMinEdgeOfFullScale / level_scale;
+  // |distance to the fitted circle - radius| of every used ray.
+  auto distances = [&](double x, double y, double r) {
+    int m = 0;
+    for (int k = 0; k < n; ++k)
+      if (use[k]) res[m++] = dist[k] = std::abs(std::sqrt((px[k] - x) * (px[k] - x) + (py[k] - y) * (py[k] - y)) - r);
+    return m;
+  };
   int n_inside = 0;
   for (int round = 0; round < 2; ++round) {
     const double lo = std::max(rho_a, cr - half_window), hi = std::min(rho_b, cr + half_window);
     if (!(hi > lo + 1.0)) return out;
+    const int n_samples = std::min(kMaxSamples, static_cast<int>(std::ceil((hi - lo) / kStep)) + 5);
     n_inside = 0;
     int n_found = 0;
     for (int k = 0; k < n; ++k) {
-      const Edge e = ray_edge_near(view, cx, cy, cs[k], sn[k], lo, hi, edge_sign, min_strength);
+      const Edge e = ray_edge_near(view, cx, cy, dir[2 * k], dir[2 * k + 1], lo, hi, n_samples, edge_sign, min_strength);
       n_inside += e.inside;
       use[k] = e.found;
       strength[k] = e.found ? e.strength * level_scale : 0;
       if (e.found) {
-        px[k] = cx + e.rho * cs[k];
-        py[k] = cy + e.rho * sn[k];
+        px[k] = cx + e.rho * dir[2 * k];
+        py[k] = cy + e.rho * dir[2 * k + 1];
         res[n_found++] = strength[k];
       }
     }
     if (n_inside < n / 2 || n_found < 6) return out;
-    std::sort(res.begin(), res.begin() + n_found);
-    typical = res[n_found * 3 / 4];
+    typical = select_in_place(res.data(), n_found, n_found * 3 / 4);  // the upper quartile of the edge strengths
     for (int k = 0; k < n; ++k) {
       if (use[k] && strength[k] < p.edge_min_strength_frac * typical) use[k] = 0;
       w[k] = strength[k] * strength[k];
@@ -220,28 +295,25 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
     // Trim rays far from the circle (contacts, neighbours), twice, as refine_outline.
     int n_in = 0;
     for (int trim = 0; trim < 2; ++trim) {
-      int m = 0;
-      for (int k = 0; k < n; ++k)
-        if (use[k]) res[m++] = std::abs(std::sqrt((px[k] - fx) * (px[k] - fx) + (py[k] - fy) * (py[k] - fy)) - fr);
+      const int m = distances(fx, fy, fr);
       if (m < 6) return out;
       const double thr = std::clamp(3.5 * 1.4826 * median_in_place(res.data(), m), 0.3 * scale, outlier_px);
       n_in = 0;
       rms = 0;
       for (int k = 0; k < n; ++k) {
         if (!use[k]) continue;
-        const double d = std::abs(std::sqrt((px[k] - fx) * (px[k] - fx) + (py[k] - fy) * (py[k] - fy)) - fr);
-        if (d > thr) {
+        if (dist[k] > thr) {
           use[k] = 0;
         } else {
           ++n_in;
-          rms += d * d;
+          rms += dist[k] * dist[k];
         }
       }
       if (n_in < 6) return out;
       if (!kasa_fit(px.data(), py.data(), w.data(), use.data(), n, fx, fy, fx, fy, fr)) return out;
     }
     rms = std::sqrt(rms / n_in);
-    const double moved = std::hypot(fx - cx, fy - cy);
+    const double moved = std::sqrt((fx - cx) * (fx - cx) + (fy - cy) * (fy - cy));
     cx = fx;
     cy = fy;
     cr = fr;
@@ -250,11 +322,12 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
     if (moved < 1.0) break;
   }
   // The centre may not wander off the expected disk; the radius stays in range.
-  if (std::hypot(fx - expected.x, fy - expected.y) > 0.5 * expected.r || fr < rho_a || fr > rho_b) return out;
+  if ((fx - expected.x) * (fx - expected.x) + (fy - expected.y) * (fy - expected.y) > 0.25 * expected.r * expected.r || fr < rho_a || fr > rho_b) return out;
   int consistent = 0, m = 0;
   for (int k = 0; k < n; ++k) {
     if (use[k]) res[m++] = strength[k];
-    if (strength[k] >= 0.3 * typical &&
+    // Rays without an edge have strength 0 and px, py of an earlier round: not counted.
+    if (strength[k] > 0 && strength[k] >= 0.3 * typical &&
         std::abs(std::sqrt((px[k] - fx) * (px[k] - fx) + (py[k] - fy) * (py[k] - fy)) - fr) <= outlier_px)
       ++consistent;
   }
@@ -285,7 +358,21 @@ Candidate refine_near(const cv::Mat& image, const Candidate& expected, int edge_
 
 namespace {
 
-// The half-resolution 8-bit frame the particle-like mask is taken from.
+// Zeroes the pixels of an 8-bit mask whose centres lie within r of (cx, cy)
+// (px of the mask): a refined disk explains them. Row spans, not
+// cv::circle's polygon: ~1300 disks per frame.
+void clear_disk(cv::Mat& mask, double cx, double cy, double r) {
+  const int i0 = std::max(0, static_cast<int>(std::ceil(cy - r))), i1 = std::min(mask.rows - 1, static_cast<int>(std::floor(cy + r)));
+  for (int i = i0; i <= i1; ++i) {
+    const double half = std::sqrt(std::max(0.0, r * r - (i - cy) * (i - cy)));
+    const int j0 = std::max(0, static_cast<int>(std::ceil(cx - half))), j1 = std::min(mask.cols - 1, static_cast<int>(std::floor(cx + half)));
+    if (j1 >= j0) std::fill_n(mask.ptr<std::uint8_t>(i) + j0, j1 - j0 + 1, std::uint8_t{0});
+  }
+}
+
+// The half-resolution 8-bit frame the particle-like mask is taken from (its
+// pixel (i, j) covers full-resolution pixels 2i..2i+1, 2j..2j+1: centre at
+// full-resolution (2j + 0.5, 2i + 0.5)).
 void half_frame(const cv::Mat& image, GuidedState& s) {
   cv::resize(image, s.half_native, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
   if (s.half_native.depth() == CV_8U && s.full_scale == 255)
@@ -324,6 +411,9 @@ void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectP
 
 std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vector<Detection>& expected,
                                            const DetectParams& p, GuidedState& s) {
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); };
+  auto started = Clock::now();
   guided_image(image, s);
   // The expected disks in contiguous chunks, one per thread, joined in chunk
   // order: the result does not depend on which thread ran which chunk.
@@ -362,13 +452,13 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
     lost += s.chunk_lost[static_cast<std::size_t>(t)];
   }
 
+  s.report.refine_s += seconds_since(started);
+  started = Clock::now();
   // Particle-like pixels no refined disk explains: new or lost particles.
   half_frame(image, s);
   cv::threshold(s.half, s.particle_like, s.threshold, 255,
                 s.polarity == Polarity::DarkOnBright ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
-  for (const auto& c : found)
-    cv::circle(s.particle_like, cv::Point(static_cast<int>(std::lround(8 * c.x / 2)), static_cast<int>(std::lround(8 * c.y / 2))),
-               static_cast<int>(std::lround(8 * (c.r + 1.5) / 2)), cv::Scalar(0), cv::FILLED, cv::LINE_8, 3);
+  for (const auto& c : found) clear_disk(s.particle_like, (c.x - 0.5) / 2, (c.y - 0.5) / 2, (c.r + 1.5) / 2);
   cv::erode(s.particle_like, s.eroded, cv::Mat());  // slivers along refined outlines are not particles
   // Half-resolution px: a third of a disk (eroded). A grain less than about
   // half in view (entering through the border) cannot be fitted yet; it is
@@ -377,6 +467,8 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
   std::vector<Candidate> fresh;
   if (cv::countNonZero(s.eroded) >= min_area) {
     const int n = cv::connectedComponentsWithStats(s.eroded, s.labels, s.stats, s.centroids, 8, CV_32S);
+    s.report.search_s += seconds_since(started);
+    started = Clock::now();
     DetectParams pc = p;  // the crop: same detection, decisions of the full pass
     pc.normalise_background = false;  // too small a crop to estimate the illumination
     pc.second_pass = false;
@@ -407,10 +499,15 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
         fresh.push_back(c);
       }
     }
+    s.report.crops_s += seconds_since(started);
+  } else {
+    s.report.search_s += seconds_since(started);
   }
+  started = Clock::now();
   const std::size_t n_refined = found.size();
   found.insert(found.end(), fresh.begin(), fresh.end());
   found = suppress_overlaps(std::move(found), p.min_dist_frac * 2.0 * p.r_min_px, p.max_overlap_frac);
+  s.report.merge_s += seconds_since(started);
 
   s.report.guided_frames += 1;
   s.report.refined += static_cast<std::int64_t>(n_refined);

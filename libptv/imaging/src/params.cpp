@@ -137,7 +137,8 @@ void validate(const DetectParams& p) {
     throw ConfigError(describe(w + ".edge_min_strength_frac", std::to_string(p.edge_min_strength_frac) + ": must be < 1"));
   if (p.full_detect_every < 0)
     throw ConfigError(describe(w + ".full_detect_every", std::to_string(p.full_detect_every) + ": must be >= 0 (frames)"));
-  if (p.n_rays < 8) throw ConfigError(describe(w + ".n_rays", std::to_string(p.n_rays) + ": must be >= 8"));
+  if (p.n_rays < 8 || p.n_rays > 360)
+    throw ConfigError(describe(w + ".n_rays", std::to_string(p.n_rays) + ": must be in [8, 360]"));
   require_positive(p.edge_search_frac, w + ".edge_search_frac");
   if (p.edge_search_frac >= 0.9)
     throw ConfigError(describe(w + ".edge_search_frac", std::to_string(p.edge_search_frac) + ": must be < 0.9"));

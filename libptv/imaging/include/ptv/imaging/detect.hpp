@@ -121,7 +121,7 @@ struct DetectParams {
   /// Run Hough a second time on the image with the found disks painted with
   /// the background level, to recover seeds that the first pass missed.
   bool second_pass = true;
-  /// Outline: number of rays cast from the seed centre.
+  /// Outline: number of rays cast from the seed centre, [8, 360].
   int n_rays = 64;
   /// Outline: a ray's edge is searched from (1 - f) * r_min to (1 + f) * r_max, px.
   double edge_search_frac = 0.3;
