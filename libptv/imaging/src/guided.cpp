@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -217,6 +218,7 @@ double select_in_place(double* v, int n, int k) {
 double median_in_place(double* v, int n) { return select_in_place(v, n, n / 2); }
 
 
+
 }  // namespace
 
 void guided_image(const cv::Mat& image, GuidedState& s) { cv::GaussianBlur(image, s.smooth, cv::Size(3, 3), 0); }
@@ -225,7 +227,7 @@ namespace {
 
 template <class T>
 Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_sign, const DetectParams& p,
-                         double level_scale) {
+                         double level_scale, double window_px) {
   const int n = p.n_rays;
   if (n > kMaxRays) {
     Candidate none = expected;
@@ -250,10 +252,7 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
   out.ok = false;
   const double rho_a = (1 - p.edge_search_frac) * p.r_min_px, rho_b = (1 + p.edge_search_frac) * p.r_max_px;
   const double scale = std::max(1.0, expected.r / 12.0);
-  // +-2 px: the expected radius is the track's own, and its expected centre
-  // is off by a fraction of a pixel at camera frame rates (else: lost, and
-  // found again by the search of unexplained pixels).
-  const double half_window = 2.0 * scale, outlier_px = p.edge_outlier_px * scale;
+  const double half_window = window_px * scale, outlier_px = p.edge_outlier_px * scale;
   double cx = expected.x, cy = expected.y, cr = std::clamp(expected.r, p.r_min_px, p.r_max_px);
   double fx = cx, fy = cy, fr = cr, rms = 0, typical = 0;
   const View<T> view = view_of<T>(f);
@@ -345,15 +344,25 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
 
 Candidate refine_near(const cv::Mat& image, const Candidate& expected, int edge_sign, const DetectParams& p,
                       double level_scale) {
-  switch (image.depth()) {
-    case CV_8U: return refine_near_in<std::uint8_t>(image, expected, edge_sign, p, level_scale);
-    case CV_16U: return refine_near_in<std::uint16_t>(image, expected, edge_sign, p, level_scale);
-    case CV_32F: return refine_near_in<float>(image, expected, edge_sign, p, level_scale);
-    default: break;
-  }
-  Candidate out = expected;
-  out.ok = false;
-  return out;
+  // The edge is searched within +-1 px of the expected outline first: the
+  // expected radius is the track's own, and at camera frame rates its
+  // expected centre is off by a fraction of a pixel. Where that fails (a
+  // collision, a jump), +-2 px (nine profile samples per ray instead of
+  // thirteen); beyond that the disk is lost here and found again by the
+  // search of unexplained pixels.
+  auto refine = [&](double window_px) {
+    switch (image.depth()) {
+      case CV_8U: return refine_near_in<std::uint8_t>(image, expected, edge_sign, p, level_scale, window_px);
+      case CV_16U: return refine_near_in<std::uint16_t>(image, expected, edge_sign, p, level_scale, window_px);
+      case CV_32F: return refine_near_in<float>(image, expected, edge_sign, p, level_scale, window_px);
+      default: break;
+    }
+    Candidate out = expected;
+    out.ok = false;
+    return out;
+  };
+  const Candidate narrow = refine(1.0);
+  return narrow.ok ? narrow : refine(2.0);
 }
 
 namespace {
@@ -409,23 +418,48 @@ void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectP
   s.force_full = false;
 }
 
+namespace {
+
+// Runs item(0) .. item(n - 1) on the pool's threads (or this one), each item
+// claimed by the next free thread. Items write only their own results, so
+// which thread ran which item does not change the frame's detections.
+void run_items(ThreadPool* pool, std::size_t n, const std::function<void(std::size_t)>& item) {
+  std::atomic<std::size_t> next{0};
+  const std::function<void(int)> work = [&](int) {
+    for (std::size_t k; (k = next.fetch_add(1, std::memory_order_relaxed)) < n;) item(k);
+  };
+  if (pool)
+    pool->run(work);
+  else
+    work(0);
+}
+
+constexpr std::size_t kDisksPerBlock = 64;  // refinement work items: small enough to balance 2 threads
+
+}  // namespace
+
 std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vector<Detection>& expected,
                                            const DetectParams& p, GuidedState& s) {
   using Clock = std::chrono::steady_clock;
   const auto seconds_since = [](Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); };
   auto started = Clock::now();
   guided_image(image, s);
-  // The expected disks in contiguous chunks, one per thread, joined in chunk
-  // order: the result does not depend on which thread ran which chunk.
-  const int chunks = s.pool ? s.pool->size() : 1;
-  s.chunk_found.resize(static_cast<std::size_t>(chunks));
-  s.chunk_lost.assign(static_cast<std::size_t>(chunks), 0);
-  const std::function<void(int)> refine_chunk = [&](int t) {
-    auto& out = s.chunk_found[static_cast<std::size_t>(t)];
+  // Work items: the particle-like mask's half-resolution frame (for the
+  // search below), and the expected disks in blocks, joined in block order.
+  const std::size_t n_blocks = (expected.size() + kDisksPerBlock - 1) / kDisksPerBlock;
+  s.block_found.resize(n_blocks);
+  s.block_lost.assign(n_blocks, 0);
+  run_items(s.pool.get(), 1 + n_blocks, [&](std::size_t item) {
+    if (item == 0) {
+      half_frame(image, s);
+      cv::threshold(s.half, s.particle_like, s.threshold, 255,
+                    s.polarity == Polarity::DarkOnBright ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
+      return;
+    }
+    const std::size_t block = item - 1, end = std::min(expected.size(), (block + 1) * kDisksPerBlock);
+    auto& out = s.block_found[block];
     out.clear();
-    const std::size_t n = expected.size(), begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(chunks),
-                      end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(chunks);
-    for (std::size_t k = begin; k < end; ++k) {
+    for (std::size_t k = block * kDisksPerBlock; k < end; ++k) {
       const Detection& e = expected[k];
       if (!std::isfinite(e.x) || !std::isfinite(e.y) || !std::isfinite(e.r)) continue;
       Candidate c;
@@ -437,47 +471,30 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
       if (r.ok && r.quality >= p.min_quality && r.contrast >= 0.25 * s.reference_contrast)
         out.push_back(r);
       else
-        ++s.chunk_lost[static_cast<std::size_t>(t)];
+        ++s.block_lost[block];
     }
-  };
-  if (s.pool)
-    s.pool->run(refine_chunk);
-  else
-    refine_chunk(0);
+  });
   std::vector<Candidate> found;
   found.reserve(expected.size() + 16);
   std::int64_t lost = 0;
-  for (int t = 0; t < chunks; ++t) {
-    found.insert(found.end(), s.chunk_found[static_cast<std::size_t>(t)].begin(), s.chunk_found[static_cast<std::size_t>(t)].end());
-    lost += s.chunk_lost[static_cast<std::size_t>(t)];
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    found.insert(found.end(), s.block_found[b].begin(), s.block_found[b].end());
+    lost += s.block_lost[b];
   }
-
   s.report.refine_s += seconds_since(started);
   started = Clock::now();
+
   // Particle-like pixels no refined disk explains: new or lost particles.
-  half_frame(image, s);
-  cv::threshold(s.half, s.particle_like, s.threshold, 255,
-                s.polarity == Polarity::DarkOnBright ? cv::THRESH_BINARY_INV : cv::THRESH_BINARY);
   for (const auto& c : found) clear_disk(s.particle_like, (c.x - 0.5) / 2, (c.y - 0.5) / 2, (c.r + 1.5) / 2);
   cv::erode(s.particle_like, s.eroded, cv::Mat());  // slivers along refined outlines are not particles
   // Half-resolution px: a third of a disk (eroded). A grain less than about
   // half in view (entering through the border) cannot be fitted yet; it is
   // tried again in the next frames as it comes in.
   const double min_area = 0.35 * M_PI * 0.25 * p.r_min_px * p.r_min_px;
-  std::vector<Candidate> fresh;
+  std::vector<cv::Rect> boxes;
+  const int pad = static_cast<int>(std::ceil(p.r_max_px + 4));
   if (cv::countNonZero(s.eroded) >= min_area) {
     const int n = cv::connectedComponentsWithStats(s.eroded, s.labels, s.stats, s.centroids, 8, CV_32S);
-    s.report.search_s += seconds_since(started);
-    started = Clock::now();
-    DetectParams pc = p;  // the crop: same detection, decisions of the full pass
-    pc.normalise_background = false;  // too small a crop to estimate the illumination
-    pc.second_pass = false;
-    pc.outline_edge = s.edge_sign > 0 ? OutlineEdge::Rising : OutlineEdge::Falling;
-    if (s.hole_test)
-      pc.polarity = s.polarity;
-    else
-      pc.hole_test_min_agreement = 1.01;
-    const int pad = static_cast<int>(std::ceil(p.r_max_px + 4));
     // Full-resolution px: a blob whose centroid is this close to the frame's
     // border is a grain with its centre outside or at the edge (a half disk's
     // centroid lies 0.42 r from its cut): not fittable yet, tried again as it
@@ -491,21 +508,36 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
                    2 * s.stats.at<int>(k, cv::CC_STAT_WIDTH) + 2 * pad, 2 * s.stats.at<int>(k, cv::CC_STAT_HEIGHT) + 2 * pad);
       box &= cv::Rect(0, 0, image.cols, image.rows);
       if (box.width < 2 * p.r_max_px + 4 || box.height < 2 * p.r_max_px + 4) continue;
-      const cv::Mat crop = image(box);
-      ++s.report.searched;
-      for (Candidate c : outline_stage(prepare(crop, pc), pc, {}).accepted) {
-        c.x += box.x;
-        c.y += box.y;
-        fresh.push_back(c);
-      }
+      boxes.push_back(box);
     }
-    s.report.crops_s += seconds_since(started);
-  } else {
-    s.report.search_s += seconds_since(started);
   }
+  s.report.search_s += seconds_since(started);
   started = Clock::now();
+
+  // Each blob's crop gets the full detection (same decisions as the full pass).
+  DetectParams pc = p;
+  pc.normalise_background = false;  // too small a crop to estimate the illumination
+  pc.second_pass = false;
+  pc.outline_edge = s.edge_sign > 0 ? OutlineEdge::Rising : OutlineEdge::Falling;
+  if (s.hole_test)
+    pc.polarity = s.polarity;
+  else
+    pc.hole_test_min_agreement = 1.01;
+  s.crop_found.resize(boxes.size());
+  run_items(s.pool.get(), boxes.size(), [&](std::size_t k) {
+    auto& out = s.crop_found[k];
+    out = outline_stage(prepare(image(boxes[k]), pc), pc, {}).accepted;
+    for (Candidate& c : out) {
+      c.x += boxes[k].x;
+      c.y += boxes[k].y;
+    }
+  });
+  s.report.searched += static_cast<std::int64_t>(boxes.size());
   const std::size_t n_refined = found.size();
-  found.insert(found.end(), fresh.begin(), fresh.end());
+  for (std::size_t k = 0; k < boxes.size(); ++k) found.insert(found.end(), s.crop_found[k].begin(), s.crop_found[k].end());
+  s.report.crops_s += seconds_since(started);
+  started = Clock::now();
+
   found = suppress_overlaps(std::move(found), p.min_dist_frac * 2.0 * p.r_min_px, p.max_overlap_frac);
   s.report.merge_s += seconds_since(started);
 

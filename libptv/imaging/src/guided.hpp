@@ -26,9 +26,9 @@ struct GuidedState {
   int frames_since_full = 0;
   bool force_full = false;     ///< the last guided frame lost too many particles
   GuidedReport report;
-  std::unique_ptr<ThreadPool> pool;  ///< refinement threads (none: the caller's thread only)
-  std::vector<std::vector<Candidate>> chunk_found;
-  std::vector<std::int64_t> chunk_lost;
+  std::unique_ptr<ThreadPool> pool;  ///< threads of the guided frames (none: the caller's thread only)
+  std::vector<std::vector<Candidate>> block_found, crop_found;  ///< per work item of a guided frame
+  std::vector<std::int64_t> block_lost;
   cv::Mat smooth, half_native, half, particle_like, eroded, labels, stats, centroids;
 };
 

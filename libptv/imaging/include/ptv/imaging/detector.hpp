@@ -45,6 +45,13 @@ struct GuidedReport {
   std::int64_t lost = 0;           ///< expected positions with no disk there (left the view, missed)
   std::int64_t found_new = 0;      ///< disks found where particle-like pixels were unexplained
   std::int64_t searched = 0;       ///< unexplained blobs given a full detection on a crop around them
+  /// Wall time of each part of the guided frames and of the full passes, s
+  /// (where a frame's time goes; summed over the frames).
+  double refine_s = 0;  ///< smoothing and refining the expected disks (and the half-resolution frame, in parallel)
+  double search_s = 0;  ///< the mask of unexplained particle-like pixels and its blobs
+  double crops_s = 0;   ///< full detection on the crops around the blobs
+  double merge_s = 0;   ///< overlap suppression of refined and new disks
+  double full_s = 0;    ///< the full detections (and learning the guided state from them)
 };
 
 /// {"full_frames", ..., "found_new"}.
