@@ -77,7 +77,10 @@ TEST(RefineNear, FindsARenderedDiskFromAnOffsetStart) {
   const synth::Disk disk{40.3, 37.7, 12.2, 0, 0};
   const cv::Mat img = render({disk}, 80, 80, 0.0);
   const auto p = fast_params();
-  for (const auto& [dx, dy] : {std::pair{0.6, -0.4}, std::pair{-0.9, 0.2}, std::pair{0.0, 0.0}}) {
+  // Found from the first +-1 px window (with a recast), and 3.6 or 4 px off
+  // only from the +-2 px one (the +-1 px window alone misses these).
+  for (const auto& [dx, dy] : {std::pair{0.6, -0.4}, std::pair{-0.9, 0.2}, std::pair{0.0, 0.0}, std::pair{3.5, 1.0},
+                               std::pair{4.0, 0.0}}) {
     const Candidate c = refine_near(img, at(disk.x + dx, disk.y + dy, 12.0), +1, p, 1.0 / 255);
     ASSERT_TRUE(c.ok) << dx << "," << dy;
     // Noise-free: what is left is the edge's pixel locking (bilinear samples
@@ -87,6 +90,30 @@ TEST(RefineNear, FindsARenderedDiskFromAnOffsetStart) {
     EXPECT_NEAR(c.r, disk.r, 0.15);
     EXPECT_GT(c.quality, 0.9);
   }
+}
+
+TEST(RefineNear, SixteenBitAndFloatFramesGiveTheEightBitAnswer) {
+  // The same frame as 8-bit (fixed point, int32), 16-bit (fixed point,
+  // int64) and float samples: one disk, the same centre to the 8-bit
+  // quantisation's 0.01 px, the same contrast in full-scale units.
+  const synth::Disk disk{40.3, 37.7, 12.2, 0, 0};
+  const cv::Mat img = render({disk}, 80, 80, 0.0);
+  cv::Mat img16, img32;
+  img.convertTo(img16, CV_16U, 257.0);
+  img.convertTo(img32, CV_32F, 1.0 / 255);
+  const auto p = fast_params();
+  const Candidate c8 = refine_near(img, at(40.9, 37.3, 12.0), +1, p, 1.0 / 255);
+  const Candidate c16 = refine_near(img16, at(40.9, 37.3, 12.0), +1, p, 1.0 / 65535);
+  const Candidate c32 = refine_near(img32, at(40.9, 37.3, 12.0), +1, p, 1.0);
+  ASSERT_TRUE(c8.ok && c16.ok && c32.ok);
+  for (const Candidate* c : {&c16, &c32}) {
+    EXPECT_NEAR(c->x, c8.x, 0.01);
+    EXPECT_NEAR(c->y, c8.y, 0.01);
+    EXPECT_NEAR(c->r, c8.r, 0.01);
+    EXPECT_NEAR(c->contrast, c8.contrast, 0.01 * c8.contrast);
+  }
+  EXPECT_NEAR(c16.x, disk.x, 0.05);
+  EXPECT_NEAR(c32.y, disk.y, 0.05);
 }
 
 TEST(RefineNear, FailsWhereNoDiskIsOrWithTheWrongEdgeSign) {
