@@ -198,7 +198,21 @@ int main(int argc, char** argv) try {
     std::printf("%-22s %10.1f %10.2f %12.1f %10.4f %10.4f %8.4f %12zu\n", ("track --mode " + mode).c_str(), fps,
                 fps / hough_fps, timing["read_decode"]["frames_per_s"].get<double>(), score.recall, score.rmse_px,
                 links.fraction_reproduced, links.identity_switches);
-    if (result.summary.contains("guided")) std::printf("  guided: %s\n", result.summary["guided"].dump().c_str());
+    if (result.summary.contains("guided")) {
+      // Where a frame's time goes: wall ms per frame of each part (all frames).
+      const auto& g = result.summary["guided"];
+      const double n = static_cast<double>(found.size());
+      std::printf("  ms/frame: read %.2f, guided refine %.2f, search %.2f, crops %.2f, merge %.2f, full passes %.2f, "
+                  "rest (linking, tables) %.2f\n",
+                  1e3 * timing["read_decode"]["seconds"].get<double>() / n, 1e3 * g["seconds"]["refine"].get<double>() / n,
+                  1e3 * g["seconds"]["search"].get<double>() / n, 1e3 * g["seconds"]["crops"].get<double>() / n,
+                  1e3 * g["seconds"]["merge"].get<double>() / n, 1e3 * g["seconds"]["full"].get<double>() / n,
+                  1e3 * (timing["detect_link"]["seconds"].get<double>() -
+                         (g["seconds"]["refine"].get<double>() + g["seconds"]["search"].get<double>() +
+                          g["seconds"]["crops"].get<double>() + g["seconds"]["merge"].get<double>() +
+                          g["seconds"]["full"].get<double>())) / n);
+      std::printf("  guided: %s\n", g.dump().c_str());
+    }
   }
   std::printf("threads: %d; ", args.threads);
   std::printf("frames/s: wall time of track_footage over the whole sequence (reading + detection + linking) in this "
