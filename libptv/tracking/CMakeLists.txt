@@ -1,5 +1,6 @@
 add_library(ptv_tracking
   src/link.cpp
+  src/final_frames.cpp
   src/link_params.cpp
   src/filter.cpp
   src/candidates.cpp

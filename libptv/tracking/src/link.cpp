@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "assign.hpp"
 #include "candidates.hpp"
@@ -16,8 +17,9 @@ namespace {
 
 struct Track {
   std::int64_t id = 0;
-  std::vector<PixelTrackPoint> rows;  // in frame order
+  std::vector<PixelTrackPoint> rows;  // in frame order (TrackRows::streamed: the last two)
   int missed = 0;                     // input frames since the last match
+  std::int64_t length = 1;            // points so far
 };
 
 detail::Point predicted_position(const Track& t, std::int64_t frame, bool predict) {
@@ -47,15 +49,23 @@ void append_sorted_rows(std::vector<Track>& tracks, int min_track_length, PixelT
 
 struct Linker::State {
   LinkParams params;
+  TrackRows keep = TrackRows::kept;
   std::vector<Track> active;    // can still be extended
-  std::vector<Track> finished;  // ended, not drained yet
+  std::vector<Track> finished;  // ended, not drained yet (TrackRows::kept)
+  std::vector<EndedTrack> ended;  // ended, not taken yet (TrackRows::streamed)
   std::int64_t next_id = 0;
   std::optional<std::int64_t> last_frame;
+
+  void end(Track&& t) {
+    if (keep == TrackRows::kept) finished.push_back(std::move(t));
+    else ended.push_back({t.id, t.length});
+  }
 };
 
-Linker::Linker(LinkParams params) : state_(std::make_unique<State>()) {
+Linker::Linker(LinkParams params, TrackRows rows) : state_(std::make_unique<State>()) {
   params.validate("tracking::Linker");
   state_->params = params;
+  state_->keep = rows;
 }
 Linker::~Linker() = default;
 Linker::Linker(Linker&&) noexcept = default;
@@ -105,11 +115,14 @@ std::vector<PixelTrackPoint> Linker::add_frame(const FrameDetections& frame) {
       const auto i = static_cast<std::size_t>(d);
       rows[i] = row_of(i, t.id);
       claimed[i] = true;
+      // Streamed: prediction needs only the last two rows.
+      if (s.keep == TrackRows::streamed && t.rows.size() == 2) t.rows.erase(t.rows.begin());
       t.rows.push_back(rows[i]);
+      ++t.length;
       t.missed = 0;
       still_active.push_back(std::move(t));
     } else if (++t.missed > p.memory) {
-      s.finished.push_back(std::move(t));
+      s.end(std::move(t));
     } else {
       still_active.push_back(std::move(t));
     }
@@ -118,7 +131,7 @@ std::vector<PixelTrackPoint> Linker::add_frame(const FrameDetections& frame) {
   for (std::size_t i = 0; i < frame.detections.size(); ++i) {
     if (claimed[i]) continue;
     rows[i] = row_of(i, s.next_id++);
-    still_active.push_back(Track{rows[i].particle, {rows[i]}, 0});
+    still_active.push_back(Track{rows[i].particle, {rows[i]}, 0, 1});
   }
   s.active = std::move(still_active);
   return rows;
@@ -132,7 +145,7 @@ PixelTracks Linker::drain_finished() {
 
 PixelTracks Linker::finish() {
   State& s = *state_;
-  for (Track& t : s.active) s.finished.push_back(std::move(t));
+  for (Track& t : s.active) s.end(std::move(t));
   s.active.clear();
   s.last_frame.reset();
   return drain_finished();
@@ -147,6 +160,15 @@ std::vector<Detection> Linker::expected_positions(std::int64_t frame) const {
     out.push_back({q.x, q.y, t.rows.back().r, t.rows.back().quality});
   }
   return out;
+}
+
+std::vector<EndedTrack> Linker::take_ended() { return std::exchange(state_->ended, {}); }
+
+std::size_t Linker::rows_held() const {
+  std::size_t n = 0;
+  for (const Track& t : state_->active) n += t.rows.size();
+  for (const Track& t : state_->finished) n += t.rows.size();
+  return n;
 }
 
 std::int64_t Linker::tracks_started() const { return state_->next_id; }

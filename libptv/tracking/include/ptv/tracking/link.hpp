@@ -52,13 +52,33 @@ const KnownKeys& known_keys();
 /// The noise margin added to max_speed / fps / mm_per_px by link_params, px.
 inline constexpr double kSpeedRadiusMarginPx = 1.0;
 
+/// What a Linker keeps of each track. Not a linking parameter: the links are
+/// the same either way; only who holds the rows differs.
+enum class TrackRows {
+  /// Every row of every track until drain_finished()/finish() returns it
+  /// (memory grows with the points of tracks not yet drained).
+  kept,
+  /// Only what linking needs (each active track's last two rows and its
+  /// length): the caller keeps add_frame's rows (tracking::FinalFrames
+  /// orders them), drain_finished()/finish() return none, and take_ended()
+  /// says which tracks ended. Memory follows the particles in view.
+  streamed,
+};
+
+/// A track that can no longer be extended (TrackRows::streamed).
+struct EndedTrack {
+  std::int64_t id = 0;
+  std::int64_t length = 0;  ///< points
+};
+
 /// Streaming linker. Frames must arrive in strictly increasing frame order (a
 /// frame step > 1 in the source is fine: prediction uses frame numbers; memory
-/// counts input frames). Memory stays proportional to the particles in view:
-/// ended tracks can be drained with drain_finished().
+/// counts input frames). With TrackRows::kept ended tracks can be drained with
+/// drain_finished(); with TrackRows::streamed the linker holds no track's
+/// history at all.
 class Linker {
  public:
-  explicit Linker(LinkParams params);
+  explicit Linker(LinkParams params, TrackRows rows = TrackRows::kept);
   ~Linker();
   Linker(Linker&&) noexcept;
   Linker& operator=(Linker&&) noexcept;
@@ -71,12 +91,24 @@ class Linker {
 
   /// Rows of tracks that have ended (can no longer be extended) and were not
   /// drained before, sorted by (frame, particle); applies min_track_length.
+  /// Empty with TrackRows::streamed.
   PixelTracks drain_finished();
 
   /// Ends every track; returns all rows not drained before, sorted by
   /// (frame, particle); applies min_track_length. The linker is then empty
-  /// (further frames start new tracks, ids keep increasing).
+  /// (further frames start new tracks, ids keep increasing). Empty with
+  /// TrackRows::streamed (the tracks are then in take_ended()).
   PixelTracks finish();
+
+  /// TrackRows::streamed: the tracks that ended since the last call (in
+  /// add_frame, when missed more than `memory` input frames, or in finish()),
+  /// every one, whatever its length, in the order they ended. Empty with
+  /// TrackRows::kept.
+  std::vector<EndedTrack> take_ended();
+
+  /// Rows the linker holds now (active and finished tracks): with
+  /// TrackRows::streamed at most 2 per active track. For memory tests.
+  std::size_t rows_held() const;
 
   /// Where each active track (in view or within memory) is expected in `frame`
   /// (> the last frame added): the position the linker itself will search
