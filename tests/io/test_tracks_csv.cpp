@@ -153,3 +153,52 @@ TEST(TracksCsv, MalformedFilesNameLineAndColumn) {
   m = message_of<InputError>([&] { read_tracks_csv(dir / "does_not_exist.csv"); });
   EXPECT_NE(m.find("does_not_exist.csv"), std::string::npos) << m;
 }
+
+// The streamed writer, given a table in uneven pieces (some empty, across the
+// 1 MB blocks it writes in), writes the bytes write_tracks_csv writes of the
+// whole table; nothing is at the path until commit().
+TEST(TracksCsv, WriterInPiecesGivesTheWholeTablesBytes) {
+  PixelTracks px;
+  Trajectories phys;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 800);
+  for (std::int64_t f = 0; f < 500; ++f)
+    for (std::int64_t id = f; id < f + 40; ++id) {
+      px.push_back({f, id, u(rng), u(rng), 12.2, 0.9});
+      phys.points.push_back({f, static_cast<double>(f) / 500.0, id, u(rng) - 400, -u(rng), 3.2});
+    }
+  const auto dir = scratch("pieces");
+  write_tracks_csv(dir / "whole.csv", px, &phys);
+  const std::string whole = ptv::read_text(dir / "whole.csv");
+  ASSERT_GT(whole.size(), 2u << 20) << "the table should span several 1 MB blocks";
+  {
+    TracksCsvWriter w(dir / "streamed.csv", true);
+    std::size_t i = 0;
+    for (std::size_t piece = 0; i < px.size(); piece = (piece * 7 + 3) % 1000) {
+      const std::size_t n = std::min(piece, px.size() - i);
+      w.append(px.data() + i, n, phys.points.data() + i);
+      i += n;
+      EXPECT_FALSE(std::filesystem::exists(dir / "streamed.csv"));
+    }
+    EXPECT_EQ(w.rows(), px.size());
+    w.commit();
+  }
+  EXPECT_EQ(ptv::read_text(dir / "streamed.csv"), whole);
+}
+
+TEST(TracksCsv, WriterErrorsCountRowsFromTheFirstAndLeaveNoFile) {
+  const auto dir = scratch("writer-errors");
+  {
+    TracksCsvWriter w(dir / "t.csv", false);
+    w.append(PixelTracks{{0, 0, 1, 1, 1, 1}, {0, 1, 2, 2, 1, 1}});
+    const auto m = message_of<InputError>([&] { w.append(PixelTracks{{1, 0, std::nan(""), 1, 1, 1}}); });
+    EXPECT_NE(m.find("row 2 (frame 1, particle 0)"), std::string::npos) << m;
+    std::vector<TrajectoryPoint> phys(1);
+    EXPECT_THROW(w.append(PixelTracks{{2, 0, 1, 1, 1, 1}}, &phys), InputError);  // no physical columns
+  }
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "a writer destroyed before commit() leaves nothing";
+  TracksCsvWriter w(dir / "p.csv", true);
+  std::vector<TrajectoryPoint> none;
+  const auto m = message_of<InputError>([&] { w.append(PixelTracks{{0, 0, 1, 1, 1, 1}}, &none); });
+  EXPECT_NE(m.find("0 physical rows for 1 pixel rows"), std::string::npos) << m;
+}

@@ -70,22 +70,37 @@ class AtomicTextFile {
 
 }  // namespace
 
-void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& tracks, const Trajectories* physical) {
-  const std::string where = path.string();
-  if (physical && physical->points.size() != tracks.size())
-    throw InputError(describe(where, "physical table has " + std::to_string(physical->points.size()) +
-                                         " rows but the pixel table has " + std::to_string(tracks.size())));
-  // Streamed through a 1 MB buffer into a temporary beside the target, renamed
-  // at the end: memory stays flat and readers never see half a file.
-  AtomicTextFile file(path);
-  std::string out = physical ? "frame,particle,x,y,r,time_s,x_mm,y_mm\n" : "frame,particle,x,y,r\n";
-  constexpr std::size_t kFlushBytes = 1 << 20;
-  out.reserve(kFlushBytes + 256);
-  for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const auto& p = tracks[i];
+struct TracksCsvWriter::Impl {
+  // Rows go out in blocks of about this many bytes: memory stays flat.
+  static constexpr std::size_t kFlushBytes = 1 << 20;
+  Impl(const std::filesystem::path& path, bool physical) : where(path.string()), physical(physical), file(path) {
+    out = physical ? "frame,particle,x,y,r,time_s,x_mm,y_mm\n" : "frame,particle,x,y,r\n";
+    out.reserve(kFlushBytes + 256);
+  }
+  std::string where;
+  bool physical;
+  AtomicTextFile file;
+  std::string out;
+  std::size_t rows = 0;
+};
+
+TracksCsvWriter::TracksCsvWriter(const std::filesystem::path& path, bool physical)
+    : impl_(std::make_unique<Impl>(path, physical)) {}
+TracksCsvWriter::~TracksCsvWriter() = default;
+
+std::size_t TracksCsvWriter::rows() const { return impl_->rows; }
+
+void TracksCsvWriter::append(const PixelTrackPoint* points, std::size_t n, const TrajectoryPoint* physical) {
+  Impl& m = *impl_;
+  if ((physical != nullptr) != m.physical)
+    throw InputError(describe(m.where, m.physical ? "physical rows missing (the file has time_s,x_mm,y_mm columns)"
+                                                  : "physical rows given to a file without physical columns"));
+  std::string& out = m.out;
+  for (std::size_t k = 0; k < n; ++k, ++m.rows) {
+    const auto& p = points[k];
     auto bad = [&](const std::string& what) {
-      throw InputError(describe(where, "row " + std::to_string(i) + " (frame " + std::to_string(p.frame) + ", particle " +
-                                           std::to_string(p.particle) + "): " + what));
+      throw InputError(describe(m.where, "row " + std::to_string(m.rows) + " (frame " + std::to_string(p.frame) +
+                                             ", particle " + std::to_string(p.particle) + "): " + what));
     };
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.r)) bad("pixel position or radius is not finite");
     append_integer(out, p.frame);
@@ -98,7 +113,7 @@ void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& trac
     out += ',';
     append_number(out, p.r);
     if (physical) {
-      const auto& q = physical->points[i];
+      const auto& q = physical[k];
       if (q.frame != p.frame || q.id != p.particle)
         bad("physical row is frame " + std::to_string(q.frame) + ", id " + std::to_string(q.id) +
             " (tables not parallel)");
@@ -111,13 +126,34 @@ void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& trac
       append_number(out, q.y_mm);
     }
     out += '\n';
-    if (out.size() >= kFlushBytes) {
-      file.write(out);
+    if (out.size() >= Impl::kFlushBytes) {
+      m.file.write(out);
       out.clear();
     }
   }
-  file.write(out);
-  file.commit();
+}
+
+void TracksCsvWriter::append(const PixelTracks& points, const std::vector<TrajectoryPoint>* physical) {
+  if (physical && physical->size() != points.size())
+    throw InputError(describe(impl_->where, std::to_string(physical->size()) + " physical rows for " +
+                                                std::to_string(points.size()) + " pixel rows"));
+  append(points.data(), points.size(), physical ? physical->data() : nullptr);
+}
+
+void TracksCsvWriter::commit() {
+  Impl& m = *impl_;
+  m.file.write(m.out);
+  m.out.clear();
+  m.file.commit();
+}
+
+void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& tracks, const Trajectories* physical) {
+  if (physical && physical->points.size() != tracks.size())
+    throw InputError(describe(path.string(), "physical table has " + std::to_string(physical->points.size()) +
+                                                 " rows but the pixel table has " + std::to_string(tracks.size())));
+  TracksCsvWriter writer(path, physical != nullptr);
+  writer.append(tracks.data(), tracks.size(), physical ? physical->points.data() : nullptr);
+  writer.commit();
 }
 
 TracksCsv read_tracks_csv(const std::filesystem::path& path) {

@@ -2,6 +2,7 @@
 // Track tables as CSV (trackpy column names). The CSV format itself: ptv/core/csv.hpp.
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,34 @@ namespace ptv::io {
 /// PixelTrackPoint::quality is not written (not part of the trackpy table).
 void write_tracks_csv(const std::filesystem::path& path, const PixelTracks& tracks,
                       const Trajectories* physical = nullptr);
+
+/// The same file written as its rows arrive (write_tracks_csv is this writer
+/// given the whole table): rows go out through a 1 MB buffer into PATH.tmp-*,
+/// renamed into place by commit(); a writer destroyed before commit() removes
+/// the temporary, so no file that looks complete is left by a failed run.
+class TracksCsvWriter {
+ public:
+  /// `physical`: with the time_s,x_mm,y_mm columns.
+  TracksCsvWriter(const std::filesystem::path& path, bool physical);
+  ~TracksCsvWriter();
+  TracksCsvWriter(const TracksCsvWriter&) = delete;
+  TracksCsvWriter& operator=(const TracksCsvWriter&) = delete;
+
+  /// The next rows of the table (the caller keeps them sorted by (frame,
+  /// particle)); `physical` parallel to `points`, given iff the writer has the
+  /// physical columns (same size as `points`). InputError naming the file and the row (counted from
+  /// the first row written) on non-finite values or tables not parallel.
+  void append(const PixelTrackPoint* points, std::size_t n, const TrajectoryPoint* physical = nullptr);
+  void append(const PixelTracks& points, const std::vector<TrajectoryPoint>* physical = nullptr);
+  /// Rows written so far.
+  std::size_t rows() const;
+  /// Writes what is buffered and renames the file into place.
+  void commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 struct TracksCsv {
   PixelTracks pixels;
