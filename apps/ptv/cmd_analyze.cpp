@@ -37,15 +37,14 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
   ptv::cli::add_output_flags(sub, opt.out);
   ptv::cli::add_run_flags(sub, opt.run, /*all=*/false);
   sub.callback([] {
-    const auto options = opt.track.options(opt.out.quiet);
+    auto options = opt.track.options(opt.out.quiet);
+    options.run.obstacle_shape = opt.run.shape;
+    options.run.exit_width_mm = opt.run.exit_width_mm;
+    options.run.obstacle_height_mm = opt.run.obstacle_height_mm;
     ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {options.input, opt.track.calibration.config_path});
-    auto result = ptv::pipeline::track_footage(options, ptv::cli::overlay_writer(opt.track.detect, out));
-    auto& info = result.trajectories.info;
-    if (!opt.run.shape.empty()) info.obstacle_shape = opt.run.shape;
-    if (opt.run.exit_width_mm) info.exit_width_mm = opt.run.exit_width_mm;
-    if (opt.run.obstacle_height_mm) info.obstacle_height_mm = opt.run.obstacle_height_mm;
-    result.parameters["run"] = ptv::to_json(info);
-    ptv::pipeline::write_track_outputs(result, out);
+    // Tracks stream to the files (no table kept); the statistics below read
+    // tracks.h5 back, which holds the whole physical table while they run.
+    const auto result = ptv::pipeline::track_footage_to(options, out, ptv::cli::overlay_writer(opt.track.detect, out));
     const auto background = out.file("frame_first.png");
     write_first_frame(options, background.string());
 

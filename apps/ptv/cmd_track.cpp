@@ -15,8 +15,8 @@ ptv::cli::Registrar reg{{"track", "Detect and link particles in footage: tracks.
   sub.callback([] {
     const auto options = opt.track.options(opt.out.quiet);
     ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {options.input, opt.track.calibration.config_path});
-    auto result = ptv::pipeline::track_footage(options, ptv::cli::overlay_writer(opt.track.detect, out));
-    ptv::pipeline::write_track_outputs(result, out);
+    // Rows go to the files as they become final: memory does not grow with the frames.
+    const auto result = ptv::pipeline::track_footage_to(options, out, ptv::cli::overlay_writer(opt.track.detect, out));
     out.commit();
     std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json}\n", ptv::pipeline::describe_tracking(result).c_str(),
                 opt.out.outdir.c_str());

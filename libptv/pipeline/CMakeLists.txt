@@ -3,6 +3,7 @@
 # tracks -> statistics, fields and figures.
 add_library(ptv_pipeline
   src/track.cpp
+  src/track_tally.cpp
   src/tune.cpp
   src/overlay.cpp
   src/stats.cpp

@@ -28,3 +28,6 @@ endif()
 # ptv track's warnings about detections that look little like disks (issue 14).
 ptv_add_test(test_track_warnings SOURCES test_track_warnings.cpp
              LIBS ptv::pipeline ptv::synth opencv_imgcodecs LABELS unit TIMEOUT 300)
+# ptv track streams its tracks (issue 11): the files equal the in-memory path's; bounded buffers; failed runs leave nothing.
+ptv_add_test(test_track_stream SOURCES test_track_stream.cpp
+             LIBS ptv::pipeline ptv::synth ptv::io ptv::tracking LABELS unit TIMEOUT 300)

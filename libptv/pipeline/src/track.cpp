@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
+#include <memory>
 #include <sstream>
 
 #include "ptv/analysis/region_stats.hpp"
@@ -16,7 +16,9 @@
 #include "ptv/io/h5md.hpp"
 #include "ptv/imaging/detector.hpp"
 #include "ptv/io/tracks_csv.hpp"
+#include "ptv/tracking/final_frames.hpp"
 #include "ptv/tracking/link.hpp"
+#include "track_tally.hpp"
 
 namespace ptv::pipeline {
 
@@ -41,41 +43,17 @@ nlohmann::json timing_json(std::chrono::steady_clock::duration read, std::chrono
   return {{"read_decode", stage(read)}, {"detect_link", stage(detect_link)}};
 }
 
-// Detections whose typical quality is this low look little like disks: on
-// frames of pure noise the median quality is ~0.5, on footage of disks 0.8-0.98
-// (0.58 on strongly defocused back-lit footage with the default method).
-constexpr double kWeakMedianQuality = 0.55;
-
-// What a run should be told about its detections (none: an empty list).
-nlohmann::json tracking_warnings(const PixelTracks& points) {
-  nlohmann::json warnings = nlohmann::json::array();
-  std::vector<double> quality;
-  quality.reserve(points.size());
-  for (const auto& p : points) quality.push_back(p.quality);
-  if (quality.empty()) {
-    warnings.push_back("no particle detected in any frame: check the radius range (--radius-px, mm_per_px, "
-                       "diameter_mm) and the polarity");
-  } else if (const double q = median(quality); q < kWeakMedianQuality) {
-    char text[320];
-    std::snprintf(text, sizeof text,
-                  "the detections look little like disks (median quality %.2f < %.2f): is this footage of "
-                  "particles of this size? Check the radius range and the polarity, or let `ptv tune` choose",
-                  q, kWeakMedianQuality);
-    warnings.push_back(text);
-  }
-  return warnings;
-}
-
 }  // namespace
 
 FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
-                                std::int64_t frame) {
+                                std::int64_t frame, std::vector<PixelTrackPoint>* rows) {
   // Where the active tracks expect their particles (those missed within
   // memory too): refined there on track-guided frames (full_detect_every),
   // extra seeds with seed_from_previous.
   auto dets = detector.detect_guided(
       image, frame, detector.uses_expected_positions() ? linker.expected_positions(frame) : std::vector<Detection>{});
-  linker.add_frame(dets);
+  auto linked = linker.add_frame(dets);
+  if (rows) *rows = std::move(linked);
   return dets;
 }
 
@@ -123,22 +101,35 @@ io::FrameSourceOptions frame_options(const TrackOptions& o) {
   return fo;
 }
 
-TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) {
+namespace {
+
+// What both paths share before the first frame: calibration, frame source,
+// detector and linking settings.
+struct Setup {
   TrackResult r;
+  std::unique_ptr<io::FrameSource> source;
+  std::string fps_source = "default";
+  tracking::LinkParams link_params;
+  RunInfo run;  // with the calibration used (calib::to_physical's info)
+  std::unique_ptr<imaging::Detector> detector;
+};
+
+Setup prepare(const TrackOptions& o) {
+  Setup s;
+  TrackResult& r = s.r;
   r.config = o.config;
   r.calibration = calib::apply(calib::load_calibration(r.config), o.calibration);
   r.config.reject_unknown_keys(config_keys());
   const auto frame_opts = frame_options(o);
-  auto source = io::open_frames(o.input, frame_opts);
-  const auto& info = source->info();
+  s.source = io::open_frames(o.input, frame_opts);
+  const auto& info = s.source->info();
   r.width = info.width;
   r.height = info.height;
-  std::string fps_source = "default";
-  if (o.calibration.fps) fps_source = "--fps";
-  else if (r.config.has("camera.fps")) fps_source = r.config.name();
+  if (o.calibration.fps) s.fps_source = "--fps";
+  else if (r.config.has("camera.fps")) s.fps_source = r.config.name();
   else if (info.fps) {
     r.calibration.fps = *info.fps;
-    fps_source = "file header";
+    s.fps_source = "file header";
   }
 
   if (o.auto_scale) {
@@ -162,92 +153,187 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
   }
 
   r.detect_params = detection_params(r.config, r.calibration, o.detect);
-  const auto& detect_params = r.detect_params;
-  const auto link_params = tracking::link_params(r.config, r.calibration);
+  s.link_params = tracking::link_params(r.config, r.calibration);
   if (!o.quiet) {
     std::fprintf(stderr, "input: %s\n", info.description.c_str());
     std::fprintf(stderr, "calibration: %s (fps from %s)\n", calib::summary(r.calibration, r.width, r.height).c_str(),
-                 fps_source.c_str());
+                 s.fps_source.c_str());
   }
 
-  tracking::Linker linker(link_params);
-  imaging::Detector detector(detect_params, &r.calibration.masks, o.threads);
-  Progress progress("track", info.frame_count, "frames", !o.quiet);
+  RunInfo run = run_info_from_config(r.config);
+  if (!o.run.obstacle_shape.empty()) run.obstacle_shape = o.run.obstacle_shape;
+  if (o.run.exit_width_mm) run.exit_width_mm = o.run.exit_width_mm;
+  if (o.run.obstacle_height_mm) run.obstacle_height_mm = o.run.obstacle_height_mm;
+  run.source_kind = "footage";
+  run.source = o.input.string();
+  // The info and interval to_physical gives any table of this run.
+  const auto empty = calib::to_physical({}, r.calibration, r.width, r.height, run);
+  s.run = empty.info;
+  r.trajectories.info = empty.info;
+  r.trajectories.frame_interval_s = empty.frame_interval_s;
+  s.detector = std::make_unique<imaging::Detector>(r.detect_params, &r.calibration.masks, o.threads);
+  return s;
+}
+
+struct FrameCounts {
+  std::int64_t frames = 0, detections = 0;
+  std::int64_t first_frame = 0, last_frame = 0;
+  std::chrono::steady_clock::duration read_time{}, detect_link_time{};
+};
+
+// Reads, detects and links every frame; `on_rows` gets each frame's linker
+// rows (provisional) when given.
+FrameCounts run_frames(Setup& s, const TrackOptions& o, const FrameCallback& on_frame, tracking::Linker& linker,
+                       const std::function<void(std::int64_t, std::vector<PixelTrackPoint>)>& on_rows) {
+  FrameCounts c;
+  Progress progress("track", s.source->info().frame_count, "frames", !o.quiet);
   io::Frame frame;
-  std::int64_t n_frames = 0, n_detections = 0;
-  std::optional<std::int64_t> first_frame, last_frame;
+  std::vector<PixelTrackPoint> rows;
   // Reading+decoding is timed apart from detection+linking (the on_frame
-  // callback, overlays, is in neither).
+  // callback, overlays, and the writing of rows are in neither).
   using Clock = std::chrono::steady_clock;
-  Clock::duration read_time{}, detect_link_time{};
   for (;;) {
     const auto t0 = Clock::now();
-    if (!source->next(frame)) break;
+    if (!s.source->next(frame)) break;
     const auto t1 = Clock::now();
-    auto dets = detect_and_link(detector, linker, frame.image, frame.index);
-    detect_link_time += Clock::now() - t1;
-    read_time += t1 - t0;
-    n_detections += static_cast<std::int64_t>(dets.detections.size());
+    auto dets = detect_and_link(*s.detector, linker, frame.image, frame.index, on_rows ? &rows : nullptr);
+    c.detect_link_time += Clock::now() - t1;
+    c.read_time += t1 - t0;
+    c.detections += static_cast<std::int64_t>(dets.detections.size());
     if (on_frame) on_frame(frame, dets);
-    if (!first_frame) first_frame = frame.index;
-    last_frame = frame.index;
-    progress.update(++n_frames);
+    if (on_rows) on_rows(frame.index, std::move(rows));
+    if (c.frames == 0) c.first_frame = frame.index;
+    c.last_frame = frame.index;
+    progress.update(++c.frames);
   }
   progress.finish();
   // Skipped frames are said, not only counted in run.json.
-  for (const auto& k : source->skipped())
+  for (const auto& k : s.source->skipped())
     std::fprintf(stderr, "warning: skipped frame %lld (%s): %s\n", static_cast<long long>(k.index), k.origin.c_str(),
                  k.reason.c_str());
-  if (n_frames == 0) throw InputError(describe(o.input.string(), "no frames in the selected range"));
-  r.pixels = linker.finish();
+  if (c.frames == 0) throw InputError(describe(o.input.string(), "no frames in the selected range"));
+  return c;
+}
 
-  RunInfo run = run_info_from_config(r.config);
-  run.source_kind = "footage";
-  run.source = o.input.string();
-  r.trajectories = calib::to_physical(r.pixels, r.calibration, r.width, r.height, run);
-
-  // Track-length statistics for the summary.
-  std::map<std::int64_t, std::int64_t> lengths;
-  for (const auto& p : r.pixels) ++lengths[p.particle];
-  std::vector<double> len;
-  for (const auto& [id, n] : lengths) len.push_back(static_cast<double>(n));
-  r.summary = {{"frames", n_frames},
-               {"first_frame", *first_frame},
-               {"last_frame", *last_frame},
-               {"detections", n_detections},
-               {"detections_per_frame", static_cast<double>(n_detections) / static_cast<double>(n_frames)},
-               {"tracks", lengths.size()},
-               {"track_points", r.pixels.size()},
-               {"median_track_length_frames", json_or_null(median(len))},  // null: no tracks
-               {"fps_source", fps_source},
+// summary and parameters of r from the counts and the tally of the final rows.
+void summarise(Setup& s, const TrackOptions& o, const FrameCounts& c, const detail::TrackTally& tally) {
+  TrackResult& r = s.r;
+  const auto& info = s.source->info();
+  r.summary = {{"frames", c.frames},
+               {"first_frame", c.first_frame},
+               {"last_frame", c.last_frame},
+               {"detections", c.detections},
+               {"detections_per_frame", static_cast<double>(c.detections) / static_cast<double>(c.frames)},
+               {"tracks", tally.tracks()},
+               {"track_points", tally.points()},
+               {"median_track_length_frames", tally.median_track_length()},  // null: no tracks
+               {"fps_source", s.fps_source},
                {"on_bad_frame", io::to_string(o.on_bad_frame)},
-               {"frames_skipped", source->skipped().size()},
-               {"skipped_frames", skipped_json(source->skipped())},
+               {"frames_skipped", s.source->skipped().size()},
+               {"skipped_frames", skipped_json(s.source->skipped())},
                {"detect_mode", o.detect.mode.empty() ? r.config.get_string("detect.mode", "balanced") : o.detect.mode},
                {"threads", o.threads},
-               {"timing", timing_json(read_time, detect_link_time, n_frames)}};
-  if (const auto a = imaging::to_json(detector.appearance()); !a.is_null()) r.summary["appearance"] = a;
-  if (const auto g = detector.guided(); g.guided_frames > 0) r.summary["guided"] = imaging::to_json(g);
-  r.summary["warnings"] = tracking_warnings(r.pixels);
+               {"timing", timing_json(c.read_time, c.detect_link_time, c.frames)}};
+  if (const auto a = imaging::to_json(s.detector->appearance()); !a.is_null()) r.summary["appearance"] = a;
+  if (const auto g = s.detector->guided(); g.guided_frames > 0) r.summary["guided"] = imaging::to_json(g);
+  r.summary["warnings"] = tally.warnings();
   for (const auto& w : r.summary["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},
-                  {"run", to_json(r.trajectories.info)},
+                  {"run", to_json(s.run)},
                   {"config", r.config.to_json()},
                   {"config_file", r.config.name()},
                   {"input", {{"path", o.input.string()}, {"description", info.description}, {"kind", info.kind},
                              {"width_px", info.width}, {"height_px", info.height}, {"bit_depth", info.bit_depth}}},
                   {"tracking_summary", r.summary}};
-  return r;
 }
 
-void write_track_outputs(const TrackResult& r, const OutputDir& out) {
-  io::write_tracks_csv(out.file("tracks.csv"), r.pixels, &r.trajectories);
+io::H5mdOptions h5_options(const TrackResult& r) {
   io::H5mdOptions h5;
   h5.frame_interval_s = r.trajectories.frame_interval_s;
   h5.with_pixels = true;
   h5.box_mm = {r.width * r.calibration.mm_per_px, r.height * r.calibration.mm_per_px};
-  io::write_trajectories_h5(out.file("tracks.h5"), r.trajectories, &r.pixels, r.parameters, h5);
+  return h5;
+}
+
+// tracks.csv and tracks.h5 written a frame at a time (the rows of one frame,
+// final, sorted by particle), run.json and /parameters at the end.
+class TrackFiles {
+ public:
+  TrackFiles(const OutputDir& out, const TrackResult& r)
+      : out_(out), r_(r), csv_(out.file("tracks.csv"), true), h5_where_(out.file("tracks.h5").string()),
+        h5_(out.file("tracks.h5"), h5_options(r)) {}
+
+  void append(const PixelTracks& rows) {
+    if (rows.empty()) return;  // the in-memory table has no row of such a frame either
+    const auto t = calib::to_physical(rows, r_.calibration, r_.width, r_.height, RunInfo{});
+    validate(t, h5_where_);  // what write_trajectories_h5 checks of a whole table
+    csv_.append(rows, &t.points);
+    h5_.append_frame(t.points.front().frame, t.points.front().time_s, t.points, &rows);
+  }
+
+  void close(const nlohmann::json& parameters) {
+    h5_.set_parameters(parameters);
+    h5_.close();
+    csv_.commit();
+    write_text_atomic(out_.file("run.json"), parameters.dump(2) + "\n");
+  }
+
+ private:
+  const OutputDir& out_;
+  const TrackResult& r_;
+  io::TracksCsvWriter csv_;
+  std::string h5_where_;
+  io::H5mdWriter h5_;
+};
+
+}  // namespace
+
+TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) {
+  Setup s = prepare(o);
+  tracking::Linker linker(s.link_params);
+  const auto counts = run_frames(s, o, on_frame, linker, {});
+  TrackResult& r = s.r;
+  r.pixels = linker.finish();
+  r.trajectories = calib::to_physical(r.pixels, r.calibration, r.width, r.height, s.run);
+  detail::TrackTally tally;
+  tally.add(r.pixels);
+  summarise(s, o, counts, tally);
+  return std::move(s.r);
+}
+
+void write_track_outputs(const TrackResult& r, const OutputDir& out) {
+  io::write_tracks_csv(out.file("tracks.csv"), r.pixels, &r.trajectories);
+  io::write_trajectories_h5(out.file("tracks.h5"), r.trajectories, &r.pixels, r.parameters, h5_options(r));
   write_text_atomic(out.file("run.json"), r.parameters.dump(2) + "\n");
+}
+
+TrackResult track_footage_to(const TrackOptions& o, const OutputDir& out, const FrameCallback& on_frame) {
+  Setup s = prepare(o);
+  TrackResult& r = s.r;
+  tracking::Linker linker(s.link_params, tracking::TrackRows::streamed);
+  tracking::FinalFrames final_frames(s.link_params.min_track_length);
+  detail::TrackTally tally;
+  TrackFiles files(out, r);
+  const auto write_final = [&] {
+    for (const auto& rows : final_frames.take_final()) {
+      tally.add(rows);
+      files.append(rows);
+    }
+  };
+  auto& streaming = r.streaming;
+  const auto counts = run_frames(s, o, on_frame, linker, [&](std::int64_t frame, std::vector<PixelTrackPoint> rows) {
+    streaming.max_linker_rows = std::max(streaming.max_linker_rows, linker.rows_held());
+    final_frames.add(frame, std::move(rows), linker.take_ended());
+    write_final();
+  });
+  linker.finish();
+  final_frames.finish(linker.take_ended());
+  write_final();
+  streaming.max_rows_waiting = final_frames.max_rows_waiting();
+  streaming.max_frames_waiting = final_frames.max_frames_waiting();
+  summarise(s, o, counts, tally);
+  files.close(r.parameters);
+  return std::move(s.r);
 }
 
 std::string describe_tracking(const TrackResult& r) {
