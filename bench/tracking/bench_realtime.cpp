@@ -13,14 +13,18 @@
 // one run: the machine's speed cancels in the ratios.
 //
 // Peak memory: --repeat-to M plays the rendered frames forward and backward
-// (0..N-1, N-2..1, ...) into an M-frame file and reports the resident set
-// size of tracking it (scores are then not computed: the truth is of one pass).
+// (0..N-1, N-2..1, ...) into an M-frame file and reports the peak resident set
+// size while tracking it (VmHWM, reset before each run; scores are then not
+// computed: the truth is of one pass).
+// With --out DIR the tracks are streamed to DIR/MODE/{tracks.csv,tracks.h5,run.json}
+// (pipeline::track_footage_to, what `ptv track` runs) instead of kept in memory.
 //
-//   bench_realtime [--frames N] [--modes fast,balanced] [--threads T] [--repeat-to M] [--keep DIR]
+//   bench_realtime [--frames N] [--modes fast,balanced] [--threads T] [--repeat-to M [--out DIR]] [--keep DIR]
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -29,6 +33,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
 #include "ptv/io/frames.hpp"
 #include "ptv/io/photron_writer.hpp"
 #include "ptv/pipeline/track.hpp"
@@ -48,6 +53,7 @@ struct Args {
   std::string keep;
   int threads = 1;
   std::int64_t repeat_to = 0;
+  std::string out;  // --out: stream the --repeat-to run's tracks here
 };
 
 Args parse(int argc, char** argv) {
@@ -76,11 +82,14 @@ Args parse(int argc, char** argv) {
       a.repeat_to = std::stoll(value());
     } else if (s == "--keep") {
       a.keep = value();
+    } else if (s == "--out") {
+      a.out = value();
     } else {
-      throw ConfigError("bench_realtime: unknown argument " + s + " (--frames N, --modes a,b, --threads T, --repeat-to M, --keep DIR)");
+      throw ConfigError("bench_realtime: unknown argument " + s + " (--frames N, --modes a,b, --threads T, --repeat-to M, --out DIR, --keep DIR)");
     }
   }
   if (a.frames < 10) throw ConfigError("bench_realtime: --frames must be >= 10");
+  if (!a.out.empty() && a.repeat_to <= 0) throw ConfigError("bench_realtime: --out needs --repeat-to");
   return a;
 }
 
@@ -116,6 +125,27 @@ double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
+}
+
+// The peak resident set since reset_peak_rss() (VmHWM; Linux >= 4.0 resets it,
+// and ru_maxrss with it, through /proc/self/clear_refs), MB. The process's peak
+// before the reset includes the benchmark's own frames; this one, taken
+// around a run, is the run's.
+bool reset_peak_rss() {
+  std::FILE* f = std::fopen("/proc/self/clear_refs", "w");
+  if (!f) return false;
+  const bool ok = std::fputs("5", f) >= 0;
+  return std::fclose(f) == 0 && ok;
+}
+double peak_rss_since_reset_mb() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return std::nan("");
+  char line[256];
+  double kb = std::nan("");
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "VmHWM: %lf kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb / 1024.0;
 }
 
 double hough_frames_per_s(const fs::path& cih, double r_min, double r_max, double* per_frame_seeds) {
@@ -168,12 +198,25 @@ int main(int argc, char** argv) try {
     const fs::path long_cih = ping_pong(cih, args.repeat_to, W, H);
     std::printf("peak RSS before tracking: %.0f MB\n", peak_rss_mb());
     for (const auto& mode : args.modes) {
+      const bool reset = reset_peak_rss();
       const auto t0 = Clock::now();
-      const auto result = pipeline::track_footage(track_options(long_cih, mode, args.threads));
+      std::size_t points = 0;
+      if (args.out.empty()) {
+        points = pipeline::track_footage(track_options(long_cih, mode, args.threads)).pixels.size();
+      } else {
+        OutputDir out(fs::path(args.out) / mode, /*overwrite=*/true);
+        points = pipeline::track_footage_to(track_options(long_cih, mode, args.threads), out)
+                     .summary.at("track_points")
+                     .get<std::size_t>();
+        out.commit();
+      }
       const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-      std::printf("track --mode %s, %lld frames (ping-pong of %d): %.1f frames/s, %zu track points, peak RSS %.0f MB\n",
+      std::printf("track --mode %s, %lld frames (ping-pong of %d), %s: %.1f frames/s, %zu track points, peak RSS %.0f MB "
+                  "(%s)\n",
                   mode.c_str(), static_cast<long long>(args.repeat_to), args.frames,
-                  static_cast<double>(args.repeat_to) / s, result.pixels.size(), peak_rss_mb());
+                  args.out.empty() ? "tracks in memory" : ("streamed to " + args.out).c_str(),
+                  static_cast<double>(args.repeat_to) / s, points, reset ? peak_rss_since_reset_mb() : peak_rss_mb(),
+                  reset ? "while tracking" : "process, with the frames made before");
     }
     if (args.keep.empty()) fs::remove_all(dir);
     return 0;
