@@ -22,6 +22,7 @@
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
 #include "ptv/tracking/link.hpp"
+#include "tradeoff_stages.hpp"
 
 namespace ptv::pipeline {
 
@@ -30,7 +31,50 @@ TradeoffOptions TradeoffOptions::quick() {
   o.width_px = 320;
   o.height_px = 320;
   o.n_frames = 4;
+  // A 300-grain silo, 12 d wide (demo_small.toml's box, taller), with the
+  // paper's exit of 4 d (3 d clogs at once): a ~1 s flow window, ~1.2 CPU s
+  // per run at kn 2e5, t_c/dt 50.
+  TradeoffSilo small;
+  small.grains = 300;
+  small.box_width_d = 12;
+  small.box_height_d = 45;
+  small.exit_spheres = 4;
+  small.discharge_s = 1.6;
+  small.skip_initial_s = 0.1;
+  o.velocity.silo = small;
+  o.velocity.sg_windows = {5, 9};
+  o.dem.silo = small;
+  o.dem.kn = {2e5, 2e6, 2e7};
+  o.dem.steps_per_collision = {20, 100};
+  o.dem.short_window_kn.reset();
   return o;
+}
+
+const std::vector<std::string>& tradeoff_stages() {
+  static const std::vector<std::string> s{"detection", "linking", "velocity", "dem"};
+  return s;
+}
+
+std::vector<std::string> parse_stages(const std::string& list) {
+  std::vector<bool> chosen(tradeoff_stages().size(), false);
+  std::string expected;
+  for (const auto& n : tradeoff_stages()) expected += (expected.empty() ? "" : ", ") + n;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = list.find(',', start);
+    const std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const auto it = std::find(tradeoff_stages().begin(), tradeoff_stages().end(), name);
+    if (it == tradeoff_stages().end())
+      throw ConfigError(describe("--stages", (name.empty() ? std::string("empty stage name") : "unknown stage '" + name + "'") +
+                                                 " in '" + list + "' (expected a comma-separated list of " + expected + ")"));
+    chosen[static_cast<std::size_t>(it - tradeoff_stages().begin())] = true;
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < chosen.size(); ++k)
+    if (chosen[k]) out.push_back(tradeoff_stages()[k]);
+  return out;
 }
 
 namespace {
@@ -153,7 +197,7 @@ std::vector<TradeoffRow> measure_linking(const std::string& appearance, const st
         r.frames = static_cast<int>(frames.size());
         r.particles_per_frame = static_cast<double>(thinned.size()) / static_cast<double>(frames.size());
         r.cpu_ms_per_frame = 1000.0 * cpu / CLOCKS_PER_SEC / static_cast<double>(frames.size());
-        r.wall_ms_per_frame = r.first_frame_wall_ms = r.frames_per_s = nan;
+        r.wall_ms_per_frame = r.first_frame_wall_ms = r.frames_per_s = nan;  // (the row's defaults; said here)
         r.recall = r.precision = r.rmse_px = r.bias_x_px = r.bias_y_px = r.cpu_time_vs_balanced = nan;
         r.frame_step = step;
         r.link_recall = links.fraction_reproduced;
@@ -172,7 +216,7 @@ void mark_pareto(std::vector<TradeoffRow>& rows, std::size_t begin, std::size_t 
       const bool no_worse = a.cpu_ms_per_frame <= b.cpu_ms_per_frame && a.link_recall >= b.link_recall &&
                             a.identity_switches <= b.identity_switches;
       return no_worse && (a.cpu_ms_per_frame < b.cpu_ms_per_frame || a.link_recall > b.link_recall ||
-                          a.identity_switches < b.identity_switches);
+                          a.identity_switches < b.identity_switches);  // (both set on linking rows)
     }
     const bool no_worse = a.cpu_ms_per_frame <= b.cpu_ms_per_frame && a.rmse_px <= b.rmse_px && a.recall >= b.recall;
     return no_worse && (a.cpu_ms_per_frame < b.cpu_ms_per_frame || a.rmse_px < b.rmse_px || a.recall > b.recall);
@@ -183,11 +227,6 @@ void mark_pareto(std::vector<TradeoffRow>& rows, std::size_t begin, std::size_t 
       if (m != k && dominates(rows[m], rows[k])) rows[k].pareto = false;
   }
 }
-
-const char* kColumns =
-    "stage,appearance,setting,frames,particles_per_frame,cpu_ms_per_frame,wall_ms_per_frame,first_frame_wall_ms,"
-    "frames_per_s,recall,precision,rmse_px,bias_x_px,bias_y_px,cpu_time_vs_balanced,frame_step,link_recall,"
-    "identity_switches,pareto";
 
 }  // namespace
 
@@ -217,10 +256,15 @@ std::vector<Footage> given_footage(const TradeoffOptions& o, PixelTracks& truth,
 
 }  // namespace
 
-std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
-  if (o.footage.empty() != o.truth.empty())
-    throw ConfigError(describe(o.footage.empty() ? "--truth" : "--footage",
-                               "needs " + std::string(o.footage.empty() ? "--footage" : "--truth") + " too"));
+namespace {
+
+bool selected(const TradeoffOptions& o, const std::string& stage) {
+  return std::find(o.stages.begin(), o.stages.end(), stage) != o.stages.end();
+}
+
+// Stages detection and linking on rendered or given footage.
+void measure_footage_stages(const TradeoffOptions& o, std::vector<TradeoffRow>& rows) {
+  const bool detection = selected(o, "detection"), linking = selected(o, "linking");
   PixelTracks truth;
   std::vector<Footage> footage;
   int width = o.width_px, height = o.height_px;
@@ -242,37 +286,75 @@ std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
       footage.push_back(std::move(f));
     }
   }
-  const auto all = settings();
-  std::vector<TradeoffRow> rows;
+  // Linking alone still needs balanced's detections (its input): measured, not reported.
+  std::vector<Setting> all;
+  for (auto& s : settings())
+    if (detection || s.name == "balanced") all.push_back(s);
   Progress progress("tradeoff", static_cast<std::int64_t>(footage.size() * all.size()), "settings", !o.quiet, 0.0);
+  std::int64_t done = 0;
   for (const auto& f : footage) {
     const std::size_t begin = rows.size();
     std::vector<FrameDetections> balanced_found;
     for (const auto& s : all) {
-      rows.push_back(measure(f, truth, s, width, height, s.name == "balanced" ? &balanced_found : nullptr));
-      progress.update(static_cast<std::int64_t>(rows.size()), f.name + " " + s.name);
+      auto r = measure(f, truth, s, width, height, s.name == "balanced" ? &balanced_found : nullptr);
+      if (detection) rows.push_back(std::move(r));
+      progress.update(++done, f.name + " " + s.name);
     }
-    double balanced = 0;
-    for (std::size_t k = begin; k < rows.size(); ++k)
-      if (rows[k].setting == "balanced") balanced = rows[k].cpu_ms_per_frame;
-    for (std::size_t k = begin; k < rows.size(); ++k)
-      rows[k].cpu_time_vs_balanced = balanced > 0 ? rows[k].cpu_ms_per_frame / balanced : 0;
-    mark_pareto(rows, begin, rows.size());
-    const std::size_t link_begin = rows.size();
-    for (auto& r : measure_linking(f.name, balanced_found, truth, width, height)) rows.push_back(std::move(r));
-    mark_pareto(rows, link_begin, rows.size());
+    if (detection) {
+      double balanced = 0;
+      for (std::size_t k = begin; k < rows.size(); ++k)
+        if (rows[k].setting == "balanced") balanced = rows[k].cpu_ms_per_frame;
+      for (std::size_t k = begin; k < rows.size(); ++k)
+        rows[k].cpu_time_vs_balanced = balanced > 0 ? rows[k].cpu_ms_per_frame / balanced : TradeoffRow::kNaN;
+      mark_pareto(rows, begin, rows.size());
+    }
+    if (linking) {
+      const std::size_t link_begin = rows.size();
+      for (auto& r : measure_linking(f.name, balanced_found, truth, width, height)) rows.push_back(std::move(r));
+      mark_pareto(rows, link_begin, rows.size());
+    }
   }
   progress.finish();
+}
+
+}  // namespace
+
+std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
+  if (o.footage.empty() != o.truth.empty())
+    throw ConfigError(describe(o.footage.empty() ? "--truth" : "--footage",
+                               "needs " + std::string(o.footage.empty() ? "--footage" : "--truth") + " too"));
+  if (o.stages.empty()) throw ConfigError(describe("--stages", "no stage to measure"));
+  for (const auto& s : o.stages)
+    if (std::find(tradeoff_stages().begin(), tradeoff_stages().end(), s) == tradeoff_stages().end())
+      throw ConfigError(describe("--stages", "unknown stage '" + s + "'"));
+  const bool footage_stages = selected(o, "detection") || selected(o, "linking");
+  if (!o.footage.empty() && !footage_stages)
+    throw ConfigError(describe("--footage", "is measured by the detection and linking stages, and --stages has neither"));
+  std::vector<TradeoffRow> rows;
+  if (footage_stages) measure_footage_stages(o, rows);
+  if (selected(o, "velocity"))
+    for (auto& r : detail::measure_velocity_stage(o.velocity, o.quiet)) rows.push_back(std::move(r));
+  if (selected(o, "dem"))
+    for (auto& r : detail::measure_dem_stage(o.dem, o.quiet)) rows.push_back(std::move(r));
   return rows;
 }
 
-nlohmann::json to_json(const TradeoffRow& r) {
+namespace {
+
+// Every column of a row (the CSV's header and order; the JSON's keys): (name,
+// value), null where the row's stage does not measure it.
+struct Field {
+  const char* name;
+  nlohmann::json value;  ///< null: not applicable
+};
+
+std::vector<Field> fields(const TradeoffRow& r) {
   const auto num = [](double v) { return json_or_null(v); };
   return {{"stage", r.stage},
           {"appearance", r.appearance},
           {"setting", r.setting},
           {"frames", r.frames},
-          {"particles_per_frame", r.particles_per_frame},
+          {"particles_per_frame", num(r.particles_per_frame)},
           {"cpu_ms_per_frame", num(r.cpu_ms_per_frame)},
           {"wall_ms_per_frame", num(r.wall_ms_per_frame)},
           {"first_frame_wall_ms", num(r.first_frame_wall_ms)},
@@ -283,23 +365,77 @@ nlohmann::json to_json(const TradeoffRow& r) {
           {"bias_x_px", num(r.bias_x_px)},
           {"bias_y_px", num(r.bias_y_px)},
           {"cpu_time_vs_balanced", num(r.cpu_time_vs_balanced)},
-          {"frame_step", r.frame_step},
-          {"link_recall", r.link_recall},
-          {"identity_switches", r.identity_switches},
+          {"frame_step", r.stage == "dem" ? nlohmann::json(nullptr) : nlohmann::json(r.frame_step)},
+          {"link_recall", num(r.link_recall)},
+          {"identity_switches", r.identity_switches ? nlohmann::json(*r.identity_switches) : nlohmann::json(nullptr)},
+          {"fps", num(r.fps)},
+          {"position_noise_mm", num(r.position_noise_mm)},
+          {"velocity_samples", r.stage == "velocity" ? nlohmann::json(r.velocity_samples) : nlohmann::json(nullptr)},
+          {"velocity_rmse_mm_s", num(r.velocity_rmse_mm_s)},
+          {"tgx_mm2_s2", num(r.tgx_mm2_s2)},
+          {"tgx_stderr_mm2_s2", num(r.tgx_stderr_mm2_s2)},
+          {"tgx_instantaneous_mm2_s2", num(r.tgx_instantaneous_mm2_s2)},
+          {"tgx_bias", num(r.tgx_bias)},
+          {"kn_mg_per_d2", num(r.kn_mg_per_d2)},
+          {"dt_over_tc", num(r.dt_over_tc)},
+          {"dt_s", num(r.dt_s)},
+          {"simulated_s", num(r.simulated_s)},
+          {"cpu_s_per_sim_s", num(r.cpu_s_per_sim_s)},
+          {"wall_s_per_sim_s", num(r.wall_s_per_sim_s)},
+          {"grain_steps_per_sim_s", num(r.grain_steps_per_sim_s)},
+          {"q_grains_s", num(r.q_grains_s)},
+          {"q_stderr_grains_s", num(r.q_stderr_grains_s)},
+          {"phi", num(r.phi)},
+          {"phi_stderr", num(r.phi_stderr)},
+          {"q_rel_diff", num(r.q_rel_diff)},
+          {"phi_diff", num(r.phi_diff)},
+          {"tgx_rel_diff", num(r.tgx_rel_diff)},
+          {"deviation", num(r.deviation)},
+          {"clogs", r.clogs ? nlohmann::json(*r.clogs) : nlohmann::json(nullptr)},
           {"pareto", r.pareto}};
+}
+
+}  // namespace
+
+nlohmann::json to_json(const TradeoffRow& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (auto& f : fields(r)) j[f.name] = std::move(f.value);
+  return j;
 }
 
 void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions& o, const OutputDir& out) {
   std::ostringstream csv;
-  csv << kColumns << "\n";
-  for (const auto& r : rows)
   {
-    const auto num = [](double v) { return std::isfinite(v) ? format_exact(v) : std::string(); };  // empty: not applicable
-    csv << r.stage << "," << r.appearance << "," << r.setting << "," << r.frames << "," << num(r.particles_per_frame)
-        << "," << num(r.cpu_ms_per_frame) << "," << num(r.wall_ms_per_frame) << "," << num(r.first_frame_wall_ms) << ","
-        << num(r.frames_per_s) << "," << num(r.recall) << "," << num(r.precision) << "," << num(r.rmse_px) << ","
-        << num(r.bias_x_px) << "," << num(r.bias_y_px) << "," << num(r.cpu_time_vs_balanced) << "," << r.frame_step
-        << "," << num(r.link_recall) << "," << r.identity_switches << "," << (r.pareto ? "true" : "false") << "\n";
+    bool first = true;
+    for (const auto& f : fields(TradeoffRow{})) {
+      csv << (first ? "" : ",") << f.name;
+      first = false;
+    }
+    csv << "\n";
+  }
+  for (const auto& r : rows) {
+    bool first = true;
+    for (const auto& f : fields(r)) {
+      csv << (first ? "" : ",");
+      first = false;
+      if (f.value.is_null()) continue;  // empty: not applicable
+      if (f.value.is_string()) {
+        const std::string v = f.value.get<std::string>();
+        // "kn 2e5, tc/dt 50": quoted (RFC 4180) when it holds a comma
+        if (v.find_first_of(",\"") == std::string::npos) {
+          csv << v;
+        } else {
+          csv << '"';
+          for (char c : v) csv << (c == '"' ? "\"\"" : std::string(1, c));
+          csv << '"';
+        }
+      } else if (f.value.is_number_float()) {
+        csv << format_exact(f.value.get<double>());
+      } else {
+        csv << f.value.dump();
+      }
+    }
+    csv << "\n";
   }
   write_text_atomic(out.file("tradeoff.csv"), csv.str());
 
@@ -312,12 +448,42 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
                     {"width_px", o.width_px}, {"height_px", o.height_px}, {"frames", o.n_frames},
                     {"r_px", o.r_px}, {"phi", o.phi}, {"max_speed_px_per_frame", o.max_speed_px_per_frame},
                     {"noise_sigma", o.noise_sigma}, {"seed", o.seed}};
+  j["stages"] = o.stages;
   j["timing"] = "detect+link per frame in this process on this machine; CPU = std::clock (all threads); "
                 "compare settings through cpu_time_vs_balanced, not across machines";
+  const auto silo_json = [](const TradeoffSilo& s) {
+    return nlohmann::json{{"grains", s.grains}, {"box_width_d", s.box_width_d}, {"box_height_d", s.box_height_d},
+                          {"exit_spheres", s.exit_spheres}, {"d_mm", 6.35}, {"discharge_s", s.discharge_s},
+                          {"skip_initial_s", s.skip_initial_s}, {"seed", s.seed},
+                          {"contact", "hertz with friction (mu 0.36, walls 0.5), gn softened from the paper's "
+                                      "kn 2e8, gn 1850 (restitution kept)"}};
+  };
+  if (std::find(o.stages.begin(), o.stages.end(), "velocity") != o.stages.end())
+    j["velocity"] = {{"silo", silo_json(o.velocity.silo)}, {"kn_mg_per_d2", o.velocity.kn},
+                     {"t_c_over_dt", 50}, {"recorded_fps", o.velocity.fps}, {"frame_steps", o.velocity.frame_steps},
+                     {"sg_windows_order_2", o.velocity.sg_windows}, {"noise_px", o.velocity.noise_px},
+                     {"mm_per_px", o.velocity.mm_per_px},
+                     {"truth", "the DEM's instantaneous velocities at each sample (not from positions)"},
+                     {"region_mm", "region A of analysis::stats_params: x in [-25, 25], y in [-30, 0]"},
+                     {"timing", "CPU of analysis::compute_velocities over every grain recorded, per frame"}};
+  if (std::find(o.stages.begin(), o.stages.end(), "dem") != o.stages.end()) {
+    j["dem"] = {{"silo", silo_json(o.dem.silo)}, {"kn_mg_per_d2", o.dem.kn},
+                {"steps_per_collision", o.dem.steps_per_collision},
+                {"reference_steps_per_collision", o.dem.reference_steps_per_collision},
+                {"reference", "the stiffest kn at reference_steps_per_collision, same seed; once more at seed + 1"},
+                {"measures", "Q over the flow window, phi and Tgx in region A from positions at 500 fps "
+                             "(summary.json of ptv simulate); deviation = max(|dQ/Q|, |dphi/phi|, |dTgx/Tgx|)"},
+                {"timing", "CPU s of the whole run (fill + discharge, one thread) per simulated s"}};
+    if (o.dem.short_window_kn)
+      j["dem"]["short_window"] = {{"kn_mg_per_d2", *o.dem.short_window_kn}, {"discharge_s", o.dem.short_window_s}};
+  }
   j["rows"] = nlohmann::json::array();
   for (const auto& r : rows) j["rows"].push_back(to_json(r));
   write_text_atomic(out.file("tradeoff.json"), j.dump(2) + "\n");
 
+  detail::plot_velocity_stage(rows, out);
+  detail::plot_dem_stage(rows, out);
+  if (std::none_of(rows.begin(), rows.end(), [](const TradeoffRow& r) { return r.stage == "detection"; })) return;
   // One block per appearance: cpu ms, rmse px, recall, label.
   plot::Figure fig;
   fig.png = out.file("tradeoff.png");
