@@ -36,7 +36,10 @@ void run() {
   o.footage = opt.footage;
   o.truth = opt.truth;
   o.quiet = opt.out.quiet;
-  if (opt.stages) o.stages = ptv::pipeline::parse_stages(*opt.stages);
+  if (opt.stages)
+    o.stages = ptv::pipeline::parse_stages(*opt.stages);
+  else if (!opt.footage.empty())
+    o.stages = {"detection", "linking"};  // the stages that measure the given footage
   ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
   const auto rows = ptv::pipeline::run_tradeoff(o);
   ptv::pipeline::write_tradeoff(rows, o, out);
@@ -92,7 +95,8 @@ ptv::cli::Registrar reg{{"tradeoff", "What accuracy costs in time: detection mod
                "320x320 px, 4 frames, a 150-grain silo (about a minute); default 832x880 px, 10 frames, a 1000-grain "
                "silo and kn up to 2e8 (tens of minutes)");
   sub.add_option("--stages", opt.stages,
-                 "comma-separated stages to measure: detection, linking, velocity, dem (default all)");
+                 "comma-separated stages to measure: detection, linking, velocity, dem (default all; with --footage "
+                 "detection,linking)");
   sub.add_option("--frames", opt.frames, "frames rendered per appearance (default 10, --quick 4)");
   sub.add_option("--seed", opt.seed, "seed of the rendered scene and noise (default 1)");
   sub.add_option("--footage", opt.footage, "measure on this footage instead (any input of ptv track); needs --truth");

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "ptv/core/output_dir.hpp"
 #include "ptv/io/photron_writer.hpp"
 #include "ptv/pipeline/track.hpp"
+#include "ptv/pipeline/tradeoff.hpp"
 #include "ptv/synth/render.hpp"
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
@@ -209,13 +211,16 @@ TEST(TradeoffCli, GivenFootageAndTruth) {
 
 TEST(TradeoffCli, QuickWritesRowsInTheMeasuredOrder) {
   const fs::path out = fresh_dir("tradeoff");
-  const std::string cmd = std::string("'") + PTV_BIN + "' tradeoff --quick -q -o '" + out.string() + "' >'" +
-                          out.string() + ".log' 2>&1";
+  const std::string cmd = std::string("'") + PTV_BIN + "' tradeoff --quick --stages detection,linking -q -o '" +
+                          out.string() + "' >'" + out.string() + ".log' 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_text(out.string() + ".log");
   ASSERT_TRUE(fs::exists(out / "tradeoff.csv"));
   const auto j = nlohmann::json::parse(read_text(out / "tradeoff.json"));
   std::map<std::string, std::map<std::string, nlohmann::json>> by, linking;  // appearance -> setting -> row
-  for (const auto& r : j.at("rows")) (r.at("stage") == "linking" ? linking : by)[r.at("appearance")][r.at("setting")] = r;
+  for (const auto& r : j.at("rows")) {
+    ASSERT_TRUE(r.at("stage") == "detection" || r.at("stage") == "linking") << r.dump();  // the stages asked for
+    (r.at("stage") == "linking" ? linking : by)[r.at("appearance")][r.at("setting")] = r;
+  }
   ASSERT_EQ(by.size(), 2u);
   // The linking stage: prediction x memory x every 1st / 2nd / 3rd frame, on balanced's detections.
   for (const auto& [appearance, s] : linking) {
@@ -261,7 +266,202 @@ TEST(TradeoffCli, QuickWritesRowsInTheMeasuredOrder) {
   // csv: a header and one line per row
   const std::string csv = read_text(out / "tradeoff.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + static_cast<long>(j.at("rows").size()));
+  EXPECT_FALSE(fs::exists(out / "tradeoff_velocity.dat"));  // stage not asked for: no figure
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
+}
+
+namespace {
+
+// `ptv tradeoff --quick --stages STAGES -q -o OUT`: its tradeoff.json, after
+// checking that every row has every field of the CSV's header.
+nlohmann::json run_quick_stage(const std::string& stages, const fs::path& out) {
+  const std::string cmd = std::string("'") + PTV_BIN + "' tradeoff --quick --stages " + stages + " -q -o '" +
+                          out.string() + "' >'" + out.string() + ".log' 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    ADD_FAILURE() << cmd << "\n" << read_text(out.string() + ".log");
+    return {};
+  }
+  const auto j = nlohmann::json::parse(read_text(out / "tradeoff.json"));
+  const std::string csv = read_text(out / "tradeoff.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + static_cast<long>(j.at("rows").size()));
+  for (const auto& r : j.at("rows")) {
+    EXPECT_EQ(r.at("stage"), stages) << r.dump();
+    EXPECT_EQ(static_cast<long>(r.size()), 1 + std::count(header.begin(), header.end(), ',')) << r.dump();
+  }
+  fs::remove(out.string() + ".log");
+  return j;
+}
+
+double num(const nlohmann::json& r, const char* k) {
+  if (!r.at(k).is_number()) ADD_FAILURE() << k << " is not a number in " << r.dump();
+  return r.at(k).is_number() ? r.at(k).get<double>() : std::nan("");
+}
+
+}  // namespace
+
+// Stage velocity: the estimators against the DEM's instantaneous velocities.
+// The physics asserted: a finite difference averages the velocity over the
+// collisions inside its span, so the Tgx it gives is below the instantaneous
+// one, and falls as the span grows, with a lower frame rate or a wider
+// Savitzky-Golay window; the error against the instantaneous velocity grows
+// alike. Position noise adds G sigma^2 / dt^2 to Tgx (G = 1/2 for central
+// differences), the formula of analysis/velocity.hpp derived by hand.
+TEST(TradeoffCli, QuickVelocityStage) {
+  const fs::path out = fresh_dir("tradeoff_velocity");
+  const auto j = run_quick_stage("velocity", out);
+  ASSERT_TRUE(j.contains("rows"));
+  std::map<std::string, std::map<std::string, nlohmann::json>> by;  // appearance -> setting -> row
+  for (const auto& r : j.at("rows")) by[r.at("appearance")][r.at("setting")] = r;
+  ASSERT_EQ(by.size(), 2u);  // without and with position noise
+  const auto& clean = by.at("dem discharge, noise 0 px");
+  const auto& noisy = by.at("dem discharge, noise 0.05 px");
+  for (const auto* rows : {&clean, &noisy}) {
+    ASSERT_EQ(rows->size(), 12u);  // central, sg5, sg9 at 500, 250, 125, 50 fps
+    for (const auto& [name, r] : *rows) {
+      SCOPED_TRACE(name);
+      EXPECT_GT(num(r, "velocity_samples"), 500);
+      EXPECT_GT(num(r, "cpu_ms_per_frame"), 0);
+      EXPECT_GT(num(r, "velocity_rmse_mm_s"), 0);
+      EXPECT_GT(num(r, "tgx_instantaneous_mm2_s2"), 0);
+      EXPECT_LT(num(r, "tgx_mm2_s2"), num(r, "tgx_instantaneous_mm2_s2"));  // the camera sees less
+      EXPECT_NEAR(num(r, "tgx_bias"), num(r, "tgx_mm2_s2") / num(r, "tgx_instantaneous_mm2_s2") - 1, 1e-12);
+      EXPECT_TRUE(r.at("rmse_px").is_null());   // a detection measure: not applicable
+      EXPECT_TRUE(r.at("q_grains_s").is_null());  // a dem measure
+    }
+    const auto tgx = [&](const std::string& s) { return num(rows->at(s), "tgx_mm2_s2"); };
+    const auto bias = [&](const std::string& s) { return num(rows->at(s), "tgx_bias"); };
+    const auto rmse = [&](const std::string& s) { return num(rows->at(s), "velocity_rmse_mm_s"); };
+    const std::vector<std::string> rates{"500fps", "250fps", "125fps", "50fps"};
+    for (std::size_t k = 0; k + 1 < rates.size(); ++k) {  // a slower camera: a longer span
+      SCOPED_TRACE(rates[k]);
+      EXPECT_LT(bias("central@" + rates[k + 1]), bias("central@" + rates[k]));
+      EXPECT_LT(tgx("central@" + rates[k + 1]), tgx("central@" + rates[k]));
+      EXPECT_GT(rmse("central@" + rates[k + 1]), rmse("central@" + rates[k]));
+    }
+    for (const auto& rate : rates) {  // a wider window: a longer span
+      SCOPED_TRACE(rate);
+      EXPECT_LT(tgx("sg5@" + rate), tgx("central@" + rate));
+      EXPECT_LT(tgx("sg9@" + rate), tgx("sg5@" + rate));
+      EXPECT_EQ(rows->at("sg9@" + rate).at("frame_step"), rows->at("central@" + rate).at("frame_step"));
+    }
+    EXPECT_EQ(rows->at("central@50fps").at("frame_step"), 10);
+    EXPECT_NEAR(num(rows->at("central@500fps"), "fps"), 500, 2);  // the DEM's exact rate: 499.6-501.1 fps
+    // The Pareto front, against its definition: same frame step, cheaper and
+    // a lower velocity RMSE at no larger |Tgx bias|.
+    for (const auto& [name, a] : *rows) {
+      bool dominated = false;
+      for (const auto& [other, b] : *rows) {
+        if (other == name || b.at("frame_step") != a.at("frame_step")) continue;
+        const double ca = num(a, "cpu_ms_per_frame"), cb = num(b, "cpu_ms_per_frame");
+        const double ra = num(a, "velocity_rmse_mm_s"), rb = num(b, "velocity_rmse_mm_s");
+        const double ba = std::abs(num(a, "tgx_bias")), bb = std::abs(num(b, "tgx_bias"));
+        if (cb <= ca && rb <= ra && bb <= ba && (cb < ca || rb < ra || bb < ba)) dominated = true;
+      }
+      EXPECT_EQ(a.at("pareto").get<bool>(), !dominated) << name;
+    }
+  }
+  // The noise: 0.05 px at 0.26 mm/px on every recorded position. Central
+  // differences at ~500 fps: G sigma^2 / dt^2 = 0.5 (0.013 mm)^2 / (2 ms)^2 =
+  // 21 mm^2/s^2 more Tgx over the same trajectories. The cross term of noise
+  // and velocity is ~7 mm^2/s^2 (one sd) over ~16000 samples: tolerance 15.
+  const double sigma_mm = 0.05 * 0.26, dt_s = 1 / num(clean.at("central@500fps"), "fps");
+  EXPECT_DOUBLE_EQ(num(noisy.at("central@500fps"), "position_noise_mm"), sigma_mm);
+  const double added = num(noisy.at("central@500fps"), "tgx_mm2_s2") - num(clean.at("central@500fps"), "tgx_mm2_s2");
+  EXPECT_NEAR(added, 0.5 * sigma_mm * sigma_mm / (dt_s * dt_s), 15.0);
+  EXPECT_TRUE(fs::exists(out / "tradeoff_velocity.dat"));
+  EXPECT_FALSE(fs::exists(out / "tradeoff.dat"));  // no detection rows: no detection figure
+  fs::remove_all(out);
+}
+
+// Stage dem: every kn and t_c/dt against the reference (the stiffest kn at
+// t_c/dt 50). Asserted: the reference's differences to itself are 0, each
+// row's differences follow from its own Q, phi, Tgx and the reference's, the
+// time step follows Hertz's t_c ~ kn^-0.4 (gn softened with kn^0.6: the
+// collision is self-similar, so dt(2e5) / dt(2e7) = 100^0.4 exactly), and the
+// stiffer DEM costs more CPU per simulated second.
+TEST(TradeoffCli, QuickDemStage) {
+  const fs::path out = fresh_dir("tradeoff_dem");
+  const auto j = run_quick_stage("dem", out);
+  ASSERT_TRUE(j.contains("rows"));
+  std::map<std::string, nlohmann::json> s;
+  for (const auto& r : j.at("rows")) {
+    EXPECT_EQ(r.at("appearance"), "kn and dt");  // --quick runs no short window
+    s[r.at("setting")] = r;
+  }
+  ASSERT_EQ(s.size(), 6u);
+  const auto& ref = s.at("kn 2e7, tc/dt 50 (reference)");
+  for (const char* k : {"q_rel_diff", "phi_diff", "tgx_rel_diff", "deviation"}) EXPECT_EQ(num(ref, k), 0.0) << k;
+  EXPECT_TRUE(ref.at("pareto").get<bool>());  // nothing is closer to itself
+  for (const auto& [name, r] : s) {
+    SCOPED_TRACE(name);
+    EXPECT_GT(num(r, "q_grains_s"), 0);
+    EXPECT_GT(num(r, "q_stderr_grains_s"), 0);
+    EXPECT_GT(num(r, "phi"), 0.5);
+    EXPECT_LT(num(r, "phi"), 0.91);  // below the hexagonal packing
+    EXPECT_GT(num(r, "tgx_mm2_s2"), 0);
+    EXPECT_GT(num(r, "cpu_s_per_sim_s"), 0);
+    EXPECT_GT(num(r, "simulated_s"), 1.6);  // fill + 1.6 s of discharge
+    EXPECT_GE(num(r, "clogs"), 0);
+    EXPECT_TRUE(r.at("velocity_rmse_mm_s").is_null());
+    const double q_rel = (num(r, "q_grains_s") - num(ref, "q_grains_s")) / num(ref, "q_grains_s");
+    const double phi_rel = (num(r, "phi") - num(ref, "phi")) / num(ref, "phi");
+    const double tgx_rel = (num(r, "tgx_mm2_s2") - num(ref, "tgx_mm2_s2")) / num(ref, "tgx_mm2_s2");
+    EXPECT_NEAR(num(r, "q_rel_diff"), q_rel, 1e-12);
+    EXPECT_NEAR(num(r, "tgx_rel_diff"), tgx_rel, 1e-12);
+    EXPECT_NEAR(num(r, "deviation"), std::max({std::abs(q_rel), std::abs(phi_rel), std::abs(tgx_rel)}), 1e-12);
+  }
+  for (const auto& [name, n] : std::map<std::string, double>{{"kn 2e5, tc/dt 20", 20}, {"kn 2e5, tc/dt 50", 50},
+                                                           {"kn 2e5, tc/dt 100", 100}, {"kn 2e7, tc/dt 50 (reference)", 50}})
+    EXPECT_NEAR(num(s.at(name), "dt_over_tc"), 1 / n, 1e-12) << name;
+  EXPECT_NEAR(num(s.at("kn 2e5, tc/dt 50"), "dt_s") / num(ref, "dt_s"), std::pow(100.0, 0.4), 1e-4 * std::pow(100.0, 0.4));
+  EXPECT_NEAR(num(s.at("kn 2e6, tc/dt 50"), "dt_s") / num(ref, "dt_s"), std::pow(10.0, 0.4), 1e-4 * std::pow(10.0, 0.4));
+  // ~6.3x the steps per simulated second: at least 2x the CPU on a busy machine.
+  EXPECT_GT(num(ref, "cpu_s_per_sim_s"), 2 * num(s.at("kn 2e5, tc/dt 50"), "cpu_s_per_sim_s"));
+  EXPECT_GT(num(ref, "grain_steps_per_sim_s"), 4 * num(s.at("kn 2e5, tc/dt 50"), "grain_steps_per_sim_s"));
+  // Another seed of the reference: a different discharge (the scatter the
+  // differences are read against), at the same numerics.
+  const auto& other = s.at("kn 2e7, tc/dt 50, seed 4 (run-to-run scatter)");
+  EXPECT_GT(num(other, "deviation"), 0);
+  EXPECT_DOUBLE_EQ(num(other, "dt_s"), num(ref, "dt_s"));
+  // The Pareto front, against its definition: cheaper (CPU s per simulated s)
+  // and no larger deviation, better in one.
+  for (const auto& [name, a] : s) {
+    bool dominated = false;
+    for (const auto& [o, b] : s)
+      if (o != name && num(b, "cpu_s_per_sim_s") <= num(a, "cpu_s_per_sim_s") && num(b, "deviation") <= num(a, "deviation") &&
+          (num(b, "cpu_s_per_sim_s") < num(a, "cpu_s_per_sim_s") || num(b, "deviation") < num(a, "deviation")))
+        dominated = true;
+    EXPECT_EQ(a.at("pareto").get<bool>(), !dominated) << name;
+  }
+  EXPECT_TRUE(fs::exists(out / "tradeoff_dem.dat"));
+  fs::remove_all(out);
+}
+
+// --stages: unknown or empty names are refused before any work, naming the
+// flag and the value; --footage needs a stage that measures footage.
+TEST(TradeoffCli, StagesAreChecked) {
+  const fs::path out = fresh_dir("tradeoff_stages");
+  for (const std::string bad : {"detection,vellocity", "velocity,,dem"}) {
+    const std::string log = out.string() + ".log";
+    const std::string cmd = std::string("'") + PTV_BIN + "' tradeoff --quick --stages '" + bad + "' -q -o '" +
+                            out.string() + "' >'" + log + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1) << bad;
+    const std::string m = read_text(log);
+    EXPECT_NE(m.find("ptv: error:"), std::string::npos) << m;
+    EXPECT_NE(m.find("--stages"), std::string::npos) << m;
+    EXPECT_NE(m.find(bad), std::string::npos) << m;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+    fs::remove(log);
+  }
+  EXPECT_EQ(pipeline::parse_stages("dem,detection"), (std::vector<std::string>{"detection", "dem"}));
+  pipeline::TradeoffOptions o = pipeline::TradeoffOptions::quick();
+  o.stages = {"dem"};
+  o.footage = "clip";
+  o.truth = "truth.csv";
+  EXPECT_THROW(pipeline::run_tradeoff(o), ConfigError);
 }
 #endif
