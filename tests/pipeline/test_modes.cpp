@@ -307,17 +307,20 @@ double num(const nlohmann::json& r, const char* k) {
 // one, and falls as the span grows, with a lower frame rate or a wider
 // Savitzky-Golay window; the error against the instantaneous velocity grows
 // alike. Position noise adds G sigma^2 / dt^2 to Tgx (G = 1/2 for central
-// differences), the formula of analysis/velocity.hpp derived by hand.
+// differences), the formula of analysis/velocity.hpp derived by hand;
+// Savitzky-Golay windows add less (G = 0.1 for sg5), so at 0.5 px they give
+// a smaller velocity RMSE than central differences at 500 fps.
 TEST(TradeoffCli, QuickVelocityStage) {
   const fs::path out = fresh_dir("tradeoff_velocity");
   const auto j = run_quick_stage("velocity", out);
   ASSERT_TRUE(j.contains("rows"));
   std::map<std::string, std::map<std::string, nlohmann::json>> by;  // appearance -> setting -> row
   for (const auto& r : j.at("rows")) by[r.at("appearance")][r.at("setting")] = r;
-  ASSERT_EQ(by.size(), 2u);  // without and with position noise
+  ASSERT_EQ(by.size(), 3u);  // without position noise, with 0.05 px and 0.5 px
   const auto& clean = by.at("dem discharge, noise 0 px");
-  const auto& noisy = by.at("dem discharge, noise 0.05 px");
-  for (const auto* rows : {&clean, &noisy}) {
+  for (const auto& [appearance, group] : by) {
+    SCOPED_TRACE(appearance);
+    const auto* rows = &group;
     ASSERT_EQ(rows->size(), 12u);  // central, sg5, sg9 at 500, 250, 125, 50 fps
     for (const auto& [name, r] : *rows) {
       SCOPED_TRACE(name);
@@ -362,14 +365,28 @@ TEST(TradeoffCli, QuickVelocityStage) {
       EXPECT_EQ(a.at("pareto").get<bool>(), !dominated) << name;
     }
   }
-  // The noise: 0.05 px at 0.26 mm/px on every recorded position. Central
-  // differences at ~500 fps: G sigma^2 / dt^2 = 0.5 (0.013 mm)^2 / (2 ms)^2 =
-  // 21 mm^2/s^2 more Tgx over the same trajectories. The cross term of noise
-  // and velocity is ~7 mm^2/s^2 (one sd) over ~16000 samples: tolerance 15.
-  const double sigma_mm = 0.05 * 0.26, dt_s = 1 / num(clean.at("central@500fps"), "fps");
-  EXPECT_DOUBLE_EQ(num(noisy.at("central@500fps"), "position_noise_mm"), sigma_mm);
-  const double added = num(noisy.at("central@500fps"), "tgx_mm2_s2") - num(clean.at("central@500fps"), "tgx_mm2_s2");
-  EXPECT_NEAR(added, 0.5 * sigma_mm * sigma_mm / (dt_s * dt_s), 15.0);
+  // The noise on every recorded position, at 0.26 mm/px. Central differences
+  // at ~500 fps add G sigma^2 / dt^2 = 0.5 sigma^2 / (2 ms)^2 to Tgx over the
+  // same trajectories: 21 mm^2/s^2 at 0.05 px (0.013 mm), 2110 at 0.5 px. The
+  // cross term of noise and velocity is ~7 and ~70 mm^2/s^2 (one sd) over
+  // ~16000 samples: tolerances 15 and 300.
+  const double dt_s = 1 / num(clean.at("central@500fps"), "fps");
+  for (const auto& [px, tolerance] : {std::pair{0.05, 15.0}, std::pair{0.5, 300.0}}) {
+    const auto& noisy = by.at("dem discharge, noise " + std::string(px == 0.05 ? "0.05" : "0.5") + " px");
+    const double sigma_mm = px * 0.26;
+    EXPECT_DOUBLE_EQ(num(noisy.at("central@500fps"), "position_noise_mm"), sigma_mm);
+    const double added = num(noisy.at("central@500fps"), "tgx_mm2_s2") - num(clean.at("central@500fps"), "tgx_mm2_s2");
+    EXPECT_NEAR(added, 0.5 * sigma_mm * sigma_mm / (dt_s * dt_s), tolerance) << px << " px";
+  }
+  // Where the trade-off turns: without noise central differences are closer
+  // to the instantaneous velocity than sg5; at 0.5 px the noise they pass on
+  // (G = 1/2 against 0.1: ~4200 against ~850 mm^2/s^2 of squared error) makes
+  // sg5 the closer one (RMSEs ~88 / ~99 mm/s clean, ~109 / ~103 noisy).
+  const auto rmse_of = [&](const std::string& appearance, const std::string& setting) {
+    return num(by.at(appearance).at(setting), "velocity_rmse_mm_s");
+  };
+  EXPECT_LT(rmse_of("dem discharge, noise 0 px", "central@500fps"), rmse_of("dem discharge, noise 0 px", "sg5@500fps"));
+  EXPECT_GT(rmse_of("dem discharge, noise 0.5 px", "central@500fps"), rmse_of("dem discharge, noise 0.5 px", "sg5@500fps"));
   EXPECT_TRUE(fs::exists(out / "tradeoff_velocity.dat"));
   EXPECT_FALSE(fs::exists(out / "tradeoff.dat"));  // no detection rows: no detection figure
   fs::remove_all(out);

@@ -8,7 +8,8 @@
 // reference again at another seed gives the run-to-run scatter: a granular
 // discharge is chaotic, so differences below that row's are not resolved.
 // The paper's kn itself is affordable only over a short discharge: a second
-// group compares the grid's stiffest and softest kn with it there.
+// group compares the grid's stiffest and softest kn with it there (and the
+// paper's kn at another seed: that window's scatter).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -110,6 +111,9 @@ std::vector<TradeoffRow> measure_dem_stage(const DemStageOptions& o, bool quiet)
       if (k != *o.short_window_kn) plan.push_back({shortw, label(k, n_ref), k, n_ref, o.short_window_s, o.silo.seed});
     plan.push_back({shortw, label(*o.short_window_kn, n_ref) + " (reference)", *o.short_window_kn, n_ref,
                     o.short_window_s, o.silo.seed, true});
+    plan.push_back({shortw,
+                    label(*o.short_window_kn, n_ref) + ", seed " + std::to_string(o.silo.seed + 1) + " (run-to-run scatter)",
+                    *o.short_window_kn, n_ref, o.short_window_s, o.silo.seed + 1});
   }
 
   std::vector<TradeoffRow> rows;
@@ -118,6 +122,7 @@ std::vector<TradeoffRow> measure_dem_stage(const DemStageOptions& o, bool quiet)
     progress.update(static_cast<std::int64_t>(rows.size()), p.appearance + ": " + p.setting);
     rows.push_back(row_of(p, run_silo(o.silo, p.kn, p.steps_per_collision, 500, p.discharge_s, p.seed, false)));
   }
+  progress.update(static_cast<std::int64_t>(rows.size()));
   progress.finish();
 
   for (const std::string& group : {main, shortw}) {

@@ -5,7 +5,8 @@
 // velocities, which do not come from positions, so they are independent of the
 // position-difference estimators scored here. The positions are kept every
 // 1st, 2nd, 4th, 10th frame (a camera at 500, 250, 125, 50 fps), without and
-// with Gaussian position noise (a detection RMSE, e.g. 0.05 px at 0.26 mm/px),
+// with Gaussian position noise (a detection RMSE: 0.05 px, balanced's and
+// fast's on clean footage, and 0.5 px, Hough alone's; at 0.26 mm/px),
 // and each estimator of ptv::analysis (central differences, Savitzky-Golay
 // windows) gives velocity samples; each sample is compared with the
 // instantaneous velocity of the same grain at the same instant. Tgx of both
@@ -133,11 +134,10 @@ std::vector<TradeoffRow> measure_velocity_stage(const VelocityStageOptions& o, b
   if (o.frame_steps.empty()) throw ConfigError("tradeoff velocity: no frame step");
   for (int s : o.frame_steps)
     if (s < 1) throw ConfigError(describe("tradeoff velocity frame step", "must be >= 1, got " + std::to_string(s)));
-  if (!(o.noise_px >= 0) || !(o.mm_per_px > 0))
-    throw ConfigError(describe("tradeoff velocity", "noise_px must be >= 0 and mm_per_px > 0"));
+  require_positive(o.mm_per_px, "tradeoff velocity mm_per_px");
   const auto all = estimators(o);
-  const std::vector<double> noises_mm = o.noise_px > 0 ? std::vector<double>{0.0, o.noise_px * o.mm_per_px}
-                                                       : std::vector<double>{0.0};
+  std::vector<double> noises_mm{0.0};
+  for (double n : o.noise_px) noises_mm.push_back(require_positive(n, "tradeoff velocity noise_px") * o.mm_per_px);
   Progress progress("tradeoff velocity", static_cast<std::int64_t>(1 + noises_mm.size() * o.frame_steps.size() * all.size()),
                     "settings", !quiet, 0.0);
   progress.update(0, "DEM discharge (" + std::to_string(o.silo.grains) + " grains, " + format_sig(o.silo.discharge_s, 3) +
@@ -234,10 +234,12 @@ void plot_velocity_stage(const std::vector<TradeoffRow>& rows, const OutputDir& 
     dat << "\n\n";
     const std::size_t ci = static_cast<std::size_t>(std::find(steps.begin(), steps.end(), step) - steps.begin());
     const std::string c = colours[ci % 6];
-    const bool noisy = a != appearances.front();
+    const std::size_t ai = static_cast<std::size_t>(std::find(appearances.begin(), appearances.end(), a) - appearances.begin());
+    const bool noisy = ai > 0;
+    const char* point_types[] = {"7", "6", "8", "12"};  // filled circle (no noise), open circle, triangle, diamond
     const std::string label = fps + (noisy ? ", " + a.substr(a.find("noise")) : "");
     plots.push_back("'tradeoff_velocity.dat' index " + std::to_string(block) + " using 1:2 with points pt " +
-                    (noisy ? "6" : "7") + " ps 1.4 lc rgb '" + c + "' title " + plot::quote(plot::literal(label)));
+                    point_types[ai % 4] + " ps 1.4 lc rgb '" + c + "' title " + plot::quote(plot::literal(label)));
     // Squares on the front's points: a front of one point shows too.
     plots.push_back("'tradeoff_velocity.dat' index " + std::to_string(block + 1) +
                     " using 1:2 with linespoints dt 2 pt 4 ps 2.2 lc rgb '" + c + "' notitle");

@@ -41,7 +41,7 @@ struct TradeoffSilo {
 
 /// Stage `velocity`: one DEM discharge recorded at `fps` with the DEM's
 /// instantaneous velocities (the truth); positions kept every `frame_steps`
-/// frame (a slower camera), optionally with Gaussian position noise; each
+/// frame (a slower camera), without and with Gaussian position noise; each
 /// estimator (central differences, Savitzky-Golay windows of order 2) scored
 /// against the instantaneous velocities at the same samples.
 struct VelocityStageOptions {
@@ -50,8 +50,10 @@ struct VelocityStageOptions {
   double fps = 500;                       ///< recording rate (the paper's camera)
   std::vector<int> frame_steps{1, 2, 4, 10};  ///< 500, 250, 125, 50 fps
   std::vector<int> sg_windows{5, 7, 9};   ///< Savitzky-Golay windows (points), order 2
-  /// Position noise, px at mm_per_px, per coordinate: 0 and this (a detection RMSE).
-  double noise_px = 0.05;
+  /// Position noise levels, px at mm_per_px, per coordinate, besides none:
+  /// detection RMSEs of `ptv tradeoff`'s detection stage (fast/balanced ~0.05 px,
+  /// Hough alone ~0.5 px).
+  std::vector<double> noise_px{0.05, 0.5};
   double mm_per_px = 0.26;                ///< the paper's camera
 };
 
@@ -66,8 +68,9 @@ struct DemStageOptions {
   std::vector<double> kn{2e5, 6.32e5, 2e6, 6.32e6, 2e7};  ///< Hertz kn, m g/d^2, at reference_steps_per_collision
   std::vector<double> steps_per_collision{10, 20, 100};   ///< t_c/dt, at kn.front() (the cheapest)
   double reference_steps_per_collision = 50;              ///< t_c/dt of the kn rows (the sample scenes' 50)
-  /// The paper's kn over a short discharge only (its cost): kn = short_window_kn
-  /// against kn.back() over short_window_s; empty: not run.
+  /// The paper's kn over a short discharge only (its cost): kn.front() and
+  /// kn.back() against short_window_kn (and it at seed + 1) over
+  /// short_window_s; empty: not run.
   std::optional<double> short_window_kn = 2e8;
   double short_window_s = 0.7;
 };
@@ -114,7 +117,7 @@ struct TradeoffRow {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::string stage = "detection";  ///< what is varied: detection | linking | velocity | dem
   /// detection, linking: back-lit | front-lit | the given footage's file name;
-  /// velocity: "dem discharge, noise 0 px" | "..., noise 0.05 px"; dem: "kn and dt" | "short window"
+  /// velocity: "dem discharge, noise 0 px" | "..., noise 0.05 px" | ...; dem: "kn and dt" | "short window"
   std::string appearance;
   /// detection: fast | balanced | accurate | hough-only (method none, one pass:
   /// the baseline of Hough alone); velocity: central@500fps, sg5@250fps, ...;
