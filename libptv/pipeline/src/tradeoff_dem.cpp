@@ -204,7 +204,7 @@ void plot_dem_stage(const std::vector<TradeoffRow>& rows, const OutputDir& out) 
        << "set xlabel 'CPU s per simulated s (one thread, fill + discharge)'\n"
        << "set ylabel 'largest deviation of Q, phi, T_{gx} from the reference (%)'\n"
        << "set title " << plot::quote(plot::literal("DEM: softening and time step against the stiffest reference"))
-       << "\nset key top right\nplot ";
+       << "\nset key below\nset offsets graph 0, graph 0.3, graph 0.05, 0\nplot ";
   for (std::size_t k = 0; k < plots.size(); ++k) body << (k ? ", \\\n  " : "") << plots[k];
   body << "\n";
   plot::Figure fig;

@@ -253,7 +253,7 @@ void plot_velocity_stage(const std::vector<TradeoffRow>& rows, const OutputDir& 
        << "set xlabel 'CPU time of the estimator per frame (ms)'\nset ylabel 'velocity RMSE against the DEM''s "
           "instantaneous velocity (mm/s)'\n"
        << "set title " << plot::quote(plot::literal("velocity estimators on a DEM discharge; squares, dashed: Pareto front per frame rate; open: with position noise"))
-       << "\nset key outside right\nplot ";
+       << "\nset key outside right\nset offsets graph 0, graph 0.2, 0, 0\nplot ";
   for (std::size_t k = 0; k < plots.size(); ++k) body << (k ? ", \\\n  " : "") << plots[k];
   body << "\n";
   plot::Figure fig;
