@@ -11,7 +11,6 @@
 #include <map>
 #include <random>
 #include <string>
-#include <tuple>
 
 #include <unistd.h>
 
@@ -79,24 +78,6 @@ std::string text_of(const fs::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-bool same_pixels(const PixelTracks& a, const PixelTracks& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tie(a[i].frame, a[i].particle, a[i].x, a[i].y, a[i].r, a[i].quality) !=
-        std::tie(b[i].frame, b[i].particle, b[i].x, b[i].y, b[i].r, b[i].quality))
-      return false;
-  return true;
-}
-
-bool same_points(const std::vector<TrajectoryPoint>& a, const std::vector<TrajectoryPoint>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tie(a[i].frame, a[i].time_s, a[i].id, a[i].x_mm, a[i].y_mm, a[i].r_mm) !=
-        std::tie(b[i].frame, b[i].time_s, b[i].id, b[i].x_mm, b[i].y_mm, b[i].r_mm))
-      return false;
-  return true;
-}
-
 }  // namespace
 
 class TrackStream : public ::testing::TestWithParam<std::tuple<int, int>> {};
@@ -144,9 +125,9 @@ TEST_P(TrackStream, StreamedFilesAreTheInMemoryPathsFiles) {
   EXPECT_EQ(text_of(dir / "streamed" / "tracks.csv"), text_of(dir / "memory" / "tracks.csv"));
   const auto a = io::read_trajectories_h5(dir / "memory" / "tracks.h5");
   const auto b = io::read_trajectories_h5(dir / "streamed" / "tracks.h5");
-  EXPECT_TRUE(same_pixels(a.pixels, in_memory.pixels));  // the reference is the table itself
-  EXPECT_TRUE(same_pixels(b.pixels, a.pixels));
-  EXPECT_TRUE(same_points(b.trajectories.points, a.trajectories.points));
+  EXPECT_TRUE(a.pixels == in_memory.pixels);  // the reference is the table itself
+  EXPECT_TRUE(b.pixels == a.pixels);
+  EXPECT_TRUE(b.trajectories.points == a.trajectories.points);
   EXPECT_EQ(b.trajectories.frame_interval_s, a.trajectories.frame_interval_s);
   EXPECT_EQ(without_timing(b.parameters), without_timing(a.parameters));
   EXPECT_EQ(without_timing(nlohmann::json::parse(text_of(dir / "streamed" / "run.json"))),

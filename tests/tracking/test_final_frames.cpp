@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include <tuple>
 
 #include "noisy_detections.hpp"
 #include "ptv/synth/scenes.hpp"
@@ -22,15 +21,6 @@ FrameDetections frame_of(std::int64_t f, std::vector<double> xs) {
   fd.frame = f;
   for (double x : xs) fd.detections.push_back({x, 0.0, 5.0, 0.9});
   return fd;
-}
-
-bool same_rows(const PixelTracks& a, const PixelTracks& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tie(a[i].frame, a[i].particle, a[i].x, a[i].y, a[i].r, a[i].quality) !=
-        std::tie(b[i].frame, b[i].particle, b[i].x, b[i].y, b[i].r, b[i].quality))
-      return false;
-  return true;
 }
 
 struct Streamed {
@@ -89,7 +79,7 @@ TEST(FinalFrames, StreamedFramesJoinedAreTheKeptLinkersTable) {
         for (const auto& r : s.frames[k]) EXPECT_EQ(r.frame, s.frames[k].front().frame);
         joined.insert(joined.end(), s.frames[k].begin(), s.frames[k].end());
       }
-      EXPECT_TRUE(same_rows(joined, kept)) << joined.size() << " streamed rows, " << kept.size() << " kept";
+      EXPECT_TRUE(joined == kept) << joined.size() << " streamed rows, " << kept.size() << " kept";
       // The bounds of final_frames.hpp and link.hpp.
       const auto bound = FinalFrames::frames_waiting_bound(min_length, memory);
       EXPECT_LE(static_cast<std::int64_t>(s.max_frames_waiting), bound);

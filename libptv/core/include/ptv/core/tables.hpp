@@ -43,6 +43,7 @@ struct PixelTrackPoint {
   double y = 0;               ///< px
   double r = 0;               ///< px
   double quality = 0;
+  bool operator==(const PixelTrackPoint&) const = default;  ///< every field equal (exactly)
 };
 
 /// Rows sorted by (frame, particle).
@@ -86,6 +87,7 @@ struct TrajectoryPoint {
   double x_mm = 0;
   double y_mm = 0;
   double r_mm = 0;
+  bool operator==(const TrajectoryPoint&) const = default;  ///< every field equal (exactly)
 };
 
 /// A table of physical trajectories: what PTV and DEM both produce and the
