@@ -151,6 +151,48 @@ TEST(DetectGuided, RefinesEveryExpectedDiskOfADensePacking) {
   EXPECT_LE(g.rmse_px, 0.1);
 }
 
+TEST(DetectGuided, NarrowFirstWindowOnlyWhereItGivesTheWideWindowsCentres) {
+  // Sharp back-lit outlines: the +-1 px first window reproduces +-2 px, so the
+  // full pass chooses it. Defocused (blur sigma 2.5 px): the edge's derivative
+  // peak is wider than the narrow window, which would move the centres; the
+  // full pass chooses +-2 px, and the guided frame then finds the same disks as
+  // a refinement that never tries the narrow window.
+  const Scene sharp = dense_scene(320, 320, 8);
+  auto p = fast_params();
+  p.full_detect_every = 1000;
+  imaging::Detector a(p);
+  a.detect_guided(sharp.image, 0, {});
+  EXPECT_EQ(a.guided().first_window_px, 1);
+
+  Scene soft = sharp;
+  synth::RenderOptions ro;
+  ro.width = 320;
+  ro.height = 320;
+  ro.appearance.noise_sigma = 0.01;
+  ro.appearance.blur_sigma_px = 2.5;
+  soft.image = synth::render_frame(soft.disks, ro, 0);
+  imaging::Detector b(p);
+  const auto first = b.detect_guided(soft.image, 0, {});
+  EXPECT_EQ(b.guided().first_window_px, 2);
+  const auto expected = expected_from(soft.disks, 0.3, -0.2);
+  const auto guided = b.detect_guided(soft.image, 1, expected);
+  ASSERT_EQ(b.guided().guided_frames, 1);
+  // The same refinement with the wide window only, disk by disk, on the
+  // guided frames' smoothed image.
+  imaging::detail::GuidedState st;
+  imaging::detail::guided_image(soft.image, st);
+  double full_scale = 0;
+  cv::minMaxLoc(soft.image, nullptr, &full_scale);
+  std::size_t same = 0;
+  for (const auto& d : guided.detections)
+    for (const auto& e : expected) {
+      if (std::hypot(e.x - d.x, e.y - d.y) > 3) continue;
+      const Candidate w = refine_near(st.smooth, at(e.x, e.y, e.r), +1, p, 1.0 / full_scale, false);
+      same += w.ok && std::hypot(w.x - d.x, w.y - d.y) < 1e-9;
+    }
+  EXPECT_GT(same, guided.detections.size() * 9 / 10) << first.detections.size() << " disks in the full pass";
+}
+
 TEST(DetectGuided, FindsADiskNoTrackExpectsInItsUnexplainedPixels) {
   const Scene s = dense_scene(320, 320, 6);
   auto p = fast_params();

@@ -65,7 +65,7 @@ GuidedReport Detector::guided() const { return guided_->report; }
 
 nlohmann::json to_json(const GuidedReport& g) {
   return {{"full_frames", g.full_frames}, {"guided_frames", g.guided_frames}, {"refined", g.refined},
-          {"lost", g.lost}, {"found_new", g.found_new}, {"searched", g.searched},
+          {"lost", g.lost}, {"found_new", g.found_new}, {"searched", g.searched}, {"first_window_px", g.first_window_px},
           {"seconds", {{"refine", g.refine_s}, {"search", g.search_s}, {"crops", g.crops_s}, {"merge", g.merge_s},
                        {"full", g.full_s}}}};
 }

@@ -32,6 +32,9 @@ constexpr double kStep = 0.5;  // px between profile samples (as refine_outline)
 constexpr double kMinEdgeOfFullScale = 0.002;  // per px
 constexpr int kMaxSamples = 64;  // per ray
 constexpr int kMaxRays = 360;    // DetectParams::n_rays' bound (validate)
+// The +-1 px first window is used where it reproduces the +-2 px window's
+// centres to this rms on the full pass's disks (px; see learn_guided).
+constexpr double kNarrowWindowAgreementPx = 0.02;
 
 // How a frame of pixel type T is sampled along a ray. Integer frames use
 // fixed point: positions with 16 fractional bits (the 0.5 px steps along a
@@ -343,7 +346,7 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
 }  // namespace
 
 Candidate refine_near(const cv::Mat& image, const Candidate& expected, int edge_sign, const DetectParams& p,
-                      double level_scale) {
+                      double level_scale, bool narrow_first) {
   // The edge is searched within +-1 px of the expected outline first: the
   // expected radius is the track's own, and at camera frame rates its
   // expected centre is off by a fraction of a pixel. Where that fails (a
@@ -361,6 +364,7 @@ Candidate refine_near(const cv::Mat& image, const Candidate& expected, int edge_
     out.ok = false;
     return out;
   };
+  if (!narrow_first) return refine(2.0);
   const Candidate narrow = refine(1.0);
   return narrow.ok ? narrow : refine(2.0);
 }
@@ -412,6 +416,26 @@ void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectP
     const Candidate c = refine_near(s.smooth, stage.accepted[k], s.edge_sign, p, 1.0 / s.full_scale);
     if (c.ok) contrasts.push_back(c.contrast);
   }
+  // Does the +-1 px first window give the +-2 px window's answer here? On
+  // sharp outlines it does (~0.01 px rms from a start 0.5 px off); on soft
+  // (defocused) or shaded ones the narrow window cuts the edge's wide
+  // derivative peak and moves the centres (0.05-0.5 px): there the guided
+  // frames search +-2 px from the start.
+  double sum_d2 = 0;
+  int n_tried = 0;
+  for (std::size_t k = 0; k < stage.accepted.size(); k += step) {
+    Candidate start = stage.accepted[k];
+    start.x += 0.4;
+    start.y -= 0.3;
+    const Candidate a = refine_near(s.smooth, start, s.edge_sign, p, 1.0 / s.full_scale, true);
+    const Candidate b = refine_near(s.smooth, start, s.edge_sign, p, 1.0 / s.full_scale, false);
+    if (!a.ok && !b.ok) continue;
+    ++n_tried;
+    // One window finds the disk and the other not: counted as 1 px apart.
+    sum_d2 += a.ok && b.ok ? (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) : 1.0;
+  }
+  s.narrow_first = n_tried >= 10 && std::sqrt(sum_d2 / n_tried) <= kNarrowWindowAgreementPx;
+  s.report.first_window_px = s.narrow_first ? 1 : 2;
   s.reference_contrast = contrasts.empty() ? 0.0 : median_in_place(contrasts.data(), static_cast<int>(contrasts.size()));
   s.ready = true;
   s.frames_since_full = 0;
@@ -466,7 +490,7 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
       c.x = e.x;
       c.y = e.y;
       c.r = std::clamp(e.r, p.r_min_px, p.r_max_px);
-      const Candidate r = refine_near(s.smooth, c, s.edge_sign, p, 1.0 / s.full_scale);
+      const Candidate r = refine_near(s.smooth, c, s.edge_sign, p, 1.0 / s.full_scale, s.narrow_first);
       // Weak-contrast fits are texture or gaps, not disks (as the full pass).
       if (r.ok && r.quality >= p.min_quality && r.contrast >= 0.25 * s.reference_contrast)
         out.push_back(r);

@@ -22,6 +22,7 @@ struct GuidedState {
   bool hole_test = true;       ///< the full pass applied the hole test
   double full_scale = 255;     ///< grey level mapped to 1 in the guided image (the full pass frame's maximum)
   double threshold = 128;      ///< half-resolution 8-bit level between disks and background (Otsu, full pass)
+  bool narrow_first = true;    ///< refine_near's +-1 px first window agrees with +-2 px on the full pass's disks
   double reference_contrast = 0;  ///< median edge strength of refine_near on the full pass's disks (grey / full_scale per px)
   int frames_since_full = 0;
   bool force_full = false;     ///< the last guided frame lost too many particles
@@ -37,14 +38,15 @@ void guided_image(const cv::Mat& image, GuidedState& s);
 
 /// One disk refined near where its track expects it: `expected` gives the
 /// centre and radius (px). Rays from the expected centre, the edge searched
-/// within +-2 px (x r/12 for large disks) of the expected radius, weighted
+/// within +-1 px (x r/12 for large disks) of the expected radius when
+/// narrow_first, then (or else) within +-2 px if that fails, weighted
 /// algebraic circle fit with the far rays trimmed; rays recast from the new
 /// centre when it moved by more than 0.3 px. Same edge rule, tolerances and
 /// quality as refine_outline. `image`: CV_8U, CV_16U or CV_32F; edge
 /// strengths (the contrast) are grey levels x level_scale per px. ok = false
 /// when the disk is not there (or the pixel type is another).
 Candidate refine_near(const cv::Mat& image, const Candidate& expected, int edge_sign, const DetectParams& p,
-                      double level_scale = 1.0);
+                      double level_scale = 1.0, bool narrow_first = true);
 
 /// Learns the guided state from a full pass (its stage result) on `image`.
 void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectParams& p, GuidedState& s);

@@ -45,6 +45,9 @@ struct GuidedReport {
   std::int64_t lost = 0;           ///< expected positions with no disk there (left the view, missed)
   std::int64_t found_new = 0;      ///< disks found where particle-like pixels were unexplained
   std::int64_t searched = 0;       ///< unexplained blobs given a full detection on a crop around them
+  /// The guided refinement's first edge window as the last full pass chose it,
+  /// +-px: 1 where it reproduces the 2 px window's centres (sharp outlines), else 2.
+  int first_window_px = 0;
   /// Wall time of each part of the guided frames and of the full passes, s
   /// (where a frame's time goes; summed over the frames).
   double refine_s = 0;  ///< smoothing and refining the expected disks (and the half-resolution frame, in parallel)
