@@ -29,11 +29,12 @@ imaging::DetectParams fast_params() {
   return p;
 }
 
-cv::Mat render(const std::vector<synth::Disk>& disks, int w, int h, double noise = 0.01) {
+cv::Mat render(const std::vector<synth::Disk>& disks, int w, int h, double noise = 0.01, double blur_sigma_px = 0.0) {
   synth::RenderOptions ro;
   ro.width = w;
   ro.height = h;
   ro.appearance.noise_sigma = noise;
+  ro.appearance.blur_sigma_px = blur_sigma_px;
   return synth::render_frame(disks, ro, 0);
 }
 
@@ -165,12 +166,7 @@ TEST(DetectGuided, NarrowFirstWindowOnlyWhereItGivesTheWideWindowsCentres) {
   EXPECT_EQ(a.guided().first_window_px, 1);
 
   Scene soft = sharp;
-  synth::RenderOptions ro;
-  ro.width = 320;
-  ro.height = 320;
-  ro.appearance.noise_sigma = 0.01;
-  ro.appearance.blur_sigma_px = 2.5;
-  soft.image = synth::render_frame(soft.disks, ro, 0);
+  soft.image = render(soft.disks, 320, 320, 0.01, 2.5);
   imaging::Detector b(p);
   const auto first = b.detect_guided(soft.image, 0, {});
   EXPECT_EQ(b.guided().first_window_px, 2);
