@@ -5,7 +5,7 @@
 // particle's track already says where it is to a fraction of a pixel at
 // 500 fps, so:
 //   - each expected disk is refined in a narrow window around its expected
-//     outline (refine_near: ~1-2 us per disk);
+//     outline (refine_near: ~3 us per disk with 24 rays);
 //   - new particles (entering the view, or lost by a track) are looked for
 //     only where the frame, at half resolution and thresholded between the
 //     disks' and the background's grey levels, shows particle-like pixels that
@@ -220,8 +220,6 @@ double select_in_place(double* v, int n, int k) {
 
 double median_in_place(double* v, int n) { return select_in_place(v, n, n / 2); }
 
-
-
 }  // namespace
 
 void guided_image(const cv::Mat& image, GuidedState& s) { cv::GaussianBlur(image, s.smooth, cv::Size(3, 3), 0); }
@@ -347,12 +345,13 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
 
 Candidate refine_near(const cv::Mat& image, const Candidate& expected, int edge_sign, const DetectParams& p,
                       double level_scale, bool narrow_first) {
-  // The edge is searched within +-1 px of the expected outline first: the
-  // expected radius is the track's own, and at camera frame rates its
-  // expected centre is off by a fraction of a pixel. Where that fails (a
-  // collision, a jump), +-2 px (nine profile samples per ray instead of
-  // thirteen); beyond that the disk is lost here and found again by the
-  // search of unexplained pixels.
+  // The edge is searched within +-1 px of the expected outline first (nine
+  // profile samples per ray instead of thirteen): the expected radius is the
+  // track's own, and at camera frame rates its expected centre is off by a
+  // fraction of a pixel. Where that fails (a collision, a jump), +-2 px;
+  // beyond that the disk is lost here and found again by the search of
+  // unexplained pixels. Without narrow_first (soft outlines: learn_guided),
+  // +-2 px at once.
   auto refine = [&](double window_px) {
     switch (image.depth()) {
       case CV_8U: return refine_near_in<std::uint8_t>(image, expected, edge_sign, p, level_scale, window_px);
@@ -406,24 +405,22 @@ void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectP
   s.edge_sign = stage.edge_sign;
   s.polarity = stage.polarity;
   s.hole_test = stage.hole_test;
-  // The typical edge strength of the guided refinement, on this frame's
-  // disks: weak-contrast candidates (texture, gaps) are judged against it, as
-  // the full pass judges its own against its median.
   guided_image(image, s);
-  std::vector<double> contrasts;
-  const std::size_t step = std::max<std::size_t>(1, stage.accepted.size() / 200);
-  for (std::size_t k = 0; k < stage.accepted.size(); k += step) {
-    const Candidate c = refine_near(s.smooth, stage.accepted[k], s.edge_sign, p, 1.0 / s.full_scale);
-    if (c.ok) contrasts.push_back(c.contrast);
-  }
-  // Does the +-1 px first window give the +-2 px window's answer here? On
+  // On ~200 of this frame's disks: the typical edge strength of the guided
+  // refinement (weak-contrast candidates, texture and gaps, are judged
+  // against it, as the full pass judges its own against its median); and does
+  // the +-1 px first window give the +-2 px window's answer here? On
   // sharp outlines it does (~0.01 px rms from a start 0.5 px off); on soft
   // (defocused) or shaded ones the narrow window cuts the edge's wide
   // derivative peak and moves the centres (0.05-0.5 px): there the guided
   // frames search +-2 px from the start.
+  std::vector<double> contrasts;
   double sum_d2 = 0;
   int n_tried = 0;
+  const std::size_t step = std::max<std::size_t>(1, stage.accepted.size() / 200);
   for (std::size_t k = 0; k < stage.accepted.size(); k += step) {
+    const Candidate c = refine_near(s.smooth, stage.accepted[k], s.edge_sign, p, 1.0 / s.full_scale);
+    if (c.ok) contrasts.push_back(c.contrast);
     Candidate start = stage.accepted[k];
     start.x += 0.4;
     start.y -= 0.3;

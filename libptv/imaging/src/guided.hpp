@@ -41,7 +41,7 @@ void guided_image(const cv::Mat& image, GuidedState& s);
 /// within +-1 px (x r/12 for large disks) of the expected radius when
 /// narrow_first, then (or else) within +-2 px if that fails, weighted
 /// algebraic circle fit with the far rays trimmed; rays recast from the new
-/// centre when it moved by more than 0.3 px. Same edge rule, tolerances and
+/// centre when it moved by more than 1 px. Same edge rule, tolerances and
 /// quality as refine_outline. `image`: CV_8U, CV_16U or CV_32F; edge
 /// strengths (the contrast) are grey levels x level_scale per px. ok = false
 /// when the disk is not there (or the pixel type is another).
