@@ -52,6 +52,9 @@ void run() {
   ptv::imaging::Detector detector(params, &calibration.masks);
   while (source->next(frame)) {
     const auto fd = detector.detect(frame.image, frame.index, previous);
+    if (n_frames == 0 && !opt.out.quiet)
+      for (const auto& line : ptv::pipeline::decision_lines(detector))
+        std::fprintf(stderr, "detect: %s\n", line.c_str());
     if (params.seed_from_previous) previous = fd.detections;
     for (const auto& d : fd.detections) csv << fd.frame << ',' << d.x << ',' << d.y << ',' << d.r << ',' << d.quality << '\n';
     if (overlays) overlays(frame, fd);
@@ -71,9 +74,9 @@ void run() {
       {"frames", n_frames},
       {"detections", n_dets},
       {"params",
-       {{"r_min_px", params.r_min_px},
-        {"r_max_px", params.r_max_px},
-        {"method", ptv::imaging::to_string(params.refinement)},
+       {{"r_min_px", detector.params().r_min_px},
+        {"r_max_px", detector.params().r_max_px},
+        {"method", ptv::imaging::to_string(detector.params().refinement)},
         {"polarity", ptv::imaging::to_string(params.polarity)},
         {"min_quality", params.min_quality},
         {"min_dist_frac", params.min_dist_frac},
@@ -82,6 +85,7 @@ void run() {
         {"second_pass", params.second_pass}}},
       {"per_frame", per_frame},
       {"appearance", ptv::imaging::to_json(detector.appearance())},
+      {"decided", detector.decisions()},
       {"config", config.to_json()}};
   ptv::write_text_atomic(out.file("detect.json"), meta.dump(2) + "\n");
   out.commit();

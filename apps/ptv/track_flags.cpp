@@ -41,10 +41,13 @@ pipeline::DetectOverrides DetectFlags::overrides() const {
 
 void add_detect_flags(CLI::App& sub, DetectFlags& f) {
   sub.add_option("--mode", f.mode,
-                 "detection preset fast|balanced|accurate (default: [detect] mode, else balanced); "
+                 "detection preset auto|fast|balanced|accurate (default: [detect] mode, else auto: the first frame "
+                 "decides the radius range and outline or model, track-guided frames between full detections); "
                  "--method and explicit [detect] keys win over it");
-  sub.add_option("--radius-px", f.radius_px, "radius search range MIN,MAX in px (default: from the calibration +-15%)");
-  sub.add_option("--method", f.method, "sub-pixel refinement: outline|centroid|none|model (default outline)");
+  sub.add_option("--radius-px", f.radius_px, "radius search range MIN,MAX in px, kept as given (default: the calibration's +-15%, which modes "
+                 "auto and fast check against the first frame)");
+  sub.add_option("--method", f.method, "sub-pixel refinement: outline|centroid|none|model (default: modes auto and fast decide outline or "
+                 "model from the first frame; balanced outline; accurate model)");
   sub.add_option("--polarity", f.polarity, "auto|dark-on-bright|bright-on-dark (default auto)");
   sub.add_option("--min-quality", f.min_quality, "drop detections below this quality, [0,1] (default 0.3)");
   sub.add_flag("--overlay", f.overlay, "write overlay_NNNNNN.png with the detected circles drawn");

@@ -9,6 +9,7 @@ add_library(ptv_imaging
   src/shaded.cpp
   src/detector.cpp
   src/guided.cpp
+  src/scale.cpp
 )
 add_library(ptv::imaging ALIAS ptv_imaging)
 target_include_directories(ptv_imaging PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

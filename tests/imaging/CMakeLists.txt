@@ -8,5 +8,7 @@ ptv_add_test(test_imaging_regression SOURCES test_detect_regression.cpp
              LIBS ptv::imaging opencv_imgcodecs LABELS regression)
 ptv_add_test(test_imaging_footage SOURCES test_detect_footage.cpp
              LIBS ptv::imaging ptv::synth LABELS accuracy)
+ptv_add_test(test_imaging_scale SOURCES test_scale.cpp
+             LIBS ptv::imaging ptv::synth opencv_imgcodecs LABELS unit)
 ptv_add_test(test_imaging_guided SOURCES test_guided.cpp
-             LIBS ptv::imaging ptv::synth LABELS unit)
+             LIBS ptv::imaging ptv::synth opencv_imgcodecs LABELS unit)

@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include <opencv2/imgcodecs.hpp>
 
 #include "../../libptv/imaging/src/guided.hpp"
 #include "ptv/core/error.hpp"
@@ -26,6 +29,16 @@ imaging::DetectParams fast_params() {
   p.r_min_px = 0.85 * 12.2;
   p.r_max_px = 1.15 * 12.2;
   imaging::apply_mode(p, imaging::DetectMode::Fast);
+  // The outline's guided frames, as given: nothing decided from the footage.
+  p.choose_radius = p.choose_refinement = false;
+  return p;
+}
+
+imaging::DetectParams model_params() {
+  imaging::DetectParams p;
+  p.r_min_px = 0.85 * 12.2;
+  p.r_max_px = 1.15 * 12.2;
+  imaging::apply_mode(p, imaging::DetectMode::Accurate);
   return p;
 }
 
@@ -264,7 +277,8 @@ TEST(DetectGuided, OtherMethodsDetectEveryFrameInFull) {
 
 TEST(DetectGuidedParams, ModeKeyAndBadValues) {
   const calib::Calibration c;
-  EXPECT_EQ(imaging::detect_params(Config(), c).full_detect_every, 0);
+  EXPECT_EQ(imaging::detect_params(Config(), c).full_detect_every, 100);  // mode auto
+  EXPECT_EQ(imaging::detect_params(Config(), c, imaging::DetectMode::Balanced).full_detect_every, 0);
   EXPECT_EQ(imaging::detect_params(Config(), c, imaging::DetectMode::Fast).full_detect_every, 250);
   const Config mine = Config::parse("[detect]\nmode = \"fast\"\nfull_detect_every = 40\n", "t.toml");
   EXPECT_EQ(imaging::detect_params(mine, c).full_detect_every, 40);
@@ -279,4 +293,89 @@ TEST(DetectGuidedParams, ModeKeyAndBadValues) {
       EXPECT_NE(m.find(bad), std::string::npos) << m;
     }
   }
+}
+
+// Guided frames of the model method: the learned appearance fitted where the
+// tracks expect their particles, new ones from the template's correlation.
+TEST(DetectModelGuided, FitsEveryExpectedDiskAsTheFullModelDetectionDoes) {
+  const Scene s = dense_scene(416, 440, 4);
+  auto p = model_params();
+  p.full_detect_every = 1000;
+  imaging::Detector det(p);
+  const auto full = score(det.detect_guided(s.image, 0, {}), s);  // nothing expected: a full detection
+  const auto guided = score(det.detect_guided(s.image, 1, expected_from(s.disks, 0.3, -0.2)), s);
+  std::printf("model, guided frame, %zu disks: recall %.4f precision %.4f rmse %.4f px (full: %.4f, %.4f px)\n",
+              s.disks.size(), guided.recall, guided.precision, guided.rmse_px, full.recall, full.rmse_px);
+  EXPECT_EQ(det.guided().full_frames, 1);
+  EXPECT_EQ(det.guided().guided_frames, 1);
+  EXPECT_GE(guided.recall, 0.995);
+  EXPECT_GE(guided.precision, 0.995);
+  // As accurate as the full detection: the same fit, started 0.36 px off.
+  EXPECT_LE(guided.rmse_px, std::max(0.02, 1.2 * full.rmse_px));
+}
+
+TEST(DetectModelGuided, FindsADiskNoTrackExpectsAndDetectsAfreshAfterAJump) {
+  const Scene s = dense_scene(320, 320, 6);
+  auto p = model_params();
+  p.full_detect_every = 1000;
+  imaging::Detector det(p);
+  const auto first = det.detect_guided(s.image, 0, {}).detections;
+  std::vector<Detection> expected = first;
+  std::size_t gone = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    if (std::abs(expected[i].x - 160) < 40 && std::abs(expected[i].y - 160) < 40) gone = i;
+  const Detection missing = expected[gone];
+  expected.erase(expected.begin() + static_cast<std::ptrdiff_t>(gone));
+  const auto d = det.detect_guided(s.image, 1, expected);
+  bool found = false;
+  for (const auto& x : d.detections)
+    if (std::hypot(x.x - missing.x, x.y - missing.y) < 0.1) found = true;
+  EXPECT_TRUE(found) << "disk at " << missing.x << "," << missing.y;
+  EXPECT_GE(det.guided().found_new, 1);
+  EXPECT_EQ(det.guided().guided_frames, 1);
+  // Every expected position 7 px off (more than half a radius): many fits end
+  // too far from where they were expected, and the next frame is a full detection.
+  det.detect_guided(s.image, 2, expected_from(s.disks, 7, 0));
+  EXPECT_GT(det.guided().lost, static_cast<std::int64_t>(s.disks.size() / 10));
+  det.detect_guided(s.image, 3, first);
+  EXPECT_EQ(det.guided().full_frames, 2);
+  det.detect_guided(s.image, 4, first);
+  EXPECT_EQ(det.guided().full_frames, 2);
+  EXPECT_EQ(det.guided().guided_frames, 3);
+}
+
+// Mode auto on the first frame: the model where the outline misses touching
+// disks of a crystal (a frame from another renderer, tests/data/independent),
+// the outline where both agree (the project's own well separated sharp disks).
+TEST(DetectorDecides, ModelForACrystalOutlineWhereBothAgree) {
+  const auto file = std::filesystem::path(PTV_SOURCE_DIR) / "tests/data/independent/backlit_dense/frame_00000.png";
+  const cv::Mat touching = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(touching.empty()) << file;
+  imaging::DetectParams p;
+  p.r_min_px = 0.85 * 12.21;
+  p.r_max_px = 1.15 * 12.21;
+  imaging::apply_mode(p, imaging::DetectMode::Auto);
+  imaging::Detector a(p);
+  a.detect_guided(touching, 0, {});
+  const auto& da = a.decisions();
+  std::printf("crystal: %s\n", da["refinement"]["reason"].get<std::string>().c_str());
+  EXPECT_EQ(da["refinement"]["chosen"], "model");
+  EXPECT_EQ(a.params().refinement, imaging::Refinement::Model);
+  EXPECT_TRUE(da["radius"]["kept_given"].get<bool>());
+
+  const Scene sparse = [] {
+    Scene s;
+    s.disks = synth::dense_packing(320, 320, 12.2, 0.4, 5);
+    s.image = render(s.disks, 320, 320);
+    return s;
+  }();
+  imaging::Detector b(p);
+  b.detect_guided(sparse.image, 0, {});
+  std::printf("sparse: %s\n", b.decisions()["refinement"]["reason"].get<std::string>().c_str());
+  EXPECT_EQ(b.params().refinement, imaging::Refinement::Outline);
+  // Nothing decided when the method and radius are given.
+  p.choose_radius = p.choose_refinement = false;
+  imaging::Detector c(p);
+  c.detect_guided(sparse.image, 0, {});
+  EXPECT_TRUE(c.decisions().is_null());
 }

@@ -99,7 +99,16 @@ TEST(DetectParamsTest, ValidateRejectsImpossibleParams) {
 // Modes: a preset applied before the explicit keys; the flag's mode replaces the config's.
 TEST(DetectModeTest, ModesSetTheirFields) {
   const calib::Calibration c;
-  const DetectParams balanced = detect_params(Config(), c);
+  // The default, auto: the first frame decides the radius and the method; guided frames.
+  const DetectParams defaults = detect_params(Config(), c);
+  EXPECT_TRUE(defaults.choose_radius);
+  EXPECT_TRUE(defaults.choose_refinement);
+  EXPECT_GT(defaults.full_detect_every, 1);
+  EXPECT_TRUE(defaults.second_pass);
+  const DetectParams balanced = detect_params(Config::parse("[detect]\nmode = \"balanced\"\n", "t.toml"), c);
+  EXPECT_FALSE(balanced.choose_radius);
+  EXPECT_FALSE(balanced.choose_refinement);
+  EXPECT_EQ(balanced.full_detect_every, 0);
   EXPECT_EQ(balanced.refinement, Refinement::Outline);
   EXPECT_TRUE(balanced.second_pass);
   EXPECT_EQ(balanced.n_rays, DetectParams{}.n_rays);
@@ -109,7 +118,16 @@ TEST(DetectModeTest, ModesSetTheirFields) {
   EXPECT_LT(fast.n_rays, balanced.n_rays);
   const DetectParams accurate = detect_params(Config::parse("[detect]\nmode = \"accurate\"\n", "t.toml"), c);
   EXPECT_EQ(accurate.refinement, Refinement::Model);
+  EXPECT_FALSE(accurate.choose_refinement);
+  EXPECT_GT(accurate.full_detect_every, 1);  // guided model frames
+  EXPECT_TRUE(fast.choose_refinement);
   EXPECT_EQ(fast.r_min_px, balanced.r_min_px);  // the radius range is not the mode's
+  // What the user gives is kept: a method, a radius range.
+  const DetectParams given = detect_params(
+      Config::parse("[detect]\nmethod = \"outline\"\nradius_px = [5, 7]\n", "t.toml"), c);
+  EXPECT_FALSE(given.choose_refinement);
+  EXPECT_FALSE(given.choose_radius);
+  EXPECT_EQ(given.r_min_px, 5);
 }
 
 TEST(DetectModeTest, ExplicitKeysWinOverTheMode) {
@@ -134,7 +152,7 @@ TEST(DetectModeTest, UnknownModeNamesKeyAndValue) {
     EXPECT_NE(m.find("turbo"), std::string::npos) << m;
   }
   EXPECT_THROW(parse_detect_mode("Fast", "--mode"), ConfigError);
-  for (auto m : {DetectMode::Fast, DetectMode::Balanced, DetectMode::Accurate})
+  for (auto m : {DetectMode::Auto, DetectMode::Fast, DetectMode::Balanced, DetectMode::Accurate})
     EXPECT_EQ(parse_detect_mode(to_string(m), "x"), m);
 }
 

@@ -67,6 +67,7 @@ struct Tracked {
   pipeline::TrackResult result;
 };
 
+/// `method` empty: no flags at all, as a new user runs it (mode auto decides).
 Tracked track(const std::string& kind, const std::string& method) {
   pipeline::TrackOptions o;
   o.input = data(kind);
@@ -75,6 +76,14 @@ Tracked track(const std::string& kind, const std::string& method) {
   Tracked r;
   r.result = pipeline::track_footage(o, [&](const io::Frame&, const FrameDetections& d) { r.detections.push_back(d); });
   return r;
+}
+
+/// What mode auto decided on the first frame (run.json's tracking_summary.decided).
+std::string decided_method(const Tracked& r) {
+  const auto& d = r.result.summary.at("decided");
+  std::printf("  decided: %s; %s\n", d.at("radius").at("reason").get<std::string>().c_str(),
+              d.at("refinement").at("reason").get<std::string>().c_str());
+  return d.at("refinement").at("chosen").get<std::string>();
 }
 
 synth::DetectionScore score(const Tracked& r, const PixelTracks& truth, const char* label) {
@@ -135,15 +144,17 @@ std::size_t matched_on_frame0(const Tracked& r, const PixelTracks& truth) {
 // Back-lit, touching disks in large crystalline regions, light read noise.
 TEST(IndependentFootage, BackLitDenseCrystal) {
   const auto truth = read_truth(data("backlit_dense") / "gt.csv");
-  const Tracked model = track("backlit_dense", "model");
-  const auto s = score(model, truth, "backlit_dense, model");
+  const Tracked model = track("backlit_dense", "");
+  EXPECT_EQ(decided_method(model), "model");
+  const auto s = score(model, truth, "backlit_dense, no flags (model decided)");
   const auto links = synth::score_links(model.result.pixels, truth, kW, kH);
-  std::printf("[backlit_dense, model] links %zu/%zu (%.4f), %zu identity switches\n", links.reproduced,
+  std::printf("[backlit_dense, no flags] links %zu/%zu (%.4f), %zu identity switches\n", links.reproduced,
               links.true_links, links.fraction_reproduced, links.identity_switches);
   target(s.recall >= 0.995 && s.precision >= 0.995, "recall and precision >= 0.995");
   target(s.rmse_px <= 0.05, "centre RMSE <= 0.05 px (clean)");
   target(links.fraction_reproduced >= 0.995 && links.identity_switches == 0, "link recall >= 0.995, no switch");
-  // guard (measured: recall 1.000, precision 1.000, RMSE 0.023 px, links 1.000, 0 switches)
+  // guard (measured: recall 1.000, precision 1.000, RMSE 0.0296 px: 0.023 in frame 0, the guided frames
+  // after it started where the tracks expect the disks; links 1.000, 0 switches)
   EXPECT_GE(s.recall, 0.999);
   EXPECT_GE(s.precision, 0.999);
   EXPECT_LE(s.rmse_px, 0.03);
@@ -162,7 +173,7 @@ TEST(IndependentFootage, BackLitDenseCrystal) {
   const auto reference = analysis::region_stats(calib::to_physical(truth, cal, kW, kH, info), params);
   ASSERT_TRUE(measured.phi && reference.phi && measured.tgx_mm2_s2 && reference.tgx_mm2_s2);
   const double tgx_rel = *measured.tgx_mm2_s2 / *reference.tgx_mm2_s2 - 1;
-  std::printf("[backlit_dense, model] chain: phi %.5f vs %.5f true, Tgx %.2f vs %.2f mm^2/s^2 (%+.2f%%)\n",
+  std::printf("[backlit_dense, no flags] chain: phi %.5f vs %.5f true, Tgx %.2f vs %.2f mm^2/s^2 (%+.2f%%)\n",
               *measured.phi, *reference.phi, *measured.tgx_mm2_s2, *reference.tgx_mm2_s2, 100 * tgx_rel);
   target(std::abs(*measured.phi - *reference.phi) <= 0.01, "phi in region A within 0.01 of the true tracks'");
   target(std::abs(tgx_rel) <= 0.05, "Tgx within 5% of the true tracks'");
@@ -170,15 +181,16 @@ TEST(IndependentFootage, BackLitDenseCrystal) {
   EXPECT_NEAR(*measured.phi, *reference.phi, 0.001);
   EXPECT_LE(std::abs(tgx_rel), 0.015);
 
-  // The default (outline) method, for the README's table; it misses touching disks.
-  score(track("backlit_dense", "outline"), truth, "backlit_dense, outline (default)");
+  // The outline method (mode balanced's), for the README's table; it misses touching disks.
+  score(track("backlit_dense", "outline"), truth, "backlit_dense, outline");
 }
 
 // Back-lit, strongly defocused (edge sigma 2 px + 1.2 px PSF), shot and read noise.
 TEST(IndependentFootage, BackLitStronglyDefocused) {
   const auto truth = read_truth(data("backlit_soft") / "gt.csv");
-  const Tracked model = track("backlit_soft", "model");
-  const auto s = score(model, truth, "backlit_soft, model");
+  const Tracked model = track("backlit_soft", "");
+  EXPECT_EQ(decided_method(model), "model");
+  const auto s = score(model, truth, "backlit_soft, no flags (model decided)");
   target(s.recall >= 0.99, "recall >= 0.99");
   target(s.rmse_px <= 0.3, "centre RMSE <= 0.3 px");
   // guard (measured: recall 1.000, precision 1.000, RMSE 0.257 px)
@@ -186,15 +198,16 @@ TEST(IndependentFootage, BackLitStronglyDefocused) {
   EXPECT_GE(s.precision, 0.995);
   EXPECT_LE(s.rmse_px, 0.28);
   EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("backlit_soft", truth));
-  score(track("backlit_soft", "outline"), truth, "backlit_soft, outline (default)");
+  score(track("backlit_soft", "outline"), truth, "backlit_soft, outline");
 }
 
 // Front-lit steel: shaded body, dark rim, highlight displaced towards a point
 // light (so the offset varies over the field), shot noise, vignetting.
 TEST(IndependentFootage, FrontLitShadedSteel) {
   const auto truth = read_truth(data("frontlit_specular") / "gt.csv");
-  const Tracked model = track("frontlit_specular", "model");
-  const auto s = score(model, truth, "frontlit_specular, model");
+  const Tracked model = track("frontlit_specular", "");
+  EXPECT_EQ(decided_method(model), "model");
+  const auto s = score(model, truth, "frontlit_specular, no flags (model decided)");
   target(s.rmse_px <= 0.15, "centre RMSE <= 0.15 px");
   target(std::abs(s.bias_x_px) <= 0.05 && std::abs(s.bias_y_px) <= 0.05, "bias <= 0.05 px on each axis");
   // guard (measured: recall 1.000, RMSE 0.162 px, bias (-0.048, -0.132) px)
@@ -204,5 +217,5 @@ TEST(IndependentFootage, FrontLitShadedSteel) {
   EXPECT_LE(std::abs(s.bias_x_px), 0.07);
   EXPECT_LE(std::abs(s.bias_y_px), 0.15);
   EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("frontlit_specular", truth));
-  score(track("frontlit_specular", "outline"), truth, "frontlit_specular, outline (default)");
+  score(track("frontlit_specular", "outline"), truth, "frontlit_specular, outline");
 }

@@ -8,11 +8,16 @@
 //   -> joint fit -> seeds from the residual (what is still unexplained) -> joint fit
 //   -> relearn from every fitted particle -> final fit -> accept
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
+#include <opencv2/imgproc.hpp>
+
+#include "guided.hpp"
 #include "internal.hpp"
 #include "model.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::imaging::detail {
 
@@ -127,15 +132,17 @@ std::vector<Candidate> as_candidates(const std::vector<ModelParticle>& ps, doubl
   return out;
 }
 
-// Particles that a fit accepts: correlated with their template, a plausible
-// gain, inside the image.
+// A particle a fit accepts: correlated with its template, a plausible gain,
+// inside the image.
+bool is_plausible(const ModelParticle& p, const cv::Size& size, double min_quality) {
+  return p.quality >= min_quality && p.g > 0.3 && p.g < 3.0 && p.x >= -0.5 && p.y >= -0.5 &&
+         p.x <= size.width - 0.5 && p.y <= size.height - 0.5;
+}
+
 std::vector<ModelParticle> plausible(const std::vector<ModelParticle>& ps, const cv::Size& size, double min_quality) {
   std::vector<ModelParticle> out;
-  for (const auto& p : ps) {
-    if (!(p.quality >= min_quality) || !(p.g > 0.3 && p.g < 3.0)) continue;
-    if (!(p.x >= -0.5 && p.y >= -0.5 && p.x <= size.width - 0.5 && p.y <= size.height - 0.5)) continue;
-    out.push_back(p);
-  }
+  for (const auto& p : ps)
+    if (is_plausible(p, size, min_quality)) out.push_back(p);
   return out;
 }
 
@@ -147,6 +154,53 @@ void emit(FrameDetections& result, const std::vector<Candidate>& cands, const ca
   }
   std::sort(result.detections.begin(), result.detections.end(),
             [](const Detection& x, const Detection& y) { return x.y != y.y ? x.y < y.y : x.x < y.x; });
+}
+
+// Where the fitted particles leave a particle's shadow (or light)
+// unexplained: blobs of the residual at half resolution, at least a third of
+// a disk, as boxes (full resolution) padded to hold a template around them.
+/// Unexplained blobs larger than this many disks (or wider than this many
+/// radii at half resolution, i.e. diameters) are not searched.
+constexpr int kMaxBlobDisks = 4;
+
+std::vector<cv::Rect> unexplained_boxes(const cv::Mat& residual, const Appearance& a) {
+  std::vector<cv::Rect> boxes;
+  const double centre = a.coef.empty() ? 0.0 : a.coef.front();  // the template at the centre; its sign is the polarity
+  if (!(std::abs(centre) > 0) || a.radius_px <= 0) return boxes;
+  cv::Mat half, level, mask, labels, stats, centroids;
+  cv::resize(residual, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  half.convertTo(level, CV_32F, 1.0 / centre, -a.background / centre);  // ~1 inside an unexplained particle
+  cv::compare(level, 0.5, mask, cv::CMP_GT);
+  cv::erode(mask, mask, cv::Mat());  // slivers along misfit edges and gaps are not particles
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const double min_area = units::pi * 0.25 * a.radius_px * a.radius_px / 3.0;
+  const int pad = static_cast<int>(std::ceil(a.rmax())) + 2;
+  const cv::Rect frame(0, 0, residual.cols, residual.rows);
+  for (int k = 1; k < n; ++k) {
+    // Not a few particles: walls, an obstacle, a frame edge (left to the full detections).
+    const double area = stats.at<int>(k, cv::CC_STAT_AREA);
+    if (area < min_area || area > kMaxBlobDisks * 3 * min_area ||
+        std::max(stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT)) > kMaxBlobDisks * a.radius_px)
+      continue;
+    cv::Rect box(2 * stats.at<int>(k, cv::CC_STAT_LEFT) - pad, 2 * stats.at<int>(k, cv::CC_STAT_TOP) - pad,
+                 2 * stats.at<int>(k, cv::CC_STAT_WIDTH) + 2 * pad, 2 * stats.at<int>(k, cv::CC_STAT_HEIGHT) + 2 * pad);
+    box &= frame;
+    if (box.width > 2 * pad + 2 && box.height > 2 * pad + 2) boxes.push_back(box);
+  }
+  return boxes;
+}
+
+// The template's correlation peaks in the boxes of `residual`, in frame coordinates.
+std::vector<Candidate> seeds_in_boxes(const cv::Mat& residual, const std::vector<cv::Rect>& boxes, const Appearance& a,
+                                      double threshold, double min_dist) {
+  std::vector<Candidate> out;
+  for (const auto& box : boxes)
+    for (Candidate c : template_seeds(residual(box), a, threshold, min_dist)) {
+      c.x += box.x;
+      c.y += box.y;
+      out.push_back(c);
+    }
+  return out;
 }
 
 }  // namespace
@@ -215,6 +269,72 @@ FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const Det
 
   emit(result, suppress_overlaps(as_candidates(ps, a.radius_px), min_dist, p.max_overlap_frac), masks);
   return result;
+}
+
+// A track-guided frame of the model method: the particles the tracks expect
+// are fitted where they are expected (the joint Gauss-Newton fit of the full
+// detection, started a fraction of a pixel from its answer, so fewer sweeps
+// suffice); new particles are the template's correlation peaks in what the
+// fitted particles leave unexplained; no Hough, no outline.
+std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vector<Detection>& expected,
+                                           const DetectParams& p, const Appearance& a, GuidedState& s) {
+  using Clock = std::chrono::steady_clock;
+  const auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  auto started = Clock::now();
+  // The image the full detection fits (prepare()'s `fit`), clipped pixels NaN.
+  cv::Mat fit = to_unit_float(image);
+  if (p.normalise_background && p.model_flatten_radii > 0)
+    fit = flatten_illumination(fit, nominal_radius(p), p.model_flatten_radii);
+  cv::Mat fit_image = fit.clone();
+  if (const cv::Mat clipped = saturation_mask(image); !clipped.empty())
+    fit_image.setTo(std::numeric_limits<float>::quiet_NaN(), clipped);
+  const double min_dist = p.min_dist_frac * 2.0 * p.r_min_px;
+
+  std::vector<ModelParticle> ps;
+  ps.reserve(expected.size());
+  for (const auto& e : expected) ps.push_back({e.x, e.y, 1.0});
+  cv::Mat model;
+  fit_particles(fit_image, a, ps, guided_schedule(), &model);
+  // A particle is lost when its fit fails or wanders off: more than half a
+  // radius from where its track expected it. The lost leave the model image.
+  std::vector<ModelParticle> kept, dropped;
+  kept.reserve(ps.size());
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    const bool near = std::hypot(ps[k].x - expected[k].x, ps[k].y - expected[k].y) <= 0.5 * a.radius_px;
+    (near && is_plausible(ps[k], image.size(), p.min_quality) ? kept : dropped).push_back(ps[k]);
+  }
+  for (auto& q : dropped) q.g = -q.g;
+  add_to_model(model, a, dropped);
+  const auto lost = static_cast<std::int64_t>(expected.size() - kept.size());
+  s.report.refine_s += seconds_since(started);
+  started = Clock::now();
+
+  // New particles: correlation peaks of what the fitted ones leave unexplained,
+  // fitted with the others held (they are already fitted).
+  const std::size_t n_refined = kept.size();
+  const cv::Mat residual = fit - model + a.background;
+  const std::vector<cv::Rect> boxes = unexplained_boxes(residual, a);
+  add_new(kept, seeds_in_boxes(residual, boxes, a, p.model_seed_threshold, min_dist), min_dist);
+  s.report.searched += static_cast<std::int64_t>(boxes.size());
+  s.report.search_s += seconds_since(started);
+  started = Clock::now();
+  if (kept.size() > n_refined) {
+    for (std::size_t k = 0; k < n_refined; ++k) kept[k].fixed = true;
+    fit_particles(fit_image, a, kept);
+    for (auto& q : kept) q.fixed = false;
+    kept = plausible(kept, image.size(), p.min_quality);
+  }
+  s.report.crops_s += seconds_since(started);
+  started = Clock::now();
+  std::vector<Candidate> found = suppress_overlaps(as_candidates(kept, a.radius_px), min_dist, p.max_overlap_frac);
+  s.report.merge_s += seconds_since(started);
+
+  s.report.guided_frames += 1;
+  s.report.refined += static_cast<std::int64_t>(n_refined);
+  s.report.lost += lost;
+  s.report.found_new += static_cast<std::int64_t>(found.size() > n_refined ? found.size() - n_refined : 0);
+  s.force_full = lost > std::max<std::int64_t>(5, static_cast<std::int64_t>(0.1 * static_cast<double>(expected.size())));
+  return found;
 }
 
 }  // namespace ptv::imaging::detail

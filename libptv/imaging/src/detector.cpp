@@ -1,11 +1,15 @@
 #include "ptv/imaging/detector.hpp"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
 
 #include "guided.hpp"
 #include "internal.hpp"
 #include "model.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/imaging/scale.hpp"
 
 namespace ptv::imaging {
 
@@ -25,6 +29,7 @@ Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
 
 FrameDetections Detector::detect(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& extra_seeds) {
+  if (!decided_) decide(image, frame);
   if (params_.refinement != Refinement::Model) return imaging::detect(image, frame, params_, masks_, extra_seeds);
   if (params_.model_relearn_frames > 0 && frames_since_learning_ >= params_.model_relearn_frames) {
     *appearance_ = detail::Appearance{};
@@ -38,8 +43,10 @@ FrameDetections Detector::detect(const cv::Mat& image, std::int64_t frame, const
 }
 
 FrameDetections Detector::detect_guided(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& expected) {
+  if (!decided_) decide(image, frame);
   const std::vector<Detection> none;
   const std::vector<Detection>& seeds = params_.seed_from_previous ? expected : none;
+  if (model_guided_frames()) return detect_model_guided(image, frame, expected, seeds);
   if (!guided_frames()) return detect(image, frame, seeds);
   detail::GuidedState& s = *guided_;
   const bool full = !s.ready || s.force_full || expected.empty() || s.frames_since_full + 1 >= params_.full_detect_every;
@@ -55,11 +62,168 @@ FrameDetections Detector::detect_guided(const cv::Mat& image, std::int64_t frame
   return detail::to_frame_detections(stage.accepted, frame, masks_);
 }
 
+FrameDetections Detector::detect_model_guided(const cv::Mat& image, std::int64_t frame,
+                                              const std::vector<Detection>& expected,
+                                              const std::vector<Detection>& seeds) {
+  detail::GuidedState& s = *guided_;
+  const bool relearn_due = params_.model_relearn_frames > 0 && frames_since_learning_ >= params_.model_relearn_frames;
+  const bool full = appearance_->empty() || relearn_due || s.force_full || expected.empty() ||
+                    s.frames_since_full + 1 >= params_.full_detect_every;
+  if (!full) {
+    ++s.frames_since_full;
+    ++frames_since_learning_;
+    return detail::to_frame_detections(detail::detect_model_guided(image, expected, params_, *appearance_, s), frame,
+                                       masks_);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  FrameDetections d = detect(image, frame, seeds);
+  s.frames_since_full = 0;
+  s.force_full = false;
+  ++s.report.full_frames;
+  s.report.full_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return d;
+}
+
+namespace {
+
+/// The model is chosen when it finds this many more disks than the outline
+/// (relative, and at least kMoreDisksMin) ...
+constexpr double kMoreDisksFrac = 0.005;
+constexpr std::size_t kMoreDisksMin = 3;
+/// ... or places the disks both find differently by more than this, rms px:
+/// the two fits see the same particles, and where they disagree the outline is
+/// the one misled (touching disks, soft edges, shading), since the model fits
+/// the whole particle image.
+constexpr double kMaxRmsDifferencePx = 0.1;
+/// Frames tried before the decisions are given up (settings as given).
+constexpr int kDecideFrames = 20;
+
+struct Agreement {
+  std::size_t matched = 0;
+  double rms_px = 0;
+};
+
+// Each of `a` matched to its nearest of `b` within half a radius (brute force
+// over a grid of cells one radius wide).
+Agreement agreement(const std::vector<Detection>& a, const std::vector<Detection>& b, double r) {
+  Agreement out;
+  if (a.empty() || b.empty() || !(r > 0)) return out;
+  std::map<std::pair<long, long>, std::vector<const Detection*>> grid;
+  for (const auto& d : b) grid[{std::lround(d.x / r), std::lround(d.y / r)}].push_back(&d);
+  double ss = 0;
+  for (const auto& d : a) {
+    const long cx = std::lround(d.x / r), cy = std::lround(d.y / r);
+    double best = 0.25 * r * r;
+    bool found = false;
+    for (long i = cx - 1; i <= cx + 1; ++i)
+      for (long j = cy - 1; j <= cy + 1; ++j) {
+        const auto it = grid.find({i, j});
+        if (it == grid.end()) continue;
+        for (const Detection* e : it->second) {
+          const double d2 = (e->x - d.x) * (e->x - d.x) + (e->y - d.y) * (e->y - d.y);
+          if (d2 < best) {
+            best = d2;
+            found = true;
+          }
+        }
+      }
+    if (!found) continue;
+    ++out.matched;
+    ss += best;
+  }
+  out.rms_px = out.matched ? std::sqrt(ss / static_cast<double>(out.matched)) : 0;
+  return out;
+}
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0) {
+  char line[300];
+  std::snprintf(line, sizeof line, fmt, a, b, c, d);
+  return line;
+}
+
+}  // namespace
+
+void Detector::decide(const cv::Mat& image, std::int64_t frame) {
+  if (!params_.choose_radius && !params_.choose_refinement) {
+    decided_ = true;
+    return;
+  }
+  // A frame with too few disks (an empty silo, a dark frame) decides nothing:
+  // it is detected with the settings as given and the next one tries again,
+  // up to kDecideFrames frames.
+  const bool last_try = ++decide_tries_ >= kDecideFrames;
+  nlohmann::json decisions = nlohmann::json::object();
+  nlohmann::json lines = nlohmann::json::array();
+  DetectParams p = params_;
+  if (p.choose_radius) {
+    const RadiusScan scan = scan_radius(image, frame, p, masks_, true);
+    if (!scan.enough && !last_try) return;
+    p.r_min_px = scan.r_min_px;
+    p.r_max_px = scan.r_max_px;
+    decisions["radius"] = to_json(scan);
+    lines.push_back("radius: " + scan.reason);
+  }
+  detail::Appearance learned;
+  if (p.choose_refinement) {
+    // Both fits on this frame; the model's appearance, if chosen, is kept.
+    DetectParams po = p, pm = p;
+    po.refinement = Refinement::Outline;
+    pm.refinement = Refinement::Model;
+    const FrameDetections outline = imaging::detect(image, frame, po, masks_);
+    const FrameDetections model = detail::detect_model(image, frame, pm, masks_, {}, &learned);
+    if (learned.empty() && !last_try) return;
+    const std::size_t no = outline.detections.size(), nm = model.detections.size();
+    const Agreement ag = agreement(outline.detections, model.detections, 0.5 * (p.r_min_px + p.r_max_px));
+    const std::size_t more = std::max(kMoreDisksMin, static_cast<std::size_t>(kMoreDisksFrac * static_cast<double>(no)));
+    std::string reason;
+    bool use_model = false;
+    if (learned.empty()) {
+      reason = "outline: no appearance could be learned (too few confident disks)";
+    } else if (nm >= no + more) {
+      use_model = true;
+      reason = format("model: it finds %.0f disks where the outline finds %.0f", static_cast<double>(nm),
+                      static_cast<double>(no));
+    } else if (ag.rms_px > kMaxRmsDifferencePx) {
+      use_model = true;
+      reason = format("model: it places the %.0f disks both find %.3g px rms from the outline's (more than %.2g px)",
+                      static_cast<double>(ag.matched), ag.rms_px, kMaxRmsDifferencePx);
+    } else {
+      reason = format("outline: the model finds %.0f disks to its %.0f and places them within %.3g px rms",
+                      static_cast<double>(nm), static_cast<double>(no), ag.rms_px);
+    }
+    p.refinement = use_model ? Refinement::Model : Refinement::Outline;
+    if (!use_model) learned = detail::Appearance{};
+    decisions["refinement"] = {{"chosen", to_string(p.refinement)},
+                               {"outline_detections", no},
+                               {"model_detections", nm},
+                               {"matched", ag.matched},
+                               {"rms_difference_px", ag.rms_px},
+                               {"reason", reason}};
+    lines.push_back("method: " + reason);
+  }
+  decided_ = true;
+  params_ = p;
+  if (!learned.empty()) {
+    *appearance_ = std::move(learned);
+    learned_on_ = frame;
+    frames_since_learning_ = 0;
+  }
+  decisions["frame"] = frame;
+  decisions["lines"] = lines;
+  decisions_ = std::move(decisions);
+}
+
 bool Detector::guided_frames() const {
   return params_.full_detect_every > 1 && params_.refinement == Refinement::Outline;
 }
 
-bool Detector::uses_expected_positions() const { return params_.seed_from_previous || guided_frames(); }
+bool Detector::model_guided_frames() const {
+  return params_.full_detect_every > 1 && params_.refinement == Refinement::Model;
+}
+
+bool Detector::uses_expected_positions() const {
+  return params_.seed_from_previous || guided_frames() || model_guided_frames();
+}
 
 GuidedReport Detector::guided() const { return guided_->report; }
 

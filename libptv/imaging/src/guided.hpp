@@ -56,4 +56,14 @@ void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectP
 std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vector<Detection>& expected,
                                            const DetectParams& p, GuidedState& s);
 
+struct Appearance;
+/// A guided frame of the model method (detect_model.cpp): the expected
+/// particles fitted with the learned appearance `a` where their tracks expect
+/// them, new ones taken from the template's correlation with what they leave
+/// unexplained. Candidates, not yet masked; counts and seconds in s.report
+/// (refine: the fit of the expected particles; search: residual and template
+/// correlation; crops: the fit of the new ones), s.force_full when many were lost.
+std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vector<Detection>& expected,
+                                           const DetectParams& p, const Appearance& a, GuidedState& s);
+
 }  // namespace ptv::imaging::detail

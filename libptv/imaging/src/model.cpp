@@ -149,15 +149,19 @@ double ParticleTemplate::eval(double dx, double dy, double* gx, double* gy) cons
   return k[i] + f * (k[i + 1] - k[i]);
 }
 
-cv::Mat model_image(const cv::Size& size, const Appearance& a, const std::vector<ModelParticle>& particles) {
-  cv::Mat m(size, CV_32F, cv::Scalar(a.background));
+void add_to_model(cv::Mat& model, const Appearance& a, const std::vector<ModelParticle>& particles) {
   const double rmax = a.rmax();
   for (const auto& p : particles) {
     const ParticleTemplate t = particle_template(a, p.x, p.y);
-    for_window(size, p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
-      m.at<float>(i, j) += static_cast<float>(p.g * t.eval(dx, dy));
+    for_window(model.size(), p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
+      model.at<float>(i, j) += static_cast<float>(p.g * t.eval(dx, dy));
     });
   }
+}
+
+cv::Mat model_image(const cv::Size& size, const Appearance& a, const std::vector<ModelParticle>& particles) {
+  cv::Mat m(size, CV_32F, cv::Scalar(a.background));
+  add_to_model(m, a, particles);
   return m;
 }
 
@@ -273,33 +277,62 @@ Appearance learn_appearance(const cv::Mat& image, const std::vector<Candidate>& 
   return a;
 }
 
-void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& ps, int sweeps, int steps) {
-  if (a.empty() || ps.empty()) return;
+void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& ps, const FitSchedule& f,
+                   cv::Mat* model_out) {
+  if (a.empty() || ps.empty()) {
+    if (model_out) *model_out = model_image(image.size(), a, ps);
+    return;
+  }
   cv::Mat model = model_image(image.size(), a, ps);
   const double rmax = a.rmax();
-  const double c = 0.3 * a.contrast;
+  double c = f.first_robust_scale * a.contrast;
   const cv::Size size = image.size();
   std::vector<double> moved(ps.size(), 1.0);
-  for (int sweep = 0; sweep < sweeps; ++sweep) {
+  // The template's values over the particle's window, in for_window's order:
+  // taking the particle out of the model image needs no second evaluation.
+  std::vector<double> values, next_values;
+  // Normal equations of one Gauss-Newton step over the particle's window at
+  // its current place, the model image holding it there; `values` filled.
+  // J = (-g dT/dx, -g dT/dy, T): the symmetric 3 x 3 sums accumulated as scalars.
+  const auto normal_equations = [&](const ModelParticle& p, const ParticleTemplate& t, Eigen::Matrix3d& JtJ,
+                                    Eigen::Vector3d& Jtr, std::vector<double>& vals, bool add_to_model) {
+    double sxx = 0, sxy = 0, sxv = 0, syy = 0, syv = 0, svv = 0, rx = 0, ry = 0, rv = 0;
+    vals.clear();
+    const double g = p.g;
+    for_window(size, p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
+      double gx, gy;
+      const double v = t.eval(dx, dy, &gx, &gy);
+      vals.push_back(v);
+      float& m = model.ptr<float>(i)[j];
+      if (add_to_model) m += static_cast<float>(g * v);
+      const double r = image.ptr<float>(i)[j] - m;
+      if (!std::isfinite(r)) return;  // clipped pixel
+      const double w = tukey_weight(r, c);
+      if (w <= 0) return;
+      const double jx = -g * gx, jy = -g * gy, wjx = w * jx, wjy = w * jy, wv = w * v;
+      sxx += wjx * jx;
+      sxy += wjx * jy;
+      sxv += wjx * v;
+      syy += wjy * jy;
+      syv += wjy * v;
+      svv += wv * v;
+      rx += wjx * r;
+      ry += wjy * r;
+      rv += wv * r;
+    });
+    JtJ << sxx, sxy, sxv, sxy, syy, syv, sxv, syv, svv;
+    Jtr << rx, ry, rv;
+  };
+  Eigen::Matrix3d JtJ;
+  Eigen::Vector3d Jtr;
+  for (int sweep = 0; sweep < f.sweeps; ++sweep) {
+    c = (sweep == 0 ? f.first_robust_scale : f.robust_scale) * a.contrast;
     for (std::size_t k = 0; k < ps.size(); ++k) {
       ModelParticle& p = ps[k];
-      if (p.fixed || moved[k] < 1e-3) continue;  // converged particles stay
+      if (p.fixed || moved[k] < f.converged_px) continue;  // converged particles stay
       double total_move = 0;
-      for (int step = 0; step < steps; ++step) {
-        const ParticleTemplate t = particle_template(a, p.x, p.y);
-        Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d Jtr = Eigen::Vector3d::Zero();
-        for_window(size, p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
-          double gx, gy;
-          const double v = t.eval(dx, dy, &gx, &gy);
-          const double r = image.at<float>(i, j) - model.at<float>(i, j);
-          if (!std::isfinite(r)) return;  // clipped pixel
-          const double w = tukey_weight(r, c);
-          if (w <= 0) return;
-          const Eigen::Vector3d J(-p.g * gx, -p.g * gy, v);
-          JtJ += w * J * J.transpose();
-          Jtr += w * J * r;
-        });
+      normal_equations(p, particle_template(a, p.x, p.y), JtJ, Jtr, values, false);
+      for (int step = 0; step < f.steps; ++step) {
         for (int d = 0; d < 3; ++d) JtJ(d, d) *= 1.0 + 1e-3;  // Levenberg damping
         Eigen::Vector3d delta = JtJ.ldlt().solve(Jtr);
         if (!delta.allFinite()) break;
@@ -309,14 +342,15 @@ void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelP
         next.x += delta[0];
         next.y += delta[1];
         next.g = std::clamp(p.g + delta[2], 0.05, 20.0);
-        // Replace this particle's contribution in the model image.
-        for_window(size, p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
-          model.at<float>(i, j) -= static_cast<float>(p.g * t.eval(dx, dy));
+        // Replace this particle's contribution in the model image: out with
+        // the cached values, in at the new place while the next step's normal
+        // equations are gathered there.
+        std::size_t q = 0;
+        for_window(size, p.x, p.y, rmax, [&](int i, int j, double, double) {
+          model.at<float>(i, j) -= static_cast<float>(p.g * values[q++]);
         });
-        const ParticleTemplate tn = particle_template(a, next.x, next.y);
-        for_window(size, next.x, next.y, rmax, [&](int i, int j, double dx, double dy) {
-          model.at<float>(i, j) += static_cast<float>(next.g * tn.eval(dx, dy));
-        });
+        normal_equations(next, particle_template(a, next.x, next.y), JtJ, Jtr, next_values, true);
+        std::swap(values, next_values);
         p = next;
         total_move += std::min(len, 1.0);
         if (len < 1e-3) break;
@@ -348,6 +382,7 @@ void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelP
     const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cab = sab - sa * sb / n;
     p.quality = va > 0 && vb > 0 ? cab / std::sqrt(va * vb) : 0.0;
   }
+  if (model_out) *model_out = std::move(model);
 }
 
 std::vector<Candidate> template_seeds(const cv::Mat& image, const Appearance& a, double threshold, double min_dist) {

@@ -98,11 +98,39 @@ struct ModelParticle {
 Appearance learn_appearance(const cv::Mat& image, const std::vector<Candidate>& particles,
                             const AppearanceOptions& o, const std::vector<double>& gains = {});
 
-/// Joint fit of all particles (centres and gains) to `image`. `sweeps` Gauss-
-/// Seidel sweeps over the particles; each particle takes `steps` Gauss-Newton
-/// steps per sweep. Fills ModelParticle::quality.
-void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& particles, int sweeps = 3,
-                   int steps = 2);
+/// How fit_particles iterates: `sweeps` Gauss-Seidel sweeps over the
+/// particles, `steps` Gauss-Newton steps per particle per sweep; residuals are
+/// weighted by Tukey's biweight with scale robust_scale x the template's
+/// contrast, first_robust_scale in the first sweep (wider when the start may be
+/// a pixel off: a misplaced edge's residuals are then large and would be
+/// rejected as outliers); a particle that moved less than converged_px in a
+/// sweep is not moved again.
+struct FitSchedule {
+  int sweeps = 3, steps = 2;
+  double robust_scale = 0.3, first_robust_scale = 0.3;
+  double converged_px = 1e-3;
+};
+
+/// The guided frames' schedule (detect_model_guided): started where the
+/// tracks expect the particles, up to a pixel off, so the first sweep weighs
+/// residuals widely; a particle whose sweep moved it by less than 0.01 px is done.
+inline FitSchedule guided_schedule() {
+  FitSchedule f;
+  f.sweeps = 4;
+  f.steps = 2;
+  f.first_robust_scale = 1.0;
+  f.converged_px = 0.01;
+  return f;
+}
+
+/// Joint fit of all particles (centres and gains) to `image` (see
+/// FitSchedule). Fills ModelParticle::quality.
+/// `model_out` (optional) receives the model image of the fitted particles.
+void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& particles,
+                   const FitSchedule& schedule = {}, cv::Mat* model_out = nullptr);
+
+/// model += sum g_k T_k over `particles` (CV_32F; a negative gain takes one out).
+void add_to_model(cv::Mat& model, const Appearance& a, const std::vector<ModelParticle>& particles);
 
 /// b + sum g_k T_k: the model image of `particles` (for residuals and tests).
 cv::Mat model_image(const cv::Size& size, const Appearance& a, const std::vector<ModelParticle>& particles);

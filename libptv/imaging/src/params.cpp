@@ -13,6 +13,9 @@ namespace {
 // found in every frame by the guided search, so the full pass is a safety net
 // for what it misses; at 500 fps this is 2 per second of footage.
 constexpr int kFastFullDetectEvery = 250;
+// Modes auto and accurate: a full detection every 100 frames (5 per second
+// of footage at 500 fps), track-guided frames between.
+constexpr int kFullDetectEvery = 100;
 }  // namespace
 
 std::string to_string(Refinement r) {
@@ -83,6 +86,7 @@ OutlineEdge parse_outline_edge(const std::string& text, const std::string& where
 
 std::string to_string(DetectMode m) {
   switch (m) {
+    case DetectMode::Auto: return "auto";
     case DetectMode::Fast: return "fast";
     case DetectMode::Balanced: return "balanced";
     case DetectMode::Accurate: return "accurate";
@@ -91,6 +95,7 @@ std::string to_string(DetectMode m) {
 }
 
 DetectMode parse_detect_mode(const std::string& text, const std::string& where) {
+  if (text == "auto") return DetectMode::Auto;
   if (text == "fast") return DetectMode::Fast;
   if (text == "balanced") return DetectMode::Balanced;
   if (text == "accurate") return DetectMode::Accurate;
@@ -103,14 +108,23 @@ void apply_mode(DetectParams& p, DetectMode mode) {
   p.second_pass = defaults.second_pass;
   p.n_rays = defaults.n_rays;
   p.full_detect_every = defaults.full_detect_every;
+  p.choose_radius = p.choose_refinement = false;
   switch (mode) {
+    case DetectMode::Auto:
+      p.full_detect_every = kFullDetectEvery;
+      p.choose_radius = p.choose_refinement = true;
+      break;
     case DetectMode::Fast:
       p.second_pass = false;
       p.n_rays = 24;
       p.full_detect_every = kFastFullDetectEvery;
+      p.choose_radius = p.choose_refinement = true;
       break;
     case DetectMode::Balanced: break;
-    case DetectMode::Accurate: p.refinement = Refinement::Model; break;
+    case DetectMode::Accurate:
+      p.refinement = Refinement::Model;
+      p.full_detect_every = kFullDetectEvery;
+      break;
   }
 }
 
@@ -189,11 +203,15 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
     p.r_max_px = range[1] * (1 + tol);
   }
   // The mode first: the keys below (and the caller's flags after them) win over it.
-  DetectMode mode = DetectMode::Balanced;
+  DetectMode mode = DetectMode::Auto;
   if (auto m = config.get_string("detect.mode")) mode = parse_detect_mode(*m, config.where("detect.mode"));
   if (mode_override) mode = *mode_override;
   apply_mode(p, mode);
-  if (auto m = config.get_string("detect.method")) p.refinement = parse_refinement(*m, config.where("detect.method"));
+  if (auto m = config.get_string("detect.method")) {
+    p.refinement = parse_refinement(*m, config.where("detect.method"));
+    p.choose_refinement = false;
+  }
+  if (config.has("detect.radius_px")) p.choose_radius = false;
   if (auto s = config.get_string("detect.polarity")) p.polarity = parse_polarity(*s, config.where("detect.polarity"));
   if (auto s = config.get_string("detect.outline_edge"))
     p.outline_edge = parse_outline_edge(*s, config.where("detect.outline_edge"));

@@ -57,6 +57,14 @@ FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& l
   return dets;
 }
 
+std::vector<std::string> decision_lines(const imaging::Detector& detector) {
+  std::vector<std::string> out;
+  const auto& d = detector.decisions();
+  if (d.is_object() && d.contains("lines"))
+    for (const auto& line : d.at("lines")) out.push_back(line.get<std::string>());
+  return out;
+}
+
 const KnownKeys& config_keys() {
   static const KnownKeys keys = join_keys({calib::known_keys(),
                                            {"frames.channel", "frames.first", "frames.last", "frames.step"},  // frame_options
@@ -76,8 +84,12 @@ imaging::DetectParams detection_params(const Config& config, const calib::Calibr
       throw ConfigError(describe("--radius-px", "expected 0 < MIN <= MAX (px), got " + format_exact(lo) + "," + format_exact(hi)));
     p.r_min_px = lo;
     p.r_max_px = hi;
+    p.choose_radius = false;
   }
-  if (!o.method.empty()) p.refinement = imaging::parse_refinement(o.method, "--method");
+  if (!o.method.empty()) {
+    p.refinement = imaging::parse_refinement(o.method, "--method");
+    p.choose_refinement = false;
+  }
   if (!o.polarity.empty()) p.polarity = imaging::parse_polarity(o.polarity, "--polarity");
   if (o.min_quality) p.min_quality = *o.min_quality;
   imaging::validate(p);
@@ -153,6 +165,9 @@ Setup prepare(const TrackOptions& o) {
   }
 
   r.detect_params = detection_params(r.config, r.calibration, o.detect);
+  // A bead size given on the command line is kept; the config's (or the
+  // built-in paper camera's) is the first guess the footage may overrule.
+  if (o.calibration.diameter_mm || o.auto_scale) r.detect_params.choose_radius = false;
   s.link_params = tracking::link_params(r.config, r.calibration);
   if (!o.quiet) {
     std::fprintf(stderr, "input: %s\n", info.description.c_str());
@@ -202,7 +217,12 @@ FrameCounts run_frames(Setup& s, const TrackOptions& o, const FrameCallback& on_
     c.detections += static_cast<std::int64_t>(dets.detections.size());
     if (on_frame) on_frame(frame, dets);
     if (on_rows) on_rows(frame.index, std::move(rows));
-    if (c.frames == 0) c.first_frame = frame.index;
+    if (c.frames == 0) {
+      c.first_frame = frame.index;
+      // What the first frame decided (mode auto, fast): said once, kept in run.json.
+      if (!o.quiet)
+        for (const auto& line : decision_lines(*s.detector)) std::fprintf(stderr, "detect: %s\n", line.c_str());
+    }
     c.last_frame = frame.index;
     progress.update(++c.frames);
   }
@@ -231,11 +251,13 @@ void summarise(Setup& s, const TrackOptions& o, const FrameCounts& c, const deta
                {"on_bad_frame", io::to_string(o.on_bad_frame)},
                {"frames_skipped", s.source->skipped().size()},
                {"skipped_frames", skipped_json(s.source->skipped())},
-               {"detect_mode", o.detect.mode.empty() ? r.config.get_string("detect.mode", "balanced") : o.detect.mode},
+               {"detect_mode", o.detect.mode.empty() ? r.config.get_string("detect.mode", "auto") : o.detect.mode},
                {"threads", o.threads},
                {"timing", timing_json(c.read_time, c.detect_link_time, c.frames)}};
   if (const auto a = imaging::to_json(s.detector->appearance()); !a.is_null()) r.summary["appearance"] = a;
   if (const auto g = s.detector->guided(); g.guided_frames > 0) r.summary["guided"] = imaging::to_json(g);
+  if (const auto& d = s.detector->decisions(); !d.is_null()) r.summary["decided"] = d;
+  r.summary["detect_method"] = imaging::to_string(s.detector->params().refinement);
   r.summary["warnings"] = tally.warnings();
   for (const auto& w : r.summary["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},

@@ -18,6 +18,7 @@
 #include "ptv/core/order_stats.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/imaging/detector.hpp"
+#include "ptv/imaging/scale.hpp"
 #include "ptv/pipeline/overlay.hpp"
 #include "ptv/pipeline/track.hpp"
 #include "ptv/tracking/link.hpp"
@@ -319,58 +320,39 @@ TuneResult tune(const TuneOptions& o) {
   DetectOverrides scan_overrides;
   scan_overrides.radius_px = o.radius_px;
   if (o.radius_px) base = detection_params(config, r.calibration, scan_overrides);
-  const bool size_given = o.radius_px || config.has("detect.radius_px") || config.has("particles.diameter_mm") ||
-                          config.has("particles.diameter_range_mm") || o.calibration.diameter_mm.has_value();
-  std::vector<std::array<double, 2>> scan_ranges;
-  if (size_given) {
-    scan_ranges.push_back({base.r_min_px, base.r_max_px});
+  // The radius given explicitly (--radius-px, detect.radius_px) is scanned
+  // alone; otherwise the calibration's bead size is the first guess, and the
+  // footage overrules it when another scale holds many more disks of one size.
+  const bool radius_given = o.radius_px || config.has("detect.radius_px");
+  imaging::RadiusScan scan;
+  std::vector<double> scan_radii_given;
+  if (radius_given) {
+    imaging::DetectParams probe = base;
+    probe.refinement = imaging::Refinement::Outline;
+    for (const auto& x : confident(imaging::detect(frames.front().image, frames.front().index, probe,
+                                                   &r.calibration.masks).detections))
+      scan_radii_given.push_back(x.r);
   } else {
-    // The bead size is unknown: octaves of radius, the one whose confident
-    // disks cover most of the frame wins.
-    const double r_cap = std::min(width, height) / 6.0;
-    for (double lo = 4; lo * 1.5 < r_cap; lo *= 2) scan_ranges.push_back({lo, std::min(lo * 2.25, r_cap)});
+    scan = imaging::scan_radius(frames.front().image, frames.front().index, base, &r.calibration.masks, true);
   }
-  std::vector<double> radii;
-  std::array<double, 2> scan_range{};
-  nlohmann::json scans = nlohmann::json::array();
-  double best_area = -1;
-  for (const auto& [lo, hi] : scan_ranges) {
-    imaging::DetectParams p = base;
-    p.r_min_px = lo;
-    p.r_max_px = hi;
-    p.refinement = imaging::Refinement::Outline;
-    const auto d = confident(imaging::detect(frames.front().image, frames.front().index, p, &r.calibration.masks).detections);
-    double area = 0;
-    std::vector<double> rs;
-    for (const auto& x : d) {
-      area += x.quality * x.r * x.r;
-      rs.push_back(x.r);
-    }
-    scans.push_back({{"r_min_px", lo}, {"r_max_px", hi}, {"confident_detections", d.size()},
-                     {"median_radius_px", json_or_null(median(rs))}, {"quality_weighted_area_px2", area}});
-    if (area > best_area) {
-      best_area = area;
-      radii = rs;
-      scan_range = {lo, hi};
-    }
-  }
+  static const std::vector<double> none;
+  const std::vector<double>& radii = radius_given ? scan_radii_given : scan.enough ? scan.best().radii : none;
+  const std::array<double, 2> scan_range =
+      radius_given ? std::array<double, 2>{base.r_min_px, base.r_max_px}
+                   : std::array<double, 2>{scan.best().r_min_px, scan.best().r_max_px};
   if (radii.size() < 3)
     throw InputError(describe(o.input.string(), "tune found " + std::to_string(radii.size()) +
                                                     " confident disks in frame " + std::to_string(frames.front().index) +
                                                     " (give the bead size: --diameter-mm and --mm-per-px, or detect.radius_px)"));
   const double r_med = median(radii);
-  const auto range_of = [](const std::vector<double>& rs) {
-    const double m = median(rs);
-    return std::array<double, 2>{round_to(std::min(quantile(rs, 0.05) / 1.1, m * 0.87), 0.25),
-                                 round_to(std::max(quantile(rs, 0.95) * 1.1, m * 1.15), 0.25)};
-  };
+  const auto range_of = [](const std::vector<double>& rs) { return imaging::radius_range_of(rs); };
   std::tie(r.r_min_px, r.r_max_px) = std::pair{range_of(radii)[0], range_of(radii)[1]};
-  r.radius_scan = {{"scans", scans},
-                   {"bead_size_given", size_given},
-                   {"median_radius_px", r_med},
-                   {"p05_radius_px", quantile(radii, 0.05)},
-                   {"p95_radius_px", quantile(radii, 0.95)},
-                   {"rule", "[min(p05 / 1.1, 0.87 median), max(p95 * 1.1, 1.15 median)] of the confident radii"}};
+  r.radius_scan = radius_given ? nlohmann::json{{"radius_given", true}} : imaging::to_json(scan);
+  r.radius_scan["median_radius_px"] = r_med;
+  r.radius_scan["p05_radius_px"] = quantile(radii, 0.05);
+  r.radius_scan["p95_radius_px"] = quantile(radii, 0.95);
+  r.radius_scan["range_rule"] = "[min(p05 / 1.1, 0.87 median), max(p95 * 1.1, 1.15 median)] of the confident radii";
+  if (!o.quiet && !radius_given) std::fprintf(stderr, "tune: %s\n", scan.reason.c_str());
   base.r_min_px = r.r_min_px;
   base.r_max_px = r.r_max_px;
   if (!o.quiet)

@@ -55,9 +55,10 @@ enum class OutlineEdge {
 /// first; every explicit [detect] key or command-line flag is applied after it
 /// and wins (e.g. mode = "fast" with method = "model" fits the model).
 enum class DetectMode {
-  Fast,      ///< outline with 24 rays, one Hough pass; in sequences with tracks, track-guided frames between full detections
-  Balanced,  ///< the defaults: outline with 64 rays, two Hough passes
-  Accurate,  ///< method = "model": the learned appearance fitted to every disk (~3-4x balanced's time)
+  Auto,      ///< the default: the first frame decides the radius range and outline or model; track-guided frames
+  Fast,      ///< as auto with 24 rays and one Hough pass, full detections further apart
+  Balanced,  ///< outline with 64 rays, two Hough passes, a full detection in every frame, nothing decided from the footage
+  Accurate,  ///< method = "model": the learned appearance fitted to every disk, track-guided model frames between full ones
 };
 
 struct DetectParams {
@@ -86,9 +87,21 @@ struct DetectParams {
   /// particles are looked for only where particle-like pixels are left
   /// unexplained (docs/imaging.md "Track-guided frames"). A full detection also
   /// runs when nothing is expected and after a frame that lost > 10% of the
-  /// expected particles. 0: a full detection in every frame (the default;
-  /// mode fast: 250). 1 is the same as 0.
+  /// expected particles. 0: a full detection in every frame (mode balanced;
+  /// auto and accurate: 100, fast: 250). 1 is the same as 0. Method model:
+  /// the guided frames fit the learned appearance where the tracks expect
+  /// their particles (docs/imaging.md "Track-guided frames").
   int full_detect_every = 0;
+  /// Sequences (Detector): the first frame decides the radius range from the
+  /// footage (scan_radius, scale.hpp), the range above being the first guess,
+  /// kept when the footage agrees with it. Modes auto and fast; off when a
+  /// radius is given (detect.radius_px, --radius-px, --diameter-mm).
+  bool choose_radius = false;
+  /// Sequences (Detector): the first frame decides the refinement, outline or
+  /// model: the model when it finds disks the outline misses or places them
+  /// differently (docs/imaging.md "Right by default"). Modes auto and fast;
+  /// off when a method is given (detect.method, --method).
+  bool choose_refinement = false;
   /// Minimum distance between two centres as a fraction of 2 * r_min_px
   /// (< 1 so that touching disks, 2 r apart, are both kept). Also the
   /// non-maximum-suppression distance after refinement.
@@ -166,7 +179,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
                        const std::vector<Detection>& extra_seeds);
 
 /// Keys under [detect] (all optional):
-///   mode = "fast"|"balanced"|"accurate" (a preset, applied before the other keys),
+///   mode = "auto"|"fast"|"balanced"|"accurate" (a preset, applied before the other keys),
 ///   method = "outline"|"centroid"|"none"|"model", polarity = "auto"|"dark-on-bright"|"bright-on-dark",
 ///   outline_edge = "auto"|"rising"|"falling", hole_test_min_agreement, seed_from_previous, hough_min_radius_px,
 ///   min_quality, min_dist_frac, max_overlap_frac, hough_param1, hough_param2, hough_smooth_sigma_px,
@@ -175,7 +188,7 @@ FrameDetections detect(const cv::Mat& image, std::int64_t frame, const DetectPar
 ///   radius_tolerance (fraction, default 0.15), radius_px = [min, max] (overrides the calibration).
 /// Radius range otherwise from the calibration (diameter_mm / mm_per_px / 2,
 /// or its diameter_range_mm), widened by +-radius_tolerance.
-/// `mode` = "fast"|"balanced"|"accurate" (default balanced) is applied first;
+/// `mode` = "auto"|"fast"|"balanced"|"accurate" (default auto) is applied first;
 /// `mode_override` (a --mode flag) replaces the config's mode.
 DetectParams detect_params(const Config& config, const calib::Calibration& calibration,
                            std::optional<DetectMode> mode_override = std::nullopt);
@@ -199,10 +212,10 @@ ModelAppearance parse_model_appearance(const std::string& text, const std::strin
 std::string to_string(OutlineEdge e);
 OutlineEdge parse_outline_edge(const std::string& text, const std::string& where);
 
-/// Sets the fields a mode decides (refinement, second_pass, n_rays, full_detect_every) to the
-/// mode's values; every other field is left as it is.
+/// Sets the fields a mode decides (refinement, second_pass, n_rays, full_detect_every,
+/// choose_radius, choose_refinement) to the mode's values; every other field is left as it is.
 void apply_mode(DetectParams& params, DetectMode mode);
-/// "fast", "balanced", "accurate"; parse throws ConfigError naming `where` and the value.
+/// "auto", "fast", "balanced", "accurate"; parse throws ConfigError naming `where` and the value.
 std::string to_string(DetectMode m);
 DetectMode parse_detect_mode(const std::string& text, const std::string& where);
 

@@ -96,14 +96,26 @@ class Detector {
   AppearanceReport appearance() const;
   /// Counts of the track-guided frames so far (zeros without them).
   GuidedReport guided() const;
+  /// What the first frame decided (choose_radius, choose_refinement): {"radius":
+  /// the scan (scale.hpp to_json), "refinement": {"chosen", "outline_detections",
+  /// "model_detections", "matched", "rms_difference_px", "reason"}, "lines": what to
+  /// tell the user}; null when nothing was decided (yet).
+  const nlohmann::json& decisions() const { return decisions_; }
 
  private:
-  bool guided_frames() const;  ///< full_detect_every > 1 with method outline
+  void decide(const cv::Mat& image, std::int64_t frame);  ///< choose_radius / choose_refinement on the first frame
+  bool guided_frames() const;        ///< full_detect_every > 1 with method outline
+  bool model_guided_frames() const;  ///< full_detect_every > 1 with method model
+  FrameDetections detect_model_guided(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& expected,
+                                      const std::vector<Detection>& seeds);
   DetectParams params_;
   const calib::Masks* masks_ = nullptr;
   std::unique_ptr<detail::Appearance> appearance_;
   std::unique_ptr<detail::GuidedState> guided_;
   std::int64_t learned_on_ = -1, frames_since_learning_ = 0;
+  bool decided_ = false;
+  int decide_tries_ = 0;
+  nlohmann::json decisions_;
 };
 
 }  // namespace ptv::imaging

@@ -95,6 +95,10 @@ struct TrackResult {
 FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
                                 std::int64_t frame, std::vector<PixelTrackPoint>* rows = nullptr);
 
+/// What the detector's first frame decided (modes auto, fast: the radius
+/// range, outline or model), a line each, for stderr; empty when nothing was.
+std::vector<std::string> decision_lines(const imaging::Detector& detector);
+
 /// Frame source options from `o` (channel, frames) over the config's [frames].
 io::FrameSourceOptions frame_options(const TrackOptions& o);
 
