@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <map>
 
+#include <opencv2/imgproc.hpp>
+
 #include "guided.hpp"
 #include "internal.hpp"
 #include "model.hpp"
@@ -135,6 +137,45 @@ Agreement agreement(const std::vector<Detection>& a, const std::vector<Detection
   return out;
 }
 
+/// The outline's disks explain the frame when less than this share of its
+/// particle-like pixels lies outside them; only then is the model not tried.
+constexpr double kMaxUnexplainedShare = 0.03;
+
+struct Unexplained {
+  double share = 0;      ///< particle-like pixels no detected disk covers / all particle-like pixels
+  bool bright = false;   ///< the particles are brighter than the background
+};
+
+// Otsu's threshold of the frame at half resolution separates particle-like
+// pixels from the background, on the side where the detected centres lie;
+// each detected disk covers its pixels (1.5 px beyond its radius). Slivers
+// (gaps along the outlines) are eroded away.
+Unexplained unexplained(const cv::Mat& image, const std::vector<Detection>& dets) {
+  Unexplained u;
+  if (dets.empty()) return u;
+  cv::Mat half, half8, like, covered;
+  cv::resize(image, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  cv::normalize(half, half8, 0, 255, cv::NORM_MINMAX, CV_8U);
+  const double t = cv::threshold(half8, like, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
+  std::size_t above = 0;
+  for (const auto& d : dets) {
+    const int i = std::clamp(static_cast<int>(std::lround(0.5 * d.y)), 0, half8.rows - 1),
+              j = std::clamp(static_cast<int>(std::lround(0.5 * d.x)), 0, half8.cols - 1);
+    above += half8.at<std::uint8_t>(i, j) > t;
+  }
+  u.bright = 2 * above > dets.size();
+  if (!u.bright) cv::bitwise_not(like, like);
+  covered = cv::Mat::zeros(like.size(), CV_8U);
+  for (const auto& d : dets)
+    cv::circle(covered, cv::Point2d(0.5 * d.x, 0.5 * d.y), static_cast<int>(std::ceil(0.5 * (d.r + 1.5))),
+               cv::Scalar(255), cv::FILLED);
+  const double total = cv::countNonZero(like);
+  like.setTo(0, covered);
+  cv::erode(like, like, cv::Mat());
+  u.share = total > 0 ? cv::countNonZero(like) / total : 0;
+  return u;
+}
+
 std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0) {
   char line[300];
   std::snprintf(line, sizeof line, fmt, a, b, c, d);
@@ -170,14 +211,25 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
     po.refinement = Refinement::Outline;
     pm.refinement = Refinement::Model;
     const FrameDetections outline = imaging::detect(image, frame, po, masks_);
-    const FrameDetections model = detail::detect_model(image, frame, pm, masks_, {}, &learned);
-    if (learned.empty() && !last_try) return;
+    if (outline.detections.size() < 10 && !last_try) return;
+    // The model is tried only where the outline leaves particle-like pixels
+    // unexplained (missed disks: crystals, soft edges) or the particles are
+    // bright (front-lit steel, whose outline a rim or a highlight can bias).
+    const Unexplained u = unexplained(image, outline.detections);
+    const bool try_model = u.share > kMaxUnexplainedShare || (u.bright && p.choose_shaded_model);
+    FrameDetections model;
+    if (try_model) model = detail::detect_model(image, frame, pm, masks_, {}, &learned);
     const std::size_t no = outline.detections.size(), nm = model.detections.size();
     const Agreement ag = agreement(outline.detections, model.detections, 0.5 * (p.r_min_px + p.r_max_px));
     const std::size_t more = std::max(kMoreDisksMin, static_cast<std::size_t>(kMoreDisksFrac * static_cast<double>(no)));
     std::string reason;
     bool use_model = false;
-    if (learned.empty()) {
+    if (!try_model) {
+      reason = format("outline: its disks explain the frame (%.2g %% of the particle-like pixels outside them; the "
+                      "model is tried above %.2g %%)",
+                      100 * u.share, 100 * kMaxUnexplainedShare);
+      if (u.bright) reason += "; bright particles, but mode fast does not try the shaded model";
+    } else if (learned.empty()) {
       reason = "outline: no appearance could be learned (too few confident disks)";
     } else if (nm >= no + more) {
       use_model = true;
@@ -194,6 +246,8 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
     p.refinement = use_model ? Refinement::Model : Refinement::Outline;
     if (!use_model) learned = detail::Appearance{};
     decisions["refinement"] = {{"chosen", to_string(p.refinement)},
+                               {"unexplained_share", u.share},
+                               {"model_tried", try_model},
                                {"outline_detections", no},
                                {"model_detections", nm},
                                {"matched", ag.matched},

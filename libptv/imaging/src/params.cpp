@@ -109,6 +109,7 @@ void apply_mode(DetectParams& p, DetectMode mode) {
   p.n_rays = defaults.n_rays;
   p.full_detect_every = defaults.full_detect_every;
   p.choose_radius = p.choose_refinement = false;
+  p.choose_shaded_model = true;
   switch (mode) {
     case DetectMode::Auto:
       p.full_detect_every = kFullDetectEvery;
@@ -119,6 +120,7 @@ void apply_mode(DetectParams& p, DetectMode mode) {
       p.n_rays = 24;
       p.full_detect_every = kFastFullDetectEvery;
       p.choose_radius = p.choose_refinement = true;
+      p.choose_shaded_model = false;
       break;
     case DetectMode::Balanced: break;
     case DetectMode::Accurate:

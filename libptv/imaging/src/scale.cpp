@@ -15,6 +15,9 @@ namespace {
 constexpr double kScanMinQuality = 0.5;
 /// Radius spread (relative) at which the consistency factor is 1/2.
 constexpr double kSpreadScale = 0.15;
+/// The guess is kept without scanning other bands when its disks cover at
+/// least this share of the frame with at most this spread of radii.
+constexpr double kTiledCoverage = 0.25, kTiledSpread = 0.1;
 
 double round_to(double v, double step) { return std::round(v / step) * step; }
 
@@ -57,14 +60,30 @@ std::array<double, 2> radius_range_of(const std::vector<double>& radii) {
 RadiusScan scan_radius(const cv::Mat& image, std::int64_t frame, const DetectParams& base, const calib::Masks* masks,
                        bool with_guess, double keep_guess_share) {
   RadiusScan s;
-  if (with_guess) s.bands.push_back(scan_band(image, frame, base, masks, base.r_min_px, base.r_max_px, true));
+  char line[400];
+  if (with_guess) {
+    s.bands.push_back(scan_band(image, frame, base, masks, base.r_min_px, base.r_max_px, true));
+    // A guess whose disks tile the frame at one size needs no other band.
+    const RadiusBand& g = s.bands.front();
+    if (g.confident >= 3 && g.median_radius_px >= g.r_min_px && g.median_radius_px <= g.r_max_px &&
+        g.coverage >= kTiledCoverage && g.spread <= kTiledSpread) {
+      s.enough = s.kept_guess = true;
+      s.r_min_px = g.r_min_px;
+      s.r_max_px = g.r_max_px;
+      std::snprintf(line, sizeof line,
+                    "kept the given radius range %.4g..%.4g px: %zu confident disks of median radius %.3g px cover "
+                    "%.2f of the frame at one size (spread %.2f)",
+                    g.r_min_px, g.r_max_px, g.confident, g.median_radius_px, g.coverage, g.spread);
+      s.reason = line;
+      return s;
+    }
+  }
   const double r_cap = std::min(image.cols, image.rows) / 6.0;
   for (double lo = 4; lo * 1.5 < r_cap; lo *= 2)
     s.bands.push_back(scan_band(image, frame, base, masks, lo, std::min(lo * 2.25, r_cap), false));
   std::size_t best = 0;
   for (std::size_t k = 1; k < s.bands.size(); ++k)
     if (s.bands[k].score > s.bands[best].score) best = k;
-  char line[400];
   if (s.bands.empty() || s.bands[best].confident < 3) {
     s.r_min_px = with_guess ? base.r_min_px : 0;
     s.r_max_px = with_guess ? base.r_max_px : 0;
@@ -132,8 +151,9 @@ nlohmann::json to_json(const RadiusScan& s) {
           {"rule",
            "score = n x coverage / (1 + (spread / 0.15)^2) over the confident (quality >= 0.5) outline detections of "
            "each band (n: their count; coverage: their disks' area over the frame's; spread: (p84 - p16) / (2 median) "
-           "of their radii); the given range is kept when its disks' median radius lies inside it and it scores at "
-           "least half the best band; else the best band's range [min(p05 / 1.1, 0.87 median), max(p95 x 1.1, 1.15 "
+           "of their radii); the given range is kept at once when its disks' median radius lies inside it, they "
+           "cover >= 0.25 of the frame and their spread is <= 0.1, else when they score at least half the best "
+           "band; else the best band's range [min(p05 / 1.1, 0.87 median), max(p95 x 1.1, 1.15 "
            "median)]"}};
 }
 

@@ -355,6 +355,8 @@ TuneResult tune(const TuneOptions& o) {
   if (!o.quiet && !radius_given) std::fprintf(stderr, "tune: %s\n", scan.reason.c_str());
   base.r_min_px = r.r_min_px;
   base.r_max_px = r.r_max_px;
+  // The candidates are settings as written: nothing decided again by the detector.
+  base.choose_radius = base.choose_refinement = false;
   if (!o.quiet)
     std::fprintf(stderr, "tune: radius range %.1f..%.1f px (median %.2f px over %zu disks in frame %lld)\n", r.r_min_px,
                  r.r_max_px, r_med, radii.size(), static_cast<long long>(frames.front().index));

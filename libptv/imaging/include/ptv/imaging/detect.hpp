@@ -102,6 +102,9 @@ struct DetectParams {
   /// differently (docs/imaging.md "Right by default"). Modes auto and fast;
   /// off when a method is given (detect.method, --method).
   bool choose_refinement = false;
+  /// choose_refinement on bright-on-dark footage (front-lit steel): the model's
+  /// shading fit costs ~a minute to learn, so mode fast does not try it.
+  bool choose_shaded_model = true;
   /// Minimum distance between two centres as a fraction of 2 * r_min_px
   /// (< 1 so that touching disks, 2 r apart, are both kept). Also the
   /// non-maximum-suppression distance after refinement.

@@ -52,7 +52,9 @@ struct RadiusScan {
 
 /// Scans `image` over octave bands of radius from 4 px to a sixth of the
 /// frame's smaller side, plus the caller's guess [base.r_min_px, base.r_max_px]
-/// when `with_guess` (the calibration's bead size). The guess is kept when its
+/// when `with_guess` (the calibration's bead size). A guess whose disks (median
+/// radius inside it) cover a quarter of the frame at one size (spread <= 0.1) is
+/// kept at once, no other band scanned. Otherwise the guess is kept when its
 /// score is at least `keep_guess_share` of the best band's and its disks' median
 /// radius lies inside it; otherwise the best band wins and the range is measured
 /// from its disks. `base` supplies every other detection setting (its method is
