@@ -4,12 +4,26 @@
 
 namespace ptv {
 
+namespace {
+thread_local ProgressObserver observer;  // ScopedProgressObserver
+}
+
+ScopedProgressObserver::ScopedProgressObserver(ProgressObserver o) : previous_(std::move(observer)) {
+  observer = std::move(o);
+}
+
+ScopedProgressObserver::~ScopedProgressObserver() { observer = std::move(previous_); }
+
 Progress::Progress(std::string label, std::int64_t total, std::string unit, bool enabled, double interval_s)
     : label_(std::move(label)), unit_(std::move(unit)), total_(total), enabled_(enabled), interval_s_(interval_s),
       start_(std::chrono::steady_clock::now()), last_(start_) {}
 
 void Progress::update(std::int64_t done, const std::string& extra) {
   done_ = done;
+  if (observer) {
+    observer(ProgressEvent{label_, unit_, done, total_, false, enabled_});
+    return;
+  }
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
   if (std::chrono::duration<double>(now - last_).count() < interval_s_) return;
@@ -18,6 +32,10 @@ void Progress::update(std::int64_t done, const std::string& extra) {
 }
 
 void Progress::finish(const std::string& extra) {
+  if (observer) {
+    observer(ProgressEvent{label_, unit_, done_, total_, true, enabled_});
+    return;
+  }
   if (!enabled_) return;
   print(done_, extra, true);
 }

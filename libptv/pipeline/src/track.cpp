@@ -121,7 +121,8 @@ Setup prepare(const TrackOptions& o) {
   r.calibration = calib::apply(calib::load_calibration(r.config), o.calibration);
   r.config.reject_unknown_keys(config_keys());
   const auto frame_opts = frame_options(o);
-  s.source = io::open_frames(o.input, frame_opts);
+  const auto open = [&] { return o.open_source ? o.open_source(frame_opts) : io::open_frames(o.input, frame_opts); };
+  s.source = open();
   const auto& info = s.source->info();
   r.width = info.width;
   r.height = info.height;
@@ -139,7 +140,7 @@ Setup prepare(const TrackOptions& o) {
     DetectOverrides probe_overrides = o.detect;
     probe_overrides.radius_px.reset();
     const auto probe_params = detection_params(r.config, probe_cal, probe_overrides);
-    auto probe = io::open_frames(o.input, frame_opts);
+    auto probe = open();
     std::vector<double> radii;
     io::Frame frame;
     for (int k = 0; k < 5 && probe->next(frame); ++k)

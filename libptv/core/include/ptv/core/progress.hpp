@@ -4,9 +4,41 @@
 // or when disabled (e.g. --quiet), and always prints a final line on finish().
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 namespace ptv {
+
+/// What a Progress reports to an observer: every update() and finish().
+struct ProgressEvent {
+  const std::string& label;
+  const std::string& unit;
+  std::int64_t done;
+  std::int64_t total;  ///< <= 0: unknown
+  bool finished;       ///< finish() was called
+  bool enabled;        ///< the Progress was made enabled (e.g. not --quiet)
+};
+
+/// Front ends other than the command (the Python module) show progress their
+/// own way and interrupt long calls from it: while an observer is installed
+/// on a thread, each Progress made on that thread calls it on every update()
+/// and finish(), even when disabled, instead of printing; the observer may
+/// throw to abandon the job (the exception leaves update()). Not installed:
+/// the lines on stderr.
+using ProgressObserver = std::function<void(const ProgressEvent&)>;
+
+/// Installs `observer` on the calling thread for the guard's lifetime (the
+/// previous one is restored after).
+class ScopedProgressObserver {
+ public:
+  explicit ScopedProgressObserver(ProgressObserver observer);
+  ~ScopedProgressObserver();
+  ScopedProgressObserver(const ScopedProgressObserver&) = delete;
+  ScopedProgressObserver& operator=(const ScopedProgressObserver&) = delete;
+
+ private:
+  ProgressObserver previous_;
+};
 
 class Progress {
  public:

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,10 @@ const KnownKeys& config_keys();
 
 struct TrackOptions {
   std::filesystem::path input;              ///< image folder, image file, video, Photron .cih/.cihx
+  /// Frames from elsewhere (the Python module's arrays): when set, called
+  /// instead of io::open_frames(input, ...) with the channel and selection;
+  /// `input` then only names the source in messages and run.json.
+  std::function<std::unique_ptr<io::FrameSource>(const io::FrameSourceOptions&)> open_source;
   Config config;                            ///< loaded TOML config (empty: defaults)
   calib::CalibrationOverrides calibration;  ///< flags over the config's camera/cell values
   std::string channel;                      ///< empty: [frames] channel, else grey
