@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include "interop.hpp"
 #include "ptv/core/error.hpp"
 
 namespace ptvpy {
@@ -93,6 +94,7 @@ void merge_into(toml::table& t, const py::dict& d, const std::string& where) {
 
 ptv::Config make_config(py::handle config, const py::dict& overlay) {
   const bool from_file = !config.is_none() && !py::isinstance<py::dict>(config);
+  if (from_file) require_exists(path_of(config));
   if (from_file && overlay.empty()) return ptv::Config::load(path_of(config));
   if (config.is_none() && overlay.empty()) return ptv::Config();
   toml::table t;

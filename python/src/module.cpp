@@ -10,13 +10,18 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <mutex>
+#include <numeric>
 #include <random>
+#include <tuple>
 
 #include "convert.hpp"
+#include "interop.hpp"
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/core/thread_pool.hpp"
@@ -33,6 +38,8 @@
 #include "ptv/pipeline/stats.hpp"
 #include "ptv/pipeline/track.hpp"
 #include "ptv/synth/render.hpp"
+#include "ptv/tracking/filter.hpp"
+#include "ptv/tracking/link.hpp"
 
 namespace py = pybind11;
 using namespace ptvpy;
@@ -44,6 +51,14 @@ namespace {
 std::mutex hdf5_mutex;
 
 py::object error_type, input_error_type, config_error_type, numerical_error_type;
+
+// The command's message, with its flags spelt as this module's keywords; a
+// missing file is a MissingFileError whatever the library called it.
+void raise(const py::object& type, const std::exception& e) {
+  const std::string text = keyword_message(e.what());
+  const bool missing = text.find("no such file") != std::string::npos;
+  PyErr_SetString((missing ? missing_file_error_type : type).ptr(), text.c_str());
+}
 
 py::object new_exception(py::module_& m, const char* name, const char* doc, py::tuple bases) {
   const std::string full = std::string("ptv.") + name;
@@ -64,17 +79,20 @@ void register_errors(py::module_& m) {
   numerical_error_type =
       new_exception(m, "NumericalError", "A numerical instability at run time (ptv::NumericalError).",
                     py::make_tuple(error_type, py::handle(PyExc_ArithmeticError)));
+  missing_file_error_type =
+      new_exception(m, "MissingFileError", "An input file or folder that does not exist (also a FileNotFoundError).",
+                    py::make_tuple(input_error_type, py::handle(PyExc_FileNotFoundError)));
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const ptv::InputError& e) {
-      PyErr_SetString(input_error_type.ptr(), e.what());
+      raise(input_error_type, e);
     } catch (const ptv::ConfigError& e) {
-      PyErr_SetString(config_error_type.ptr(), e.what());
+      raise(config_error_type, e);
     } catch (const ptv::NumericalError& e) {
-      PyErr_SetString(numerical_error_type.ptr(), e.what());
+      raise(numerical_error_type, e);
     } catch (const ptv::Error& e) {
-      PyErr_SetString(error_type.ptr(), e.what());
+      raise(error_type, e);
     }
   });
 }
@@ -132,9 +150,23 @@ py::dict detect(py::handle image, py::handle config, py::dict detect_keys, py::d
 
 // ---------------------------------------------------------------- track
 
-py::dict track(py::handle input, py::handle config, py::dict overlay, py::dict flags) {
+// `input` is a path, or with `images` (2-D uint8/uint16 arrays, one frame
+// number each in `frame_numbers`) the name of those frames in messages.
+py::dict track(py::handle input, py::handle config, py::dict overlay, py::dict flags, py::handle images,
+               py::handle frame_numbers) {
   ptv::pipeline::TrackOptions o;
-  o.input = path_of(input);
+  if (images.is_none()) {
+    o.input = path_of(input);  // a missing one: the library's "no such file or folder" (MissingFileError)
+  } else {
+    o.input = py::str(input).cast<std::string>();
+    auto frames = std::make_shared<std::vector<cv::Mat>>();
+    for (auto image : images) frames->push_back(image_of(image));
+    auto numbers = frame_numbers.cast<std::vector<std::int64_t>>();
+    const std::string name = o.input.string();
+    o.open_source = [frames, numbers, name](const ptv::io::FrameSourceOptions& fo) {
+      return std::make_unique<ArraySource>(*frames, numbers, name, fo);
+    };
+  }
   o.config = make_config(config, overlay);
   Flags f(flags);
   o.calibration = calibration_flags(f);
@@ -150,8 +182,10 @@ py::dict track(py::handle input, py::handle config, py::dict overlay, py::dict f
   const bool overwrite = f.flag("overwrite");
   f.done();
   ptv::pipeline::TrackResult r;
+  PythonProgress progress(o.quiet);
   {
     py::gil_scoped_release release;
+    ptv::ScopedProgressObserver observe(progress.observer());
     std::optional<ptv::OutputDir> out;
     if (output) out.emplace(*output, overwrite);  // refuses an existing folder before any work
     r = ptv::pipeline::track_footage(o);
@@ -207,8 +241,40 @@ py::dict stats_result(const ptv::pipeline::StatsResult& r) {
   py::dict out;
   out["json"] = to_python(r.json);
   out["arrays"] = arrays;
+  // Where region A lies in the frame (px), for the message of an empty region.
+  const auto [w, h] = r.frame_size_px;
+  out["frame_size_px"] = w > 0 ? py::object(py::make_tuple(w, h)) : py::object(py::none());
+  if (r.calibration.exit_px || w > 0) {
+    const auto e = ptv::calib::resolve_exit_px(r.calibration, w, h);
+    const auto& a = r.stats.region_mm;
+    const double k = 1.0 / r.calibration.mm_per_px;
+    out["region_px"] = py::make_tuple(e[0] + a.x0 * k, e[0] + a.x1 * k, e[1] + a.y0 * k, e[1] + a.y1 * k);
+  } else {
+    out["region_px"] = py::none();
+  }
   out["description"] = ptv::pipeline::describe_stats(r);
   return out;
+}
+
+// The mm columns of a table against its pixel columns through the calibration:
+// InputError at the first row where they disagree (beyond rounding).
+void require_agreement(const std::vector<ptv::TrajectoryPoint>& mm, const std::vector<ptv::TrajectoryPoint>& from_px,
+                       const std::string& source) {
+  if (mm.size() != from_px.size()) throw std::logic_error("ptv extension: mm and pixel rows are not parallel");
+  const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-6 + 1e-9 * std::abs(b); };
+  for (std::size_t k = 0; k < mm.size(); ++k) {
+    const auto &a = mm[k], &b = from_px[k];
+    const char* column = !close(a.x_mm, b.x_mm) ? "x_mm" : !close(a.y_mm, b.y_mm) ? "y_mm"
+                         : !close(a.time_s, b.time_s) ? "time_s" : nullptr;
+    if (!column) continue;
+    const double mine = column[0] == 'x' ? a.x_mm : column[0] == 'y' ? a.y_mm : a.time_s;
+    const double theirs = column[0] == 'x' ? b.x_mm : column[0] == 'y' ? b.y_mm : b.time_s;
+    throw ptv::InputError(ptv::describe(
+        source, std::string(column) + " contradicts the pixel columns through the calibration at frame " +
+                    std::to_string(a.frame) + ", particle " + std::to_string(a.id) + ": " + column + " = " +
+                    ptv::format_sig(mine, 10) + ", the pixels give " + ptv::format_sig(theirs, 10) +
+                    "; drop the pixel or the mm columns, or give the calibration they were made with"));
+  }
 }
 
 // The compute step, outputs and the description, shared by the stats bindings
@@ -233,8 +299,10 @@ py::dict stats_file(py::handle path, py::handle config, py::dict overlay, py::di
   const bool overwrite = f.flag("overwrite");
   f.done();
   ptv::pipeline::StatsResult r;
+  PythonProgress progress(true);  // interrupts only: stats prints no progress lines
   {
     py::gil_scoped_release release;
+    ptv::ScopedProgressObserver observe(progress.observer());
     ptv::pipeline::StatsInput in;
     {
       std::lock_guard<std::mutex> lock(hdf5_mutex);
@@ -252,6 +320,7 @@ py::dict stats_table(py::dict columns, bool pixels, py::handle calibration, py::
   const auto output = f.text("output");
   const bool overwrite = f.flag("overwrite");
   const auto frame_interval_s = f.number("frame_interval_s");
+  const bool check_mm = pixels && f.flag("check_mm");  // pixel columns used, mm columns beside them
   f.done();
   const Columns c(columns, source);
   const nlohmann::json stored = from_python(calibration, source + ": calibration");
@@ -264,15 +333,18 @@ py::dict stats_table(py::dict columns, bool pixels, py::handle calibration, py::
   ptv::PixelTracks px;
   ptv::Trajectories t;
   if (pixels) px = pixel_tracks(c);
-  else t.points = trajectory_points(c);
+  if (!pixels || check_mm) t.points = trajectory_points(c);
   if (frame_interval_s) t.frame_interval_s = ptv::require_positive(*frame_interval_s, "frame_interval_s");
   ptv::pipeline::StatsResult r;
+  PythonProgress progress(true);
   {
     py::gil_scoped_release release;
+    ptv::ScopedProgressObserver observe(progress.observer());
     const nlohmann::json* s = stored.is_null() ? nullptr : &stored;
     ptv::pipeline::StatsInput in;
     if (pixels) {
       in = ptv::pipeline::calibrate_pixel_tracks(px, s, info, o, source);
+      if (check_mm) require_agreement(t.points, in.trajectories.points, source);
     } else {
       t.info = info;
       in = ptv::pipeline::physical_stats_input(std::move(t), s, o, source);
@@ -337,6 +409,7 @@ py::dict flowrate(py::handle series, py::handle time_s, py::handle mass_g, py::h
   std::vector<double> t, m;
   if (!series.is_none()) {
     path = path_of(series);
+    require_exists(*path);  // the library says only "cannot open file"
   } else {
     if (!read.signal_column.empty())
       throw ptv::ConfigError(ptv::describe("signal_column", "a raw signal is read from a CSV file only; give mass_g"));
@@ -406,8 +479,10 @@ py::dict render(py::dict columns, bool pixels, const std::string& source, py::ha
   if (truth.empty()) throw ptv::InputError(ptv::describe(source, "no particles to render"));
   std::vector<cv::Mat> images;
   std::vector<std::int64_t> frames;
+  PythonProgress python_progress(quiet);
   {
     py::gil_scoped_release release;
+    ptv::ScopedProgressObserver observe(python_progress.observer());
     ptv::synth::validate(o);
     const auto disks = ptv::synth::disks_by_frame(truth, &frames);
     ptv::Progress progress("render", static_cast<std::int64_t>(frames.size()), "frames", !quiet);
@@ -420,6 +495,97 @@ py::dict render(py::dict columns, bool pixels, const std::string& source, py::ha
   py::dict out;
   out["images"] = images_array(images, o.width, o.height, a.bit_depth);
   out["frames"] = array_of(frames);
+  return out;
+}
+
+// ---------------------------------------------------------------- link
+
+// Links detections of a table (frame, x, y px) with the library's linker; the
+// track id of each row, in row order. Frame numbers missing from the table
+// count as frames with no detection (memory counts frame numbers, as trackpy's).
+py::array_t<std::int64_t> link_table(py::dict columns, const std::string& source, py::dict flags) {
+  Flags f(flags);
+  ptv::tracking::LinkParams p;
+  p.search_radius_px = f.number("search_range_px").value_or(p.search_radius_px);
+  p.memory = static_cast<int>(f.integer("memory").value_or(0));
+  p.predict = f.flag("predict", true);
+  f.done();
+  p.validate("ptv.link");
+  const Columns c(columns, source);
+  const auto frame = c.integers("frame", 0);
+  const auto x = c.numbers("x"), y = c.numbers("y");
+  const auto r = c.numbers("r", 0.0), quality = c.numbers("quality", 0.0);
+  std::vector<std::size_t> order(frame.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return frame[a] < frame[b]; });
+  std::vector<std::int64_t> ids(frame.size(), -1);
+  {
+    py::gil_scoped_release release;
+    ptv::tracking::Linker linker(p, ptv::tracking::TrackRows::streamed);
+    std::optional<std::int64_t> previous;
+    for (std::size_t k = 0; k < order.size();) {
+      ptv::FrameDetections fd;
+      fd.frame = frame[order[k]];
+      // Empty frames in a gap: after memory + 1 of them every track has ended.
+      for (std::int64_t g = previous ? *previous + 1 : fd.frame, n = 0; g < fd.frame && n <= p.memory; ++g, ++n)
+        linker.add_frame(ptv::FrameDetections{g, {}});
+      const std::size_t begin = k;
+      for (; k < order.size() && frame[order[k]] == fd.frame; ++k)
+        fd.detections.push_back({x[order[k]], y[order[k]], r[order[k]], quality[order[k]]});
+      const auto rows = linker.add_frame(fd);
+      if (rows.size() != fd.detections.size()) throw std::logic_error("ptv.link: one linker row per detection");
+      for (std::size_t j = 0; j < rows.size(); ++j) ids[order[begin + j]] = rows[j].particle;
+      previous = fd.frame;
+    }
+  }
+  return array_of(ids);
+}
+
+// Which rows of a table (frame, particle) belong to tracks of at least
+// `threshold` points (tracking::filter_min_length), in row order.
+py::array_t<bool> filter_stubs(py::dict columns, const std::string& source, std::int64_t threshold) {
+  if (threshold < 1) throw ptv::ConfigError(ptv::describe("threshold", "must be >= 1 (" + std::to_string(threshold) + ")"));
+  const Columns c(columns, source);
+  const auto frame = c.integers("frame", 0), particle = c.integers("particle", 0);
+  ptv::PixelTracks rows(frame.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) rows[k] = {frame[k], particle[k], static_cast<double>(k), 0, 0, 0};
+  std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.frame, a.particle) < std::tie(b.frame, b.particle);
+  });
+  py::array_t<bool> keep(static_cast<py::ssize_t>(rows.size()));
+  std::fill(keep.mutable_data(), keep.mutable_data() + keep.size(), false);
+  for (const auto& r : ptv::tracking::filter_min_length(rows, threshold)) keep.mutable_data()[static_cast<std::size_t>(r.x)] = true;
+  return keep;
+}
+
+// ---------------------------------------------------------------- read_frames
+
+// The frames of footage as one (n, height, width) array and their frame numbers.
+py::dict read_frames(py::handle input, py::dict flags) {
+  const std::string path = path_of(input);
+  Flags f(flags);
+  ptv::io::FrameSourceOptions o;
+  o.channel = f.text("channel").value_or("grey");
+  o.selection = ptv::io::parse_frame_selection(f.text("frames").value_or(""), "frames");
+  f.done();
+  std::vector<cv::Mat> images;
+  std::vector<std::int64_t> numbers;
+  int width = 0, height = 0, depth = 8;
+  {
+    py::gil_scoped_release release;
+    auto source = ptv::io::open_frames(path, o);
+    width = source->info().width, height = source->info().height;
+    ptv::io::Frame frame;
+    while (source->next(frame)) {
+      depth = frame.image.depth() == CV_8U ? 8 : 16;
+      images.push_back(frame.image.clone());
+      numbers.push_back(frame.index);
+    }
+  }
+  if (images.empty()) throw ptv::InputError(ptv::describe(path, "no frames in the selected range"));
+  py::dict out;
+  out["images"] = images_array(images, width, height, depth);
+  out["frames"] = array_of(numbers);
   return out;
 }
 
@@ -440,6 +606,7 @@ struct WorkDir {
 
 py::dict simulate(py::handle scene_source, py::dict overlay, py::dict flags) {
   const bool from_file = !py::isinstance<py::dict>(scene_source) && overlay.empty();
+  if (!py::isinstance<py::dict>(scene_source)) require_exists(path_of(scene_source));
   ptv::dem::Scene scene = from_file ? ptv::dem::load_scene(path_of(scene_source))
                                     : ptv::dem::scene_from_config(make_config(scene_source, overlay));
   Flags f(flags);
@@ -455,12 +622,14 @@ py::dict simulate(py::handle scene_source, py::dict overlay, py::dict flags) {
 
   ptv::Trajectories t;
   ptv::dem::RunResult r;
+  PythonProgress progress(quiet);
   {
     py::gil_scoped_release release;
+    ptv::ScopedProgressObserver observe(progress.observer());
     WorkDir work;
     ptv::dem::RunControl control;
     control.work_dir = work.path;
-    control.progress = !quiet;
+    control.progress = true;  // the observer shows it, or only checks for Ctrl-C when quiet
     control.threads = static_cast<int>(threads);
     ptv::dem::SiloRun run(scene, control);
     run.run();
@@ -527,7 +696,11 @@ PYBIND11_MODULE(_ptv, m) {
   m.attr("__version__") = PTV_VERSION;
   register_errors(m);
   m.def("detect", &detect, py::arg("image"), py::arg("config"), py::arg("detect_keys"), py::arg("flags"));
-  m.def("track", &track, py::arg("input"), py::arg("config"), py::arg("overlay"), py::arg("flags"));
+  m.def("track", &track, py::arg("input"), py::arg("config"), py::arg("overlay"), py::arg("flags"),
+        py::arg("images") = py::none(), py::arg("frame_numbers") = py::none());
+  m.def("link", &link_table, py::arg("columns"), py::arg("source"), py::arg("flags"));
+  m.def("filter_stubs", &filter_stubs, py::arg("columns"), py::arg("source"), py::arg("threshold"));
+  m.def("read_frames", &read_frames, py::arg("input"), py::arg("flags"));
   m.def("stats_file", &stats_file, py::arg("path"), py::arg("config"), py::arg("overlay"), py::arg("flags"));
   m.def("stats_table", &stats_table, py::arg("columns"), py::arg("pixels"), py::arg("calibration"), py::arg("run"),
         py::arg("parameters"), py::arg("source"), py::arg("config"), py::arg("overlay"), py::arg("flags"));

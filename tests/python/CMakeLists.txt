@@ -29,3 +29,24 @@ ptv_add_pytest(test_flowrate_render.py unit)
 ptv_add_pytest(test_track_stats.py accuracy)
 ptv_add_pytest(test_docs_example.py accuracy)
 ptv_add_pytest(test_simulate.py accuracy)
+ptv_add_pytest(test_trackpy_shapes.py accuracy)
+ptv_add_pytest(test_python_manners.py unit)
+
+# `pip install --no-build-isolation .` from a copy of the working tree into a
+# fresh venv (docs/python.md). The default test lets setup.py build ptv_python
+# in this build folder (seconds); the validation one builds the clone afresh.
+foreach(variant IN ITEMS reuse fresh)
+  set(_env "PYTHONDONTWRITEBYTECODE=1;PTV_PYTHON=${PTV_PYTHON_EXECUTABLE};PTV_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  set(_label python)
+  if(variant STREQUAL reuse)
+    list(APPEND _env "PTV_PIP_REUSE_BUILD=${CMAKE_BINARY_DIR}")
+  else()
+    set(_label "python;validation")
+  endif()
+  add_test(NAME python_pip_install_${variant}
+           COMMAND ${PTV_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider -rs
+                   --basetemp=${CMAKE_CURRENT_BINARY_DIR}/tmp/pip_install_${variant}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/test_pip_install.py
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python_pip_install_${variant} PROPERTIES LABELS "${_label}" TIMEOUT 3600 ENVIRONMENT "${_env}")
+endforeach()

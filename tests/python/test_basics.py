@@ -60,8 +60,9 @@ def test_errors_are_ptv_exceptions_with_the_command_messages(tmp_path):
     assert issubclass(ptv.InputError, ptv.Error) and issubclass(ptv.InputError, ValueError)
     assert issubclass(ptv.ConfigError, ptv.Error) and issubclass(ptv.ConfigError, ValueError)
     assert issubclass(ptv.Error, RuntimeError)
-    with pytest.raises(ptv.InputError, match="expected a 2-D uint8 or uint16 array"):
-        ptv.detect(image.astype(np.float32))
+    # Floats are scaled (tests/python/test_trackpy_shapes.py); what no scaling makes an image is refused.
+    with pytest.raises(ptv.InputError, match="complex128 cannot be images"):
+        ptv.detect(image.astype(np.complex128))
     with pytest.raises(ptv.InputError, match=r"shape \(120, 160, 3\)"):
         ptv.detect(np.dstack([image] * 3))
     with pytest.raises(ptv.ConfigError, match="unknown key 'detect.hough_parm2'"):

@@ -8,11 +8,37 @@ import numpy as np
 from conftest import CLIP, SOURCE, run_ptv
 
 
-def example_code():
+def example_code(k=0):
     text = (SOURCE / "docs" / "python.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
-    assert blocks, "docs/python.md has no python block"
-    return blocks[0]
+    assert len(blocks) > k, "docs/python.md has no python block %d" % k
+    return blocks[k]
+
+
+def run_block(k, tmp_path):
+    (tmp_path / "sample_data").symlink_to(SOURCE / "sample_data")
+    here = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        ns = {}
+        exec(compile(example_code(k), "docs/python.md", "exec"), ns)
+    finally:
+        os.chdir(here)
+    return ns
+
+
+def test_trackpy_tutorial_flow_runs_and_agrees_with_track(tmp_path, capsys):
+    ns = run_block(1, tmp_path)
+    assert "tracks," in capsys.readouterr().out
+    f, t, t1, s = ns["f"], ns["t"], ns["t1"], ns["s"]
+    assert sorted(f.frame.unique()) == list(range(20))
+    assert (t1.groupby("particle").size() >= 10).all() and len(t1) <= len(t)
+    # batch found what the chain's own detection finds frame by frame (same detector, same settings).
+    chain = ns["ptv"].track(SOURCE / "sample_data/clip/frames", SOURCE / "sample_data/clip/config.toml",
+                            frames="0:19", quiet=True)
+    per_frame = f.groupby("frame").size()
+    assert abs(per_frame.mean() - chain.groupby("frame").size().mean()) <= 0.1 * per_frame.mean()
+    assert 0.0 < s["phi"] < 1.0 and s["n_samples"] > 0
 
 
 def test_docs_example_runs_and_agrees_with_the_command(tmp_path, capsys):

@@ -65,7 +65,8 @@ def test_frames_select_by_file_name_number():
 def test_progress_lines_and_quiet(capfd):
     ptv.track(CLIP / "frames", CONFIG, frames="0:2")
     err = capfd.readouterr().err
-    assert "track: 3 frames in" in err  # the command's final progress line
+    if ptv._progress._tqdm is not None:  # a tqdm bar (else records of the logger "ptv": test_python_manners.py)
+        assert "track: 100%" in err and "3/3" in err, err
     ptv.track(CLIP / "frames", CONFIG, frames="0:2", quiet=True)
     assert capfd.readouterr().err == ""
 
@@ -206,5 +207,5 @@ def test_mode_and_threads_are_the_commands(tmp_path):
     assert t.attrs["summary"]["guided"]["guided_frames"] == 9
     with pytest.raises(ptv.ConfigError, match="threads"):
         ptv.track(CLIP / "frames", CONFIG, frames=(0, 1), threads=0, quiet=True)
-    with pytest.raises(ptv.ConfigError, match="--mode"):
+    with pytest.raises(ptv.ConfigError, match="^mode: 'quick'"):  # the keyword, not the flag --mode
         ptv.track(CLIP / "frames", CONFIG, frames=(0, 1), mode="quick", quiet=True)
