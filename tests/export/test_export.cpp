@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -175,7 +176,7 @@ TEST(Export, VtkSeriesOfPolyDataWithTimes) {
   const auto t = fixture();
   const auto dir = scratch("vtk");
   const auto files = export_trajectories(t, dir, {ExportFormat::vtk});
-  ASSERT_EQ(files.size(), 10u);  // the .pvd and one .vtp per frame
+  ASSERT_EQ(files.size(), 19u);  // the .pvd, one .vtp and one .vtu per frame
   EXPECT_EQ(files[0], "trajectories.pvd");
   const std::string pvd = slurp(dir / "trajectories.pvd");
   const std::regex dataset(R"re(<DataSet timestep="([^"]+)" part="0" file="([^"]+)"/>)re");
@@ -231,4 +232,121 @@ TEST(Export, YDownKeepsThePhysicalFrame) {
   std::getline(in, line);
   std::getline(in, line);
   EXPECT_EQ(d(split(line, ' ')[2]), t.points[0].y_mm);
+}
+
+// Every frame's .vtu (for meshio) holds what its .vtp holds, as vertex cells.
+TEST(Export, VtkUnstructuredGridBesideEachPolyData) {
+  const auto t = fixture();
+  const auto dir = scratch("vtu");
+  const auto files = export_trajectories(t, dir, {ExportFormat::vtk});
+  std::size_t vtu = 0, k = 0;
+  for (const auto& name : files) {
+    if (fs::path(name).extension() != ".vtu") continue;
+    ++vtu;
+    const std::string text = slurp(dir / name);
+    const std::string twin = slurp(dir / fs::path(name).replace_extension(".vtp"));
+    ASSERT_NE(text.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos) << name;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(text, m, std::regex(R"re(NumberOfPoints="(\d+)" NumberOfCells="(\d+)")re")));
+    const std::size_t n = std::stoul(m[1]);
+    EXPECT_EQ(std::stoul(m[2]), n);
+    // Points and point data are the .vtp's, character for character.
+    const auto between = [](const std::string& s, const std::string& a, const std::string& b) {
+      const auto i = s.find(a), j = s.find(b);
+      return i == std::string::npos || j == std::string::npos ? std::string() : s.substr(i, j - i);
+    };
+    const std::string body = between(text, "<PointData", "</Points>");
+    EXPECT_FALSE(body.empty());
+    EXPECT_EQ(body, between(twin, "<PointData", "</Points>"));
+    std::smatch types;
+    ASSERT_TRUE(std::regex_search(text, types, std::regex(R"re(Name="types" format="ascii">([^<]*)<)re")));
+    std::istringstream in(types[1].str());
+    std::size_t count = 0;
+    for (std::string s; in >> s; ++count) EXPECT_EQ(s, "1");  // VTK_VERTEX
+    EXPECT_EQ(count, n);
+    k += n;
+  }
+  EXPECT_EQ(vtu, 9u);
+  EXPECT_EQ(k, t.points.size());
+}
+
+// constant_count: every frame holds the run's every particle; those not in
+// view are parked at one point outside the dump's box and flagged.
+TEST(Export, ConstantCountParksAbsentParticlesOutsideTheBox) {
+  const auto t = fixture();
+  std::map<std::int64_t, double> first_radius;
+  for (const auto& p : t.points) first_radius.emplace(p.id, p.r_mm);
+  const std::size_t n_ids = first_radius.size();  // ids 0..4 over the run, 3 in view per frame
+  ASSERT_EQ(n_ids, 5u);
+  const auto dir = scratch("constant");
+  ExportOptions o{ExportFormat::lammps_dump};
+  o.constant_count = true;
+  export_trajectories(t, dir, o);
+  lammps::DumpOptions d_opt;
+  d_opt.dt = 1.0;
+  d_opt.d_mm = 1.0;
+  lammps::DumpReader reader(dir / "trajectories.dump", d_opt);
+  lammps::DumpFrame f;
+  std::size_t frames = 0, in_view = 0;
+  std::optional<std::pair<double, double>> park;
+  std::size_t k = 0;
+  while (reader.next(f)) {
+    ++frames;
+    ASSERT_EQ(f.points.size(), n_ids) << "frame " << f.step;
+    for (const auto& p : f.points) {
+      const bool here = k < t.points.size() && t.points[k].frame == f.step && t.points[k].id == p.id;
+      if (here) {
+        EXPECT_EQ(p.x_mm, t.points[k].x_mm);
+        EXPECT_EQ(p.y_mm, t.points[k].y_mm);
+        ++k, ++in_view;
+      } else {
+        EXPECT_EQ(p.r_mm, first_radius[p.id]);
+        if (!park) park = {p.x_mm, p.y_mm};
+        EXPECT_EQ(std::make_pair(p.x_mm, p.y_mm), *park);  // one parking point
+      }
+    }
+  }
+  EXPECT_EQ(frames, 9u);
+  EXPECT_EQ(in_view, t.points.size());
+  ASSERT_TRUE(park);
+  // Outside the box of the first frame's header (viewer frame: y = -y_mm), and
+  // the flags: type 2 and present 0 exactly for the parked rows.
+  const auto text = slurp(dir / "trajectories.dump");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(BOX BOUNDS ff ff ff\n(\S+) (\S+)\n(\S+) (\S+)\n)")));
+  EXPECT_TRUE(park->first > d(m[2]) || -park->second < d(m[3])) << park->first << " " << park->second;
+  EXPECT_NE(text.find("ITEM: ATOMS id type x y z radius present\n"), std::string::npos);
+  std::size_t parked_rows = 0, flagged = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const auto c = split(line, ' ');
+    if (c.size() != 7 || line.rfind("ITEM", 0) == 0) continue;
+    const bool parked = d(c[2]) == park->first && d(c[3]) == -park->second;
+    parked_rows += parked;
+    flagged += c[1] == "2" && c[6] == "0";
+    EXPECT_EQ(c[1] == "2", parked) << line;
+    EXPECT_EQ(c[6] == "0", parked) << line;
+  }
+  EXPECT_EQ(parked_rows, frames * n_ids - t.points.size());
+  EXPECT_EQ(flagged, parked_rows);
+
+  // xyz: the same count per block and the present column.
+  ExportOptions x{ExportFormat::xyz};
+  x.constant_count = true;
+  export_trajectories(t, dir, x);
+  std::istringstream xin(slurp(dir / "trajectories.xyz"));
+  std::string line;
+  std::size_t blocks = 0;
+  while (std::getline(xin, line)) {
+    EXPECT_EQ(std::stoul(line), n_ids);
+    ASSERT_TRUE(std::getline(xin, line));
+    EXPECT_EQ(line.rfind("Properties=id:I:1:pos:R:3:radius:R:1:present:I:1 ", 0), 0u) << line;
+    for (std::size_t i = 0; i < n_ids; ++i) ASSERT_TRUE(std::getline(xin, line));
+    ++blocks;
+  }
+  EXPECT_EQ(blocks, 9u);
+  // Formats with no use for it refuse it.
+  ExportOptions v{ExportFormat::vtk};
+  v.constant_count = true;
+  EXPECT_THROW(export_trajectories(t, dir, v), ConfigError);
 }
