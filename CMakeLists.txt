@@ -80,4 +80,7 @@ if(DOXYGEN_FOUND)
                     COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
                     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
                     COMMENT "API reference -> ${CMAKE_CURRENT_BINARY_DIR}/docs/api/html/index.html" VERBATIM)
+  # Installed with the rest once built (`--target docs` first; skipped otherwise).
+  include(GNUInstallDirs)
+  install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/docs/api/html/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/api OPTIONAL)
 endif()

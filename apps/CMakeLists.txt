@@ -11,4 +11,18 @@ foreach(module IN ITEMS core plot io imaging tracking calib analysis flow dem de
   endif()
 endforeach()
 target_link_libraries(ptv PRIVATE CLI11::CLI11 ptv_warnings)
+target_compile_definitions(ptv PRIVATE PTV_VERSION="${PROJECT_VERSION}")
 install(TARGETS ptv RUNTIME DESTINATION bin)
+
+# The man page (ptv.1) and the bash completion, generated from the command's
+# own --help after each build of it (cmake/PtvHelpPages.cmake).
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/ptv.1 ${CMAKE_CURRENT_BINARY_DIR}/ptv.bash
+                   COMMAND ${CMAKE_COMMAND} -DPTV=$<TARGET_FILE:ptv> -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}
+                           -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/PtvHelpPages.cmake
+                   DEPENDS ptv ${PROJECT_SOURCE_DIR}/cmake/PtvHelpPages.cmake
+                   COMMENT "ptv.1 and bash completion from ptv --help")
+add_custom_target(ptv_help_pages ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/ptv.1 ${CMAKE_CURRENT_BINARY_DIR}/ptv.bash)
+include(GNUInstallDirs)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ptv.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ptv.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME ptv)

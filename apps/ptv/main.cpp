@@ -2,17 +2,56 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
 
+namespace {
+
+// Levenshtein distance: how many single-character edits turn a into b.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// An unknown first word is a mistyped command: name the nearest one (at most
+// two edits away, or the only command it begins), else list none.
+int unknown_command(const std::string& word, const std::vector<ptv::cli::Command>& cmds) {
+  std::string best;
+  std::size_t best_distance = 3;
+  for (const auto& c : cmds) {
+    const std::size_t d = c.name.rfind(word, 0) == 0 ? 1 : edit_distance(word, c.name);
+    if (d < best_distance) best = c.name, best_distance = d;
+  }
+  std::fprintf(stderr, "ptv: error: unknown command '%s'%s%s%s\nRun 'ptv --help' for the commands.\n", word.c_str(),
+               best.empty() ? "" : "; did you mean '", best.c_str(), best.empty() ? "" : "'?");
+  return 1;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"ptv: particle tracking velocimetry and DEM for 2D granular silo flows"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ptv 0.1.0");
+  app.set_version_flag("--version", "ptv " PTV_VERSION);
   auto& cmds = ptv::cli::commands();
   std::sort(cmds.begin(), cmds.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   for (auto& c : cmds) c.setup(*app.add_subcommand(c.name, c.description));
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::none_of(cmds.begin(), cmds.end(), [&](const auto& c) { return c.name == argv[1]; }))
+    return unknown_command(argv[1], cmds);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

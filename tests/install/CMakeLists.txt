@@ -41,3 +41,8 @@ if(TARGET ptv_python)
                    ${PTV_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_python.py ${_prefix})
   set_tests_properties(install_python PROPERTIES LABELS unit FIXTURES_REQUIRED ptv_installed TIMEOUT 120)
 endif()
+
+if(TARGET ptv_help_pages)
+  add_test(NAME install_help_pages COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_help_pages.sh ${_prefix})
+  set_tests_properties(install_help_pages PROPERTIES LABELS unit FIXTURES_REQUIRED ptv_installed TIMEOUT 60)
+endif()
