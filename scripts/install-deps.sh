@@ -2,7 +2,9 @@
 # Installs libptv's build and test dependencies from Debian 12 packages (run as root).
 # OpenCV comes as component packages: the libopencv-dev meta-package drags in VTK and Qt.
 # The Python module (python/) is built for Debian's python3 with pybind11-dev; its tests use
-# python3-pytest and python3-h5py. The API reference (`--target docs`) needs doxygen, not
+# python3-pytest and python3-h5py; `pip install .` (pyproject.toml) needs python3-venv,
+# python3-pip, python3-setuptools and python3-wheel for the offline install its test does.
+# The API reference (`--target docs`) needs doxygen, not
 # installed here because the default build does not make it.
 #   --fuzz   also clang and libFuzzer, for scripts/fuzz.sh
 set -euo pipefail
@@ -14,9 +16,12 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
   gnuplot-nox fonts-dejavu-core
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-h5py
+  python3-venv python3-pip python3-setuptools python3-wheel
   snakemake                 # campaigns (workflow/Snakefile, tests/workflow)
   slurm-wlm munge           # tests/workflow: the Slurm profile through a one-node Slurm on localhost
   libjpeg62-turbo-dev
+  python3-tqdm              # the Python module's progress bars (optional: logging without it)
+  chromium                  # tests/python/test_report.py: the HTML report in a headless browser
 )
 if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 missing=()

@@ -2,7 +2,8 @@
 //
 //   ptv analyze FOOTAGE -o OUTDIR [--config F] [calibration flags] [--shape bar --obstacle-height-mm 45]
 //
-// OUTDIR/tracks.{csv,h5}, run.json, frame_first.png, and OUTDIR/stats/ (as `ptv stats`).
+// OUTDIR/tracks.{csv,h5}, run.json, frame_first.png, and OUTDIR/stats/ (as `ptv stats`);
+// with --report also OUTDIR/report.html (as `ptv report OUTDIR`).
 #include <cstdio>
 
 #include <opencv2/core.hpp>
@@ -12,12 +13,14 @@
 #include "track_flags.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/io/frames.hpp"
+#include "ptv/pipeline/report.hpp"
 
 namespace {
 struct Options {
   ptv::cli::TrackFlags track;
   ptv::cli::RunFlags run;
   ptv::cli::OutputFlags out;
+  bool report = false;
 } opt;
 
 // The first selected frame as an 8-bit PNG, stretched to its own range: the
@@ -36,6 +39,7 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
   ptv::cli::add_track_flags(sub, opt.track);
   ptv::cli::add_output_flags(sub, opt.out);
   ptv::cli::add_run_flags(sub, opt.run, /*all=*/false);
+  sub.add_flag("--report", opt.report, "also write report.html: the page of `ptv report` for this run");
   sub.callback([] {
     auto options = opt.track.options(opt.out.quiet);
     options.run.obstacle_shape = opt.run.shape;
@@ -58,6 +62,13 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
     ptv::OutputDir stats_out(out.file("stats"), false);
     ptv::pipeline::write_stats_outputs(stats, stats_options, stats_out);
     stats_out.commit();
+    if (opt.report) {
+      ptv::pipeline::ReportOptions report;
+      report.runs = {out.staging()};
+      report.labels = {opt.out.outdir};  // the folder it will be, not the staging one
+      report.version = PTV_VERSION;
+      ptv::write_text_atomic(out.file("report.html"), ptv::pipeline::report_html(report));
+    }
     out.commit();
     std::printf("%s\n%s\nwrote %s/{tracks.csv,tracks.h5,run.json,frame_first.png,stats/}\n",
                 ptv::pipeline::describe_stats(stats).c_str(), ptv::pipeline::describe_tracking(result).c_str(),

@@ -6,6 +6,8 @@ add_library(ptv_pipeline
   src/track_tally.cpp
   src/tune.cpp
   src/overlay.cpp
+  src/report.cpp
+  src/report_html.cpp
   src/stats.cpp
   src/tradeoff.cpp
   src/tradeoff_silo.cpp

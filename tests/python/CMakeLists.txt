@@ -31,6 +31,7 @@ ptv_add_pytest(test_docs_example.py accuracy)
 ptv_add_pytest(test_simulate.py accuracy)
 ptv_add_pytest(test_trackpy_shapes.py accuracy)
 ptv_add_pytest(test_python_manners.py unit)
+ptv_add_pytest(test_report.py unit)
 ptv_add_pytest(test_export_readers.py unit)
 
 # `pip install --no-build-isolation .` from a copy of the working tree into a
