@@ -2,7 +2,7 @@
 // (the work is ptv::pipeline::report_html, libptv/pipeline/include/ptv/pipeline/report.hpp).
 //
 //   ptv report out/run1 -o out/run1-report                 (open out/run1-report/report.html)
-//   ptv report runs/*/ -o campaign-report                  (the runs table, then each run)
+//   ptv report runs/*/stats --figures series clogmap -o campaign-report   (campaign figures, runs table, each run)
 #include <cstdio>
 
 #include "cli.hpp"
@@ -13,7 +13,7 @@
 namespace {
 
 struct Options {
-  std::vector<std::string> runs;
+  std::vector<std::string> runs, figure_dirs;
   int overlay_frames = 4;
   ptv::cli::OutputFlags out;
 } opt;
@@ -21,6 +21,7 @@ struct Options {
 void run() {
   ptv::pipeline::ReportOptions o;
   for (const auto& r : opt.runs) o.runs.emplace_back(r);
+  for (const auto& d : opt.figure_dirs) o.figure_dirs.emplace_back(d);
   o.version = PTV_VERSION;
   if (opt.overlay_frames < 0)
     throw ptv::ConfigError(ptv::describe("--overlay-frames", "must be >= 0 (" + std::to_string(opt.overlay_frames) + ")"));
@@ -34,6 +35,8 @@ void run() {
 ptv::cli::Registrar reg{{"report", "One self-contained HTML page (no script, figures inline) for runs or a campaign",
                          [](CLI::App& sub) {
   sub.add_option("RUN", opt.runs, "output folders of ptv analyze or ptv stats")->required();
+  sub.add_option("--figures", opt.figure_dirs,
+                 "folders of campaign-wide results (ptv series, ptv clogmap) whose figures lead the page");
   sub.add_option("--overlay-frames", opt.overlay_frames, "frames in each run's strip of detections and tracks (0: none)");
   ptv::cli::add_output_flags(sub, opt.out);
   sub.callback(run);

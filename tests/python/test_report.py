@@ -116,9 +116,11 @@ def test_analyze_report_is_self_contained_and_holds_the_stats(analyzed):
 def test_report_of_a_campaign_has_the_runs_table(analyzed, tmp_path):
     second = tmp_path / "second"
     shutil.copytree(analyzed, second)
-    run_ptv("report", analyzed, second, "-q", "-o", tmp_path / "campaign")
+    run_ptv("report", analyzed, second, "--figures", analyzed / "stats", "-q", "-o", tmp_path / "campaign")
     html = (tmp_path / "campaign" / "report.html").read_text()
     assert html.count('<tr data-run="') == 2 and 'id="run-run"' in html and 'id="run-second"' in html
+    campaign = html[html.index("<h2>Campaign figures</h2>"):html.index('<section id="run-run"')]
+    assert campaign.count("<img ") == len(list((analyzed / "stats").glob("*.png")))
     stats = json.loads((analyzed / "stats" / "stats.json").read_text())
     check_page(html, {"run": stats})
 

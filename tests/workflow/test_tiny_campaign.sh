@@ -39,6 +39,8 @@ check "python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s[\"s
 check "grep -q ',circle,' '$T/tiny/series/series.csv' && grep -q ',bar,' '$T/tiny/series/series.csv'" "series.csv has the circle and bar runs"
 check "[ -s '$T/tiny/footage/clip/stats/stats.json' ] && [ -s '$T/tiny/footage/clip/flowrate/flowrate.json' ] && grep -q '^clip,none,25,' '$T/tiny/series/series.csv'" \
   "the footage run: ptv analyze, ptv flowrate of its load cell, in series.csv"
+check "grep -q '<h2>Campaign figures</h2>' '$T/tiny/report/report.html' && [ \$(grep -c '<tr data-run=' '$T/tiny/report/report.html') -ge 2 ] && ! grep -qi '<script' '$T/tiny/report/report.html'" \
+  "the workflow ends with ptv report: campaign figures, the runs table, no script"
 
 # 2. Nothing is redone.
 "${SNAKE[@]}" --configfile "$REPO/sample_data/campaigns/tiny.yaml" --config output="$T/tiny" ptv="$PTV" \

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <map>
 #include <set>
@@ -41,11 +42,26 @@ struct RunData {
   std::vector<std::string> warnings;
 };
 
+// The figures (*.png, *.svg) under `dir`, sorted; frame_first.png (a raw
+// frame, already under the quiver plot) left out.
+std::vector<fs::path> figures_under(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const auto ext = e.path().extension();
+    if (e.is_regular_file() && (ext == ".png" || ext == ".svg") && e.path().filename() != "frame_first.png")
+      out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 RunData gather(const fs::path& dir, const std::string& label) {
   RunData r;
   r.dir = dir;
   r.name = fs::absolute(dir).lexically_normal().filename().string();
   if (r.name.empty()) r.name = fs::absolute(dir).lexically_normal().parent_path().filename().string();
+  const auto abs = fs::absolute(dir).lexically_normal();
+  if (r.name == "stats" && abs.has_parent_path()) r.name = abs.parent_path().filename().string();  // run/stats
   r.shown_dir = dir.string();
   if (!label.empty()) r.name = r.shown_dir = label;
   for (const auto& candidate : {dir / "stats.json", dir / "stats" / "stats.json"})
@@ -54,12 +70,7 @@ RunData gather(const fs::path& dir, const std::string& label) {
     throw InputError(describe(dir.string(), "no stats.json (expected the output folder of ptv analyze or ptv stats)"));
   r.stats = read_json(r.stats_path);
   if (fs::is_regular_file(dir / "run.json")) r.run = read_json(dir / "run.json");
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const auto ext = e.path().extension();
-    if (e.is_regular_file() && (ext == ".png" || ext == ".svg") && e.path().filename() != "frame_first.png")
-      r.figures.push_back(e.path());
-  }
-  std::sort(r.figures.begin(), r.figures.end());
+  r.figures = figures_under(dir);
   for (const auto* j : {&r.stats, &r.run})
     for (const char* key : {"warnings"})
       if (j->is_object() && j->contains(key) && (*j)[key].is_array())
@@ -134,10 +145,10 @@ std::string stats_table(const RunData& r) {
   return html + "</table>\n";
 }
 
-std::string figures(const RunData& r) {
+std::string figures(const std::vector<fs::path>& files, const fs::path& dir) {
   std::string html;
-  for (const auto& f : r.figures) {
-    const std::string caption = fs::relative(f, r.dir).string();
+  for (const auto& f : files) {
+    const std::string caption = fs::relative(f, dir).string();
     html += "<figure>" + detail::inline_image(f) + "<figcaption>" + escape(caption) + "</figcaption></figure>\n";
   }
   return html.empty() ? "<p>No figures in this folder.</p>\n" : html;
@@ -170,16 +181,25 @@ std::string report_html(const ReportOptions& o) {
   if (!o.labels.empty() && o.labels.size() != o.runs.size()) throw std::logic_error("report: one label per run");
   std::vector<RunData> runs;
   for (std::size_t k = 0; k < o.runs.size(); ++k) runs.push_back(gather(o.runs[k], o.labels.empty() ? "" : o.labels[k]));
+  std::map<std::string, int> seen;  // names are anchors: make them unique
+  for (auto& r : runs)
+    if (int n = ++seen[r.name]; n > 1) r.name += "-" + std::to_string(n);
   std::string title = "libptv report: " + runs.front().name;
   if (runs.size() > 1) title += " and " + std::to_string(runs.size() - 1) + " more";
   std::string body = "<h1>" + escape(title) + "</h1>\n";
   if (runs.size() > 1) body += "<h2>Runs</h2>\n" + runs_table(runs);
+  if (!o.figure_dirs.empty()) body += "<h2>Campaign figures</h2>\n";
+  for (const auto& dir : o.figure_dirs) {
+    if (!fs::is_directory(dir)) throw InputError(describe(dir.string(), "no such folder (campaign figures)"));
+    body += "<h3>" + escape(dir.filename().empty() ? dir.string() : dir.filename().string()) + "</h3>\n" +
+            figures(figures_under(dir), dir);
+  }
   for (auto& r : runs) {
     const std::string strip = detail::overlay_strip(r.dir, r.run, o.overlay_frames, o.tail_frames, r.warnings);
     body += "<section id=\"run-" + escape(r.name) + "\">\n<h2>" + escape(r.name) + "</h2>\n";
     body += "<h3>Provenance</h3>\n" + provenance(r, o.version);
     body += "<h3>Statistics (region A)</h3>\n" + stats_table(r);
-    body += "<h3>Figures</h3>\n" + figures(r);
+    body += "<h3>Figures</h3>\n" + figures(r.figures, r.dir);
     body += "<h3>Detections and tracks</h3>\n" + strip;
     body += "<h3>Warnings</h3>\n" + warnings(r.warnings) + "</section>\n";
   }

@@ -18,6 +18,9 @@ struct ReportOptions {
   /// empty: the folder names. `ptv analyze --report` reports its staging
   /// folder under the output folder's name.
   std::vector<std::string> labels;
+  /// Folders of campaign-wide results (`ptv series`, `ptv clogmap` outputs):
+  /// their figures come first, under "Campaign figures".
+  std::vector<std::filesystem::path> figure_dirs;
   std::string version;     ///< libptv version, for the provenance
   int overlay_frames = 4;  ///< frames in each run's overlay strip (0: none)
   int tail_frames = 10;    ///< track history drawn behind each particle in the strip, frames
