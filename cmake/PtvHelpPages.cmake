@@ -12,6 +12,7 @@ function(help_of out)
   if(rc)
     message(FATAL_ERROR "'${PTV} ${ARGN} --help' failed (${rc})")
   endif()
+  string(REPLACE "${PTV}" "ptv" text "${text}")  # "Usage: /path/to/ptv ..." -> "Usage: ptv ..."
   set(${out} "${text}" PARENT_SCOPE)
 endfunction()
 
@@ -38,7 +39,7 @@ if(NOT commands)
 endif()
 
 roff_literal(top_roff "${top}")
-set(man ".TH PTV 1 \"\" \"ptv ${VERSION}\" \"User Commands\"\n.SH NAME\nptv \\- particle tracking velocimetry and DEM for 2D granular silo flows\n"
+string(CONCAT man ".TH PTV 1 \"\" \"ptv ${VERSION}\" \"User Commands\"\n.SH NAME\nptv \\- particle tracking velocimetry and DEM for 2D granular silo flows\n"
         ".SH SYNOPSIS\n.B ptv\n\\fICOMMAND\\fR [\\fIOPTIONS\\fR] [\\fIARGUMENTS\\fR]\n.SH DESCRIPTION\n${top_roff}.SH COMMANDS\n")
 set(cases "")
 foreach(c IN LISTS commands)
