@@ -321,6 +321,12 @@ def stats(tracks, config=None, *, mm_per_px=None, fps=None, diameter_mm=None, ex
         time_s is frame / fps, as for a tracks.csv;
       - a DataFrame in mm: frame, particle, time_s, x_mm, y_mm [, r_mm]
         (``ptv.simulate``, ``ptv.read_h5md`` of a DEM run).
+    A DataFrame with both pixel and mm columns is calibrated from its pixels
+    when it can be (attrs["calibration"] or calibration keywords), and its mm
+    columns must then agree with them (else InputError naming the column,
+    frame and particle); else (attrs lost in a merge) its mm columns are used.
+    A region A with no particle in any frame gives an EmptyRegionWarning
+    naming the region (mm and px), the frame size and the tracks' extent.
     Velocities are always derived from positions and time (never read).
     shape, exit_width_mm, obstacle_height_mm (mm) override the run metadata;
     t_min_s / t_max_s (s) keep points inside a time window before velocities
