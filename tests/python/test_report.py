@@ -8,6 +8,7 @@ script added to a copy of the page (the page itself has none) records from
 the DOM whether every image decoded and what the tables hold.
 """
 import base64
+import html as html_module
 import json
 import math
 import re
@@ -76,8 +77,20 @@ def analyzed(tmp_path_factory):
     return out
 
 
-def check_page(html, stats_by_run):
-    """The page's own promises, checked by parsing it; returns the parsed page."""
+def shown_as(text, value):
+    """text is value rounded to the significant digits text shows."""
+    mantissa = re.sub(r"e.*$", "", text.lower())
+    if "." not in mantissa:
+        mantissa = mantissa.rstrip("0")  # "380": two significant digits
+    digits = len(re.sub(r"^[-0.]*|\.", "", mantissa)) or 1
+    if value == 0:
+        return float(text) == 0
+    unit = 10 ** (math.floor(math.log10(abs(value))) - digits + 1)
+    return abs(float(text) - value) <= 0.5 * unit * (1 + 1e-9)
+
+
+def check_page(html, stats):
+    """The page's own promises, checked by parsing it (every run's numbers are `stats`); returns the page."""
     assert "<script" not in html.lower() and "<link" not in html.lower()
     assert not re.search(r"""(src|href)\s*=\s*["'](https?:|//)""", html), "outside resource"
     page = Page(html)
@@ -87,14 +100,13 @@ def check_page(html, stats_by_run):
         assert png_ok(base64.b64decode(img["src"].split(",", 1)[1])), img.get("alt")
     checked = 0
     for attrs, text in page.cells:
-        key, value = attrs["data-key"], None
-        stats = stats_by_run[attrs.get("data-run-of", next(iter(stats_by_run)))]
+        key = attrs["data-key"]
         value = stats.get(key)
         if value is None:
             assert text == "-" and "data-value" not in attrs, (key, text)
             continue
         assert float(attrs["data-value"]) == value, key
-        assert float(text) == pytest.approx(value, rel=5e-2), (key, text)  # shown to 2..12 digits
+        assert shown_as(text, value), (key, text, value)  # rounded to the digits shown
         checked += 1
     assert checked >= 6
     return page
@@ -103,7 +115,7 @@ def check_page(html, stats_by_run):
 def test_analyze_report_is_self_contained_and_holds_the_stats(analyzed):
     html = (analyzed / "report.html").read_text()
     stats = json.loads((analyzed / "stats" / "stats.json").read_text())
-    page = check_page(html, {"run": stats})
+    page = check_page(html, stats)
     for section in ("Provenance", "Statistics (region A)", "Figures", "Detections and tracks", "Warnings"):
         assert "<h3>%s</h3>" % section in html
     strip = [i for i in page.images if i.get("alt", "").startswith("frame ")]
@@ -122,7 +134,7 @@ def test_report_of_a_campaign_has_the_runs_table(analyzed, tmp_path):
     campaign = html[html.index("<h2>Campaign figures</h2>"):html.index('<section id="run-run"')]
     assert campaign.count("<img ") == len(list((analyzed / "stats").glob("*.png")))
     stats = json.loads((analyzed / "stats" / "stats.json").read_text())
-    check_page(html, {"run": stats})
+    check_page(html, stats)
 
 
 def test_report_refuses_a_folder_without_stats(tmp_path):
@@ -165,7 +177,7 @@ def test_report_in_headless_chromium(analyzed, tmp_path):
     assert p.returncode == 0, p.stderr[-2000:]
     m = re.search(r'data-check="([^"]*)"', p.stdout)
     assert m, p.stdout[-2000:]
-    result = json.loads(m.group(1).replace("&quot;", '"').replace("&amp;", "&"))
+    result = json.loads(html_module.unescape(m.group(1)))
     page = Page(html)
     assert result["images"] == len(page.images) and result["decoded"] == result["images"], result
     assert result["svgs"] == page.svgs
@@ -174,6 +186,6 @@ def test_report_in_headless_chromium(analyzed, tmp_path):
         if stats.get(key) is None:
             assert value is None and text == "-"
         else:
-            assert float(value) == stats[key] and float(text) == pytest.approx(stats[key], rel=5e-2)
+            assert float(value) == stats[key] and shown_as(text, stats[key]), (key, text)
     console = [l for l in p.stderr.splitlines() if "CONSOLE" in l]
     assert not console, console
