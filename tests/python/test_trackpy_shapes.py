@@ -144,3 +144,17 @@ def test_track_on_arrays_equals_track_on_the_folder():
     pd.testing.assert_frame_equal(from_list[cols], from_folder[cols])
     pd.testing.assert_frame_equal(from_stack[cols], from_folder[cols])
     assert from_list.attrs["source"] == "arrays"
+
+
+def test_both_directions_with_trackpy_itself():
+    tp = pytest.importorskip("trackpy", reason="trackpy is not installed: the round trip with it is skipped")
+    frames = ptv.read_frames(CLIP / "frames", "0:14")
+    # ptv's tables into trackpy's analysis
+    t = ptv.link(ptv.batch(frames, 25, quiet=True), 10, memory=3)
+    t1 = tp.filter_stubs(t, 10)
+    assert len(tp.imsd(t1, mpp=0.26, fps=500)) > 0 and len(tp.emsd(t1, mpp=0.26, fps=500)) > 0
+    assert len(tp.compute_drift(t1)) > 0
+    # trackpy's own tables (on ptv's frames) into ptv.stats
+    f = tp.batch([np.asarray(fr) for fr in frames], 25, invert=True)
+    s = ptv.stats(tp.link(f, 10, memory=3), CLIP / "config.toml", quiet=True)
+    assert 0.0 < s["phi"] < 1.0
