@@ -2,17 +2,49 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/inputs.hpp"
+#include "ptv/core/output_dir.hpp"
+
+namespace {
+
+// Every argument that names an existing file or folder is an input of the run,
+// whatever flag gives it (ptv/core/inputs.hpp); an --overwrite output that holds
+// one is refused here, before the command reads anything.
+void protect_path_arguments(const CLI::App& sub) {
+  namespace fs = std::filesystem;
+  for (const CLI::Option* o : sub.get_options()) {
+    if (o->check_lname("output")) continue;
+    for (const auto& v : o->results()) {
+      std::error_code ec;
+      if (!v.empty() && fs::exists(fs::symlink_status(v, ec))) ptv::note_input(v);
+    }
+  }
+  const CLI::Option* out = sub.get_option_no_throw("--output");
+  const CLI::Option* overwrite = sub.get_option_no_throw("--overwrite");
+  if (!out || !overwrite || out->results().empty() || overwrite->count() == 0) return;
+  const fs::path target = ptv::output_folder_path(out->results().front());
+  std::error_code ec;
+  if (fs::is_directory(target, ec)) ptv::refuse_replacing_inputs(target);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  ptv::clean_up_on_termination_signals();  // Ctrl-C, SIGTERM, SIGHUP: no staging folder left behind
+  ptv::set_noting_inputs(true);            // one run a process: every file it reads is its input
   CLI::App app{"ptv: particle tracking velocimetry and DEM for 2D granular silo flows"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ptv 0.1.0");
   auto& cmds = ptv::cli::commands();
   std::sort(cmds.begin(), cmds.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   for (auto& c : cmds) c.setup(*app.add_subcommand(c.name, c.description));
+  app.parse_complete_callback([&app] {
+    for (const CLI::App* sub : app.get_subcommands()) protect_path_arguments(*sub);
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

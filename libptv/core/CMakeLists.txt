@@ -2,6 +2,8 @@ add_library(ptv_core
   src/error.cpp
   src/tables.cpp
   src/output_dir.cpp
+  src/inputs.cpp
+  src/json.cpp
   src/progress.cpp
   src/config.cpp
   src/geometry.cpp

@@ -5,13 +5,15 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv {
 
 namespace {
 std::string value_text(const toml::node& n) {
   std::ostringstream s;
-  if (auto v = n.as_string()) s << '"' << v->get() << '"';
+  if (auto v = n.as_string()) s << quoted_text(v->get());
   else if (n.is_table()) s << "(a table)";
   else if (n.is_array()) s << "(an array)";
   else if (auto i = n.as_integer()) s << i->get();
@@ -51,8 +53,14 @@ void collect_leaves(const toml::table& t, const std::string& prefix, std::vector
 Config Config::load(const std::filesystem::path& path) {
   Config c;
   c.name_ = path.string();
+  std::string text;
   try {
-    c.table_ = toml::parse_file(path.string());
+    text = read_text(path);  // refuses devices, FIFOs and huge files by name
+  } catch (const InputError& e) {
+    throw ConfigError(e.what());  // a config that cannot be read is a configuration error
+  }
+  try {
+    c.table_ = toml::parse(text, c.name_);
   } catch (const toml::parse_error& e) {
     std::ostringstream s;
     s << path.string() << ":" << e.source().begin.line << ":" << e.source().begin.column << ": " << e.description();
@@ -104,6 +112,21 @@ std::optional<std::int64_t> Config::get_int(std::string_view key) const {
   return n->as_integer()->get();
 }
 
+std::optional<std::int64_t> Config::get_int_in(std::string_view key, std::int64_t lo, std::int64_t hi) const {
+  const auto* n = node(key);
+  if (!n) return std::nullopt;
+  const std::string range = "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got ";
+  if (!n->is_integer()) throw ConfigError(describe(where(key), range + value_text(*n)));
+  const std::int64_t v = n->as_integer()->get();
+  if (v < lo || v > hi) throw ConfigError(describe(where(key), range + std::to_string(v)));
+  return v;
+}
+
+int Config::get_int_in(std::string_view key, int fallback, int lo, int hi) const {
+  const auto v = get_int_in(key, std::int64_t{lo}, std::int64_t{hi});
+  return v ? static_cast<int>(*v) : fallback;
+}
+
 std::optional<bool> Config::get_bool(std::string_view key) const {
   const auto* n = node(key);
   if (!n) return std::nullopt;
@@ -139,6 +162,8 @@ std::optional<std::vector<double>> Config::get_doubles(std::string_view key) con
 
 namespace {
 
+constexpr std::size_t kMaxReported = 20;  // unknown keys or sections named in one message
+
 bool is_known(const std::string& leaf, const KnownKeys& known) {
   for (const auto& k : known)
     if (leaf == k || (!k.empty() && k.back() == '.' && leaf.rfind(k, 0) == 0)) return true;
@@ -158,6 +183,7 @@ std::string leaf_of(const std::string& key) {
 // Edit distance (insertions, deletions, substitutions, adjacent swaps).
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   const std::size_t n = a.size(), m = b.size();
+  if (n > 64 || m > 64) return n > m ? n - m : m - n;  // a lower bound; known keys are short, so no typo
   std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
   for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
   for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
@@ -217,24 +243,41 @@ void Config::reject_unknown_keys(const KnownKeys& known, KeyScope scope) const {
   };
   std::string problems;
   std::vector<std::string> reported_sections;
+  std::size_t reported = 0, left_out = 0;
   for (const auto& key : unknown_keys(known)) {
+    if (reported == kMaxReported) {  // 100,000 unknown sections: a message of a few lines, and the count
+      ++left_out;
+      continue;
+    }
     const std::string section = key.find('.') == std::string::npos ? std::string() : section_of(key);
     if (scope == KeyScope::own_sections && !known_section(section)) continue;
     std::string what;
     if (!known_section(section)) {
       if (std::find(reported_sections.begin(), reported_sections.end(), section) != reported_sections.end()) continue;
       reported_sections.push_back(section);
-      what = section.empty() ? "unknown top-level key '" + key + "'" : "unknown section [" + section + "] (key '" + key + "')";
+      what = section.empty() ? "unknown top-level key " + quoted_text(key)
+                             : "unknown section [" + shortened(section) + "] (key " + quoted_text(key) + ")";
     } else {
-      what = "unknown key '" + key + "'";
+      what = "unknown key " + quoted_text(key);
       if (const auto near = nearest_key(key, known); !near.empty()) what += " (did you mean '" + near + "'?)";
     }
     problems += (problems.empty() ? "" : "; ") + what;
+    ++reported;
   }
   if (problems.empty()) return;
+  if (left_out > 0) problems += "; and " + std::to_string(left_out) + " more unknown keys or sections not listed";
   if (!reported_sections.empty()) {  // perhaps a file of another kind: say what this one may hold
     std::string list;
-    for (const auto& s : sections) list += (list.empty() ? "" : ", ") + (s.empty() ? std::string("top-level keys") : "[" + s + "]");
+    for (const auto& s : sections) {
+      if (!list.empty()) list += ", ";
+      if (s.empty()) {
+        list += "top-level keys";
+      } else {
+        list += '[';
+        list += shortened(s);
+        list += ']';
+      }
+    }
     problems += "; this file may hold " + list;
   }
   throw ConfigError(describe(name_, problems));

@@ -6,6 +6,9 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
+#include "ptv/core/inputs.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::csv {
 namespace {
@@ -33,7 +36,7 @@ std::size_t require_column(const std::vector<std::string>& columns, const std::s
   if (auto i = index_of(columns, name)) return *i;
   std::string have;
   for (const auto& c : columns) have += (have.empty() ? "" : ",") + c;
-  throw InputError(describe(where, "missing column '" + name + "' (columns: " + have + ")"));
+  throw InputError(describe(where, "missing column '" + name + "' (columns: " + shortened(have) + ")"));
 }
 
 /// A finite double from the whole cell, or InputError naming the cell.
@@ -48,7 +51,7 @@ double parse_number(std::string_view s, const std::string& where, std::size_t li
     case Cell::bad:
       break;
   }
-  throw InputError(cell_where(where, line, column) + ": not a finite number: '" + std::string(s) + "'");
+  throw InputError(cell_where(where, line, column) + ": not a finite number: " + quoted_text(s));
 }
 
 }  // namespace
@@ -70,7 +73,11 @@ Cell classify(std::string_view s, double& out) {
 }
 
 Reader::Reader(const std::filesystem::path& path)
-    : in_(std::make_unique<std::ifstream>(path, std::ios::binary)), where_(path.string()) {
+    : where_(path.string()) {
+  if (const auto why = unreadable_reason(path); !why.empty()) throw InputError(describe(where_, "cannot open file: " + why));
+  if (const auto why = not_regular_reason(path); !why.empty()) throw InputError(describe(where_, why));
+  note_input(path);
+  in_ = std::make_unique<std::ifstream>(path, std::ios::binary);
   if (!*in_) throw InputError(describe(where_, "cannot open file"));
   read_header();
 }
@@ -90,7 +97,7 @@ void Reader::read_header() {
     }
     if (cells_[i].empty()) throw InputError(at() + ": header column " + std::to_string(i + 1) + " is empty");
     if (index_of(columns_, std::string(cells_[i])))
-      throw InputError(at() + ": duplicate column '" + std::string(cells_[i]) + "'");
+      throw InputError(at() + ": duplicate column " + quoted_text(cells_[i]));
     columns_.emplace_back(cells_[i]);
   }
 }
@@ -119,12 +126,30 @@ std::int64_t Reader::integer(std::size_t col) const {
   // pandas writes integer columns holding NaN as floats ("3.0"): accept integral values.
   const double d = number(col);
   if (d != std::floor(d) || std::fabs(d) > 9.0e15)
-    throw InputError(cell_where(where_, line_, columns_.at(col)) + ": expected an integer, got '" + std::string(s) + "'");
+    throw InputError(cell_where(where_, line_, columns_.at(col)) + ": expected an integer, got " + quoted_text(s));
   return static_cast<std::int64_t>(d);
 }
 
+// std::getline with a bound: a 2 GB file of NUL bytes (no newline) is one line
+// that getline would hold whole in memory before the reader saw it.
+bool Reader::getline_bounded() {
+  text_.clear();
+  auto* buf = in_->rdbuf();
+  bool any = false;
+  for (int c = buf->sbumpc(); c != std::char_traits<char>::eof(); c = buf->sbumpc()) {
+    any = true;
+    if (c == '\n') return true;
+    if (text_.size() == kMaxLineBytes)
+      throw InputError(located(where_, line_ + 1) + ": line longer than " + std::to_string(kMaxLineBytes) +
+                       " bytes (not a CSV table of numbers?)");
+    text_.push_back(static_cast<char>(c));
+  }
+  in_->setstate(std::ios::eofbit);
+  return any;
+}
+
 bool Reader::read_line() {
-  while (std::getline(*in_, text_)) {
+  while (getline_bounded()) {
     ++line_;
     std::string_view content(text_);
     if (line_ == 1 && content.substr(0, 3) == "\xEF\xBB\xBF") content.remove_prefix(3);  // UTF-8 BOM (spreadsheets)

@@ -44,4 +44,27 @@ std::string format_fixed(double v, int decimals) {
   return buf;
 }
 
+std::string shortened(std::string_view text, std::size_t max) {
+  if (text.size() <= max) return std::string(text);
+  std::size_t cut = max;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // a UTF-8 continuation byte
+  return std::string(text.substr(0, cut)) + "... (" + std::to_string(text.size() - cut) + " more bytes)";
+}
+
+std::string quoted_text(std::string_view text, std::size_t max) {
+  // Appended piece by piece: gcc 12 warns falsely (-Wrestrict) on "'" + s.
+  std::string out(1, '\'');
+  if (text.size() <= max) {
+    out += text;
+    out += '\'';
+    return out;
+  }
+  const std::string s = shortened(text, max);
+  const auto dots = s.rfind("... (");
+  out.append(s, 0, dots);
+  out += '\'';
+  out.append(s, dots, std::string::npos);
+  return out;
+}
+
 }  // namespace ptv

@@ -1,17 +1,23 @@
 #include "ptv/core/output_dir.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <random>
 #include <sstream>
+#include <thread>
 
+#include <pthread.h>
 #include <unistd.h>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/inputs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -113,6 +119,69 @@ void clean_stale(const fs::path& parent) {
 
 }  // namespace
 
+namespace {
+
+// The output folders open in this process, for the clean-up at a termination
+// signal. Guarded by active_mutex(): commit() holds it while it swaps folders,
+// so a signal never sees a half-done swap.
+std::mutex& active_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::vector<OutputDir::Staged*>& active() {
+  static std::vector<OutputDir::Staged*> v;
+  return v;
+}
+
+int signal_pipe[2] = {-1, -1};
+
+extern "C" void on_termination_signal(int sig) {
+  const unsigned char b = static_cast<unsigned char>(sig);
+  const int saved = errno;
+  if (::write(signal_pipe[1], &b, 1) < 0) ::_exit(128 + sig);  // async-signal-safe only
+  errno = saved;
+}
+
+// A forked child (the HDF5 reader) is not the run: it dies of the signal as usual.
+extern "C" void default_signals_in_child() {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) std::signal(sig, SIG_DFL);
+}
+
+// Runs on its own thread, outside the signal handler, so it may use the file system.
+[[noreturn]] void clean_up_and_exit(int sig) {
+  const std::lock_guard lock(active_mutex());
+  for (const OutputDir::Staged* s : active()) {
+    std::error_code ec;
+    if (!s->committed) fs::remove_all(s->staging, ec);
+    if (!s->old.empty() && fs::exists(s->old, ec) && !fs::exists(s->final, ec)) fs::rename(s->old, s->final, ec);
+    std::fprintf(stderr, "ptv: interrupted by signal %d (%s): %s\n", sig, strsignal(sig),
+                 s->committed ? "the output was complete" : ("no output written to " + s->final.string()).c_str());
+  }
+  std::fflush(stderr);
+  ::_exit(128 + sig);
+}
+
+}  // namespace
+
+void clean_up_on_termination_signals() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (::pipe(signal_pipe) != 0) return;
+    std::thread([] {
+      unsigned char sig = 0;
+      while (::read(signal_pipe[0], &sig, 1) != 1) {
+      }
+      clean_up_and_exit(sig);
+    }).detach();
+    struct sigaction sa {};
+    sa.sa_handler = on_termination_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_RESTART;
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
+    ::pthread_atfork(nullptr, nullptr, default_signals_in_child);
+  });
+}
+
 fs::path output_folder_path(const fs::path& given) {
   fs::path p = given.lexically_normal();
   auto strip = [](fs::path q) {
@@ -143,9 +212,9 @@ bool lies_in(const fs::path& inner, const fs::path& folder) {
   return true;
 }
 
-std::string errno_text() { return errno ? std::string(": ") + std::strerror(errno) : std::string(); }
-
 }  // namespace
+
+std::string errno_text() { return errno ? std::string(": ") + std::strerror(errno) : std::string(); }
 
 fs::path display_path(const fs::path& path) {
   fs::path out;
@@ -154,6 +223,14 @@ fs::path display_path(const fs::path& path) {
     out /= (s && s->kind == "partial") ? fs::path(s->name) : part;
   }
   return out;
+}
+
+void refuse_replacing_inputs(const fs::path& folder, const std::vector<fs::path>& inputs) {
+  std::vector<fs::path> all = inputs;
+  for (auto& p : noted_inputs()) all.push_back(std::move(p));
+  if (const auto input = input_inside(folder, all))
+    throw ConfigError(describe(folder.string(), "holds this run's input " + input->string() +
+                                                    ": --overwrite would delete it; write the output elsewhere"));
 }
 
 OutputDir::OutputDir(fs::path final_path, bool overwrite, std::vector<fs::path> inputs)
@@ -172,6 +249,10 @@ OutputDir::OutputDir(fs::path final_path, bool overwrite, std::vector<fs::path> 
   fs::create_directory(staging_, ec);
   if (ec) throw InputError(describe(final_.string(), "cannot create the output folder (staging " +
                                                           staging_.filename().string() + "): " + ec.message()));
+  staged_.staging = staging_;
+  staged_.final = final_;
+  const std::lock_guard lock(active_mutex());
+  active().push_back(&staged_);
 }
 
 // What may not be replaced, checked when the output is opened and again at commit.
@@ -183,19 +264,19 @@ void OutputDir::check_target() const {
   if (!fs::is_directory(status))
     throw ConfigError(describe(final_.string(), "exists and is not a folder; --overwrite replaces output folders only "
                                                 "(remove it or choose another -o)"));
-  for (const auto& input : inputs_)
-    if (!input.empty() && lies_in(input, final_))
-      throw ConfigError(describe(final_.string(), "holds this run's input " + input.string() +
-                                                      ": --overwrite would delete it; write the output elsewhere"));
+  refuse_replacing_inputs(final_, inputs_);
   if (lies_in(fs::current_path(ec), final_))
     throw ConfigError(describe(final_.string(), "holds the current folder: --overwrite would delete it"));
 }
 
 OutputDir::~OutputDir() {
+  const std::lock_guard lock(active_mutex());
   if (!committed_) {
     std::error_code ec;
     fs::remove_all(staging_, ec);
   }
+  auto& v = active();
+  v.erase(std::remove(v.begin(), v.end(), &staged_), v.end());
 }
 
 fs::path OutputDir::file(const std::string& name) const { return staging_ / name; }
@@ -208,6 +289,8 @@ void OutputDir::commit() {
       throw ConfigError(describe(final_.string(), "output folder appeared during the run; not replacing it"));
     check_target();
     const fs::path old = final_.parent_path() / hidden_name(final_, "old");
+    const std::lock_guard lock(active_mutex());
+    staged_.old = old;  // a signal from here on puts the old output back
     fs::rename(final_, old, ec);
     if (ec) throw InputError(describe(final_.string(), "cannot move the old output aside: " + ec.message()));
     fs::rename(staging_, final_, ec);
@@ -216,10 +299,15 @@ void OutputDir::commit() {
       fs::rename(old, final_, undo);
       throw InputError(describe(final_.string(), "cannot move the new output into place: " + ec.message()));
     }
+    staged_.committed = true;
+    staged_.old.clear();
+    committed_ = true;
     fs::remove_all(old, ec);
   } else {
+    const std::lock_guard lock(active_mutex());
     fs::rename(staging_, final_, ec);
     if (ec) throw InputError(describe(final_.string(), "cannot move the output into place: " + ec.message()));
+    staged_.committed = true;
   }
   committed_ = true;
 }
@@ -267,14 +355,42 @@ std::string unreadable_reason(const fs::path& path) {
   return "no such file or folder";
 }
 
-std::string read_text(const fs::path& path) {
+std::string not_regular_reason(const fs::path& path) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || fs::is_regular_file(st)) return "";
+  if (fs::is_directory(st)) return "a folder, not a file";
+  if (fs::is_character_file(st)) return "not a regular file (a character device such as /dev/zero)";
+  if (fs::is_block_file(st)) return "not a regular file (a block device)";
+  if (fs::is_fifo(st)) return "not a regular file (a FIFO)";
+  if (fs::is_socket(st)) return "not a regular file (a socket)";
+  return "not a regular file";
+}
+
+std::string read_text(const fs::path& path, std::uintmax_t max_bytes) {
   if (const auto why = unreadable_reason(path); !why.empty()) throw InputError(describe(path.string(), why));
+  if (const auto why = not_regular_reason(path); !why.empty()) throw InputError(describe(path.string(), why));
+  note_input(path);
+  std::error_code ec;
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > max_bytes)
+    throw InputError(describe(path.string(), "file of " + std::to_string(size) + " bytes is larger than the " +
+                                                 std::to_string(max_bytes) + " bytes read of a text file"));
   errno = 0;
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(describe(path.string(), "cannot open for reading" + errno_text()));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // Read at most max_bytes + 1 even if the size changes under us.
+  std::string text(static_cast<std::size_t>(std::min<std::uintmax_t>(ec ? 0 : size, max_bytes)) + 1, '\0');
+  std::size_t got = 0;
+  while (in && got < max_bytes + 1) {
+    if (got == text.size()) text.resize(std::min<std::uintmax_t>(text.size() * 2, max_bytes + 1));
+    in.read(text.data() + got, static_cast<std::streamsize>(text.size() - got));
+    got += static_cast<std::size_t>(in.gcount());
+  }
+  if (got > max_bytes)
+    throw InputError(describe(path.string(), "more than the " + std::to_string(max_bytes) + " bytes read of a text file"));
+  text.resize(got);
+  return text;
 }
 
 }  // namespace ptv

@@ -34,10 +34,15 @@ const KnownKeys& run_info_known_keys() {
 RunInfo run_info_from_config(const Config& config) {
   config.reject_unknown_keys(run_info_known_keys(), KeyScope::own_sections);
   RunInfo run;
-  if (auto s = config.get_string("run.obstacle_shape")) run.obstacle_shape = *s;
-  if (auto w = config.get_double("run.exit_width_mm")) run.exit_width_mm = w;
-  if (auto l = config.get_double("run.obstacle_height_mm")) run.obstacle_height_mm = l;
-  validate(run, config.name() + ": [run]");
+  // Each value checked under its own key, so that the message names it.
+  if (auto s = config.get_string("run.obstacle_shape")) {
+    run.obstacle_shape = *s;
+    validate(run, config.where("run.obstacle_shape"));
+  }
+  if (auto w = config.get_double("run.exit_width_mm"))
+    run.exit_width_mm = require_positive(*w, config.where("run.exit_width_mm") + ": exit width W (mm)");
+  if (auto l = config.get_double("run.obstacle_height_mm"))
+    run.obstacle_height_mm = require_positive(*l, config.where("run.obstacle_height_mm") + ": obstacle height L (mm)");
   return run;
 }
 

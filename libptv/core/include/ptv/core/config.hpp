@@ -31,7 +31,8 @@ enum class KeyScope { whole_file, own_sections };
 class Config {
  public:
   Config() = default;  ///< empty: every getter returns its default
-  /// Parses a file; ConfigError names the file, line and column on syntax errors.
+  /// Parses a file (a regular file of at most 64 MiB, noted as an input of the
+  /// run); ConfigError names the file, line and column on syntax errors.
   static Config load(const std::filesystem::path& path);
   /// Parses TOML text; `name` is used in messages in place of a file name.
   static Config parse(std::string_view text, std::string name);
@@ -47,6 +48,12 @@ class Config {
   /// Present values must be finite and > 0 (absent: fallback, unchecked).
   double get_positive(std::string_view key, double fallback) const;
   std::int64_t get_int(std::string_view key, std::int64_t fallback) const { return get_int(key).value_or(fallback); }
+  /// The one checked conversion for integer keys: an integer in [lo, hi], else
+  /// ConfigError naming the key, the range and the value as written
+  /// (4294967304 is refused, never read as 8).
+  std::optional<std::int64_t> get_int_in(std::string_view key, std::int64_t lo, std::int64_t hi) const;
+  /// get_int_in for a key held in an int (the range must lie within int).
+  int get_int_in(std::string_view key, int fallback, int lo, int hi) const;
   bool get_bool(std::string_view key, bool fallback) const { return get_bool(key).value_or(fallback); }
   std::string get_string(std::string_view key, std::string fallback) const {
     return get_string(key).value_or(std::move(fallback));

@@ -8,7 +8,9 @@
 // Header cells must be non-empty and distinct, except the first, which may be
 // empty: the unnamed index column that pandas' DataFrame.to_csv writes. A row with a different number
 // of cells than the header is an InputError. Every message starts with
-// "FILE:LINE" (as compilers write it) and names the column and the value.
+// "FILE:LINE" (as compilers write it) and names the column and the value
+// (quoted to at most 200 bytes). A line may hold at most 1 MiB; a file must be
+// a regular file (not /dev/zero, a FIFO) and is noted as an input of the run.
 #include <cstdint>
 #include <filesystem>
 #include <istream>
@@ -32,6 +34,9 @@ Cell classify(std::string_view cell, double& out);
 /// stays flat for tables of millions of rows.
 class Reader {
  public:
+  /// The longest line read (bytes): longer is an InputError, before it is held.
+  static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
+
   /// Opens `path` and reads its header; InputError if it cannot be opened or is empty.
   explicit Reader(const std::filesystem::path& path);
   /// Reads CSV `text`; `where` names it in messages.
@@ -61,6 +66,7 @@ class Reader {
  private:
   void read_header();
   bool read_line();
+  bool getline_bounded();
 
   std::unique_ptr<std::istream> in_;
   std::string where_, text_;

@@ -2,6 +2,8 @@
 // JSON helpers shared by every module that writes run.json / summary.json / stats.json.
 #include <cmath>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <type_traits>
 
 #include <nlohmann/json.hpp>
@@ -21,5 +23,15 @@ nlohmann::json json_or_null(const std::optional<T>& v) {
 
 /// A finite number, or JSON null.
 inline nlohmann::json json_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+/// `bytes` with every byte that is not part of valid UTF-8 written as the four
+/// characters \xHH: paths are bytes on Linux (a frame named "f\xff.png"),
+/// JSON text is UTF-8. Valid UTF-8 comes back unchanged.
+std::string utf8_escaped(std::string_view bytes);
+
+/// j.dump(indent) with every string and key passed through utf8_escaped: the
+/// one way run.json, stats.json and the HDF5 /parameters are written, so a
+/// non-UTF-8 path never stops a run (nlohmann's type_error.316).
+std::string json_text(const nlohmann::json& j, int indent = -1);
 
 }  // namespace ptv
