@@ -43,6 +43,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
 find_package(JPEG REQUIRED)
+find_package(EXPAT REQUIRED)  # .cihx headers (libexpat1-dev)
 
 # Warnings for our own targets only.
 add_library(ptv_warnings INTERFACE)

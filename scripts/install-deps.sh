@@ -17,6 +17,7 @@ packages=(
   snakemake                 # campaigns (workflow/Snakefile, tests/workflow)
   slurm-wlm munge           # tests/workflow: the Slurm profile through a one-node Slurm on localhost
   libjpeg62-turbo-dev
+  libexpat1-dev             # .cihx headers through a real XML parser (libptv/io)
 )
 if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 missing=()

@@ -4,6 +4,7 @@ add_library(ptv_io
   src/natural_order.cpp
   src/frames.cpp
   src/image_folder.cpp
+  src/image_header.cpp
   src/jpeg.cpp
   src/video.cpp
   src/photron.cpp
@@ -20,4 +21,4 @@ add_library(ptv::io ALIAS ptv_io)
 target_include_directories(ptv_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ptv_io PUBLIC ptv::core opencv_core
-                             PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio hdf5::hdf5 JPEG::JPEG ptv_warnings)
+                             PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio hdf5::hdf5 JPEG::JPEG EXPAT::EXPAT ptv_warnings)

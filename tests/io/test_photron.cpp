@@ -310,3 +310,52 @@ TEST(PhotronWriter, RefusesWrongFramesAndLeavesNothingUnfinished) {
   EXPECT_THROW(PhotronWriter(dir / "x.cih", 6, 4, 12, 500.0), ptv::ConfigError);
   EXPECT_THROW(PhotronWriter(dir / "x.cih", 6, 4, 8, 0.0), ptv::ConfigError);
 }
+
+// Issue 23.13: the .cihx is read by an XML parser: a tag inside a comment, CDATA
+// or an attribute is not a field; a document type (entities) is refused.
+TEST(Photron, CihxCommentsAreNotFields) {
+  const auto dir = scratch("photron_cihx_xml");
+  const int w = 4, h = 2, n = 3;
+  const auto truth = random_frames(n, w, h, 8, 5);
+  const std::string body =
+      "<imageDataInfo>\n"
+      "  <!-- <resolution><width>208</width><height>440</height></resolution> -->\n"
+      "  <resolution><width>4</width><height>2</height></resolution>\n"
+      "  <colorInfo><type>Mono</type><bit>8</bit></colorInfo>\n"
+      "</imageDataInfo>\n"
+      "<frameInfo><totalFrame>3</totalFrame><![CDATA[<totalFrame>99</totalFrame>]]></frameInfo>\n";
+  write_bytes(dir / "c.cihx", "junk line\n<cih>\n" + body + "</cih>\n\x01\x02 trailing binary");
+  write_bytes(dir / "c.mraw", pack(truth, 8));
+  auto s = open_frames(dir / "c.cihx");
+  EXPECT_EQ(s->info().width, w);
+  EXPECT_EQ(s->info().height, h);
+  EXPECT_EQ(s->info().frame_count, n);
+  expect_frames(*s, truth, w, h, CV_8U);
+  // Entities are never defined or expanded.
+  write_bytes(dir / "e.cihx", "x\n<!DOCTYPE cih [<!ENTITY w \"4\">]>\n<cih><imageDataInfo><resolution><width>&w;</width>"
+                              "<height>2</height></resolution></imageDataInfo></cih>");
+  write_bytes(dir / "e.mraw", "");
+  auto m = message_of<ptv::InputError>([&] { open_frames(dir / "e.cihx"); });
+  EXPECT_NE(m.find("e.cihx"), std::string::npos) << m;
+  write_bytes(dir / "bad.cihx", "x\n<cih><frameInfo><totalFrame>3</frameInfo></cih>");
+  write_bytes(dir / "bad.mraw", "");
+  m = message_of<ptv::InputError>([&] { open_frames(dir / "bad.cihx"); });
+  EXPECT_NE(m.find("not well-formed XML"), std::string::npos) << m;
+}
+
+// Issue 23.9, 23.19: a header is read with a bound; bit depth and rate must be possible.
+TEST(Photron, HeaderReadIsBoundedAndFieldsChecked) {
+  const auto dir = scratch("photron_bounds");
+  write_bytes(dir / "big.cih", std::string((1 << 20) + 1, 'x'));
+  write_bytes(dir / "big.mraw", "");
+  auto m = message_of<ptv::InputError>([&] { open_frames(dir / "big.cih"); });
+  EXPECT_NE(m.find("larger than"), std::string::npos) << m;
+  write_bytes(dir / "x.mraw", std::string(16 * 2 * 2, '\0'));
+  for (const auto& [line, field] : std::vector<std::pair<std::string, std::string>>{
+           {"EffectiveBit Depth : 0", "EffectiveBit Depth 0"}, {"EffectiveBit Depth : 17", "EffectiveBit Depth 17"},
+           {"Record Rate(fps) : 1e-300", "Record Rate(fps) 1e-300"}}) {
+    write_bytes(dir / "x.cih", "Image Width : 16\r\nImage Height : 2\r\nColor Bit : 16\r\nTotal Frame : 1\r\n" + line + "\r\n");
+    m = message_of<ptv::InputError>([&] { open_frames(dir / "x.cih"); });
+    EXPECT_NE(m.find(field), std::string::npos) << m;
+  }
+}

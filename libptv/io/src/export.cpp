@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io {
 
@@ -41,7 +42,7 @@ std::string num(double v) {
 class File {
  public:
   explicit File(const fs::path& path) : path_(path), out_(path, std::ios::binary) {
-    if (!out_) throw InputError(describe(path.string(), "cannot create file"));
+    if (!out_) throw InputError(describe(display_path(path).string(), "cannot create file" + errno_text()));
   }
   File& operator<<(const std::string& s) {
     out_ << s;
@@ -49,7 +50,7 @@ class File {
   }
   void close() {
     out_.flush();
-    if (!out_) throw InputError(describe(path_.string(), "cannot write (disk full?)"));
+    if (!out_) throw InputError(describe(display_path(path_).string(), "cannot write (disk full?)" + errno_text()));
     out_.close();
   }
 

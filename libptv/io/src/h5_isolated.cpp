@@ -10,6 +10,9 @@
 #include <unistd.h>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/inputs.hpp"
+#include "ptv/core/json.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io {
 namespace detail {
@@ -78,6 +81,10 @@ struct Cursor {
 }  // namespace
 
 std::string run_isolated(const std::string& file, const std::function<std::string()>& work) {
+  // The same words for a missing file, a link loop or a FIFO as every other reader.
+  if (const auto why = unreadable_reason(file); !why.empty()) throw InputError(describe(file, why));
+  if (const auto why = not_regular_reason(file); !why.empty()) throw InputError(describe(file, why));
+  note_input(file);
   int fds[2];
   if (::pipe(fds) != 0) throw InputError(describe(file, std::string("cannot create a pipe: ") + std::strerror(errno)));
   std::fflush(nullptr);  // the child must not flush the parent's buffered output a second time
@@ -121,7 +128,7 @@ std::string serialize(const H5Trajectories& h) {
   const auto& t = h.trajectories;
   const nlohmann::json header = {{"parameters", h.parameters}, {"info", to_json(t.info)}};
   std::string out;
-  const std::string text = header.dump();
+  const std::string text = json_text(header);
   put_block(out, text.data(), text.size());
   put_vector(out, std::vector<double>{t.frame_interval_s});  // raw: it may be NaN, which JSON cannot hold
   put_vector(out, t.points);
@@ -151,7 +158,7 @@ std::string serialize(const std::vector<H5Dataset>& datasets, const nlohmann::js
   nlohmann::json header = {{"parameters", parameters}, {"datasets", nlohmann::json::array()}};
   for (const auto& d : datasets) header["datasets"].push_back({{"path", d.path}, {"shape", d.shape}, {"unit", d.unit}});
   std::string out;
-  const std::string text = header.dump();
+  const std::string text = json_text(header);
   put_block(out, text.data(), text.size());
   for (const auto& d : datasets) put_vector(out, d.values);
   return out;

@@ -6,6 +6,8 @@
 #include <random>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io::h5 {
 
@@ -27,22 +29,44 @@ void Handle::reset() {
 void quiet_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 namespace {
-herr_t innermost(unsigned n, const H5E_error2_t* e, void* out) {
-  if (n == 0 && e->desc) *static_cast<std::string*>(out) = e->desc;
+// libhdf5 closes what is still open at process exit (H5_term_library); after a
+// write failed on a full disk that crashed (SIGSEGV in H5F__close_cb) once the
+// error had been printed. Files are closed explicitly or abandoned by their
+// writers, so the exit handler is not installed (before any other HDF5 call).
+[[maybe_unused]] const herr_t kNoExitHandler = H5dont_atexit();
+}  // namespace
+
+namespace {
+struct Stack {
+  std::string innermost, system;  // the top message, and the system's reason if the stack has one
+};
+herr_t walk(unsigned n, const H5E_error2_t* e, void* out) {
+  auto& s = *static_cast<Stack*>(out);
+  if (!e->desc) return 0;
+  const std::string d = e->desc;
+  if (n == 0) s.innermost = d;
+  // The low-level driver's message: "... errno = 28, error message = 'No space left on device', ..."
+  const std::string tag = "error message = '";
+  if (const auto at = d.find(tag); at != std::string::npos && s.system.empty()) {
+    const auto end = d.find('\'', at + tag.size());
+    s.system = d.substr(at + tag.size(), end == std::string::npos ? std::string::npos : end - at - tag.size());
+  }
   return 0;
 }
 std::string hdf5_message() {
-  std::string m;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, innermost, &m);
+  Stack s;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, walk, &s);
   H5Eclear2(H5E_DEFAULT);
-  return m;
+  if (!s.system.empty()) return s.innermost + ": " + s.system;
+  return s.innermost;
 }
 }  // namespace
 
 hid_t check(hid_t id, const std::string& file, const std::string& what) {
   if (id < 0) {
     const std::string m = hdf5_message();
-    throw InputError(describe(file, what + (m.empty() ? "" : " (HDF5: " + m + ")")));
+    // The file as the user will see it, not the staging folder it is written in.
+    throw InputError(describe(display_path(file).string(), what + (m.empty() ? "" : " (HDF5: " + m + ")")));
   }
   return id;
 }
@@ -280,7 +304,7 @@ void write_json_value(hid_t group, const std::string& name, const nlohmann::json
       write_strings(group, name, s, false, file);
     } else {
       // Mixed or nested arrays: kept as their JSON text.
-      write_strings(group, name, {v.dump()}, true, file);
+      write_strings(group, name, {json_text(v)}, true, file);
     }
   }
   // null: nothing to store as a dataset (the JSON text has it).
@@ -293,7 +317,7 @@ void write_parameters(hid_t file_id, const nlohmann::json& parameters, const std
     for (const auto& [key, value] : parameters.items())
       if (key != "json") write_json_value(g.get(), link_name(key), value, file);
   }
-  write_strings(g.get(), "json", {parameters.dump()}, true, file);
+  write_strings(g.get(), "json", {json_text(parameters)}, true, file);
 }
 
 std::vector<hsize_t> shape_of(hid_t dataset, const std::string& file, const std::string& what) {

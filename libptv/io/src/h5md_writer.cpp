@@ -148,7 +148,7 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, const H5mdOptions& opt
   require_positive(options.frame_interval_s, m.final_path + ": H5MD frame_interval_s");
   m.temp_path = h5::temporary_name(m.final_path);
   m.file = h5::Handle(h5::check(H5Fcreate(m.temp_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), m.final_path,
-                                "cannot create file (" + m.temp_path + ")"));
+                                "cannot create file"));
   try {
     h5::write_h5md_metadata(m.file.get(), options.author, options.creator, options.creator_version, m.final_path);
 
@@ -389,7 +389,10 @@ void H5mdWriter::close() {
     m.time.reset();
     h5::check_status(H5Fflush(m.file.get(), H5F_SCOPE_GLOBAL), m.final_path, "cannot flush");
     // Close explicitly so a failure is seen (Handle::reset ignores it).
-    h5::check_status(H5Fclose(m.file.release()), m.final_path, "cannot close");
+    // Released only once closed: a close that fails (a full disk) leaves the
+    // id to abandon(), so no file stays open in the library after the error.
+    h5::check_status(H5Fclose(m.file.get()), m.final_path, "cannot close");
+    (void)m.file.release();
   } catch (...) {
     m.abandon();
     m.closed = true;
@@ -443,7 +446,7 @@ void write_results_h5(const std::filesystem::path& path, const nlohmann::json& p
   try {
     {
       h5::Handle file(h5::check(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), where,
-                                "cannot create file (" + temp + ")"));
+                                "cannot create file"));
       h5::write_h5md_metadata(file.get(), options.author, options.creator, options.creator_version, where);
       h5::write_parameters(file.get(), parameters, where);
       for (const auto& d : datasets) {

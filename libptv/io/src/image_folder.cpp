@@ -10,6 +10,7 @@
 #include "frame_sources.hpp"
 #include "jpeg.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io::detail {
 namespace {
@@ -161,10 +162,11 @@ class ImageFolder final : public FrameSource {
 
   cv::Mat load(const fs::path& file) const {
     cv::Mat raw;
-    const std::string ext = lower_extension(file);
+    // By content, not by name: a damaged JPEG named .png would pass imread half grey.
+    const ImageHeader header = read_image_header(file);
     try {
       // JPEG through libjpeg directly: imread accepts damaged data with only a warning on stderr.
-      raw = (ext == ".jpg" || ext == ".jpeg") ? read_jpeg_strict(file) : cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+      raw = header.format == "jpeg" ? read_jpeg_strict(file) : cv::imread(file.string(), cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
       throw InputError(describe(file.string(), std::string("cannot read image: ") + e.what()));
     }
@@ -221,7 +223,14 @@ std::unique_ptr<FrameSource> open_image_folder(const std::filesystem::path& fold
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
     const auto name = it->path().filename().string();
     if (name.empty() || name[0] == '.') continue;  // hidden files (editor, OS droppings)
-    if (!it->is_regular_file(ec) || !is_image_name(it->path())) continue;
+    if (!is_image_name(it->path())) continue;
+    // An image name that is a device, a FIFO or a broken link is a frame that
+    // cannot be read: say so rather than drop it.
+    if (const auto why = unreadable_reason(it->path()); !why.empty())
+      throw InputError(describe(it->path().string(), why));
+    if (fs::is_directory(it->path(), ec)) continue;
+    if (const auto why = not_regular_reason(it->path()); !why.empty())
+      throw InputError(describe(it->path().string(), why));
     files.push_back(it->path());
   }
   if (ec) throw InputError(describe(folder.string(), "cannot list folder: " + ec.message()));

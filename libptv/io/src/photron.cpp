@@ -6,12 +6,19 @@
 #include <cctype>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <type_traits>
 #include <sstream>
 #include <vector>
 
 #include "frame_sources.hpp"
 #include "photron_header.hpp"
+#include <expat.h>
+
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
+#include "ptv/core/inputs.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io::detail {
 namespace {
@@ -30,13 +37,9 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(describe(p.string(), "cannot open file"));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// A header is a few kB of text; /dev/zero or a 2 GB sparse file is refused by
+// read_text (regular files of at most 1 MiB) before anything is held.
+constexpr std::uintmax_t kMaxHeaderBytes = std::uintmax_t{1} << 20;
 
 long long to_integer(const std::string& value, const std::string& where, const std::string& key) {
   try {
@@ -45,13 +48,13 @@ long long to_integer(const std::string& value, const std::string& where, const s
     if (trim(value.substr(used)).empty()) return v;
   } catch (const std::exception&) {
   }
-  throw InputError(describe(where, "field '" + key + "' is not an integer: '" + value + "'"));
+  throw InputError(describe(where, "field '" + key + "' is not an integer: " + quoted_text(value)));
 }
 
 // For fields that are small numbers (bits): a value beyond int must not wrap to a valid one.
 int to_int(const std::string& value, const std::string& where, const std::string& key) {
   const long long v = to_integer(value, where, key);
-  if (v < -1000000 || v > 1000000) throw InputError(describe(where, "field '" + key + "' is out of range: '" + value + "'"));
+  if (v < -1000000 || v > 1000000) throw InputError(describe(where, "field '" + key + "' is out of range: " + quoted_text(value)));
   return static_cast<int>(v);
 }
 
@@ -62,29 +65,73 @@ double to_number(const std::string& value, const std::string& where, const std::
     if (trim(value.substr(used)).empty() && std::isfinite(v)) return v;
   } catch (const std::exception&) {
   }
-  throw InputError(describe(where, "field '" + key + "' is not a number: '" + value + "'"));
+  throw InputError(describe(where, "field '" + key + "' is not a number: " + quoted_text(value)));
 }
 
-/// Inner text of the element reached by following `path` of tag names, or none.
-std::optional<std::string> xml_text(const std::string& xml, std::initializer_list<const char*> path) {
-  std::size_t begin = 0, end = xml.size();
-  for (const char* tag : path) {
-    const std::string open = std::string("<") + tag, close = std::string("</") + tag + ">";
-    std::size_t at = begin;
-    for (;;) {  // "<tag>" or "<tag attr=...>", not "<tagLonger>"
-      at = xml.find(open, at);
-      if (at == std::string::npos || at >= end) return std::nullopt;
-      const char next = at + open.size() < xml.size() ? xml[at + open.size()] : '\0';
-      if (next == '>' || next == ' ' || next == '\t' || next == '\r' || next == '\n') break;
-      at += open.size();
-    }
-    const auto content = xml.find('>', at);
-    const auto stop = xml.find(close, content);
-    if (content == std::string::npos || stop == std::string::npos || stop > end) return std::nullopt;
-    begin = content + 1;
-    end = stop;
+// The text of every element of a .cihx, by its path below the root
+// ("cih/imageDataInfo/resolution/width"), through expat: comments, CDATA and
+// attributes are XML's, not a text search's (a tag inside <!-- --> is not read).
+// A document type declaration is refused, so no entity is ever defined or expanded.
+struct XmlFields {
+  std::map<std::string, std::string> text;  // path -> text of its first element
+  std::vector<std::string> open;            // the path being read
+  std::string current;
+  std::string refusal;
+  XML_Parser parser = nullptr;
+};
+
+std::string joined(const std::vector<std::string>& parts) {
+  std::string path;
+  for (const auto& p : parts) path += (path.empty() ? "" : "/") + p;
+  return path;
+}
+
+void XMLCALL on_start(void* data, const XML_Char* name, const XML_Char**) {
+  auto& f = *static_cast<XmlFields*>(data);
+  if (f.open.size() >= 16) {  // the header is four levels deep: a deeper nest is not a header
+    f.refusal = "elements nested deeper than 16 levels";
+    XML_StopParser(f.parser, XML_FALSE);
+    return;
   }
-  return trim(xml.substr(begin, end - begin));
+  f.open.emplace_back(name);
+  f.current.clear();
+}
+
+void XMLCALL on_end(void* data, const XML_Char*) {
+  auto& f = *static_cast<XmlFields*>(data);
+  f.text.emplace(joined(f.open), trim(f.current));  // the first element of a path wins
+  f.open.pop_back();
+  f.current.clear();
+}
+
+void XMLCALL on_text(void* data, const XML_Char* s, int len) {
+  auto& f = *static_cast<XmlFields*>(data);
+  f.current.append(s, static_cast<std::size_t>(len));
+}
+
+void XMLCALL on_doctype(void* data, const XML_Char*, const XML_Char*, const XML_Char*, int) {
+  auto& f = *static_cast<XmlFields*>(data);
+  f.refusal = "a document type declaration (<!DOCTYPE>: entities are not read)";
+  XML_StopParser(f.parser, XML_FALSE);
+}
+
+std::map<std::string, std::string> xml_fields(const std::string& xml, const std::string& where) {
+  XmlFields f;
+  std::unique_ptr<std::remove_pointer_t<XML_Parser>, decltype(&XML_ParserFree)> parser(XML_ParserCreate("UTF-8"),
+                                                                                       &XML_ParserFree);
+  if (!parser) throw InputError(describe(where, "cannot create an XML parser"));
+  f.parser = parser.get();
+  XML_SetUserData(f.parser, &f);
+  XML_SetElementHandler(f.parser, on_start, on_end);
+  XML_SetCharacterDataHandler(f.parser, on_text);
+  XML_SetStartDoctypeDeclHandler(f.parser, on_doctype);
+  if (XML_Parse(f.parser, xml.data(), static_cast<int>(xml.size()), XML_TRUE) == XML_STATUS_ERROR) {
+    if (!f.refusal.empty()) throw InputError(describe(where, "not a Photron header: " + f.refusal));
+    throw InputError(describe(where, std::string("not well-formed XML at line ") +
+                                         std::to_string(XML_GetCurrentLineNumber(f.parser)) + ": " +
+                                         XML_ErrorString(XML_GetErrorCode(f.parser))));
+  }
+  return f.text;
 }
 
 }  // namespace
@@ -125,24 +172,29 @@ PhotronHeader parse_cihx(const std::string& text, const std::string& where) {
   // A .cihx starts with a non-XML line, then an XML document whose root is <cih>.
   const auto root = text.find("<cih>");
   if (root == std::string::npos) throw InputError(describe(where, "no <cih> block found (not a .cihx header?)"));
-  const std::string xml = text.substr(root);
-  auto need = [&](std::initializer_list<const char*> path, const char* name) {
-    auto v = xml_text(xml, path);
-    if (!v || v->empty()) throw InputError(describe(where, std::string("missing tag <") + name + ">"));
+  const auto stop = text.rfind("</cih>");  // anything after the root element is not XML
+  const auto fields = xml_fields(text.substr(root, stop == std::string::npos ? std::string::npos : stop + 6 - root), where);
+  auto get = [&](const char* path) -> std::optional<std::string> {
+    const auto it = fields.find(std::string("cih/") + path);
+    if (it == fields.end() || it->second.empty()) return std::nullopt;
+    return it->second;
+  };
+  auto need = [&](const char* path) {
+    auto v = get(path);
+    if (!v) throw InputError(describe(where, std::string("missing tag <") + path + ">"));
     return *v;
   };
   PhotronHeader h;
-  h.width = to_integer(need({"cih", "imageDataInfo", "resolution", "width"}, "imageDataInfo/resolution/width"), where, "width");
-  h.height = to_integer(need({"cih", "imageDataInfo", "resolution", "height"}, "imageDataInfo/resolution/height"), where, "height");
-  h.color_bit = to_int(need({"cih", "imageDataInfo", "colorInfo", "bit"}, "imageDataInfo/colorInfo/bit"), where, "colorInfo/bit");
-  h.total_frames = to_integer(need({"cih", "frameInfo", "totalFrame"}, "frameInfo/totalFrame"), where, "totalFrame");
-  if (auto v = xml_text(xml, {"cih", "recordInfo", "recordRate"}); v && !v->empty()) h.fps = to_number(*v, where, "recordRate");
-  if (auto v = xml_text(xml, {"cih", "imageDataInfo", "effectiveBit", "depth"}); v && !v->empty())
-    h.effective_bits = to_int(*v, where, "effectiveBit/depth");
-  if (auto v = xml_text(xml, {"cih", "imageDataInfo", "effectiveBit", "side"}); v && !v->empty()) h.effective_side = lower(*v);
-  if (auto v = xml_text(xml, {"cih", "frameInfo", "startFrame"}); v && !v->empty()) h.start_frame = to_integer(*v, where, "startFrame");
-  if (auto v = xml_text(xml, {"cih", "imageFileInfo", "fileFormat"}); v && !v->empty()) h.file_format = *v;
-  if (auto v = xml_text(xml, {"cih", "imageDataInfo", "colorInfo", "type"}); v && !v->empty()) h.color_type = *v;
+  h.width = to_integer(need("imageDataInfo/resolution/width"), where, "width");
+  h.height = to_integer(need("imageDataInfo/resolution/height"), where, "height");
+  h.color_bit = to_int(need("imageDataInfo/colorInfo/bit"), where, "colorInfo/bit");
+  h.total_frames = to_integer(need("frameInfo/totalFrame"), where, "totalFrame");
+  if (auto v = get("recordInfo/recordRate")) h.fps = to_number(*v, where, "recordRate");
+  if (auto v = get("imageDataInfo/effectiveBit/depth")) h.effective_bits = to_int(*v, where, "effectiveBit/depth");
+  if (auto v = get("imageDataInfo/effectiveBit/side")) h.effective_side = lower(*v);
+  if (auto v = get("frameInfo/startFrame")) h.start_frame = to_integer(*v, where, "startFrame");
+  if (auto v = get("imageFileInfo/fileFormat")) h.file_format = *v;
+  if (auto v = get("imageDataInfo/colorInfo/type")) h.color_type = *v;
   return h;
 }
 
@@ -162,12 +214,18 @@ void check_photron_header(const PhotronHeader& h, const std::string& where) {
   if (h.color_bit == 12 && (h.width * h.height) % 2 != 0)
     throw InputError(describe(where, "12-bit packed frames need an even number of pixels per frame"));
   if (!h.file_format.empty() && lower(h.file_format) != "mraw")
-    throw InputError(describe(where, "File Format '" + h.file_format + "' is not supported (only MRaw)"));
+    throw InputError(describe(where, "File Format " + quoted_text(h.file_format) + " is not supported (only MRaw)"));
+  if (h.effective_bits && (*h.effective_bits < 1 || *h.effective_bits > h.color_bit))
+    throw InputError(describe(where, "EffectiveBit Depth " + std::to_string(*h.effective_bits) + " must be in 1.." +
+                                         std::to_string(h.color_bit) + " (the Color Bit)"));
+  // The frame clock is 1 / fps: 1e-300 fps would put frame 1 at 1e300 s.
+  if (h.fps && !(*h.fps >= 1e-3 && *h.fps <= 1e9))
+    throw InputError(describe(where, "Record Rate(fps) " + format_exact(*h.fps) + " must be in [0.001, 1e9] frames per second"));
   (void)mraw_bytes(h, where);
 }
 
 PhotronHeader read_photron_header(const fs::path& header) {
-  const std::string text = read_all(header);
+  const std::string text = read_text(header, kMaxHeaderBytes);
   const std::string where = header.string();
   PhotronHeader h = lower(header.extension().string()) == ".cihx" ? parse_cihx(text, where) : parse_cih(text, where);
   check_photron_header(h, where);
@@ -221,6 +279,8 @@ class Photron final : public FrameSource {
       if (fs::exists(upper, ec)) mraw_ = upper;
       else throw InputError(describe(header.string(), "data file " + mraw_.filename().string() + " not found beside the header"));
     }
+    note_input(mraw_);
+    if (const auto why = not_regular_reason(mraw_); !why.empty()) throw InputError(describe(mraw_.string(), why));
     const auto actual = static_cast<std::int64_t>(fs::file_size(mraw_, ec));
     if (ec) throw InputError(describe(mraw_.string(), "cannot get file size: " + ec.message()));
     bytes_per_frame_ = frame_bytes(header_);

@@ -49,11 +49,11 @@ class AtomicTextFile {
   AtomicTextFile& operator=(const AtomicTextFile&) = delete;
   void write(const std::string& text) {
     out_.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out_) throw InputError(describe(shown_, "write failed (disk full?)"));
+    if (!out_) throw InputError(describe(shown_, "write failed (disk full?)" + errno_text()));
   }
   void commit() {
     out_.close();
-    if (!out_) throw InputError(describe(shown_, "write failed on close (disk full?)"));
+    if (!out_) throw InputError(describe(shown_, "write failed on close (disk full?)" + errno_text()));
     std::error_code ec;
     std::filesystem::rename(temp_, final_, ec);
     if (ec) throw InputError(describe(shown_, "cannot move the finished file into place: " + ec.message()));

@@ -68,6 +68,18 @@ struct SkippedFrame {
 /// claim more are refused before anything is allocated.
 inline constexpr std::int64_t kMaxFramePixels = std::int64_t{1} << 28;
 
+/// An image file as its first bytes describe it: the format by content ("png",
+/// "jpeg", "bmp", "tiff"; never by the name's extension) and, for PNG and BMP,
+/// the size in px (0 for JPEG and TIFF, whose decoders check it).
+struct ImageHeader {
+  std::string format;
+  int width = 0, height = 0;
+};
+/// InputError naming the file for one that is not a regular file, is empty, is
+/// none of the four formats, or states more than kMaxFramePixels px (a 431 KB
+/// PNG of 20000 x 20000 px took 147 s and 11 GB to decode).
+ImageHeader read_image_header(const std::filesystem::path& file);
+
 /// A stream of frames. next() fills `out` and returns true, or returns false at the end.
 class FrameSource {
  public:
