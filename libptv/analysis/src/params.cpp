@@ -57,18 +57,19 @@ StatsParams stats_params(const Config& config, const RunInfo& run) {
   }
   if (config.has("stats.field_bin_mm")) p.field_bin_mm = config.get_positive("stats.field_bin_mm", 1.0);
   const std::string smoothing = config.get_string("stats.smoothing", "none");
+  // Checked whether or not Savitzky-Golay is chosen: a bad value is a bad file.
+  SavitzkyGolay sg;
+  sg.window = config.get_int_in("stats.sg_window", sg.window, 3, 100001);
+  sg.order = config.get_int_in("stats.sg_order", sg.order, 1, sg.window - 1);
   if (smoothing == "savitzky_golay") {
-    SavitzkyGolay sg;
-    sg.window = static_cast<int>(config.get_int("stats.sg_window", sg.window));
-    sg.order = static_cast<int>(config.get_int("stats.sg_order", sg.order));
     p.velocity.smoothing = sg;
   } else if (smoothing != "none") {
     throw ConfigError(config.where("stats.smoothing") + ": must be \"none\" or \"savitzky_golay\", got \"" +
                       smoothing + "\"");
   }
   p.velocity.max_gap_frames = config.get_positive("stats.max_gap_frames", p.velocity.max_gap_frames);
-  p.n_blocks = static_cast<int>(config.get_int("stats.n_blocks", p.n_blocks));
-  if (auto b = config.get_int("stats.block_frames")) p.block_frames = *b;
+  p.n_blocks = config.get_int_in("stats.n_blocks", p.n_blocks, 1, 1000000);
+  if (auto b = config.get_int_in("stats.block_frames", 1, std::int64_t{1} << 40)) p.block_frames = *b;
   const std::string radius = config.get_string("stats.disk_radius", "nominal");
   if (radius == "nominal") {
     p.disk_diameter_mm = config.get_positive("particles.diameter_mm", 6.35);

@@ -47,6 +47,8 @@ const KnownKeys kKnownKeys = {
 constexpr double kMinDiameter_mm = 1e-3, kMaxDiameter_mm = 1e4;  // 1 um .. 10 m
 constexpr double kMaxBox_d = 1e4;                                 // box sides, d
 constexpr double kMaxDischargeSteps = 1e10;                       // discharge.max_time_s / dt
+constexpr double kMaxFillTime = 1e5;                              // fill.max_time, sqrt(d/g)
+constexpr double kMinSettleKe = 1e-12;                            // fill.settle_ke_per_grain, m g d
 
 ObstacleShape parse_shape(const std::string& s, const std::string& where) {
   if (s == "none") return ObstacleShape::none;
@@ -94,8 +96,7 @@ Scene scene_from_config(const Config& c) {
   s.density_kg_m3 = c.get_positive("grains.density_kg_m3", s.density_kg_m3);
   s.exit_width_mm = c.get_positive("exit.width_mm", s.exit_width_mm);
   s.exit_spheres = static_cast<int>(std::lround(s.exit_width_mm / s.diameter_mm));
-  if (auto v = c.get_int("exit.spheres_removed")) {
-    check(*v > 0, c.where("exit.spheres_removed"), "must be > 0 (" + std::to_string(*v) + ")");
+  if (auto v = c.get_int_in("exit.spheres_removed", 1, 100000)) {
     s.exit_spheres = static_cast<int>(*v);
     if (!c.has("exit.width_mm")) s.exit_width_mm = s.exit_spheres * s.diameter_mm;
   }
@@ -103,6 +104,9 @@ Scene scene_from_config(const Config& c) {
   s.obstacle = parse_shape(c.get_string("obstacle.shape", "none"), c.where("obstacle.shape"));
   s.obstacle_height_mm = c.get_positive("obstacle.height_mm", s.obstacle_height_mm);
   s.obstacle_size = c.get_positive("obstacle.size", s.obstacle_size);
+  // In sphere diameters, rounded to a count of outline spheres: 4294967297 wrapped to one, 1e308 to none.
+  check(s.obstacle_size >= 1 && s.obstacle_size <= kMaxBox_d, c.where("obstacle.size"),
+        "must be in [1, 1e4] d (" + num(s.obstacle_size) + ")");
 
   const std::string law = c.get_string("contact.law", "hertz");
   if (law == "hertz") s.contact.law = Law::hertz;
@@ -140,6 +144,12 @@ Scene scene_from_config(const Config& c) {
   s.fill_min_time = c.get_double("fill.min_time", s.fill_min_time);
   require_non_negative(s.fill_min_time, c.where("fill.min_time"));
   s.fill_max_time = c.get_positive("fill.max_time", s.fill_max_time);
+  // The fill runs until settled or fill.max_time: bound both (1e9 sqrt(d/g) was an ETA of 1.9e7 s).
+  check(s.fill_max_time <= kMaxFillTime, c.where("fill.max_time"), "must be at most 1e5 sqrt(d/g) (" + num(s.fill_max_time) + ")");
+  check(s.fill_min_time <= s.fill_max_time, c.where("fill.min_time"),
+        num(s.fill_min_time) + " is above fill.max_time = " + num(s.fill_max_time));
+  check(s.settle_ke_per_grain >= kMinSettleKe, c.where("fill.settle_ke_per_grain"),
+        "must be at least 1e-12 m g d (" + num(s.settle_ke_per_grain) + "): below round-off, the fill never settles");
   s.max_time_s = c.get_positive("discharge.max_time_s", s.max_time_s);
   s.removal_depth = c.get_positive("discharge.removal_depth", s.removal_depth);
   s.skip_initial_s = c.get_double("discharge.skip_initial_s", s.skip_initial_s);
@@ -152,10 +162,7 @@ Scene scene_from_config(const Config& c) {
   s.unclog = c.get_bool("unclog.enabled", s.unclog);
   s.kick_radius = c.get_positive("unclog.radius", s.kick_radius);
   s.kick_speed = c.get_positive("unclog.speed", s.kick_speed);
-  if (auto v = c.get_int("unclog.max_kicks")) {
-    check(*v >= 0, c.where("unclog.max_kicks"), "must be >= 0");
-    s.max_kicks = static_cast<int>(*v);
-  }
+  if (auto v = c.get_int_in("unclog.max_kicks", 0, 1000000000)) s.max_kicks = static_cast<int>(*v);
   s.fps = c.get_positive("output.fps", s.fps);
   s.instantaneous_velocity = c.get_bool("output.instantaneous_velocity", s.instantaneous_velocity);
   s.view_height_mm = c.get_double("output.view_height_mm", s.view_height_mm);

@@ -1,9 +1,12 @@
 // DetectParams: config keys, validation, enum names.
 #include <cmath>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/imaging/detect.hpp"
 
 namespace ptv::imaging {
@@ -13,6 +16,8 @@ namespace {
 // found in every frame by the guided search, so the full pass is a safety net
 // for what it misses; at 500 fps this is 2 per second of footage.
 constexpr int kFastFullDetectEvery = 250;
+constexpr double kMaxRadiusPx = 1000;      // the largest bead radius searched, px
+constexpr double kMaxSmoothSigmaPx = 100;  // the widest smoothing, px
 }  // namespace
 
 std::string to_string(Refinement r) {
@@ -118,6 +123,14 @@ void validate(const DetectParams& p) {
   const std::string w = "detect";
   require_positive(p.r_min_px, w + ".r_min_px");
   require_positive(p.r_max_px, w + ".r_max_px");
+  // Hough and refinement cost grows with the radius range (OpenCV asked for 900
+  // TB at [1, 1e9] px; [1, 1e5] ran past 120 s): a bead is a few to a few hundred
+  // px. A narrow range around a huge bead (max <= 2 min, a 1e6 mm bead) is left
+  // to the detector, which names the frame that cannot hold it.
+  if (p.r_max_px > kMaxRadiusPx && p.r_max_px > 2 * p.r_min_px)
+    throw ConfigError(describe(w, "radius range [" + format_exact(p.r_min_px) + ", " + format_exact(p.r_max_px) +
+                                      "] px: the largest radius must be at most " + format_exact(kMaxRadiusPx) +
+                                      " px (check the bead diameter and the scale)"));
   if (p.r_min_px > p.r_max_px)
     throw ConfigError(describe(w, "radius range [" + std::to_string(p.r_min_px) + ", " + std::to_string(p.r_max_px) +
                                       "] px: minimum exceeds maximum"));
@@ -130,8 +143,12 @@ void validate(const DetectParams& p) {
   require_positive(p.hough_min_radius_px, w + ".hough_min_radius_px");
   require_non_negative(p.min_quality, w + ".min_quality");
   if (p.min_quality > 1) throw ConfigError(describe(w + ".min_quality", std::to_string(p.min_quality) + ": must be in [0, 1]"));
-  require_non_negative(p.hough_smooth_sigma_px, w + ".hough_smooth_sigma_px");
-  require_non_negative(p.edge_smooth_sigma_px, w + ".edge_smooth_sigma_px");
+  for (auto [sigma, key] : {std::pair{p.hough_smooth_sigma_px, ".hough_smooth_sigma_px"},
+                            std::pair{p.edge_smooth_sigma_px, ".edge_smooth_sigma_px"}}) {
+    require_non_negative(sigma, w + key);
+    if (sigma > kMaxSmoothSigmaPx)  // a Gaussian of 1e5 px ran past 60 s; 1e308 px overflowed the kernel size
+      throw ConfigError(describe(w + key, format_exact(sigma) + ": must be at most " + format_exact(kMaxSmoothSigmaPx) + " px"));
+  }
   require_positive(p.edge_min_strength_frac, w + ".edge_min_strength_frac");
   if (p.edge_min_strength_frac >= 1)
     throw ConfigError(describe(w + ".edge_min_strength_frac", std::to_string(p.edge_min_strength_frac) + ": must be < 1"));
@@ -210,7 +227,7 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
   p.edge_min_strength_frac = config.get_positive("detect.edge_min_strength_frac", p.edge_min_strength_frac);
   p.normalise_background = config.get_bool("detect.normalise_background", p.normalise_background);
   p.second_pass = config.get_bool("detect.second_pass", p.second_pass);
-  p.n_rays = static_cast<int>(config.get_int("detect.n_rays", p.n_rays));
+  p.n_rays = config.get_int_in("detect.n_rays", p.n_rays, 8, 360);
   if (const auto every = config.get_int("detect.full_detect_every")) {
     if (*every < 0 || *every > 1000000000)
       throw ConfigError(describe(config.where("detect.full_detect_every"),
@@ -221,10 +238,11 @@ DetectParams detect_params(const Config& config, const calib::Calibration& calib
   p.edge_outlier_px = config.get_positive("detect.edge_outlier_px", p.edge_outlier_px);
   if (auto s = config.get_string("detect.model_appearance"))
     p.model_appearance = parse_model_appearance(*s, config.where("detect.model_appearance"));
-  p.model_tiles = static_cast<int>(config.get_int("detect.model_tiles", p.model_tiles));
+  p.model_tiles = config.get_int_in("detect.model_tiles", p.model_tiles, 1, 8);
   p.model_rmax_px = config.get_double("detect.model_rmax_px", p.model_rmax_px);
   p.model_seed_threshold = config.get_double("detect.model_seed_threshold", p.model_seed_threshold);
-  p.model_relearn_frames = static_cast<int>(config.get_int("detect.model_relearn_frames", p.model_relearn_frames));
+  p.model_relearn_frames =
+      config.get_int_in("detect.model_relearn_frames", p.model_relearn_frames, 0, std::numeric_limits<int>::max());
   p.model_flatten_radii = config.get_double("detect.model_flatten_radii", p.model_flatten_radii);
   try {
     validate(p);

@@ -7,6 +7,9 @@
 #include <string_view>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
+#include "ptv/core/inputs.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::lammps {
 
@@ -47,13 +50,26 @@ DumpReader::DumpReader(const std::filesystem::path& path, const DumpOptions& opt
   require_positive(options.d_mm, "lammps dump option d_mm");
   require_positive(options.g_m_s2, "lammps dump option g_m_s2");
   if (options.frame_interval_s) require_positive(*options.frame_interval_s, "lammps dump option frame_interval_s");
+  if (const auto why = unreadable_reason(path); !why.empty()) throw InputError(describe(path.string(), why));
+  if (const auto why = not_regular_reason(path); !why.empty()) throw InputError(describe(path.string(), why));
+  note_input(path);
   in_.open(path);
   if (!in_) throw InputError(describe(path.string(), "cannot open LAMMPS dump"));
 }
 
+// std::getline with a bound: a dump followed by 1 GB of NUL bytes (no newline)
+// was one line of 1 GB (3.1 GB in all) before the reader saw it.
 bool DumpReader::getline_(std::string& line) {
-  if (!std::getline(in_, line)) return false;
+  constexpr std::size_t kMaxLineBytes = std::size_t{1} << 16;
+  line.clear();
+  auto* buf = in_.rdbuf();
+  int c = buf->sbumpc();
+  if (c == std::char_traits<char>::eof()) return false;
   ++line_no_;
+  for (; c != std::char_traits<char>::eof() && c != '\n'; c = buf->sbumpc()) {
+    if (line.size() == kMaxLineBytes) fail_("line longer than " + std::to_string(kMaxLineBytes) + " bytes (not a LAMMPS dump?)");
+    line.push_back(static_cast<char>(c));
+  }
   return true;
 }
 
@@ -65,13 +81,13 @@ void DumpReader::fail_(const std::string& what) const {
 std::string DumpReader::expect_item_(const std::string& item) {
   std::string line;
   if (!getline_(line)) fail_("truncated block " + std::to_string(block_) + ": file ends before 'ITEM: " + item + "'");
-  if (line.rfind("ITEM: " + item, 0) != 0) fail_("expected 'ITEM: " + item + "' (got '" + line + "')");
+  if (line.rfind("ITEM: " + item, 0) != 0) fail_("expected 'ITEM: " + item + "' (got " + quoted_text(line) + ")");
   return line;
 }
 
 void DumpReader::parse_atoms_header_(const std::string& line) {
   if (!header_.empty()) {
-    if (line != header_) fail_("ATOMS columns differ from the first block's ('" + line + "' vs '" + header_ + "')");
+    if (line != header_) fail_("ATOMS columns differ from the first block's (" + quoted_text(line) + " vs '" + header_ + "')");
     return;
   }
   header_ = line;
@@ -89,7 +105,7 @@ void DumpReader::parse_atoms_header_(const std::string& line) {
     if (col < 0)
       fail_(std::string("missing column '") + name + "' in '" + line +
             "' (needs id x y radius, optionally vx vy; unscaled coordinates)");
-  if ((col_vx_ < 0) != (col_vy_ < 0)) fail_("only one of vx, vy in '" + line + "'");
+  if ((col_vx_ < 0) != (col_vy_ < 0)) fail_("only one of vx, vy in " + quoted_text(line) + "");
 }
 
 bool DumpReader::next(DumpFrame& frame) {
@@ -98,13 +114,13 @@ bool DumpReader::next(DumpFrame& frame) {
   do {
     if (!getline_(line)) return false;
   } while (split(line).empty());
-  if (line.rfind("ITEM: TIMESTEP", 0) != 0) fail_("expected 'ITEM: TIMESTEP' (got '" + line + "')");
+  if (line.rfind("ITEM: TIMESTEP", 0) != 0) fail_("expected 'ITEM: TIMESTEP' (got " + quoted_text(line) + ")");
 
   if (!getline_(line)) fail_("truncated block " + std::to_string(block_) + ": no timestep value");
   std::int64_t step = 0;
   {
     const auto f = split(line);
-    if (f.size() != 1 || !parse_int(f[0], step) || step < 0) fail_("bad timestep '" + line + "'");
+    if (f.size() != 1 || !parse_int(f[0], step) || step < 0) fail_("bad timestep " + quoted_text(line) + "");
   }
   if (step <= last_step_) fail_("timestep " + std::to_string(step) + " does not increase (previous " +
                                 std::to_string(last_step_) + ")");
@@ -114,7 +130,7 @@ bool DumpReader::next(DumpFrame& frame) {
   std::int64_t n = 0;
   {
     const auto f = split(line);
-    if (f.size() != 1 || !parse_int(f[0], n) || n < 0) fail_("bad atom count '" + line + "'");
+    if (f.size() != 1 || !parse_int(f[0], n) || n < 0) fail_("bad atom count " + quoted_text(line) + "");
   }
 
   expect_item_("BOX BOUNDS");
@@ -123,7 +139,7 @@ bool DumpReader::next(DumpFrame& frame) {
     const auto f = split(line);
     double v = 0;
     if (f.size() < 2 || !parse_double(f[0], v) || !parse_double(f[1], v))
-      fail_("bad box bounds line '" + line + "'");
+      fail_("bad box bounds line " + quoted_text(line) + "");
   }
 
   parse_atoms_header_(expect_item_("ATOMS"));
@@ -143,8 +159,8 @@ bool DumpReader::next(DumpFrame& frame) {
       fail_("truncated block " + std::to_string(block_) + " (step " + std::to_string(step) + "): " +
             std::to_string(a) + " of " + std::to_string(n) + " atoms before the end of file");
     if (line.rfind("ITEM:", 0) == 0)
-      fail_("wrong atom count in block " + std::to_string(block_) + " (step " + std::to_string(step) + "): '" + line +
-            "' after " + std::to_string(a) + " of the " + std::to_string(n) + " atoms announced");
+      fail_("wrong atom count in block " + std::to_string(block_) + " (step " + std::to_string(step) + "): " + quoted_text(line) +
+            " after " + std::to_string(a) + " of the " + std::to_string(n) + " atoms announced");
     const auto f = split(line);
     if (static_cast<int>(f.size()) != n_cols_)
       fail_(std::to_string(f.size()) + " columns where the ATOMS header has " + std::to_string(n_cols_) + " ('" +

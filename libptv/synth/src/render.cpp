@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
 #include "ptv/synth/coverage.hpp"
 
 namespace ptv::synth {
@@ -301,6 +302,8 @@ void validate(const RenderOptions& o) {
   require_non_negative(a.rim_width_px, "render option rim_width_px");
   require_non_negative(a.noise_sigma, "render option noise_sigma");
   require_non_negative(a.blur_sigma_px, "render option blur_sigma_px");
+  if (a.blur_sigma_px > 100)  // the kernel is ~6 sigma wide: 1e5 px ran past a minute, 1e308 px overflowed
+    throw ConfigError(describe("render option blur_sigma_px", "must be at most 100 px (" + std::to_string(a.blur_sigma_px) + ")"));
   require_unit(a.exposure_frames, "exposure_frames");
   require_finite(a.gradient_angle_rad, "render option gradient_angle_rad");
   require_finite(a.highlight_offset_frac[0], "render option highlight_offset_frac[0]");
@@ -431,13 +434,16 @@ std::string frame_file_name(std::int64_t frame) {
 
 void write_png(const cv::Mat& image, const std::filesystem::path& path) {
   const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, 6};
+  std::vector<unsigned char> png;
   bool ok = false;
   try {
-    ok = cv::imwrite(path.string(), image, params);
+    ok = cv::imencode(".png", image, png, params);
   } catch (const cv::Exception& e) {
-    throw InputError(describe(path.string(), std::string("cannot write PNG: ") + e.what()));
+    throw InputError(describe(display_path(path).string(), std::string("cannot encode PNG: ") + e.what()));
   }
-  if (!ok) throw InputError(describe(path.string(), "cannot write PNG"));
+  if (!ok) throw InputError(describe(display_path(path).string(), "cannot encode PNG"));
+  // Written by the one checked writer: a full disk names the file and the system's reason.
+  write_text_atomic(path, std::string(png.begin(), png.end()));
 }
 
 void render_sequence(const PixelTracks& truth, const RenderOptions& options, const std::filesystem::path& folder) {
