@@ -1,11 +1,19 @@
 #include "cli.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
+#include "ptv/core/output_dir.hpp"
 #include "ptv/pipeline/track.hpp"
 
 namespace ptv::cli {
+
+namespace {
+constexpr double kMinFps = 1e-3;     // frames per second
+constexpr double kMaxExitPx = 1e6;   // px: 60 times the largest frame side (16384)
+}  // namespace
 
 std::vector<Command>& commands() {
   static std::vector<Command> list;
@@ -14,8 +22,16 @@ std::vector<Command>& commands() {
 
 Registrar::Registrar(Command c) { commands().push_back(std::move(c)); }
 
+const CLI::Validator ExistingInputFile(
+    [](std::string& path) -> std::string {
+      if (auto why = unreadable_reason(path); !why.empty()) return path + ": " + why;
+      if (auto why = not_regular_reason(path); !why.empty()) return path + ": " + why;
+      return "";
+    },
+    "FILE", "ExistingInputFile");
+
 void add_calibration_flags(CLI::App& sub, CalibrationFlags& f) {
-  sub.add_option("--config", f.config_path, "TOML config (camera, cell, detection, linking)")->check(CLI::ExistingFile);
+  sub.add_option("--config", f.config_path, "TOML config (camera, cell, detection, linking)")->check(ptv::cli::ExistingInputFile);
   sub.add_option("--mm-per-px", f.mm_per_px, "image scale, mm per pixel (default 0.26)");
   sub.add_option("--fps", f.fps, "frame rate, frames per second (default 500)");
   sub.add_option("--diameter-mm", f.diameter_mm, "bead diameter, mm (default 6.35)");
@@ -25,9 +41,19 @@ void add_calibration_flags(CLI::App& sub, CalibrationFlags& f) {
 calib::CalibrationOverrides CalibrationFlags::overrides() const {
   calib::CalibrationOverrides o;
   o.mm_per_px = mm_per_px;
+  // Named here, not later as a symptom in tracks.h5 (1e-308 fps: a frame interval of 1e308 s).
+  if (fps && *fps > 0 && *fps < kMinFps)
+    throw ConfigError(describe("--fps", "must be at least " + format_exact(kMinFps) +
+                                            " frames per second (one frame in 1000 s), got " + format_exact(*fps)));
   o.fps = fps;
   o.diameter_mm = diameter_mm;
-  if (!exit_px.empty()) o.exit_px = calib::parse_point(exit_px, "--exit-px");
+  if (!exit_px.empty()) {
+    o.exit_px = calib::parse_point(exit_px, "--exit-px");
+    for (double v : *o.exit_px)
+      if (!(std::abs(v) <= kMaxExitPx))
+        throw ConfigError(describe("--exit-px", "each coordinate must be within " + format_exact(kMaxExitPx) +
+                                                    " px of the frame's corner, got " + quoted_text(exit_px)));
+  }
   return o;
 }
 

@@ -27,6 +27,11 @@ struct Registrar {
 
 std::vector<Command>& commands();
 
+/// In place of CLI::ExistingFile: a readable file, else the reason in the
+/// words every reader uses ("a symbolic link loop", "a broken symbolic link
+/// (to ...)", "a folder, not a file", "not a regular file (a FIFO)").
+extern const CLI::Validator ExistingInputFile;
+
 /// --config FILE, --mm-per-px, --fps, --diameter-mm, --exit-px X,Y
 struct CalibrationFlags {
   std::string config_path;

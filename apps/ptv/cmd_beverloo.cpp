@@ -6,6 +6,7 @@
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/units.hpp"
@@ -53,7 +54,7 @@ void run() {
     points.push_back({{"W_mm", pts[i].W_mm}, {"q_grains_s", pts[i].q_grains_s}, {"q_g_s", pts[i].q_grains_s * grain_g},
                       {"residual_grains_s", fit.residuals[i]}});
   j["points"] = points;
-  ptv::write_text_atomic(out.file("beverloo.json"), j.dump(2) + "\n");
+  ptv::write_text_atomic(out.file("beverloo.json"), ptv::json_text(j, 2) + "\n");
   ptv::flow::plot_beverloo(pts, fit, bo, out.file("beverloo.png"),
                            "Beverloo fit (" + ptv::plot::literal(opt.shape) + ", d = " + ptv::format_sig(bo.diameter_mm, 4) +
                                " mm, {/Symbol f}_b = " + ptv::format_sig(bo.phi_b, 3) + ")");
@@ -63,9 +64,9 @@ void run() {
 }
 
 ptv::cli::Registrar reg{{"beverloo", "Fit Beverloo's 2D law (C, k) to the flow rates of a runs table", [](CLI::App& sub) {
-  sub.add_option("RUNS", opt.runs, "runs table CSV: shape,W_mm,L_mm,repeat,outcome,q_g_s")->required()->check(CLI::ExistingFile);
+  sub.add_option("RUNS", opt.runs, "runs table CSV: shape,W_mm,L_mm,repeat,outcome,q_g_s")->required()->check(ptv::cli::ExistingInputFile);
   ptv::cli::add_output_flags(sub, opt.out);
-  sub.add_option("--config", opt.config, "TOML config ([beverloo] phi_b, diameter_mm; [flow] density_kg_m3)")->check(CLI::ExistingFile);
+  sub.add_option("--config", opt.config, "TOML config ([beverloo] phi_b, diameter_mm; [flow] density_kg_m3)")->check(ptv::cli::ExistingInputFile);
   sub.add_option("--shape", opt.shape, "which runs to fit (default none: no obstacle)");
   sub.add_option("--diameter-mm", opt.diameter_mm, "grain diameter d, mm (default 6.35)");
   sub.add_option("--density-kg-m3", opt.density_kg_m3, "grain density, kg/m^3 (default 8000), converts g/s to grains/s");

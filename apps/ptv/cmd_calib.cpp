@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "ptv/core/json.hpp"
 
 namespace {
 struct Options {
@@ -19,7 +20,7 @@ ptv::cli::Registrar reg{{"calib", "Show the calibration resolved from --config a
     auto c = opt.cal.calibration(config);
     const auto size = ptv::cli::parse_frame_size(opt.frame_size_px).value_or(std::array<int, 2>{832, 880});
     std::printf("%s\n%s\n", ptv::calib::summary(c, size[0], size[1]).c_str(),
-                ptv::calib::to_json(c, size[0], size[1]).dump(2).c_str());
+                ptv::json_text(ptv::calib::to_json(c, size[0], size[1]), 2).c_str());
   });
 }}};
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/units.hpp"
@@ -27,7 +28,7 @@ void run() {
   j["rule"] = "a condition is clogging if any repeat clogged (clog_exit, clog_obstacle) or did not flow (no_flow)";
   j["W_6D_mm"] = 6 * opt.diameter_mm;
   j["conditions"] = ptv::flow::to_json(conds);
-  ptv::write_text_atomic(out.file("clogmap.json"), j.dump(2) + "\n");
+  ptv::write_text_atomic(out.file("clogmap.json"), ptv::json_text(j, 2) + "\n");
   std::string csv = "shape,W_mm,L_mm,n_runs,no_clog,clog_exit,clog_obstacle,no_flow,clogging,summary\n";
   for (const auto& c : conds) {
     char buf[256];
@@ -47,7 +48,7 @@ void run() {
 }
 
 ptv::cli::Registrar reg{{"clogmap", "Clogging diagram (W against L per obstacle shape) from a runs table", [](CLI::App& sub) {
-  sub.add_option("RUNS", opt.runs, "runs table CSV: shape,W_mm,L_mm,repeat,outcome[,q_g_s]")->required()->check(CLI::ExistingFile);
+  sub.add_option("RUNS", opt.runs, "runs table CSV: shape,W_mm,L_mm,repeat,outcome[,q_g_s]")->required()->check(ptv::cli::ExistingInputFile);
   ptv::cli::add_output_flags(sub, opt.out);
   sub.add_option("--diameter-mm", opt.diameter_mm, "grain diameter D, mm, for the W = 6D line (default 6.35)");
   sub.callback(run);

@@ -5,6 +5,7 @@
 
 #include "cli.hpp"
 #include "ptv/compare/compare.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 
@@ -30,7 +31,7 @@ ptv::cli::Registrar reg{{"compare", "Compare the statistics of runs (stats.json 
     ptv::OutputDir out(opt.out.outdir, opt.out.overwrite, {opt.runs.begin(), opt.runs.end()});
     auto j = ptv::compare::to_json(c);
     for (const auto& r : runs) j["sources"].push_back(r.where);
-    ptv::write_text_atomic(out.file("compare.json"), j.dump(2) + "\n");
+    ptv::write_text_atomic(out.file("compare.json"), ptv::json_text(j, 2) + "\n");
     const std::string t = ptv::compare::table(c);
     ptv::write_text_atomic(out.file("compare.txt"), t);
     ptv::compare::write_figures(out.staging(), runs);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/imaging/detect.hpp"
@@ -83,7 +84,7 @@ void run() {
       {"per_frame", per_frame},
       {"appearance", ptv::imaging::to_json(detector.appearance())},
       {"config", config.to_json()}};
-  ptv::write_text_atomic(out.file("detect.json"), meta.dump(2) + "\n");
+  ptv::write_text_atomic(out.file("detect.json"), ptv::json_text(meta, 2) + "\n");
   out.commit();
   std::printf("%lld frames, %lld detections (%.1f per frame) -> %s\n", static_cast<long long>(n_frames),
               static_cast<long long>(n_dets), static_cast<double>(n_dets) / n_frames, opt.out.outdir.c_str());

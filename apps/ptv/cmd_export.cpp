@@ -10,6 +10,7 @@
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/io/export.hpp"
 #include "ptv/io/h5md.hpp"
@@ -49,7 +50,7 @@ void run() {
                       {"frame", viewer && o.y_up ? "origin at the exit centre, x right, y UP (y = -y_mm), z = 0"
                                                  : "origin at the exit centre, x right, y down (the physical frame)"},
                       {"run", to_json(t.info)}};
-  write_text_atomic(out.file("export.json"), meta.dump(2) + "\n");
+  write_text_atomic(out.file("export.json"), ptv::json_text(meta, 2) + "\n");
   out.commit();
   if (!opt.out.quiet)
     std::printf("exported %zu points of %s as %s: %s%s\n", t.points.size(), opt.input.c_str(), io::to_string(o.format).c_str(),

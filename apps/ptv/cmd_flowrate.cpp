@@ -6,6 +6,7 @@
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/flow/figures.hpp"
@@ -57,7 +58,7 @@ void run() {
   j["config"] = config.to_json();
   j["diameter_mm"] = flow.diameter_mm;
   j["density_kg_m3"] = flow.density_kg_m3;
-  ptv::write_text_atomic(out.file("flowrate.json"), j.dump(2) + "\n");
+  ptv::write_text_atomic(out.file("flowrate.json"), ptv::json_text(j, 2) + "\n");
   ptv::flow::plot_flow_series(series, result, out.file("flowrate.png"));
   out.commit();
   if (result.q_g_s)
@@ -74,7 +75,7 @@ void run() {
 ptv::cli::Registrar reg{{"flowrate", "Steady flow rate (g/s, grains/s), clogs and avalanches from a load-cell series",
                          [](CLI::App& sub) {
   sub.add_option("SERIES", opt.series, "CSV with time_s, mass_g (or a raw signal column, see --signal-column)");
-  sub.add_option("--config", opt.config, "TOML config ([loadcell], [flow], [synthetic])")->check(CLI::ExistingFile);
+  sub.add_option("--config", opt.config, "TOML config ([loadcell], [flow], [synthetic])")->check(ptv::cli::ExistingInputFile);
   sub.add_option("-o,--output", opt.out.outdir, "output folder (refused if it exists, unless --overwrite)");
   sub.add_flag("--overwrite", opt.out.overwrite, "replace an existing output folder");
   sub.add_flag("-q,--quiet", opt.out.quiet, "no notes on stderr (results still go to stdout)");

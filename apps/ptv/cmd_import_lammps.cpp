@@ -12,6 +12,7 @@
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/lammps/dump.hpp"
@@ -63,7 +64,7 @@ void import_lammps() {
                       {"conversion", "time_s = step dt sqrt(d/g); x_mm = x d; y_mm = -y d; r_mm = radius d"}};
   io::write_trajectories_h5(out.file("trajectories.h5"), t, nullptr, params, ho);
   const nlohmann::json runj{{"run", to_json(t.info)}};
-  write_text_atomic(out.file("run.json"), runj.dump(2) + "\n");
+  write_text_atomic(out.file("run.json"), ptv::json_text(runj, 2) + "\n");
   out.commit();
   const auto& x = t.info.extra;
   std::printf("ptv import-lammps %s: %lld frames (steps %lld..%lld), %zu samples, frame interval %.6g ms (%.5g fps)%s\n"
@@ -79,7 +80,7 @@ ptv::cli::Registrar reg{{"import-lammps", "Convert a LAMMPS dump of the silo to 
                          [](CLI::App& sub) {
   sub.add_option("DUMP", opt.dump, "LAMMPS text dump (dump custom: id x y [vx vy] radius)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(ptv::cli::ExistingInputFile);
   sub.add_option("--dt-lj", opt.dt,
                  "LAMMPS time step in its lj time unit, sqrt(d/g) for the silo (printed by silo.in; not in the dump)")
       ->required();

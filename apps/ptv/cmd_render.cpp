@@ -1,5 +1,7 @@
 // ptv render: synthetic footage with ground truth, from a track table, a DEM
 // trajectories.h5, or a generated scene (--scene dense|lattice|flow).
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -10,7 +12,9 @@
 
 #include "cli.hpp"
 #include "ptv/calib/calibration.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/progress.hpp"
 #include "ptv/io/frames.hpp"
@@ -26,9 +30,10 @@ struct Options {
   ptv::cli::CalibrationFlags cal;
   ptv::cli::OutputFlags out;
   int width = 832, height = 880, n_frames = 40, bit_depth = 8, supersample = 0;
+  std::string seed_text = "1";
   std::uint64_t seed = 1;
   double noise = 0, blur = 0, gradient = 0, gradient_angle_deg = 0, exposure = 0;
-  double background = -1, disk = -1;  // < 0: the lighting's default
+  std::optional<double> background, disk;  // absent: the lighting's default
   double phi = 0.80, max_speed = 4.0;
   double gap_px = 0.1, jitter_px = 0.0, vacancy_frac = 0.0;
   int grains = 1, faults = 0;
@@ -72,6 +77,43 @@ bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
+constexpr double kMaxBlurPx = 100;            // optical blur sigma
+constexpr int kMaxSceneFrames = 100000;       // --n-frames of a generated scene
+constexpr double kMaxSceneRows = 5e7;         // disks x frames of a generated scene's truth (~2.4 GB)
+
+/// An intensity flag in [0, 1]; NaN and values outside are refused by name (they silently became the default).
+double unit_flag(double v, const char* flag) {
+  if (!(v >= 0 && v <= 1))
+    throw ptv::ConfigError(ptv::describe(flag, "must be an intensity in [0, 1] (" + ptv::format_exact(v) + ")"));
+  return v;
+}
+
+/// --seed as an unsigned 64-bit integer; 2^64 and beyond are refused (not clamped).
+std::uint64_t parse_seed(const std::string& text) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty())
+    throw ptv::ConfigError(ptv::describe("--seed", "expected an integer in [0, 2^64 - 1] (" + ptv::quoted_text(text) + ")"));
+  return v;
+}
+
+/// A generated scene must fit: the disk radius in [1 px, half the frame], the
+/// frames and the truth rows bounded (0.01 px disks were 1.9e9 disks a frame).
+void check_scene_size(double r, double phi) {
+  const double side = std::min(opt.width, opt.height);
+  if (!(r >= 1 && r <= side / 2))
+    throw ptv::ConfigError(ptv::describe("--radius-px", "a scene's disks need a radius in [1, " + ptv::format_exact(side / 2) +
+                                                            "] px for this frame (" + ptv::format_exact(r) + ")"));
+  if (opt.n_frames > kMaxSceneFrames)
+    throw ptv::ConfigError(ptv::describe("--n-frames", "at most " + std::to_string(kMaxSceneFrames) +
+                                                           " frames of a generated scene (" + std::to_string(opt.n_frames) + ")"));
+  const double per_frame = std::max(0.0, phi) * opt.width * opt.height / (std::numbers::pi * r * r);
+  if (per_frame * opt.n_frames > kMaxSceneRows)
+    throw ptv::ConfigError(ptv::describe("--n-frames", std::to_string(opt.n_frames) + " frames of about " +
+                                                           ptv::format_sig(per_frame, 3) + " disks is more than " +
+                                                           ptv::format_sig(kMaxSceneRows, 2) + " truth rows"));
+}
+
 ptv::synth::RenderOptions render_options() {
   ptv::synth::RenderOptions o;
   o.width = opt.width, o.height = opt.height, o.seed = opt.seed, o.supersample = opt.supersample;
@@ -93,11 +135,14 @@ ptv::synth::RenderOptions render_options() {
   if (opt.lighting != "pointlight" && (!opt.light_px.empty() || opt.ambient || opt.diffuse || opt.specular || opt.shininess))
     throw ptv::ConfigError(ptv::describe("--light-px, --ambient, --diffuse, --specular, --shininess",
                                          "apply to --lighting pointlight only (" + opt.lighting + ")"));
-  if (opt.lighting == "pointlight" && opt.disk >= 0)
+  if (opt.lighting == "pointlight" && opt.disk)
     throw ptv::ConfigError(ptv::describe("--disk", "the point light shades the spheres itself: set --ambient, --diffuse, "
                                                    "--specular, --shininess instead"));
-  if (opt.background >= 0) a.background = opt.background;
-  if (opt.disk >= 0) a.disk = opt.disk;
+  if (opt.background) a.background = unit_flag(*opt.background, "--background");
+  if (opt.disk) a.disk = unit_flag(*opt.disk, "--disk");
+  if (!(opt.blur <= kMaxBlurPx))  // also NaN; a PSF of 1e5 px ran past a minute, 1e308 px overflowed the kernel
+    throw ptv::ConfigError(ptv::describe("--blur-px", "must be in [0, " + ptv::format_exact(kMaxBlurPx) + "] px (" +
+                                                          ptv::format_exact(opt.blur) + ")"));
   a.noise_sigma = opt.noise, a.blur_sigma_px = opt.blur, a.gradient = opt.gradient;
   a.gradient_angle_rad = opt.gradient_angle_deg * std::numbers::pi / 180.0;
   a.exposure_frames = opt.exposure, a.bit_depth = opt.bit_depth;
@@ -136,6 +181,7 @@ nlohmann::json appearance_json(const ptv::synth::RenderOptions& o) {
 }
 
 void run() {
+  opt.seed = parse_seed(opt.seed_text);
   const auto size = ptv::cli::parse_frame_size(opt.frame_size_px).value_or(std::array<int, 2>{832, 880});
   opt.width = size[0], opt.height = size[1];
   if (opt.input.empty() == opt.scene.empty())
@@ -150,6 +196,7 @@ void run() {
   if (!opt.scene.empty()) {
     const double r = opt.radius_px ? ptv::require_positive(*opt.radius_px, "--radius-px")
                                    : cal.diameter_mm / 2.0 / cal.mm_per_px;
+    check_scene_size(r, opt.phi);
     if (opt.scene == "dense") {
       // Independent packings, one per frame (no motion): detection tests.
       for (int f = 0; f < opt.n_frames; ++f) {
@@ -228,7 +275,7 @@ void run() {
                          {"obstacle_circles_px", opt.obstacle_circles},
                          {"truth_position", "frame time = mid-exposure"},
                          {"calibration", ptv::calib::to_json(cal, opt.width, opt.height)}};
-  ptv::write_text_atomic(out.file("render.json"), meta.dump(2) + "\n");
+  ptv::write_text_atomic(out.file("render.json"), ptv::json_text(meta, 2) + "\n");
   out.commit();
   std::printf("rendered %zu frames (%zu particles-frames) into %s\n", selected.size(), kept.size(),
               opt.out.outdir.c_str());
@@ -238,7 +285,7 @@ ptv::cli::Registrar reg{{"render", "Render synthetic frames with ground truth (t
   sub.add_option("TRAJECTORIES", opt.input, "tracks CSV (frame,particle,x,y,r px) or DEM trajectories .h5 (mm)");
   sub.add_option("--scene", opt.scene, "generate the truth instead: dense (static packings), lattice (crystals of touching disks) or flow (silo-like sink flow)");
   sub.add_option("--n-frames", opt.n_frames, "frames of a generated scene")->default_val(40)->check(CLI::PositiveNumber);
-  sub.add_option("--seed", opt.seed, "seed of the scene and of the noise")->default_val(1);
+  sub.add_option("--seed", opt.seed_text, "seed of the scene and of the noise, 0..2^64-1")->default_val("1");
   sub.add_option("--phi", opt.phi, "packing fraction of a generated scene")->default_val(0.80);
   sub.add_option("--max-speed-px-per-frame", opt.max_speed, "flow scene: largest speed, px/frame")->default_val(4.0);
   sub.add_option("--gap-px", opt.gap_px, "lattice scene: surface gap between neighbours, px (0 = tangent)")->default_val(0.1);

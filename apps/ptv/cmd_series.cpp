@@ -24,8 +24,11 @@ void run_series() {
   for (const auto& d : opt.rundirs) {
     // Accept the stats folder itself or a run folder with stats/ inside.
     fs::path file = fs::path(d) / "stats.json";
-    if (!fs::exists(file) && fs::exists(fs::path(d) / "stats" / "stats.json")) file = fs::path(d) / "stats" / "stats.json";
-    if (!fs::exists(file)) throw ptv::InputError(ptv::describe(d, "no stats.json (run `ptv stats` first)"));
+    std::error_code ec;
+    if (!fs::exists(fs::symlink_status(file, ec)) && fs::exists(fs::path(d) / "stats" / "stats.json", ec))
+      file = fs::path(d) / "stats" / "stats.json";
+    if (!fs::exists(fs::symlink_status(file, ec)))
+      throw ptv::InputError(ptv::describe(d, "no stats.json (run `ptv stats` first)"));
     const auto j = nlohmann::json::parse(ptv::read_text(file), nullptr, false);
     if (j.is_discarded()) throw ptv::InputError(ptv::describe(file.string(), "not valid JSON"));
     std::string name = fs::path(d).lexically_normal().filename().string();

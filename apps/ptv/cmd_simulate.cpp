@@ -21,6 +21,7 @@
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/json.hpp"
+#include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/thread_pool.hpp"
 #include "ptv/dem/run.hpp"
@@ -102,7 +103,16 @@ void simulate() {
   using namespace ptv;
   dem::Scene scene = dem::load_scene(opt.scene, opt.sets);
   if (opt.seed) scene.seed = *opt.seed;
-  if (opt.max_time_s) scene.max_time_s = require_positive(*opt.max_time_s, "--max-time-s");
+  if (opt.max_time_s) {  // checked as the scene key is (the step count), and named as the flag
+    auto sets = opt.sets;
+    sets.push_back("discharge.max_time_s=" + format_exact(require_positive(*opt.max_time_s, "--max-time-s")));
+    try {
+      scene = dem::load_scene(opt.scene, sets);
+    } catch (const ConfigError& e) {
+      throw ConfigError(describe("--max-time-s " + format_exact(*opt.max_time_s), e.what()));
+    }
+    if (opt.seed) scene.seed = *opt.seed;
+  }
   ptv::check_thread_count(opt.threads, "--threads");
   const fs::path outdir = output_folder_path(opt.out.outdir);  // "-o run/" names run, not run/.partial
   const fs::path work = outdir.string() + ".partial";
@@ -160,9 +170,9 @@ void simulate() {
   for (std::size_t k = 0; k < r.exit_times_s.size(); ++k)
     ec << csv_number(r.exit_times_s[k]) << ',' << r.exit_ids[k] << ',' << (k + 1) << '\n';
   write_text_atomic(out.file("exit_counts.csv"), ec.str());
-  write_text_atomic(out.file("summary.json"), summary.dump(2) + "\n");
+  write_text_atomic(out.file("summary.json"), ptv::json_text(summary, 2) + "\n");
   nlohmann::json runj{{"run", to_json(info)}, {"scene", scene.as_json}, {"set", scene.overrides}};
-  write_text_atomic(out.file("run.json"), runj.dump(2) + "\n");
+  write_text_atomic(out.file("run.json"), ptv::json_text(runj, 2) + "\n");
   out.commit();
   fs::remove_all(work);
 
@@ -185,7 +195,7 @@ void simulate() {
 
 ptv::cli::Registrar reg{{"simulate", "Run the embedded DEM of a scene (pour, settle, discharge, clogs)",
                          [](CLI::App& sub) {
-  sub.add_option("SCENE", opt.scene, "scene file (TOML, lengths in d; see docs/dem.md)")->required()->check(CLI::ExistingFile);
+  sub.add_option("SCENE", opt.scene, "scene file (TOML, lengths in d; see docs/dem.md)")->required()->check(ptv::cli::ExistingInputFile);
   ptv::cli::add_output_flags(sub, opt.out);
   sub.add_option("--set", opt.sets,
                  "KEY=VALUE: override a scene key, checked as in the file (repeatable), e.g. "

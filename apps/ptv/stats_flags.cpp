@@ -1,6 +1,8 @@
 #include "stats_flags.hpp"
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/tables.hpp"
+#include "ptv/io/frames.hpp"
 
 namespace ptv::cli {
 
@@ -18,7 +20,7 @@ void add_run_flags(CLI::App& sub, RunFlags& f, bool all) {
   sub.add_flag("--recalibrate", f.recalibrate,
                "let --mm-per-px, --fps, --exit-px, --diameter-mm override the input's calibration "
                "(positions recomputed from its pixel columns); without it a contradicting flag is refused");
-  sub.add_option("--background", f.background, "PNG frame drawn under the quiver plot")->check(CLI::ExistingFile);
+  sub.add_option("--background", f.background, "PNG frame drawn under the quiver plot")->check(ptv::cli::ExistingInputFile);
 }
 
 pipeline::StatsOptions stats_options(const std::string& tracks, const CalibrationFlags& cal, const RunFlags& run) {
@@ -39,10 +41,21 @@ pipeline::StatsOptions stats_options(const std::string& tracks, const Calibratio
   o.run.shape = run.shape;
   o.run.exit_width_mm = run.exit_width_mm;
   o.run.obstacle_height_mm = run.obstacle_height_mm;
+  // The config's [run] (checked whether or not a flag overrides it) comes
+  // between the flags and the input's stored metadata, as for ptv track.
+  const RunInfo configured = run_info_from_config(o.config);
+  if (o.run.shape.empty() && o.config.has("run.obstacle_shape")) o.run.shape = configured.obstacle_shape;
+  if (!o.run.exit_width_mm) o.run.exit_width_mm = configured.exit_width_mm;
+  if (!o.run.obstacle_height_mm) o.run.obstacle_height_mm = configured.obstacle_height_mm;
   o.run.frame_size_px = parse_frame_size(run.frame_size_px);
   o.run.t_min_s = run.t_min_s;
   o.run.t_max_s = run.t_max_s;
   o.run.all_times = run.all_times;
+  if (!run.background.empty()) {  // by its header, before gnuplot decodes it (20000 x 20000 px took 23.7 GB)
+    const auto header = io::read_image_header(run.background);
+    if (header.format != "png")
+      throw InputError(describe(run.background, "--background: expected a PNG image, the file is " + header.format));
+  }
   o.run.background_png = run.background;
   return o;
 }

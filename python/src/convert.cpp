@@ -18,7 +18,7 @@ using ptv::ConfigError;
 using ptv::InputError;
 using ptv::describe;
 
-py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(ptv::json_text(j)); }
 
 nlohmann::json from_python(py::handle o, const std::string& what) {
   if (o.is_none()) return nullptr;

@@ -69,8 +69,10 @@ std::string cell(const std::optional<double>& v, int digits) { return v ? format
 }  // namespace
 
 Run load_run(const fs::path& path, const std::string& label) {
-  fs::path file = fs::is_directory(path) ? path / "stats.json" : path;
-  if (!fs::exists(file)) throw InputError(describe(file.string(), "no such file (expected a stats.json from ptv stats)"));
+  std::error_code ec;
+  fs::path file = fs::is_directory(path, ec) ? path / "stats.json" : path;
+  if (const auto why = unreadable_reason(file); !why.empty())
+    throw InputError(describe(file.string(), why + " (expected a stats.json from ptv stats)"));
   auto j = nlohmann::json::parse(read_text(file), nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw InputError(describe(file.string(), "not a JSON object"));
   for (const char* key : {"phi", "tgx_mm2_s2", "n_samples"})

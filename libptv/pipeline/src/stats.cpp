@@ -1,4 +1,5 @@
 #include "ptv/pipeline/stats.hpp"
+#include "ptv/core/json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -89,7 +90,8 @@ struct Beside {
 Beside run_json_beside(const fs::path& tracks) {
   Beside b;
   const fs::path p = tracks.parent_path() / "run.json";
-  if (!fs::exists(p)) return b;
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(p, ec))) return b;  // a link (a loop, /dev/zero) is read_text's to name
   const auto j = nlohmann::json::parse(read_text(p), nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw InputError(describe(p.string(), "not a JSON object"));
   b.run = run_info_from_json(j.contains("run") ? j["run"] : j, p.string());
@@ -357,7 +359,7 @@ StatsInput physical_stats_input(Trajectories t, const nlohmann::json* stored, co
 StatsInput load_stats_input(const StatsOptions& o) {
   o.config.reject_unknown_keys(config_keys());  // a typo anywhere in a PTV config, not only under [stats]
   const fs::path& path = o.tracks;
-  if (!fs::exists(path)) throw InputError(describe(path.string(), "no such file"));
+  if (const auto why = unreadable_reason(path); !why.empty()) throw InputError(describe(path.string(), why));
   const std::string ext = path.extension().string();
   if (ext == ".h5" || ext == ".hdf5") return load_h5(o);
   if (ext == ".csv") return load_csv(o);
@@ -410,7 +412,7 @@ StatsResult compute_stats(StatsInput l, const StatsOptions& o) {
 void write_stats_outputs(const StatsResult& r, const StatsOptions& o, const OutputDir& out) {
   const nlohmann::json& j = r.json;
   const auto& info = r.trajectories.info;
-  write_text_atomic(out.file("stats.json"), j.dump(2) + "\n");
+  write_text_atomic(out.file("stats.json"), ptv::json_text(j, 2) + "\n");
   std::vector<io::H5Dataset> datasets;
   for (auto& a : analysis::region_arrays(r.stats)) datasets.push_back({a.path, a.values, a.shape, a.unit});
   for (auto& a : analysis::field_arrays(r.field)) datasets.push_back({a.path, a.values, a.shape, a.unit});
@@ -427,7 +429,7 @@ void write_stats_outputs(const StatsResult& r, const StatsOptions& o, const Outp
   analysis::write_pdf_figures(out.staging(), r.stats, title);
   std::optional<analysis::BackgroundImage> bg;
   if (!o.run.background_png.empty()) {
-    if (!fs::exists(o.run.background_png))
+    if (std::error_code ec; !fs::exists(o.run.background_png, ec))
       throw InputError(describe(o.run.background_png.string(), "no such file (--background)"));
     const auto e = calib::resolve_exit_px(r.calibration, r.frame_size_px[0], r.frame_size_px[1]);
     const double s = r.calibration.mm_per_px;

@@ -275,7 +275,7 @@ class TrackFiles {
     h5_.set_parameters(parameters);
     h5_.close();
     csv_.commit();
-    write_text_atomic(out_.file("run.json"), parameters.dump(2) + "\n");
+    write_text_atomic(out_.file("run.json"), ptv::json_text(parameters, 2) + "\n");
   }
 
  private:
@@ -304,7 +304,7 @@ TrackResult track_footage(const TrackOptions& o, const FrameCallback& on_frame) 
 void write_track_outputs(const TrackResult& r, const OutputDir& out) {
   io::write_tracks_csv(out.file("tracks.csv"), r.pixels, &r.trajectories);
   io::write_trajectories_h5(out.file("tracks.h5"), r.trajectories, &r.pixels, r.parameters, h5_options(r));
-  write_text_atomic(out.file("run.json"), r.parameters.dump(2) + "\n");
+  write_text_atomic(out.file("run.json"), ptv::json_text(r.parameters, 2) + "\n");
 }
 
 TrackResult track_footage_to(const TrackOptions& o, const OutputDir& out, const FrameCallback& on_frame) {

@@ -479,7 +479,7 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   }
   j["rows"] = nlohmann::json::array();
   for (const auto& r : rows) j["rows"].push_back(to_json(r));
-  write_text_atomic(out.file("tradeoff.json"), j.dump(2) + "\n");
+  write_text_atomic(out.file("tradeoff.json"), ptv::json_text(j, 2) + "\n");
 
   detail::plot_velocity_stage(rows, out);
   detail::plot_dem_stage(rows, out);
