@@ -12,6 +12,7 @@ import itertools
 import json
 import os
 import re
+import shlex
 
 # Short names of the keys that name a run folder; other keys use their last part.
 ALIASES = {"obstacle.shape": "", "exit.width_mm": "W", "obstacle.height_mm": "L", "seed": "seed"}
@@ -55,7 +56,7 @@ class Run:
             raise CampaignError(f"run name {self.name!r} from {self.sets}: use numbers and plain words as values")
 
     def set_flags(self) -> str:
-        return " ".join(f"--set '{k}={value_text(v)}'" for k, v in self.sets.items())
+        return " ".join("--set " + shlex.quote(f"{k}={value_text(v)}") for k, v in self.sets.items())
 
 
 class Footage:
@@ -90,7 +91,7 @@ class Footage:
         if self.L_mm is not None:
             f.append(f"--obstacle-height-mm {self.L_mm}")
         if self.config:
-            f.append(f"--config '{self.config}'")
+            f.append("--config " + shlex.quote(str(self.config)))
         if self.flags:
             f.append(self.flags)
         return " ".join(f)
@@ -105,6 +106,9 @@ class Campaign:
             raise CampaignError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(TOP_KEYS)})")
         self.name = str(config.get("name", "campaign"))
         self.output = str(config.get("output", os.path.join("out", "campaigns", self.name)))
+        if not self.output.strip() or os.path.abspath(self.output) == os.path.abspath(os.sep):
+            # "" put every output under the filesystem root ("/runs/...")
+            raise CampaignError(f"{where}: output = {self.output!r}: must name a folder (not empty, not /)")
         self.ptv = str(config.get("ptv", "ptv"))
         self.base_dir = base_dir
         self.runs: list[Run] = []
