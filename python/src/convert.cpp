@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 
 namespace ptvpy {
 
