@@ -15,7 +15,7 @@
 # each of which must end in a clean InputError.
 set(PTV_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz target runs under ctest -L fuzz")
 
-set(_fuzzed cih cihx mraw tracks_csv loadcell_csv runs_csv config scene h5md lammps_dump image)
+set(_fuzzed cih cihx mraw tracks_csv loadcell_csv runs_csv config scene h5md lammps_dump image run_json)
 set(_libs_cih ptv::io)
 set(_libs_cihx ptv::io)
 set(_libs_mraw ptv::io)
@@ -28,6 +28,7 @@ set(_libs_runs_csv ptv::flow)
 set(_libs_config ptv::pipeline ptv::flow)
 set(_libs_scene ptv::dem)
 set(_libs_lammps_dump ptv::lammps)
+set(_libs_run_json ptv::calib)
 # Which replay driver runs a target's corpus and its regression inputs.
 foreach(name IN LISTS _fuzzed)
   set(_corpus_of_${name} ${name})
