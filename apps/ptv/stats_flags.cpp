@@ -41,12 +41,6 @@ pipeline::StatsOptions stats_options(const std::string& tracks, const Calibratio
   o.run.shape = run.shape;
   o.run.exit_width_mm = run.exit_width_mm;
   o.run.obstacle_height_mm = run.obstacle_height_mm;
-  // The config's [run] (checked whether or not a flag overrides it) comes
-  // between the flags and the input's stored metadata, as for ptv track.
-  const RunInfo configured = run_info_from_config(o.config);
-  if (o.run.shape.empty() && o.config.has("run.obstacle_shape")) o.run.shape = configured.obstacle_shape;
-  if (!o.run.exit_width_mm) o.run.exit_width_mm = configured.exit_width_mm;
-  if (!o.run.obstacle_height_mm) o.run.obstacle_height_mm = configured.obstacle_height_mm;
   o.run.frame_size_px = parse_frame_size(run.frame_size_px);
   o.run.t_min_s = run.t_min_s;
   o.run.t_max_s = run.t_max_s;

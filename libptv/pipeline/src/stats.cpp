@@ -317,6 +317,19 @@ analysis::TimeWindow resolve_window(const StatsInput& l, const StatsOptions& o) 
   return w;
 }
 
+// The config's [run] (checked, whichever values a flag overrides) comes between
+// the input's stored metadata and the flags, as for ptv track; the same for
+// the command and the Python module.
+void apply_config_run(RunInfo& info, const Config& config) {
+  const RunInfo configured = run_info_from_config(config);
+  if (config.has("run.obstacle_shape")) {
+    info.obstacle_shape = configured.obstacle_shape;
+    if (configured.obstacle_shape == "none") info.obstacle_height_mm.reset();
+  }
+  if (configured.exit_width_mm) info.exit_width_mm = configured.exit_width_mm;
+  if (configured.obstacle_height_mm) info.obstacle_height_mm = configured.obstacle_height_mm;
+}
+
 void apply_run_overrides(RunInfo& info, const StatsOverrides& run) {
   if (!run.shape.empty()) info.obstacle_shape = run.shape;
   if (run.shape == "none") info.obstacle_height_mm.reset();  // no obstacle: no L
@@ -370,6 +383,7 @@ StatsResult compute_stats(const StatsOptions& o) { return compute_stats(load_sta
 
 StatsResult compute_stats(StatsInput l, const StatsOptions& o) {
   Trajectories& t = l.trajectories;
+  apply_config_run(t.info, o.config);
   apply_run_overrides(t.info, o.run);
   validate(t, o.tracks.string());
 
