@@ -22,6 +22,7 @@ packages=(
   libjpeg62-turbo-dev
   python3-tqdm              # the Python module's progress bars (optional: logging without it)
   chromium                  # tests/python/test_report.py: the HTML report in a headless browser
+  libexpat1-dev             # .cihx headers through a real XML parser (libptv/io)
 )
 if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 missing=()

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/output_dir.hpp"
 
 namespace ptv::io {
 
@@ -42,7 +43,7 @@ std::string num(double v) {
 class File {
  public:
   explicit File(const fs::path& path) : path_(path), out_(path, std::ios::binary) {
-    if (!out_) throw InputError(describe(path.string(), "cannot create file"));
+    if (!out_) throw InputError(describe(display_path(path).string(), "cannot create file" + errno_text()));
   }
   File& operator<<(const std::string& s) {
     out_ << s;
@@ -50,7 +51,7 @@ class File {
   }
   void close() {
     out_.flush();
-    if (!out_) throw InputError(describe(path_.string(), "cannot write (disk full?)"));
+    if (!out_) throw InputError(describe(display_path(path_).string(), "cannot write (disk full?)" + errno_text()));
     out_.close();
   }
 
