@@ -97,6 +97,12 @@ constexpr std::size_t kMoreDisksMin = 3;
 /// the one misled (touching disks, soft edges, shading), since the model fits
 /// the whole particle image.
 constexpr double kMaxRmsDifferencePx = 0.1;
+/// ... but less than this many radii: further apart, the two fit different
+/// things (a ring's inner and outer edge), and neither is evidence for the other.
+constexpr double kMaxShiftRadii = 0.05;
+/// The model is not tried on larger disks: its cost grows as r^2 (a front-lit
+/// r = 73 px photo took 10 min to learn), and the outline is sub-pixel there.
+constexpr double kMaxModelRadiusPx = 32;
 /// Frames tried before the decisions are given up (settings as given).
 constexpr int kDecideFrames = 20;
 
@@ -216,7 +222,9 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
     // unexplained (missed disks: crystals, soft edges) or the particles are
     // bright (front-lit steel, whose outline a rim or a highlight can bias).
     const Unexplained u = unexplained(image, outline.detections);
-    const bool try_model = u.share > kMaxUnexplainedShare || (u.bright && p.choose_shaded_model);
+    const double r_nominal = 0.5 * (p.r_min_px + p.r_max_px);
+    const bool try_model =
+        r_nominal <= kMaxModelRadiusPx && (u.share > kMaxUnexplainedShare || (u.bright && p.choose_shaded_model));
     FrameDetections model;
     if (try_model) model = detail::detect_model(image, frame, pm, masks_, {}, &learned);
     const std::size_t no = outline.detections.size(), nm = model.detections.size();
@@ -224,7 +232,10 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
     const std::size_t more = std::max(kMoreDisksMin, static_cast<std::size_t>(kMoreDisksFrac * static_cast<double>(no)));
     std::string reason;
     bool use_model = false;
-    if (!try_model) {
+    if (r_nominal > kMaxModelRadiusPx) {
+      reason = format("outline: disks of r = %.3g px are too large for the model (tried up to %.3g px)", r_nominal,
+                      kMaxModelRadiusPx);
+    } else if (!try_model) {
       reason = format("outline: its disks explain the frame (%.2g %% of the particle-like pixels outside them; the "
                       "model is tried above %.2g %%)",
                       100 * u.share, 100 * kMaxUnexplainedShare);
@@ -235,10 +246,14 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
       use_model = true;
       reason = format("model: it finds %.0f disks where the outline finds %.0f", static_cast<double>(nm),
                       static_cast<double>(no));
-    } else if (ag.rms_px > kMaxRmsDifferencePx) {
+    } else if (ag.rms_px > kMaxRmsDifferencePx && ag.rms_px < kMaxShiftRadii * r_nominal) {
       use_model = true;
       reason = format("model: it places the %.0f disks both find %.3g px rms from the outline's (more than %.2g px)",
                       static_cast<double>(ag.matched), ag.rms_px, kMaxRmsDifferencePx);
+    } else if (ag.rms_px >= kMaxShiftRadii * r_nominal) {
+      reason = format("outline: the model places the %.0f disks both find %.3g px rms from the outline's, too far "
+                      "to be the same outline (the two fit different things; give --method to choose)",
+                      static_cast<double>(ag.matched), ag.rms_px);
     } else {
       reason = format("outline: the model finds %.0f disks to its %.0f and places them within %.3g px rms",
                       static_cast<double>(nm), static_cast<double>(no), ag.rms_px);
@@ -272,7 +287,7 @@ bool Detector::guided_frames() const {
 }
 
 bool Detector::model_guided_frames() const {
-  return params_.full_detect_every > 1 && params_.refinement == Refinement::Model;
+  return params_.full_detect_every > 1 && params_.refinement == Refinement::Model && params_.model_guided_frames;
 }
 
 bool Detector::uses_expected_positions() const {

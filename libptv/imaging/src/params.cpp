@@ -16,8 +16,8 @@ namespace {
 // found in every frame by the guided search, so the full pass is a safety net
 // for what it misses; at 500 fps this is 2 per second of footage.
 constexpr int kFastFullDetectEvery = 250;
-// Modes auto and accurate: a full detection every 100 frames (5 per second
-// of footage at 500 fps), track-guided frames between.
+// Mode auto: a full detection every 100 frames (5 per second of footage at
+// 500 fps), track-guided outline frames between.
 constexpr int kFullDetectEvery = 100;
 constexpr double kMaxRadiusPx = 1000;      // the largest bead radius searched, px
 constexpr double kMaxSmoothSigmaPx = 100;  // the widest smoothing, px
@@ -115,6 +115,7 @@ void apply_mode(DetectParams& p, DetectMode mode) {
   p.full_detect_every = defaults.full_detect_every;
   p.choose_radius = p.choose_refinement = false;
   p.choose_shaded_model = true;
+  p.model_guided_frames = false;
   switch (mode) {
     case DetectMode::Auto:
       p.full_detect_every = kFullDetectEvery;
@@ -126,12 +127,10 @@ void apply_mode(DetectParams& p, DetectMode mode) {
       p.full_detect_every = kFastFullDetectEvery;
       p.choose_radius = p.choose_refinement = true;
       p.choose_shaded_model = false;
+      p.model_guided_frames = true;
       break;
     case DetectMode::Balanced: break;
-    case DetectMode::Accurate:
-      p.refinement = Refinement::Model;
-      p.full_detect_every = kFullDetectEvery;
-      break;
+    case DetectMode::Accurate: p.refinement = Refinement::Model; break;
   }
 }
 

@@ -56,9 +56,9 @@ enum class OutlineEdge {
 /// and wins (e.g. mode = "fast" with method = "model" fits the model).
 enum class DetectMode {
   Auto,      ///< the default: the first frame decides the radius range and outline or model; track-guided frames
-  Fast,      ///< as auto with 24 rays and one Hough pass, full detections further apart
+  Fast,      ///< as auto with 24 rays and one Hough pass, full detections further apart, guided model frames
   Balanced,  ///< outline with 64 rays, two Hough passes, a full detection in every frame, nothing decided from the footage
-  Accurate,  ///< method = "model": the learned appearance fitted to every disk, track-guided model frames between full ones
+  Accurate,  ///< method = "model": the learned appearance fitted to every disk in every frame
 };
 
 struct DetectParams {
@@ -87,10 +87,9 @@ struct DetectParams {
   /// particles are looked for only where particle-like pixels are left
   /// unexplained (docs/imaging.md "Track-guided frames"). A full detection also
   /// runs when nothing is expected and after a frame that lost > 10% of the
-  /// expected particles. 0: a full detection in every frame (mode balanced;
-  /// auto and accurate: 100, fast: 250). 1 is the same as 0. Method model:
-  /// the guided frames fit the learned appearance where the tracks expect
-  /// their particles (docs/imaging.md "Track-guided frames").
+  /// expected particles. 0: a full detection in every frame (modes balanced,
+  /// accurate; auto: 100, fast: 250). 1 is the same as 0. Method model: see
+  /// model_guided_frames (docs/imaging.md "Track-guided frames").
   int full_detect_every = 0;
   /// Sequences (Detector): the first frame decides the radius range from the
   /// footage (scan_radius, scale.hpp), the range above being the first guess,
@@ -105,6 +104,13 @@ struct DetectParams {
   /// choose_refinement on bright-on-dark footage (front-lit steel): the model's
   /// shading fit costs ~a minute to learn, so mode fast does not try it.
   bool choose_shaded_model = true;
+  /// Method model with full_detect_every > 1: the frames between full
+  /// detections fit the learned appearance where the tracks expect the
+  /// particles (mode fast). Off (modes auto, accurate): a full model detection
+  /// in every frame, since a guided fit started more than a pixel off (a sudden
+  /// change of motion) lags behind (0.3-0.8 px RMSE on the independent crystal
+  /// played forward and backward, against 0.03 px in full).
+  bool model_guided_frames = false;
   /// Minimum distance between two centres as a fraction of 2 * r_min_px
   /// (< 1 so that touching disks, 2 r apart, are both kept). Also the
   /// non-maximum-suppression distance after refinement.
