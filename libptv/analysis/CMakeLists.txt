@@ -12,6 +12,8 @@ add_library(ptv_analysis
   src/figures.cpp
   src/series.cpp
   src/observables.cpp
+  src/order.cpp
+  src/alternation.cpp
 )
 add_library(ptv::analysis ALIAS ptv_analysis)
 target_include_directories(ptv_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -29,9 +29,9 @@ TEST(Series, TableAndNoObstacleLevel) {
   const auto csv = series_csv(runs);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "name,shape,W_mm,L_mm,phi,phi_stderr,tgx_mm2_s2,tgx_stderr_mm2_s2,tgy_mm2_s2,tgy_stderr_mm2_s2,"
-            "mean_vx_mm_s,mean_vy_mm_s,n_samples,n_frames");
+            "psi6_abs,psi6_abs_stderr,mean_vx_mm_s,mean_vy_mm_s,n_samples,n_frames");
   // Sorted by shape then L; an absent Tgx is an empty cell, not NaN.
-  EXPECT_NE(csv.find("\na,triangle,25,20,0.5,0.01,,10,,,,,100,50\nb,triangle,25,40,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\na,triangle,25,20,0.5,0.01,,10,,,,,,,100,50\nb,triangle,25,40,"), std::string::npos) << csv;
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   EXPECT_EQ(csv.find("NaN"), std::string::npos);
 }

@@ -40,6 +40,23 @@ std::vector<NamedArray> region_arrays(const RegionStats& s) {
   scalar(out, "region_mm/y1", s.region_mm.y1, "mm");
   histogram(out, "pdf_vx", s.pdf_vx);
   histogram(out, "pdf_vy", s.pdf_vy);
+  if (!s.psi6_hist.counts.empty()) {  // |psi6| is a pure number: unitless edges and density
+    const std::string base = "observables/psi6_hist/";
+    out.push_back({base + "edges", s.psi6_hist.edges_mm_s, {s.psi6_hist.edges_mm_s.size()}, "1"});
+    out.push_back({base + "counts", as_doubles(s.psi6_hist.counts), {s.psi6_hist.counts.size()}, "1"});
+    out.push_back({base + "density", s.psi6_hist.density, {s.psi6_hist.density.size()}, "1"});
+  }
+  if (s.alternation && !s.alternation->bin_start_s.empty()) {
+    const auto& a = *s.alternation;
+    const std::string base = "observables/alternation/";
+    out.push_back({base + "bin_start_s", a.bin_start_s, {a.bin_start_s.size()}, "s"});
+    out.push_back({base + "share_left", a.share_left, {a.share_left.size()}, "1"});
+    out.push_back({base + "left", as_doubles(a.left), {a.left.size()}, "1"});
+    out.push_back({base + "right", as_doubles(a.right), {a.right.size()}, "1"});
+    if (!a.switch_times_s.empty())
+      out.push_back({base + "switch_times_s", a.switch_times_s, {a.switch_times_s.size()}, "s"});
+    if (!a.dwell_s.empty()) out.push_back({base + "dwell_s", a.dwell_s, {a.dwell_s.size()}, "s"});
+  }
   out.push_back({"observables/frames", as_doubles(s.frames), {s.frames.size()}, "1"});
   out.push_back({"observables/phi_per_frame", s.phi_per_frame, {s.phi_per_frame.size()}, "1"});
   return out;

@@ -89,6 +89,78 @@ bool pdf_figure(const fs::path& dir, const std::string& name, const Histogram& h
   return plot::render(fig);
 }
 
+// Histogram of |psi6| in region A (linear axes, bars: block standard errors).
+bool psi6_figure(const fs::path& dir, const RegionStats& s, const std::string& title) {
+  const Histogram& h = s.psi6_hist;
+  if (h.density.empty() || !s.psi6_abs) return false;
+  const bool bars = h.density_stderr.size() == h.density.size();
+  std::ostringstream data;
+  data << "# |psi6| bin centre, density, count, density standard error (NaN: undefined)\n";
+  for (std::size_t i = 0; i < h.density.size(); ++i)
+    data << format_exact(0.5 * (h.edges_mm_s[i] + h.edges_mm_s[i + 1])) << " " << format_exact(h.density[i]) << " "
+         << h.counts[i] << " " << format_exact(bars ? h.density_stderr[i] : std::nan("")) << "\n";
+  std::ostringstream b;
+  b << "set title " << quote(title) << "\nset xlabel '|{/Symbol y}_6|'\nset ylabel 'PDF'\nset xrange [0:1.05]\n"
+    << "set yrange [0:*]\nset grid\nset key top left\nset style fill solid 0.4\n"
+    << "plot 'psi6_hist.dat' using 1:2 with boxes lc rgb '#1f4e9c' title "
+    << quote("mean " + format_sig(*s.psi6_abs, 3) + (s.psi6_abs_stderr ? " +- " + format_sig(*s.psi6_abs_stderr, 2) : "") +
+             ", " + std::to_string(s.n_psi6_grains) + " grain-frames")
+    << ", \\\n  'psi6_hist.dat' using 1:2:4 with yerrorbars pt 0 lc rgb 'black' notitle\n";
+  plot::Figure fig;
+  fig.png = dir / "psi6_hist.png";
+  fig.body = b.str();
+  fig.data.push_back({"psi6_hist.dat", data.str()});
+  return plot::render(fig);
+}
+
+// Alternate flow: the left share against time with the switches (top), the
+// dwell times between switches (bottom).
+bool alternation_figure(const fs::path& dir, const Alternation& a, const std::string& title) {
+  if (a.bin_start_s.empty()) return false;
+  std::ostringstream data, dwell;
+  data << "# bin centre (s), left share (NaN: no crossing), left, right crossings\n";
+  for (std::size_t k = 0; k < a.bin_start_s.size(); ++k)
+    data << format_exact(a.bin_start_s[k] + 0.5 * a.params.bin_s) << " " << format_exact(a.share_left[k]) << " "
+         << a.left[k] << " " << a.right[k] << "\n";
+  dwell << "# dwell time between consecutive switches (s)\n";
+  for (double d : a.dwell_s) dwell << format_exact(d) << "\n";
+  std::ostringstream b;
+  const double hi = 0.5 + a.params.hysteresis, lo = 0.5 - a.params.hysteresis;
+  b << "set multiplot layout 2,1 title " << quote(title) << "\n"
+    << "set xlabel 'time after opening (s)'\nset ylabel 'left share of the flux past the obstacle'\n"
+    << "set yrange [-0.05:1.05]\nset grid\nset key outside right top font ',9'\n";
+  int arrow = 1;
+  for (double t : a.switch_times_s)
+    b << "set arrow " << arrow++ << " from first " << format_exact(t) << ", graph 0 to first " << format_exact(t)
+      << ", graph 1 nohead lc rgb '#cc0000' dt 3\n";
+  b << "plot 'alternation.dat' using 1:2 with linespoints pt 7 ps 0.5 lc rgb '#1f4e9c' title "
+    << quote(std::to_string(a.n_left) + " left, " + std::to_string(a.n_right) + " right crossings") << ", \\\n  "
+    << format_exact(hi) << " with lines dt 2 lc rgb 'gray40' title 'thresholds', " << format_exact(lo)
+    << " with lines dt 2 lc rgb 'gray40' notitle, \\\n  NaN with lines dt 3 lc rgb '#cc0000' title "
+    << quote(std::to_string(a.switch_times_s.size()) + " switches") << "\n";
+  b << "unset arrow\nset yrange [0:*]\nset xlabel 'time between switches (s)'\nset ylabel 'count'\n";
+  if (a.dwell_s.empty()) {
+    b << "set label 1 'fewer than 2 switches: no dwell time' at graph 0.5, graph 0.5 center\n"
+      << "plot [0:1] NaN notitle\n";
+  } else {
+    const double bin = a.params.bin_s;
+    b << "set style fill solid 0.4\nbin(x) = " << format_exact(bin) << " * floor(x / " << format_exact(bin) << ") + "
+      << format_exact(0.5 * bin) << "\nplot 'alternation_dwell.dat' using (bin($1)):(1.0) smooth frequency with boxes "
+      << "lc rgb '#1f4e9c' title "
+      << quote("n = " + std::to_string(a.dwell_s.size()) + ", mean " + format_sig(*a.dwell_mean_s, 3) + " s" +
+               (a.dwell_stderr_s ? " +- " + format_sig(*a.dwell_stderr_s, 2) : ""))
+      << "\n";
+  }
+  b << "unset multiplot\n";
+  plot::Figure fig;
+  fig.png = dir / "alternation.png";
+  fig.height_px = 760;
+  fig.body = b.str();
+  fig.data.push_back({"alternation.dat", data.str()});
+  fig.data.push_back({"alternation_dwell.dat", dwell.str()});
+  return plot::render(fig);
+}
+
 // The plotted area: the field's extent, widened to the walls and the floor when they are drawn.
 Rect plot_extent(const VelocityField& f, const CellOutline& c) {
   Rect e = f.extent_mm();
@@ -256,6 +328,9 @@ std::vector<fs::path> write_pdf_figures(const fs::path& dir, const RegionStats& 
     out.push_back(dir / "pdf_vx.png");
   if (pdf_figure(dir, "pdf_vy", s.pdf_vy, s.mean_vy_mm_s, s.tgy_mm2_s2, "V_y", t + " - V_y in region A"))
     out.push_back(dir / "pdf_vy.png");
+  if (psi6_figure(dir, s, t + " - |{/Symbol y}_6| in region A")) out.push_back(dir / "psi6_hist.png");
+  if (s.alternation && alternation_figure(dir, *s.alternation, t + " - alternate flow past the obstacle"))
+    out.push_back(dir / "alternation.png");
   return out;
 }
 

@@ -20,6 +20,7 @@ void StatsParams::validate() const {
   if (disk_diameter_mm) require_positive(*disk_diameter_mm, "particles.diameter_mm");
   if (field_bin_mm) require_positive(*field_bin_mm, "stats.field_bin_mm");
   if (n_blocks < 1) throw ConfigError(describe("stats.n_blocks", "must be >= 1, got " + std::to_string(n_blocks)));
+  if (alternation) alternation->validate();
   if (block_frames && *block_frames < 1)
     throw ConfigError(describe("stats.block_frames", "must be >= 1, got " + std::to_string(*block_frames)));
 }
@@ -29,7 +30,8 @@ const KnownKeys& known_keys() {
       "stats.region_half_width_mm", "stats.region_height_mm", "stats.region_follows_L", "stats.pdf_bin_mm_s",
       "stats.pdf_range_mm_s", "stats.field_bin_mm", "stats.smoothing", "stats.sg_window", "stats.sg_order",
       "stats.max_gap_frames", "stats.n_blocks", "stats.block_frames", "stats.disk_radius",
-      "stats.t_min_s", "stats.t_max_s"};
+      "stats.t_min_s", "stats.t_max_s", "stats.alternation_line_y_mm", "stats.alternation_bin_s",
+      "stats.alternation_hysteresis"};
   return keys;
 }
 
@@ -77,6 +79,14 @@ StatsParams stats_params(const Config& config, const RunInfo& run) {
   } else {
     throw ConfigError(config.where("stats.disk_radius") + ": must be \"nominal\" or \"measured\", got \"" + radius +
                       "\"");
+  }
+  if (run.obstacle_shape != "none" && run.obstacle_height_mm) {
+    AlternationParams a;
+    a.line_y_mm = config.get_double("stats.alternation_line_y_mm", -*run.obstacle_height_mm);
+    a.bin_s = config.get_positive("stats.alternation_bin_s", a.bin_s);
+    a.hysteresis = config.get_double("stats.alternation_hysteresis", a.hysteresis);
+    a.max_gap_frames = p.velocity.max_gap_frames;
+    p.alternation = a;
   }
   try {
     p.validate();

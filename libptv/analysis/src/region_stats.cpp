@@ -6,6 +6,7 @@
 
 #include "ptv/analysis/accumulate.hpp"
 #include "ptv/analysis/observables.hpp"
+#include "ptv/analysis/order.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
@@ -24,18 +25,53 @@ nlohmann::json histogram_json(const Histogram& h) {
           {"density_unit", "s/mm"}};
 }
 
-// Per-frame packing fraction; frames in ascending order (points are sorted by frame).
-void packing_per_frame(const Trajectories& t, const StatsParams& p, RegionStats& s) {
+// |psi6| of the grains in A, with the frame (index into s.frames) of each.
+struct OrderInA {
+  std::vector<double> abs_psi6;
+  std::vector<std::size_t> frame_of;
+  double neighbours_sum = 0;
+};
+
+// Per-frame packing fraction and psi6; frames in ascending order (points are sorted by frame).
+OrderInA per_frame(const Trajectories& t, const StatsParams& p, RegionStats& s) {
+  OrderInA order;
   std::vector<TrajectoryPoint> frame_points;
   for (std::size_t i = 0; i < t.points.size();) {
     std::size_t j = i;
     frame_points.clear();
     while (j < t.points.size() && t.points[j].frame == t.points[i].frame) frame_points.push_back(t.points[j++]);
+    for (const auto& g : psi6_in_region(frame_points, p.region_mm, p.disk_diameter_mm)) {
+      order.abs_psi6.push_back(std::abs(g.psi6));
+      order.frame_of.push_back(s.frames.size());
+      order.neighbours_sum += g.n_neighbours;
+    }
     s.frames.push_back(t.points[i].frame);
     s.phi_per_frame.push_back(packing_fraction(frame_points, p.region_mm, p.disk_diameter_mm));
     i = j;
   }
   s.n_frames = static_cast<std::int64_t>(s.frames.size());
+  return order;
+}
+
+// Region-A mean |psi6|, its block standard error and histogram.
+void order_statistics(const OrderInA& o, std::size_t block_length, RegionStats& s) {
+  const auto blocks = static_cast<std::size_t>(s.n_blocks);
+  std::vector<double> sums(blocks, 0.0), counts(blocks, 0.0);
+  std::vector<std::size_t> block_of;
+  Welford w;
+  for (std::size_t i = 0; i < o.abs_psi6.size(); ++i) {
+    const std::size_t b = o.frame_of[i] / block_length;
+    block_of.push_back(b);
+    sums[b] += o.abs_psi6[i];
+    counts[b] += 1.0;
+    w.add(o.abs_psi6[i]);
+  }
+  s.n_psi6_grains = w.count();
+  s.psi6_abs = w.mean();
+  if (s.n_psi6_grains == 0) return;
+  s.psi6_abs_stderr = block_standard_error(sums, counts);
+  s.psi6_neighbours_mean = o.neighbours_sum / static_cast<double>(s.n_psi6_grains);
+  s.psi6_hist = histogram(o.abs_psi6, 0.05, std::array<double, 2>{0.0, 1.0}, &block_of, blocks);
 }
 
 // The velocity samples inside region A, with the block of frames each belongs to.
@@ -198,7 +234,7 @@ RegionStats region_stats(const Trajectories& t, const std::vector<VelocitySample
   s.frame_interval_s = t.frame_interval_s;
   s.n_velocity_samples_total = static_cast<std::int64_t>(samples.size());
 
-  packing_per_frame(t, p, s);
+  const OrderInA order = per_frame(t, p, s);
   const std::size_t F = s.frames.size();
   s.block_frames = p.block_frames ? *p.block_frames
                                   : static_cast<std::int64_t>(block_length_for(F, static_cast<std::size_t>(p.n_blocks)));
@@ -213,6 +249,9 @@ RegionStats region_stats(const Trajectories& t, const std::vector<VelocitySample
     s.phi_stderr = block_standard_error_series(s.phi_per_frame, L);
     if (!s.phi_stderr) s.warnings.push_back("fewer than 2 blocks of frames: phi_stderr undefined");
   }
+
+  order_statistics(order, L, s);
+  if (p.alternation) s.alternation = alternation(t, *p.alternation);
 
   const SamplesInA a = samples_in_region(samples, L, s);
   temperatures(a, s);
@@ -233,6 +272,13 @@ nlohmann::json stats_json(const RegionStats& s, const StatsParams& p, const RunI
   j["region_mm"] = {{"x0", s.region_mm.x0}, {"x1", s.region_mm.x1}, {"y0", s.region_mm.y0}, {"y1", s.region_mm.y1}};
   j["pdf_vx"] = histogram_json(s.pdf_vx);
   j["pdf_vy"] = histogram_json(s.pdf_vy);
+  j["alternation"] = s.alternation ? to_json(*s.alternation) : nlohmann::json(nullptr);
+  j["n_psi6_grains"] = s.n_psi6_grains;
+  j["psi6_neighbours_mean"] = json_or_null(s.psi6_neighbours_mean);
+  j["psi6_hist"] = {{"edges", s.psi6_hist.edges_mm_s},
+                    {"counts", s.psi6_hist.counts},
+                    {"density", s.psi6_hist.density},
+                    {"density_stderr", histogram_json(s.psi6_hist)["density_stderr"]}};
   nlohmann::json method;
   if (p.velocity.smoothing) {
     method["velocity"] = "savitzky_golay";
@@ -255,6 +301,8 @@ nlohmann::json stats_json(const RegionStats& s, const StatsParams& p, const RunI
   method["disk_diameter_mm"] = p.disk_diameter_mm ? nlohmann::json(*p.disk_diameter_mm) : nlohmann::json("measured r_mm");
   method["pdf_bin_mm_s"] = p.pdf_bin_mm_s;
   method["phi"] = "exact disk/rectangle intersection area, mean over frames";
+  method["psi6"] = "(1/6) sum over the <= 6 nearest neighbours within 1.2 d of exp(6 i theta); |psi6| over grains "
+                   "with centre in A, all frames";
   j["method"] = method;
   j["notes"] = p.notes;
   j["warnings"] = s.warnings;

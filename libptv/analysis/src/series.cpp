@@ -30,7 +30,11 @@ struct Group {
   std::vector<std::array<double, 4>> rows;
 };
 
-std::vector<Group> groups(const std::vector<SeriesRun>& runs, bool phi_vs_tgx, bool tgx_on_y) {
+using Member = std::optional<double> RegionStats::*;
+
+// Against L: y = `value` with error `err`; phi against Tgx when `phi_vs_tgx`.
+std::vector<Group> groups(const std::vector<SeriesRun>& runs, bool phi_vs_tgx, Member value = nullptr,
+                          Member err = nullptr) {
   std::map<std::string, Group> by_shape;
   for (const auto& r : runs) {
     if (r.no_obstacle()) continue;
@@ -40,10 +44,9 @@ std::vector<Group> groups(const std::vector<SeriesRun>& runs, bool phi_vs_tgx, b
       if (!o.tgx_mm2_s2 || !o.phi) continue;
       row = {*o.tgx_mm2_s2, *o.phi, o.phi_stderr.value_or(0.0), o.tgx_stderr_mm2_s2.value_or(0.0)};
     } else {
-      const auto& v = tgx_on_y ? o.tgx_mm2_s2 : o.phi;
-      const auto& e = tgx_on_y ? o.tgx_stderr_mm2_s2 : o.phi_stderr;
+      const auto& v = o.*value;
       if (!v) continue;
-      row = {*r.run.obstacle_height_mm, *v, e.value_or(0.0), 0.0};
+      row = {*r.run.obstacle_height_mm, *v, (o.*err).value_or(0.0), 0.0};
     }
     auto& g = by_shape[r.run.obstacle_shape];
     g.shape = r.run.obstacle_shape;
@@ -166,15 +169,20 @@ std::vector<fs::path> write_series_figures(const fs::path& dir, const std::vecto
     if (widths.size() == 1) w_note = " at W = " + format_sig(widths.begin()->first, 4) + " mm";
   }
   const auto tgx0 = no_obstacle_level(runs, true), phi0 = no_obstacle_level(runs, false);
-  if (series_figure(dir, "tgx_vs_L", groups(runs, false, true), tgx0, std::nullopt, "L (mm)", "T_{gx} (mm^2/s^2)",
+  if (series_figure(dir, "tgx_vs_L", groups(runs, false, &RegionStats::tgx_mm2_s2, &RegionStats::tgx_stderr_mm2_s2), tgx0, std::nullopt, "L (mm)", "T_{gx} (mm^2/s^2)",
                     "Horizontal granular temperature in region A" + w_note, false))
     out.push_back(dir / "tgx_vs_L.png");
-  if (series_figure(dir, "phi_vs_L", groups(runs, false, false), phi0, std::nullopt, "L (mm)", "packing fraction {/Symbol f}",
+  if (series_figure(dir, "phi_vs_L", groups(runs, false, &RegionStats::phi, &RegionStats::phi_stderr), phi0, std::nullopt, "L (mm)", "packing fraction {/Symbol f}",
                     "Packing fraction in region A" + w_note, false))
     out.push_back(dir / "phi_vs_L.png");
-  if (series_figure(dir, "phi_vs_tgx", groups(runs, true, false), phi0, tgx0, "T_{gx} (mm^2/s^2)",
+  if (series_figure(dir, "phi_vs_tgx", groups(runs, true), phi0, tgx0, "T_{gx} (mm^2/s^2)",
                     "packing fraction {/Symbol f}", "{/Symbol f} against T_{gx}" + w_note, true))
     out.push_back(dir / "phi_vs_tgx.png");
+  // No no-obstacle level: order is compared between shapes.
+  if (series_figure(dir, "psi6_vs_L", groups(runs, false, &RegionStats::psi6_abs, &RegionStats::psi6_abs_stderr),
+                    std::nullopt, std::nullopt, "L (mm)", "mean |{/Symbol y}_6|",
+                    "Bond-orientational order in region A" + w_note, false))
+    out.push_back(dir / "psi6_vs_L.png");
   return out;
 }
 

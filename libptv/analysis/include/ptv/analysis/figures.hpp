@@ -40,7 +40,11 @@ CellOutline cell_outline_from_json(const nlohmann::json& j, const std::string& w
 
 /// pdf_vx.png and pdf_vy.png in `dir`: semilog PDFs with their block standard
 /// errors as error bars, and a Gaussian of the same mean and variance for
-/// reference. `title` is plain text (shown as written). Returns the figures
+/// reference; psi6_hist.png, the histogram of |psi6| in region A (order.hpp);
+/// alternation.png (runs with an obstacle, alternation.hpp): the left share of
+/// the flux past the obstacle against time with its switches, and the
+/// histogram of the times between switches.
+/// `title` is plain text (shown as written). Returns the figures
 /// written (none when there are no samples or gnuplot is missing; scripts and
 /// data still written).
 std::vector<std::filesystem::path> write_pdf_figures(const std::filesystem::path& dir, const RegionStats& s,

@@ -27,10 +27,11 @@ struct Observable {
   std::optional<double> RegionStats::*stderr_ = nullptr;  ///< nullptr when there is none
 };
 
-inline constexpr std::array<Observable, 5> kObservables{{
+inline constexpr std::array<Observable, 6> kObservables{{
     {"phi", "phi", "1", &RegionStats::phi, "phi_stderr", &RegionStats::phi_stderr},
     {"tgx_mm2_s2", "Tgx", "mm+2 s-2", &RegionStats::tgx_mm2_s2, "tgx_stderr_mm2_s2", &RegionStats::tgx_stderr_mm2_s2},
     {"tgy_mm2_s2", "Tgy", "mm+2 s-2", &RegionStats::tgy_mm2_s2, "tgy_stderr_mm2_s2", &RegionStats::tgy_stderr_mm2_s2},
+    {"psi6_abs", "|psi6|", "1", &RegionStats::psi6_abs, "psi6_abs_stderr", &RegionStats::psi6_abs_stderr},
     {"mean_vx_mm_s", "<Vx>", "mm s-1", &RegionStats::mean_vx_mm_s, "", nullptr},
     {"mean_vy_mm_s", "<Vy>", "mm s-1", &RegionStats::mean_vy_mm_s, "", nullptr},
 }};

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ptv/analysis/alternation.hpp"
 #include "ptv/analysis/velocity.hpp"
 #include "ptv/core/config.hpp"
 #include "ptv/core/geometry.hpp"
@@ -39,6 +40,8 @@ struct StatsParams {
   int n_blocks = 16;
   /// Overrides n_blocks: frames per block.
   std::optional<std::int64_t> block_frames;
+  /// Alternate flow past the obstacle (alternation.hpp); set when the run has an obstacle.
+  std::optional<AlternationParams> alternation;
   /// How the region was chosen (e.g. "height = L = 20 mm < 30 mm"); echoed in the output.
   std::vector<std::string> notes;
   /// Throws ConfigError naming the field on impossible values.
@@ -51,7 +54,8 @@ struct StatsParams {
 ///   stats.pdf_range_mm_s = [lo, hi], stats.field_bin_mm, stats.smoothing
 ///   ("none" | "savitzky_golay"), stats.sg_window (5), stats.sg_order (2),
 ///   stats.max_gap_frames (3), stats.n_blocks (16), stats.block_frames,
-///   stats.disk_radius ("nominal" | "measured"; nominal uses particles.diameter_mm, 6.35).
+///   stats.disk_radius ("nominal" | "measured"; nominal uses particles.diameter_mm, 6.35),
+///   stats.alternation_line_y_mm (-L), stats.alternation_bin_s (0.1), stats.alternation_hysteresis (0.1).
 /// Unknown stats.* keys are refused.
 StatsParams stats_params(const Config& config, const RunInfo& run);
 /// The [stats] keys (these and the time window's, time_window.hpp), for Config::reject_unknown_keys.
@@ -78,6 +82,13 @@ struct RegionStats {
   std::optional<double> tgx_mm2_s2, tgx_stderr_mm2_s2;  ///< <(Vx - <Vx>)^2> over A and frames
   std::optional<double> tgy_mm2_s2, tgy_stderr_mm2_s2;
   std::optional<double> phi, phi_stderr;  ///< mean over frames of disk area in A / area(A)
+  /// Mean |psi6| (order.hpp) over the grains whose centre is in A, all frames;
+  /// standard error from blocks of frames. Absent without grains in A.
+  std::optional<double> psi6_abs, psi6_abs_stderr;
+  std::optional<double> psi6_neighbours_mean;  ///< mean |N_j| (0..6) over the same grains
+  std::int64_t n_psi6_grains = 0;              ///< (grain, frame) pairs behind psi6_abs
+  Histogram psi6_hist;                         ///< |psi6|, bins of 0.05 centred on 0, 0.05, ..., 1 (edges unitless)
+  std::optional<Alternation> alternation;      ///< left/right passage past the obstacle (runs with an obstacle)
   Histogram pdf_vx, pdf_vy;
   std::vector<std::int64_t> frames;       ///< frame numbers, ascending
   std::vector<double> phi_per_frame;      ///< parallel to frames

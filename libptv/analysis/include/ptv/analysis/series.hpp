@@ -30,14 +30,14 @@ SeriesRun series_run_from_json(const nlohmann::json& stats, const std::string& n
 
 /// series.csv: name,shape,W_mm,L_mm, then each observable (observables.hpp)
 /// and its standard error (phi,phi_stderr,tgx_mm2_s2,tgx_stderr_mm2_s2,
-/// tgy_mm2_s2,tgy_stderr_mm2_s2,mean_vx_mm_s,mean_vy_mm_s), then
+/// tgy_mm2_s2,tgy_stderr_mm2_s2,psi6_abs,psi6_abs_stderr,mean_vx_mm_s,mean_vy_mm_s), then
 /// n_samples,n_frames; rows sorted by shape, W, L; absent values are empty cells.
 std::string series_csv(std::vector<SeriesRun> runs);
 
 /// Mean of a quantity over the no-obstacle runs that have it (absent if none).
 std::optional<double> no_obstacle_level(const std::vector<SeriesRun>& runs, bool tgx);
 
-/// tgx_vs_L.png, phi_vs_L.png, phi_vs_tgx.png in `dir`: one symbol per shape,
+/// tgx_vs_L.png, phi_vs_L.png, phi_vs_tgx.png, psi6_vs_L.png in `dir`: one symbol per shape,
 /// error bars (standard errors), the no-obstacle level as a dashed line.
 std::vector<std::filesystem::path> write_series_figures(const std::filesystem::path& dir,
                                                         const std::vector<SeriesRun>& runs);
