@@ -1,6 +1,7 @@
 // Runs table validation and the clogging-diagram aggregation rule.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "ptv/core/error.hpp"
@@ -79,4 +80,66 @@ TEST(Runs, ConditionClogsIfAnyRepeatClogged) {
   EXPECT_EQ(find(Shape::triangle, 0.0).summary, Outcome::no_flow);
   EXPECT_EQ(find(Shape::none, std::nullopt).summary, Outcome::clog_exit);
   EXPECT_EQ(c.size(), 5u);
+}
+
+TEST(Wilson, PublishedValues) {
+  // Newcombe (1998), Stat. Med. 17:857, Table I, method 3 (Wilson score, no continuity correction).
+  struct Case { int k, n; double lo, hi; };
+  for (const Case& c : {Case{81, 263, 0.2553, 0.3662}, Case{15, 148, 0.0624, 0.1605}, Case{0, 20, 0.0, 0.1611},
+                        Case{1, 29, 0.0061, 0.1718}}) {
+    const auto p = wilson_interval(c.k, c.n);
+    EXPECT_NEAR(p.lo, c.lo, 5e-5) << c.k << "/" << c.n;
+    EXPECT_NEAR(p.hi, c.hi, 5e-5) << c.k << "/" << c.n;
+    EXPECT_DOUBLE_EQ(p.p, static_cast<double>(c.k) / c.n);
+  }
+  // All clogged: the interval ends at 1 exactly and mirrors 0/n.
+  const auto all = wilson_interval(20, 20), none = wilson_interval(0, 20);
+  EXPECT_EQ(all.hi, 1.0);
+  EXPECT_NEAR(all.lo, 1 - none.hi, 1e-15);
+  EXPECT_THROW(wilson_interval(3, 2), ptv::InputError);
+  EXPECT_THROW(wilson_interval(0, 0), ptv::InputError);
+}
+
+TEST(ClogProbability, FractionsEarlyClogsAndAvalanches) {
+  // bar at L 30: 3 of 5 clogged (arches formed at 0.4, 0.9 and 3.7 s after 12, 80, 700 grains out),
+  // two ran to the end (censored).
+  const auto t = parse_runs_table("shape,W_mm,L_mm,repeat,outcome,q_g_s,grains_out,clog_last_exit_s,name\n"
+                                  "bar,25,30,0,clog_exit,,12,0.4,a\n"
+                                  "bar,25,30,1,clog_obstacle,,80,0.9,b\n"
+                                  "bar,25,30,2,clog_exit,,700,3.7,c\n"
+                                  "bar,25,30,3,no_clog,200,1900,,d\n"
+                                  "bar,25,30,4,no_clog,200,1900,,e\n"
+                                  "circle,25,30,0,no_clog,180,1900,,f\n",
+                                  "runs.csv");
+  const auto c = clogging_diagram(t, 1.0);
+  ASSERT_EQ(c.size(), 2u);
+  const auto& bar = c[1].shape == Shape::bar ? c[1] : c[0];
+  EXPECT_EQ(bar.clogged.k, 3);
+  EXPECT_EQ(bar.clogged.n, 5);
+  const auto w = wilson_interval(3, 5);
+  EXPECT_EQ(bar.clogged.lo, w.lo);
+  ASSERT_TRUE(bar.early);
+  EXPECT_EQ(bar.early->k, 2);  // 0.4 and 0.9 s
+  EXPECT_EQ(bar.n_avalanche, 3);
+  EXPECT_EQ(bar.n_censored, 2);
+  EXPECT_NEAR(*bar.avalanche_mean, (12.0 + 80 + 700) / 3, 1e-12);
+  // s = sample standard deviation of {12, 80, 700}; SE = s / sqrt(3).
+  const double m = 264, s = std::sqrt(((12 - m) * (12 - m) + (80 - m) * (80 - m) + (700 - m) * (700 - m)) / 2);
+  EXPECT_NEAR(*bar.avalanche_stderr, s / std::sqrt(3.0), 1e-9);
+  const auto& circle = c[1].shape == Shape::bar ? c[0] : c[1];
+  EXPECT_EQ(circle.clogged.k, 0);
+  EXPECT_FALSE(circle.avalanche_mean);
+  EXPECT_EQ(circle.early->k, 0);
+}
+
+TEST(ClogProbability, BadCellsNameLineAndValue) {
+  try {
+    parse_runs_table("shape,W_mm,L_mm,repeat,outcome,grains_out\nbar,25,30,0,clog_exit,-3\n", "runs.csv");
+    FAIL();
+  } catch (const ptv::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grains_out"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_runs_table("shape,W_mm,L_mm,repeat,outcome,clog_last_exit_s\nbar,25,30,0,no_clog,2\n", "r.csv"),
+               ptv::InputError);
 }

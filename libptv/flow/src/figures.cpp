@@ -167,4 +167,48 @@ bool plot_clogmap(const std::vector<ClogCondition>& conds, double d_mm, const st
   return plot::render(fig);
 }
 
+bool plot_clog_probability(const std::vector<ClogCondition>& conds, const std::filesystem::path& png) {
+  if (conds.empty()) return false;
+  double lmax = 0;
+  for (const auto& c : conds)
+    if (c.L_mm) lmax = std::max(lmax, *c.L_mm);
+  const double l_inf = std::ceil((lmax + 20) / 10) * 10;
+  // One gnuplot index block per (shape, W), in the conditions' order (sorted by shape, W, L).
+  std::ostringstream data;
+  data << "# blocks per (shape, W): L_plot_mm p_clog wilson_lo wilson_hi n; L_plot = " << format_exact(l_inf)
+       << " stands for L = infinity\n";
+  std::vector<std::string> titles;
+  for (std::size_t i = 0; i < conds.size(); ++i) {
+    const auto& c = conds[i];
+    if (i == 0 || c.shape != conds[i - 1].shape || c.W_mm != conds[i - 1].W_mm) {
+      if (i > 0) data << "\n\n";
+      std::string t = to_string(c.shape) + ", W = " + format_sig(c.W_mm, 4) + " mm";
+      std::replace(t.begin(), t.end(), '_', ' ');
+      titles.push_back(t);
+      data << "# " << titles.back() << "\n";
+    }
+    data << format_exact(c.L_mm ? *c.L_mm : l_inf) << ' ' << format_exact(c.clogged.p) << ' '
+         << format_exact(c.clogged.lo) << ' ' << format_exact(c.clogged.hi) << ' ' << c.n_runs << '\n';
+  }
+  const std::string stem = png.stem().string(), dat = plot::quote(stem + ".dat");
+  std::ostringstream b;
+  b << "set title 'Fraction of runs that clogged (bars: 95 % Wilson intervals; labels: n)'\n"
+    << "set xlabel 'obstacle height L (mm)'\nset ylabel 'P(clog)'\nset yrange [-0.05:1.05]\nset grid\n"
+    << "set xrange [-5:" << format_exact(l_inf + 10) << "]\nset xtics add ('{/:Italic L} = ∞' " << format_exact(l_inf)
+    << ")\nset key outside right top\nplot ";
+  for (std::size_t i = 0; i < titles.size(); ++i) {
+    b << (i ? ", \\\n  " : "") << dat << " index " << i << " using 1:2:3:4 with yerrorlines pt " << (4 + 2 * i)
+      << " ps 1.3 lw 1.5 title " << plot::quote(titles[i]) << ", \\\n  " << dat << " index " << i
+      << " using 1:4:(sprintf('%d', $5)) with labels offset 0,0.8 font ',8' notitle";
+  }
+  b << "\n";
+  plot::Figure fig;
+  fig.png = png;
+  fig.width_px = 900;
+  fig.height_px = 520;
+  fig.data = {{stem + ".dat", data.str()}};
+  fig.body = b.str();
+  return plot::render(fig);
+}
+
 }  // namespace ptv::flow

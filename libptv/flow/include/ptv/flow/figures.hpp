@@ -27,4 +27,9 @@ bool plot_beverloo(const std::vector<BeverlooPoint>& points, const BeverlooFit& 
 /// arch; cross: no flow. Dashed vertical line at W = 6 d.
 bool plot_clogmap(const std::vector<ClogCondition>& conditions, double diameter_mm, const std::filesystem::path& png);
 
+/// The fraction of runs that clogged against L, one line per (shape, W), with
+/// 95 % Wilson intervals as error bars and n in the key; no-obstacle
+/// conditions drawn at the right edge ("L = inf").
+bool plot_clog_probability(const std::vector<ClogCondition>& conditions, const std::filesystem::path& png);
+
 }  // namespace ptv::flow
