@@ -2,7 +2,12 @@
 // checkpoint/resume. Units as in the scene files (lengths in d).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "ptv/core/error.hpp"
 #include "ptv/dem/run.hpp"
@@ -264,4 +269,60 @@ TEST(DemSilo, ResumeWithAnotherSceneIsRefused) {
     EXPECT_NE(m.find("/obstacle"), std::string::npos) << m;
   }
   EXPECT_NO_THROW(SiloRun::resume(s, first));
+}
+
+Scene lattice_scene(std::vector<std::string> sets) {
+  sets.insert(sets.begin(), {"obstacle.shape=bar", "obstacle.height_mm=19.05", "obstacle.size=4.0"});
+  return scene_from_config(with_overrides(ptv::Config::parse(kSmallScene, "small.toml"), sets));
+}
+
+TEST(DemFill, LatticeFillsFromTheFloorAroundTheObstacleWithoutOverlap) {
+  // fill.method = "lattice": a 1.1 d square lattice from just above the floor,
+  // around and below a bar at L = 3 d; every grain clear of the floor, walls,
+  // obstacle and the other grains; pour stays the default.
+  const Scene pour = lattice_scene({});
+  EXPECT_EQ(pour.fill_method, FillMethod::pour);
+  const Scene s = lattice_scene({"fill.method=lattice"});
+  ASSERT_EQ(s.fill_method, FillMethod::lattice);
+  EXPECT_DOUBLE_EQ(s.lattice_spacing, 1.1);
+  std::mt19937_64 rng(s.seed);
+  const World w = build_silo(s, rng);
+  ASSERT_EQ(static_cast<int>(w.grains.size()), s.n_grains);
+  const SiloGeometry g = silo_geometry(s);
+  ASSERT_NEAR(g.obstacle_bottom, 4.0, 1e-12);
+  double y_min = 1e9;
+  int below_obstacle = 0, beside_obstacle = 0;
+  for (std::size_t i = 0; i < w.grains.size(); ++i) {
+    const double x = w.grains.x[i], y = w.grains.y[i];
+    y_min = std::min(y_min, y);
+    EXPECT_GE(x, 0.5) << i;
+    EXPECT_LE(x, s.box_width - 0.5) << i;
+    for (std::size_t k = 0; k < w.fixed.size(); ++k)
+      EXPECT_GE(std::hypot(x - w.fixed.x[k], y - w.fixed.y[k]), 1.0) << "grain " << i << " overlaps fixed sphere " << k;
+    for (std::size_t j = i + 1; j < w.grains.size(); ++j)
+      EXPECT_GE(std::hypot(x - w.grains.x[j], y - w.grains.y[j]), 1.0) << i << " " << j;
+    below_obstacle += y < g.obstacle_bottom - 0.5;
+    beside_obstacle += y > g.obstacle_bottom && y < g.obstacle_top && std::fabs(x - g.x_axis) > g.obstacle_half_width;
+  }
+  EXPECT_NEAR(y_min, g.y_floor_surface + 0.6, s.jitter + 1e-12);  // first row 0.1 d above the floor
+  // Rows at y = 1.6 and 2.7 d lie wholly below the bar's lowest point (4 d): 2 full rows of 10.
+  EXPECT_EQ(below_obstacle, 20);
+  EXPECT_GT(beside_obstacle, 0);
+  // Pour: every grain starts above the obstacle.
+  std::mt19937_64 rng2(pour.seed);
+  const World wp = build_silo(pour, rng2);
+  for (std::size_t i = 0; i < wp.grains.size(); ++i) EXPECT_GT(wp.grains.y[i], g.obstacle_top + 0.5);
+  EXPECT_THROW(lattice_scene({"fill.method=rain"}), ptv::ConfigError);
+}
+
+TEST(DemFill, LatticeFillSettlesThenOpens) {
+  const Scene s = lattice_scene({"fill.method=lattice", "discharge.max_time_s=0.05"});
+  RunControl c;
+  c.work_dir = tmp("lattice_fill");
+  c.progress = false;
+  SiloRun run(s, c);
+  ASSERT_TRUE(run.run());
+  EXPECT_TRUE(run.result().settled);
+  EXPECT_LT(run.result().fill_time, s.fill_max_time);
+  EXPECT_LT(run.result().settle_ke_per_grain, s.settle_ke_per_grain);
 }

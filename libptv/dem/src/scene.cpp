@@ -24,6 +24,8 @@ const char* to_string(ObstacleShape s) {
   return "none";
 }
 
+const char* to_string(FillMethod m) { return m == FillMethod::lattice ? "lattice" : "pour"; }
+
 double Scene::t_unit_s() const { return std::sqrt(diameter_mm / units::g_mm_s2); }
 double Scene::v_unit_mm_s() const { return std::sqrt(diameter_mm * units::g_mm_s2); }
 double Scene::grain_mass_g() const { return units::sphere_mass_g(diameter_mm, density_kg_m3); }
@@ -35,7 +37,7 @@ const KnownKeys kKnownKeys = {
     "exit.width_mm", "exit.spheres_removed", "obstacle.shape", "obstacle.height_mm", "obstacle.size",
     "contact.law", "contact.kn", "contact.kt", "contact.gn", "contact.gt", "contact.friction", "contact.mu",
     "contact.mu_wall", "contact.mu_fixed", "contact.kn_reference", "contact.gn_reference", "contact.limit_damping",
-    "time.dt", "time.steps_per_collision", "time.reference_speed", "fill.lattice_spacing", "fill.jitter",
+    "time.dt", "time.steps_per_collision", "time.reference_speed", "fill.method", "fill.lattice_spacing", "fill.jitter",
     "fill.settle_ke_per_grain", "fill.min_time", "fill.max_time", "discharge.max_time_s", "discharge.removal_depth",
     "discharge.skip_initial_s", "discharge.min_grains_fraction", "clog.no_outflow_s", "clog.ke_per_grain",
     "unclog.enabled", "unclog.radius", "unclog.speed", "unclog.max_kicks", "output.fps",
@@ -133,7 +135,13 @@ Scene scene_from_config(const Config& c) {
   s.steps_per_collision = c.get_positive("time.steps_per_collision", s.steps_per_collision);
   s.reference_speed = c.get_positive("time.reference_speed", s.reference_speed);
 
-  s.lattice_spacing = c.get_positive("fill.lattice_spacing", s.lattice_spacing);
+  const std::string fill = c.get_string("fill.method", "pour");
+  if (fill == "lattice") s.fill_method = FillMethod::lattice;
+  else if (fill != "pour")
+    throw ConfigError(c.where("fill.method") + ": must be \"pour\" or \"lattice\", got \"" + fill + "\"");
+  // LAMMPS's fill of the reference runs: a 1.1 d square lattice.
+  s.lattice_spacing =
+      c.get_positive("fill.lattice_spacing", s.fill_method == FillMethod::lattice ? 1.1 : s.lattice_spacing);
   s.jitter = c.get_double("fill.jitter", s.jitter);
   require_non_negative(s.jitter, c.where("fill.jitter"));
   s.settle_ke_per_grain = c.get_positive("fill.settle_ke_per_grain", s.settle_ke_per_grain);
@@ -322,6 +330,11 @@ std::string describe_effects(const Scene& s) {
   o << buf;
   std::snprintf(buf, sizeof buf, "grains: %d, d = %.4g mm, m = %.4g g; box %.4g x %.4g d; unclog kicks %s\n", s.n_grains,
                 s.diameter_mm, s.grain_mass_g(), s.box_width, s.box_height, s.unclog ? "on" : "off (run ends at the first clog)");
+  o << buf;
+  std::snprintf(buf, sizeof buf, "fill: %s (%.3g d square lattice %s), settled with the exit closed\n",
+                to_string(s.fill_method), s.lattice_spacing,
+                s.fill_method == FillMethod::lattice ? "from the floor, around and below the obstacle"
+                                                     : "above the obstacle, poured in");
   o << buf;
   return o.str();
 }

@@ -96,17 +96,29 @@ World build_silo(const Scene& s, std::mt19937_64& rng) {
   }
   for (const auto& c : obstacle_centres(s, g)) w.fixed.add(c[0], c[1], 0.5, FixedSpheres::obstacle);
 
-  // Loose lattice above the obstacle (or the floor), jittered.
+  // Square lattice, jittered: above the obstacle (pour), or from just above
+  // the floor with the sites the obstacle covers left empty (lattice).
   const double a = s.lattice_spacing, jit = s.jitter;
   std::uniform_real_distribution<double> u(-jit, jit);
-  const double y_start = std::max(g.y_floor_surface, g.obstacle_top) + 0.5 + a;
+  const bool from_floor = s.fill_method == FillMethod::lattice;
+  const double y_start = from_floor ? g.y_floor_surface + 0.5 + (a - 1.0)
+                                    : std::max(g.y_floor_surface, g.obstacle_top) + 0.5 + a;
   const int per_row = static_cast<int>(std::floor((s.box_width - 1.0 - 2 * jit) / a)) + 1;
   const double x_first = 0.5 * (s.box_width - (per_row - 1) * a);
-  for (int i = 0; i < s.n_grains; ++i) {
-    const int row = i / per_row, col = i % per_row;
-    const double x = x_first + col * a + u(rng);
-    const double y = y_start + row * a + u(rng);
-    w.grains.add(x, y, 0.5, unit_density, i);
+  const auto obstacle = from_floor ? obstacle_centres(s, g) : std::vector<std::array<double, 2>>{};
+  // A jittered grain moves by < sqrt(2) jit: clear of the obstacle's unit spheres by a - 1.
+  const double clearance = 1.0 + std::max(a - 1.0, 2 * jit);
+  auto free_site = [&](double x, double y) {
+    for (const auto& c : obstacle)
+      if (std::hypot(x - c[0], y - c[1]) < clearance) return false;
+    return true;
+  };
+  for (std::int64_t site = 0, i = 0; i < s.n_grains; ++site) {
+    const double x = x_first + static_cast<double>(site % per_row) * a;
+    const double y = y_start + static_cast<double>(site / per_row) * a;
+    if (!free_site(x, y)) continue;
+    const double xj = x + u(rng), yj = y + u(rng);
+    w.grains.add(xj, yj, 0.5, unit_density, i++);
   }
   return w;
 }

@@ -143,6 +143,7 @@ nlohmann::json summarise(const SiloRun& run) {
   s["first_clog_s"] = r.clogs.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.clogs.front().time_s);
   s["n_exited"] = r.exit_times_s.size();
   s["n_grains"] = scene.n_grains;
+  s["fill_method"] = to_string(scene.fill_method);
   s["end_reason"] = r.end_reason;
   s["law"] = info.extra["law"];
   s["friction"] = scene.contact.friction;

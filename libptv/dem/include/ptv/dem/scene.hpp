@@ -19,6 +19,13 @@ namespace ptv::dem {
 enum class ObstacleShape { none, circle, triangle, inverted_triangle, bar };
 const char* to_string(ObstacleShape s);
 
+/// How the grains start (fill.method): `pour`, the paper's (a loose lattice
+/// above the obstacle, poured in under gravity); `lattice`, as LAMMPS's fill of
+/// the reference runs (a square lattice from just above the floor, around and
+/// below the obstacle). Both settle with the exit closed, then it opens.
+enum class FillMethod { pour, lattice };
+const char* to_string(FillMethod m);
+
 struct Scene {
   std::string source = "(built in)";  ///< scene file path or name
   std::uint64_t seed = 1;
@@ -54,7 +61,8 @@ struct Scene {
   double t_c = 0;                  ///< derived: collision time at reference_speed, grain-grain
 
   // [fill]
-  double lattice_spacing = 1.05;   ///< d, of the initial loose lattice
+  FillMethod fill_method = FillMethod::pour;
+  double lattice_spacing = 1.05;   ///< d, of the initial loose lattice (method lattice: 1.1 by default)
   double jitter = 0.02;            ///< d, uniform random offset of each lattice site
   double settle_ke_per_grain = 1e-4;  ///< m g d: settled when mean kinetic energy drops below
   double fill_min_time = 10;       ///< sqrt(d/g)

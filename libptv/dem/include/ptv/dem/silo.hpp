@@ -36,8 +36,11 @@ std::vector<std::array<double, 2>> obstacle_centres(const Scene& scene, const Si
 std::int64_t hexagonal_capacity(const Scene& scene);
 
 /// Floor (kind floor), exit plug (kind plug, active: the exit starts closed),
-/// obstacle, walls, and the grains on a jittered loose lattice above the
-/// obstacle (sites above the box top are allowed: grains are poured in).
+/// obstacle, walls, and the grains on a jittered square lattice of pitch
+/// fill.lattice_spacing: above the obstacle (fill.method pour), or from a gap
+/// of (pitch - 1) d above the floor, sites within 1 + max(pitch - 1, 2 jitter) d
+/// of an obstacle sphere left empty (lattice). Sites above the box top are
+/// allowed: those grains fall in.
 World build_silo(const Scene& scene, std::mt19937_64& rng);
 
 }  // namespace ptv::dem
