@@ -2,6 +2,8 @@
 # (Debian package `snakemake`; the tests skip, exit 77, without it).
 #   workflow_tiny_campaign  sample_data/campaigns/tiny.yaml through `snakemake --cores 2`:
 #                           outputs, no redo, a failed run listed, a killed run resumed
+#   workflow_adaptive_seeds min_runs / max_runs / ci_width: seeds added where the clog
+#                           fraction's Wilson interval is wider than ci_width (tiny silo)
 #   workflow_slurm          the Slurm profile: dry run always; a real run through a
 #                           one-node Slurm on localhost when the script can start one as root
 if(TARGET ptv)
@@ -10,6 +12,10 @@ if(TARGET ptv)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_tiny_campaign.sh $<TARGET_FILE:ptv> ${PROJECT_SOURCE_DIR}
                    ${_wf_tmp}/tiny)
   set_tests_properties(workflow_tiny_campaign PROPERTIES LABELS "workflow;accuracy" TIMEOUT 900 SKIP_RETURN_CODE 77)
+  add_test(NAME workflow_adaptive_seeds
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_adaptive_seeds.sh $<TARGET_FILE:ptv> ${PROJECT_SOURCE_DIR}
+                   ${_wf_tmp}/adaptive)
+  set_tests_properties(workflow_adaptive_seeds PROPERTIES LABELS "workflow;accuracy" TIMEOUT 900 SKIP_RETURN_CODE 77)
   add_test(NAME workflow_slurm
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_slurm.sh $<TARGET_FILE:ptv> ${PROJECT_SOURCE_DIR}
                    ${_wf_tmp}/slurm)

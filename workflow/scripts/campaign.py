@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import os
 import re
 
@@ -17,7 +18,8 @@ import re
 ALIASES = {"obstacle.shape": "", "exit.width_mm": "W", "obstacle.height_mm": "L", "seed": "seed"}
 NAME_ORDER = ["obstacle.shape", "exit.width_mm", "obstacle.height_mm", "seed"]
 TOP_KEYS = {"name", "output", "ptv", "dem", "footage", "figures", "beverloo"}
-DEM_KEYS = {"scene", "grid", "set", "runs", "threads", "runtime_min", "mem_mb"}
+DEM_KEYS = {"scene", "grid", "set", "runs", "threads", "runtime_min", "mem_mb", "min_runs", "max_runs", "ci_width",
+            "seed_step"}
 FOOTAGE_KEYS = {"name", "path", "config", "shape", "W_mm", "L_mm", "loadcell", "outcome", "flags"}
 SHAPES = {"none", "circle", "triangle", "inverted_triangle", "bar"}
 KEY_RE = re.compile(r"^[A-Za-z0-9_]+(\.[A-Za-z0-9_]+)*$")
@@ -112,6 +114,10 @@ class Campaign:
         self.threads = 1
         self.runtime_min = 120
         self.mem_mb = 2000
+        # Adaptive seeds (dem.min_runs): each grid point's runs, seeds 1..max_runs in order.
+        self.points: dict[str, list[Run]] = {}
+        self.min_runs = self.max_runs = self.seed_step = 0
+        self.ci_width = 1.0
         dem = config.get("dem")
         if dem is not None:
             self._read_dem(dem, f"{where}: dem")
@@ -153,6 +159,7 @@ class Campaign:
                 if not isinstance(v, int) or isinstance(v, bool) or v < 1:
                     raise CampaignError(f"{where}: {k} = {v!r}: must be an integer >= 1")
                 setattr(self, k, v)
+        self._read_adaptive(dem, where)
         common = dem.get("set") or {}
         grid = dem.get("grid") or {}
         for label, table in (("set", common), ("grid", grid)):
@@ -167,14 +174,27 @@ class Campaign:
             for v in values:
                 value_text(v)
         seen = set()
+        point_runs = []  # per adaptive point, its runs (renamed below)
+        def add_one(sets):
+            run = Run(sets)
+            if run.name in seen:
+                return None
+            seen.add(run.name)
+            self.runs.append(run)
+            return run
         def add(sets):
             # Without an obstacle its height and size do nothing: one run, not one per L.
             if sets.get("obstacle.shape") == "none":
                 sets = {k: v for k, v in sets.items() if k not in ("obstacle.height_mm", "obstacle.size")}
-            run = Run(sets)
-            if run.name not in seen:
-                seen.add(run.name)
-                self.runs.append(run)
+            if not self.min_runs:
+                add_one(sets)
+                return
+            if "seed" in sets:
+                raise CampaignError(f"{where}: with min_runs the workflow chooses the seeds (1, 2, ...): "
+                                    f"drop 'seed' from grid, set and runs ({sets})")
+            runs = [add_one({**sets, "seed": k}) for k in range(1, self.max_runs + 1)]
+            if runs[0] is not None:
+                point_runs.append(runs)
         keys = list(grid)
         if keys:
             for combo in itertools.product(*(grid[k] for k in keys)):
@@ -191,6 +211,34 @@ class Campaign:
         for r in self.runs:
             varied = {k: v for k, v in r.sets.items() if k not in common or common[k] != v or k in grid}
             r.name = Run(varied).name if varied else "base"
+        for runs in point_runs:
+            point = {k: v for k, v in runs[0].sets.items() if k != "seed" and (k not in common or k in grid)}
+            self.points[Run(point).name if point else "base"] = runs
+
+    def _read_adaptive(self, dem: dict, where: str):
+        """min_runs, max_runs, ci_width, seed_step: seeds added where the clog fraction is uncertain."""
+        keys = [k for k in ("min_runs", "max_runs", "ci_width", "seed_step") if k in dem]
+        if not keys:
+            return
+        if "min_runs" not in dem:
+            raise CampaignError(f"{where}: {keys} need min_runs (seeds per point to start with)")
+        for k in ("min_runs", "max_runs", "seed_step"):
+            v = dem.get(k, dem["min_runs"] if k != "seed_step" else None)
+            if v is None:
+                continue
+            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
+                raise CampaignError(f"{where}: {k} = {v!r}: must be an integer >= 1")
+            setattr(self, k, v)
+        if self.max_runs < self.min_runs:
+            raise CampaignError(f"{where}: max_runs = {self.max_runs} < min_runs = {self.min_runs}")
+        self.seed_step = dem.get("seed_step", self.min_runs)
+        w = dem.get("ci_width", 0.0 if self.max_runs == self.min_runs else None)
+        if w is None:
+            raise CampaignError(f"{where}: ci_width (the widest 95 % interval of the clog fraction to accept) is "
+                                f"required when max_runs > min_runs")
+        if not isinstance(w, (int, float)) or isinstance(w, bool) or not 0 <= w <= 1:
+            raise CampaignError(f"{where}: ci_width = {w!r}: must be a number in [0, 1]")
+        self.ci_width = float(w)
 
 
 def load(config: dict, configfiles: list) -> Campaign:
@@ -210,9 +258,43 @@ def window_flags(summary_path: str) -> str:
     return f"--t-min-s {longest['t0_s']!r} --t-max-s {longest['t1_s']!r}"
 
 
+Z95 = 1.959963984540054
+
+
+def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """95 % Wilson score interval of k/n (the formula of ptv clogmap, libptv/flow/src/runs.cpp)."""
+    if n <= 0 or not 0 <= k <= n:
+        raise ValueError(f"wilson: needs 0 <= k <= n, n > 0; got k = {k}, n = {n}")
+    centre = (k + z * z / 2) / (n + z * z)
+    half = z * math.sqrt(k * (n - k) / n + z * z / 4) / (n + z * z)
+    return (0.0 if k == 0 else max(0.0, centre - half), 1.0 if k == n else min(1.0, centre + half))
+
+
+def decide(n: int, summaries: list, max_runs: int, ci_width: float, step: int) -> dict:
+    """After n runs of a point: its clog fraction, interval, and whether to add seeds."""
+    k = 0
+    for path in summaries:
+        with open(path) as f:
+            k += bool(json.load(f).get("clogs"))
+    lo, hi = wilson(k, n)
+    done = hi - lo <= ci_width or n >= max_runs
+    return {"n": n, "k_clogged": k, "p": k / n, "ci95_wilson": [lo, hi], "width": hi - lo, "ci_width": ci_width,
+            "done": done, "next": None if done else min(max_runs, n + step)}
+
+
 if __name__ == "__main__":
     import sys
     if len(sys.argv) == 3 and sys.argv[1] == "window":
         print(window_flags(sys.argv[2]))
+    elif len(sys.argv) >= 7 and sys.argv[1] == "decide":
+        out, n, max_runs, width, step = sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), float(sys.argv[5]), int(sys.argv[6])
+        sims = sys.argv[7:]
+        if len(sims) != n:
+            raise SystemExit(f"decide: {len(sims)} run folders for n = {n}")
+        d = decide(n, [os.path.join(s, "summary.json") for s in sims], max_runs, width, step)
+        with open(out + ".tmp", "w") as f:
+            json.dump(d, f, indent=1)
+        os.replace(out + ".tmp", out)
+        print(json.dumps(d))
     else:
-        raise SystemExit("usage: campaign.py window SUMMARY.json")
+        raise SystemExit("usage: campaign.py window SUMMARY.json | decide OUT.json N MAX_RUNS CI_WIDTH STEP SIM_DIR...")

@@ -2,8 +2,11 @@
 
     python3 runs_table.py OUT.csv RUN_SIM_DIR...      (each holding summary.json of ptv simulate)
 
-One row per DEM run: shape, W_mm, L_mm, repeat, outcome, q_g_s, then name,
-seed, first_clog_s, n_clogs, end_reason for reading. The outcome is the first
+One row per DEM run: shape, W_mm, L_mm, repeat, outcome, q_g_s, grains_out
+(grains out before the first clog: the avalanche size; all grains out when
+the run did not clog), clog_last_exit_s (the last grain out before the first
+clog, s after opening: when the arch formed), then name, seed, first_clog_s
+(when the clog was detected), n_clogs, end_reason for reading. The outcome is the first
 clog's kind (the paper stops at the first clog; with unclog kicks the run goes
 on, but the diagram is about the first):
     no clog                     -> no_clog
@@ -42,9 +45,14 @@ def row(sim_dir):
     else:
         outcome = "no_clog"
     q = s.get("q_g_s")
+    if clogs:
+        grains_out = int(s["n_grains"]) - int(clogs[0]["grains_left"])
+    else:
+        grains_out = int(s.get("n_exited", 0))
     return {
         "shape": shape, "W_mm": repr(float(W)), "L_mm": "" if shape == "none" or L is None else repr(float(L)),
-        "outcome": outcome, "q_g_s": "" if q is None or outcome == "no_flow" else repr(float(q)),
+        "outcome": outcome, "grains_out": grains_out,
+        "clog_last_exit_s": "" if not clogs else repr(float(clogs[0]["last_exit_s"])), "q_g_s": "" if q is None or outcome == "no_flow" else repr(float(q)),
         "name": os.path.basename(os.path.dirname(os.path.normpath(sim_dir))), "seed": s.get("seed", ""),
         "first_clog_s": "" if not clogs else repr(float(clogs[0]["time_s"])), "n_clogs": len(clogs),
         "end_reason": s.get("end_reason", ""),
@@ -61,7 +69,7 @@ def main(argv):
         k = (r["shape"], r["W_mm"], r["L_mm"])
         r["repeat"] = count.get(k, 0)
         count[k] = r["repeat"] + 1
-    cols = ["shape", "W_mm", "L_mm", "repeat", "outcome", "q_g_s", "name", "seed", "first_clog_s", "n_clogs",
+    cols = ["shape", "W_mm", "L_mm", "repeat", "outcome", "q_g_s", "grains_out", "clog_last_exit_s", "name", "seed", "first_clog_s", "n_clogs",
             "end_reason"]
     tmp = argv[1] + ".tmp"
     with open(tmp, "w", newline="") as f:
