@@ -80,6 +80,7 @@ TEST_F(StatsCommand, CsvMatchesTheLibraryOnTheSameTable) {
   ptv::calib::Calibration c;
   c.exit_px = std::array<double, 2>{416, 860};
   ptv::RunInfo run;
+  run.obstacle_shape = "circle";
   run.obstacle_height_mm = 20;
   const auto t = ptv::calib::to_physical(falling(0), c, 0, 0, run);
   const auto s = region_stats(t, stats_params(ptv::Config(), run));
@@ -90,10 +91,19 @@ TEST_F(StatsCommand, CsvMatchesTheLibraryOnTheSameTable) {
   EXPECT_EQ(j["n_samples"].get<std::int64_t>(), s.n_samples);
   EXPECT_GT(s.n_samples, 100);
   EXPECT_EQ(j["run"]["obstacle_shape"], "circle");
+  // psi6 and the alternate flow: the command gives the library's values.
+  ASSERT_TRUE(s.psi6_abs && s.alternation);
+  EXPECT_NEAR(j["psi6_abs"].get<double>(), *s.psi6_abs, 1e-12);
+  EXPECT_EQ(j["n_psi6_grains"].get<std::int64_t>(), s.n_psi6_grains);
+  EXPECT_GT(s.alternation->n_left + s.alternation->n_right, 0);
+  EXPECT_EQ(j["alternation"]["n_left"].get<std::int64_t>(), s.alternation->n_left);
+  EXPECT_EQ(j["alternation"]["n_right"].get<std::int64_t>(), s.alternation->n_right);
+  EXPECT_DOUBLE_EQ(j["alternation"]["line_y_mm"].get<double>(), -20.0);
   EXPECT_TRUE(fs::exists(tmp / "out/stats.h5"));
   // Figures need gnuplot (a side output); their scripts and data are always written.
   const bool gnuplot = std::system("gnuplot --version >/dev/null 2>&1") == 0;
-  for (const char* f : {"pdf_vx", "pdf_vy", "field_quiver", "field_speed", "field_tgx", "field_phi"}) {
+  for (const char* f :
+       {"pdf_vx", "pdf_vy", "psi6_hist", "alternation", "field_quiver", "field_speed", "field_tgx", "field_phi"}) {
     EXPECT_TRUE(fs::exists(tmp / "out" / (std::string(f) + ".gp"))) << f;
     if (gnuplot) {
       EXPECT_TRUE(fs::exists(tmp / "out" / (std::string(f) + ".png"))) << f;
@@ -144,6 +154,8 @@ TEST_F(StatsCommand, SeriesOverRuns) {
   EXPECT_NE(csv.find("\na,circle,25,20,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nb,circle,25,40,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nc,none,25,,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",psi6_abs,psi6_abs_stderr,"), std::string::npos) << csv;
+  EXPECT_TRUE(fs::exists(tmp / "series/psi6_vs_L.gp"));
 }
 
 // The window keeps points before velocities: the kept part's analytic values.
