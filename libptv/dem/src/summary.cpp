@@ -117,6 +117,8 @@ nlohmann::json summarise(const SiloRun& run) {
   s["phi_stderr"] = stats ? opt(stats->phi_stderr) : nullptr;
   s["tgx_mm2_s2"] = stats ? opt(stats->tgx_mm2_s2) : nullptr;
   s["tgx_stderr_mm2_s2"] = stats ? opt(stats->tgx_stderr_mm2_s2) : nullptr;
+  s["psi6_abs"] = stats ? opt(stats->psi6_abs) : nullptr;  // crop margin 3 d > the 1.2 d neighbour reach
+  s["psi6_abs_stderr"] = stats ? opt(stats->psi6_abs_stderr) : nullptr;
   s["tgx_method"] = "region A, velocities by the analysis module from positions sampled at " +
                     number(1.0 / r.frame_interval_s) + " fps, flow windows only";
   s["tgx_instantaneous_mm2_s2"] = opt(inst_vx.variance_population());
