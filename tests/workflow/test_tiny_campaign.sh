@@ -26,7 +26,8 @@ echo "tiny campaign: exit $rc after $(( $(date +%s) - start )) s (log $T/run1.lo
 [ $rc -eq 0 ] || tail -40 "$T/run1.log"
 check "[ $rc -eq 0 ]" "snakemake --cores 2 ran the tiny campaign"
 for f in runs.csv series/series.csv series/tgx_vs_L.png series/phi_vs_L.png series/phi_vs_tgx.png \
-         clogmap/clogmap.png clogmap/clogmap.csv figures/tgx_vs_L.png figures/phi_vs_L.png figures/points.csv; do
+         clogmap/clogmap.png clogmap/clogmap.csv clogmap/clog_probability.png series/psi6_vs_L.png \
+         figures/tgx_vs_L.png figures/phi_vs_L.png figures/psi6_vs_L.png figures/points.csv; do
   check "[ -s '$T/tiny/$f' ]" "$f"
 done
 check "[ -e '$T/tiny/flowrates.done' ] && [ -s '$T/tiny/runs/none_seed1/flowrate/flowrate.json' ]" "ptv flowrate of each run that flowed"

@@ -7,7 +7,7 @@ rounded to whole floor spheres) are drawn; the others (a clogging diagram's
 other widths) are left out and counted. Per (shape, L): the mean over runs (seeds) of phi and Tgx in region A from
 `ptv stats` (each run's longest flow window), error bars = standard error of the mean over
 seeds (sd / sqrt(n), n >= 2; with one run, the run's own block standard error).
-Writes tgx_vs_L, phi_vs_L, phi_vs_tgx, pdf_vx, pdf_vy (PDFs pooled over the
+Writes tgx_vs_L, phi_vs_L, psi6_vs_L (mean |psi6| in region A), phi_vs_tgx, pdf_vx, pdf_vy (PDFs pooled over the
 seeds of each shape at L = PDF_L_MM, and the no-obstacle runs), each as
 FIG.png + FIG.gp + FIG.dat (gnuplot FIG.gp re-makes the PNG), and points.csv
 with every number plotted.
@@ -38,6 +38,7 @@ def load(run_dir):
     return {"dir": run_dir, "shape": run.get("obstacle_shape", "none"), "L": run.get("obstacle_height_mm"),
             "W": run.get("exit_width_mm"), "phi": st.get("phi"), "phi_se": st.get("phi_stderr"),
             "tgx": st.get("tgx_mm2_s2"), "tgx_se": st.get("tgx_stderr_mm2_s2"),
+            "psi6": st.get("psi6_abs"), "psi6_se": st.get("psi6_abs_stderr"),
             "pdf_vx": st.get("pdf_vx"), "pdf_vy": st.get("pdf_vy")}
 
 
@@ -74,28 +75,38 @@ def main(argv):
             continue
         phi, phi_se, phi_sd = mean_se([r["phi"] for r in ok], [r["phi_se"] for r in ok])
         tgx, tgx_se, tgx_sd = mean_se([r["tgx"] for r in ok], [r["tgx_se"] for r in ok])
+        with_psi6 = [r for r in ok if r["psi6"] is not None]  # stats.json of older runs have none
+        psi6, psi6_se, psi6_sd = (mean_se([r["psi6"] for r in with_psi6], [r["psi6_se"] for r in with_psi6])
+                                  if with_psi6 else (None, None, None))
         points.append({"shape": shape, "L_mm": L, "n": len(ok), "phi": phi, "phi_se": phi_se, "phi_sd": phi_sd,
-                       "tgx": tgx, "tgx_se": tgx_se, "tgx_sd": tgx_sd})
+                       "tgx": tgx, "tgx_se": tgx_se, "tgx_sd": tgx_sd, "psi6": psi6, "psi6_se": psi6_se,
+                       "psi6_sd": psi6_sd})
     with open(os.path.join(outdir, "points.csv"), "w") as f:
-        f.write("shape,L_mm,n_runs,phi,phi_se,phi_sd,tgx_mm2_s2,tgx_se,tgx_sd\n")
+        f.write("shape,L_mm,n_runs,phi,phi_se,phi_sd,tgx_mm2_s2,tgx_se,tgx_sd,psi6_abs,psi6_se,psi6_sd\n")
         for p in points:
             f.write(",".join(str(p[k]) if p[k] is not None else "" for k in
-                             ("shape", "L_mm", "n", "phi", "phi_se", "phi_sd", "tgx", "tgx_se", "tgx_sd")) + "\n")
+                             ("shape", "L_mm", "n", "phi", "phi_se", "phi_sd", "tgx", "tgx_se", "tgx_sd", "psi6",
+                              "psi6_se", "psi6_sd")) + "\n")
     shapes = [s for s in SHAPE_STYLE if any(p["shape"] == s and p["L_mm"] is not None for p in points)]
     none = [p for p in points if p["shape"] == "none"]
     with open(os.path.join(outdir, "series.dat"), "w") as f:
         for s in shapes:
-            f.write(f"# {s}: L_mm phi phi_se tgx tgx_se\n")
+            f.write(f"# {s}: L_mm phi phi_se tgx tgx_se psi6 psi6_se (NaN: no psi6)\n")
             for p in sorted((p for p in points if p["shape"] == s), key=lambda p: p["L_mm"]):
-                f.write(f"{p['L_mm']} {p['phi']} {p['phi_se']} {p['tgx']} {p['tgx_se']}\n")
+                psi6 = "NaN" if p["psi6"] is None else f"{p['psi6']} {p['psi6_se']}"
+                f.write(f"{p['L_mm']} {p['phi']} {p['phi_se']} {p['tgx']} {p['tgx_se']} {psi6}"
+                        f"{' NaN' if p['psi6'] is None else ''}\n")
             f.write("\n\n")
     for name, ycol, ecol, ylabel in (("tgx_vs_L", 4, 5, "T_{gx} (mm^2/s^2)"),
-                                     ("phi_vs_L", 2, 3, "packing fraction {/Symbol f} in region A")):
+                                     ("phi_vs_L", 2, 3, "packing fraction {/Symbol f} in region A"),
+                                     ("psi6_vs_L", 6, 7, "mean |{/Symbol y}_6| in region A")):
+        if ycol == 6 and not any(p["psi6"] is not None and p["L_mm"] is not None for p in points):
+            continue  # no run has psi6 (stats.json from before it existed)
         plots = [f'"series.dat" index {i} using 1:{ycol}:{ecol} with yerrorlines pt {SHAPE_STYLE[s][0]} '
                  f'lc rgb "{SHAPE_STYLE[s][1]}" title "{s.replace("_", " ")}"' for i, s in enumerate(shapes)]
-        if none:
-            v = none[0]["tgx" if ycol == 4 else "phi"]
-            plots.append(f'{v} with lines dt 2 lc rgb "black" title "no obstacle"')
+        level = none[0][{4: "tgx", 2: "phi", 6: "psi6"}[ycol]] if none else None
+        if level is not None:
+            plots.append(f'{level} with lines dt 2 lc rgb "black" title "no obstacle"')
         gnuplot(outdir, name, HEAD.format(name=name) + f'set xlabel "L (mm)"\nset ylabel "{ylabel}"\n'
                 f'set title "DEM, W = {W:.3g} mm, mean over seeds, error bars: standard error"\nplot ' + ", \\\n  ".join(plots) + "\n")
     plots = [f'"series.dat" index {i} using 4:2:5:3 with xyerrorbars pt {SHAPE_STYLE[s][0]} '

@@ -196,10 +196,14 @@ bool plot_clog_probability(const std::vector<ClogCondition>& conds, const std::f
     << "set xlabel 'obstacle height L (mm)'\nset ylabel 'P(clog)'\nset yrange [-0.05:1.05]\nset grid\n"
     << "set xrange [-5:" << format_exact(l_inf + 10) << "]\nset xtics add ('{/:Italic L} = ∞' " << format_exact(l_inf)
     << ")\nset key outside right top\nplot ";
+  // Series side by side (0.8 mm apart) so that equal points keep their own bars.
+  static const char* colours[] = {"#000000", "#0072b2", "#d55e00", "#009e73", "#cc79a7", "#e69f00", "#56b4e9"};
   for (std::size_t i = 0; i < titles.size(); ++i) {
-    b << (i ? ", \\\n  " : "") << dat << " index " << i << " using 1:2:3:4 with yerrorlines pt " << (4 + 2 * i)
-      << " ps 1.3 lw 1.5 title " << plot::quote(titles[i]) << ", \\\n  " << dat << " index " << i
-      << " using 1:4:(sprintf('%d', $5)) with labels offset 0,0.8 font ',8' notitle";
+    const std::string x = "($1 + " + format_exact(0.8 * (static_cast<double>(i) - 0.5 * (titles.size() - 1.0))) + ")";
+    b << (i ? ", \\\n  " : "") << dat << " index " << i << " using " << x << ":2:3:4 with yerrorlines pt " << (4 + 2 * i)
+      << " ps 1.3 lw 1.5 lc rgb '" << colours[i % 7] << "' title " << plot::quote(titles[i]) << ", \\\n  " << dat
+      << " index " << i << " using " << x << ":4:(sprintf('%d', $5)) with labels offset 0,0.8 font ',8' tc rgb '"
+      << colours[i % 7] << "' notitle";
   }
   b << "\n";
   plot::Figure fig;
