@@ -141,7 +141,7 @@ bool alternation_figure(const fs::path& dir, const Alternation& a, const std::st
   b << "unset arrow\nset yrange [0:*]\nset xlabel 'time between switches (s)'\nset ylabel 'count'\n";
   if (a.dwell_s.empty()) {
     b << "set label 1 'fewer than 2 switches: no dwell time' at graph 0.5, graph 0.5 center\n"
-      << "plot [0:1] NaN notitle\n";
+      << "plot [0:1] [0:1] -1 notitle\n";  // an empty frame (NaN alone is an error)
   } else {
     const double bin = a.params.bin_s;
     b << "set style fill solid 0.4\nbin(x) = " << format_exact(bin) << " * floor(x / " << format_exact(bin) << ") + "
