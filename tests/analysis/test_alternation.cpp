@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <random>
 #include <vector>
 
 #include "ptv/analysis/alternation.hpp"
@@ -127,4 +128,36 @@ TEST(Alternation, InRegionStatsForRunsWithAnObstacle) {
   t.info.obstacle_shape = "none";
   t.info.obstacle_height_mm.reset();
   EXPECT_FALSE(stats_params(Config::parse("", "c.toml"), t.info).alternation);
+}
+
+TEST(Alternation, ChanceSwitchesOfAStationaryFlowAgreeWithTheNullModel) {
+  // 4 s of 25 crossings per 0.1 s bin, each left with p = 1/2 (seeded): no
+  // alternation, only counting noise. The observed switches lie within 3 null sd.
+  std::mt19937_64 rng(11);
+  std::bernoulli_distribution left(0.5);
+  std::vector<std::pair<double, double>> c;
+  for (int j = 0; 0.002 + 0.004 * j < 4.0; ++j) c.push_back({0.002 + 0.004 * j, left(rng) ? -20.0 : 20.0});
+  AlternationParams p;
+  p.line_y_mm = kLine;
+  const auto a = alternation(falling(c, 2050), p);
+  ASSERT_TRUE(a.null_switches_mean && a.null_switches_sd && a.switches_z);
+  EXPECT_GT(*a.null_switches_mean, 2.0);  // noise alone switches the side several times
+  EXPECT_LT(std::fabs(*a.switches_z), 3.0) << a.switch_times_s.size() << " vs " << *a.null_switches_mean;
+}
+
+TEST(Alternation, RealAlternationStandsAboveTheNullModel) {
+  // 100 crossings per bin, 80/20 alternating every 0.5 s: 7 switches; by chance
+  // (share sd 0.05 about the overall 1/2) the 0.4/0.6 thresholds are rarely passed.
+  std::vector<std::pair<double, double>> c;
+  for (int j = 0; 0.0005 + 0.001 * j < 4.0; ++j) {
+    const double tc = 0.0005 + 0.001 * j;
+    const bool left_side = static_cast<int>(tc / 0.5) % 2 == 0, majority = (j % 10) < 8;
+    c.push_back({tc, (left_side ? majority : !majority) ? -20.0 : 20.0});
+  }
+  AlternationParams p;
+  p.line_y_mm = kLine;
+  const auto a = alternation(falling(c, 2050), p);
+  EXPECT_EQ(a.switch_times_s.size(), 7u);
+  ASSERT_TRUE(a.switches_z);
+  EXPECT_GT(*a.switches_z, 5.0) << *a.null_switches_mean << " +- " << *a.null_switches_sd;
 }

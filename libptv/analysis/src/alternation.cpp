@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <random>
 
 #include "ptv/analysis/accumulate.hpp"
 #include "ptv/core/error.hpp"
@@ -42,20 +43,30 @@ std::vector<Crossing> crossings(const Trajectories& t, const AlternationParams& 
   return out;
 }
 
-// Sides with hysteresis, switches at bin centres, dwell times between switches.
-void switches(Alternation& a) {
-  const double hi = 0.5 + a.params.hysteresis, lo = 0.5 - a.params.hysteresis;
-  int side = 0;  // 0 unknown, 1 left, -1 right
-  for (std::size_t k = 0; k < a.share_left.size(); ++k) {
-    const double s = a.share_left[k];
+// Side changes of a share series under the hysteresis rule; with `at`, the bins that make them.
+int count_switches(const std::vector<double>& share, double hysteresis, std::vector<std::size_t>* at = nullptr,
+                   std::vector<int>* to_left = nullptr) {
+  const double hi = 0.5 + hysteresis, lo = 0.5 - hysteresis;
+  int side = 0, n = 0;  // side: 0 unknown, 1 left, -1 right
+  for (std::size_t k = 0; k < share.size(); ++k) {
+    const double s = share[k];
     if (std::isnan(s)) continue;
     const int now = s > hi ? 1 : s < lo ? -1 : side;
     if (side != 0 && now != side) {
-      a.switch_times_s.push_back(a.bin_start_s[k] + 0.5 * a.params.bin_s);
-      a.switch_to_left.push_back(now == 1);
+      ++n;
+      if (at) at->push_back(k);
+      if (to_left) to_left->push_back(now == 1);
     }
     side = now;
   }
+  return n;
+}
+
+// Switches, dwell times between them, and the null model's switch count.
+void switches(Alternation& a) {
+  std::vector<std::size_t> at;
+  count_switches(a.share_left, a.params.hysteresis, &at, &a.switch_to_left);
+  for (std::size_t k : at) a.switch_times_s.push_back(a.bin_start_s[k] + 0.5 * a.params.bin_s);
   Welford w;
   for (std::size_t k = 1; k < a.switch_times_s.size(); ++k) {
     a.dwell_s.push_back(a.switch_times_s[k] - a.switch_times_s[k - 1]);
@@ -65,6 +76,24 @@ void switches(Alternation& a) {
   if (const auto v = w.variance_population(); v && w.count() >= 2)
     a.dwell_stderr_s = std::sqrt(*v * static_cast<double>(w.count()) / static_cast<double>(w.count() - 1) /
                                  static_cast<double>(w.count()));
+  const double q = static_cast<double>(a.n_left) / static_cast<double>(a.n_left + a.n_right);
+  std::mt19937_64 rng(1);
+  Welford null;
+  std::vector<double> share(a.share_left.size());
+  for (int r = 0; r < kNullReplicas; ++r) {
+    for (std::size_t k = 0; k < share.size(); ++k) {
+      const auto n = a.left[k] + a.right[k];
+      share[k] = n > 0 ? static_cast<double>(std::binomial_distribution<std::int64_t>(n, q)(rng)) / static_cast<double>(n)
+                       : std::numeric_limits<double>::quiet_NaN();
+    }
+    null.add(count_switches(share, a.params.hysteresis));
+  }
+  a.null_switches_mean = null.mean();
+  if (const auto v = null.variance_population()) {
+    a.null_switches_sd = std::sqrt(*v);
+    if (*a.null_switches_sd > 0)
+      a.switches_z = (static_cast<double>(a.switch_times_s.size()) - *a.null_switches_mean) / *a.null_switches_sd;
+  }
 }
 
 }  // namespace
@@ -125,6 +154,11 @@ nlohmann::json to_json(const Alternation& a) {
           {"dwell_s", a.dwell_s},
           {"dwell_mean_s", json_or_null(a.dwell_mean_s)},
           {"dwell_stderr_s", json_or_null(a.dwell_stderr_s)},
+          {"null_switches_mean", json_or_null(a.null_switches_mean)},
+          {"null_switches_sd", json_or_null(a.null_switches_sd)},
+          {"switches_z", json_or_null(a.switches_z)},
+          {"null_model", "each crossing left with the run's overall left share, independently, same bins and rule; " +
+                             std::to_string(kNullReplicas) + " replicas, seed 1"},
           {"rule", "downward crossings of y = line_y_mm; left x < 0; side changes when the left share in a bin passes "
                    "1/2 +- hysteresis; dwell = time between consecutive switches"}};
 }

@@ -137,7 +137,11 @@ bool alternation_figure(const fs::path& dir, const Alternation& a, const std::st
     << quote(std::to_string(a.n_left) + " left, " + std::to_string(a.n_right) + " right crossings") << ", \\\n  "
     << format_exact(hi) << " with lines dt 2 lc rgb 'gray40' title 'thresholds', " << format_exact(lo)
     << " with lines dt 2 lc rgb 'gray40' notitle, \\\n  NaN with lines dt 3 lc rgb '#cc0000' title "
-    << quote(std::to_string(a.switch_times_s.size()) + " switches") << "\n";
+    << quote(std::to_string(a.switch_times_s.size()) + " switches" +
+             (a.null_switches_mean ? " (by chance: " + format_sig(*a.null_switches_mean, 2) + " +- " +
+                                         format_sig(a.null_switches_sd.value_or(0.0), 2) + ")"
+                                   : std::string()))
+    << "\n";
   b << "unset arrow\nset yrange [0:*]\nset xlabel 'time between switches (s)'\nset ylabel 'count'\n";
   if (a.dwell_s.empty()) {
     b << "set label 1 'fewer than 2 switches: no dwell time' at graph 0.5, graph 0.5 center\n"

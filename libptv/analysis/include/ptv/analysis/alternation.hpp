@@ -14,6 +14,14 @@
 // centre of the bin that makes it. Dwell times: between consecutive switches
 // (the first and last partial dwell are not counted).
 //
+// Counting noise alone makes switches: with 25 crossings in a bin a 50/50
+// flow has a share sd of 0.1. So the switches are set against a null model
+// in which every crossing, at its own time, goes left with the run's overall
+// left share independently (binomial per bin, same rule): the mean and sd of
+// its switch count over kNullReplicas replicas (fixed seed: deterministic),
+// and z = (observed - null mean) / null sd. Only a z well above 2 says the
+// flow alternates more than chance.
+//
 // Input: ptv::Trajectories only (mm, s): the same code for footage and DEM.
 #include <cstdint>
 #include <optional>
@@ -24,6 +32,8 @@
 #include "ptv/core/tables.hpp"
 
 namespace ptv::analysis {
+
+inline constexpr int kNullReplicas = 400;
 
 struct AlternationParams {
   double line_y_mm = -30;       ///< mm (y down): the obstacle's lowest point, -L
@@ -43,6 +53,8 @@ struct Alternation {
   std::vector<int> switch_to_left;           ///< 1: the flow went to the left at that switch
   std::vector<double> dwell_s;               ///< between consecutive switches, s
   std::optional<double> dwell_mean_s, dwell_stderr_s;  ///< stderr = sd / sqrt(n), n >= 2
+  /// Switches of the null model (no alternation, counting noise only): mean, sd, z of the observed count.
+  std::optional<double> null_switches_mean, null_switches_sd, switches_z;
 };
 
 /// The crossings of `t` and their time series; empty (no bins) without crossings.
