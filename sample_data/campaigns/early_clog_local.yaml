@@ -1,5 +1,5 @@
-# The local cut of early_clog.yaml (6 seeds per point, no adaptive seeds) that one shared
-# core could run in ~40 CPU-minutes:
+# The local cut of early_clog.yaml (9 seeds per point, no adaptive seeds) that one shared
+# core ran in 26 CPU-minutes (docs/paper_figures.md, "Early clogs, order and alternate flow"):
 #   nice -n 10 snakemake -s workflow/Snakefile --cores 1 --configfile sample_data/campaigns/early_clog_local.yaml
 # Early clogs, pour against lattice (issue #22): W = 25 mm, L = 30 mm, the three
 # obstacle shapes of the LAMMPS comparison, each start, whole-protocol runs
@@ -23,8 +23,8 @@ dem:
     obstacle.shape: [circle, bar, inverted_triangle]
     obstacle.height_mm: [30]
     fill.method: [pour, lattice]
-  min_runs: 6
-  max_runs: 6
+  min_runs: 9
+  max_runs: 9
   threads: 1
   runtime_min: 30
   mem_mb: 1000
