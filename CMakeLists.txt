@@ -43,6 +43,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
 find_package(JPEG REQUIRED)
+find_package(EXPAT REQUIRED)  # .cihx headers (libexpat1-dev)
 
 # Warnings for our own targets only.
 add_library(ptv_warnings INTERFACE)
@@ -80,4 +81,7 @@ if(DOXYGEN_FOUND)
                     COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
                     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
                     COMMENT "API reference -> ${CMAKE_CURRENT_BINARY_DIR}/docs/api/html/index.html" VERBATIM)
+  # Installed with the rest once built (`--target docs` first; skipped otherwise).
+  include(GNUInstallDirs)
+  install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/docs/api/html/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/api OPTIONAL)
 endif()

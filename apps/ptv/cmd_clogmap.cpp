@@ -6,6 +6,7 @@
 
 #include "cli.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/units.hpp"
@@ -67,7 +68,7 @@ void run() {
   j["intervals"] = "95 % Wilson score intervals of k/n (z = 1.96); avalanche: mean grains out before the first clog over "
                    "the clogged runs, standard error s/sqrt(n); runs without a clog are censored, not averaged";
   j["conditions"] = ptv::flow::to_json(conds);
-  ptv::write_text_atomic(out.file("clogmap.json"), j.dump(2) + "\n");
+  ptv::write_text_atomic(out.file("clogmap.json"), ptv::json_text(j, 2) + "\n");
   std::string csv =
       "shape,W_mm,L_mm,n_runs,no_clog,clog_exit,clog_obstacle,no_flow,clogging,summary,n_clogged,p_clog,p_clog_lo,"
       "p_clog_hi,n_early,p_early,p_early_lo,p_early_hi,avalanche_mean,avalanche_stderr,n_avalanche,n_censored\n";
@@ -92,7 +93,9 @@ void run() {
 
 ptv::cli::Registrar reg{{"clogmap", "Clogging diagram (W against L per obstacle shape) from a runs table", [](CLI::App& sub) {
   sub.add_option("RUNS", opt.runs,
-                 "runs table CSV: shape,W_mm,L_mm,repeat,outcome[,q_g_s][,grains_out][,clog_last_exit_s]")->required()->check(CLI::ExistingFile);
+                 "runs table CSV: shape,W_mm,L_mm,repeat,outcome[,q_g_s][,grains_out][,clog_last_exit_s]")
+      ->required()
+      ->check(ptv::cli::ExistingInputFile);
   ptv::cli::add_output_flags(sub, opt.out);
   sub.add_option("--diameter-mm", opt.diameter_mm, "grain diameter D, mm, for the W = 6D line (default 6.35)");
   sub.add_option("--early-s", opt.early_s, "a clog formed within this many s of opening is early (default 1)");

@@ -10,7 +10,9 @@
 
 #include <toml++/toml.h>
 
+#include "interop.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/json.hpp"
 
 namespace ptvpy {
 
@@ -18,7 +20,7 @@ using ptv::ConfigError;
 using ptv::InputError;
 using ptv::describe;
 
-py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+py::object to_python(const nlohmann::json& j) { return py::module_::import("json").attr("loads")(ptv::json_text(j)); }
 
 nlohmann::json from_python(py::handle o, const std::string& what) {
   if (o.is_none()) return nullptr;
@@ -93,6 +95,7 @@ void merge_into(toml::table& t, const py::dict& d, const std::string& where) {
 
 ptv::Config make_config(py::handle config, const py::dict& overlay) {
   const bool from_file = !config.is_none() && !py::isinstance<py::dict>(config);
+  if (from_file) require_exists(path_of(config));
   if (from_file && overlay.empty()) return ptv::Config::load(path_of(config));
   if (config.is_none() && overlay.empty()) return ptv::Config();
   toml::table t;

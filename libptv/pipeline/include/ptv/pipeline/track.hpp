@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,10 @@ const KnownKeys& config_keys();
 
 struct TrackOptions {
   std::filesystem::path input;              ///< image folder, image file, video, Photron .cih/.cihx
+  /// Frames from elsewhere (the Python module's arrays): when set, called
+  /// instead of io::open_frames(input, ...) with the channel and selection;
+  /// `input` then only names the source in messages and run.json.
+  std::function<std::unique_ptr<io::FrameSource>(const io::FrameSourceOptions&)> open_source;
   Config config;                            ///< loaded TOML config (empty: defaults)
   calib::CalibrationOverrides calibration;  ///< flags over the config's camera/cell values
   std::string channel;                      ///< empty: [frames] channel, else grey
@@ -94,6 +99,10 @@ struct TrackResult {
 /// the frame (Linker::add_frame: provisional w.r.t. min_track_length).
 FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
                                 std::int64_t frame, std::vector<PixelTrackPoint>* rows = nullptr);
+
+/// What the detector's first frame decided (modes auto, fast: the radius
+/// range, outline or model), a line each, for stderr; empty when nothing was.
+std::vector<std::string> decision_lines(const imaging::Detector& detector);
 
 /// Frame source options from `o` (channel, frames) over the config's [frames].
 io::FrameSourceOptions frame_options(const TrackOptions& o);
