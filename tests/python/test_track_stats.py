@@ -29,7 +29,12 @@ def test_track_equals_the_commands_tracks_csv(tracks, cli_track):
     run = json.loads((cli_track / "run.json").read_text())
     assert tracks.calibration == run["calibration"]
     # equal but for the measured times (timing: seconds and frames/s of this run)
-    without_timing = lambda d: {k: v for k, v in d.items() if k != "timing"}
+    # (guided.seconds: where the guided frames' time went, measured likewise)
+    def without_timing(d):
+        out = {k: v for k, v in d.items() if k != "timing"}
+        if "guided" in out:
+            out["guided"] = {k: v for k, v in out["guided"].items() if k != "seconds"}
+        return out
     assert without_timing(tracks.attrs["summary"]) == without_timing(run["tracking_summary"])
     assert set(tracks.attrs["summary"]["timing"]) == {"read_decode", "detect_link"}
     assert tracks.run == run["run"]
@@ -76,7 +81,7 @@ def test_track_releases_the_gil():
     done = threading.Event()
 
     def work():
-        ptv.track(CLIP / "frames", CONFIG, frames="0:4", quiet=True)
+        ptv.track(CLIP / "frames", CONFIG, quiet=True)  # the whole clip: a call long enough to watch
         done.set()
 
     th = threading.Thread(target=work)

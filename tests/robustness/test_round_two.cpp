@@ -94,6 +94,8 @@ const std::vector<InputRow>& input_table() {
       {"flowrate", "flowrate other/series.csv --config {IN}", "flow.toml"},
       {"import-lammps", "import-lammps {IN} --dt-lj 1e-4", "run.dump"},
       {"render", "render {IN}", "truth.csv"},
+      {"report", "report {IN}", "stats", true},
+      {"report", "report other/stats --figures {IN}", "figures", true},
       {"render", "render --scene dense --config {IN}", "config.toml"},
       {"series", "series {IN}", "stats", true},
       {"simulate", "simulate {IN}", "scene.toml"},
@@ -132,6 +134,7 @@ TEST(RoundTwo, OverwriteRefusesAnOutputHoldingAnyInputOfAnyCommand) {
   fs::create_directories(dir / "other");
   for (const char* f : {"runs.csv", "stats.json", "tracks.h5", "series.csv", "truth.csv"}) write(dir / "other" / f, "x");
   make_input(dir / "other" / "frames", true);
+  make_input(dir / "other" / "stats", true);
 
   std::set<std::string> covered;
   for (const auto& row : input_table()) covered.insert(row.command);
