@@ -329,11 +329,7 @@ std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vect
   std::vector<Candidate> found = suppress_overlaps(as_candidates(kept, a.radius_px), min_dist, p.max_overlap_frac);
   s.report.merge_s += seconds_since(started);
 
-  s.report.guided_frames += 1;
-  s.report.refined += static_cast<std::int64_t>(n_refined);
-  s.report.lost += lost;
-  s.report.found_new += static_cast<std::int64_t>(found.size() > n_refined ? found.size() - n_refined : 0);
-  s.force_full = lost > std::max<std::int64_t>(5, static_cast<std::int64_t>(0.1 * static_cast<double>(expected.size())));
+  count_guided_frame(s, expected.size(), n_refined, found.size(), lost);
   return found;
 }
 

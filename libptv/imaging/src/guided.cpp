@@ -562,13 +562,18 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
   found = suppress_overlaps(std::move(found), p.min_dist_frac * 2.0 * p.r_min_px, p.max_overlap_frac);
   s.report.merge_s += seconds_since(started);
 
-  s.report.guided_frames += 1;
-  s.report.refined += static_cast<std::int64_t>(n_refined);
-  s.report.lost += lost;
-  s.report.found_new += static_cast<std::int64_t>(found.size() > n_refined ? found.size() - n_refined : 0);
-  // Many lost at once (a jump, a flash, a wrong prediction): detect afresh next frame.
-  s.force_full = lost > std::max<std::int64_t>(5, static_cast<std::int64_t>(0.1 * static_cast<double>(expected.size())));
+  count_guided_frame(s, expected.size(), n_refined, found.size(), lost);
   return found;
+}
+
+void count_guided_frame(GuidedState& s, std::size_t expected, std::size_t refined, std::size_t found,
+                        std::int64_t lost) {
+  s.report.guided_frames += 1;
+  s.report.refined += static_cast<std::int64_t>(refined);
+  s.report.lost += lost;
+  s.report.found_new += static_cast<std::int64_t>(found > refined ? found - refined : 0);
+  // Many lost at once (a jump, a flash, a wrong prediction): detect afresh next frame.
+  s.force_full = lost > std::max<std::int64_t>(5, static_cast<std::int64_t>(0.1 * static_cast<double>(expected)));
 }
 
 }  // namespace ptv::imaging::detail

@@ -56,6 +56,12 @@ void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectP
 std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vector<Detection>& expected,
                                            const DetectParams& p, GuidedState& s);
 
+/// A guided frame's counts in s.report (`expected` disks, `refined` near their
+/// expected places, `found` after the search, `lost`), and s.force_full when
+/// it lost more than 10 % (and more than 5) of the expected.
+void count_guided_frame(GuidedState& s, std::size_t expected, std::size_t refined, std::size_t found,
+                        std::int64_t lost);
+
 struct Appearance;
 /// A guided frame of the model method (detect_model.cpp): the expected
 /// particles fitted with the learned appearance `a` where their tracks expect
