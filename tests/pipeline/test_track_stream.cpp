@@ -67,9 +67,14 @@ pipeline::TrackOptions options(const fs::path& input, int memory, int min_track_
   return o;
 }
 
+// Measured times differ from run to run: the stage timing and the guided
+// frames' seconds (mode auto's track-guided frames).
 nlohmann::json without_timing(nlohmann::json j) {
-  if (j.contains("tracking_summary")) j["tracking_summary"].erase("timing");
-  j.erase("timing");
+  for (nlohmann::json* s : {&j, j.contains("tracking_summary") ? &j["tracking_summary"] : nullptr}) {
+    if (!s) continue;
+    s->erase("timing");
+    if (s->contains("guided")) (*s)["guided"].erase("seconds");
+  }
   return j;
 }
 
