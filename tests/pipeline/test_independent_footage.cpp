@@ -153,8 +153,8 @@ TEST(IndependentFootage, BackLitDenseCrystal) {
   target(s.recall >= 0.995 && s.precision >= 0.995, "recall and precision >= 0.995");
   target(s.rmse_px <= 0.05, "centre RMSE <= 0.05 px (clean)");
   target(links.fraction_reproduced >= 0.995 && links.identity_switches == 0, "link recall >= 0.995, no switch");
-  // guard (measured: recall 1.000, precision 1.000, RMSE 0.0296 px: 0.023 in frame 0, the guided frames
-  // after it started where the tracks expect the disks; links 1.000, 0 switches)
+  // guard (measured with no flags, the model decided and fitted in full in every frame: recall 1.000,
+  // precision 1.000, RMSE 0.023 px, links 1.000, 0 switches)
   EXPECT_GE(s.recall, 0.999);
   EXPECT_GE(s.precision, 0.999);
   EXPECT_LE(s.rmse_px, 0.03);
