@@ -247,7 +247,8 @@ def track(footage, config=None, *, frames=None, channel=None, auto_scale=False, 
     tuple, inclusive; an image folder's frame numbers are those in the file
     names); channel ("grey" | "red" | "green" | "blue"); auto_scale;
     mm_per_px; fps (frames/s); diameter_mm (mm); exit_px=(x, y) px;
-    radius_px=(min, max) px; mode ("fast" | "balanced" | "accurate");
+    radius_px=(min, max) px; mode ("auto" (default: decided from the first frame) | "fast" | "balanced" |
+    "accurate");
     method; polarity; min_quality; threads (detection threads, at most the
     cores: the track-guided frames of mode "fast"). Other keywords
     are config tables laid over the config, e.g. ``link={"max_speed_mm_s": 800}``.
