@@ -43,13 +43,19 @@ struct RunData {
 };
 
 // The figures (*.png, *.svg) under `dir`, sorted; frame_first.png (a raw
-// frame, already under the quiver plot) left out.
+// frame, already under the quiver plot) left out, and so are hidden folders:
+// the staging folders (.NAME.partial-*) of runs still being written beside it.
 std::vector<fs::path> figures_under(const fs::path& dir) {
   std::vector<fs::path> out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const auto ext = e.path().extension();
-    if (e.is_regular_file() && (ext == ".png" || ext == ".svg") && e.path().filename() != "frame_first.png")
-      out.push_back(e.path());
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator(); ++it) {
+    const fs::path& p = it->path();
+    if (p.filename().string().rfind('.', 0) == 0) {
+      if (it->is_directory()) it.disable_recursion_pending();
+      continue;
+    }
+    const auto ext = p.extension();
+    if (it->is_regular_file() && (ext == ".png" || ext == ".svg") && p.filename() != "frame_first.png")
+      out.push_back(p);
   }
   std::sort(out.begin(), out.end());
   return out;
