@@ -5,6 +5,7 @@ add_library(ptv_imaging
   src/preprocess.cpp
   src/outline.cpp
   src/model.cpp
+  src/model_band.cpp
   src/detect_model.cpp
   src/shaded.cpp
   src/detector.cpp

@@ -12,3 +12,5 @@ ptv_add_test(test_imaging_scale SOURCES test_scale.cpp
              LIBS ptv::imaging ptv::synth opencv_imgcodecs LABELS unit)
 ptv_add_test(test_imaging_guided SOURCES test_guided.cpp
              LIBS ptv::imaging ptv::synth opencv_imgcodecs LABELS unit)
+ptv_add_test(test_imaging_model_band SOURCES test_model_band.cpp
+             LIBS ptv::imaging LABELS unit)

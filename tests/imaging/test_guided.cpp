@@ -39,7 +39,7 @@ imaging::DetectParams model_params() {
   p.r_min_px = 0.85 * 12.2;
   p.r_max_px = 1.15 * 12.2;
   imaging::apply_mode(p, imaging::DetectMode::Accurate);
-  p.model_guided_frames = true;  // as mode fast has them
+  p.model_guided_frames = imaging::ModelGuidedFrames::Always;  // as mode fast has them
   return p;
 }
 

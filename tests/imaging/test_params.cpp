@@ -120,9 +120,9 @@ TEST(DetectModeTest, ModesSetTheirFields) {
   EXPECT_EQ(accurate.refinement, Refinement::Model);
   EXPECT_FALSE(accurate.choose_refinement);
   EXPECT_EQ(accurate.full_detect_every, 0);  // the model in full in every frame
-  EXPECT_FALSE(accurate.model_guided_frames);
-  EXPECT_FALSE(defaults.model_guided_frames);
-  EXPECT_TRUE(fast.model_guided_frames);
+  EXPECT_EQ(accurate.model_guided_frames, ModelGuidedFrames::Never);
+  EXPECT_EQ(defaults.model_guided_frames, ModelGuidedFrames::Radial);  // mode auto
+  EXPECT_EQ(fast.model_guided_frames, ModelGuidedFrames::Always);
   EXPECT_TRUE(fast.choose_refinement);
   EXPECT_EQ(fast.r_min_px, balanced.r_min_px);  // the radius range is not the mode's
   // What the user gives is kept: a method, a radius range.

@@ -163,19 +163,20 @@ void emit(FrameDetections& result, const std::vector<Candidate>& cands, const ca
 /// radii at half resolution, i.e. diameters) are not searched.
 constexpr int kMaxBlobDisks = 4;
 
-std::vector<cv::Rect> unexplained_boxes(const cv::Mat& residual, const Appearance& a) {
+
+// `half`: the residual at half resolution; `full`: the frame's size.
+std::vector<cv::Rect> unexplained_boxes_half(const cv::Mat& half, const cv::Size& full, const Appearance& a) {
   std::vector<cv::Rect> boxes;
   const double centre = a.coef.empty() ? 0.0 : a.coef.front();  // the template at the centre; its sign is the polarity
   if (!(std::abs(centre) > 0) || a.radius_px <= 0) return boxes;
-  cv::Mat half, level, mask, labels, stats, centroids;
-  cv::resize(residual, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  cv::Mat level, mask, labels, stats, centroids;
   half.convertTo(level, CV_32F, 1.0 / centre, -a.background / centre);  // ~1 inside an unexplained particle
   cv::compare(level, 0.5, mask, cv::CMP_GT);
   cv::erode(mask, mask, cv::Mat());  // slivers along misfit edges and gaps are not particles
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   const double min_area = units::pi * 0.25 * a.radius_px * a.radius_px / 3.0;
   const int pad = static_cast<int>(std::ceil(a.rmax())) + 2;
-  const cv::Rect frame(0, 0, residual.cols, residual.rows);
+  const cv::Rect frame(0, 0, full.width, full.height);
   for (int k = 1; k < n; ++k) {
     // Not a few particles: walls, an obstacle, a frame edge (left to the full detections).
     const double area = stats.at<int>(k, cv::CC_STAT_AREA);
@@ -188,6 +189,12 @@ std::vector<cv::Rect> unexplained_boxes(const cv::Mat& residual, const Appearanc
     if (box.width > 2 * pad + 2 && box.height > 2 * pad + 2) boxes.push_back(box);
   }
   return boxes;
+}
+
+std::vector<cv::Rect> unexplained_boxes(const cv::Mat& residual, const Appearance& a) {
+  cv::Mat half;
+  cv::resize(residual, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  return unexplained_boxes_half(half, residual.size(), a);
 }
 
 // The template's correlation peaks in the boxes of `residual`, in frame coordinates.
@@ -276,18 +283,111 @@ FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const Det
 // detection, started a fraction of a pixel from its answer, so fewer sweeps
 // suffice); new particles are the template's correlation peaks in what the
 // fitted particles leave unexplained; no Hough, no outline.
-std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vector<Detection>& expected,
-                                           const DetectParams& p, const Appearance& a, GuidedState& s) {
-  using Clock = std::chrono::steady_clock;
-  const auto seconds_since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
-  auto started = Clock::now();
-  // The image the full detection fits (prepare()'s `fit`), clipped pixels NaN.
-  cv::Mat fit = to_unit_float(image);
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The image the full detection fits (prepare()'s `fit`), and the same with clipped pixels NaN.
+void guided_fit_images(const cv::Mat& image, const DetectParams& p, cv::Mat& fit, cv::Mat& fit_image) {
+  fit = to_unit_float(image);
   if (p.normalise_background && p.model_flatten_radii > 0)
     fit = flatten_illumination(fit, nominal_radius(p), p.model_flatten_radii);
-  cv::Mat fit_image = fit.clone();
+  fit_image = fit.clone();
   if (const cv::Mat clipped = saturation_mask(image); !clipped.empty())
     fit_image.setTo(std::numeric_limits<float>::quiet_NaN(), clipped);
+}
+
+// Splits fitted particles into those kept (plausible, within half a radius of
+// where their track expected them) and the number lost.
+std::int64_t keep_near(std::vector<ModelParticle>& ps, const std::vector<Detection>& expected, const Appearance& a,
+                       const cv::Size& size, double min_quality, std::vector<ModelParticle>* dropped) {
+  std::vector<ModelParticle> kept;
+  kept.reserve(ps.size());
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    const bool near = std::hypot(ps[k].x - expected[k].x, ps[k].y - expected[k].y) <= 0.5 * a.radius_px;
+    if (near && is_plausible(ps[k], size, min_quality))
+      kept.push_back(ps[k]);
+    else if (dropped)
+      dropped->push_back(ps[k]);
+  }
+  const auto lost = static_cast<std::int64_t>(ps.size() - kept.size());
+  ps = std::move(kept);
+  return lost;
+}
+
+// The template's correlation peaks in each box of the residual `fit` minus the
+// model of `ps` (rendered only in the box), in frame coordinates.
+std::vector<Candidate> seeds_in_residual_boxes(const cv::Mat& fit, const std::vector<ModelParticle>& ps,
+                                               const std::vector<cv::Rect>& boxes, const Appearance& a,
+                                               double threshold, double min_dist) {
+  std::vector<Candidate> out;
+  const double reach = a.rmax() + 1;
+  for (const auto& box : boxes) {
+    std::vector<ModelParticle> inside;
+    for (const auto& q : ps)
+      if (q.x > box.x - reach && q.y > box.y - reach && q.x < box.br().x + reach && q.y < box.br().y + reach)
+        inside.push_back({q.x - box.x, q.y - box.y, q.g});
+    const cv::Mat residual = fit(box) - model_image(box.size(), a, inside) + a.background;
+    for (Candidate c : template_seeds(residual, a, threshold, min_dist)) {
+      c.x += box.x;
+      c.y += box.y;
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+// detect_model_guided for the radial appearance: the particles fitted on their
+// edge bands (fit_edge_band), the residual at half resolution.
+std::vector<Candidate> detect_model_guided_on_edges(const cv::Mat& image, const std::vector<Detection>& expected,
+                                                   const DetectParams& p, const Appearance& a, GuidedState& s) {
+  auto started = Clock::now();
+  cv::Mat fit, fit_image;
+  guided_fit_images(image, p, fit, fit_image);
+  const double min_dist = p.min_dist_frac * 2.0 * p.r_min_px;
+  const EdgeBand band = edge_band(a);
+  std::vector<ModelParticle> ps;
+  ps.reserve(expected.size());
+  for (const auto& e : expected) ps.push_back({e.x, e.y, 1.0});
+  fit_edge_band(fit_image, a, band, ps, edge_band_schedule(), s.pool.get());
+  const std::int64_t lost = keep_near(ps, expected, a, image.size(), p.min_quality, nullptr);
+  const std::size_t n_refined = ps.size();
+  s.report.refine_s += seconds_since(started);
+  started = Clock::now();
+
+  // New particles: the template's peaks where the fitted ones leave a particle unexplained.
+  cv::Mat half;
+  cv::resize(fit, half, cv::Size(fit.cols / 2, fit.rows / 2), 0, 0, cv::INTER_AREA);
+  half -= model_image_half(image.size(), a, ps) - a.background;
+  const std::vector<cv::Rect> boxes = unexplained_boxes_half(half, image.size(), a);
+  add_new(ps, seeds_in_residual_boxes(fit, ps, boxes, a, p.model_seed_threshold, min_dist), min_dist);
+  s.report.searched += static_cast<std::int64_t>(boxes.size());
+  s.report.search_s += seconds_since(started);
+  started = Clock::now();
+  if (ps.size() > n_refined) {
+    for (std::size_t k = 0; k < n_refined; ++k) ps[k].fixed = true;
+    fit_edge_band(fit_image, a, band, ps, FitSchedule{});
+    ps.erase(std::remove_if(ps.begin() + static_cast<std::ptrdiff_t>(n_refined), ps.end(),
+                            [&](const ModelParticle& q) { return !is_plausible(q, image.size(), p.min_quality); }),
+             ps.end());
+  }
+  s.report.crops_s += seconds_since(started);
+  started = Clock::now();
+  std::vector<Candidate> found = suppress_overlaps(as_candidates(ps, a.radius_px), min_dist, p.max_overlap_frac);
+  s.report.merge_s += seconds_since(started);
+  count_guided_frame(s, expected.size(), n_refined, found.size(), lost);
+  return found;
+}
+
+}  // namespace
+
+std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vector<Detection>& expected,
+                                           const DetectParams& p, const Appearance& a, GuidedState& s) {
+  if (a.grids.empty()) return detect_model_guided_on_edges(image, expected, p, a, s);
+  auto started = Clock::now();
+  cv::Mat fit, fit_image;
+  guided_fit_images(image, p, fit, fit_image);
   const double min_dist = p.min_dist_frac * 2.0 * p.r_min_px;
 
   std::vector<ModelParticle> ps;
@@ -297,15 +397,11 @@ std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vect
   fit_particles(fit_image, a, ps, guided_schedule(), &model);
   // A particle is lost when its fit fails or wanders off: more than half a
   // radius from where its track expected it. The lost leave the model image.
-  std::vector<ModelParticle> kept, dropped;
-  kept.reserve(ps.size());
-  for (std::size_t k = 0; k < ps.size(); ++k) {
-    const bool near = std::hypot(ps[k].x - expected[k].x, ps[k].y - expected[k].y) <= 0.5 * a.radius_px;
-    (near && is_plausible(ps[k], image.size(), p.min_quality) ? kept : dropped).push_back(ps[k]);
-  }
+  std::vector<ModelParticle> dropped;
+  const std::int64_t lost = keep_near(ps, expected, a, image.size(), p.min_quality, &dropped);
+  std::vector<ModelParticle>& kept = ps;
   for (auto& q : dropped) q.g = -q.g;
   add_to_model(model, a, dropped);
-  const auto lost = static_cast<std::int64_t>(expected.size() - kept.size());
   s.report.refine_s += seconds_since(started);
   started = Clock::now();
 

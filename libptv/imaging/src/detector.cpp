@@ -287,7 +287,13 @@ bool Detector::guided_frames() const {
 }
 
 bool Detector::model_guided_frames() const {
-  return params_.full_detect_every > 1 && params_.refinement == Refinement::Model && params_.model_guided_frames;
+  if (!(params_.full_detect_every > 1 && params_.refinement == Refinement::Model)) return false;
+  switch (params_.model_guided_frames) {
+    case ModelGuidedFrames::Never: return false;
+    case ModelGuidedFrames::Always: return true;
+    case ModelGuidedFrames::Radial: return appearance_->empty() || appearance_->grids.empty();  // not learned yet: the first frame learns it
+  }
+  return false;
 }
 
 bool Detector::uses_expected_positions() const {

@@ -439,11 +439,8 @@ void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectP
   s.force_full = false;
 }
 
-namespace {
-
-// Runs item(0) .. item(n - 1) on the pool's threads (or this one), each item
-// claimed by the next free thread. Items write only their own results, so
-// which thread ran which item does not change the frame's detections.
+// Items write only their own results, so which thread ran which item does not
+// change the frame's detections.
 void run_items(ThreadPool* pool, std::size_t n, const std::function<void(std::size_t)>& item) {
   std::atomic<std::size_t> next{0};
   const std::function<void(int)> work = [&](int) {
@@ -454,6 +451,8 @@ void run_items(ThreadPool* pool, std::size_t n, const std::function<void(std::si
   else
     work(0);
 }
+
+namespace {
 
 constexpr std::size_t kDisksPerBlock = 64;  // refinement work items: small enough to balance 2 threads
 

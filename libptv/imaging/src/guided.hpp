@@ -2,6 +2,7 @@
 // Track-guided frames (DetectParams::full_detect_every > 0), private to the
 // imaging module: see guided.cpp and docs/imaging.md "Track-guided frames".
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct GuidedState {
   std::vector<std::int64_t> block_lost;
   cv::Mat smooth, half_native, half, particle_like, eroded, labels, stats, centroids;
 };
+
+/// Runs item(0) .. item(n - 1) on the pool's threads (or this one when null),
+/// each item claimed by the next free thread; items write only their own results.
+void run_items(ThreadPool* pool, std::size_t n, const std::function<void(std::size_t)>& item);
 
 /// The frame lightly smoothed (3 x 3 Gaussian), in its own pixel type.
 void guided_image(const cv::Mat& image, GuidedState& s);

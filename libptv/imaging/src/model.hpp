@@ -24,6 +24,10 @@
 
 #include "internal.hpp"
 
+namespace ptv {
+class ThreadPool;
+}
+
 namespace ptv::imaging::detail {
 
 struct AppearanceOptions {
@@ -109,6 +113,16 @@ struct FitSchedule {
   int sweeps = 3, steps = 2;
   double robust_scale = 0.3, first_robust_scale = 0.3;
   double converged_px = 1e-3;
+  double max_step_px = 1.0;  ///< a Gauss-Newton step longer than this is shortened to it
+  /// fit_edge_band only: in the first decoupled_sweeps sweeps, a pixel where the
+  /// neighbours' templates add more than decoupled_below x the contrast is left
+  /// out. When a whole packing moved otherwise than predicted, each particle's
+  /// neighbours are misplaced too, and subtracting them where they are not
+  /// holds it back (each sweep then recovers only part of the shift); fitted
+  /// on the pixels no neighbour reaches, the particles first move
+  /// independently, then the coupled sweeps refine them with every sample.
+  int decoupled_sweeps = 0;
+  double decoupled_below = 0.01;
 };
 
 /// The guided frames' schedule (detect_model_guided): started where the
@@ -123,11 +137,57 @@ inline FitSchedule guided_schedule() {
   return f;
 }
 
+/// The edge-band fit's schedule (guided frames of the radial model): started where the tracks expect the particles; the
+/// first sweep weighs residuals nearly as least squares (a misplaced edge's
+/// residuals are as large as the contrast), steps up to 2 px; two decoupled
+/// sweeps (FitSchedule), then coupled ones until every particle moves by less
+/// than 0.01 px in a sweep, at most 10. Measured on the independent crystal
+/// (tests/data/independent/backlit_dense) played forward and backward, so
+/// that the prediction is 2 px off typically and up to 13 px at the reversals:
+/// 4 coupled sweeps of one 1-px step left 0.54 px rms, this schedule 0.075 px
+/// (bench_imaging GuidedModelCrystal: 2.9 steps per particle from 0.36 px off,
+/// against 9.4 without the decoupled sweeps); its frames in order 0.022 px.
+inline FitSchedule edge_band_schedule() {
+  FitSchedule f;
+  f.sweeps = 10;
+  f.steps = 2;
+  f.first_robust_scale = 3.0;
+  f.robust_scale = 0.3;
+  f.converged_px = 0.01;
+  f.max_step_px = 2.0;
+  f.decoupled_sweeps = 2;
+  f.decoupled_below = 0.01;
+  return f;
+}
+
 /// Joint fit of all particles (centres and gains) to `image` (see
 /// FitSchedule). Fills ModelParticle::quality.
 /// `model_out` (optional) receives the model image of the fitted particles.
 void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& particles,
                    const FitSchedule& schedule = {}, cv::Mat* model_out = nullptr);
+
+/// The pixels fit_edge_band reads: rho_lo <= |pixel - centre| <= rho_hi, where
+/// the radial profile's slope is at least 5 % of its steepest, widened by
+/// 0.5 px. Empty for the rendered (shaded) kind.
+struct EdgeBand {
+  double rho_lo = 0, rho_hi = 0;  ///< px
+  bool empty() const { return !(rho_hi > rho_lo); }
+};
+EdgeBand edge_band(const Appearance& a);
+
+/// The joint fit of fit_particles (Gauss-Newton on x, y, g; Tukey weights),
+/// on the pixels of each particle's edge band instead of its whole window,
+/// the neighbours' templates subtracted where they reach (computed, not read
+/// from a model image); Gauss-Seidel sweeps within blocks of particles,
+/// Jacobi between blocks, shared among `pool`'s threads (the answer does not
+/// depend on them). Radial appearance only (band empty: nothing is fitted).
+/// Fills quality: the band's normalised cross-correlation with the template.
+void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, std::vector<ModelParticle>& ps,
+                   const FitSchedule& schedule, ThreadPool* pool = nullptr);
+
+/// model_image at half resolution (each pixel the template at the centre of
+/// the 2 x 2 full pixels it stands for): the unexplained residual of a guided frame.
+cv::Mat model_image_half(const cv::Size& full, const Appearance& a, const std::vector<ModelParticle>& particles);
 
 /// model += sum g_k T_k over `particles` (CV_32F; a negative gain takes one out).
 void add_to_model(cv::Mat& model, const Appearance& a, const std::vector<ModelParticle>& particles);

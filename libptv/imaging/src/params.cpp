@@ -115,11 +115,12 @@ void apply_mode(DetectParams& p, DetectMode mode) {
   p.full_detect_every = defaults.full_detect_every;
   p.choose_radius = p.choose_refinement = false;
   p.choose_shaded_model = true;
-  p.model_guided_frames = false;
+  p.model_guided_frames = ModelGuidedFrames::Never;
   switch (mode) {
     case DetectMode::Auto:
       p.full_detect_every = kFullDetectEvery;
       p.choose_radius = p.choose_refinement = true;
+      p.model_guided_frames = ModelGuidedFrames::Radial;
       break;
     case DetectMode::Fast:
       p.second_pass = false;
@@ -127,7 +128,7 @@ void apply_mode(DetectParams& p, DetectMode mode) {
       p.full_detect_every = kFastFullDetectEvery;
       p.choose_radius = p.choose_refinement = true;
       p.choose_shaded_model = false;
-      p.model_guided_frames = true;
+      p.model_guided_frames = ModelGuidedFrames::Always;
       break;
     case DetectMode::Balanced: break;
     case DetectMode::Accurate: p.refinement = Refinement::Model; break;

@@ -37,6 +37,8 @@ enum class ModelAppearance {
   Shaded,    ///< front-lit spheres: light position, shading, rim, radius and blur fitted to the footage
 };
 
+enum class ModelGuidedFrames { Never, Radial, Always };
+
 enum class Polarity {
   Auto,          ///< decided per frame from the image (see estimate_polarity)
   DarkOnBright,  ///< disks darker than the background (back-lit shadowgraph)
@@ -104,13 +106,15 @@ struct DetectParams {
   /// choose_refinement on bright-on-dark footage (front-lit steel): the model's
   /// shading fit costs ~a minute to learn, so mode fast does not try it.
   bool choose_shaded_model = true;
-  /// Method model with full_detect_every > 1: the frames between full
+  /// Method model with full_detect_every > 1: which frames between full
   /// detections fit the learned appearance where the tracks expect the
-  /// particles (mode fast). Off (modes auto, accurate): a full model detection
-  /// in every frame, since a guided fit started more than a pixel off (a sudden
-  /// change of motion) lags behind (0.3-0.8 px RMSE on the independent crystal
-  /// played forward and backward, against 0.03 px in full).
-  bool model_guided_frames = false;
+  /// particles (docs/imaging.md "Track-guided frames") instead of a full model
+  /// detection. Radial (mode auto): the radial profile of back-lit footage,
+  /// fitted on rays through each particle's edge; front-lit footage (the
+  /// shaded sphere) is detected in full in every frame. Always (mode fast):
+  /// also the shaded sphere, fitted on every pixel of its window, which lags
+  /// behind a sudden change of motion. Never (modes balanced, accurate).
+  ModelGuidedFrames model_guided_frames = ModelGuidedFrames::Never;
   /// Minimum distance between two centres as a fraction of 2 * r_min_px
   /// (< 1 so that touching disks, 2 r apart, are both kept). Also the
   /// non-maximum-suppression distance after refinement.
