@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -14,6 +16,7 @@
 #include "ptv/synth/render.hpp"
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
+#include "../common/tiers.hpp"
 
 namespace ptv::imaging {
 namespace {
@@ -71,102 +74,91 @@ synth::Appearance front_lit() {
   return a;
 }
 
-TEST(DetectAccuracy, CleanBackLitDensePacking) {
-  const auto s = run({}, "clean back-lit");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.05);
+// One accuracy case: footage, the product's targets (docs/imaging.md) and the
+// regression guards. Guards (measured 2026-12-22, every case found all its
+// disks: recall = precision = 1): recall and precision >= 0.997 (at most one
+// of the ~370 disks lost or invented), centre RMSE <= 1.3 x the measured value.
+struct AccuracyCase {
+  const char* name;
+  Case footage;
+  double target_rmse_px, guard_rmse_px;
+  bool motion_flow = false;  ///< synth's flow with the shutter open (the footage's look is ignored)
+  int n_frames = 3;
+};
+
+std::ostream& operator<<(std::ostream& os, const AccuracyCase& c) { return os << c.name; }
+
+const calib::Masks& obstacle_and_label_masks() {
+  static const calib::Masks m = [] {
+    calib::Masks k;
+    k.exclude_circles_px.push_back({150, 150, 60});                  // an obstacle
+    k.exclude_polygons_px.push_back({0, 0, 300, 0, 300, 40, 0, 40});  // a label strip at the top
+    return k;
+  }();
+  return m;
 }
 
-TEST(DetectAccuracy, NoisyBackLit) {
+Case noisy() {
   Case c;
   c.look.noise_sigma = 0.05;  // 5 % of full scale, SNR ~14 on the disk contrast
-  const auto s = run(c, "noisy back-lit");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.15);
+  return c;
 }
-
-TEST(DetectAccuracy, BlurredBackLit) {
+Case blurred() {
   Case c;
   c.look.blur_sigma_px = 1.5;
   c.look.noise_sigma = 0.01;
-  const auto s = run(c, "blurred back-lit");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.15);
+  return c;
 }
-
-TEST(DetectAccuracy, IlluminationGradient) {
+Case gradient() {
   Case c;
   c.look.gradient = 0.5;  // 50 % brighter on one side
   c.look.gradient_angle_rad = 0.6;
-  const auto s = run(c, "gradient back-lit");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.05);
+  return c;
 }
-
-TEST(DetectAccuracy, SixteenBitLowContrast) {
+Case sixteen_bit_dim() {
   Case c;
   c.look.bit_depth = 16;
   c.look.background = 0.30;  // a dim exposure: the detector must not assume full range
   c.look.disk = 0.10;
   c.look.noise_sigma = 0.005;
-  const auto s = run(c, "16-bit dim back-lit");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.05);
+  return c;
 }
-
-TEST(DetectAccuracy, FrontLitSpecularOffCentreHighlight) {
+Case front_lit_noisy() {
   Case c;
   c.look = front_lit();
   c.look.noise_sigma = 0.03;
-  const auto s = run(c, "front-lit specular");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.15);
+  return c;
 }
-
 // Blur + noise on front-lit frames: the holes of the packing, ringed by their
 // neighbours' dark rims, must not be taken for disks.
-TEST(DetectAccuracy, FrontLitBlurredNoisy) {
-  Case c;
-  c.look = front_lit();
+Case front_lit_blurred_noisy() {
+  Case c = front_lit_noisy();
   c.look.blur_sigma_px = 1.0;
-  c.look.noise_sigma = 0.03;
-  const auto s = run(c, "front-lit blurred noisy");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.15);
+  return c;
 }
-
-TEST(DetectAccuracy, FrontLitOnDarkBackground) {
+Case front_lit_dark_background() {
   Case c;
   c.look = front_lit();
   c.look.background = 0.08;  // rim barely darker than the background
   c.look.rim = 0.04;
   c.look.noise_sigma = 0.02;
-  const auto s = run(c, "front-lit dark background");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.15);
+  return c;
 }
-
-TEST(DetectAccuracy, PolydisperseWithinTheRadiusRange) {
+Case polydisperse() {
   Case c;
   c.r_spread_px = 1.2;  // r uniform in [11.0, 13.4] px, inside [0.85, 1.15] * 12.2
   c.phi = 0.72;         // close to the densest such a spread allows
-  const auto s = run(c, "polydisperse back-lit");
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.05);
+  return c;
+}
+Case masked() {
+  Case c;
+  c.masks = &obstacle_and_label_masks();
+  return c;
 }
 
 // Moving disks (synth's silo-like flow, up to 4 px/frame) with the shutter open
 // for a whole frame interval: smeared along their velocity, truth at mid-exposure.
-TEST(DetectAccuracy, MotionBlurInFlow) {
+synth::DetectionScore run_motion_blur() {
   const auto truth = synth::flow_tracks(kSize, kSize, kRadius, 0.80, 4, 4.0, 5);
   std::vector<std::int64_t> frames;
   const auto per_frame = synth::disks_by_frame(truth, &frames);
@@ -180,10 +172,37 @@ TEST(DetectAccuracy, MotionBlurInFlow) {
   const auto s = synth::score_detections(found, truth, kSize, kSize);
   std::printf("[motion blur] true %zu matched %zu recall %.4f precision %.4f rmse %.4f px max %.3f px\n", s.n_true,
               s.n_matched, s.recall, s.precision, s.rmse_px, s.max_error_px);
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.15);
+  return s;
 }
+
+// Measured RMSE (2026-12-22) in each case's comment; guard = 1.3 x that, rounded up.
+const AccuracyCase kCases[] = {
+    {"CleanBackLitDensePacking", {}, 0.05, 0.043},                // 0.0329 px
+    {"NoisyBackLit", noisy(), 0.15, 0.053},                       // 0.0401 px
+    {"BlurredBackLit", blurred(), 0.15, 0.143},                   // 0.1098 px
+    {"IlluminationGradient", gradient(), 0.05, 0.043},            // 0.0326 px
+    {"SixteenBitLowContrast", sixteen_bit_dim(), 0.05, 0.045},    // 0.0343 px
+    {"FrontLitSpecularOffCentreHighlight", front_lit_noisy(), 0.15, 0.037},  // 0.0284 px
+    {"FrontLitBlurredNoisy", front_lit_blurred_noisy(), 0.15, 0.097},       // 0.0746 px
+    {"FrontLitOnDarkBackground", front_lit_dark_background(), 0.15, 0.026},  // 0.0199 px
+    {"PolydisperseWithinTheRadiusRange", polydisperse(), 0.05, 0.034},       // 0.0261 px
+    {"MotionBlurInFlow", {}, 0.15, 0.047, true},                             // 0.0356 px
+    {"MasksAreRespected", masked(), 0.05, 0.043, false, 1},                  // 0.0328 px, 93 disks
+};
+
+class DetectAccuracyCase : public ::testing::TestWithParam<AccuracyCase> {};
+
+TEST_P(DetectAccuracyCase, TargetsAndGuards) {
+  using test::Better;
+  const AccuracyCase& c = GetParam();
+  const auto s = c.motion_flow ? run_motion_blur() : run(c.footage, c.name, c.n_frames);
+  test::expect_tiers("recall", s.recall, Better::Higher, {0.995}, 0.997);
+  test::expect_tiers("precision", s.precision, Better::Higher, {0.995}, 0.997);
+  test::expect_tiers("rmse_px", s.rmse_px, Better::Lower, {c.target_rmse_px}, c.guard_rmse_px);
+}
+
+INSTANTIATE_TEST_SUITE_P(DetectAccuracy, DetectAccuracyCase, ::testing::ValuesIn(kCases),
+                         [](const auto& p) { return std::string(p.param.name); });
 
 TEST(DetectAccuracy, PolarityAutoDecidesFromTheImage) {
   const auto disks = synth::dense_packing(kSize, kSize, kRadius, 0.80, 7);
@@ -204,21 +223,16 @@ TEST(DetectAccuracy, PolarityAutoDecidesFromTheImage) {
   }
 }
 
-TEST(DetectAccuracy, MasksAreRespected) {
-  calib::Masks m;
-  m.exclude_circles_px.push_back({150, 150, 60});              // an obstacle
-  m.exclude_polygons_px.push_back({0, 0, 300, 0, 300, 40, 0, 40});  // a label strip at the top
-  Case c;
-  c.masks = &m;
-  const auto s = run(c, "masked back-lit", 1);
-  EXPECT_GE(s.recall, 0.995);  // everything allowed is still found...
-  EXPECT_GE(s.precision, 0.995);
+// Nothing is found inside the masks (what is allowed is still found: the
+// MasksAreRespected case above).
+TEST(DetectAccuracy, NothingInsideTheMasks) {
+  const calib::Masks& m = obstacle_and_label_masks();
   const auto disks = synth::dense_packing(kSize, kSize, kRadius, 0.80, 100);
   synth::RenderOptions o;
   o.width = o.height = kSize;
   o.seed = 100;
   for (const auto& d : detect(synth::render_frame(disks, o, 0), 0, default_params(), &m).detections)
-    EXPECT_TRUE(m.allows(d.x, d.y)) << d.x << ", " << d.y;  // ...and nothing inside the masks
+    EXPECT_TRUE(m.allows(d.x, d.y)) << d.x << ", " << d.y;
 }
 
 // Front-lit steel: the specular highlight sits off-centre (+x, -y here), so
