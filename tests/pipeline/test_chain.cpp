@@ -13,6 +13,7 @@
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
 #include "ptv/tracking/link.hpp"
+#include "../common/tiers.hpp"
 
 using namespace ptv;
 
@@ -70,43 +71,59 @@ ChainResult run_chain(const PixelTracks& truth, const synth::RenderOptions& rend
   return r;
 }
 
-void report(const char* name, const ChainResult& r) {
+/// Prints the figures; false (and a failure) when a statistic is missing.
+bool report(const char* name, const ChainResult& r) {
+  const bool complete = r.measured.phi && r.truth.phi && r.measured.tgx_mm2_s2 && r.truth.tgx_mm2_s2;
+  EXPECT_TRUE(complete) << name << ": phi or Tgx missing from the measured or the true statistics";
+  if (!complete) return false;
   std::printf("[%s] detection recall %.4f precision %.4f rmse %.4f px | links %.4f, %zu switches | "
-              "phi %.4f vs %.4f | Tgx %.2f vs %.2f mm^2/s^2 (%.2f%%)\n",
+              "phi %.5f vs %.5f | Tgx %.2f vs %.2f mm^2/s^2 (%.2f%%)\n",
               name, r.detection.recall, r.detection.precision, r.detection.rmse_px, r.links.fraction_reproduced,
               r.links.identity_switches, *r.measured.phi, *r.truth.phi, *r.measured.tgx_mm2_s2, *r.truth.tgx_mm2_s2,
               100.0 * (*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2 - 1.0));
+  return true;
 }
 
-// The issue's targets for clean back-lit footage at phi ~0.8, and the statistics
-// through the whole chain against those of the true tracks.
-void expect_clean_targets(const ChainResult& r) {
-  EXPECT_GE(r.detection.recall, 0.995);
-  EXPECT_GE(r.detection.precision, 0.995);
-  EXPECT_LE(r.detection.rmse_px, 0.05);
-  EXPECT_GE(r.links.fraction_reproduced, 0.995);
-  EXPECT_EQ(r.links.identity_switches, 0u);
-  ASSERT_TRUE(r.measured.phi && r.truth.phi && r.measured.tgx_mm2_s2 && r.truth.tgx_mm2_s2);
-  EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.01);
-  EXPECT_NEAR(*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2, 1.0, 0.05);
+/// Regression guards of one case (targets: the issue's, the same for every case).
+struct Guards {
+  double recall, precision, rmse_px, links, phi_diff, tgx_rel;
+};
+
+// The issue's targets for back-lit footage at phi ~0.8 (centre RMSE: 0.05 px
+// clean, 0.15 px noisy), the statistics through the whole chain against those
+// of the true tracks; each with its case's guard.
+void expect_targets_and_guards(const ChainResult& r, double target_rmse_px, const Guards& g) {
+  using test::Better;
+  test::expect_tiers("detection recall", r.detection.recall, Better::Higher, {0.995}, g.recall);
+  test::expect_tiers("detection precision", r.detection.precision, Better::Higher, {0.995}, g.precision);
+  test::expect_tiers("centre rmse_px", r.detection.rmse_px, Better::Lower, {target_rmse_px}, g.rmse_px);
+  test::expect_tiers("links reproduced", r.links.fraction_reproduced, Better::Higher, {0.995}, g.links);
+  test::expect_tiers("identity switches", static_cast<double>(r.links.identity_switches), Better::Lower, {0}, 0);
+  test::expect_tiers("|phi - phi_true|", std::abs(*r.measured.phi - *r.truth.phi), Better::Lower, {0.01}, g.phi_diff);
+  test::expect_tiers("|Tgx / Tgx_true - 1|", std::abs(*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2 - 1), Better::Lower,
+                     {0.05}, g.tgx_rel);
 }
 
 }  // namespace
 
 // Issue targets: links >= 99.5% and no identity switches over 50 frames at up
 // to 4 px/frame; phi within 0.01 and Tgx within 5% of the truth's statistics.
+// Guards (measured 2026-12-22: recall 1, precision 1, RMSE 0.0360 px, links 1,
+// 0 switches, |phi diff| 5.5e-6, Tgx +0.13 %): recall, precision and links >= 0.998,
+// RMSE 1.3x, phi and Tgx 1.5x the measured difference (at least 0.0005 and 0.1 %).
 TEST(Chain, CleanBackLitFlowReproducesTruthStatistics) {
   const auto truth = synth::flow_tracks(kWidth, kHeight, kRadiusPx, 0.80, 50, 4.0, 7);
   synth::RenderOptions render;
   render.width = kWidth;
   render.height = kHeight;
   const auto r = run_chain(truth, render);
-  report("clean", r);
-  expect_clean_targets(r);
+  if (report("clean", r)) expect_targets_and_guards(r, 0.05, {0.998, 0.998, 0.047, 0.998, 0.0005, 0.002});
 }
 
 // Noisy footage: the bias is reported (the velocity-noise term of docs/analysis.md),
-// with the noisy-footage centre target RMSE <= 0.15 px.
+// with the noisy-footage centre target RMSE <= 0.15 px. Guards (measured:
+// recall 0.9967, precision 1.000, RMSE 0.0884 px, links 0.9950 (on the target:
+// the guard is the target), 0 switches, phi +1e-4, Tgx +0.41 %).
 TEST(Chain, NoisyBackLitFlowBiasIsReported) {
   const auto truth = synth::flow_tracks(kWidth, kHeight, kRadiusPx, 0.80, 50, 4.0, 11);
   synth::RenderOptions render;
@@ -116,32 +133,18 @@ TEST(Chain, NoisyBackLitFlowBiasIsReported) {
   render.appearance.blur_sigma_px = 0.8;
   render.appearance.gradient = 0.2;
   const auto r = run_chain(truth, render);
-  report("noisy", r);
-  // target
-  EXPECT_GE(r.detection.recall, 0.995);
-  EXPECT_GE(r.detection.precision, 0.995);
-  EXPECT_LE(r.detection.rmse_px, 0.15);
-  EXPECT_GE(r.links.fraction_reproduced, 0.995);  // measured 0.9950: on the target, no margin
-  EXPECT_EQ(r.links.identity_switches, 0u);
-  ASSERT_TRUE(r.measured.phi && r.truth.phi && r.measured.tgx_mm2_s2 && r.truth.tgx_mm2_s2);
-  EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.01);
-  const double tgx_rel = *r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2 - 1;
-  EXPECT_LE(std::abs(tgx_rel), 0.05);
-  // guard (measured: recall 0.9967, precision 1.000, RMSE 0.0884 px, phi +1e-4, Tgx +0.41 %)
-  EXPECT_GE(r.detection.precision, 0.999);
-  EXPECT_LE(r.detection.rmse_px, 0.10);
-  EXPECT_NEAR(*r.measured.phi, *r.truth.phi, 0.002);
-  EXPECT_LE(std::abs(tgx_rel), 0.015);
+  if (report("noisy", r)) expect_targets_and_guards(r, 0.15, {0.995, 0.999, 0.10, 0.995, 0.002, 0.015});
 }
 
 // Re-detection guided by the tracks (what discs.mp4 needs) must not cost
 // accuracy on footage that does not need it: same targets as the clean case.
+// Guards as the clean case's (measured 2026-12-22: RMSE 0.0366 px, |phi diff| 1.2e-5,
+// Tgx +0.09 %).
 TEST(Chain, TrackGuidedRedetectionKeepsTheCleanTargets) {
   const auto truth = synth::flow_tracks(kWidth, kHeight, kRadiusPx, 0.80, 50, 4.0, 7);
   synth::RenderOptions render;
   render.width = kWidth;
   render.height = kHeight;
   const auto r = run_chain(truth, render, true);
-  report("clean, track-guided", r);
-  expect_clean_targets(r);
+  if (report("clean, track-guided", r)) expect_targets_and_guards(r, 0.05, {0.998, 0.998, 0.048, 0.998, 0.0005, 0.0015});
 }
