@@ -11,11 +11,12 @@
 // sequence through one imaging::Detector (method "model" learns the
 // appearance on the first frame), for the model and the default outline method.
 //
-// Two tiers per figure. The product target (issue 10, never loosened): where
-// it is met it is asserted; where it is not, the test prints "target NOT MET"
-// with the figure and asserts the regression guard instead, set just beyond
-// the value measured when the test was written, so a change that makes
-// things worse fails.
+// Two tiers per figure, both asserted on every run (tests/common/tiers.hpp):
+// the product target (issue 10, never loosened; the ones not met yet declared
+// as known misses) and a regression guard near the value measured on
+// 2026-12-22: recall and precision of 1 guarded at 0.997 (one disk of ~370),
+// a met RMSE at 1.3x its value (at most the target), a missed figure at the
+// guard it had when the test was written (never loosened).
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -27,6 +28,7 @@
 #include "ptv/synth/render.hpp"
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
+#include "../common/tiers.hpp"
 
 namespace ptv::imaging {
 namespace {
@@ -34,9 +36,18 @@ namespace {
 constexpr int kSize = 300;
 constexpr double kRadius = 12.2;
 
-/// Bounds a score must meet; an unset field is not checked.
-struct Bounds {
-  std::optional<double> min_recall, min_precision, max_rmse_px, max_abs_bias_px;
+using test::Better;
+using test::Target;
+
+/// A figure's target and guard.
+struct Tier {
+  Target target;
+  double guard;
+};
+
+/// What a score must meet; an unset figure is not checked (|bias| on each axis).
+struct Expected {
+  std::optional<Tier> recall, precision, rmse_px, abs_bias_px;
 };
 
 struct Footage {
@@ -87,34 +98,25 @@ synth::DetectionScore run(const Footage& f, Refinement method, const std::string
   return s;
 }
 
-/// One figure against its target, else against its guard. `higher` = larger is better.
-void check(const std::string& what, double value, std::optional<double> target, std::optional<double> guard,
-           bool higher) {
-  if (!target) return;
-  const bool met = higher ? value >= *target : value <= *target;
-  if (met) {
-    if (higher) EXPECT_GE(value, *target) << what;
-    else EXPECT_LE(value, *target) << what;
-    return;
-  }
-  std::printf("  target NOT MET: %s = %.4f (target %s %.4f)\n", what.c_str(), value, higher ? ">=" : "<=", *target);
-  ASSERT_TRUE(guard.has_value()) << what << ": target not met and no regression guard";
-  if (higher) EXPECT_GE(value, *guard) << what << " (regression guard)";
-  else EXPECT_LE(value, *guard) << what << " (regression guard)";
+void check(const synth::DetectionScore& s, const Expected& e) {
+  const auto one = [](const char* what, double value, const std::optional<Tier>& t, Better better) {
+    if (t) test::expect_tiers(what, value, better, t->target, t->guard);
+  };
+  one("recall", s.recall, e.recall, Better::Higher);
+  one("precision", s.precision, e.precision, Better::Higher);
+  one("rmse_px", s.rmse_px, e.rmse_px, Better::Lower);
+  one("|bias_x_px|", std::abs(s.bias_x_px), e.abs_bias_px, Better::Lower);
+  one("|bias_y_px|", std::abs(s.bias_y_px), e.abs_bias_px, Better::Lower);
 }
 
-void check(const synth::DetectionScore& s, const Bounds& target, const Bounds& guard) {
-  check("recall", s.recall, target.min_recall, guard.min_recall, true);
-  check("precision", s.precision, target.min_precision, guard.min_precision, true);
-  check("rmse_px", s.rmse_px, target.max_rmse_px, guard.max_rmse_px, false);
-  check("|bias_x_px|", std::abs(s.bias_x_px), target.max_abs_bias_px, guard.max_abs_bias_px, false);
-  check("|bias_y_px|", std::abs(s.bias_y_px), target.max_abs_bias_px, guard.max_abs_bias_px, false);
-}
 
-// Product targets (issue 10).
-const Bounds kBackLitClean{0.995, 0.995, 0.05, std::nullopt};
-const Bounds kFrontLitShaded{0.995, 0.995, 0.15, 0.05};
-const Bounds kDefocused{0.99, std::nullopt, 0.3, std::nullopt};
+// Product targets (issue 10): recall and precision >= 0.995 (defocused:
+// recall >= 0.99); centre RMSE <= 0.05 px clean back-lit, 0.15 px noisy or
+// front-lit, 0.3 px defocused; |bias| <= 0.05 px on each axis front-lit.
+constexpr double kRate = 0.995, kRateDefocused = 0.99;
+constexpr double kRmseClean = 0.05, kRmseNoisy = 0.15, kRmseFrontLit = 0.15, kRmseDefocused = 0.3, kBias = 0.05;
+// Guard of a recall or precision measured at 1.
+constexpr double kAllFound = 0.997;
 
 Footage back_lit_crystal() { return {synth::Appearance{}, crystal(200)}; }
 
@@ -132,8 +134,6 @@ constexpr std::array<double, 3> kLightOverCameraCentre{416, 440, 1500};
 // centres toward the light by ~0.35 px).
 constexpr std::array<double, 3> kLightUpperLeft{-300, -300, 600};
 
-const Bounds kBackLitNoisy{0.995, 0.995, 0.15, std::nullopt};
-
 Footage noisy_crystal() {
   Footage f{synth::Appearance{}, crystal(500)};
   f.look.noise_sigma = 0.03;  // 7.7 grey levels at 8 bit
@@ -147,53 +147,66 @@ Footage defocused_crystal() {
 }
 
 TEST(DetectFootage, BackLitCrystalOutline) {
-  // Measured: recall 0.579 (Hough's votes are weak where only the triangular
-  // holes stay bright), precision 1, rmse 0.049 px.
-  check(run(back_lit_crystal(), Refinement::Outline, "back-lit crystal"), kBackLitClean, {0.55, 0.99, 0.06, std::nullopt});
+  // Measured: recall 0.5785 (Hough's votes are weak where only the triangular
+  // holes stay bright), precision 1, rmse 0.0489 px (the guard is the target).
+  check(run(back_lit_crystal(), Refinement::Outline, "back-lit crystal"),
+        {{{Target::missed(kRate), 0.55}}, {{{kRate}, kAllFound}}, {{{kRmseClean}, 0.05}}, {}});
 }
 TEST(DetectFootage, BackLitCrystalModel) {
-  // Measured: recall 1, precision 1, rmse 0.013 px.
-  check(run(back_lit_crystal(), Refinement::Model, "back-lit crystal"), kBackLitClean, {0.99, 0.99, 0.03, std::nullopt});
+  // Measured: recall 1, precision 1, rmse 0.0125 px.
+  check(run(back_lit_crystal(), Refinement::Model, "back-lit crystal"),
+        {{{{kRate}, kAllFound}}, {{{kRate}, kAllFound}}, {{{kRmseClean}, 0.017}}, {}});
 }
 TEST(DetectFootage, NoisyBackLitCrystalOutline) {
-  // Measured: recall 0.639, precision 1, rmse 0.050 px.
-  check(run(noisy_crystal(), Refinement::Outline, "noisy back-lit crystal"), kBackLitNoisy, {0.60, 0.99, 0.07, std::nullopt});
+  // Measured: recall 0.639, precision 1, rmse 0.0497 px.
+  check(run(noisy_crystal(), Refinement::Outline, "noisy back-lit crystal"),
+        {{{Target::missed(kRate), 0.60}}, {{{kRate}, kAllFound}}, {{{kRmseNoisy}, 0.065}}, {}});
 }
 TEST(DetectFootage, NoisyBackLitCrystalModel) {
-  // Measured: recall 1, precision 1, rmse 0.013 px.
-  check(run(noisy_crystal(), Refinement::Model, "noisy back-lit crystal"), kBackLitNoisy, {0.99, 0.99, 0.03, std::nullopt});
+  // Measured: recall 1, precision 1, rmse 0.0126 px (issue 25: the guard of
+  // 0.03 px ran only when the 0.15 px target was missed, so 11x passed).
+  check(run(noisy_crystal(), Refinement::Model, "noisy back-lit crystal"),
+        {{{{kRate}, kAllFound}}, {{{kRate}, kAllFound}}, {{{kRmseNoisy}, 0.017}}, {}});
 }
 TEST(DetectFootage, PointLitCrystalOutline) {
   // Measured: recall 1, precision 1, rmse 0.609 px, bias (+0.400, +0.436) px: the
   // outline follows the lit side, toward the light (lower right of the crop).
-  check(run(point_lit_crystal(kLightOverCameraCentre), Refinement::Outline, "point-lit crystal"), kFrontLitShaded,
-        {0.99, 0.99, 0.70, 0.50});
+  check(run(point_lit_crystal(kLightOverCameraCentre), Refinement::Outline, "point-lit crystal"),
+        {{{{kRate}, kAllFound}}, {{{kRate}, kAllFound}}, {{Target::missed(kRmseFrontLit), 0.70}},
+         {{Target::missed(kBias), 0.50}}});
 }
 TEST(DetectFootage, PointLitCrystalModel) {
-  // Measured: recall 1, precision 1, rmse 0.130 px, bias (+0.086, +0.091) px.
-  check(run(point_lit_crystal(kLightOverCameraCentre), Refinement::Model, "point-lit crystal"), kFrontLitShaded,
-        {0.99, 0.99, 0.16, 0.11});
+  // Measured: recall 1, precision 1, rmse 0.1298 px (1.3x is past the target:
+  // the guard is the target), bias (+0.086, +0.091) px.
+  check(run(point_lit_crystal(kLightOverCameraCentre), Refinement::Model, "point-lit crystal"),
+        {{{{kRate}, kAllFound}}, {{{kRate}, kAllFound}}, {{{kRmseFrontLit}, kRmseFrontLit}},
+         {{Target::missed(kBias), 0.11}}});
 }
 TEST(DetectFootage, PointLitFromUpperLeftOutline) {
-  // Measured: recall 0.997, precision 1, rmse 0.263 px, bias (-0.129, -0.121) px.
-  check(run(point_lit_crystal(kLightUpperLeft), Refinement::Outline, "point-lit upper left"), kFrontLitShaded,
-        {0.99, 0.99, 0.32, 0.16});
+  // Measured: recall 0.9973 (one disk of 369 missed; guard 0.996: 1.5x the
+  // misses), precision 1, rmse 0.263 px, bias (-0.129, -0.121) px.
+  check(run(point_lit_crystal(kLightUpperLeft), Refinement::Outline, "point-lit upper left"),
+        {{{{kRate}, 0.996}}, {{{kRate}, kAllFound}}, {{Target::missed(kRmseFrontLit), 0.32}},
+         {{Target::missed(kBias), 0.16}}});
 }
 TEST(DetectFootage, PointLitFromUpperLeftModel) {
-  // Measured: recall 0.997, precision 1, rmse 0.197 px, bias (-0.068,
-  // -0.067) px. The shaded appearance is not learned on frames 0 and 1: there
+  // Measured: recall 0.9973, precision 1, rmse 0.197 px, bias (-0.064,
+  // -0.063) px. The shaded appearance is not learned on frames 0 and 1: there
   // the outline's detections stand (before, the model gave none: recall
   // 0.339); frame 2 learns it (light fitted at (-301, -302, 596) px).
-  check(run(point_lit_crystal(kLightUpperLeft), Refinement::Model, "point-lit upper left"), kFrontLitShaded,
-        {0.99, 0.99, 0.21, 0.08});
+  check(run(point_lit_crystal(kLightUpperLeft), Refinement::Model, "point-lit upper left"),
+        {{{{kRate}, 0.996}}, {{{kRate}, kAllFound}}, {{Target::missed(kRmseFrontLit), 0.21}},
+         {{Target::missed(kBias), 0.08}}});
 }
 TEST(DetectFootage, DefocusedCrystalOutline) {
   // Measured: recall 0.369, rmse 0.356 px.
-  check(run(defocused_crystal(), Refinement::Outline, "defocused crystal"), kDefocused, {0.33, std::nullopt, 0.42, std::nullopt});
+  check(run(defocused_crystal(), Refinement::Outline, "defocused crystal"),
+        {{{Target::missed(kRateDefocused), 0.33}}, {}, {{Target::missed(kRmseDefocused), 0.42}}, {}});
 }
 TEST(DetectFootage, DefocusedCrystalModel) {
   // Measured: recall 1, rmse 0.248 px.
-  check(run(defocused_crystal(), Refinement::Model, "defocused crystal"), kDefocused, {0.99, std::nullopt, 0.28, std::nullopt});
+  check(run(defocused_crystal(), Refinement::Model, "defocused crystal"),
+        {{{{kRateDefocused}, kAllFound}}, {}, {{{kRmseDefocused}, 0.28}}, {}});
 }
 
 }  // namespace
