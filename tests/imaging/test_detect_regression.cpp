@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "ptv/imaging/detect.hpp"
+#include "../common/figures.hpp"
 
 namespace ptv::imaging {
 namespace {
@@ -31,6 +32,9 @@ TEST(DetectRegression, PegsPhotoelasticDisksCountedByEye) {
     good += d.quality >= 0.6;
     EXPECT_TRUE(std::abs(d.r - 51.6) < 3 || std::abs(d.r - 73.5) < 3) << "r = " << d.r << " at " << d.x << ", " << d.y;
   }
+  test::expect_figure("pegs_found", std::to_string(fd.detections.size()));  // quoted by README.md
+  test::expect_figure("pegs_small", std::to_string(small));
+  test::expect_figure("pegs_large", std::to_string(large));
   EXPECT_NEAR(static_cast<double>(fd.detections.size()), 29, 1);
   EXPECT_NEAR(small, 15, 1);
   EXPECT_NEAR(large, 14, 1);

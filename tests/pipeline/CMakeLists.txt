@@ -3,7 +3,7 @@ ptv_add_test(test_chain SOURCES test_chain.cpp
              LIBS ptv::synth ptv::imaging ptv::tracking ptv::calib ptv::analysis LABELS accuracy TIMEOUT 900)
 # Real footage (no ground truth; counts established by eye): discs.mp4 detected and linked.
 ptv_add_test(test_discs_footage SOURCES test_discs_footage.cpp
-             LIBS ptv::io ptv::imaging ptv::tracking ptv::calib LABELS regression TIMEOUT 120)
+             LIBS ptv::io ptv::imaging ptv::tracking ptv::calib opencv_imgcodecs LABELS regression TIMEOUT 120)
 # Footage from an independent renderer (tests/data/independent): regression
 # guards always; the issue's targets in their own entry (label targets, opt-in
 # through -L validation or -L targets).
@@ -31,3 +31,7 @@ ptv_add_test(test_track_warnings SOURCES test_track_warnings.cpp
 # ptv track streams its tracks (issue 11): the files equal the in-memory path's; bounded buffers; failed runs leave nothing.
 ptv_add_test(test_track_stream SOURCES test_track_stream.cpp
              LIBS ptv::pipeline ptv::synth ptv::io ptv::tracking LABELS unit TIMEOUT 300)
+# Golden outputs of the real footage (tests/data/golden, scripts/regenerate-golden.sh)
+# and the figures README.md and docs/ quote checked against the stored ones.
+ptv_add_test(test_golden_footage SOURCES test_golden_footage.cpp
+             LIBS ptv::io ptv::imaging ptv::tracking ptv::calib opencv_imgcodecs LABELS regression TIMEOUT 120)

@@ -30,6 +30,8 @@
 #include "ptv/imaging/detect.hpp"
 #include "ptv/io/frames.hpp"
 #include "ptv/tracking/link.hpp"
+#include "../common/figures.hpp"
+#include "real_footage.hpp"
 
 namespace ptv {
 namespace {
@@ -45,23 +47,10 @@ double median(std::vector<double> v) {
 }
 
 TEST(DiscsFootage, NearlyEveryDiscInEveryFrameAndLongSmoothTracks) {
-  const std::string root = PTV_SOURCE_DIR;
-  const Config config = Config::load(root + "/tests/data/real/discs.toml");
-  const calib::Calibration cal = calib::load_calibration(config);
-  const imaging::DetectParams dp = imaging::detect_params(config, cal);
-  const tracking::LinkParams lp = tracking::link_params(config, cal);
-  ASSERT_TRUE(dp.seed_from_previous);
-
-  auto source = io::open_frames(root + "/tests/io/data/discs.mp4");
-  std::vector<FrameDetections> frames;
-  tracking::Linker linker(lp);
-  io::Frame frame;
-  while (source->next(frame)) {
-    // As ptv track does: where the active tracks expect their particles
-    // (including those missed within memory) are extra seeds.
-    frames.push_back(imaging::detect(frame.image, frame.index, dp, &cal.masks, linker.expected_positions(frame.index)));
-    linker.add_frame(frames.back());
-  }
+  const Config config = Config::load(std::string(PTV_SOURCE_DIR) + "/tests/data/real/discs.toml");
+  ASSERT_TRUE(imaging::detect_params(config, calib::load_calibration(config)).seed_from_previous);
+  const auto run = test::track_discs();
+  const auto& frames = run.frames;
   ASSERT_EQ(frames.size(), static_cast<std::size_t>(kFrames));
 
   // Every frame: at least 90 % of the discs, and at most 10 % more circles
@@ -75,7 +64,7 @@ TEST(DiscsFootage, NearlyEveryDiscInEveryFrameAndLongSmoothTracks) {
     total += f.detections.size();
   }
 
-  const PixelTracks tracks = linker.finish();
+  const PixelTracks& tracks = run.tracks;
   ASSERT_EQ(tracks.size(), total);  // min_track_length 1: every detection is in a track
   std::map<std::int64_t, std::vector<PixelTrackPoint>> by_id;
   for (const auto& p : tracks) by_id[p.particle].push_back(p);
@@ -103,6 +92,13 @@ TEST(DiscsFootage, NearlyEveryDiscInEveryFrameAndLongSmoothTracks) {
               "%.3f of detections in tracks >= 30 frames, median RMS 2nd difference %.3f px\n",
               total, static_cast<double>(total) / kFrames, fewest, most, by_id.size(), long_tracks, median(lengths), fraction_30,
               median(rms_second_diff));
+  // The figures README.md and docs/imaging.md quote (tests/common/figures.hpp).
+  test::expect_figure("discs_per_frame", std::to_string(fewest) + "-" + std::to_string(most));
+  test::expect_figure("discs_tracks", std::to_string(by_id.size()));
+  test::expect_figure("discs_tracks_50", std::to_string(long_tracks));
+  test::expect_figure("discs_median_length", test::fixed_text(median(lengths), 0));
+  test::expect_figure("discs_in_tracks_30", test::fixed_text(100 * fraction_30, 1) + "%");
+  test::expect_figure("discs_rms_2nd_diff_px", test::fixed_text(median(rms_second_diff), 2));
   // Most discs are followed through (nearly) the whole clip.
   EXPECT_GE(long_tracks, static_cast<int>(0.8 * kDiscsByEye));
   EXPECT_GE(median(lengths), 0.75 * kFrames);
