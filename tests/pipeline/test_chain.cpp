@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/calib/calibration.hpp"
@@ -13,6 +14,7 @@
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
 #include "ptv/tracking/link.hpp"
+#include "../common/figures.hpp"
 #include "../common/tiers.hpp"
 
 using namespace ptv;
@@ -104,6 +106,17 @@ void expect_targets_and_guards(const ChainResult& r, double target_rmse_px, cons
                      {0.05}, g.tgx_rel);
 }
 
+/// The figures README.md quotes of case `name` (tests/common/figures.hpp);
+/// `rates`: its recall and link fraction too (the clean case's are 1).
+void quote_figures(const std::string& name, const ChainResult& r, bool rates) {
+  const double tgx_pct = 100 * (*r.measured.tgx_mm2_s2 / *r.truth.tgx_mm2_s2 - 1);
+  test::expect_figure("chain_" + name + "_rmse_px", test::fixed_text(r.detection.rmse_px, 3));
+  test::expect_figure("chain_" + name + "_tgx", (tgx_pct >= 0 ? "+" : "") + test::fixed_text(tgx_pct, 2) + "%");
+  if (!rates) return;
+  test::expect_figure("chain_" + name + "_recall", test::fixed_text(100 * r.detection.recall, 2) + "%");
+  test::expect_figure("chain_" + name + "_links", test::fixed_text(100 * r.links.fraction_reproduced, 2) + "%");
+}
+
 }  // namespace
 
 // Issue targets: links >= 99.5% and no identity switches over 50 frames at up
@@ -117,7 +130,9 @@ TEST(Chain, CleanBackLitFlowReproducesTruthStatistics) {
   render.width = kWidth;
   render.height = kHeight;
   const auto r = run_chain(truth, render);
-  if (report("clean", r)) expect_targets_and_guards(r, 0.05, {0.998, 0.998, 0.047, 0.998, 0.0005, 0.002});
+  if (!report("clean", r)) return;
+  expect_targets_and_guards(r, 0.05, {0.998, 0.998, 0.047, 0.998, 0.0005, 0.002});
+  quote_figures("clean", r, false);
 }
 
 // Noisy footage: the bias is reported (the velocity-noise term of docs/analysis.md),
@@ -133,7 +148,9 @@ TEST(Chain, NoisyBackLitFlowBiasIsReported) {
   render.appearance.blur_sigma_px = 0.8;
   render.appearance.gradient = 0.2;
   const auto r = run_chain(truth, render);
-  if (report("noisy", r)) expect_targets_and_guards(r, 0.15, {0.995, 0.999, 0.10, 0.995, 0.002, 0.015});
+  if (!report("noisy", r)) return;
+  expect_targets_and_guards(r, 0.15, {0.995, 0.999, 0.10, 0.995, 0.002, 0.015});
+  quote_figures("noisy", r, true);
 }
 
 // Re-detection guided by the tracks (what discs.mp4 needs) must not cost

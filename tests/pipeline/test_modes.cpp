@@ -20,6 +20,8 @@
 #include "ptv/synth/render.hpp"
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
+#include "../common/figures.hpp"
+#include "../common/tiers.hpp"
 
 namespace fs = std::filesystem;
 using namespace ptv;
@@ -57,7 +59,9 @@ TEST(ModePipeline, FlagModeReplacesConfigModeAndMethodFlagWins) {
 }
 
 // The target for fast mode on clean back-lit footage: recall >= 0.995,
-// centre RMSE <= 0.1 px. A full 832 x 880 frame, ~1200 disks, noise 0.01.
+// centre RMSE <= 0.1 px. A full 832 x 880 frame, ~1300 disks, noise 0.01.
+// Guards (measured 2026-12-22: 1324 disks, recall 1, precision 1, RMSE
+// 0.0404 px): recall and precision >= 0.998 (two disks), RMSE 1.3x.
 TEST(ModeAccuracy, FastModeOnBackLitFrame) {
   const auto disks = synth::dense_packing(832, 880, 12.2, 0.80, 3);
   synth::RenderOptions ro;
@@ -73,9 +77,10 @@ TEST(ModeAccuracy, FastModeOnBackLitFrame) {
   const auto s = synth::score_detections({found}, truth, img.cols, img.rows);
   std::printf("fast mode, back-lit 832x880, %zu disks: recall %.5f precision %.5f rmse %.4f px\n", disks.size(),
               s.recall, s.precision, s.rmse_px);
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.1);
+  using test::Better;
+  test::expect_tiers("recall", s.recall, Better::Higher, {0.995}, 0.998);
+  test::expect_tiers("precision", s.precision, Better::Higher, {0.995}, 0.998);
+  test::expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.1}, 0.053);
 }
 
 // The same targets over a sequence, where fast mode refines each particle near
@@ -83,8 +88,11 @@ TEST(ModeAccuracy, FastModeOnBackLitFrame) {
 // enter from the top in the unexplained pixels: a flowing dense packing
 // (416 x 440 px, ~330 disks, up to 4 px/frame, noise 0.01), written as 8-bit
 // Photron footage, through track_footage. Targets: recall >= 0.995, RMSE <=
-// 0.1 px; guards near the measured values (recall 1.0000, RMSE 0.066 px,
-// link recall 1.000 on this sequence): RMSE <= 0.08 px, links >= 0.995.
+// 0.1 px, links >= 0.995 with no identity switch; guards near the values
+// measured on 2026-12-22 (recall 1, precision 1, RMSE 0.0685 px, links 1,
+// 0 switches over ~13000 detections): recall and precision >= 0.998, RMSE
+// <= 0.08 px (1.17x), links >= 0.998, 0 switches. The RMSE is a figure the
+// README and docs/imaging.md quote (tests/common/figures.hpp).
 TEST(ModeAccuracy, FastModeTracksAFlowingPackingWithGuidedFrames) {
   const int w = 416, h = 440, n = 40;
   const auto truth = synth::flow_tracks(w, h, 12.2, 0.8, n, 4.0, 11);
@@ -122,11 +130,15 @@ TEST(ModeAccuracy, FastModeTracksAFlowingPackingWithGuidedFrames) {
     EXPECT_EQ(g.at("full_frames"), 1);
     EXPECT_EQ(g.at("guided_frames"), n - 1);
     EXPECT_GT(g.at("found_new").get<int>(), 0);  // grains came in from the top
-    EXPECT_GE(s.recall, 0.995);
-    EXPECT_GE(s.precision, 0.995);
-    EXPECT_LE(s.rmse_px, 0.1);
-    EXPECT_LE(s.rmse_px, 0.08);  // guard
-    EXPECT_GE(links.fraction_reproduced, 0.995);
+    using test::Better;
+    test::expect_tiers("recall", s.recall, Better::Higher, {0.995}, 0.998);
+    test::expect_tiers("precision", s.precision, Better::Higher, {0.995}, 0.998);
+    test::expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.1}, 0.08);
+    test::expect_tiers("links reproduced", links.fraction_reproduced, Better::Higher, {0.995}, 0.998);
+    test::expect_tiers("identity switches", static_cast<double>(links.identity_switches), Better::Lower, {0}, 0);
+    test::expect_figure("fast_guided_rmse_px", test::fixed_text(s.rmse_px, 3));
+    test::expect_figure("fast_guided_links", test::fixed_text(100 * links.fraction_reproduced, 0) + "%");
+    test::expect_figure("fast_guided_switches", std::to_string(links.identity_switches));
   }
   // The threads share the disks; the tracks do not depend on their number.
   ASSERT_EQ(tracks[1].size(), tracks[2].size());
