@@ -10,6 +10,7 @@
 #include "link_oracle.hpp"
 #include "noisy_detections.hpp"
 #include "ptv/tracking/link.hpp"
+#include "../common/tiers.hpp"
 
 using namespace ptv;
 using namespace ptv::tracking;
@@ -22,6 +23,7 @@ namespace {
 struct Case {
   double noise_px;
   bool predict;
+  double guard_links;  ///< regression guard of the reproduced fraction
 };
 
 class TrackingAccuracy : public ::testing::TestWithParam<Case> {};
@@ -42,18 +44,23 @@ TEST_P(TrackingAccuracy, DenseFlowFourPxPerFrame) {
             << s.gaps_closed << ", found links " << s.found_links << " wrong " << s.wrong_links
             << " identity switches " << s.identity_switches << "\n";
   ASSERT_GT(s.true_links, 40000u);  // ~1000 particles in view x 49 frame pairs
-  EXPECT_GE(s.fraction(), 0.995);
-  EXPECT_EQ(s.identity_switches, 0u);
+  using test::Better;
+  test::expect_tiers("links reproduced", s.fraction(), Better::Higher, {0.995}, c.guard_links);
+  test::expect_tiers("identity switches", static_cast<double>(s.identity_switches), Better::Lower, {0}, 0);
   // Memory: a particle dropped for one frame moves up to 8 px meanwhile, more
-  // than the radius, so only the predicted position can find it again.
+  // than the radius, so only the predicted position can find it again
+  // (measured 2026-12-22: 295 of 296 gaps closed with prediction; guard 0.99).
   if (c.predict) {
-    EXPECT_GE(static_cast<double>(s.gaps_closed), 0.95 * static_cast<double>(s.gaps));
+    test::expect_tiers("gaps closed", static_cast<double>(s.gaps_closed) / static_cast<double>(s.gaps), Better::Higher,
+                       {0.95}, 0.99);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(NoiseLevels, TrackingAccuracy,
-                         ::testing::Values(Case{0.05, true}, Case{0.15, true}, Case{0.05, false},
-                                           Case{0.15, false}),
+                         // Guards: 1 - 1.5x the fraction missed on 2026-12-22 (58224 true links:
+                         // 0, 6, 15, 16 missed), at most 0.9999.
+                         ::testing::Values(Case{0.05, true, 0.9999}, Case{0.15, true, 0.99984},
+                                           Case{0.05, false, 0.9996}, Case{0.15, false, 0.9996}),
                          [](const auto& param_info) {
                            const Case& c = param_info.param;
                            return std::string(c.predict ? "predict" : "nopredict") + "_noise" +

@@ -11,6 +11,7 @@
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
 #include "ptv/tracking/link.hpp"
+#include "../common/tiers.hpp"
 
 using namespace ptv;
 
@@ -28,6 +29,10 @@ const PixelTracks& truth() {
 }
 
 class TrackingSynthFlow : public ::testing::TestWithParam<double> {};
+
+// Regression guard of the reproduced fraction: 1 - 1.5x the fraction missed on
+// 2026-12-22 (26733 links: 0 missed at 0.05 px, 2 at 0.15 px), at most 0.9999.
+double links_guard(double noise_px) { return noise_px < 0.1 ? 0.9999 : 0.99988; }
 
 }  // namespace
 
@@ -52,10 +57,11 @@ TEST_P(TrackingSynthFlow, ReproducesLinksWithoutIdentitySwitches) {
             << "/" << o.true_links << " = " << o.fraction() << ", switches " << o.identity_switches << ", gaps closed "
             << o.gaps_closed << "/" << o.gaps << "\n";
   ASSERT_GT(s.true_links, 20000u);  // ~650 particles in view x 49 frame pairs
-  EXPECT_GE(s.fraction_reproduced, 0.995);
-  EXPECT_EQ(s.identity_switches, 0u);
-  EXPECT_GE(o.fraction(), 0.995);
-  EXPECT_EQ(o.identity_switches, 0u);
+  using test::Better;
+  test::expect_tiers("links reproduced", s.fraction_reproduced, Better::Higher, {0.995}, links_guard(noise));
+  test::expect_tiers("identity switches", static_cast<double>(s.identity_switches), Better::Lower, {0}, 0);
+  test::expect_tiers("links reproduced (oracle)", o.fraction(), Better::Higher, {0.995}, links_guard(noise));
+  test::expect_tiers("identity switches (oracle)", static_cast<double>(o.identity_switches), Better::Lower, {0}, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(NoiseLevels, TrackingSynthFlow, ::testing::Values(0.05, 0.15),
