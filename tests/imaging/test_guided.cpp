@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "../../libptv/imaging/src/guided.hpp"
+#include "../common/tiers.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/imaging/detector.hpp"
 #include "ptv/synth/render.hpp"
@@ -161,9 +162,13 @@ TEST(DetectGuided, RefinesEveryExpectedDiskOfADensePacking) {
               s.disks.size(), g.recall, g.precision, g.rmse_px, full.recall, full.rmse_px);
   EXPECT_EQ(det.guided().full_frames, 1);
   EXPECT_EQ(det.guided().guided_frames, 1);
-  EXPECT_GE(g.recall, 0.995);
-  EXPECT_GE(g.precision, 0.995);
-  EXPECT_LE(g.rmse_px, 0.1);
+  // Targets (mode fast's): recall, precision >= 0.995, RMSE <= 0.1 px. Guards
+  // (measured 2026-12-22, 349 disks: recall 1, precision 1, RMSE 0.0530 px):
+  // 0.997 (one disk), RMSE 1.3x.
+  using test::Better;
+  test::expect_tiers("recall", g.recall, Better::Higher, {0.995}, 0.997);
+  test::expect_tiers("precision", g.precision, Better::Higher, {0.995}, 0.997);
+  test::expect_tiers("rmse_px", g.rmse_px, Better::Lower, {0.1}, 0.069);
 }
 
 TEST(DetectGuided, NarrowFirstWindowOnlyWhereItGivesTheWideWindowsCentres) {
@@ -309,8 +314,11 @@ TEST(DetectModelGuided, FitsEveryExpectedDiskAsTheFullModelDetectionDoes) {
               s.disks.size(), guided.recall, guided.precision, guided.rmse_px, full.recall, full.rmse_px);
   EXPECT_EQ(det.guided().full_frames, 1);
   EXPECT_EQ(det.guided().guided_frames, 1);
-  EXPECT_GE(guided.recall, 0.995);
-  EXPECT_GE(guided.precision, 0.995);
+  // Guards (measured 2026-12-22, 349 disks: recall 1, precision 1, RMSE 0.0056 px, the full
+  // detection's): 0.997 (one disk).
+  using test::Better;
+  test::expect_tiers("recall", guided.recall, Better::Higher, {0.995}, 0.997);
+  test::expect_tiers("precision", guided.precision, Better::Higher, {0.995}, 0.997);
   // As accurate as the full detection: the same fit, started 0.36 px off.
   EXPECT_LE(guided.rmse_px, std::max(0.02, 1.2 * full.rmse_px));
 }
