@@ -4,9 +4,9 @@ ptv_add_test(test_chain SOURCES test_chain.cpp
 # Real footage (no ground truth; counts established by eye): discs.mp4 detected and linked.
 ptv_add_test(test_discs_footage SOURCES test_discs_footage.cpp
              LIBS ptv::io ptv::imaging ptv::tracking ptv::calib opencv_imgcodecs LABELS regression TIMEOUT 120)
-# Footage from an independent renderer (tests/data/independent): regression
-# guards always; the issue's targets in their own entry (label targets, opt-in
-# through -L validation or -L targets).
+# Footage from an independent renderer (tests/data/independent): targets and
+# regression guards always (tests/common/tiers.hpp); the known misses asserted as
+# targets in their own entry (label targets, opt-in through -L validation or -L targets).
 ptv_add_test(test_independent_footage SOURCES test_independent_footage.cpp
              LIBS ptv::pipeline ptv::synth opencv_imgcodecs opencv_imgproc LABELS accuracy TIMEOUT 900)
 add_test(NAME independent_footage_targets COMMAND test_independent_footage)
@@ -35,3 +35,9 @@ ptv_add_test(test_track_stream SOURCES test_track_stream.cpp
 # and the figures README.md and docs/ quote checked against the stored ones.
 ptv_add_test(test_golden_footage SOURCES test_golden_footage.cpp
              LIBS ptv::io ptv::imaging ptv::tracking ptv::calib opencv_imgcodecs LABELS regression TIMEOUT 120)
+if(TARGET ptv)
+  # DEM -> rendered footage -> PTV (docs/validation.md) through the command: ~5 min, label validation.
+  ptv_add_test(test_dem_footage SOURCES test_dem_footage.cpp LIBS ptv::core LABELS validation TIMEOUT 1800)
+  add_dependencies(test_dem_footage ptv)
+  target_compile_definitions(test_dem_footage PRIVATE PTV_BIN="$<TARGET_FILE:ptv>")
+endif()
