@@ -18,7 +18,16 @@ TEST(Tiers, BothTiersHoldingPasses) {
   expect_tiers("rmse_px", 0.013, Better::Lower, {0.15}, 0.02);
   expect_tiers("recall", 1.0, Better::Higher, {0.995}, 0.998);
   expect_tiers("switches", 0, Better::Lower, {0}, 0);  // equal to both bounds: met
-  expect_tiers("recall", 0.579, Better::Higher, Target::missed(0.995), 0.55);
+  if (!targets_asserted()) expect_tiers("recall", 0.579, Better::Higher, Target::missed(0.995), 0.55);
+}
+
+TEST(Tiers, KnownMissIsAssertedAsATargetInTheTargetsRun) {
+  if (!targets_asserted()) {
+    setenv("PTV_ASSERT_TARGETS", "1", 1);
+    EXPECT_NONFATAL_FAILURE(expect_tiers("recall", 0.579, Better::Higher, Target::missed(0.995), 0.55),
+                            "misses its target");
+    unsetenv("PTV_ASSERT_TARGETS");
+  }
 }
 
 TEST(Tiers, GuardBreaksWhileTheTargetStillHolds) {
