@@ -6,10 +6,11 @@
 // here, which equals the Hungarian assignment when, as here, every match is
 // far closer than the next disk).
 //
-// Two tiers (docs/imaging.md, "Accuracy"):
-//   target  the issue's numbers for the product; asserted in the `targets`
-//           ctest entry (label validation: `ctest -L targets`), printed here;
-//   guard   a regression guard near today's measured value, asserted always.
+// Two tiers, both asserted on every run (tests/common/tiers.hpp):
+//   target  the issue's numbers for the product (never loosened); the ones not
+//           met yet are declared known misses, asserted as targets in the
+//           `targets` ctest entry (label validation: `ctest -L targets`);
+//   guard   a regression guard near the measured value.
 // Plus: the pipeline never finds fewer disks than plain cv::HoughCircles at its
 // best settings on the same frame (its parameters swept with the truth).
 #include <gtest/gtest.h>
@@ -31,6 +32,8 @@
 #include "ptv/core/csv.hpp"
 #include "ptv/pipeline/track.hpp"
 #include "ptv/synth/score.hpp"
+#include "../common/figures.hpp"
+#include "../common/tiers.hpp"
 
 namespace fs = std::filesystem;
 using namespace ptv;
@@ -41,15 +44,9 @@ constexpr int kW = 832, kH = 880;
 
 fs::path data(const std::string& kind) { return fs::path(PTV_SOURCE_DIR) / "tests/data/independent" / kind; }
 
-bool targets_asserted() { return std::getenv("PTV_ASSERT_TARGETS") != nullptr; }
-
-/// A target of the issue: asserted in the `targets` run, reported otherwise.
-void target(bool met, const std::string& what) {
-  if (targets_asserted()) {
-    EXPECT_TRUE(met) << "target: " << what;
-  }
-  std::printf("  target %s: %s\n", met ? "met" : "NOT MET", what.c_str());
-}
+using test::Better;
+using test::expect_tiers;
+using test::Target;
 
 PixelTracks read_truth(const fs::path& file) {
   csv::Reader in(file);  // frame,id,x_px,y_px,r_px
@@ -150,16 +147,14 @@ TEST(IndependentFootage, BackLitDenseCrystal) {
   const auto links = synth::score_links(model.result.pixels, truth, kW, kH);
   std::printf("[backlit_dense, no flags] links %zu/%zu (%.4f), %zu identity switches\n", links.reproduced,
               links.true_links, links.fraction_reproduced, links.identity_switches);
-  target(s.recall >= 0.995 && s.precision >= 0.995, "recall and precision >= 0.995");
-  target(s.rmse_px <= 0.05, "centre RMSE <= 0.05 px (clean)");
-  target(links.fraction_reproduced >= 0.995 && links.identity_switches == 0, "link recall >= 0.995, no switch");
-  // guard (measured with no flags, the model decided and fitted in full in every frame: recall 1.000,
-  // precision 1.000, RMSE 0.023 px, links 1.000, 0 switches)
-  EXPECT_GE(s.recall, 0.999);
-  EXPECT_GE(s.precision, 0.999);
-  EXPECT_LE(s.rmse_px, 0.03);
-  EXPECT_GE(links.fraction_reproduced, 0.999);
-  EXPECT_EQ(links.identity_switches, 0u);
+  // Guards (measured with no flags, the model decided and fitted in full in every frame: recall 1.000,
+  // precision 1.000, RMSE 0.023 px, links 1.000, 0 switches).
+  expect_tiers("recall", s.recall, Better::Higher, {0.995}, 0.999);
+  expect_tiers("precision", s.precision, Better::Higher, {0.995}, 0.999);
+  expect_tiers("rmse_px (clean)", s.rmse_px, Better::Lower, {0.05}, 0.03);
+  expect_tiers("links reproduced", links.fraction_reproduced, Better::Higher, {0.995}, 0.999);
+  expect_tiers("identity switches", static_cast<double>(links.identity_switches), Better::Lower, {0}, 0);
+  test::expect_figure("indep_dense_rmse_px", test::fixed_text(s.rmse_px, 4));  // quoted by README.md
   EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("backlit_dense", truth));
 
   // The whole chain: region A statistics of the tracks against those of the
@@ -175,14 +170,18 @@ TEST(IndependentFootage, BackLitDenseCrystal) {
   const double tgx_rel = *measured.tgx_mm2_s2 / *reference.tgx_mm2_s2 - 1;
   std::printf("[backlit_dense, no flags] chain: phi %.5f vs %.5f true, Tgx %.2f vs %.2f mm^2/s^2 (%+.2f%%)\n",
               *measured.phi, *reference.phi, *measured.tgx_mm2_s2, *reference.tgx_mm2_s2, 100 * tgx_rel);
-  target(std::abs(*measured.phi - *reference.phi) <= 0.01, "phi in region A within 0.01 of the true tracks'");
-  target(std::abs(tgx_rel) <= 0.05, "Tgx within 5% of the true tracks'");
-  // guard (measured over these 3 frames: phi -9e-5, Tgx -0.46 %)
-  EXPECT_NEAR(*measured.phi, *reference.phi, 0.001);
-  EXPECT_LE(std::abs(tgx_rel), 0.015);
+  // Guards, 1.5x the values measured over these 3 frames on 2026-12-22 (phi -9.6e-5, Tgx -0.49 %).
+  expect_tiers("|phi - phi_true| in region A", std::abs(*measured.phi - *reference.phi), Better::Lower, {0.01},
+               0.00015);
+  expect_tiers("|Tgx / Tgx_true - 1|", std::abs(tgx_rel), Better::Lower, {0.05}, 0.0075);
+  test::expect_figure("indep_dense_phi", test::fixed_text(*measured.phi, 5));
+  test::expect_figure("indep_dense_phi_true", test::fixed_text(*reference.phi, 5));
+  test::expect_figure("indep_dense_tgx", (tgx_rel >= 0 ? "+" : "") + test::fixed_text(100 * tgx_rel, 2) + "%");
 
   // The outline method (mode balanced's), for the README's table; it misses touching disks.
-  score(track("backlit_dense", "outline"), truth, "backlit_dense, outline");
+  const auto outline = score(track("backlit_dense", "outline"), truth, "backlit_dense, outline");
+  test::expect_figure("indep_dense_outline_recall", test::fixed_text(100 * outline.recall, 1) + "%");
+  test::expect_figure("indep_dense_outline_rmse_px", test::fixed_text(outline.rmse_px, 3));
 }
 
 // Back-lit, strongly defocused (edge sigma 2 px + 1.2 px PSF), shot and read noise.
@@ -191,14 +190,15 @@ TEST(IndependentFootage, BackLitStronglyDefocused) {
   const Tracked model = track("backlit_soft", "");
   EXPECT_EQ(decided_method(model), "model");
   const auto s = score(model, truth, "backlit_soft, no flags (model decided)");
-  target(s.recall >= 0.99, "recall >= 0.99");
-  target(s.rmse_px <= 0.3, "centre RMSE <= 0.3 px");
-  // guard (measured: recall 1.000, precision 1.000, RMSE 0.257 px)
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.28);
+  // Guards (measured: recall 1.000, precision 1.000, RMSE 0.257 px); precision has no target here.
+  expect_tiers("recall", s.recall, Better::Higher, {0.99}, 0.995);
+  EXPECT_GE(s.precision, 0.995) << "precision (regression guard)";
+  expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.3}, 0.28);
+  test::expect_figure("indep_soft_rmse_px", test::fixed_text(s.rmse_px, 3));
   EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("backlit_soft", truth));
-  score(track("backlit_soft", "outline"), truth, "backlit_soft, outline");
+  const auto outline = score(track("backlit_soft", "outline"), truth, "backlit_soft, outline");
+  test::expect_figure("indep_soft_outline_recall", test::fixed_text(100 * outline.recall, 1) + "%");
+  test::expect_figure("indep_soft_outline_rmse_px", test::fixed_text(outline.rmse_px, 2));
 }
 
 // Front-lit steel: shaded body, dark rim, highlight displaced towards a point
@@ -208,14 +208,16 @@ TEST(IndependentFootage, FrontLitShadedSteel) {
   const Tracked model = track("frontlit_specular", "");
   EXPECT_EQ(decided_method(model), "model");
   const auto s = score(model, truth, "frontlit_specular, no flags (model decided)");
-  target(s.rmse_px <= 0.15, "centre RMSE <= 0.15 px");
-  target(std::abs(s.bias_x_px) <= 0.05 && std::abs(s.bias_y_px) <= 0.05, "bias <= 0.05 px on each axis");
-  // guard (measured: recall 1.000, RMSE 0.162 px, bias (-0.048, -0.132) px)
-  EXPECT_GE(s.recall, 0.995);
-  EXPECT_GE(s.precision, 0.995);
-  EXPECT_LE(s.rmse_px, 0.18);
-  EXPECT_LE(std::abs(s.bias_x_px), 0.07);
-  EXPECT_LE(std::abs(s.bias_y_px), 0.15);
+  // Guards (measured: recall 1.000, RMSE 0.162 px, bias (-0.048, -0.132) px; |bias_x| is within
+  // its target, so its guard is the target); recall and precision have no target here.
+  EXPECT_GE(s.recall, 0.995) << "recall (regression guard)";
+  EXPECT_GE(s.precision, 0.995) << "precision (regression guard)";
+  expect_tiers("rmse_px", s.rmse_px, Better::Lower, Target::missed(0.15), 0.18);
+  expect_tiers("|bias_x_px|", std::abs(s.bias_x_px), Better::Lower, {0.05}, 0.05);
+  expect_tiers("|bias_y_px|", std::abs(s.bias_y_px), Better::Lower, Target::missed(0.05), 0.15);
+  test::expect_figure("indep_frontlit_rmse_px", test::fixed_text(s.rmse_px, 3));
+  test::expect_figure("indep_frontlit_bias_x_px", test::fixed_text(s.bias_x_px, 2));
+  test::expect_figure("indep_frontlit_bias_y_px", test::fixed_text(s.bias_y_px, 2));
   EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("frontlit_specular", truth));
   score(track("frontlit_specular", "outline"), truth, "frontlit_specular, outline");
 }
