@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates the golden outputs of the real footage and the figures README.md
 # and docs/ quote (tests/data/golden/README.md), from a built tree:
-#   bash scripts/regenerate-golden.sh [BUILD_DIR]     # default: build
+#   bash scripts/regenerate-golden.sh [BUILD_DIR]     # default: build; ~5 min on 2 busy cores
 # It runs, with PTV_REGENERATE_GOLDEN=1, test_golden_footage (which then writes
 # pegs_disks.csv and discs_tracks.csv instead of comparing) and every test that
 # prints "[fig] KEY VALUE" lines, and writes those lines to figures.json. Last it
@@ -16,9 +16,11 @@ tests=(
   "pipeline/test_discs_footage"
   "pipeline/test_modes --gtest_filter=*GuidedFrames*"
   "pipeline/test_chain"
+  "pipeline/test_independent_footage"
   "pipeline/test_golden_footage --gtest_filter=GoldenFootage.*"
 )
-cmake --build "$build" -j2 --target test_imaging_regression test_discs_footage test_modes test_chain test_golden_footage >/dev/null
+cmake --build "$build" -j2 --target test_imaging_regression test_discs_footage test_modes test_chain \
+  test_independent_footage test_golden_footage >/dev/null
 log=$(mktemp)
 trap 'rm -f "$log" "$golden/.figures.json.tmp"' EXIT
 for t in "${tests[@]}"; do
