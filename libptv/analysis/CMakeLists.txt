@@ -14,6 +14,7 @@ add_library(ptv_analysis
   src/observables.cpp
   src/order.cpp
   src/alternation.cpp
+  src/msd.cpp
 )
 add_library(ptv::analysis ALIAS ptv_analysis)
 target_include_directories(ptv_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
