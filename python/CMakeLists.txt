@@ -21,7 +21,7 @@ endif()
 set(PTV_PYTHON_INSTALL_DIR ${_ptv_py_dir} CACHE STRING "Where `cmake --install` puts the package ptv (relative to the prefix)")
 
 set(PTV_PYTHON_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "PYTHONPATH of the build tree's package")
-pybind11_add_module(ptv_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/interop.cpp)
+pybind11_add_module(ptv_python MODULE NO_EXTRAS src/module.cpp src/convert.cpp src/interop.cpp src/motion.cpp)
 set_target_properties(ptv_python PROPERTIES OUTPUT_NAME _ptv LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/ptv)
 target_link_libraries(ptv_python PRIVATE ptv::pipeline ptv::flow ptv::synth ptv::dem ptv::dem_summary ptv_warnings)
 target_compile_definitions(ptv_python PRIVATE PTV_VERSION="${PROJECT_VERSION}")

@@ -27,13 +27,15 @@ import numpy as _np
 import pandas as _pd
 
 from . import _ptv
+from ._motion import compute_drift, emsd, imsd, subtract_drift
 from ._frames import ImageScaledWarning, frames_of as _frames_of, grey_images as _grey_images
 from ._progress import Reporter as _Reporter
 from ._ptv import ConfigError, Error, InputError, MissingFileError, NumericalError
 
 __version__ = _ptv.__version__
 
-__all__ = ["Tracks", "Frame", "read_frames", "detect", "locate", "batch", "link", "filter_stubs", "track", "stats", "read_h5md", "flowrate", "render",
+__all__ = ["Tracks", "Frame", "read_frames", "detect", "locate", "batch", "link", "filter_stubs", "imsd", "emsd", "compute_drift",
+           "subtract_drift", "track", "stats", "read_h5md", "flowrate", "render",
            "simulate", "Error", "InputError", "ConfigError", "NumericalError", "MissingFileError",
            "ImageScaledWarning", "EmptyRegionWarning"]
 

@@ -19,6 +19,7 @@
 
 #include "convert.hpp"
 #include "interop.hpp"
+#include "motion.hpp"
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/format.hpp"
@@ -695,6 +696,7 @@ PYBIND11_MODULE(_ptv, m) {
   m.doc() = "libptv extension module (use the package `ptv`, which wraps it)";
   m.attr("__version__") = PTV_VERSION;
   register_errors(m);
+  register_motion(m);
   m.def("detect", &detect, py::arg("image"), py::arg("config"), py::arg("detect_keys"), py::arg("flags"));
   m.def("track", &track, py::arg("input"), py::arg("config"), py::arg("overlay"), py::arg("flags"),
         py::arg("images") = py::none(), py::arg("frame_numbers") = py::none());

@@ -33,6 +33,7 @@ ptv_add_pytest(test_trackpy_shapes.py accuracy)
 ptv_add_pytest(test_python_manners.py unit)
 ptv_add_pytest(test_report.py unit)
 ptv_add_pytest(test_export_readers.py unit)
+ptv_add_pytest(test_motion.py unit)
 
 # `pip install --no-build-isolation .` from a copy of the working tree into a
 # fresh venv (docs/python.md). The default test lets setup.py build ptv_python
