@@ -39,6 +39,12 @@ def test_trackpy_tutorial_flow_runs_and_agrees_with_track(tmp_path, capsys):
     per_frame = f.groupby("frame").size()
     assert abs(per_frame.mean() - chain.groupby("frame").size().mean()) <= 0.1 * per_frame.mean()
     assert 0.0 < s["phi"] < 1.0 and s["n_samples"] > 0
+    # The MSD part: the drift removed (none left), one column per long track, lags from 1 / fps.
+    ptv, tm, im, em = ns["ptv"], ns["tm"], ns["im"], ns["em"]
+    assert np.abs(ptv.compute_drift(tm).to_numpy()).max() < 1e-9
+    assert set(im.columns) <= set(t1.particle) and len(im.columns) > 0.9 * t1.particle.nunique()
+    assert abs(em.index[0] - 1 / 500) < 1e-12 and (em.msd > 0).all()
+    assert (em.n_tracks <= t1.particle.nunique()).all() and (em.msd_stderr > 0).all()
 
 
 def test_docs_example_runs_and_agrees_with_the_command(tmp_path, capsys):
