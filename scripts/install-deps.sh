@@ -2,7 +2,7 @@
 # Installs libptv's build and test dependencies from Debian 12 packages (run as root).
 # OpenCV comes as component packages: the libopencv-dev meta-package drags in VTK and Qt.
 # The Python module (python/) is built for Debian's python3 with pybind11-dev; its tests use
-# python3-pytest and python3-h5py; `pip install .` (pyproject.toml) needs python3-venv,
+# python3-pytest and python3-h5py (and python3-meshio, python3-mdanalysis: the export readers); `pip install .` (pyproject.toml) needs python3-venv,
 # python3-pip, python3-setuptools and python3-wheel for the offline install its test does.
 # The API reference (`--target docs`) needs doxygen, not
 # installed here because the default build does not make it.
@@ -22,6 +22,7 @@ packages=(
   libjpeg62-turbo-dev
   python3-tqdm              # the Python module's progress bars (optional: logging without it)
   chromium                  # tests/python/test_report.py: the HTML report in a headless browser
+  python3-meshio python3-mdanalysis   # tests/python/test_export_readers.py: the .vtu and xyz exports read by their readers
   libexpat1-dev             # .cihx headers through a real XML parser (libptv/io)
 )
 if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
