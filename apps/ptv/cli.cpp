@@ -1,14 +1,25 @@
 #include "cli.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/pipeline/track.hpp"
 
 namespace ptv::cli {
+
+std::string as_flags(const std::string& library_text) {
+  return spell_options(library_text, [](const std::string& key) {
+    if (key == "output") return std::string("-o");
+    std::string flag = "--" + key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    return flag;
+  });
+}
 
 namespace {
 constexpr double kMinFps = 1e-3;     // frames per second

@@ -27,6 +27,10 @@ struct Registrar {
 
 std::vector<Command>& commands();
 
+/// Library text (messages, descriptions) with its option references (ptv::option,
+/// "`exit_px`") spelt as this command's flags: "--exit-px", the output folder "-o".
+std::string as_flags(const std::string& library_text);
+
 /// In place of CLI::ExistingFile: a readable file, else the reason in the
 /// words every reader uses ("a symbolic link loop", "a broken symbolic link
 /// (to ...)", "a folder, not a file", "not a regular file (a FIFO)").

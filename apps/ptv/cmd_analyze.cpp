@@ -71,7 +71,8 @@ ptv::cli::Registrar reg{{"analyze", "Footage to tracks, region A statistics and 
     }
     out.commit();
     std::printf("%s\n%s\nwrote %s/{tracks.csv,tracks.h5,run.json,frame_first.png,stats/}\n",
-                ptv::pipeline::describe_stats(stats).c_str(), ptv::pipeline::describe_tracking(result).c_str(),
+                ptv::cli::as_flags(ptv::pipeline::describe_stats(stats)).c_str(),
+                ptv::cli::as_flags(ptv::pipeline::describe_tracking(result)).c_str(),
                 opt.out.outdir.c_str());
   });
 }}};

@@ -28,7 +28,7 @@ void stats() {
     for (const auto& a : result.assumptions) std::fprintf(stderr, "assumed: %s\n", a.c_str());
   ptv::pipeline::write_stats_outputs(result, options, out);
   out.commit();
-  std::printf("%s\nwrote %s\n", ptv::pipeline::describe_stats(result).c_str(), opt.out.outdir.c_str());
+  std::printf("%s\nwrote %s\n", ptv::cli::as_flags(ptv::pipeline::describe_stats(result)).c_str(), opt.out.outdir.c_str());
 }
 
 ptv::cli::Registrar reg{{"stats", "Region A statistics (PDFs, Tgx, phi) and velocity field of tracks.h5 or tracks.csv",

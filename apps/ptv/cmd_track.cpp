@@ -18,7 +18,7 @@ ptv::cli::Registrar reg{{"track", "Detect and link particles in footage: tracks.
     // Rows go to the files as they become final: memory does not grow with the frames.
     const auto result = ptv::pipeline::track_footage_to(options, out, ptv::cli::overlay_writer(opt.track.detect, out));
     out.commit();
-    std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json}\n", ptv::pipeline::describe_tracking(result).c_str(),
+    std::printf("%s\nwrote %s/{tracks.csv,tracks.h5,run.json}\n", ptv::cli::as_flags(ptv::pipeline::describe_tracking(result)).c_str(),
                 opt.out.outdir.c_str());
   });
 }}};

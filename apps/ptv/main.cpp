@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
                  app.get_subcommands().empty() ? "" : app.get_subcommands().front()->get_name().c_str());
     return 1;
   } catch (const ptv::Error& e) {
-    std::fprintf(stderr, "ptv: error: %s\n", e.what());
+    std::fprintf(stderr, "ptv: error: %s\n", ptv::cli::as_flags(e.what()).c_str());
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ptv: internal error: %s\n", e.what());

@@ -1,5 +1,6 @@
 add_library(ptv_core
   src/error.cpp
+  src/option_ref.cpp
   src/tables.cpp
   src/output_dir.cpp
   src/inputs.cpp

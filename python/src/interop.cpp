@@ -79,33 +79,34 @@ bool ArraySource::next(ptv::io::Frame& out) {
 }
 
 std::string keyword_message(const std::string& message) {
-  // Flags whose keyword is spelt differently, or is a switch (keyword=True).
+  // Keys whose keyword is spelt differently, or is a switch (keyword=True).
   static const std::map<std::string, std::string> special = {
-      {"overwrite", "overwrite=True"},   {"quiet", "quiet=True"},     {"auto-scale", "auto_scale=True"},
-      {"recalibrate", "recalibrate=True"}, {"frame-size-px", "frame_size="}};
-  // "--exit-px X,Y", "--fps 500", "--overwrite"
-  static const std::regex flag(R"(--([a-z][a-z0-9-]*)(?: ([A-Z]),([A-Z])| ([0-9][0-9.e+-]*))?)");
+      {"overwrite", "overwrite=True"},     {"quiet", "quiet=True"}, {"auto_scale", "auto_scale=True"},
+      {"recalibrate", "recalibrate=True"}, {"frame_size_px", "frame_size="}};
+  // The library's option references ("`exit_px` X,Y", "`fps` 500", "`overwrite`"), and the
+  // flags of messages that still spell the command's ("--exit-px X,Y").
+  static const std::regex flag(
+      R"((?:`([a-z][a-z0-9_]*)`|--([a-z][a-z0-9-]*))(?: ([A-Z]),([A-Z])| ([0-9][0-9.e+-]*))?)");
   std::string out;
   auto it = std::sregex_iterator(message.begin(), message.end(), flag);
   std::size_t pos = 0;
   for (; it != std::sregex_iterator(); ++it) {
     const auto& m = *it;
     out += message.substr(pos, static_cast<std::size_t>(m.position()) - pos);
-    const std::string name = m[1];
+    std::string name = m[1].matched ? m[1].str() : m[2].str();
+    for (auto& ch : name) ch = ch == '-' ? '_' : ch;
     const auto end = static_cast<std::size_t>(m.position() + m.length());
-    // "--mode: 'quick': ..." names the setting: the bare keyword, "mode: ...".
-    const bool named = !m[2].matched && !m[4].matched && end < message.size() && message[end] == ':';
-    std::string keyword = name;
-    for (auto& ch : keyword) ch = ch == '-' ? '_' : ch;
-    if (name == "frame-size-px") keyword = "frame_size";
+    // "`mode`: 'quick': ..." names the setting: the bare keyword, "mode: ...".
+    const bool named = !m[3].matched && !m[5].matched && end < message.size() && message[end] == ':';
+    std::string keyword = name == "frame_size_px" ? "frame_size" : name;
     if (!named) {
       const auto s = special.find(name);
       keyword = s != special.end() ? s->second : keyword + "=";
     }
-    if (m[2].matched) keyword += "(" + m[2].str() + ", " + m[3].str() + ")";
-    if (m[4].matched) keyword += m[4].str();
+    if (m[3].matched) keyword += "(" + m[3].str() + ", " + m[4].str() + ")";
+    if (m[5].matched) keyword += m[5].str();
     out += keyword;
-    pos = static_cast<std::size_t>(m.position() + m.length());
+    pos = end;
   }
   return out + message.substr(pos);
 }

@@ -58,8 +58,9 @@ class ArraySource : public ptv::io::FrameSource {
   ptv::io::FrameSourceInfo info_;
 };
 
-/// A library message as Python spells it: "--exit-px X,Y" -> "exit_px=(X, Y)",
-/// "--overwrite" -> "overwrite=True", "--t-min-s" -> "t_min_s=", "--mode: ..." -> "mode: ...".
+/// A library message as Python spells it: its option references (ptv::option) and any
+/// command flags as keywords: "`exit_px` X,Y" -> "exit_px=(X, Y)", "`overwrite`" ->
+/// "overwrite=True", "`t_min_s`" -> "t_min_s=", "`mode`: ..." -> "mode: ..." (and "--exit-px X,Y" alike).
 std::string keyword_message(const std::string& message);
 
 /// Throws the MissingFileError of the module ("PATH: no such file or folder")

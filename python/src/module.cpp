@@ -206,7 +206,7 @@ py::dict track(py::handle input, py::handle config, py::dict overlay, py::dict f
   out["parameters"] = to_python(r.parameters);
   out["summary"] = to_python(r.summary);
   out["frame_interval_s"] = r.trajectories.frame_interval_s;
-  out["description"] = ptv::pipeline::describe_tracking(r);
+  out["description"] = keyword_message(ptv::pipeline::describe_tracking(r));
   return out;
 }
 
@@ -253,7 +253,7 @@ py::dict stats_result(const ptv::pipeline::StatsResult& r) {
   } else {
     out["region_px"] = py::none();
   }
-  out["description"] = ptv::pipeline::describe_stats(r);
+  out["description"] = keyword_message(ptv::pipeline::describe_stats(r));
   return out;
 }
 

@@ -1,5 +1,5 @@
 // Number formatting (ptv/core/format.hpp) and order statistics
-// (ptv/core/order_stats.hpp) against values worked out by hand.
+// (ptv/core/order_stats.hpp) against values worked out by hand; option references in messages (option_ref.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "ptv/core/format.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/order_stats.hpp"
 
 using namespace ptv;
@@ -67,4 +68,24 @@ TEST(OrderStats, QuantileInterpolatesLinearly) {
   EXPECT_DOUBLE_EQ(quantile({40, 10, 30, 20}, 0.9), 37.0);
   EXPECT_DOUBLE_EQ(quantile({40, 10, 30, 20}, 0.0), 10.0);
   EXPECT_DOUBLE_EQ(quantile({40, 10, 30, 20}, 1.0), 40.0);
+}
+
+// Option references in messages (error.hpp): the library names a setting by its key, each
+// front end spells it its own way.
+TEST(OptionReference, FrontEndsSpellTheKeysAndNothingElse) {
+  EXPECT_EQ(option("exit_px"), "`exit_px`");
+  const std::string m = "out: output folder exists; pass " + option("overwrite") + " to replace it, or " +
+                        option("exit_px") + " X,Y; `ptv tune` and `a b` and a lone ` stay";
+  const auto flag = [](const std::string& k) {
+    std::string s = "--" + k;
+    for (auto& c : s) c = c == '_' ? '-' : c;
+    return s;
+  };
+  EXPECT_EQ(spell_options(m, flag),
+            "out: output folder exists; pass --overwrite to replace it, or --exit-px X,Y; `ptv tune` and `a b` and a lone ` stay");
+  EXPECT_EQ(spell_options(m, [](const std::string& k) { return k + "="; }),
+            "out: output folder exists; pass overwrite= to replace it, or exit_px= X,Y; `ptv tune` and `a b` and a lone ` stay");
+  EXPECT_EQ(spell_options("``, `9a`, `A`, end `", flag), "``, `9a`, `A`, end `");
+  EXPECT_EQ(spell_options("`t_min_s`", flag), "--t-min-s");
+  EXPECT_EQ(spell_options("", flag), "");
 }

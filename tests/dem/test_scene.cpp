@@ -99,7 +99,7 @@ TEST(DemScene, SetIsCheckedAsTheFile) {
     return std::string();
   };
   std::string m = msg({"obstacle.height_mm=-3"});
-  EXPECT_TRUE(has(m, "set_bad.toml with --set") && has(m, "obstacle.height_mm") && has(m, "-3")) << m;
+  EXPECT_TRUE(has(m, "set_bad.toml with `set`") && has(m, "obstacle.height_mm") && has(m, "-3")) << m;
   m = msg({"obstacle.heigth_mm=30"});
   EXPECT_TRUE(has(m, "obstacle.heigth_mm") && has(m, "unknown")) << m;
   m = msg({"obstacle.shape=star"});
@@ -107,7 +107,7 @@ TEST(DemScene, SetIsCheckedAsTheFile) {
   m = msg({"exit.width_mm=3O"});  // a typo: the bare word is a string, not a number
   EXPECT_TRUE(has(m, "exit.width_mm") && has(m, "3O")) << m;
   m = msg({"obstacle.height_mm"});
-  EXPECT_TRUE(has(m, "--set 'obstacle.height_mm'") && has(m, "KEY=VALUE")) << m;
+  EXPECT_TRUE(has(m, "`set` 'obstacle.height_mm'") && has(m, "KEY=VALUE")) << m;
   m = msg({"=3"});
   EXPECT_TRUE(has(m, "KEY=VALUE")) << m;
   m = msg({"contact.kn.x=3"});

@@ -51,7 +51,7 @@ TEST(ModePipeline, FlagModeReplacesConfigModeAndMethodFlagWins) {
     FAIL() << "no ConfigError";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("--mode"), std::string::npos) << m;
+    EXPECT_NE(m.find("`mode`"), std::string::npos) << m;
     EXPECT_NE(m.find("quick"), std::string::npos) << m;
   }
 }

@@ -188,7 +188,7 @@ TEST(Tune, RefusesFewerThanFiveFrames) {
     FAIL() << "4 frames accepted";
   } catch (const ConfigError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("--frames"), std::string::npos) << what;
+    EXPECT_NE(what.find("`frames`"), std::string::npos) << what;
     EXPECT_NE(what.find("0:3"), std::string::npos) << what;
     EXPECT_NE(what.find("at least 5"), std::string::npos) << what;
   }

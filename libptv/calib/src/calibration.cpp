@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/order_stats.hpp"
 
@@ -181,10 +182,10 @@ Calibration load_calibration(const Config& config) {
 }
 
 Calibration apply(Calibration c, const CalibrationOverrides& o) {
-  if (o.mm_per_px) c.mm_per_px = require_positive(*o.mm_per_px, "--mm-per-px");
-  if (o.fps) c.fps = checked_fps(*o.fps, "--fps");
+  if (o.mm_per_px) c.mm_per_px = require_positive(*o.mm_per_px, option("mm_per_px"));
+  if (o.fps) c.fps = checked_fps(*o.fps, option("fps"));
   if (o.diameter_mm) {
-    c.diameter_mm = require_positive(*o.diameter_mm, "--diameter-mm");
+    c.diameter_mm = require_positive(*o.diameter_mm, option("diameter_mm"));
     c.diameter_range_mm.reset();
   }
   if (o.exit_px) c.exit_px = o.exit_px;

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/inputs.hpp"
 
 namespace fs = std::filesystem;
@@ -230,12 +231,12 @@ void refuse_replacing_inputs(const fs::path& folder, const std::vector<fs::path>
   for (auto& p : noted_inputs()) all.push_back(std::move(p));
   if (const auto input = input_inside(folder, all))
     throw ConfigError(describe(folder.string(), "holds this run's input " + input->string() +
-                                                    ": --overwrite would delete it; write the output elsewhere"));
+                                                    ": " + option("overwrite") + " would delete it; write the output elsewhere"));
 }
 
 OutputDir::OutputDir(fs::path final_path, bool overwrite, std::vector<fs::path> inputs)
     : inputs_(std::move(inputs)), overwrite_(overwrite) {
-  if (final_path.empty()) throw ConfigError("output folder: no path given (-o OUTDIR)");
+  if (final_path.empty()) throw ConfigError("output folder: no path given (" + option("output") + ")");
   final_ = output_folder_path(final_path);
   if (final_ == final_.root_path())
     throw ConfigError(describe(final_path.string(), "cannot write an output folder over the root folder"));
@@ -260,13 +261,13 @@ void OutputDir::check_target() const {
   std::error_code ec;
   const auto status = fs::status(final_, ec);
   if (!fs::exists(status)) return;
-  if (!overwrite_) throw ConfigError(describe(final_.string(), "output folder exists; pass --overwrite to replace it"));
+  if (!overwrite_) throw ConfigError(describe(final_.string(), "output folder exists; pass " + option("overwrite") + " to replace it"));
   if (!fs::is_directory(status))
-    throw ConfigError(describe(final_.string(), "exists and is not a folder; --overwrite replaces output folders only "
-                                                "(remove it or choose another -o)"));
+    throw ConfigError(describe(final_.string(), "exists and is not a folder; " + option("overwrite") + " replaces output folders only "
+                                                "(remove it or choose another " + option("output") + ")"));
   refuse_replacing_inputs(final_, inputs_);
   if (lies_in(fs::current_path(ec), final_))
-    throw ConfigError(describe(final_.string(), "holds the current folder: --overwrite would delete it"));
+    throw ConfigError(describe(final_.string(), "holds the current folder: " + option("overwrite") + " would delete it"));
 }
 
 OutputDir::~OutputDir() {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/progress.hpp"
 #include "serialize.hpp"
 
@@ -344,7 +345,7 @@ void SiloRun::load_checkpoint() {
     for (const auto& d : nlohmann::json::diff(saved_scene, scene_.as_json))
       keys += (keys.empty() ? "" : ", ") + d.value("path", std::string("?"));
     throw InputError(describe(checkpoint_path().string(), "checkpoint was written for another scene (differs at " +
-                                                              keys + "; same file and --set as the interrupted run?)"));
+                                                              keys + "; same file and " + option("set") + " as the interrupted run?)"));
   }
   phase_ = static_cast<Phase>(read_pod<std::uint8_t>(in));
   t_open_ = read_pod<double>(in);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/dem/collision.hpp"
 #include "ptv/dem/integrator.hpp"
@@ -208,7 +209,7 @@ Config with_overrides(const Config& config, const std::vector<std::string>& over
     bool key_ok = !key.empty() && key.front() != '.' && key.back() != '.' && key.find("..") == std::string::npos;
     for (char ch : key) key_ok = key_ok && (std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.');
     if (!key_ok || value.empty())
-      throw ConfigError(describe("--set '" + o + "'", "expected KEY=VALUE with a dotted key, e.g. obstacle.height_mm=30"));
+      throw ConfigError(describe(option("set") + " '" + o + "'", "expected KEY=VALUE with a dotted key, e.g. obstacle.height_mm=30"));
     // VALUE as TOML (30, 2e5, true, "text", [1, 2]); anything else is a bare string.
     toml::table holder;
     try {
@@ -232,14 +233,14 @@ Config with_overrides(const Config& config, const std::vector<std::string>& over
       toml::node* n = at->get(part);
       if (!n) n = &at->insert_or_assign(part, toml::table{}).first->second;
       if (!n->is_table())
-        throw ConfigError(describe("--set '" + o + "'", "'" + done + "' is a value in " + config.name() + ", not a table"));
+        throw ConfigError(describe(option("set") + " '" + o + "'", "'" + done + "' is a value in " + config.name() + ", not a table"));
       at = n->as_table();
       start = dot + 1;
     }
   }
   std::ostringstream text;
   text << t;
-  return Config::parse(text.str(), config.name() + " with --set");
+  return Config::parse(text.str(), config.name() + " with " + option("set"));
 }
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {

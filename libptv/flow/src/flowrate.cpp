@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/units.hpp"
@@ -361,7 +362,7 @@ void Analyser::clogs(FlowResult& R) const {
   if (unknown_stop)
     R.notes.push_back("flow stopped at t = " + format_sig(R.episodes.back().end_s, 4) + " s (" +
                       format_fixed(R.episodes.back().mass_g(), 1) +
-                      " g in the last episode): clog or emptied silo? set flow.total_mass_g (--total-mass-g) to tell");
+                      " g in the last episode): clog or emptied silo? set flow.total_mass_g (" + option("total_mass_g") + ") to tell");
 }
 
 // Q from the longest fitted episode, corrected for the plateaus' drift.

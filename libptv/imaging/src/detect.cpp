@@ -35,7 +35,7 @@ void check_frame_holds_a_bead(const cv::Mat& image, const DetectParams& p) {
   char what[256];
   std::snprintf(what, sizeof what,
                 "frame is %dx%d px but a bead is %.4g px across (smallest radius searched %.4g px; frames need at "
-                "least %d px a side): check mm_per_px and diameter_mm (or --radius-px)",
+                "least %d px a side): check mm_per_px and diameter_mm (or `radius_px`)",
                 image.cols, image.rows, bead_px, p.r_min_px, kMinFrameSidePx);
   throw InputError(describe("imaging::detect", what));
 }

@@ -252,7 +252,7 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
                       static_cast<double>(ag.matched), ag.rms_px, kMaxRmsDifferencePx);
     } else if (ag.rms_px >= kMaxShiftRadii * r_nominal) {
       reason = format("outline: the model places the %.0f disks both find %.3g px rms from the outline's, too far "
-                      "to be the same outline (the two fit different things; give --method to choose)",
+                      "to be the same outline (the two fit different things; give `method` to choose)",
                       static_cast<double>(ag.matched), ag.rms_px);
     } else {
       reason = format("outline: the model finds %.0f disks to its %.0f and places them within %.3g px rms",

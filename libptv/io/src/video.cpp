@@ -8,6 +8,7 @@
 
 #include "frame_sources.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 
 namespace ptv::io::detail {
 namespace {
@@ -142,7 +143,7 @@ class Video final : public FrameSource {
                                                           std::to_string(missing.front());
       throw InputError(describe(file_.string(), which + " cannot be decoded (the decoder went from frame " +
                                                     std::to_string(from - 1) + " to " + std::to_string(to) +
-                                                    "); pass --on-bad-frame skip to go on without it"));
+                                                    "); pass " + option("on_bad_frame") + " skip to go on without it"));
     }
     for (std::int64_t k : missing) skipped_.push_back({k, name_ + "#" + std::to_string(k), "cannot be decoded"});
   }

@@ -10,6 +10,7 @@
 #include "ptv/analysis/observables.hpp"
 #include "ptv/analysis/velocity.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
@@ -22,7 +23,7 @@ namespace ptv::pipeline {
 
 namespace {
 
-const char* const kRecalibrate = "give --recalibrate (recalibrate = true) to recompute the positions from the pixel "
+const char* const kRecalibrate = "give `recalibrate` (recalibrate = true) to recompute the positions from the pixel "
                                  "columns with the flags";
 
 std::array<int, 2> frame_size_from(const nlohmann::json& calibration) {
@@ -52,16 +53,16 @@ Said said_by(const calib::ColumnCalibration& c) { return {c.mm_per_px, c.fps, st
 // "--fps 500 (tracks.h5 says 1000)" for each flag that disagrees with the input.
 std::vector<std::string> contradictions(const calib::CalibrationOverrides& f, const Said& s, const std::string& who) {
   std::vector<std::string> out;
-  auto check = [&](const char* flag, const std::optional<double>& given, const std::optional<double>& known) {
+  auto check = [&](const char* key, const std::optional<double>& given, const std::optional<double>& known) {
     if (given && known && differs(*given, *known))
-      out.push_back(std::string(flag) + " " + format_exact(*given) + " (" + who + " says " + format_exact(*known) + ")");
+      out.push_back(option(key) + " " + format_exact(*given) + " (" + who + " says " + format_exact(*known) + ")");
   };
-  check("--mm-per-px", f.mm_per_px, s.mm_per_px);
-  check("--fps", f.fps, s.fps);
-  check("--diameter-mm", f.diameter_mm, s.diameter_mm);
+  check("mm_per_px", f.mm_per_px, s.mm_per_px);
+  check("fps", f.fps, s.fps);
+  check("diameter_mm", f.diameter_mm, s.diameter_mm);
   if (f.exit_px && s.exit_px &&
       (std::fabs((*f.exit_px)[0] - (*s.exit_px)[0]) > 1e-6 || std::fabs((*f.exit_px)[1] - (*s.exit_px)[1]) > 1e-6))
-    out.push_back("--exit-px " + format_exact((*f.exit_px)[0]) + "," + format_exact((*f.exit_px)[1]) + " (" + who +
+    out.push_back(option("exit_px") + " " + format_exact((*f.exit_px)[0]) + "," + format_exact((*f.exit_px)[1]) + " (" + who +
                   " says " + format_sig((*s.exit_px)[0], 9) + "," + format_sig((*s.exit_px)[1], 9) + ")");
   return out;
 }
@@ -135,7 +136,7 @@ StatsInput calibrate_pixels(PixelTracks pixels, const calib::Calibration* stored
   in.frame_size_px = stored_size[0] > 0 ? stored_size : o.run.frame_size_px.value_or(std::array<int, 2>{0, 0});
   const bool overridden = stored && o.recalibrate && !contradictions(o.calibration, said_by(*stored), who).empty();
   if (stored) {
-    in.calibration_source = "stored with the tracks" + std::string(overridden ? ", overridden by flags (--recalibrate)" : "");
+    in.calibration_source = "stored with the tracks" + std::string(overridden ? ", overridden by flags (`recalibrate`)" : "");
   } else {
     in.calibration_source = o.config_path.empty() ? "flags and defaults" : "config " + o.config_path + " and flags";
     if (const auto d = defaults_used(o.config, o.calibration, c); !d.empty())
@@ -146,12 +147,12 @@ StatsInput calibrate_pixels(PixelTracks pixels, const calib::Calibration* stored
     said.push_back("no r column: every disk has the calibration's bead diameter " + format_sig(c.diameter_mm, 6) + " mm");
   }
   if (!c.exit_px && in.frame_size_px[0] <= 0)
-    throw ConfigError(describe(where, "tracks in pixels without a frame size or an exit position: give --exit-px X,Y "
-                                      "(or cell.exit_px in the config) or --frame-size-px W,H for the bottom-centre "
+    throw ConfigError(describe(where, "tracks in pixels without a frame size or an exit position: give `exit_px` X,Y "
+                                      "(or cell.exit_px in the config) or `frame_size_px` W,H for the bottom-centre "
                                       "default (a tracks.csv: or keep the run.json that ptv track writes beside it)"));
   if (info.source.empty()) info.source = where;
   in.trajectories = calib::to_physical(pixels, c, in.frame_size_px[0], in.frame_size_px[1], info);
-  said.push_back(overridden ? "positions recomputed from the pixel positions with the flags (--recalibrate)"
+  said.push_back(overridden ? "positions recomputed from the pixel positions with the flags (`recalibrate`)"
                             : "positions from the pixel columns x, y and the calibration");
   return in;
 }
@@ -163,7 +164,7 @@ StatsInput physical_input(Trajectories t, const calib::Calibration* stored, std:
   calib::CalibrationOverrides position_flags = o.calibration;
   position_flags.diameter_mm.reset();
   std::vector<std::string> moved = stored ? contradictions(position_flags, said_by(*stored), who) : std::vector<std::string>{};
-  if (!stored && moves_positions(o.calibration)) moved.push_back("--mm-per-px, --fps or --exit-px");
+  if (!stored && moves_positions(o.calibration)) moved.push_back("`mm_per_px`, `fps` or `exit_px`");
   if (!moved.empty())
     throw InputError(describe(where, "calibration flags given but the tracks have no pixel positions to recalibrate "
                                      "(they are in mm already): " + joined(moved)));
@@ -171,7 +172,7 @@ StatsInput physical_input(Trajectories t, const calib::Calibration* stored, std:
     const auto clash = contradictions(o.calibration, said_by(*stored), who);
     if (!clash.empty())
       throw ConfigError(describe(where, "flags contradict the input: " + joined(clash) +
-                                            "; give --recalibrate (recalibrate = true) to use the flags"));
+                                            "; give `recalibrate` (recalibrate = true) to use the flags"));
   }
   StatsInput in;
   in.calibration = calib::apply(stored ? *stored : calib::load_calibration(o.config), o.calibration);
@@ -180,7 +181,7 @@ StatsInput physical_input(Trajectories t, const calib::Calibration* stored, std:
   if (t.info.source.empty()) t.info.source = where;
   in.trajectories = std::move(t);
   in.calibration_source = stored ? "stored with the tracks" : o.config_path.empty() ? "defaults" : "config " + o.config_path;
-  if (stored && o.calibration.diameter_mm) in.calibration_source += ", bead diameter from --diameter-mm";
+  if (stored && o.calibration.diameter_mm) in.calibration_source += ", bead diameter from `diameter_mm`";
   return in;
 }
 
@@ -202,7 +203,7 @@ StatsInput load_h5(const StatsOptions& o) {
   StatsInput l;
   if (recompute) {
     if (h.pixels.empty())
-      throw InputError(describe(where, "--recalibrate with --mm-per-px, --fps or --exit-px, but the file has no pixel "
+      throw InputError(describe(where, "`recalibrate` with `mm_per_px`, `fps` or `exit_px`, but the file has no pixel "
                                        "positions to recompute"));
     l = calibrate_pixels(h.pixels, stored ? &c : nullptr, size, name, h.trajectories.info, o, where, true);
   } else {
@@ -311,8 +312,8 @@ analysis::TimeWindow resolve_window(const StatsInput& l, const StatsOptions& o) 
   if (o.run.t_min_s) w.t_min_s = o.run.t_min_s;
   if (o.run.t_max_s) w.t_max_s = o.run.t_max_s;
   if (o.run.t_min_s || o.run.t_max_s) w.source = "flags";
-  w.validate(o.run.t_min_s ? "--t-min-s" : o.config.where("stats.t_min_s"),
-             o.run.t_max_s ? "--t-max-s" : o.config.where("stats.t_max_s"));
+  w.validate(o.run.t_min_s ? option("t_min_s") : o.config.where("stats.t_min_s"),
+             o.run.t_max_s ? option("t_max_s") : o.config.where("stats.t_max_s"));
   if (!w.active() && !o.run.all_times && l.default_window) return *l.default_window;
   return w;
 }
@@ -444,7 +445,7 @@ void write_stats_outputs(const StatsResult& r, const StatsOptions& o, const Outp
   std::optional<analysis::BackgroundImage> bg;
   if (!o.run.background_png.empty()) {
     if (std::error_code ec; !fs::exists(o.run.background_png, ec))
-      throw InputError(describe(o.run.background_png.string(), "no such file (--background)"));
+      throw InputError(describe(o.run.background_png.string(), "no such file (`background`)"));
     const auto e = calib::resolve_exit_px(r.calibration, r.frame_size_px[0], r.frame_size_px[1]);
     const double s = r.calibration.mm_per_px;
     bg = analysis::BackgroundImage{fs::absolute(o.run.background_png), -e[0] * s, -e[1] * s, s};

@@ -9,6 +9,7 @@
 
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/order_stats.hpp"
@@ -76,21 +77,21 @@ const KnownKeys& config_keys() {
 imaging::DetectParams detection_params(const Config& config, const calib::Calibration& calibration,
                                        const DetectOverrides& o) {
   std::optional<imaging::DetectMode> mode;
-  if (!o.mode.empty()) mode = imaging::parse_detect_mode(o.mode, "--mode");
+  if (!o.mode.empty()) mode = imaging::parse_detect_mode(o.mode, option("mode"));
   imaging::DetectParams p = imaging::detect_params(config, calibration, mode);
   if (o.radius_px) {
     const auto [lo, hi] = *o.radius_px;
     if (!(lo > 0 && hi >= lo && std::isfinite(hi)))
-      throw ConfigError(describe("--radius-px", "expected 0 < MIN <= MAX (px), got " + format_exact(lo) + "," + format_exact(hi)));
+      throw ConfigError(describe(option("radius_px"), "expected 0 < MIN <= MAX (px), got " + format_exact(lo) + "," + format_exact(hi)));
     p.r_min_px = lo;
     p.r_max_px = hi;
     p.choose_radius = false;
   }
   if (!o.method.empty()) {
-    p.refinement = imaging::parse_refinement(o.method, "--method");
+    p.refinement = imaging::parse_refinement(o.method, option("method"));
     p.choose_refinement = false;
   }
-  if (!o.polarity.empty()) p.polarity = imaging::parse_polarity(o.polarity, "--polarity");
+  if (!o.polarity.empty()) p.polarity = imaging::parse_polarity(o.polarity, option("polarity"));
   if (o.min_quality) p.min_quality = *o.min_quality;
   imaging::validate(p);
   return p;
@@ -102,7 +103,7 @@ io::FrameSourceOptions frame_options(const TrackOptions& o) {
   fo.channel = o.channel.empty() ? config.get_string("frames.channel", "grey") : o.channel;
   fo.on_bad_frame = o.on_bad_frame;
   if (!o.frames.empty()) {
-    fo.selection = io::parse_frame_selection(o.frames, "--frames");
+    fo.selection = io::parse_frame_selection(o.frames, option("frames"));
   } else {
     fo.selection.first = config.get_int("frames.first", 0);
     if (auto last = config.get_int("frames.last")) fo.selection.last = *last;
@@ -138,7 +139,7 @@ Setup prepare(const TrackOptions& o) {
   const auto& info = s.source->info();
   r.width = info.width;
   r.height = info.height;
-  if (o.calibration.fps) s.fps_source = "--fps";
+  if (o.calibration.fps) s.fps_source = option("fps");
   else if (r.config.has("camera.fps")) s.fps_source = r.config.name();
   else if (info.fps) {
     r.calibration.fps = *info.fps;

@@ -50,7 +50,7 @@ double TrackTally::median_quality() const {
 nlohmann::json TrackTally::warnings() const {
   nlohmann::json warnings = nlohmann::json::array();
   if (points_ == 0) {
-    warnings.push_back("no particle detected in any frame: check the radius range (--radius-px, mm_per_px, "
+    warnings.push_back("no particle detected in any frame: check the radius range (`radius_px`, mm_per_px, "
                        "diameter_mm) and the polarity");
   } else if (2 * weak_points_ > points_) {
     // More than half the points below the threshold: the median is below it

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/io/frames.hpp"
@@ -65,7 +66,7 @@ std::vector<std::string> parse_stages(const std::string& list) {
     const std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto it = std::find(tradeoff_stages().begin(), tradeoff_stages().end(), name);
     if (it == tradeoff_stages().end())
-      throw ConfigError(describe("--stages", (name.empty() ? std::string("empty stage name") : "unknown stage '" + name + "'") +
+      throw ConfigError(describe(option("stages"), (name.empty() ? std::string("empty stage name") : "unknown stage '" + name + "'") +
                                                  " in '" + list + "' (expected a comma-separated list of " + expected + ")"));
     chosen[static_cast<std::size_t>(it - tradeoff_stages().begin())] = true;
     if (comma == std::string::npos) break;
@@ -321,15 +322,15 @@ void measure_footage_stages(const TradeoffOptions& o, std::vector<TradeoffRow>& 
 
 std::vector<TradeoffRow> run_tradeoff(const TradeoffOptions& o) {
   if (o.footage.empty() != o.truth.empty())
-    throw ConfigError(describe(o.footage.empty() ? "--truth" : "--footage",
-                               "needs " + std::string(o.footage.empty() ? "--footage" : "--truth") + " too"));
-  if (o.stages.empty()) throw ConfigError(describe("--stages", "no stage to measure"));
+    throw ConfigError(describe(option(o.footage.empty() ? "truth" : "footage"),
+                               "needs " + option(o.footage.empty() ? "footage" : "truth") + " too"));
+  if (o.stages.empty()) throw ConfigError(describe(option("stages"), "no stage to measure"));
   for (const auto& s : o.stages)
     if (std::find(tradeoff_stages().begin(), tradeoff_stages().end(), s) == tradeoff_stages().end())
-      throw ConfigError(describe("--stages", "unknown stage '" + s + "'"));
+      throw ConfigError(describe(option("stages"), "unknown stage '" + s + "'"));
   const bool footage_stages = selected(o, "detection") || selected(o, "linking");
   if (!o.footage.empty() && !footage_stages)
-    throw ConfigError(describe("--footage", "is measured by the detection and linking stages, and --stages has neither"));
+    throw ConfigError(describe(option("footage"), "is measured by the detection and linking stages, and " + option("stages") + " has neither"));
   std::vector<TradeoffRow> rows;
   if (footage_stages) measure_footage_stages(o, rows);
   if (selected(o, "velocity"))

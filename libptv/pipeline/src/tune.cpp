@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/order_stats.hpp"
@@ -305,7 +306,7 @@ TuneResult tune(const TuneOptions& o) {
   if (static_cast<int>(frames.size()) < kMinTuneFrames) {
     const std::string what = "gives " + std::to_string(frames.size()) + " frame(s); ptv tune needs at least " +
                              std::to_string(kMinTuneFrames) + " (jitter is a quadratic fit over 5 to 7 frames)";
-    if (!o.frames.empty()) throw ConfigError(describe("--frames", "'" + o.frames + "' " + what));
+    if (!o.frames.empty()) throw ConfigError(describe(option("frames"), "'" + o.frames + "' " + what));
     throw InputError(describe(o.input.string(), what));
   }
   for (const auto& fr : frames) r.frame_indices.push_back(fr.index);
@@ -343,7 +344,7 @@ TuneResult tune(const TuneOptions& o) {
   if (radii.size() < 3)
     throw InputError(describe(o.input.string(), "tune found " + std::to_string(radii.size()) +
                                                     " confident disks in frame " + std::to_string(frames.front().index) +
-                                                    " (give the bead size: --diameter-mm and --mm-per-px, or detect.radius_px)"));
+                                                    " (give the bead size: `diameter_mm` and `mm_per_px`, or detect.radius_px)"));
   const double r_med = median(radii);
   const auto range_of = [](const std::vector<double>& rs) { return imaging::radius_range_of(rs); };
   std::tie(r.r_min_px, r.r_max_px) = std::pair{range_of(radii)[0], range_of(radii)[1]};

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/option_ref.hpp"
 
 namespace ptv {
 
@@ -45,7 +46,7 @@ class ThreadPool {
       const std::size_t started = workers_.size();
       stop_all();
       throw Error("cannot start thread " + std::to_string(started + 2) + " of " + std::to_string(threads) + " for " +
-                  purpose + " (" + e.what() + "): use fewer --threads");
+                  purpose + " (" + e.what() + "): use fewer " + option("threads"));
     }
   }
   ~ThreadPool() { stop_all(); }
