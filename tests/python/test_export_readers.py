@@ -28,6 +28,7 @@ def test_meshio_reads_every_vtu_frame(exported):
         np.testing.assert_array_equal(mesh.point_data["id"], rows["particle"][here])
 
 
+@pytest.mark.filterwarnings("ignore:Failed to guess the mass")  # ids as atom names: MDAnalysis has no mass for them
 def test_mdanalysis_reads_every_frame_of_a_constant_count_xyz(exported):
     mda = pytest.importorskip("MDAnalysis", reason="MDAnalysis is not installed")
     rows = read_csv_table(exported / "csv" / "trajectories.csv")
