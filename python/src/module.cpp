@@ -19,6 +19,7 @@
 
 #include "convert.hpp"
 #include "interop.hpp"
+#include "motion.hpp"
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/format.hpp"
@@ -205,7 +206,7 @@ py::dict track(py::handle input, py::handle config, py::dict overlay, py::dict f
   out["parameters"] = to_python(r.parameters);
   out["summary"] = to_python(r.summary);
   out["frame_interval_s"] = r.trajectories.frame_interval_s;
-  out["description"] = ptv::pipeline::describe_tracking(r);
+  out["description"] = keyword_message(ptv::pipeline::describe_tracking(r));
   return out;
 }
 
@@ -252,7 +253,7 @@ py::dict stats_result(const ptv::pipeline::StatsResult& r) {
   } else {
     out["region_px"] = py::none();
   }
-  out["description"] = ptv::pipeline::describe_stats(r);
+  out["description"] = keyword_message(ptv::pipeline::describe_stats(r));
   return out;
 }
 
@@ -695,6 +696,7 @@ PYBIND11_MODULE(_ptv, m) {
   m.doc() = "libptv extension module (use the package `ptv`, which wraps it)";
   m.attr("__version__") = PTV_VERSION;
   register_errors(m);
+  register_motion(m);
   m.def("detect", &detect, py::arg("image"), py::arg("config"), py::arg("detect_keys"), py::arg("flags"));
   m.def("track", &track, py::arg("input"), py::arg("config"), py::arg("overlay"), py::arg("flags"),
         py::arg("images") = py::none(), py::arg("frame_numbers") = py::none());
