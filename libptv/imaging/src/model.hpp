@@ -141,19 +141,23 @@ inline FitSchedule guided_schedule() {
 /// first sweep weighs residuals nearly as least squares (a misplaced edge's
 /// residuals are as large as the contrast), steps up to 2 px; two decoupled
 /// sweeps (FitSchedule), then coupled ones until every particle moves by less
-/// than 0.01 px in a sweep, at most 10. Measured on the independent crystal
+/// than 0.003 px in a sweep, at most 10. Measured on the independent crystal
 /// (tests/data/independent/backlit_dense) played forward and backward, so
 /// that the prediction is 2 px off typically and up to 13 px at the reversals:
-/// 4 coupled sweeps of one 1-px step left 0.54 px rms, this schedule 0.075 px
+/// 4 coupled sweeps of one 1-px step left 0.54 px rms, this schedule 0.07 px
 /// (bench_imaging GuidedModelCrystal: 2.9 steps per particle from 0.36 px off,
-/// against 9.4 without the decoupled sweeps); its frames in order 0.022 px.
+/// against 9.4 without the decoupled sweeps). The stopping rule trades time
+/// for a bias: a fit stopped early stays nearer its prediction, which damps
+/// the velocity fluctuations. On the crystal's frames in order (no flags) Tgx
+/// came out -0.84 % with 0.01 px, -0.70 % with 0.003 px, -0.55 % with 0.001 px
+/// (the full model in every frame: -0.49 %), at ~1, 1.4 and 2.2 times the cost.
 inline FitSchedule edge_band_schedule() {
   FitSchedule f;
   f.sweeps = 10;
   f.steps = 2;
   f.first_robust_scale = 3.0;
   f.robust_scale = 0.3;
-  f.converged_px = 0.01;
+  f.converged_px = 0.003;
   f.max_step_px = 2.0;
   f.decoupled_sweeps = 2;
   f.decoupled_below = 0.01;
