@@ -20,6 +20,7 @@ struct Options {
   std::optional<std::string> time_column, mass_column, signal_column;
   std::optional<double> offset, gain, saturation_g, diameter_mm, density_kg_m3, total_mass_g, total_grains;
   std::uint64_t seed = 1;
+  bool full_figure_data = false;
 } opt;
 
 void run() {
@@ -59,7 +60,7 @@ void run() {
   j["diameter_mm"] = flow.diameter_mm;
   j["density_kg_m3"] = flow.density_kg_m3;
   ptv::write_text_atomic(out.file("flowrate.json"), ptv::json_text(j, 2) + "\n");
-  ptv::flow::plot_flow_series(series, result, out.file("flowrate.png"));
+  ptv::flow::plot_flow_series(series, result, out.file("flowrate.png"), opt.full_figure_data);
   out.commit();
   if (result.q_g_s)
     std::printf("Q = %.4f +- %.4f g/s = %.2f +- %.2f grains/s, window %.2f-%.2f s, %zu clog(s)\n", *result.q_g_s,
@@ -91,6 +92,8 @@ ptv::cli::Registrar reg{{"flowrate", "Steady flow rate (g/s, grains/s), clogs an
   sub.add_option("--total-grains", opt.total_grains, "grains in the silo (alternative to --total-mass-g)");
   sub.add_option("--write-synthetic", opt.write_synthetic, "write a synthetic series ([synthetic] in --config) to this CSV and exit");
   sub.add_option("--seed", opt.seed, "seed of --write-synthetic (default 1)");
+  sub.add_flag("--full-figure-data", opt.full_figure_data,
+               "every sample in flowrate_series.dat and the figure (default: first, last, min, max per pixel column)");
   sub.callback(run);
 }}};
 }  // namespace

@@ -1,5 +1,5 @@
 ptv_add_test(test_flow
-  SOURCES test_series.cpp test_flowrate.cpp test_beverloo.cpp test_runs.cpp
+  SOURCES test_series.cpp test_flowrate.cpp test_beverloo.cpp test_runs.cpp test_figures.cpp
   LIBS ptv::flow
   LABELS unit
   TIMEOUT 120)

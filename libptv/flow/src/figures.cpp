@@ -6,19 +6,46 @@
 
 #include "ptv/core/format.hpp"
 #include "ptv/core/units.hpp"
+#include "ptv/plot/decimate.hpp"
 #include "ptv/plot/gnuplot.hpp"
 
 namespace ptv::flow {
 
+namespace {
 
-bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::filesystem::path& png) {
+// "time value" rows of the samples `keep`, in their order.
+void write_rows(std::ostringstream& out, const std::vector<double>& t, const std::vector<double>& v,
+                const std::vector<std::size_t>& keep) {
+  for (std::size_t i : keep) out << format_exact(t[i]) << ' ' << format_exact(v[i]) << '\n';
+}
+
+// Which samples of a line go into the figure's data: all, or what `columns` px show.
+std::vector<std::size_t> figure_rows(const std::vector<double>& t, const std::vector<double>& v, double t0, double t1,
+                                     int columns, bool full_data) {
+  if (!full_data) return plot::min_max_per_column(t, v, t0, t1, columns);
+  std::vector<std::size_t> all(std::min(t.size(), v.size()));
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return all;
+}
+
+std::string rows_note(std::size_t kept, std::size_t of, int columns, bool full_data) {
+  if (full_data || kept == of) return "";
+  return "# " + std::to_string(kept) + " of " + std::to_string(of) + " samples: first, last, min and max of each of " +
+         std::to_string(columns) + " pixel columns (ptv flowrate --full-figure-data keeps all)\n";
+}
+
+}  // namespace
+
+bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::filesystem::path& png, bool full_data) {
   plot::Figure fig;
   fig.png = png;
   fig.width_px = 1000;
   const std::string stem = png.stem().string();
+  const double t0 = s.time_s.front(), t1 = s.time_s.back();
   std::ostringstream series, fit, clogs, restarts;
-  series << "# time_s mass_g\n";
-  for (std::size_t i = 0; i < s.size(); ++i) series << format_exact(s.time_s[i]) << ' ' << format_exact(s.mass_g[i]) << '\n';
+  const auto kept = figure_rows(s.time_s, s.mass_g, t0, t1, fig.width_px, full_data);
+  series << "# time_s mass_g\n" << rows_note(kept.size(), s.size(), fig.width_px, full_data);
+  write_rows(series, s.time_s, s.mass_g, kept);
   fit << "# time_s fitted_mass_g (steady window of the main episode; then each episode's fit)\n";
   for (const auto& e : r.episodes) {
     if (!e.fit) continue;
@@ -31,16 +58,22 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
     clogs << format_exact(c.time_s) << ' ' << format_exact(c.mass_g) << '\n';
     if (c.restart_s) restarts << format_exact(*c.restart_s) << ' ' << format_exact(c.mass_g) << '\n';
   }
-  // Residuals about each episode's fit (noise, ringing, spikes made visible).
+  // Residuals about each episode's fit (noise, ringing, spikes made visible), one block per episode.
   std::ostringstream resid;
   resid << "# time_s residual_g (mass minus its episode's robust fit, inside episodes)\n";
   for (const auto& e : r.episodes) {
     if (!e.fit) continue;
     // Only the episode's own samples (time is sorted): linear in the series, however many episodes.
+    std::vector<double> t, v;
     auto i = static_cast<std::size_t>(std::lower_bound(s.time_s.begin(), s.time_s.end(), e.start_s) - s.time_s.begin());
     for (; i < s.size() && s.time_s[i] <= e.end_s; ++i)
-      if (!s.saturated[i])
-        resid << format_exact(s.time_s[i]) << ' ' << format_exact(s.mass_g[i] - e.fit->at(s.time_s[i])) << '\n';
+      if (!s.saturated[i]) {
+        t.push_back(s.time_s[i]);
+        v.push_back(s.mass_g[i] - e.fit->at(s.time_s[i]));
+      }
+    const auto rows = figure_rows(t, v, t0, t1, fig.width_px, full_data);
+    resid << rows_note(rows.size(), t.size(), fig.width_px, full_data);
+    write_rows(resid, t, v, rows);
     resid << '\n';
   }
   const double scale = r.fit ? std::max(r.fit->residual_scale_g, 1e-6) : 1.0;
@@ -57,7 +90,6 @@ bool plot_flow_series(const MassSeries& s, const FlowResult& r, const std::files
              format_fixed(*r.q_grains_s, 1) + " grains/s)";
   else
     title += " (" + plot::literal(r.status) + ")";
-  double t0 = s.time_s.front(), t1 = s.time_s.back();
   b << "set multiplot\nset lmargin 12\nset rmargin 4\nset xrange [" << format_exact(t0) << ":" << format_exact(t1) << "]\n"
     << "set size 1,0.68\nset origin 0,0.32\n"
     << "set title " << plot::quote(title) << "\n"

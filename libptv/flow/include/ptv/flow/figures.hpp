@@ -14,8 +14,12 @@
 namespace ptv::flow {
 
 /// Mass (g) against time (s) with the fitted line, the steady window shaded,
-/// clogs (filled triangles) and restarts (open circles) marked.
-bool plot_flow_series(const MassSeries& series, const FlowResult& result, const std::filesystem::path& png);
+/// clogs (filled triangles) and restarts (open circles) marked. The series and
+/// residual lines are decimated to what the figure's pixel columns show (first,
+/// last, min, max of each; plot::min_max_per_column) unless `full_data`, which
+/// writes and draws every sample (gnuplot then takes minutes for 1M samples).
+bool plot_flow_series(const MassSeries& series, const FlowResult& result, const std::filesystem::path& png,
+                      bool full_data = false);
 
 /// Q (grains/s) against W (mm): points and the fitted Beverloo curve.
 bool plot_beverloo(const std::vector<BeverlooPoint>& points, const BeverlooFit& fit, const BeverlooOptions& options,
