@@ -9,11 +9,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <set>
+#include <sstream>
 #include <thread>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -546,4 +552,180 @@ TEST(RoundTwo, MessagesNameTheFlag) {
   write(dir / "z.cih", "Image Width : 16\r\nImage Height : 16\r\nColor Bit : 8\r\nTotal Frame : 1\r\nRecord Rate(fps) : 0\r\n");
   write(dir / "z.mraw", std::string(256, '\0'));
   expect_refused(run_ptv(dir, "probe z.cih"), "Record Rate(fps)");
+}
+
+namespace {
+
+/// A load-cell series of `n` rows at 10 kHz: 5 s at rest, then 50 g/s until 60 s, then a
+/// plateau (a clog), with noise of 0.5 g; written as text the test reads back exactly.
+struct Series {
+  std::vector<double> t, m;
+};
+
+Series write_series(const fs::path& csv, int n) {
+  Series s;
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  std::ofstream out(csv);
+  out << "time_s,mass_g\n";
+  char line[64];
+  for (int i = 0; i < n; ++i) {
+    const double t = i / 10000.0, m = (t < 5 ? 0.0 : 50.0 * (std::min(t, 60.0) - 5.0)) + noise(rng);
+    std::snprintf(line, sizeof line, "%.4f,%.6f\n", t, m);
+    out << line;
+    double tt = 0, mm = 0;
+    std::sscanf(line, "%lf,%lf", &tt, &mm);  // what ptv reads
+    s.t.push_back(tt);
+    s.m.push_back(mm);
+  }
+  return s;
+}
+
+/// The rows "x y" of a figure data file (comments and blank lines skipped).
+Series read_rows(const fs::path& dat) {
+  Series s;
+  std::istringstream in(ptv::read_text(dat));
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    double x = 0, y = 0;
+    if (std::sscanf(line.c_str(), "%lf %lf", &x, &y) == 2) {
+      s.t.push_back(x);
+      s.m.push_back(y);
+    }
+  }
+  return s;
+}
+
+/// The figure's width in px, from the terminal line of its script.
+int figure_width(const fs::path& gp) {
+  const std::string text = ptv::read_text(gp);
+  const auto at = text.find("pngcairo size ");
+  return at == std::string::npos ? -1 : std::atoi(text.c_str() + at + 14);
+}
+
+/// Per pixel column of [t0, t1] in n columns: the lowest and highest value.
+std::vector<std::pair<double, double>> column_extremes(const Series& s, double t0, double t1, int n) {
+  std::vector<std::pair<double, double>> e(n, {INFINITY, -INFINITY});
+  for (std::size_t i = 0; i < s.t.size(); ++i) {
+    const int c = std::clamp(static_cast<int>(std::floor((s.t[i] - t0) / (t1 - t0) * n)), 0, n - 1);
+    e[c] = {std::min(e[c].first, s.m[i]), std::max(e[c].second, s.m[i])};
+  }
+  return e;
+}
+
+}  // namespace
+
+// 23.22: a 1M-row series (100 s at 10 kHz) in seconds; the figure's data O(width) rows with
+// each pixel column's extremes as in the series; every row only with --full-figure-data.
+TEST(RoundTwo, FlowrateFigureOfAMillionSamplesIsDecimatedToItsPixels) {
+  const auto dir = fresh("flowrate_1m");
+  const Series s = write_series(dir / "series.csv", 1000000);
+  const auto start = std::chrono::steady_clock::now();
+  const Outcome r = run_ptv(dir, "flowrate series.csv -q -o f");
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_LT(took, 30.0) << "ptv flowrate of 1M rows took " << took << " s (was 247 s)";
+  ASSERT_TRUE(fs::exists(dir / "f" / "flowrate.png"));
+  const int width = figure_width(dir / "f" / "flowrate.gp");
+  ASSERT_GT(width, 0);
+  const Series shown = read_rows(dir / "f" / "flowrate_series.dat");
+  EXPECT_LE(shown.t.size(), 4u * width) << "the figure data holds " << shown.t.size() << " rows";
+  EXPECT_GT(shown.t.size(), 2u * width);
+  const auto want = column_extremes(s, s.t.front(), s.t.back(), width);
+  const auto got = column_extremes(shown, s.t.front(), s.t.back(), width);
+  for (int c = 0; c < width; ++c) {
+    EXPECT_EQ(got[c].first, want[c].first) << "column " << c;
+    EXPECT_EQ(got[c].second, want[c].second) << "column " << c;
+  }
+  EXPECT_EQ(shown.t.front(), s.t.front());
+  EXPECT_EQ(shown.t.back(), s.t.back());
+  EXPECT_LE(read_rows(dir / "f" / "flowrate_residuals.dat").t.size(), 4u * width * 3);  // <= 3 episodes
+  EXPECT_TRUE(has(ptv::read_text(dir / "f" / "flowrate_series.dat"), "--full-figure-data")) << "the file says so";
+
+  // A shorter series with --full-figure-data: every row, as read.
+  const Series small = write_series(dir / "small.csv", 20000);
+  ASSERT_EQ(run_ptv(dir, "flowrate small.csv -q -o full --full-figure-data").status, 0);
+  const Series all = read_rows(dir / "full" / "flowrate_series.dat");
+  EXPECT_EQ(all.t, small.t);
+  EXPECT_EQ(all.m, small.m);
+  ASSERT_EQ(run_ptv(dir, "flowrate small.csv -q -o part").status, 0);
+  EXPECT_LE(read_rows(dir / "part" / "flowrate_series.dat").t.size(), 4u * width);
+}
+
+namespace {
+
+/// The pid of a child of `parent` named `name` (from /proc), or -1.
+pid_t child_named(pid_t parent, const std::string& name) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string stat = [&] {
+      std::ifstream in(e.path() / "stat");
+      std::string s;
+      std::getline(in, s);
+      return s;
+    }();
+    const auto open = stat.find('('), close = stat.rfind(')');
+    if (open == std::string::npos || close == std::string::npos) continue;
+    int ppid = -1;
+    char state = 0;
+    if (std::sscanf(stat.c_str() + close + 1, " %c %d", &state, &ppid) != 2) continue;
+    if (ppid == parent && state != 'Z' && stat.substr(open + 1, close - open - 1) == name)
+      return static_cast<pid_t>(std::stol(e.path().filename().string()));
+  }
+  return -1;
+}
+
+bool running(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string s;
+  std::getline(in, s);
+  const auto close = s.rfind(')');
+  return close != std::string::npos && s.size() > close + 2 && s[close + 2] != 'Z';
+}
+
+/// Starts `ptv ARGS` in `dir` in a process group of its own (as a shell starts a job),
+/// waits until it runs gnuplot, then sends `sig` to the whole group (Ctrl-C) or to ptv
+/// alone; returns ptv's exit status (-1 if it did not exit) and whether gnuplot is gone.
+std::pair<int, bool> interrupted_while_drawing(const fs::path& dir, const std::string& args, int sig, bool group) {
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::setpgid(0, 0);
+    if (::chdir(dir.c_str()) != 0) ::_exit(99);
+    ::execl("/bin/sh", "sh", "-c", ("exec '" PTV_BIN "' " + args + " >/dev/null 2>&1").c_str(), nullptr);
+    ::_exit(98);
+  }
+  ::setpgid(child, child);
+  pid_t gnuplot = -1;
+  for (int k = 0; k < 3000 && gnuplot < 0; ++k) {  // up to 60 s
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    gnuplot = child_named(child, "gnuplot");
+  }
+  EXPECT_GT(gnuplot, 0) << "ptv never started gnuplot";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // well into the drawing
+  ::kill(group ? -child : child, sig);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  bool gone = gnuplot < 0;
+  for (int k = 0; k < 250 && !gone; ++k) {
+    gone = !running(gnuplot);
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!gone) ::kill(gnuplot, SIGKILL);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, gone};
+}
+
+}  // namespace
+
+// 23.21: Ctrl-C while gnuplot draws a figure is 130 (it was 1: std::system ignored SIGINT in
+// ptv, gnuplot died and the run failed), SIGTERM to ptv alone 143; no staging folder stays,
+// and gnuplot does not draw on alone.
+TEST(RoundTwo, InterruptedWhileGnuplotDrawsExitsWithTheSignalsStatus) {
+  const auto dir = fresh("signals_gnuplot");
+  write_series(dir / "series.csv", 1000000);
+  const std::string args = "flowrate series.csv --full-figure-data -q -o f";  // gnuplot draws for minutes
+  for (const auto& [sig, group, status] : {std::tuple{SIGINT, true, 130}, std::tuple{SIGTERM, false, 143}}) {
+    const auto [exit_status, gnuplot_gone] = interrupted_while_drawing(dir, args, sig, group);
+    EXPECT_EQ(exit_status, status) << strsignal(sig);
+    EXPECT_TRUE(gnuplot_gone) << strsignal(sig) << ": gnuplot still drawing";
+    EXPECT_EQ(names_in(dir), std::vector<std::string>{"series.csv"}) << strsignal(sig);
+  }
 }

@@ -1,6 +1,7 @@
 #include "ptv/core/output_dir.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <csignal>
@@ -133,9 +134,18 @@ std::vector<OutputDir::Staged*>& active() {
   return v;
 }
 
+// Child processes (gnuplot) to end with the run; guarded by active_mutex().
+std::vector<int>& children() {
+  static std::vector<int> v;
+  return v;
+}
+
 int signal_pipe[2] = {-1, -1};
+std::atomic<bool> signal_received{false};  // lock-free: set in the handler
+static_assert(std::atomic<bool>::is_always_lock_free);
 
 extern "C" void on_termination_signal(int sig) {
+  signal_received.store(true);
   const unsigned char b = static_cast<unsigned char>(sig);
   const int saved = errno;
   if (::write(signal_pipe[1], &b, 1) < 0) ::_exit(128 + sig);  // async-signal-safe only
@@ -150,6 +160,7 @@ extern "C" void default_signals_in_child() {
 // Runs on its own thread, outside the signal handler, so it may use the file system.
 [[noreturn]] void clean_up_and_exit(int sig) {
   const std::lock_guard lock(active_mutex());
+  for (int pid : children()) ::kill(pid, SIGTERM);
   for (const OutputDir::Staged* s : active()) {
     std::error_code ec;
     if (!s->committed) fs::remove_all(s->staging, ec);
@@ -180,6 +191,23 @@ void clean_up_on_termination_signals() {
     for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(sig, &sa, nullptr);
     ::pthread_atfork(nullptr, nullptr, default_signals_in_child);
   });
+}
+
+void note_child_process(int pid) {
+  const std::lock_guard lock(active_mutex());
+  children().push_back(pid);
+}
+
+void forget_child_process(int pid) {
+  const std::lock_guard lock(active_mutex());
+  std::erase(children(), pid);
+}
+
+bool termination_signal_received() { return signal_received.load(); }
+
+void await_termination_clean_up() {
+  if (!termination_signal_received()) return;
+  for (;;) ::pause();  // the clean-up thread calls _exit
 }
 
 fs::path output_folder_path(const fs::path& given) {

@@ -1,7 +1,12 @@
 #include "ptv/plot/gnuplot.hpp"
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -11,8 +16,48 @@ namespace fs = std::filesystem;
 
 namespace ptv::plot {
 
+namespace {
+
+// Runs gnuplot ARGS in `dir` with stdout and stderr to `log`, without a shell (a folder
+// named "joe's clip" is just a folder) and without ignoring SIGINT as std::system does
+// (Ctrl-C while gnuplot draws then ends the run with 130, not a failed figure and 1).
+// Returns the wait status, or -1 if gnuplot could not be started.
+int run_gnuplot(const fs::path& dir, const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  std::string name = "gnuplot";
+  argv.push_back(name.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string where = dir.string(), log_path = log.string();  // no allocation after fork
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {  // only async-signal-safe calls until exec
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (::chdir(where.c_str()) != 0 || fd < 0 || ::dup2(fd, 1) < 0 || ::dup2(fd, 2) < 0) ::_exit(126);
+    ::execvp("gnuplot", argv.data());
+    ::_exit(127);
+  }
+  note_child_process(pid);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  forget_child_process(pid);
+  return status;
+}
+
+bool died_of_termination_signal(int status) {
+  return WIFSIGNALED(status) &&
+         (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM || WTERMSIG(status) == SIGHUP);
+}
+
+}  // namespace
+
 bool gnuplot_available() {
-  static const bool ok = std::system("gnuplot -e \"set terminal pngcairo\" >/dev/null 2>&1") == 0;
+  static const bool ok = [] {
+    const int status = run_gnuplot(".", {"-e", "set terminal pngcairo"}, "/dev/null");
+    return status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }();
   return ok;
 }
 
@@ -52,10 +97,11 @@ bool render(const Figure& fig) {
     return false;
   }
   const std::string log = stem + ".gp.log";
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot '" + stem + ".gp' >'" + log + "' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int status = run_gnuplot(dir, {stem + ".gp"}, dir / log);
+  // gnuplot killed by the run's own Ctrl-C: the clean-up thread is ending the process.
+  if (died_of_termination_signal(status)) await_termination_clean_up();
   std::error_code ec;
-  if (rc != 0 || !fs::exists(fig.png)) {
+  if (status < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || !fs::exists(fig.png)) {
     std::ifstream in(dir / log);
     std::stringstream msg;
     msg << in.rdbuf();

@@ -60,6 +60,21 @@ class OutputDir {
 /// actions back. Call it before starting threads (the `ptv` command calls it first).
 void clean_up_on_termination_signals();
 
+/// A child process the clean-up at a termination signal ends too (SIGTERM), so a
+/// gnuplot started by a run that was told to stop does not draw on alone.
+/// Note it after fork, forget it once it is reaped.
+void note_child_process(int pid);
+void forget_child_process(int pid);
+
+/// True once the termination-signal handler has received SIGINT, SIGTERM or SIGHUP:
+/// the clean-up thread is ending the process.
+bool termination_signal_received();
+
+/// Blocks while the clean-up thread ends the process (after a child died of the
+/// same Ctrl-C, so the run does not go on to report or commit); returns at once
+/// when no termination signal was received.
+void await_termination_clean_up();
+
 /// The folder an -o value names: "run/" and "run//" are "run"; ".", ".." and
 /// "" are made absolute so that the folder has a name (OutputDir uses it too).
 std::filesystem::path output_folder_path(const std::filesystem::path& given);
