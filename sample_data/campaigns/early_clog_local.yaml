@@ -12,7 +12,7 @@
 # early_clog_local.yaml is the cut of it that was run here (docs/paper_figures.md).
 name: early_clog_local
 output: out/campaigns/early_clog_local
-ptv: build/apps/ptv
+ptv: ../../build/apps/ptv
 dem:
   scene: ../scenes/silo_W25_bar45.toml
   set:

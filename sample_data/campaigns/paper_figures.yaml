@@ -11,7 +11,7 @@
 #   snakemake -s workflow/Snakefile --profile workflow/profiles/slurm --configfile sample_data/campaigns/paper_figures.yaml
 name: paper_figures
 output: out/campaigns/paper_figures
-ptv: build/apps/ptv
+ptv: ../../build/apps/ptv
 dem:
   scene: ../scenes/silo_W25_none.toml
   set:

@@ -11,7 +11,7 @@
 #   nice -n 19 snakemake -s workflow/Snakefile --cores 1 --configfile sample_data/campaigns/paper_figures_reduced.yaml
 name: paper_figures_reduced
 output: out/campaigns/paper_figures_reduced
-ptv: build/apps/ptv
+ptv: ../../build/apps/ptv
 dem:
   scene: ../scenes/silo_W25_none.toml
   set:

@@ -12,7 +12,7 @@
 #             --default-resources slurm_account=ACCOUNT slurm_partition=PARTITION
 name: stiffness
 output: out/campaigns/stiffness
-ptv: build/apps/ptv
+ptv: ../../build/apps/ptv
 dem:
   scene: ../scenes/silo_W25_stiffness.toml
   set:

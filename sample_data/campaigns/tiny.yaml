@@ -2,11 +2,11 @@
 # silo, plus the no-obstacle run; a few seconds per run. And one footage run:
 # the bundled synthetic clip (30 frames) through ptv analyze, with a load cell.
 #   snakemake -s workflow/Snakefile --cores 2 --configfile sample_data/campaigns/tiny.yaml
-# Relative paths are relative to this file, except `output` and `ptv`
+# Relative paths are relative to this file (`ptv` too), except `output`
 # (relative to the working directory). docs/campaigns.md describes every key.
 name: tiny
 output: out/campaigns/tiny
-ptv: build/apps/ptv
+ptv: ../../build/apps/ptv
 dem:
   scene: ../scenes/campaign_tiny.toml
   grid:

@@ -4,10 +4,12 @@ A campaign names a base scene and a grid of scene keys for `ptv simulate --set`
 (every combination is one DEM run), and/or a list of footage runs. Each run
 gets a folder named by its parameters: circle_W25_L30_seed2. Errors name the
 campaign file, the key and the value, and stop the workflow before any run.
-Python standard library only (the workflow runs it inside Snakemake).
+Python standard library only (the workflow runs it inside Snakemake), and
+PyYAML (Snakemake's own YAML reader) to find duplicate keys.
 """
 from __future__ import annotations
 
+import collections
 import itertools
 import json
 import math
@@ -24,6 +26,9 @@ DEM_KEYS = {"scene", "grid", "set", "runs", "threads", "runtime_min", "mem_mb", 
 FOOTAGE_KEYS = {"name", "path", "config", "shape", "W_mm", "L_mm", "loadcell", "outcome", "flags"}
 SHAPES = {"none", "circle", "triangle", "inverted_triangle", "bar"}
 KEY_RE = re.compile(r"^[A-Za-z0-9_]+(\.[A-Za-z0-9_]+)*$")
+# The most runs a campaign may ask for: a grid past it is a typo (a 1M-run grid is
+# never meant), refused with its count before anything is expanded.
+MAX_RUNS = 100_000
 
 
 class CampaignError(ValueError):
@@ -82,6 +87,12 @@ class Footage:
         self.loadcell = entry.get("loadcell")
         self.outcome = entry.get("outcome")
         self.flags = entry.get("flags", "")
+        if not isinstance(self.flags, str):
+            raise CampaignError(f"{where}: flags = {self.flags!r}: expected the flags as one string")
+        try:  # words, each quoted again: flags are arguments of ptv analyze, never shell code
+            self.flag_words = shlex.split(self.flags)
+        except ValueError as e:
+            raise CampaignError(f"{where}: flags = {self.flags!r}: {e}") from None
         self.name = entry.get("name") or os.path.splitext(os.path.basename(str(self.path).rstrip("/")))[0]
         if not re.fullmatch(r"[A-Za-z0-9_.+=-]+", self.name):
             raise CampaignError(f"{where}: name = {self.name!r}: letters, digits and _ . + = - only")
@@ -94,13 +105,12 @@ class Footage:
             f.append(f"--obstacle-height-mm {self.L_mm}")
         if self.config:
             f.append("--config " + shlex.quote(str(self.config)))
-        if self.flags:
-            f.append(self.flags)
+        f += [shlex.quote(w) for w in self.flag_words]
         return " ".join(f)
 
 
 class Campaign:
-    def __init__(self, config: dict, source: str, base_dir: str):
+    def __init__(self, config: dict, source: str, base_dir: str, ptv_base_dir: str | None = None):
         self.source = source
         where = source
         unknown = set(config) - TOP_KEYS
@@ -111,8 +121,8 @@ class Campaign:
         if not self.output.strip() or os.path.abspath(self.output) == os.path.abspath(os.sep):
             # "" put every output under the filesystem root ("/runs/...")
             raise CampaignError(f"{where}: output = {self.output!r}: must name a folder (not empty, not /)")
-        self.ptv = str(config.get("ptv", "ptv"))
         self.base_dir = base_dir
+        self.ptv = self._command(config.get("ptv", "ptv"), ptv_base_dir or base_dir, where)
         self.runs: list[Run] = []
         self.scene = None
         self.threads = 1
@@ -134,13 +144,20 @@ class Campaign:
                     if not os.path.exists(getattr(f, attr)):
                         raise CampaignError(f"{where}: footage[{i}]: {attr} = {v!r}: no such file ({getattr(f, attr)})")
         names = [r.name for r in self.runs] + [f.name for f in self.footage]
-        dup = {n for n in names if names.count(n) > 1}
+        dup = {n for n, k in collections.Counter(names).items() if k > 1}
         if dup:
             raise CampaignError(f"{where}: two runs share the folder name(s) {sorted(dup)}")
         if not names:
             raise CampaignError(f"{where}: no runs (give dem.grid, dem.runs or footage)")
         self.figures = config.get("figures") or {}
         self.beverloo = config.get("beverloo")
+
+    @staticmethod
+    def _command(v, base_dir: str, where: str) -> str:
+        """The ptv command: a bare name is looked up on PATH, a path is relative to base_dir."""
+        if not isinstance(v, str) or not v.strip():
+            raise CampaignError(f"{where}: ptv = {v!r}: must name the ptv command (a name on PATH or a path)")
+        return v if "/" not in v or os.path.isabs(v) else os.path.normpath(os.path.join(base_dir, v))
 
     def path(self, p: str) -> str:
         """A path of the campaign file: relative paths are relative to the campaign file."""
@@ -177,6 +194,14 @@ class Campaign:
                 raise CampaignError(f"{where}: grid: {k} = {values!r}: expected a non-empty list")
             for v in values:
                 value_text(v)
+        extra_runs = dem.get("runs") or []
+        asked = (math.prod(len(v) for v in grid.values()) if grid else 0) + len(extra_runs)
+        asked = max(asked, 1) * max(self.max_runs, 1)
+        if asked > MAX_RUNS:
+            raise CampaignError(f"{where}: the grid asks for {asked} runs (at most {MAX_RUNS}): "
+                                f"{' x '.join(f'{k} {len(v)}' for k, v in grid.items())}"
+                                f"{f' + {len(extra_runs)} runs' if extra_runs else ''}"
+                                f"{f' x max_runs {self.max_runs}' if self.max_runs else ''}")
         seen = set()
         point_runs = []  # per adaptive point, its runs (renamed below)
         def add_one(sets):
@@ -204,7 +229,7 @@ class Campaign:
             for combo in itertools.product(*(grid[k] for k in keys)):
                 sets = dict(zip(keys, combo))
                 add({**{k: v for k, v in common.items() if k not in sets}, **sets})
-        for i, extra in enumerate(dem.get("runs") or []):
+        for i, extra in enumerate(extra_runs):
             if not isinstance(extra, dict):
                 raise CampaignError(f"{where}: runs[{i}]: expected a mapping of scene keys")
             add({**common, **extra})
@@ -246,9 +271,49 @@ class Campaign:
 
 
 def load(config: dict, configfiles: list) -> Campaign:
+    """The campaign of Snakemake's config (its --configfile files, then its --config values).
+
+    Paths in a campaign file are relative to that file, `ptv` too (relative to the
+    last file that gives it); a `ptv` given with --config is relative to the working
+    directory (Snakemake's --directory)."""
+    files = {f: refuse_duplicate_keys(f) for f in configfiles}
     source = configfiles[-1] if configfiles else "(--config)"
     base_dir = os.path.dirname(os.path.abspath(source)) if configfiles else os.getcwd()
-    return Campaign(config, source, base_dir)
+    ptv_base_dir = os.getcwd()
+    for f, doc in files.items():
+        if isinstance(doc, dict) and "ptv" in doc and doc["ptv"] == config.get("ptv"):
+            ptv_base_dir = os.path.dirname(os.path.abspath(f))
+    return Campaign(config, source, base_dir, ptv_base_dir)
+
+
+def refuse_duplicate_keys(path: str):
+    """The YAML file, parsed; refused if a key is given twice in one mapping (YAML resolves
+    it silently to the last)."""
+    import yaml  # Snakemake's own YAML reader (PyYAML), there wherever Snakemake is
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    def mapping(loader, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = loader.construct_object(key_node, deep=deep)
+            try:
+                hash(key)
+            except TypeError:
+                continue  # a list as a key: PyYAML refuses it itself
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise CampaignError(f"{path}:{line}: key {str(key)[:200]!r} given twice (first on line {seen[key]})")
+            seen[key] = line
+        return yaml.SafeLoader.construct_mapping(loader, node, deep)
+
+    Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    try:
+        with open(path, encoding="utf-8") as f:
+            return yaml.load(f, Loader=Loader)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
+        raise CampaignError(f"{path}: {e}") from None
 
 
 def window_flags(summary_path: str) -> str:
