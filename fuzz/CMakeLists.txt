@@ -13,6 +13,10 @@
 # findings; h5md_isolated calls the public readers (libhdf5 in a child
 # process) and is replay-only: it replays the h5md corpus and h5md's crashes,
 # each of which must end in a clean InputError.
+#
+# campaign (targets/campaign.py) reads campaign files with the workflow's Python
+# reader; libFuzzer does not reach Python, so the script is its own small
+# coverage-guided fuzzer, run and replayed the same two ways.
 set(PTV_FUZZ_SECONDS 10 CACHE STRING "seconds each fuzz target runs under ctest -L fuzz")
 
 set(_fuzzed cih cihx mraw tracks_csv loadcell_csv runs_csv config scene h5md lammps_dump image run_json)
@@ -57,6 +61,12 @@ if(PTV_FUZZ)
                      ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
     set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 0)
   endforeach()
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus/campaign)
+  add_test(NAME fuzz.campaign
+           COMMAND ${PTV_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/targets/campaign.py --seconds ${PTV_FUZZ_SECONDS}
+                   --artifact-prefix ${CMAKE_CURRENT_BINARY_DIR}/crash-campaign-
+                   ${CMAKE_CURRENT_BINARY_DIR}/corpus/campaign ${CMAKE_CURRENT_SOURCE_DIR}/corpus/campaign)
+  set_tests_properties(fuzz.campaign PROPERTIES LABELS fuzz TIMEOUT 0 SKIP_RETURN_CODE 77)
 else()
   foreach(name IN LISTS _fuzzed ITEMS h5md_isolated)
     add_executable(fuzz_replay_${name} targets/${name}.cpp replay_main.cpp)
@@ -71,5 +81,14 @@ else()
       add_test(NAME fuzz_regression.${name}.${crash_name} COMMAND fuzz_replay_${_regressions_by_${name}} ${crash})
       set_tests_properties(fuzz_regression.${name}.${crash_name} PROPERTIES LABELS unit TIMEOUT 60)
     endforeach()
+  endforeach()
+  set(_campaign ${PTV_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/targets/campaign.py --replay)
+  add_test(NAME fuzz_replay.campaign COMMAND ${_campaign} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/campaign)
+  set_tests_properties(fuzz_replay.campaign PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
+  file(GLOB crashes CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/campaign/*)
+  foreach(crash IN LISTS crashes)
+    get_filename_component(crash_name ${crash} NAME)
+    add_test(NAME fuzz_regression.campaign.${crash_name} COMMAND ${_campaign} ${crash})
+    set_tests_properties(fuzz_regression.campaign.${crash_name} PROPERTIES LABELS unit TIMEOUT 60 SKIP_RETURN_CODE 77)
   endforeach()
 endif()

@@ -35,6 +35,12 @@ class CampaignError(ValueError):
     pass
 
 
+def quoted(v, limit: int = 200) -> str:
+    """A value for a message: its repr, at most `limit` characters, saying how much was left out."""
+    text = repr(v)
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text) - limit} more characters)"
+
+
 def value_text(v) -> str:
     """A YAML value as ptv simulate --set reads it (TOML, or a bare word)."""
     if isinstance(v, bool):
@@ -45,7 +51,7 @@ def value_text(v) -> str:
         return repr(int(v)) if v.is_integer() and abs(v) < 1e15 else repr(v)
     if isinstance(v, str):
         return v
-    raise CampaignError(f"value {v!r}: expected a number, true/false or a word")
+    raise CampaignError(f"value {quoted(v)}: expected a number, true/false or a word")
 
 
 def name_part(key: str, v) -> str:
@@ -60,7 +66,7 @@ class Run:
         keys = [k for k in NAME_ORDER if k in self.sets] + sorted(k for k in self.sets if k not in NAME_ORDER)
         self.name = "_".join(name_part(k, self.sets[k]) for k in keys) or "base"
         if not re.fullmatch(r"[A-Za-z0-9_.+=-]+", self.name):
-            raise CampaignError(f"run name {self.name!r} from {self.sets}: use numbers and plain words as values")
+            raise CampaignError(f"run name {quoted(self.name)} from {self.sets}: use numbers and plain words as values")
 
     def set_flags(self) -> str:
         return " ".join("--set " + shlex.quote(f"{k}={value_text(v)}") for k, v in self.sets.items())
@@ -68,34 +74,36 @@ class Run:
 
 class Footage:
     def __init__(self, entry: dict, where: str):
+        if not isinstance(entry, dict):
+            raise CampaignError(f"{where}: expected a mapping (path, name, ...), got {quoted(entry)}")
         unknown = set(entry) - FOOTAGE_KEYS
         if unknown:
-            raise CampaignError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(FOOTAGE_KEYS)})")
+            raise CampaignError(f"{where}: unknown key(s) {sorted(map(str, unknown))} (known: {sorted(FOOTAGE_KEYS)})")
         if "path" not in entry:
             raise CampaignError(f"{where}: 'path' is required")
         self.path = entry["path"]
         self.config = entry.get("config")
         self.shape = entry.get("shape", "none")
         if self.shape not in SHAPES:
-            raise CampaignError(f"{where}: shape = {self.shape!r}: expected one of {sorted(SHAPES)}")
+            raise CampaignError(f"{where}: shape = {quoted(self.shape)}: expected one of {sorted(SHAPES)}")
         self.W_mm = entry.get("W_mm")
         self.L_mm = entry.get("L_mm")
         for k in ("W_mm", "L_mm"):
             v = entry.get(k)
-            if v is not None and (not isinstance(v, (int, float)) or isinstance(v, bool) or v <= 0):
-                raise CampaignError(f"{where}: {k} = {v!r}: must be a positive number (mm)")
+            if v is not None and (not isinstance(v, (int, float)) or isinstance(v, bool) or not 0 < v < math.inf):
+                raise CampaignError(f"{where}: {k} = {quoted(v)}: must be a positive number (mm)")
         self.loadcell = entry.get("loadcell")
         self.outcome = entry.get("outcome")
         self.flags = entry.get("flags", "")
         if not isinstance(self.flags, str):
-            raise CampaignError(f"{where}: flags = {self.flags!r}: expected the flags as one string")
+            raise CampaignError(f"{where}: flags = {quoted(self.flags)}: expected the flags as one string")
         try:  # words, each quoted again: flags are arguments of ptv analyze, never shell code
             self.flag_words = shlex.split(self.flags)
         except ValueError as e:
-            raise CampaignError(f"{where}: flags = {self.flags!r}: {e}") from None
+            raise CampaignError(f"{where}: flags = {quoted(self.flags)}: {e}") from None
         self.name = entry.get("name") or os.path.splitext(os.path.basename(str(self.path).rstrip("/")))[0]
         if not re.fullmatch(r"[A-Za-z0-9_.+=-]+", self.name):
-            raise CampaignError(f"{where}: name = {self.name!r}: letters, digits and _ . + = - only")
+            raise CampaignError(f"{where}: name = {quoted(self.name)}: letters, digits and _ . + = - only")
 
     def stats_flags(self) -> str:
         f = [f"--shape {self.shape}"]
@@ -115,12 +123,12 @@ class Campaign:
         where = source
         unknown = set(config) - TOP_KEYS
         if unknown:
-            raise CampaignError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(TOP_KEYS)})")
+            raise CampaignError(f"{where}: unknown key(s) {sorted(map(str, unknown))} (known: {sorted(TOP_KEYS)})")
         self.name = str(config.get("name", "campaign"))
         self.output = str(config.get("output", os.path.join("out", "campaigns", self.name)))
         if not self.output.strip() or os.path.abspath(self.output) == os.path.abspath(os.sep):
             # "" put every output under the filesystem root ("/runs/...")
-            raise CampaignError(f"{where}: output = {self.output!r}: must name a folder (not empty, not /)")
+            raise CampaignError(f"{where}: output = {quoted(self.output)}: must name a folder (not empty, not /)")
         self.base_dir = base_dir
         self.ptv = self._command(config.get("ptv", "ptv"), ptv_base_dir or base_dir, where)
         self.runs: list[Run] = []
@@ -135,14 +143,17 @@ class Campaign:
         dem = config.get("dem")
         if dem is not None:
             self._read_dem(dem, f"{where}: dem")
-        self.footage = [Footage(e, f"{where}: footage[{i}]") for i, e in enumerate(config.get("footage") or [])]
+        footage = config.get("footage") or []
+        if not isinstance(footage, list):
+            raise CampaignError(f"{where}: footage: expected a list of footage runs, got {quoted(footage)}")
+        self.footage = [Footage(e, f"{where}: footage[{i}]") for i, e in enumerate(footage)]
         for i, f in enumerate(self.footage):  # paths of the campaign file are relative to it
             for attr in ("path", "config", "loadcell"):
                 v = getattr(f, attr)
                 if v:
                     setattr(f, attr, self.path(str(v)))
                     if not os.path.exists(getattr(f, attr)):
-                        raise CampaignError(f"{where}: footage[{i}]: {attr} = {v!r}: no such file ({getattr(f, attr)})")
+                        raise CampaignError(f"{where}: footage[{i}]: {attr} = {quoted(v)}: no such file ({getattr(f, attr)})")
         names = [r.name for r in self.runs] + [f.name for f in self.footage]
         dup = {n for n, k in collections.Counter(names).items() if k > 1}
         if dup:
@@ -150,17 +161,37 @@ class Campaign:
         if not names:
             raise CampaignError(f"{where}: no runs (give dem.grid, dem.runs or footage)")
         self.figures = config.get("figures") or {}
+        self._check_options("figures", self.figures, {"W_mm", "pdf_L_mm"}, where)
         self.beverloo = config.get("beverloo")
+        if self.beverloo is not None and not isinstance(self.beverloo, bool):
+            self._check_options("beverloo", self.beverloo, {"shape"}, where)
+            if self.beverloo.get("shape", "none") not in SHAPES:
+                raise CampaignError(f"{where}: beverloo: shape = {quoted(self.beverloo['shape'])}: "
+                                    f"expected one of {sorted(SHAPES)}")
+
+    @staticmethod
+    def _check_options(label: str, table, keys: set, where: str):
+        """figures / beverloo: a mapping of known keys; numbers positive."""
+        if not isinstance(table, dict):
+            raise CampaignError(f"{where}: {label}: expected a mapping, got {quoted(table)}")
+        unknown = set(table) - keys
+        if unknown:
+            raise CampaignError(f"{where}: {label}: unknown key(s) {sorted(map(str, unknown))} (known: {sorted(keys)})")
+        for k, v in table.items():
+            if k.endswith("_mm") and (not isinstance(v, (int, float)) or isinstance(v, bool) or not 0 < v < math.inf):
+                raise CampaignError(f"{where}: {label}: {k} = {quoted(v)}: must be a positive number (mm)")
 
     @staticmethod
     def _command(v, base_dir: str, where: str) -> str:
         """The ptv command: a bare name is looked up on PATH, a path is relative to base_dir."""
         if not isinstance(v, str) or not v.strip():
-            raise CampaignError(f"{where}: ptv = {v!r}: must name the ptv command (a name on PATH or a path)")
+            raise CampaignError(f"{where}: ptv = {quoted(v)}: must name the ptv command (a name on PATH or a path)")
         return v if "/" not in v or os.path.isabs(v) else os.path.normpath(os.path.join(base_dir, v))
 
     def path(self, p: str) -> str:
         """A path of the campaign file: relative paths are relative to the campaign file."""
+        if "\0" in p:
+            raise CampaignError(f"{self.source}: path {quoted(p)}: holds a NUL byte")
         return p if os.path.isabs(p) else os.path.normpath(os.path.join(self.base_dir, p))
 
     def _read_dem(self, dem: dict, where: str):
@@ -168,33 +199,36 @@ class Campaign:
             raise CampaignError(f"{where}: expected a mapping")
         unknown = set(dem) - DEM_KEYS
         if unknown:
-            raise CampaignError(f"{where}: unknown key(s) {sorted(unknown)} (known: {sorted(DEM_KEYS)})")
+            raise CampaignError(f"{where}: unknown key(s) {sorted(map(str, unknown))} (known: {sorted(DEM_KEYS)})")
         if "scene" not in dem:
             raise CampaignError(f"{where}: 'scene' (the base scene file) is required")
         self.scene = self.path(str(dem["scene"]))
         if not os.path.isfile(self.scene):
-            raise CampaignError(f"{where}: scene = {dem['scene']!r}: no such file ({self.scene})")
+            raise CampaignError(f"{where}: scene = {quoted(dem['scene'])}: no such file ({self.scene})")
         for k in ("threads", "runtime_min", "mem_mb"):
             if k in dem:
                 v = dem[k]
                 if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                    raise CampaignError(f"{where}: {k} = {v!r}: must be an integer >= 1")
+                    raise CampaignError(f"{where}: {k} = {quoted(v)}: must be an integer >= 1")
                 setattr(self, k, v)
         self._read_adaptive(dem, where)
         common = dem.get("set") or {}
         grid = dem.get("grid") or {}
-        for label, table in (("set", common), ("grid", grid)):
+        extra_runs = dem.get("runs") or []
+        if not isinstance(extra_runs, list):
+            raise CampaignError(f"{where}: runs: expected a list of mappings of scene keys, got {quoted(extra_runs)}")
+        tables = [("set", common), ("grid", grid)] + [(f"runs[{i}]", r) for i, r in enumerate(extra_runs)]
+        for label, table in tables:
             if not isinstance(table, dict):
-                raise CampaignError(f"{where}: {label}: expected a mapping of scene keys")
-            for k in table:
-                if not KEY_RE.match(str(k)):
-                    raise CampaignError(f"{where}: {label}: {k!r} is not a dotted scene key")
+                raise CampaignError(f"{where}: {label}: expected a mapping of scene keys, got {quoted(table)}")
+            for k in table:  # a key read as a number (1:) is no scene key, and sorts with no name
+                if not isinstance(k, str) or not KEY_RE.match(k):
+                    raise CampaignError(f"{where}: {label}: {quoted(k)} is not a dotted scene key")
         for k, values in grid.items():
             if not isinstance(values, list) or not values:
-                raise CampaignError(f"{where}: grid: {k} = {values!r}: expected a non-empty list")
+                raise CampaignError(f"{where}: grid: {k} = {quoted(values)}: expected a non-empty list")
             for v in values:
                 value_text(v)
-        extra_runs = dem.get("runs") or []
         asked = (math.prod(len(v) for v in grid.values()) if grid else 0) + len(extra_runs)
         asked = max(asked, 1) * max(self.max_runs, 1)
         if asked > MAX_RUNS:
@@ -229,9 +263,7 @@ class Campaign:
             for combo in itertools.product(*(grid[k] for k in keys)):
                 sets = dict(zip(keys, combo))
                 add({**{k: v for k, v in common.items() if k not in sets}, **sets})
-        for i, extra in enumerate(extra_runs):
-            if not isinstance(extra, dict):
-                raise CampaignError(f"{where}: runs[{i}]: expected a mapping of scene keys")
+        for extra in extra_runs:
             add({**common, **extra})
         self.common = common
         if not self.runs:
@@ -256,7 +288,7 @@ class Campaign:
             if v is None:
                 continue
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                raise CampaignError(f"{where}: {k} = {v!r}: must be an integer >= 1")
+                raise CampaignError(f"{where}: {k} = {quoted(v)}: must be an integer >= 1")
             setattr(self, k, v)
         if self.max_runs < self.min_runs:
             raise CampaignError(f"{where}: max_runs = {self.max_runs} < min_runs = {self.min_runs}")
@@ -266,7 +298,7 @@ class Campaign:
             raise CampaignError(f"{where}: ci_width (the widest 95 % interval of the clog fraction to accept) is "
                                 f"required when max_runs > min_runs")
         if not isinstance(w, (int, float)) or isinstance(w, bool) or not 0 <= w <= 1:
-            raise CampaignError(f"{where}: ci_width = {w!r}: must be a number in [0, 1]")
+            raise CampaignError(f"{where}: ci_width = {quoted(w)}: must be a number in [0, 1]")
         self.ci_width = float(w)
 
 
@@ -304,7 +336,7 @@ def refuse_duplicate_keys(path: str):
                 continue  # a list as a key: PyYAML refuses it itself
             line = key_node.start_mark.line + 1
             if key in seen:
-                raise CampaignError(f"{path}:{line}: key {str(key)[:200]!r} given twice (first on line {seen[key]})")
+                raise CampaignError(f"{path}:{line}: key {quoted(str(key)[:200])} given twice (first on line {seen[key]})")
             seen[key] = line
         return yaml.SafeLoader.construct_mapping(loader, node, deep)
 
