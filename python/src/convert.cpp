@@ -33,7 +33,9 @@ nlohmann::json from_python(py::handle o, const std::string& what) {
   return nlohmann::json::parse(text);
 }
 
-std::string path_of(py::handle o) { return py::module_::import("os").attr("fspath")(o).cast<std::string>(); }
+// The path's bytes (os.fsencode): a str holding a name that is not UTF-8 (surrogate
+// escapes, as os.listdir gives it) is those bytes, not an encoding error.
+std::string path_of(py::handle o) { return py::module_::import("os").attr("fsencode")(o).cast<std::string>(); }
 
 namespace {
 

@@ -1,5 +1,7 @@
 """ptv.track and ptv.stats against what the `ptv` command writes for the same input."""
 import json
+import os
+import shutil
 import threading
 import time
 
@@ -214,3 +216,20 @@ def test_mode_and_threads_are_the_commands(tmp_path):
         ptv.track(CLIP / "frames", CONFIG, frames=(0, 1), threads=0, quiet=True)
     with pytest.raises(ptv.ConfigError, match="^mode: 'quick'"):  # the keyword, not the flag --mode
         ptv.track(CLIP / "frames", CONFIG, frames=(0, 1), mode="quick", quiet=True)
+
+
+def test_paths_that_are_not_utf8_are_carried_through(tmp_path):
+    # Issue 23, item 7: a folder name with a byte that is not UTF-8, given as bytes and as
+    # the str os.listdir gives (surrogate escapes): tracked, and run.json is valid JSON
+    # with the byte written as \xFF.
+    folder = os.path.join(os.fsencode(tmp_path), b"fr\xff")
+    os.mkdir(folder)
+    for i in (0, 1, 2):
+        shutil.copy(CLIP / "frames" / f"frame_00000{i}.png", os.path.join(folder, b"frame_00000%d.png" % i))
+    for name, footage in (("bytes", folder), ("str", os.fsdecode(folder))):
+        out = tmp_path / name
+        t = ptv.track(footage, CONFIG, frames="0:2", output=out, quiet=True)
+        assert sorted(t.frame.unique()) == [0, 1, 2]
+        text = (out / "run.json").read_text(encoding="utf-8")
+        json.loads(text)
+        assert "fr\\\\xFF" in text, name

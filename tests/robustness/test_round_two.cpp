@@ -254,7 +254,8 @@ TEST(RoundTwo, FullDiskIsAnErrorNotACrash) {
       {"stats B/tracks.h5 -q -o disk/s", "disk/s"},
       {"analyze " + q(kClip) + " --frames 0:20 -q -o disk/a", "disk/a"},
       {"export B/tracks.h5 --to vtk -q -o disk/e", "disk/e"},
-      {"render --scene dense --n-frames 3 -q -o disk/r", "disk/r"}};
+      {"render --scene dense --n-frames 3 -q -o disk/r", "disk/r"},
+      {"tune " + q(kClip) + " --config " + q(kClipConfig) + " --frames 0:4 --methods outline -q -o disk/u", "disk/u"}};
   for (const auto& [args, shown] : runs) {
     fill_disk_but(dir / "disk", 8);
     SCOPED_TRACE(args);
