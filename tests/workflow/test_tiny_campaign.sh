@@ -77,7 +77,9 @@ YAML
 snake_pid=$!
 ckpt="$T/resume/runs/seed7/sim.partial/checkpoint.bin"
 for _ in $(seq 1 600); do [ -f "$ckpt" ] && break; sleep 0.05; done
-sim_pid=$(pgrep -f -- "-o $T/resume/runs/seed7/sim " | head -1)
+# ptv itself, not the shell Snakemake runs it in (whose command line holds the same words):
+# its command line starts with the command.
+sim_pid=$(pgrep -f -- "^$PTV simulate .*-o $T/resume/runs/seed7/sim " | head -1)
 if [ -n "$sim_pid" ]; then kill -KILL "$sim_pid"; fi
 wait $snake_pid
 check "[ -f '$ckpt' ] && [ -n '$sim_pid' ]" "the run was killed after its first checkpoint"
