@@ -53,8 +53,17 @@ def run_one(data: bytes, where: str):
         f.write(data)
     try:
         doc = yaml.safe_load(data)
-    except (yaml.YAMLError, ValueError, RecursionError):
+    except (yaml.YAMLError, RecursionError):
         return  # Snakemake stops at its own parse
+    except Exception:  # noqa: BLE001 - PyYAML's own bugs (!!int on an empty scalar: IndexError)
+        # Snakemake shows PyYAML's traceback before campaign.py runs; the reader, reached
+        # without Snakemake, must still refuse the file cleanly.
+        try:
+            C.refuse_duplicate_keys(path)
+        except C.CampaignError:
+            return
+        raise
+
     if not isinstance(doc, dict):
         return  # Snakemake: "config file must be given as JSON or YAML with keys at top level"
     try:

@@ -721,8 +721,8 @@ std::pair<int, bool> interrupted_while_drawing(const fs::path& dir, const std::s
 // and gnuplot does not draw on alone.
 TEST(RoundTwo, InterruptedWhileGnuplotDrawsExitsWithTheSignalsStatus) {
   const auto dir = fresh("signals_gnuplot");
-  write_series(dir / "series.csv", 1000000);
-  const std::string args = "flowrate series.csv --full-figure-data -q -o f";  // gnuplot draws for minutes
+  write_series(dir / "series.csv", 300000);
+  const std::string args = "flowrate series.csv --full-figure-data -q -o f";  // gnuplot draws for tens of seconds
   for (const auto& [sig, group, status] : {std::tuple{SIGINT, true, 130}, std::tuple{SIGTERM, false, 143}}) {
     const auto [exit_status, gnuplot_gone] = interrupted_while_drawing(dir, args, sig, group);
     EXPECT_EQ(exit_status, status) << strsignal(sig);

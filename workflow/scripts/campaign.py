@@ -344,8 +344,12 @@ def refuse_duplicate_keys(path: str):
     try:
         with open(path, encoding="utf-8") as f:
             return yaml.load(f, Loader=Loader)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
-        raise CampaignError(f"{path}: {e}") from None
+    except CampaignError:
+        raise
+    except (OSError, UnicodeDecodeError, yaml.YAMLError, RecursionError) as e:
+        raise CampaignError(f"{path}: {quoted(str(e), 400)}") from None
+    except Exception as e:  # noqa: BLE001 - PyYAML's own bugs (!!int on an empty scalar: IndexError)
+        raise CampaignError(f"{path}: not YAML that PyYAML can read ({type(e).__name__}: {e})") from None
 
 
 def window_flags(summary_path: str) -> str:
