@@ -5,7 +5,7 @@ file(GLOB PTV_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ptv/
 add_executable(ptv ptv/main.cpp ptv/cli.cpp ptv/track_flags.cpp ptv/stats_flags.cpp ${PTV_COMMAND_SOURCES})
 target_include_directories(ptv PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ptv)
 # Link every module that exists; the linker drops what a command does not use.
-foreach(module IN ITEMS core plot io imaging tracking calib analysis flow dem dem_summary synth compare lammps pipeline)
+foreach(module IN ITEMS core plot io imaging tracking calib analysis analysis_figures flow flow_figures dem dem_summary synth compare compare_figures lammps pipeline tradeoff)
   if(TARGET ptv_${module})
     target_link_libraries(ptv PRIVATE ptv_${module})
   endif()

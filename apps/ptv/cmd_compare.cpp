@@ -5,6 +5,7 @@
 
 #include "cli.hpp"
 #include "ptv/compare/compare.hpp"
+#include "ptv/compare/figures.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"

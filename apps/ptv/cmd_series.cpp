@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "ptv/analysis/figures.hpp"
 #include "ptv/analysis/series.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"

@@ -26,7 +26,7 @@
 #include "ptv/core/thread_pool.hpp"
 #include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
-#include "ptv/dem/summary.hpp"
+#include "ptv/dem_summary/summary.hpp"
 #include "ptv/io/h5md.hpp"
 
 namespace fs = std::filesystem;
@@ -70,7 +70,7 @@ void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, 
   nlohmann::json flow_windows = nlohmann::json::array();
   for (const auto& w : r.windows) flow_windows.push_back({w.t0_s, w.t1_s});
   params["dem"]["flow_windows_s"] = flow_windows;
-  params["geometry_mm"] = analysis::to_json(dem::cell_outline(scene));
+  params["geometry_mm"] = to_json(dem::cell_outline(scene));
   // The nominal camera at the DEM's exact sampling rate, so `ptv render` and
   // `ptv stats` use the right frame rate, bead size and exit position.
   const dem::NominalCamera nc = dem::nominal_camera(scene, r.frame_interval_s);

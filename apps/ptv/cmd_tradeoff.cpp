@@ -13,7 +13,7 @@
 #include "ptv/core/error.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
-#include "ptv/pipeline/tradeoff.hpp"
+#include "ptv/tradeoff/tradeoff.hpp"
 
 namespace {
 struct Options {
@@ -27,7 +27,7 @@ struct Options {
 
 void run() {
   if (opt.out.outdir.empty()) throw ptv::ConfigError("ptv tradeoff: -o OUT is required");
-  auto o = opt.quick ? ptv::pipeline::TradeoffOptions::quick() : ptv::pipeline::TradeoffOptions{};
+  auto o = opt.quick ? ptv::tradeoff::TradeoffOptions::quick() : ptv::tradeoff::TradeoffOptions{};
   if (opt.frames) {
     if (*opt.frames < 2) throw ptv::ConfigError(ptv::describe("--frames", "must be >= 2, got " + std::to_string(*opt.frames)));
     o.n_frames = *opt.frames;
@@ -37,12 +37,12 @@ void run() {
   o.truth = opt.truth;
   o.quiet = opt.out.quiet;
   if (opt.stages)
-    o.stages = ptv::pipeline::parse_stages(*opt.stages);
+    o.stages = ptv::tradeoff::parse_stages(*opt.stages);
   else if (!opt.footage.empty())
     o.stages = {"detection", "linking"};  // the stages that measure the given footage
   ptv::OutputDir out(opt.out.outdir, opt.out.overwrite);
-  const auto rows = ptv::pipeline::run_tradeoff(o);
-  ptv::pipeline::write_tradeoff(rows, o, out);
+  const auto rows = ptv::tradeoff::run_tradeoff(o);
+  ptv::tradeoff::write_tradeoff(rows, o, out);
   out.commit();
   const auto has = [&](const char* stage) {
     return std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.stage == stage; });

@@ -1,2 +1,2 @@
 add_executable(bench_flow bench_flow.cpp)
-target_link_libraries(bench_flow PRIVATE ptv::flow benchmark::benchmark ptv_warnings)
+target_link_libraries(bench_flow PRIVATE ptv::flow ptv::flow_figures benchmark::benchmark ptv_warnings)

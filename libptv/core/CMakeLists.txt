@@ -7,6 +7,7 @@ add_library(ptv_core
   src/progress.cpp
   src/config.cpp
   src/geometry.cpp
+  src/cell_outline.cpp
   src/csv.cpp
   src/format.cpp
 )

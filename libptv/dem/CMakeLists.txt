@@ -1,5 +1,5 @@
-# Embedded 2D DEM of the paper's silo (core + Eigen only; no io/analysis; the
-# summary target below adds analysis).
+# Embedded 2D DEM of the paper's silo (core + Eigen only; no io/analysis; what
+# a finished run gives its user is the module above, libptv/dem_summary).
 add_library(ptv_dem
   src/world.cpp
   src/integrator.cpp
@@ -21,9 +21,3 @@ target_compile_options(ptv_dem PRIVATE -fno-math-errno -fno-tree-slp-vectorize)
 # Threads of the force loop (IntegratorOptions::threads, ptv/core/thread_pool.hpp).
 target_link_libraries(ptv_dem PRIVATE Threads::Threads)
 
-# What a finished run gives its user (summary.json content, RunInfo, nominal
-# camera): the one part of the DEM that uses the analysis module.
-add_library(ptv_dem_summary src/summary.cpp)
-add_library(ptv::dem_summary ALIAS ptv_dem_summary)
-target_include_directories(ptv_dem_summary PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)  # (summary.hpp; also for the install rules)
-target_link_libraries(ptv_dem_summary PUBLIC ptv::dem ptv::analysis PRIVATE ptv_warnings)

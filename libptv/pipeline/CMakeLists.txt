@@ -9,12 +9,8 @@ add_library(ptv_pipeline
   src/report.cpp
   src/report_html.cpp
   src/stats.cpp
-  src/tradeoff.cpp
-  src/tradeoff_silo.cpp
-  src/tradeoff_velocity.cpp
-  src/tradeoff_dem.cpp
 )
 add_library(ptv::pipeline ALIAS ptv_pipeline)
 target_include_directories(ptv_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ptv_pipeline PUBLIC ptv::core ptv::calib ptv::io ptv::imaging ptv::tracking ptv::analysis ptv::plot
-                                   PRIVATE ptv::synth ptv::dem_summary opencv_imgproc opencv_imgcodecs ptv_warnings)
+target_link_libraries(ptv_pipeline PUBLIC ptv::core ptv::calib ptv::io ptv::imaging ptv::tracking ptv::analysis ptv::analysis_figures ptv::plot
+                                   PRIVATE opencv_imgproc opencv_imgcodecs ptv_warnings)

@@ -28,7 +28,7 @@
 #include "ptv/core/units.hpp"
 #include "ptv/dem/recorder.hpp"
 #include "ptv/dem/run.hpp"
-#include "ptv/dem/summary.hpp"
+#include "ptv/dem_summary/summary.hpp"
 #include "ptv/dem/scene.hpp"
 #include "ptv/flow/flowrate.hpp"
 #include "ptv/flow/series.hpp"

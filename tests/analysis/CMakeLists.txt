@@ -2,7 +2,7 @@ ptv_add_test(test_analysis_geometry SOURCES test_geometry.cpp LIBS ptv::core LAB
 ptv_add_test(test_analysis_unit
   SOURCES test_accumulate.cpp test_velocity.cpp test_region_stats.cpp test_field.cpp test_series.cpp
   test_time_window.cpp test_figures.cpp test_order.cpp test_alternation.cpp
-  LIBS ptv::analysis LABELS unit TIMEOUT 120)
+  LIBS ptv::analysis ptv::analysis_figures LABELS unit TIMEOUT 120)
 ptv_add_test(test_analysis_accuracy SOURCES test_noise_bias.cpp LIBS ptv::analysis LABELS accuracy TIMEOUT 120)
 # The ptv stats / ptv series commands, run as a user would.
 if(TARGET ptv)

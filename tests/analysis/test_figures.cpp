@@ -15,6 +15,8 @@
 
 namespace fs = std::filesystem;
 using namespace ptv::analysis;
+using ptv::CellOutline;
+using ptv::cell_outline_from_json;
 
 namespace {
 

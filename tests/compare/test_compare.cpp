@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "ptv/compare/compare.hpp"
+#include "ptv/compare/figures.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 

@@ -16,7 +16,7 @@ set_tests_properties(independent_footage_targets PROPERTIES ENVIRONMENT PTV_ASSE
 ptv_add_test(test_tune SOURCES test_tune.cpp
              LIBS ptv::pipeline ptv::synth ptv::imaging ptv::tracking ptv::calib ptv::io LABELS accuracy TIMEOUT 300)
 # Detection modes (fast|balanced|accurate) and `ptv tradeoff --quick`.
-ptv_add_test(test_modes SOURCES test_modes.cpp LIBS ptv::pipeline ptv::synth LABELS accuracy TIMEOUT 300)
+ptv_add_test(test_modes SOURCES test_modes.cpp LIBS ptv::pipeline ptv::tradeoff ptv::synth LABELS accuracy TIMEOUT 300)
 if(TARGET ptv)
   # ptv tune end to end: its config.toml through ptv track --config.
   ptv_add_test(test_tune_cli SOURCES test_tune_cli.cpp LIBS ptv::core nlohmann_json::nlohmann_json LABELS unit TIMEOUT 300)

@@ -16,7 +16,7 @@
 #include "ptv/core/output_dir.hpp"
 #include "ptv/io/photron_writer.hpp"
 #include "ptv/pipeline/track.hpp"
-#include "ptv/pipeline/tradeoff.hpp"
+#include "ptv/tradeoff/tradeoff.hpp"
 #include "ptv/synth/render.hpp"
 #include "ptv/synth/scenes.hpp"
 #include "ptv/synth/score.hpp"
@@ -474,11 +474,11 @@ TEST(TradeoffCli, StagesAreChecked) {
     EXPECT_FALSE(fs::exists(out)) << bad;
     fs::remove(log);
   }
-  EXPECT_EQ(pipeline::parse_stages("dem,detection"), (std::vector<std::string>{"detection", "dem"}));
-  pipeline::TradeoffOptions o = pipeline::TradeoffOptions::quick();
+  EXPECT_EQ(tradeoff::parse_stages("dem,detection"), (std::vector<std::string>{"detection", "dem"}));
+  tradeoff::TradeoffOptions o = tradeoff::TradeoffOptions::quick();
   o.stages = {"dem"};
   o.footage = "clip";
   o.truth = "truth.csv";
-  EXPECT_THROW(pipeline::run_tradeoff(o), ConfigError);
+  EXPECT_THROW(tradeoff::run_tradeoff(o), ConfigError);
 }
 #endif

@@ -212,7 +212,7 @@ StatsInput load_h5(const StatsOptions& o) {
                                stored ? "stored in " + name : "defaults (" + name + " stores none)");
   l.default_window = dem_flow_windows(h.parameters, where);
   if (h.parameters.contains("geometry_mm"))
-    l.outline = analysis::cell_outline_from_json(h.parameters["geometry_mm"], where + ": /parameters/geometry_mm");
+    l.outline = cell_outline_from_json(h.parameters["geometry_mm"], where + ": /parameters/geometry_mm");
   return l;
 }
 

@@ -1,5 +1,7 @@
 #pragma once
-// Figures of the statistics through ptv::plot (gnuplot; PNG + .gp + data).
+// Figures of the statistics and of series over runs through ptv::plot
+// (gnuplot; PNG + .gp + data beside it). Target ptv::analysis_figures: a user
+// of the numbers alone links ptv::analysis, without the plot module.
 // Axes in mm with y down as in the paper (the y axis is drawn reversed so the
 // exit, y = 0, is at the bottom).
 #include <array>
@@ -11,7 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "ptv/analysis/field.hpp"
+#include "ptv/core/cell_outline.hpp"
 #include "ptv/analysis/region_stats.hpp"
+#include "ptv/analysis/series.hpp"
 
 namespace ptv::analysis {
 
@@ -25,18 +29,6 @@ struct BackgroundImage {
   double mm_per_px = 0.26;
 };
 
-/// The silo's walls, floor and obstacle in the physical frame (mm, y down,
-/// origin at the exit centre), drawn on the field figures. A DEM run knows
-/// them (trajectories.h5 /parameters/geometry_mm); footage draws none.
-struct CellOutline {
-  std::optional<std::array<double, 2>> walls_x_mm;        ///< side walls x = left, right
-  std::optional<double> exit_width_mm;                    ///< floor y = 0 with this gap centred on x = 0
-  std::vector<std::array<double, 3>> obstacle_circles_mm; ///< x, y, r of the obstacle's spheres
-  bool empty() const { return !walls_x_mm && !exit_width_mm && obstacle_circles_mm.empty(); }
-};
-nlohmann::json to_json(const CellOutline& c);
-/// InputError naming `where` and the field on a malformed object.
-CellOutline cell_outline_from_json(const nlohmann::json& j, const std::string& where);
 
 /// pdf_vx.png and pdf_vy.png in `dir`: semilog PDFs with their block standard
 /// errors as error bars, and a Gaussian of the same mean and variance for
@@ -57,5 +49,10 @@ std::vector<std::filesystem::path> write_field_figures(const std::filesystem::pa
                                                        const Rect& region_mm, const std::string& title,
                                                        const std::optional<BackgroundImage>& background = {},
                                                        const CellOutline& outline = {});
+
+/// tgx_vs_L.png, phi_vs_L.png, phi_vs_tgx.png, psi6_vs_L.png in `dir`: one symbol per shape,
+/// error bars (standard errors), the no-obstacle level as a dashed line.
+std::vector<std::filesystem::path> write_series_figures(const std::filesystem::path& dir,
+                                                        const std::vector<SeriesRun>& runs);
 
 }  // namespace ptv::analysis

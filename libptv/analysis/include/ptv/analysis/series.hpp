@@ -3,7 +3,6 @@
 // row per run from its stats.json, grouped by obstacle shape; runs without an
 // obstacle (shape "none" or L absent) give the no-obstacle level.
 #include <cstdint>
-#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,9 +36,5 @@ std::string series_csv(std::vector<SeriesRun> runs);
 /// Mean of a quantity over the no-obstacle runs that have it (absent if none).
 std::optional<double> no_obstacle_level(const std::vector<SeriesRun>& runs, bool tgx);
 
-/// tgx_vs_L.png, phi_vs_L.png, phi_vs_tgx.png, psi6_vs_L.png in `dir`: one symbol per shape,
-/// error bars (standard errors), the no-obstacle level as a dashed line.
-std::vector<std::filesystem::path> write_series_figures(const std::filesystem::path& dir,
-                                                        const std::vector<SeriesRun>& runs);
 
 }  // namespace ptv::analysis

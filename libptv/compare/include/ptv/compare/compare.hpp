@@ -51,7 +51,5 @@ Comparison compare_runs(const std::vector<Run>& runs);
 nlohmann::json to_json(const Comparison& c);
 /// A fixed-width table for the terminal.
 std::string table(const Comparison& c);
-/// pdf_vx_compare.png, pdf_vy_compare.png (semilog, one curve per run) in dir.
-std::vector<std::filesystem::path> write_figures(const std::filesystem::path& dir, const std::vector<Run>& runs);
 
 }  // namespace ptv::compare

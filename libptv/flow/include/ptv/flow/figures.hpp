@@ -1,7 +1,8 @@
 #pragma once
 // Figures of the flow module (gnuplot via ptv::plot: PNG + .gp + data beside it).
 // Each returns true if the PNG was produced (false if gnuplot is missing or failed;
-// the script and data are written either way).
+// the script and data are written either way). Target ptv::flow_figures: the
+// numbers alone are ptv::flow.
 #include <filesystem>
 #include <string>
 #include <vector>

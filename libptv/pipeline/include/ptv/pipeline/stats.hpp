@@ -69,7 +69,7 @@ struct StatsInput {
   /// The window the input asks for when none is given: a DEM run's flow
   /// windows (trajectories.h5 /parameters/dem/flow_windows_s), as its summary.json uses.
   std::optional<analysis::TimeWindow> default_window;
-  analysis::CellOutline outline;  ///< walls, floor, obstacle (trajectories.h5 /parameters/geometry_mm)
+  CellOutline outline;  ///< walls, floor, obstacle (trajectories.h5 /parameters/geometry_mm)
 };
 
 struct StatsResult {
@@ -80,7 +80,7 @@ struct StatsResult {
   analysis::TimeWindow window;
   analysis::RegionStats stats;
   analysis::VelocityField field;
-  analysis::CellOutline outline;
+  CellOutline outline;
   std::vector<std::string> assumptions;
   nlohmann::json json;  ///< the content of stats.json
 };

@@ -1,4 +1,4 @@
-#include "ptv/dem/summary.hpp"
+#include "ptv/dem_summary/summary.hpp"
 
 #include <cstdio>
 #include <map>
@@ -184,10 +184,10 @@ nlohmann::json summarise(const SiloRun& run) {
 
 // Walls, floor and obstacle spheres in the physical frame (mm, y down, origin at
 // the exit centre on the floor surface), for the field figures of `ptv stats`.
-analysis::CellOutline cell_outline(const Scene& s) {
+CellOutline cell_outline(const Scene& s) {
   const auto g = silo_geometry(s);
   const double d = s.diameter_mm;
-  analysis::CellOutline c;
+  CellOutline c;
   c.walls_x_mm = std::array<double, 2>{-g.x_axis * d, (s.box_width - g.x_axis) * d};
   c.exit_width_mm = 2 * g.exit_half_width * d;
   for (const auto& p : obstacle_centres(s, g))

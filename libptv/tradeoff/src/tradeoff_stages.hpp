@@ -8,9 +8,9 @@
 
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/tables.hpp"
-#include "ptv/pipeline/tradeoff.hpp"
+#include "ptv/tradeoff/tradeoff.hpp"
 
-namespace ptv::pipeline::detail {
+namespace ptv::tradeoff::detail {
 
 /// One finished silo run of the tradeoff stages.
 struct SiloRunResult {
@@ -46,4 +46,4 @@ void mark_pareto_dem(std::vector<TradeoffRow>& rows, std::size_t begin, std::siz
 void plot_velocity_stage(const std::vector<TradeoffRow>& rows, const OutputDir& out);
 void plot_dem_stage(const std::vector<TradeoffRow>& rows, const OutputDir& out);
 
-}  // namespace ptv::pipeline::detail
+}  // namespace ptv::tradeoff::detail

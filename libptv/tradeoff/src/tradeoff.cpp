@@ -1,4 +1,4 @@
-#include "ptv/pipeline/tradeoff.hpp"
+#include "ptv/tradeoff/tradeoff.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -24,7 +24,7 @@
 #include "ptv/tracking/link.hpp"
 #include "tradeoff_stages.hpp"
 
-namespace ptv::pipeline {
+namespace ptv::tradeoff {
 
 TradeoffOptions TradeoffOptions::quick() {
   TradeoffOptions o;
@@ -94,7 +94,7 @@ synth::Appearance appearance_for(synth::Lighting lighting, double noise_sigma) {
 // The settings measured: the three modes, and Hough alone as the baseline.
 struct Setting {
   std::string name;
-  DetectOverrides overrides;
+  pipeline::DetectOverrides overrides;
 };
 
 std::vector<Setting> settings() {
@@ -118,7 +118,7 @@ TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const Sett
   // radius range and the link search radius are what `ptv track` would use.
   const Config config;
   const calib::Calibration calibration;
-  const auto params = detection_params(config, calibration, setting.overrides);
+  const auto params = pipeline::detection_params(config, calibration, setting.overrides);
   imaging::Detector detector(params);
   tracking::Linker linker(tracking::link_params(config, calibration));
   std::vector<FrameDetections> found;
@@ -128,7 +128,7 @@ TradeoffRow measure(const Footage& footage, const PixelTracks& truth, const Sett
   for (std::size_t k = 0; k < footage.frames.size(); ++k) {
     const std::clock_t c0 = std::clock();
     const auto t0 = Clock::now();
-    found.push_back(detect_and_link(detector, linker, footage.frames[k], frame_numbers[k]));
+    found.push_back(pipeline::detect_and_link(detector, linker, footage.frames[k], frame_numbers[k]));
     const auto dt = Clock::now() - t0;
     cpu += std::clock() - c0;
     wall += dt;
@@ -529,4 +529,4 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   plot::render(fig);
 }
 
-}  // namespace ptv::pipeline
+}  // namespace ptv::tradeoff

@@ -21,7 +21,7 @@
 #include "ptv/plot/gnuplot.hpp"
 #include "tradeoff_stages.hpp"
 
-namespace ptv::pipeline::detail {
+namespace ptv::tradeoff::detail {
 
 namespace {
 
@@ -215,4 +215,4 @@ void plot_dem_stage(const std::vector<TradeoffRow>& rows, const OutputDir& out) 
   plot::render(fig);
 }
 
-}  // namespace ptv::pipeline::detail
+}  // namespace ptv::tradeoff::detail

@@ -15,7 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ptv/analysis/figures.hpp"
+#include "ptv/core/cell_outline.hpp"
 #include "ptv/core/tables.hpp"
 #include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
@@ -55,6 +55,6 @@ nlohmann::json summarise(const SiloRun& run);
 /// Walls, floor and obstacle spheres in the physical frame (mm, y down, origin
 /// at the exit centre on the floor surface), for the field figures of `ptv stats`
 /// (trajectories.h5 /parameters/geometry_mm).
-analysis::CellOutline cell_outline(const Scene& scene);
+CellOutline cell_outline(const Scene& scene);
 
 }  // namespace ptv::dem

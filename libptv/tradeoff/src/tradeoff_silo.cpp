@@ -15,10 +15,10 @@
 #include "ptv/dem/recorder.hpp"
 #include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
-#include "ptv/dem/summary.hpp"
+#include "ptv/dem_summary/summary.hpp"
 #include "tradeoff_stages.hpp"
 
-namespace ptv::pipeline::detail {
+namespace ptv::tradeoff::detail {
 
 namespace {
 
@@ -121,4 +121,4 @@ SiloRunResult run_silo(const TradeoffSilo& silo, double kn, double steps_per_col
   return r;
 }
 
-}  // namespace ptv::pipeline::detail
+}  // namespace ptv::tradeoff::detail

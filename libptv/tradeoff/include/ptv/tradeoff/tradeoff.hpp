@@ -24,7 +24,7 @@
 
 #include "ptv/core/output_dir.hpp"
 
-namespace ptv::pipeline {
+namespace ptv::tradeoff {
 
 /// A small silo of the embedded DEM (docs/dem.md; lengths in grain diameters d,
 /// d = 6.35 mm), Hertz law with the paper's friction; gn follows the softening
@@ -192,4 +192,4 @@ nlohmann::json to_json(const TradeoffRow& row);
 /// tradeoff_velocity.png, tradeoff_dem.png (skipped with a warning without gnuplot).
 void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions& options, const OutputDir& out);
 
-}  // namespace ptv::pipeline
+}  // namespace ptv::tradeoff

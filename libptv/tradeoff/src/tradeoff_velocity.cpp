@@ -27,7 +27,7 @@
 #include "ptv/plot/gnuplot.hpp"
 #include "tradeoff_stages.hpp"
 
-namespace ptv::pipeline::detail {
+namespace ptv::tradeoff::detail {
 
 namespace {
 
@@ -264,4 +264,4 @@ void plot_velocity_stage(const std::vector<TradeoffRow>& rows, const OutputDir& 
   plot::render(fig);
 }
 
-}  // namespace ptv::pipeline::detail
+}  // namespace ptv::tradeoff::detail
