@@ -4,6 +4,7 @@
 #include <map>
 
 #include "ptv/analysis/accumulate.hpp"
+#include "ptv/analysis/observables.hpp"
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/dem/collision.hpp"
@@ -113,12 +114,9 @@ nlohmann::json summarise(const SiloRun& run) {
   nlohmann::json s;
   s["q_grains_s"] = opt(q.q_grains_s);
   s["q_g_s"] = opt(q.q_g_s);
-  s["phi"] = stats ? opt(stats->phi) : nullptr;
-  s["phi_stderr"] = stats ? opt(stats->phi_stderr) : nullptr;
-  s["tgx_mm2_s2"] = stats ? opt(stats->tgx_mm2_s2) : nullptr;
-  s["tgx_stderr_mm2_s2"] = stats ? opt(stats->tgx_stderr_mm2_s2) : nullptr;
-  s["psi6_abs"] = stats ? opt(stats->psi6_abs) : nullptr;  // crop margin 3 d > the 1.2 d neighbour reach
-  s["psi6_abs_stderr"] = stats ? opt(stats->psi6_abs_stderr) : nullptr;
+  // Every row of the observables table, keyed as in stats.json (null without
+  // samples); psi6 is exact here: the crop margin 3 d > the 1.2 d neighbour reach.
+  s.update(analysis::observables_json(stats ? *stats : analysis::RegionStats{}));
   s["tgx_method"] = "region A, velocities by the analysis module from positions sampled at " +
                     number(1.0 / r.frame_interval_s) + " fps, flow windows only";
   s["tgx_instantaneous_mm2_s2"] = opt(inst_vx.variance_population());
