@@ -17,8 +17,6 @@
 #include <sstream>
 
 #include "cli.hpp"
-#include "ptv/analysis/figures.hpp"
-#include "ptv/calib/calibration.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/core/format.hpp"
@@ -43,12 +41,6 @@ struct Options {
   bool resume = false;
 } opt;
 
-std::string csv_number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, const fs::path& file) {
   using namespace ptv;
   const dem::Scene& scene = run.scene();
@@ -59,29 +51,8 @@ void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, 
   ho.with_instantaneous_velocity = scene.instantaneous_velocity;
   ho.box_mm = {scene.box_width * scene.diameter_mm, scene.box_height * scene.diameter_mm};
   io::H5mdWriter h5(file, ho);
-  nlohmann::json params;
-  params["run"] = to_json(info);
-  params["scene"] = scene.as_json;
-  params["dem"] = {{"frame_steps", r.frame_steps}, {"frame_interval_s", r.frame_interval_s},
-                   {"effective_fps", 1.0 / r.frame_interval_s}, {"t_unit_s", scene.t_unit_s()},
-                   {"v_unit_mm_s", scene.v_unit_mm_s()},
-                   {"velocity_instantaneous", "DEM velocities at the sample instant, NOT camera-comparable"}};
-  // The summary's flow windows, so that `ptv stats` uses the same ones by default.
-  nlohmann::json flow_windows = nlohmann::json::array();
-  for (const auto& w : r.windows) flow_windows.push_back({w.t0_s, w.t1_s});
-  params["dem"]["flow_windows_s"] = flow_windows;
-  params["geometry_mm"] = to_json(dem::cell_outline(scene));
-  // The nominal camera at the DEM's exact sampling rate, so `ptv render` and
-  // `ptv stats` use the right frame rate, bead size and exit position.
-  const dem::NominalCamera nc = dem::nominal_camera(scene, r.frame_interval_s);
-  calib::Calibration cam;
-  cam.fps = nc.fps;
-  cam.mm_per_px = nc.mm_per_px;
-  cam.diameter_mm = nc.diameter_mm;
-  // No exit_px: the calibration's bottom-centre default is the nominal camera's
-  // exit_px (summary.json), and the file says it is the default.
-  params["calibration"] = calib::to_json(cam, nc.width_px, nc.height_px);
-  h5.set_parameters(params);
+  h5.set_parameters(dem::trajectories_parameters(run, info));
+  // Streamed frame by frame: a long run's log need not fit in memory.
   dem::FrameLogReader log(run.frame_log_path());
   dem::PhysicalFrame f;
   while (log.next(f))
@@ -161,15 +132,8 @@ void simulate() {
   const nlohmann::json summary = dem::summarise(*run);
 
   write_trajectories(*run, info, out.file("trajectories.h5"));
-  std::ostringstream lc;
-  lc << "time_s,mass_g\n";
-  for (const auto& s : r.loadcell) lc << csv_number(s[0]) << ',' << csv_number(s[1]) << '\n';
-  write_text_atomic(out.file("loadcell.csv"), lc.str());
-  std::ostringstream ec;
-  ec << "time_s,grain_id,exited\n";
-  for (std::size_t k = 0; k < r.exit_times_s.size(); ++k)
-    ec << csv_number(r.exit_times_s[k]) << ',' << r.exit_ids[k] << ',' << (k + 1) << '\n';
-  write_text_atomic(out.file("exit_counts.csv"), ec.str());
+  write_text_atomic(out.file("loadcell.csv"), dem::loadcell_csv(r));
+  write_text_atomic(out.file("exit_counts.csv"), dem::exit_counts_csv(r));
   write_text_atomic(out.file("summary.json"), ptv::json_text(summary, 2) + "\n");
   nlohmann::json runj{{"run", to_json(info)}, {"scene", scene.as_json}, {"set", scene.overrides}};
   write_text_atomic(out.file("run.json"), ptv::json_text(runj, 2) + "\n");
@@ -177,7 +141,10 @@ void simulate() {
   fs::remove_all(work);
 
   auto num = [](const nlohmann::json& v) {
-    return v.is_null() ? std::string("undefined") : csv_number(v.get<double>()).substr(0, 8);
+    if (v.is_null()) return std::string("undefined");
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", v.get<double>());
+    return std::string(buf).substr(0, 8);
   };
   std::printf("%s after %.3g s of discharge: %zu of %d grains out, %zu clogs\n", r.end_reason.c_str(),
               r.exit_times_s.empty() ? 0.0 : r.exit_times_s.back(), r.exit_times_s.size(), scene.n_grains,

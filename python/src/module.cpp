@@ -634,14 +634,7 @@ py::dict simulate(py::handle scene_source, py::dict overlay, py::dict flags) {
     ptv::dem::SiloRun run(scene, control);
     run.run();
     r = run.result();
-    t.frame_interval_s = r.frame_interval_s;
-    ptv::dem::FrameLogReader log(run.frame_log_path());
-    ptv::dem::PhysicalFrame frame;
-    while (log.next(frame)) {
-      t.points.insert(t.points.end(), frame.points.begin(), frame.points.end());
-      t.vx_instantaneous_mm_s.insert(t.vx_instantaneous_mm_s.end(), frame.vx_mm_s.begin(), frame.vx_mm_s.end());
-      t.vy_instantaneous_mm_s.insert(t.vy_instantaneous_mm_s.end(), frame.vy_mm_s.begin(), frame.vy_mm_s.end());
-    }
+    t = ptv::dem::recorded_trajectories(run);
   }
   // Run metadata and the nominal camera as `ptv simulate` stores them in
   // trajectories.h5 (from the library, ptv::dem_summary).
@@ -654,13 +647,8 @@ py::dict simulate(py::handle scene_source, py::dict overlay, py::dict flags) {
 
   std::vector<double> lc_t, lc_m;
   for (const auto& s : r.loadcell) lc_t.push_back(s[0]), lc_m.push_back(s[1]);
-  nlohmann::json clogs = nlohmann::json::array(), windows = nlohmann::json::array();
-  for (const auto& c : r.clogs)
-    clogs.push_back({{"time_s", c.time_s}, {"last_exit_s", c.last_exit_s}, {"type", c.type},
-                     {"grains_left", c.grains_left}, {"kicked", c.kicked}});
-  for (const auto& w : r.windows) windows.push_back({{"t0_s", w.t0_s}, {"t1_s", w.t1_s}, {"exits", w.exits}});
-  py::dict result = to_python(nlohmann::json{{"clogs", clogs},
-                                             {"flow_windows", windows},
+  py::dict result = to_python(nlohmann::json{{"clogs", ptv::dem::clogs_json(r)},
+                                             {"flow_windows", ptv::dem::flow_windows_json(r)},
                                              {"settled", r.settled},
                                              {"fill_time_sqrt_d_g", r.fill_time},
                                              {"settle_ke_per_grain_mgd", r.settle_ke_per_grain},

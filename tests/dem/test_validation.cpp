@@ -34,17 +34,10 @@ Measured run_scene(const std::string& name) {
   RunInfo info;
   info.obstacle_height_mm = s.obstacle == dem::ObstacleShape::none ? std::optional<double>() : s.obstacle_height_mm;
   analysis::StatsParams p = analysis::stats_params(Config(), info);
-  Trajectories t;
-  t.frame_interval_s = r.frame_interval_s;
-  dem::FrameLogReader log(run.frame_log_path());
-  dem::PhysicalFrame f;
-  while (log.next(f)) {
-    bool in = false;
-    for (const auto& w : r.windows) in = in || (f.time_s >= w.t0_s && f.time_s <= w.t1_s);
-    if (!in) continue;
-    for (const auto& pt : f.points)
-      if (std::abs(pt.x_mm) < 45 && pt.y_mm > -50 && pt.y_mm < 20) t.points.push_back(pt);
-  }
+  dem::RecordedSelection around_a;  // region A with a margin
+  around_a.flow_windows_only = true;
+  around_a.crop_mm = Rect{-45, 45, -50, 20};
+  const Trajectories t = dem::recorded_trajectories(run, around_a);
   const auto st = analysis::region_stats(t, p);
   m.phi = st.phi.value_or(0);
   m.tgx = st.tgx_mm2_s2.value_or(0);

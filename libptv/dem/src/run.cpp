@@ -381,4 +381,29 @@ void SiloRun::load_checkpoint() {
   log_ = std::make_unique<FrameLogWriter>(frame_log_path(), offset);
 }
 
+bool RunResult::in_flow_window(double t_s) const {
+  for (const auto& w : windows)
+    if (t_s >= w.t0_s && t_s <= w.t1_s) return true;
+  return false;
+}
+
+Trajectories recorded_trajectories(const SiloRun& run, const RecordedSelection& selection) {
+  const RunResult& r = run.result();
+  Trajectories t;
+  t.frame_interval_s = r.frame_interval_s;
+  FrameLogReader log(run.frame_log_path());
+  PhysicalFrame f;
+  while (log.next(f)) {
+    if (selection.flow_windows_only && !r.in_flow_window(f.time_s)) continue;
+    for (std::size_t k = 0; k < f.points.size(); ++k) {
+      const auto& p = f.points[k];
+      if (selection.crop_mm && !selection.crop_mm->contains(p.x_mm, p.y_mm)) continue;
+      t.points.push_back(p);
+      t.vx_instantaneous_mm_s.push_back(f.vx_mm_s[k]);
+      t.vy_instantaneous_mm_s.push_back(f.vy_mm_s[k]);
+    }
+  }
+  return t;
+}
+
 }  // namespace ptv::dem

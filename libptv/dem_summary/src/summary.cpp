@@ -2,10 +2,12 @@
 
 #include <cstdio>
 #include <map>
+#include <sstream>
 
 #include "ptv/analysis/accumulate.hpp"
 #include "ptv/analysis/observables.hpp"
 #include "ptv/analysis/region_stats.hpp"
+#include "ptv/calib/calibration.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/dem/collision.hpp"
 #include "ptv/dem/silo.hpp"
@@ -73,74 +75,50 @@ FlowRate flow_rate(const RunResult& r, double grain_mass_g) {
   return f;
 }
 
-nlohmann::json summarise(const SiloRun& run) {
-  const Scene& scene = run.scene();
-  const RunResult& r = run.result();
-  const int threads = run.control().threads;
-  const RunInfo info = run_info(scene, threads);
-  auto in_window = [&](double t) {
-    for (const auto& w : r.windows)
-      if (t >= w.t0_s && t <= w.t1_s) return true;
-    return false;
-  };
-
-  // Region A statistics of the camera-rate positions inside the flow windows
-  // (a crop around A keeps the table small); the instantaneous Vx beside them.
-  analysis::StatsParams sp = analysis::stats_params(Config(), info);
-  sp.disk_diameter_mm = scene.diameter_mm;
-  const double m = 3 * scene.diameter_mm;
-  const Rect crop{sp.region_mm.x0 - m, sp.region_mm.x1 + m, sp.region_mm.y0 - m, sp.region_mm.y1 + m};
-  Trajectories t;
-  t.frame_interval_s = r.frame_interval_s;
-  t.info = info;
-  analysis::Welford inst_vx;
-  {
-    FrameLogReader log(run.frame_log_path());
-    PhysicalFrame f;
-    while (log.next(f)) {
-      if (!in_window(f.time_s)) continue;
-      for (std::size_t k = 0; k < f.points.size(); ++k) {
-        const auto& p = f.points[k];
-        if (crop.contains(p.x_mm, p.y_mm)) t.points.push_back(p);
-        if (!f.vx_mm_s.empty() && sp.region_mm.contains(p.x_mm, p.y_mm)) inst_vx.add(f.vx_mm_s[k]);
-      }
-    }
-  }
-  std::optional<analysis::RegionStats> stats;
-  if (!t.points.empty()) stats = analysis::region_stats(t, sp);
-  const FlowRate q = flow_rate(r, scene.grain_mass_g());
-  auto opt = [](const std::optional<double>& v) { return v ? json_or_null(*v) : nlohmann::json(nullptr); };
-
-  nlohmann::json s;
-  s["q_grains_s"] = opt(q.q_grains_s);
-  s["q_g_s"] = opt(q.q_g_s);
-  // Every row of the observables table, keyed as in stats.json (null without
-  // samples); psi6 is exact here: the crop margin 3 d > the 1.2 d neighbour reach.
-  s.update(analysis::observables_json(stats ? *stats : analysis::RegionStats{}));
-  s["tgx_method"] = "region A, velocities by the analysis module from positions sampled at " +
-                    number(1.0 / r.frame_interval_s) + " fps, flow windows only";
-  s["tgx_instantaneous_mm2_s2"] = opt(inst_vx.variance_population());
-  s["tgx_instantaneous_note"] = "from the DEM's instantaneous velocities: NOT comparable with footage";
-  s["region_mm"] = {sp.region_mm.x0, sp.region_mm.x1, sp.region_mm.y0, sp.region_mm.y1};
-  s["stats_samples"] = stats ? stats->n_samples : 0;
-  s["stats_frames"] = stats ? stats->n_frames : 0;
-  s["stats_warnings"] = stats ? nlohmann::json(stats->warnings) : nlohmann::json::array();
-  nlohmann::json windows = nlohmann::json::array();
-  for (const auto& w : r.windows) windows.push_back({{"t0_s", w.t0_s}, {"t1_s", w.t1_s}, {"exits", w.exits}});
-  s["flow_windows"] = windows;
-  s["flow_window_total_s"] = q.window_total_s;
+nlohmann::json clogs_json(const RunResult& r) {
   nlohmann::json clogs = nlohmann::json::array();
-  std::map<std::string, int> types;
-  for (const auto& c : r.clogs) {
+  for (const auto& c : r.clogs)
     clogs.push_back({{"time_s", c.time_s}, {"last_exit_s", c.last_exit_s}, {"type", c.type},
                      {"grains_left", c.grains_left}, {"kicked", c.kicked}});
-    ++types[c.type];
-  }
-  s["n_clogs"] = r.clogs.size();
-  s["clogs"] = clogs;
-  s["clog_types"] = types;
-  s["first_clog_type"] = r.clogs.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.clogs.front().type);
-  s["first_clog_s"] = r.clogs.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.clogs.front().time_s);
+  return clogs;
+}
+
+nlohmann::json flow_windows_json(const RunResult& r) {
+  nlohmann::json windows = nlohmann::json::array();
+  for (const auto& w : r.windows) windows.push_back({{"t0_s", w.t0_s}, {"t1_s", w.t1_s}, {"exits", w.exits}});
+  return windows;
+}
+
+namespace {
+
+// Region A statistics of the camera-rate positions inside the flow windows
+// (a crop around A keeps the table small), and the instantaneous Vx beside them.
+struct RegionA {
+  analysis::StatsParams params;
+  std::optional<analysis::RegionStats> stats;  ///< absent without samples
+  analysis::Welford inst_vx;
+};
+
+RegionA region_a_of(const SiloRun& run, const RunInfo& info) {
+  const Scene& scene = run.scene();
+  RegionA a;
+  analysis::StatsParams& sp = a.params;
+  sp = analysis::stats_params(Config(), info);
+  sp.disk_diameter_mm = scene.diameter_mm;
+  const double m = 3 * scene.diameter_mm;
+  RecordedSelection in_crop;
+  in_crop.flow_windows_only = true;
+  in_crop.crop_mm = Rect{sp.region_mm.x0 - m, sp.region_mm.x1 + m, sp.region_mm.y0 - m, sp.region_mm.y1 + m};
+  Trajectories t = recorded_trajectories(run, in_crop);
+  t.info = info;
+  for (std::size_t k = 0; k < t.points.size(); ++k)
+    if (sp.region_mm.contains(t.points[k].x_mm, t.points[k].y_mm)) a.inst_vx.add(t.vx_instantaneous_mm_s[k]);
+  if (!t.points.empty()) a.stats = analysis::region_stats(t, sp);
+  return a;
+}
+
+// The run's numerics: contact law, time step, cost.
+void add_numerics(nlohmann::json& s, const Scene& scene, const RunResult& r, const RunInfo& info, int threads) {
   s["n_exited"] = r.exit_times_s.size();
   s["n_grains"] = scene.n_grains;
   s["fill_method"] = to_string(scene.fill_method);
@@ -170,6 +148,46 @@ nlohmann::json summarise(const SiloRun& run) {
   s["grain_steps_per_s"] = r.wall_s > 0 ? r.grain_steps / r.wall_s : 0.0;
   s["threads"] = threads;
   s["seed"] = scene.seed;
+}
+
+}  // namespace
+
+nlohmann::json summarise(const SiloRun& run) {
+  const Scene& scene = run.scene();
+  const RunResult& r = run.result();
+  const int threads = run.control().threads;
+  const RunInfo info = run_info(scene, threads);
+  const RegionA a = region_a_of(run, info);
+  const analysis::StatsParams& sp = a.params;
+  const std::optional<analysis::RegionStats>& stats = a.stats;
+  const analysis::Welford& inst_vx = a.inst_vx;
+  const FlowRate q = flow_rate(r, scene.grain_mass_g());
+  auto opt = [](const std::optional<double>& v) { return v ? json_or_null(*v) : nlohmann::json(nullptr); };
+
+  nlohmann::json s;
+  s["q_grains_s"] = opt(q.q_grains_s);
+  s["q_g_s"] = opt(q.q_g_s);
+  // Every row of the observables table, keyed as in stats.json (null without
+  // samples); psi6 is exact here: the crop margin 3 d > the 1.2 d neighbour reach.
+  s.update(analysis::observables_json(stats ? *stats : analysis::RegionStats{}));
+  s["tgx_method"] = "region A, velocities by the analysis module from positions sampled at " +
+                    number(1.0 / r.frame_interval_s) + " fps, flow windows only";
+  s["tgx_instantaneous_mm2_s2"] = opt(inst_vx.variance_population());
+  s["tgx_instantaneous_note"] = "from the DEM's instantaneous velocities: NOT comparable with footage";
+  s["region_mm"] = {sp.region_mm.x0, sp.region_mm.x1, sp.region_mm.y0, sp.region_mm.y1};
+  s["stats_samples"] = stats ? stats->n_samples : 0;
+  s["stats_frames"] = stats ? stats->n_frames : 0;
+  s["stats_warnings"] = stats ? nlohmann::json(stats->warnings) : nlohmann::json::array();
+  s["flow_windows"] = flow_windows_json(r);
+  s["flow_window_total_s"] = q.window_total_s;
+  std::map<std::string, int> types;
+  for (const auto& c : r.clogs) ++types[c.type];
+  s["n_clogs"] = r.clogs.size();
+  s["clogs"] = clogs_json(r);
+  s["clog_types"] = types;
+  s["first_clog_type"] = r.clogs.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.clogs.front().type);
+  s["first_clog_s"] = r.clogs.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.clogs.front().time_s);
+  add_numerics(s, scene, r, info, threads);
   const NominalCamera cam = nominal_camera(scene, r.frame_interval_s);
   s["camera"] = {{"mm_per_px", cam.mm_per_px}, {"width_px", cam.width_px}, {"height_px", cam.height_px},
                  {"fps", cam.fps}, {"note", "nominal camera (scene [camera]); the exit centre at the frame's bottom centre"}};
@@ -178,6 +196,47 @@ nlohmann::json summarise(const SiloRun& run) {
   s["scene"] = scene.as_json;
   s["set"] = scene.overrides;
   return s;
+}
+
+nlohmann::json trajectories_parameters(const SiloRun& run, const RunInfo& info) {
+  const Scene& scene = run.scene();
+  const RunResult& r = run.result();
+  nlohmann::json params;
+  params["run"] = to_json(info);
+  params["scene"] = scene.as_json;
+  params["dem"] = {{"frame_steps", r.frame_steps}, {"frame_interval_s", r.frame_interval_s},
+                   {"effective_fps", 1.0 / r.frame_interval_s}, {"t_unit_s", scene.t_unit_s()},
+                   {"v_unit_mm_s", scene.v_unit_mm_s()},
+                   {"velocity_instantaneous", "DEM velocities at the sample instant, NOT camera-comparable"}};
+  // The summary's flow windows, so that `ptv stats` uses the same ones by default.
+  nlohmann::json flow_windows = nlohmann::json::array();
+  for (const auto& w : r.windows) flow_windows.push_back({w.t0_s, w.t1_s});
+  params["dem"]["flow_windows_s"] = flow_windows;
+  params["geometry_mm"] = to_json(cell_outline(scene));
+  // The nominal camera at the DEM's exact sampling rate, so `ptv render` and
+  // `ptv stats` use the right frame rate, bead size and exit position.
+  const NominalCamera nc = nominal_camera(scene, r.frame_interval_s);
+  calib::Calibration cam;
+  cam.fps = nc.fps;
+  cam.mm_per_px = nc.mm_per_px;
+  cam.diameter_mm = nc.diameter_mm;
+  params["calibration"] = calib::to_json(cam, nc.width_px, nc.height_px);
+  return params;
+}
+
+std::string loadcell_csv(const RunResult& r) {
+  std::ostringstream lc;
+  lc << "time_s,mass_g\n";
+  for (const auto& s : r.loadcell) lc << number(s[0]) << ',' << number(s[1]) << '\n';
+  return lc.str();
+}
+
+std::string exit_counts_csv(const RunResult& r) {
+  std::ostringstream ec;
+  ec << "time_s,grain_id,exited\n";
+  for (std::size_t k = 0; k < r.exit_times_s.size(); ++k)
+    ec << number(r.exit_times_s[k]) << ',' << r.exit_ids[k] << ',' << (k + 1) << '\n';
+  return ec.str();
 }
 
 // Walls, floor and obstacle spheres in the physical frame (mm, y down, origin at

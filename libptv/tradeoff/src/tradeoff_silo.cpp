@@ -102,21 +102,10 @@ SiloRunResult run_silo(const TradeoffSilo& silo, double kn, double steps_per_col
 
   if (keep_frames) {
     // The frames inside the flow windows (start-up left out), every grain recorded.
-    Trajectories& t = r.frames_in_window;
-    t.frame_interval_s = res.frame_interval_s;
-    t.info = dem::run_info(scene, control.threads);
-    dem::FrameLogReader log(run.frame_log_path());
-    dem::PhysicalFrame f;
-    while (log.next(f)) {
-      bool in = false;
-      for (const auto& w : res.windows) in = in || (f.time_s >= w.t0_s && f.time_s <= w.t1_s);
-      if (!in) continue;
-      for (std::size_t k = 0; k < f.points.size(); ++k) {
-        t.points.push_back(f.points[k]);
-        t.vx_instantaneous_mm_s.push_back(f.vx_mm_s.at(k));
-        t.vy_instantaneous_mm_s.push_back(f.vy_mm_s.at(k));
-      }
-    }
+    dem::RecordedSelection in_windows;
+    in_windows.flow_windows_only = true;
+    r.frames_in_window = dem::recorded_trajectories(run, in_windows);
+    r.frames_in_window.info = dem::run_info(scene, control.threads);
   }
   return r;
 }

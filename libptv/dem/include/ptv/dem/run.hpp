@@ -10,10 +10,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "ptv/core/geometry.hpp"
+#include "ptv/core/tables.hpp"
 #include "ptv/dem/integrator.hpp"
 #include "ptv/dem/recorder.hpp"
 #include "ptv/dem/scene.hpp"
@@ -50,6 +53,8 @@ struct RunResult {
   double grain_steps = 0;                ///< sum over steps of grains simulated
   double wall_s = 0;                     ///< wall time spent stepping (all sessions)
   std::string end_reason;
+  /// Whether t (s after opening) lies in one of the flow windows (closed).
+  bool in_flow_window(double t_s) const;
 };
 
 struct RunControl {
@@ -124,5 +129,18 @@ class SiloRun {
   std::int64_t last_checkpoint_step_ = 0;
   std::int64_t session_start_step_ = 0;
 };
+
+/// Which recorded frames and grains become trajectories.
+struct RecordedSelection {
+  bool flow_windows_only = false;  ///< only frames inside the run's flow windows
+  std::optional<Rect> crop_mm;     ///< only grains inside (physical frame, mm); absent: all
+};
+
+/// The run's frame log as physical trajectories: positions and the DEM's
+/// instantaneous velocities (parallel columns), frame_interval_s set, `info`
+/// left to the caller. The one frame log -> Trajectories conversion; `ptv
+/// simulate` streams the log into trajectories.h5 frame by frame instead
+/// (a long run's log need not fit in memory).
+Trajectories recorded_trajectories(const SiloRun& run, const RecordedSelection& selection = {});
 
 }  // namespace ptv::dem

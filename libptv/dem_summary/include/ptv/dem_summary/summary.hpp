@@ -17,6 +17,7 @@
 
 #include "ptv/core/cell_outline.hpp"
 #include "ptv/core/tables.hpp"
+#include "ptv/core/units.hpp"
 #include "ptv/dem/run.hpp"
 #include "ptv/dem/scene.hpp"
 
@@ -31,11 +32,11 @@ RunInfo run_info(const Scene& scene, int threads);
 /// at the bottom centre of the frame, as the calibration assumes without an
 /// exit position: exit_px = ((width - 1)/2, height - 0.5).
 struct NominalCamera {
-  double mm_per_px = 0.26;
+  double mm_per_px = units::paper_mm_per_px;
   int width_px = 832, height_px = 880;
   std::array<double, 2> exit_px{415.5, 879.5};  ///< px (x right, y down)
-  double fps = 500;                             ///< 1 / frame interval of the run
-  double diameter_mm = 6.35;
+  double fps = units::paper_fps;                ///< 1 / frame interval of the run
+  double diameter_mm = units::paper_diameter_mm;
 };
 NominalCamera nominal_camera(const Scene& scene, double frame_interval_s);
 
@@ -47,10 +48,27 @@ struct FlowRate {
 };
 FlowRate flow_rate(const RunResult& result, double grain_mass_g);
 
+/// The run's clogs (time_s, last_exit_s, type, grains_left, kicked) and flow
+/// windows (t0_s, t1_s, exits) as JSON arrays, as summary.json and the Python
+/// module list them.
+nlohmann::json clogs_json(const RunResult& result);
+nlohmann::json flow_windows_json(const RunResult& result);
+
 /// summary.json of a finished run (keys in docs/dem.md, "Outputs"). Reads the
 /// run's frame log for the statistics; echoes the effective scene and its
 /// --set overrides.
 nlohmann::json summarise(const SiloRun& run);
+
+/// The /parameters of the run's trajectories.h5 (`ptv simulate`): run, scene,
+/// the DEM's sampling (frame steps and interval, units, flow windows), the cell
+/// outline and the nominal camera as a calibration (no exit_px: the
+/// calibration's bottom-centre default is the nominal camera's exit).
+nlohmann::json trajectories_parameters(const SiloRun& run, const RunInfo& info);
+
+/// loadcell.csv (time_s,mass_g) and exit_counts.csv (time_s,grain_id,exited)
+/// of a run, numbers to 17 significant digits.
+std::string loadcell_csv(const RunResult& result);
+std::string exit_counts_csv(const RunResult& result);
 
 /// Walls, floor and obstacle spheres in the physical frame (mm, y down, origin
 /// at the exit centre on the floor surface), for the field figures of `ptv stats`
