@@ -56,6 +56,17 @@ TEST(OrderStats, MedianAveragesTheTwoMiddleValues) {
   EXPECT_TRUE(std::isnan(median({})));
 }
 
+TEST(OrderStats, UpperMedianIsAnInputAndInPlaceReordersOnlyTheSpan) {
+  EXPECT_DOUBLE_EQ(median_high({3, 1, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(median_high({4, 1, 3, 2}), 3.0);  // the larger middle value
+  EXPECT_TRUE(std::isnan(median_high({})));
+  // The first four of a buffer: 9 and 8 beyond the span are not looked at.
+  std::vector<double> buffer{4, 1, 3, 2, 9, 8};
+  EXPECT_DOUBLE_EQ(median_in_place(std::span<double>(buffer.data(), 4)), 2.5);
+  EXPECT_DOUBLE_EQ(buffer[4], 9.0);
+  EXPECT_DOUBLE_EQ(median_high_in_place(std::span<double>(buffer.data(), 4)), 3.0);
+}
+
 TEST(OrderStats, MadSigmaIgnoresAMinorityOfOutliers) {
   // |v - 3| = 2, 1, 0, 1, 997: median 1, so 1.4826.
   EXPECT_DOUBLE_EQ(mad_sigma({1, 2, 3, 4, 1000}), 1.4826);

@@ -27,6 +27,7 @@
 
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/config.hpp"
+#include "ptv/core/order_stats.hpp"
 #include "ptv/imaging/detect.hpp"
 #include "ptv/io/frames.hpp"
 #include "ptv/tracking/link.hpp"
@@ -36,13 +37,6 @@ namespace {
 
 constexpr int kDiscsByEye = 73;
 constexpr int kFrames = 60;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
 
 TEST(DiscsFootage, NearlyEveryDiscInEveryFrameAndLongSmoothTracks) {
   const std::string root = PTV_SOURCE_DIR;
@@ -101,13 +95,13 @@ TEST(DiscsFootage, NearlyEveryDiscInEveryFrameAndLongSmoothTracks) {
   const double fraction_30 = static_cast<double>(in_tracks_30) / static_cast<double>(total);
   std::printf("[discs.mp4] %zu detections (%.1f / frame, %zu..%zu), %zu tracks, %d >= 50 frames, median length %.0f, "
               "%.3f of detections in tracks >= 30 frames, median RMS 2nd difference %.3f px\n",
-              total, static_cast<double>(total) / kFrames, fewest, most, by_id.size(), long_tracks, median(lengths), fraction_30,
-              median(rms_second_diff));
+              total, static_cast<double>(total) / kFrames, fewest, most, by_id.size(), long_tracks, median_high(lengths), fraction_30,
+              median_high(rms_second_diff));
   // Most discs are followed through (nearly) the whole clip.
   EXPECT_GE(long_tracks, static_cast<int>(0.8 * kDiscsByEye));
-  EXPECT_GE(median(lengths), 0.75 * kFrames);
+  EXPECT_GE(median_high(lengths), 0.75 * kFrames);
   EXPECT_GE(fraction_30, 0.9);
-  EXPECT_LE(median(rms_second_diff), 1.5);
+  EXPECT_LE(median_high(rms_second_diff), 1.5);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/levenberg_marquardt.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/units.hpp"
 
@@ -128,23 +129,15 @@ BeverlooFit fit_beverloo(const std::vector<BeverlooPoint>& pts, const BeverlooOp
     fit.iterations = it + 1;
     const Eigen::Matrix2d H = P.normal_matrix(C, k);
     const Eigen::Vector2d g = P.gradient(r);
-    bool improved = false;
-    for (int tries = 0; tries < 30 && !improved; ++tries) {
-      Eigen::Matrix2d Hd = H;
-      Hd.diagonal() *= (1 + lambda);
-      const Eigen::Vector2d step = Hd.ldlt().solve(g);
+    // Marquardt's damping (lambda H_ii), lambda / 10 on success (not below 1e-12), x 10 on failure, 30 tries.
+    constexpr LmSchedule kSchedule{.down = 10, .min_lambda = 1e-12, .up = 10, .max_tries = 30, .diagonal_floor = 0};
+    const bool improved = lm_iteration(H, g, lambda, kSchedule, [&](const Eigen::Vector2d& step) {
       const double C2 = C + step(0), k2 = k + step(1);
-      if (!std::isfinite(C2) || !std::isfinite(k2) || k2 >= k_max) {
-        lambda *= 10;
-        continue;
-      }
+      if (!std::isfinite(C2) || !std::isfinite(k2) || k2 >= k_max) return LmStep::rejected;
       Eigen::VectorXd r2;
       P.residuals(C2, k2, r2);
       const double chi2_new = P.cost(r2);
-      if (chi2_new > chi2) {
-        lambda *= 10;
-        continue;
-      }
+      if (chi2_new > chi2) return LmStep::rejected;
       const double rel = (chi2 - chi2_new) / std::max(chi2, 1e-300);
       const bool small_step =
           std::fabs(step(0)) <= 1e-10 * (1 + std::fabs(C)) && std::fabs(step(1)) <= 1e-10 * (1 + std::fabs(k));
@@ -152,10 +145,9 @@ BeverlooFit fit_beverloo(const std::vector<BeverlooPoint>& pts, const BeverlooOp
       k = k2;
       r = r2;
       chi2 = chi2_new;
-      lambda = std::max(lambda / 10, 1e-12);
-      improved = true;
       if (rel < 1e-14 || small_step) converged = true;
-    }
+      return LmStep::accepted;
+    });
     if (!improved) converged = true;  // no downhill step left: at the minimum
   }
   if (!converged || !std::isfinite(C) || !std::isfinite(k))

@@ -20,9 +20,13 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <span>
 #include <type_traits>
 
 #include <opencv2/imgproc.hpp>
+
+#include "ptv/core/order_stats.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::imaging::detail {
 
@@ -203,7 +207,7 @@ bool kasa_fit(const double* px, const double* py, const double* w, const char* u
 }
 
 // The k-th smallest of v[0..n) (v reordered). A disk has a few dozen rays and
-// needs four such ranks: insertion sort beats nth_element's set-up there.
+// needs such a rank (the upper quartile): insertion sort beats nth_element's set-up there.
 double select_in_place(double* v, int n, int k) {
   if (n > 48) {
     std::nth_element(v, v + k, v + n);
@@ -217,8 +221,6 @@ double select_in_place(double* v, int n, int k) {
   }
   return v[k];
 }
-
-double median_in_place(double* v, int n) { return select_in_place(v, n, n / 2); }
 
 }  // namespace
 
@@ -240,8 +242,8 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
   if (static_cast<int>(directions.size()) != 2 * n) {
     directions.resize(2 * static_cast<std::size_t>(n));
     for (int k = 0; k < n; ++k) {
-      directions[2 * k] = std::cos(2 * M_PI * k / n);
-      directions[2 * k + 1] = std::sin(2 * M_PI * k / n);
+      directions[2 * k] = std::cos(2 * units::pi * k / n);
+      directions[2 * k + 1] = std::sin(2 * units::pi * k / n);
     }
   }
   const double* const dir = directions.data();
@@ -293,26 +295,13 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
     }
     if (!kasa_fit(px.data(), py.data(), w.data(), use.data(), n, cx, cy, fx, fy, fr)) return out;
     // Trim rays far from the circle (contacts, neighbours), twice, as refine_outline.
-    int n_in = 0;
     for (int trim = 0; trim < 2; ++trim) {
-      const int m = distances(fx, fy, fr);
-      if (m < 6) return out;
-      const double thr = std::clamp(3.5 * 1.4826 * median_in_place(res.data(), m), 0.3 * scale, outlier_px);
-      n_in = 0;
-      rms = 0;
-      for (int k = 0; k < n; ++k) {
-        if (!use[k]) continue;
-        if (dist[k] > thr) {
-          use[k] = 0;
-        } else {
-          ++n_in;
-          rms += dist[k] * dist[k];
-        }
-      }
-      if (n_in < 6) return out;
+      if (distances(fx, fy, fr) < 6) return out;
+      const Trim t = mad_trim(dist.data(), use.data(), n, 0.3 * scale, outlier_px, res.data());
+      rms = t.rms_px;
+      if (t.kept < 6) return out;
       if (!kasa_fit(px.data(), py.data(), w.data(), use.data(), n, fx, fy, fx, fy, fr)) return out;
     }
-    rms = std::sqrt(rms / n_in);
     const double moved = std::sqrt((fx - cx) * (fx - cx) + (fy - cy) * (fy - cy));
     cx = fx;
     cy = fy;
@@ -334,7 +323,7 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
   out.x = fx;
   out.y = fy;
   out.r = fr;
-  out.contrast = median_in_place(res.data(), m);
+  out.contrast = median_high_in_place(std::span<double>(res.data(), static_cast<std::size_t>(m)));
   const double rel_rms = rms / scale;
   out.quality = (static_cast<double>(consistent) / n_inside) / (1.0 + rel_rms * rel_rms);
   out.ok = true;
@@ -433,7 +422,7 @@ void learn_guided(const cv::Mat& image, const OutlineStage& stage, const DetectP
   }
   s.narrow_first = n_tried >= 10 && std::sqrt(sum_d2 / n_tried) <= kNarrowWindowAgreementPx;
   s.report.first_window_px = s.narrow_first ? 1 : 2;
-  s.reference_contrast = contrasts.empty() ? 0.0 : median_in_place(contrasts.data(), static_cast<int>(contrasts.size()));
+  s.reference_contrast = contrasts.empty() ? 0.0 : median_high_in_place(contrasts);
   s.ready = true;
   s.frames_since_full = 0;
   s.force_full = false;
@@ -511,7 +500,7 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
   // Half-resolution px: a third of a disk (eroded). A grain less than about
   // half in view (entering through the border) cannot be fitted yet; it is
   // tried again in the next frames as it comes in.
-  const double min_area = 0.35 * M_PI * 0.25 * p.r_min_px * p.r_min_px;
+  const double min_area = 0.35 * units::pi * 0.25 * p.r_min_px * p.r_min_px;
   std::vector<cv::Rect> boxes;
   const int pad = static_cast<int>(std::ceil(p.r_max_px + 4));
   if (cv::countNonZero(s.eroded) >= min_area) {

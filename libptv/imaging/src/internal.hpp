@@ -39,6 +39,18 @@ struct CircleFit {
 /// distances. Never returns start's ok: a failed fit is ok = false.
 CircleFit fit_circle(const std::vector<Eigen::Vector2d>& pts, const std::vector<double>& w, const std::vector<char>& use,
                      const CircleFit& start);
+/// One round of the outline fits' outlier trim (refine_outline, refine_near):
+/// of the points in use, those farther from the fitted circle than 3.5 x
+/// 1.4826 x the median distance (a robust 3.5 sigma, clamped to [min_px,
+/// max_px]) are dropped. dist[k] = |distance of point k to the circle - r|,
+/// read where use[k]; scratch holds >= n doubles. Returns the points kept and
+/// their rms distance (px).
+struct Trim {
+  int kept = 0;
+  double rms_px = 0;
+};
+Trim mad_trim(const double* dist, char* use, int n, double min_px, double max_px, double* scratch);
+
 /// Pixels at the frame's maximum when there are many (a clipped sensor), else empty.
 cv::Mat saturation_mask(const cv::Mat& image);
 

@@ -15,10 +15,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
 
 #include <Eigen/Dense>
 
 #include "internal.hpp"
+#include "ptv/core/order_stats.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::imaging::detail {
 
@@ -77,6 +80,27 @@ CircleFit fit_circle(const std::vector<Eigen::Vector2d>& pts, const std::vector<
   f.r = r;
   f.ok = std::isfinite(f.x) && std::isfinite(f.y) && r > 0 && std::isfinite(r);
   return f;
+}
+
+Trim mad_trim(const double* dist, char* use, int n, double min_px, double max_px, double* scratch) {
+  int m = 0;
+  for (int k = 0; k < n; ++k)
+    if (use[k]) scratch[m++] = dist[k];
+  const double thr = std::clamp(3.5 * 1.4826 * median_high_in_place(std::span<double>(scratch, static_cast<std::size_t>(m))),
+                                min_px, max_px);
+  Trim t;
+  double sum_sq = 0;
+  for (int k = 0; k < n; ++k) {
+    if (!use[k]) continue;
+    if (dist[k] > thr) {
+      use[k] = 0;
+    } else {
+      ++t.kept;
+      sum_sq += dist[k] * dist[k];
+    }
+  }
+  t.rms_px = t.kept > 0 ? std::sqrt(sum_sq / t.kept) : 0.0;
+  return t;
 }
 
 namespace {
@@ -178,13 +202,6 @@ double consensus_radius(const std::vector<RayEdge>& rays, double lo, double hi, 
   return h[best] > 0 ? lo + (best + 0.5) * bin : -1;
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 }  // namespace
 
 Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_sign, const DetectParams& p) {
@@ -192,8 +209,8 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
   const int n_rays = p.n_rays;
   std::vector<double> cs(n_rays), sn(n_rays);
   for (int k = 0; k < n_rays; ++k) {
-    cs[k] = std::cos(2 * M_PI * k / n_rays);
-    sn[k] = std::sin(2 * M_PI * k / n_rays);
+    cs[k] = std::cos(2 * units::pi * k / n_rays);
+    sn[k] = std::sin(2 * units::pi * k / n_rays);
   }
   CircleFit cur{seed.x, seed.y, seed.r, true};
   Candidate out = seed;
@@ -257,30 +274,18 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
     // Trim rays far from the circle (neighbours, highlights), twice.
     double rms = 0;
     int n_in = 0;
+    std::vector<double> dist(n_rays), scratch(n_rays);
     for (int trim = 0; trim < 3; ++trim) {
-      std::vector<double> res;
       for (int k = 0; k < n_rays; ++k)
-        if (use[k]) res.push_back(std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r));
-      const double mad = median_of(res);
-      const double thr = std::clamp(3.5 * 1.4826 * mad, 0.3 * scale, outlier_px);
-      n_in = 0;
-      rms = 0;
-      for (int k = 0; k < n_rays; ++k) {
-        if (!use[k]) continue;
-        const double r = std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r);
-        if (r > thr) {
-          use[k] = 0;
-        } else {
-          ++n_in;
-          rms += r * r;
-        }
-      }
+        if (use[k]) dist[k] = std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r);
+      const Trim t = mad_trim(dist.data(), use.data(), n_rays, 0.3 * scale, outlier_px, scratch.data());
+      n_in = t.kept;
+      rms = t.rms_px;
       if (n_in < 6) return out;
       CircleFit g = fit_circle(pts, w, use, f);
       if (!g.ok) return out;
       f = g;
     }
-    rms = std::sqrt(rms / n_in);
     // The centre may not wander off the seed's disk, and the radius stays in range.
     if (std::hypot(f.x - seed.x, f.y - seed.y) > seed.r || f.r < rho_a || f.r > rho_b) return out;
     cur = f;
@@ -297,7 +302,7 @@ Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_
     out.x = f.x;
     out.y = f.y;
     out.r = f.r;
-    out.contrast = median_of(in_strengths);
+    out.contrast = median_high(std::move(in_strengths));  // the rays in use: >= 6
     const double rel_rms = rms / scale;  // px at r ~ 12
     out.quality = (static_cast<double>(consistent) / n_inside) / (1.0 + rel_rms * rel_rms);
     out.ok = true;

@@ -16,6 +16,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "model.hpp"
+#include "ptv/core/levenberg_marquardt.hpp"
+#include "ptv/core/order_stats.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::imaging::detail {
 
@@ -133,6 +136,22 @@ void render_window(const ShadedParams& s, double cx, double cy, const Window& w,
   }
 }
 
+// The pixels within `reach` of p's centre (finite ones), and there the image
+// minus the other spheres' light.
+void cut_window(const cv::Mat& image, const cv::Mat& others, const ModelParticle& p, double reach, Window& w,
+                std::vector<double>& target) {
+  for (int i = std::max(0, static_cast<int>(std::ceil(p.y - reach)));
+       i <= std::min(image.rows - 1, static_cast<int>(std::floor(p.y + reach))); ++i)
+    for (int j = std::max(0, static_cast<int>(std::ceil(p.x - reach)));
+         j <= std::min(image.cols - 1, static_cast<int>(std::floor(p.x + reach))); ++j) {
+      if (std::hypot(j - p.x, i - p.y) >= reach || !std::isfinite(image.at<float>(i, j))) continue;
+      w.pixel.push_back(i * image.cols + j);
+      w.du.push_back(j - p.x);
+      w.dv.push_back(i - p.y);
+      target.push_back(image.at<float>(i, j) - others.at<float>(i, j));
+    }
+}
+
 }  // namespace
 
 ShadedParams initial_shaded(const cv::Mat& image, const std::vector<Candidate>& particles, double r0) {
@@ -194,15 +213,11 @@ ShadedParams initial_shaded(const cv::Mat& image, const std::vector<Candidate>& 
     s.light_y = 0.5 * image.rows;
     s.light_z = 3 * extent;
   }
-  auto median = [](std::vector<double> x) {
-    if (x.empty()) return 0.0;
-    std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
-    return x[x.size() / 2];
-  };
-  const double m = std::max(1e-3, median(body) - s.background);
+  auto median_or_0 = [](const std::vector<double>& x) { return x.empty() ? 0.0 : median_high(x); };
+  const double m = std::max(1e-3, median_or_0(body) - s.background);
   s.ambient = s.background + 0.3 * m;
   s.diffuse = 0.8 * m;
-  s.specular = std::max(0.0, median(peak) - median(body));
+  s.specular = std::max(0.0, median_or_0(peak) - median_or_0(body));
   return s;
 }
 
@@ -214,20 +229,8 @@ ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& ps, co
   const std::size_t m = subset.size();
   std::vector<Window> windows(m);
   std::vector<std::vector<double>> target(m);  // image minus the other spheres' light
-  for (std::size_t q = 0; q < m; ++q) {
-    const auto& p = ps[static_cast<std::size_t>(subset[q])];
-    const double reach = r0 + 2.0;
-    for (int i = std::max(0, static_cast<int>(std::ceil(p.y - reach)));
-         i <= std::min(image.rows - 1, static_cast<int>(std::floor(p.y + reach))); ++i)
-      for (int j = std::max(0, static_cast<int>(std::ceil(p.x - reach)));
-           j <= std::min(image.cols - 1, static_cast<int>(std::floor(p.x + reach))); ++j) {
-        if (std::hypot(j - p.x, i - p.y) >= reach || !std::isfinite(image.at<float>(i, j))) continue;
-        windows[q].pixel.push_back(i * image.cols + j);
-        windows[q].du.push_back(j - p.x);
-        windows[q].dv.push_back(i - p.y);
-        target[q].push_back(image.at<float>(i, j) - others.at<float>(i, j));
-      }
-  }
+  for (std::size_t q = 0; q < m; ++q)
+    cut_window(image, others, ps[static_cast<std::size_t>(subset[q])], r0 + 2.0, windows[q], target[q]);
   // Unknowns: the shading parameters, then per subset sphere (ex, ey, g): its
   // centre's offset from where its window was cut, and its gain. Fitting the
   // centres together with the shading avoids a slow zig-zag between the two
@@ -308,12 +311,10 @@ ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& ps, co
       N.block(u, 0, 3, P) = N.block(0, u, P, 3).transpose();
       rhs.segment(u, 3) = -Jl.transpose() * r.segment(b0, len);
     }
-    bool improved = false;
-    for (int attempt = 0; attempt < 6 && !improved; ++attempt) {
-      Eigen::MatrixXd Aug = N;
-      for (int c = 0; c < nu; ++c) Aug(c, c) += lambda * std::max(N(c, c), 1e-12);
-      const Eigen::VectorXd delta = Aug.ldlt().solve(rhs);
-      if (!delta.allFinite()) break;
+    // Lambda / 3 on success (not below 1e-6), x 4 on failure, 6 tries.
+    constexpr LmSchedule kSchedule{.down = 3, .min_lambda = 1e-6, .up = 4, .max_tries = 6, .diagonal_floor = 1e-12};
+    const bool improved = lm_iteration(N, rhs, lambda, kSchedule, [&](const Eigen::VectorXd& delta) {
+      if (!delta.allFinite()) return LmStep::stop;
       auto v = base;
       for (int c = 0; c < P; ++c) v[c] += delta[c];
       const ShadedParams trial = clamp_params(ShadedParams::from_array(v), r0);
@@ -326,19 +327,15 @@ ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& ps, co
       }
       residuals(trial, trial_local, r_try);
       const double c_try = r_try.squaredNorm();
-      if (c_try < cost) {
-        const double gain = (cost - c_try) / cost;
-        cur = trial;
-        local = trial_local;
-        r = r_try;
-        cost = c_try;
-        lambda = std::max(1e-6, lambda / 3);
-        improved = true;
-        if (gain < 1e-7) it = iterations;  // converged
-      } else {
-        lambda *= 4;
-      }
-    }
+      if (!(c_try < cost)) return LmStep::rejected;
+      const double gain = (cost - c_try) / cost;
+      cur = trial;
+      local = trial_local;
+      r = r_try;
+      cost = c_try;
+      if (gain < 1e-7) it = iterations;  // converged
+      return LmStep::accepted;
+    });
     if (!improved) break;
   }
   for (std::size_t q = 0; q < m; ++q) {
@@ -388,7 +385,7 @@ Appearance rendered_appearance(const ShadedParams& s, const cv::Size& frame, int
     double sum = 0;
     constexpr int kAngles = 64;
     for (int q = 0; q < kAngles; ++q) {
-      const double t = 2 * M_PI * q / kAngles;
+      const double t = 2 * units::pi * q / kAngles;
       const double fx = rho * std::cos(t) / a.grid_h + o, fy = rho * std::sin(t) / a.grid_h + o;
       const int j = static_cast<int>(fx), i = static_cast<int>(fy);
       if (j < 0 || i < 0 || j + 1 >= centre.cols || i + 1 >= centre.rows) continue;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace ptv {
@@ -19,14 +20,30 @@ inline double quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
-/// Median (mean of the two middle values for an even count) in O(n); NaN if empty.
-inline double median(std::vector<double> v) {
+/// Median of v (reordered; mean of the two middle values for an even count)
+/// in O(n), for buffers the caller reuses; NaN if empty.
+inline double median_in_place(std::span<double> v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   if (v.size() % 2 == 1) return *mid;
   return 0.5 * (*mid + *std::max_element(v.begin(), mid));
 }
+
+/// Median (mean of the two middle values for an even count) in O(n); NaN if empty.
+inline double median(std::vector<double> v) { return median_in_place(v); }
+
+/// The upper median: the middle value for an odd count, the larger of the two
+/// middle values for an even one (always one of the inputs; Python's
+/// statistics.median_high). v is reordered; NaN if empty. The detector's
+/// outline fits trim and grade by it (their tuned thresholds assume it).
+inline double median_high_in_place(std::span<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+inline double median_high(std::vector<double> v) { return median_high_in_place(v); }
 
 /// 1.4826 * median |v - median(v)|: the standard deviation for Gaussian data,
 /// unmoved by a minority of outliers; NaN if empty.
