@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <numbers>
 #include <set>
 #include <string>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/progress.hpp"
+#include "ptv/core/units.hpp"
 #include "ptv/io/frames.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
@@ -107,7 +107,7 @@ void check_scene_size(double r, double phi) {
   if (opt.n_frames > kMaxSceneFrames)
     throw ptv::ConfigError(ptv::describe("--n-frames", "at most " + std::to_string(kMaxSceneFrames) +
                                                            " frames of a generated scene (" + std::to_string(opt.n_frames) + ")"));
-  const double per_frame = std::max(0.0, phi) * opt.width * opt.height / (std::numbers::pi * r * r);
+  const double per_frame = std::max(0.0, phi) * opt.width * opt.height / (ptv::units::pi * r * r);
   if (per_frame * opt.n_frames > kMaxSceneRows)
     throw ptv::ConfigError(ptv::describe("--n-frames", std::to_string(opt.n_frames) + " frames of about " +
                                                            ptv::format_sig(per_frame, 3) + " disks is more than " +
@@ -144,7 +144,7 @@ ptv::synth::RenderOptions render_options() {
     throw ptv::ConfigError(ptv::describe("--blur-px", "must be in [0, " + ptv::format_exact(kMaxBlurPx) + "] px (" +
                                                           ptv::format_exact(opt.blur) + ")"));
   a.noise_sigma = opt.noise, a.blur_sigma_px = opt.blur, a.gradient = opt.gradient;
-  a.gradient_angle_rad = opt.gradient_angle_deg * std::numbers::pi / 180.0;
+  a.gradient_angle_rad = opt.gradient_angle_deg * ptv::units::pi / 180.0;
   a.exposure_frames = opt.exposure, a.bit_depth = opt.bit_depth;
   for (const auto& text : opt.obstacle_circles) {
     ptv::synth::Obstacle ob;

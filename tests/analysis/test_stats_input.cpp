@@ -16,6 +16,7 @@
 #include "ptv/calib/calibration.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/output_dir.hpp"
+#include "ptv/core/units.hpp"
 #include "ptv/io/h5md.hpp"
 #include "ptv/io/tracks_csv.hpp"
 
@@ -162,7 +163,7 @@ TEST_F(StatsInput, TrackpyCsvWithIndexAndNoRadius) {
   EXPECT_EQ(j["n_samples"].get<int>(), 20 * 48);
   // Measured radii: each disk has the calibration's bead radius, so phi is the
   // nominal one: 20 whole disks of 6.35 mm in the 50 x 30 mm region.
-  EXPECT_NEAR(j["phi"].get<double>(), 20 * 3.14159265358979 * 3.175 * 3.175 / (50.0 * 30.0), 1e-9);
+  EXPECT_NEAR(j["phi"].get<double>(), 20 * ptv::units::pi * 3.175 * 3.175 / (50.0 * 30.0), 1e-9);
   const std::string said = j["assumptions"].dump();
   EXPECT_NE(said.find("no r column"), std::string::npos) << said;
   EXPECT_NE(said.find("mass"), std::string::npos) << said;

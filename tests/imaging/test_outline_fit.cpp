@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "../../libptv/imaging/src/internal.hpp"
+#include "ptv/core/units.hpp"
 
 using ptv::imaging::detail::CircleFit;
 using ptv::imaging::detail::fit_circle;
@@ -39,7 +39,7 @@ const CircleFit kConfidentStart{100, 100, 12, true};
 }  // namespace
 
 TEST(OutlineCircleFit, ExactPointsOnAFullCircle) {
-  const Points s = on_arc(101.3, 98.6, 12.2, 0, 2 * std::numbers::pi * 63 / 64, 64);
+  const Points s = on_arc(101.3, 98.6, 12.2, 0, 2 * ptv::units::pi * 63 / 64, 64);
   const CircleFit f = fit_circle(s.p, s.w, s.use, kConfidentStart);
   ASSERT_TRUE(f.ok);
   EXPECT_NEAR(f.x, 101.3, 1e-9);
@@ -49,7 +49,7 @@ TEST(OutlineCircleFit, ExactPointsOnAFullCircle) {
 
 TEST(OutlineCircleFit, ExactPointsOnAShortArcStillDetermineTheCircle) {
   // 40 degrees of arc: poorly conditioned but exact, so the circle is recovered.
-  const Points s = on_arc(100, 100, 12.2, 0.3, 0.3 + 40 * std::numbers::pi / 180, 10);
+  const Points s = on_arc(100, 100, 12.2, 0.3, 0.3 + 40 * ptv::units::pi / 180, 10);
   const CircleFit f = fit_circle(s.p, s.w, s.use, kConfidentStart);
   ASSERT_TRUE(f.ok);
   EXPECT_NEAR(f.r, 12.2, 1e-6);

@@ -2,19 +2,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <numeric>
 
+#include "ptv/core/units.hpp"
 #include "ptv/synth/coverage.hpp"
 
 using namespace ptv::synth;
 
 TEST(Coverage, RectangleContainingDiskGivesPiR2) {
-  EXPECT_NEAR(disk_rect_area(0.3, -0.2, 5.0, -10, 10, -10, 10), std::numbers::pi * 25.0, 1e-10);
+  EXPECT_NEAR(disk_rect_area(0.3, -0.2, 5.0, -10, 10, -10, 10), ptv::units::pi * 25.0, 1e-10);
 }
 
 TEST(Coverage, HalfAndQuarterDisk) {
-  const double r = 3.7, full = std::numbers::pi * r * r;
+  const double r = 3.7, full = ptv::units::pi * r * r;
   EXPECT_NEAR(disk_rect_area(1, 2, r, 1, 50, -50, 50), full / 2, 1e-10);
   EXPECT_NEAR(disk_rect_area(1, 2, r, 1, 50, 2, 50), full / 4, 1e-10);
   EXPECT_NEAR(disk_rect_area(1, 2, r, -50, 1, -50, 2), full / 4, 1e-10);
@@ -35,7 +35,7 @@ TEST(Coverage, SquareInsideDiskIsItsArea) {
 TEST(Coverage, PixelBlockSumsToDiskAreaAndMatchesFineSampling) {
   const double cx = 10.37, cy = 8.81, r = 6.2;
   auto exact = disk_coverage(cx, cy, r, 0, 0, 24, 20, 0);
-  EXPECT_NEAR(std::accumulate(exact.begin(), exact.end(), 0.0), std::numbers::pi * r * r, 1e-9);
+  EXPECT_NEAR(std::accumulate(exact.begin(), exact.end(), 0.0), ptv::units::pi * r * r, 1e-9);
   // Independent estimate: 64 x 64 subpixel counting per pixel.
   auto fine = disk_coverage(cx, cy, r, 0, 0, 24, 20, 64);
   double worst = 0;

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/units.hpp"
 #include "ptv/synth/render.hpp"
 
 using namespace ptv::synth;
@@ -73,7 +73,7 @@ TEST(Render, IsolatedDiskCentroidAndAreaAreExact) {
       const auto m = darkness_centroid(img, 0.85);
       worst = std::max({worst, std::abs(m.x - x), std::abs(m.y - y)});
       // Coverage sum: darkness / (background - disk) = covered area.
-      worst_area = std::max(worst_area, std::abs(m.mass / 0.7 / (std::numbers::pi * r * r) - 1));
+      worst_area = std::max(worst_area, std::abs(m.mass / 0.7 / (ptv::units::pi * r * r) - 1));
     }
   EXPECT_LT(worst, 0.005) << "centroid error, px";
   EXPECT_LT(worst_area, 1e-3) << "relative coverage error";
@@ -90,7 +90,7 @@ TEST(Render, SupersampledCoverageAlsoCentresWell) {
       const double x = 23 + fx, y = 24 + fy;
       const auto m = darkness_centroid(render_frame({{x, y, r}}, o, 0), 0.85);
       worst = std::max({worst, std::abs(m.x - x), std::abs(m.y - y)});
-      worst_area = std::max(worst_area, std::abs(m.mass / 0.7 / (std::numbers::pi * r * r) - 1));
+      worst_area = std::max(worst_area, std::abs(m.mass / 0.7 / (ptv::units::pi * r * r) - 1));
     }
   std::printf("4x4 supersampling: worst centroid error %.2e px, worst area error %.2e\n", worst, worst_area);
   EXPECT_LT(worst, 0.02);
@@ -149,7 +149,7 @@ TEST(Render, GradientScalesIlluminationAcrossTheFrame) {
   EXPECT_NEAR(value(img, 25, 50), 0.5, 2e-5);
   EXPECT_NEAR(value(img, 25, 100), 0.5 * 1.1, 2e-5);
   EXPECT_NEAR(value(img, 0, 100), value(img, 50, 100), 2e-5);
-  o.appearance.gradient_angle_rad = std::numbers::pi / 2;  // increasing downward
+  o.appearance.gradient_angle_rad = ptv::units::pi / 2;  // increasing downward
   img = render_frame({}, o, 0);
   EXPECT_NEAR(value(img, 0, 30), 0.45, 2e-5);
   EXPECT_NEAR(value(img, 50, 30), 0.55, 2e-5);
@@ -164,7 +164,7 @@ TEST(Render, MotionBlurIsCentredOnTheFrameTimePosition) {
   const auto m = darkness_centroid(img, 0.85);
   EXPECT_NEAR(m.x, 30.0, 0.005);
   EXPECT_NEAR(m.y, 24.0, 0.005);
-  EXPECT_NEAR(m.mass / 0.7, std::numbers::pi * 64, std::numbers::pi * 64 * 1e-3);  // smearing keeps the area
+  EXPECT_NEAR(m.mass / 0.7, ptv::units::pi * 64, ptv::units::pi * 64 * 1e-3);  // smearing keeps the area
   // The smear widens the disk along x only: at 9.5 px from the centre it is still partly dark along x.
   EXPECT_LT(value(img, 24, 39), 0.84);
   EXPECT_NEAR(value(img, 33, 30), 0.85, 2e-5);
@@ -316,7 +316,7 @@ std::array<double, 2> highlight_centre(const cv::Mat& img, double cx, double cy,
 TEST(Render, PointLightHighlightIsWhereTheNormalHalvesLightAndView) {
   // A (nearly) distant light 60 degrees from the camera axis, toward +x: the
   // Blinn-Phong peak is where the normal is tilted by 30 degrees, r sin 30 = 6 px.
-  const double r = 12.0, theta = std::numbers::pi / 3, far = 1e7;
+  const double r = 12.0, theta = ptv::units::pi / 3, far = 1e7;
   const auto o = point_lit(64, 64, {32 + far * std::sin(theta), 32, far * std::cos(theta)});
   const auto img = render_frame({{32, 32, r}}, o, 0);
   const auto at = brightest(img, 32, 32, r);

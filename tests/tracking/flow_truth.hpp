@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "ptv/core/tables.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::test {
 
@@ -24,7 +25,7 @@ inline PixelTracks simple_flow_truth(int width, int height, double r_px, double 
   std::normal_distribution<double> normal(0, 1);
   std::uniform_real_distribution<double> jitter(-1, 1);
   // Hexagonal spacing a for area fraction phi: phi = pi r^2 / (sqrt(3)/2 a^2).
-  const double a = r_px * std::sqrt(2 * M_PI / (std::sqrt(3.0) * phi));
+  const double a = r_px * std::sqrt(2 * ptv::units::pi / (std::sqrt(3.0) * phi));
   const double row = a * std::sqrt(3.0) / 2;
   const double top = -(n_frames * max_speed + 2 * a);
   struct P {

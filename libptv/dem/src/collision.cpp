@@ -4,6 +4,7 @@
 #include <string>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::dem {
 
@@ -16,7 +17,7 @@ Collision hooke_collision(double kn, double gn, double meff) {
     throw ConfigError(describe("dem collision", "Hooke contact is overdamped (gn^2/4 >= kn/m_eff), gn = " +
                                                     std::to_string(gn)));
   Collision c;
-  c.t_c = 3.14159265358979323846 / std::sqrt(w2);
+  c.t_c = units::pi / std::sqrt(w2);
   c.e = std::exp(-0.5 * gn * c.t_c);
   return c;
 }
@@ -33,7 +34,7 @@ Collision two_body_collision(Law law, double kn, double gn, double meff, double 
   // Undamped duration estimate, only to choose the step (the exact constant is 3.2181, see test_collision.cpp).
   const double t_est = law == Law::hertz
                            ? 3.2145 * std::pow(meff / (kn * std::sqrt(reff)), 0.4) * std::pow(v, -0.2)
-                           : 3.14159265358979323846 * std::sqrt(meff / kn);
+                           : units::pi * std::sqrt(meff / kn);
   const double h = t_est / 1e5;
   double x = 0, u = v, t = 0;
   for (long k = 0; k < 100000000L; ++k) {

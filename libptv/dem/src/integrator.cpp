@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "cell_grid.hpp"
+#include "ptv/core/units.hpp"
 #include "ptv/dem/collision.hpp"
 #include "ptv/core/error.hpp"
 #include "serialize.hpp"
@@ -633,7 +634,7 @@ std::unique_ptr<Integrator> make_integrator(World& world, const ContactParams& p
   if (options.t_c <= 0 && !g.radius.empty()) {
     // The shortest grain-grain contact: the smallest grains (mass ~ r^3).
     const double r = *std::min_element(g.radius.begin(), g.radius.end());
-    const double m = unit_density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+    const double m = unit_density * 4.0 / 3.0 * units::pi * r * r * r;
     require_positive(options.reference_speed, "dem integrator: reference_speed");
     options.t_c = two_body_collision(params.law, params.kn, params.gn, m / 2, r / 2, options.reference_speed).t_c;
   }

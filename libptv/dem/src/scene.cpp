@@ -75,10 +75,10 @@ std::string num(double v) {
 
 const KnownKeys& known_keys() { return kKnownKeys; }
 
-Scene scene_from_config(const Config& c) {
-  c.reject_unknown_keys(kKnownKeys);
-  Scene s;
-  s.source = c.name();
+namespace {
+
+// The seed, box, grains, exit and obstacle.
+void read_geometry(const Config& c, Scene& s) {
   if (auto v = c.get_int("seed")) {
     check(*v >= 0, c.where("seed"), "must be >= 0 (" + std::to_string(*v) + ")");
     s.seed = static_cast<std::uint64_t>(*v);
@@ -109,7 +109,10 @@ Scene scene_from_config(const Config& c) {
   // In sphere diameters, rounded to a count of outline spheres: 4294967297 wrapped to one, 1e308 to none.
   check(s.obstacle_size >= 1 && s.obstacle_size <= kMaxBox_d, c.where("obstacle.size"),
         "must be in [1, 1e4] d (" + num(s.obstacle_size) + ")");
+}
 
+// The contact law and its constants.
+void read_contact(const Config& c, Scene& s) {
   const std::string law = c.get_string("contact.law", "hertz");
   if (law == "hertz") s.contact.law = Law::hertz;
   else if (law == "hooke") s.contact.law = Law::hooke;
@@ -127,14 +130,18 @@ Scene scene_from_config(const Config& c) {
   }
   s.contact.gt = c.get_double("contact.gt", 0.5 * s.contact.gn);
   require_non_negative(s.contact.gt, c.where("contact.gt"));
-  s.contact.friction = c.get_bool("contact.friction", true);
-  s.contact.mu_grain = c.get_double("contact.mu", 0.36);
-  s.contact.mu_wall = c.get_double("contact.mu_wall", 0.5);
+  // Absent keys keep ContactParams' defaults (contact.hpp: the one place they are stated).
+  s.contact.friction = c.get_bool("contact.friction", s.contact.friction);
+  s.contact.mu_grain = c.get_double("contact.mu", s.contact.mu_grain);
+  s.contact.mu_wall = c.get_double("contact.mu_wall", s.contact.mu_wall);
   s.contact.mu_fixed = c.get_double("contact.mu_fixed", s.contact.mu_grain);
   for (const char* k : {"contact.mu", "contact.mu_wall", "contact.mu_fixed"})
     if (c.has(k)) require_non_negative(*c.get_double(k), c.where(k));
-  s.contact.limit_damping = c.get_bool("contact.limit_damping", false);
+  s.contact.limit_damping = c.get_bool("contact.limit_damping", s.contact.limit_damping);
+}
 
+// Time step, fill, discharge, clogs and unclog kicks.
+void read_time_fill_discharge(const Config& c, Scene& s) {
   if (c.has("time.dt")) s.dt = c.get_positive("time.dt", 0.0);
   s.steps_per_collision = c.get_positive("time.steps_per_collision", s.steps_per_collision);
   s.reference_speed = c.get_positive("time.reference_speed", s.reference_speed);
@@ -171,6 +178,10 @@ Scene scene_from_config(const Config& c) {
   s.kick_radius = c.get_positive("unclog.radius", s.kick_radius);
   s.kick_speed = c.get_positive("unclog.speed", s.kick_speed);
   if (auto v = c.get_int_in("unclog.max_kicks", 0, 1000000000)) s.max_kicks = static_cast<int>(*v);
+}
+
+// Recording, the nominal camera and the stability bounds.
+void read_output(const Config& c, Scene& s) {
   s.fps = c.get_positive("output.fps", s.fps);
   s.instantaneous_velocity = c.get_bool("output.instantaneous_velocity", s.instantaneous_velocity);
   s.view_height_mm = c.get_double("output.view_height_mm", s.view_height_mm);
@@ -188,6 +199,18 @@ Scene scene_from_config(const Config& c) {
   s.skin = c.get_positive("stability.skin", s.skin);
   s.max_overlap = c.get_positive("stability.max_overlap", s.max_overlap);
   s.max_speed = c.get_positive("stability.max_speed", s.max_speed);
+}
+
+}  // namespace
+
+Scene scene_from_config(const Config& c) {
+  c.reject_unknown_keys(kKnownKeys);
+  Scene s;
+  s.source = c.name();
+  read_geometry(c, s);
+  read_contact(c, s);
+  read_time_fill_discharge(c, s);
+  read_output(c, s);
   s.as_json = c.to_json();
   finalize_scene(s, c.name());
   return s;

@@ -4,10 +4,10 @@
 #include <cmath>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::dem {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRowPitch = 0.86602540378443864676;  // sqrt(3)/2
 }  // namespace
 
@@ -38,10 +38,10 @@ std::vector<std::array<double, 2>> obstacle_centres(const Scene& s, const SiloGe
     case ObstacleShape::none: break;
     case ObstacleShape::circle: {
       const double rc = 0.5 * (s.obstacle_size - 1.0);  // outline centres; outer diameter = size
-      const int m = static_cast<int>(std::lround(2 * kPi * rc));
+      const int m = static_cast<int>(std::lround(2 * units::pi * rc));
       const double yc = y0 + rc;
       for (int k = 0; k < m; ++k) {
-        const double a = -0.5 * kPi + 2 * kPi * k / m;  // first sphere at the bottom
+        const double a = -0.5 * units::pi + 2 * units::pi * k / m;  // first sphere at the bottom
         out.push_back({g.x_axis + rc * std::cos(a), yc + rc * std::sin(a)});
       }
       break;

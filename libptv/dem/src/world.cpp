@@ -3,6 +3,7 @@
 #include <istream>
 #include <ostream>
 
+#include "ptv/core/units.hpp"
 #include "serialize.hpp"
 
 namespace ptv::dem {
@@ -13,7 +14,7 @@ void Grains::add(double x0, double y0, double r, double density, std::int64_t gr
   fx.push_back(0); fy.push_back(0);
   if (!omega.empty() || !torque.empty()) { omega.push_back(0); torque.push_back(0); }
   radius.push_back(r);
-  mass.push_back(density * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r);
+  mass.push_back(density * 4.0 / 3.0 * units::pi * r * r * r);
   id.push_back(grain_id);
 }
 

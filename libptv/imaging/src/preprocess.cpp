@@ -6,6 +6,7 @@
 
 #include "internal.hpp"
 #include "ptv/core/error.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::imaging::detail {
 
@@ -108,7 +109,7 @@ double ring_mean(const cv::Mat& f, const Candidate& s, double rho0, double rho1)
   double sum = 0;
   int n = 0;
   for (int a = 0; a < 32; ++a) {
-    const double t = 2 * M_PI * a / 32, c = std::cos(t), sn = std::sin(t);
+    const double t = 2 * units::pi * a / 32, c = std::cos(t), sn = std::sin(t);
     for (double rho = rho0; rho <= rho1; rho += 0.5) {
       float v;
       if (sample(f, s.x + rho * c, s.y + rho * sn, v)) {
@@ -147,7 +148,7 @@ int outer_edge_sign(const cv::Mat& smooth, const std::vector<Candidate>& seeds, 
     std::fill(prof.begin(), prof.end(), 0.0);
     std::fill(cnt.begin(), cnt.end(), 0.0);
     for (int a = 0; a < 32; ++a) {
-      const double t = 2 * M_PI * a / 32, c = std::cos(t), sn = std::sin(t);
+      const double t = 2 * units::pi * a / 32, c = std::cos(t), sn = std::sin(t);
       for (int i = 0; i < n; ++i) {
         float v;
         const double rho = rho_a + i * h;

@@ -2,19 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <random>
 #include <string>
 #include <unordered_map>
 
 #include "ptv/core/error.hpp"
+#include "ptv/core/units.hpp"
 #include "ptv/synth/coverage.hpp"
 
 namespace ptv::synth {
 namespace {
 
 /// Hexagonal packing fraction of disks with mean square radius r2 at spacing a.
-double hex_phi(double mean_r2, double a) { return std::numbers::pi * mean_r2 / (std::sqrt(3.0) / 2.0 * a * a); }
+double hex_phi(double mean_r2, double a) { return units::pi * mean_r2 / (std::sqrt(3.0) / 2.0 * a * a); }
 
 /// Area of the disks inside [x0, x1] x [y0, y1] over the rectangle's area.
 double area_fraction(const std::vector<Disk>& disks, double x0, double x1, double y0, double y1) {
@@ -69,11 +69,11 @@ std::vector<Disk> packing_in_rect(double x0, double x1, double y0, double y1, do
   // Lattice slightly denser than asked (3%), then vacancies bring phi down to it:
   // point defects as in real monolayers, and an exact phi despite the border.
   const double phi_lattice = std::min(phi * 1.03, phi_max);
-  const double a = std::sqrt(std::numbers::pi * mean_r2 / (std::sqrt(3.0) / 2.0 * phi_lattice));
+  const double a = std::sqrt(units::pi * mean_r2 / (std::sqrt(3.0) / 2.0 * phi_lattice));
   const double jitter = 0.5 * (a - 2.0 * r_max);  // each centre moves at most this far: no overlap
-  const double theta = u01(rng) * std::numbers::pi / 3.0;
+  const double theta = u01(rng) * units::pi / 3.0;
   const double e1x = a * std::cos(theta), e1y = a * std::sin(theta);
-  const double e2x = a * std::cos(theta + std::numbers::pi / 3.0), e2y = a * std::sin(theta + std::numbers::pi / 3.0);
+  const double e2x = a * std::cos(theta + units::pi / 3.0), e2y = a * std::sin(theta + units::pi / 3.0);
   const double cx = 0.5 * (x0 + x1) + a * u01(rng), cy = 0.5 * (y0 + y1) + a * u01(rng);
   const double reach = 0.5 * std::hypot(x1 - x0, y1 - y0) + 2 * r_max + a;
   const int n = static_cast<int>(reach / (a * std::sqrt(3.0) / 2.0)) + 2;
@@ -82,7 +82,7 @@ std::vector<Disk> packing_in_rect(double x0, double x1, double y0, double y1, do
     for (int j = -n; j <= n; ++j) {
       double x = cx + i * e1x + j * e2x, y = cy + i * e1y + j * e2y;
       const double rr = spread > 0 ? r_px + spread * (2 * u01(rng) - 1) : r_px;
-      const double ang = 2 * std::numbers::pi * u01(rng), rad = jitter * std::sqrt(u01(rng));
+      const double ang = 2 * units::pi * u01(rng), rad = jitter * std::sqrt(u01(rng));
       x += rad * std::cos(ang), y += rad * std::sin(ang);
       // Keep every disk that shows in the rectangle, even partly.
       if (x > x0 - rr && x < x1 + rr && y > y0 - rr && y < y1 + rr) disks.push_back({x, y, rr, 0, 0});
@@ -135,7 +135,7 @@ std::vector<Disk> lattice_packing(int width, int height, const LatticeOptions& o
   std::vector<Grain> grains(static_cast<std::size_t>(o.grains));
   for (auto& g : grains) {
     g.sx = x0 + (x1 - x0) * u01(rng), g.sy = y0 + (y1 - y0) * u01(rng);
-    g.theta = u01(rng) * std::numbers::pi / 3.0;  // the lattice repeats every 60 degrees
+    g.theta = u01(rng) * units::pi / 3.0;  // the lattice repeats every 60 degrees
     g.ox = a * u01(rng), g.oy = a * u01(rng);
   }
   const double reach = 0.5 * std::hypot(x1 - x0, y1 - y0) + 2 * a;
@@ -177,7 +177,7 @@ std::vector<Disk> lattice_packing(int width, int height, const LatticeOptions& o
         if (nearest_grain(x, y) != gi) continue;
         // Every site draws its random numbers, kept or not, so vacancies do
         // not shift the jitter of the sites after them.
-        const double ang = 2 * std::numbers::pi * u01(rng), rad = jitter * std::sqrt(u01(rng));
+        const double ang = 2 * units::pi * u01(rng), rad = jitter * std::sqrt(u01(rng));
         const bool vacant = u01(rng) < o.vacancy_frac;
         if (vacant) continue;
         x += rad * std::cos(ang), y += rad * std::sin(ang);

@@ -9,12 +9,15 @@
 #include <map>
 #include <sstream>
 
+#include "ptv/analysis/region_stats.hpp"
+#include "ptv/core/config.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/format.hpp"
 #include "ptv/core/json.hpp"
 #include "ptv/io/frames.hpp"
 #include "ptv/io/tracks_csv.hpp"
 #include "ptv/core/progress.hpp"
+#include "ptv/dem/scene.hpp"
 #include "ptv/imaging/detector.hpp"
 #include "ptv/pipeline/track.hpp"
 #include "ptv/plot/gnuplot.hpp"
@@ -403,7 +406,10 @@ nlohmann::json to_json(const TradeoffRow& r) {
   return j;
 }
 
-void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions& o, const OutputDir& out) {
+namespace {
+
+// OUT/tradeoff.csv: one column per field of TradeoffRow, empty where a stage does not measure it.
+void write_tradeoff_csv(const std::vector<TradeoffRow>& rows, const OutputDir& out) {
   std::ostringstream csv;
   {
     bool first = true;
@@ -438,7 +444,10 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
     csv << "\n";
   }
   write_text_atomic(out.file("tradeoff.csv"), csv.str());
+}
 
+// OUT/tradeoff.json: the run's settings beside the rows.
+void write_tradeoff_json(const std::vector<TradeoffRow>& rows, const TradeoffOptions& o, const OutputDir& out) {
   nlohmann::json j;
   if (!o.footage.empty())
     j["footage"] = {{"given", o.footage.string()}, {"truth", o.truth.string()},
@@ -451,28 +460,38 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   j["stages"] = o.stages;
   j["timing"] = "detect+link per frame in this process on this machine; CPU = std::clock (all threads); "
                 "compare settings through cpu_time_vs_balanced, not across machines";
-  const auto silo_json = [](const TradeoffSilo& s) {
-    return nlohmann::json{{"grains", s.grains}, {"box_width_d", s.box_width_d}, {"box_height_d", s.box_height_d},
-                          {"exit_spheres", s.exit_spheres}, {"d_mm", 6.35}, {"discharge_s", s.discharge_s},
-                          {"skip_initial_s", s.skip_initial_s}, {"seed", s.seed},
-                          {"contact", "hertz with friction (mu 0.36, walls 0.5), gn softened from the paper's "
-                                      "kn 2e8, gn 1850 (restitution kept)"}};
+  // The silo's scene leaves these at the DEM's defaults (tradeoff_silo.cpp): named from them.
+  const dem::Scene scene_defaults;
+  const dem::ContactParams& contact = scene_defaults.contact;
+  const auto silo_json = [&](const TradeoffSilo& s) {
+    return nlohmann::json{
+        {"grains", s.grains}, {"box_width_d", s.box_width_d}, {"box_height_d", s.box_height_d},
+        {"exit_spheres", s.exit_spheres}, {"d_mm", scene_defaults.diameter_mm}, {"discharge_s", s.discharge_s},
+        {"skip_initial_s", s.skip_initial_s}, {"seed", s.seed},
+        {"contact", std::string("hertz ") + (contact.friction ? "with" : "without") + " friction (mu " +
+                        format_sig(contact.mu_grain, 3) + ", walls " + format_sig(contact.mu_wall, 3) +
+                        "), gn softened from the paper's kn " + format_sig(scene_defaults.kn_reference, 3) +
+                        ", gn " + format_sig(scene_defaults.gn_reference, 4) + " (restitution kept)"}};
   };
+  const Rect region_a = analysis::stats_params(Config(), RunInfo()).region_mm;  // no obstacle, as the silo
   if (std::find(o.stages.begin(), o.stages.end(), "velocity") != o.stages.end())
     j["velocity"] = {{"silo", silo_json(o.velocity.silo)}, {"kn_mg_per_d2", o.velocity.kn},
-                     {"t_c_over_dt", 50}, {"recorded_fps", o.velocity.fps}, {"frame_steps", o.velocity.frame_steps},
+                     {"t_c_over_dt", detail::kVelocityStepsPerCollision}, {"recorded_fps", o.velocity.fps}, {"frame_steps", o.velocity.frame_steps},
                      {"sg_windows_order_2", o.velocity.sg_windows}, {"noise_px", o.velocity.noise_px},
                      {"mm_per_px", o.velocity.mm_per_px},
                      {"truth", "the DEM's instantaneous velocities at each sample (not from positions)"},
-                     {"region_mm", "region A of analysis::stats_params: x in [-25, 25], y in [-30, 0]"},
+                     {"region_mm", "region A of analysis::stats_params: x in [" + format_sig(region_a.x0, 4) + ", " +
+                                       format_sig(region_a.x1, 4) + "], y in [" + format_sig(region_a.y0, 4) + ", " +
+                                       format_sig(region_a.y1, 4) + "]"},
                      {"timing", "CPU of analysis::compute_velocities over every grain recorded, per frame"}};
   if (std::find(o.stages.begin(), o.stages.end(), "dem") != o.stages.end()) {
     j["dem"] = {{"silo", silo_json(o.dem.silo)}, {"kn_mg_per_d2", o.dem.kn},
                 {"steps_per_collision", o.dem.steps_per_collision},
                 {"reference_steps_per_collision", o.dem.reference_steps_per_collision},
                 {"reference", "the stiffest kn at reference_steps_per_collision, same seed; once more at seed + 1"},
-                {"measures", "Q over the flow window, phi and Tgx in region A from positions at 500 fps "
-                             "(summary.json of ptv simulate); deviation = max(|dQ/Q|, |dphi/phi|, |dTgx/Tgx|)"},
+                {"measures", "Q over the flow window, phi and Tgx in region A from positions at " +
+                                 format_sig(detail::kDemStageFps, 4) +
+                                 " fps (summary.json of ptv simulate); deviation = max(|dQ/Q|, |dphi/phi|, |dTgx/Tgx|)"},
                 {"timing", "CPU s of the whole run (fill + discharge, one thread) per simulated s"}};
     if (o.dem.short_window_kn)
       j["dem"]["short_window"] = {{"kn_mg_per_d2", *o.dem.short_window_kn}, {"discharge_s", o.dem.short_window_s}};
@@ -480,9 +499,10 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   j["rows"] = nlohmann::json::array();
   for (const auto& r : rows) j["rows"].push_back(to_json(r));
   write_text_atomic(out.file("tradeoff.json"), ptv::json_text(j, 2) + "\n");
+}
 
-  detail::plot_velocity_stage(rows, out);
-  detail::plot_dem_stage(rows, out);
+// OUT/tradeoff.png: the detection rows, RMSE against CPU time with each appearance's Pareto front.
+void plot_detection_stage(const std::vector<TradeoffRow>& rows, const TradeoffOptions& o, const OutputDir& out) {
   if (std::none_of(rows.begin(), rows.end(), [](const TradeoffRow& r) { return r.stage == "detection"; })) return;
   // One block per appearance: cpu ms, rmse px, recall, label.
   plot::Figure fig;
@@ -527,6 +547,16 @@ void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions&
   body << "\n";
   fig.body = body.str();
   plot::render(fig);
+}
+
+}  // namespace
+
+void write_tradeoff(const std::vector<TradeoffRow>& rows, const TradeoffOptions& o, const OutputDir& out) {
+  write_tradeoff_csv(rows, out);
+  write_tradeoff_json(rows, o, out);
+  detail::plot_velocity_stage(rows, out);
+  detail::plot_dem_stage(rows, out);
+  plot_detection_stage(rows, o, out);
 }
 
 }  // namespace ptv::tradeoff

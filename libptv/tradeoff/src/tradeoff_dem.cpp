@@ -120,7 +120,7 @@ std::vector<TradeoffRow> measure_dem_stage(const DemStageOptions& o, bool quiet)
   Progress progress("tradeoff dem", static_cast<std::int64_t>(plan.size()), "runs", !quiet, 0.0);
   for (const auto& p : plan) {
     progress.update(static_cast<std::int64_t>(rows.size()), p.appearance + ": " + p.setting);
-    rows.push_back(row_of(p, run_silo(o.silo, p.kn, p.steps_per_collision, 500, p.discharge_s, p.seed, false)));
+    rows.push_back(row_of(p, run_silo(o.silo, p.kn, p.steps_per_collision, kDemStageFps, p.discharge_s, p.seed, false)));
   }
   progress.update(static_cast<std::int64_t>(rows.size()));
   progress.finish();

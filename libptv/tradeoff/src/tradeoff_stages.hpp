@@ -12,6 +12,11 @@
 
 namespace ptv::tradeoff::detail {
 
+/// t_c/dt of the velocity stage's silo, and the DEM stage's recording rate
+/// (the paper's camera): used by the stages and named in tradeoff.json.
+inline constexpr double kVelocityStepsPerCollision = 50;
+inline constexpr double kDemStageFps = 500;
+
 /// One finished silo run of the tradeoff stages.
 struct SiloRunResult {
   double kn = 0, dt_s = 0, t_c_over_dt = 0;

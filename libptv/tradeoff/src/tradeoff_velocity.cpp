@@ -142,7 +142,7 @@ std::vector<TradeoffRow> measure_velocity_stage(const VelocityStageOptions& o, b
                     "settings", !quiet, 0.0);
   progress.update(0, "DEM discharge (" + std::to_string(o.silo.grains) + " grains, " + format_sig(o.silo.discharge_s, 3) +
                          " s at " + format_sig(o.fps, 3) + " fps)");
-  const SiloRunResult run = run_silo(o.silo, o.kn, 50, o.fps, o.silo.discharge_s, o.silo.seed, true);
+  const SiloRunResult run = run_silo(o.silo, o.kn, kVelocityStepsPerCollision, o.fps, o.silo.discharge_s, o.silo.seed, true);
   const Trajectories& recorded = run.frames_in_window;
   if (recorded.points.empty()) throw NumericalError("tradeoff velocity: the DEM discharge has no flow window (it clogged at once)");
   analysis::StatsParams base = analysis::stats_params(Config(), recorded.info);

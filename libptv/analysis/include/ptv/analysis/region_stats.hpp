@@ -18,6 +18,7 @@
 #include "ptv/core/config.hpp"
 #include "ptv/core/geometry.hpp"
 #include "ptv/core/tables.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::analysis {
 
@@ -31,7 +32,7 @@ struct StatsParams {
   /// Disk diameter for phi, mm. Set: every disk has this diameter (nominal
   /// monodisperse beads; detected radii are biased by the detector). Absent:
   /// each point's r_mm is used (must be > 0).
-  std::optional<double> disk_diameter_mm = 6.35;
+  std::optional<double> disk_diameter_mm = units::paper_diameter_mm;
   /// Field bin, mm; absent: one disk diameter (nominal, else median 2 r_mm).
   std::optional<double> field_bin_mm;
   /// Field extent, mm; absent: the data extent, edges on multiples of the bin from 0.

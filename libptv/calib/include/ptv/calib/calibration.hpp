@@ -16,6 +16,7 @@
 
 #include "ptv/core/config.hpp"
 #include "ptv/core/tables.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::calib {
 
@@ -33,7 +34,7 @@ struct Masks {
 struct Calibration {
   double mm_per_px = 0.26;   ///< image scale, mm per pixel (paper: 0.26)
   double fps = 500;          ///< frame rate, frames per second
-  double diameter_mm = 6.35; ///< bead diameter, mm (monodisperse)
+  double diameter_mm = units::paper_diameter_mm; ///< bead diameter, mm (monodisperse)
   /// Polydisperse footage: detect radii in this diameter range (mm) instead.
   std::optional<std::array<double, 2>> diameter_range_mm;
   /// Exit centre in pixels; absent: bottom centre of the frame (reported).

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ptv/core/config.hpp"
+#include "ptv/core/units.hpp"
 #include "ptv/dem/contact.hpp"
 
 namespace ptv::dem {
@@ -36,7 +37,7 @@ struct Scene {
 
   // [grains]
   int n_grains = 1900;
-  double diameter_mm = 6.35;       ///< physical size of d (mm)
+  double diameter_mm = units::paper_diameter_mm;       ///< physical size of d (mm)
   double density_kg_m3 = 8000;     ///< for the load-cell mass (g)
 
   // [exit]

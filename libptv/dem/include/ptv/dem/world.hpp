@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "ptv/core/units.hpp"
+
 namespace ptv::dem {
 
 /// Mobile grains: disks in the plane with the mass and inertia of spheres.
@@ -26,7 +28,7 @@ struct Grains {
 };
 
 /// Density (m / d^3) that gives a d = 1 sphere the mass 1.
-inline constexpr double unit_density = 6.0 / 3.14159265358979323846;
+inline constexpr double unit_density = 6.0 / units::pi;
 
 /// Immobile spheres (floor, obstacle, exit plug). Inactive ones are ignored.
 struct FixedSpheres {

@@ -12,11 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "ptv/core/config.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::flow {
 
 struct BeverlooOptions {
-  double diameter_mm = 6.35;  ///< mm, grain diameter d
+  double diameter_mm = units::paper_diameter_mm;  ///< mm, grain diameter d
   double phi_b = 0.82;        ///< bulk (2D) packing fraction
   double c_start = 0.6;       ///< starting C for the fit
   double k_start = 1.5;       ///< starting k (reduced if W_min - k d would not be > 0)

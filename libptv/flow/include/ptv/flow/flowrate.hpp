@@ -27,13 +27,14 @@
 #include <nlohmann/json.hpp>
 
 #include "ptv/core/config.hpp"
+#include "ptv/core/units.hpp"
 #include "ptv/flow/robust_fit.hpp"
 #include "ptv/flow/series.hpp"
 
 namespace ptv::flow {
 
 struct FlowOptions {
-  double diameter_mm = 6.35;          ///< mm, grain diameter (grain mass from it)
+  double diameter_mm = units::paper_diameter_mm;          ///< mm, grain diameter (grain mass from it)
   double density_kg_m3 = 8000.0;      ///< kg/m^3, grain density (stainless steel)
   double state_window_s = 0.5;        ///< s, window of the local slope used to tell flowing from stopped
   double stop_fraction = 0.25;        ///< stopped if local slope < this fraction of the flowing rate ...

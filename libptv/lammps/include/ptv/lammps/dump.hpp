@@ -21,12 +21,13 @@
 #include <vector>
 
 #include "ptv/core/tables.hpp"
+#include "ptv/core/units.hpp"
 
 namespace ptv::lammps {
 
 struct DumpOptions {
   double dt = 0;                  ///< LAMMPS time step, sqrt(d/g) (not in the dump: from the log or input); > 0
-  double d_mm = 6.35;             ///< the grain diameter d in mm (LAMMPS length unit)
+  double d_mm = units::paper_diameter_mm;             ///< the grain diameter d in mm (LAMMPS length unit)
   double g_m_s2 = 9.80665;        ///< gravity, m/s^2 (sets the time unit sqrt(d/g))
   /// s; nominal sampling interval. Absent: from the first two frames' steps
   /// (a dump with a single frame then needs it).
@@ -62,6 +63,10 @@ class DumpReader {
   [[noreturn]] void fail_(const std::string& what) const;
   std::string expect_item_(const std::string& item);
   void parse_atoms_header_(const std::string& line);
+  /// TIMESTEP, NUMBER OF ATOMS, BOX BOUNDS and ATOMS of the next block; false at a clean end of file.
+  bool read_block_header_(std::int64_t& step, std::int64_t& n_atoms);
+  /// The block's n atom rows into frame (points, velocities), in file order.
+  void read_atoms_(std::int64_t n, DumpFrame& frame);
 
   std::filesystem::path path_;
   DumpOptions options_;
