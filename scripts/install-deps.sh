@@ -23,6 +23,7 @@ packages=(
   python3-tqdm              # the Python module's progress bars (optional: logging without it)
   chromium                  # tests/python/test_report.py: the HTML report in a headless browser
   libexpat1-dev             # .cihx headers through a real XML parser (libptv/io)
+  universal-ctags           # scripts/long-functions.sh: functions over 80 lines
 )
 if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 missing=()

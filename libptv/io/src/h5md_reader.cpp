@@ -99,46 +99,54 @@ h5::Handle open_file(const std::string& file) {
 
 }  // namespace
 
-H5Trajectories detail::read_trajectories_h5_in_process(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  auto f = open_file(file);
-  if (!h5::exists(f.get(), "particles/grains")) throw InputError(describe(file, "missing group 'particles/grains'"));
-  h5::Handle grains(h5::check(H5Gopen2(f.get(), "particles/grains", H5P_DEFAULT), file, "cannot open 'particles/grains'"));
+namespace {
 
-  auto position = *open_element(grains.get(), "position", file, true, 3);
-  const hsize_t frames = position.dims[0], slots = position.dims[1];
+// particles/grains' elements: position (required) and those H5MD lets a file
+// leave out, each of position's shape.
+struct GrainElements {
+  ElementReader position;
+  std::optional<ElementReader> ids, radius, position_px, radius_px, quality, velocity;
+  hsize_t frames = 0, slots = 0;
+};
+
+GrainElements open_grain_elements(hid_t grains, const std::string& file) {
+  GrainElements g{*open_element(grains, "position", file, true, 3), {}, {}, {}, {}, {}, {}, 0, 0};
+  const ElementReader& position = g.position;
+  g.frames = position.dims[0];
+  g.slots = position.dims[1];
+  const hsize_t frames = g.frames, slots = g.slots;
   if (frames > kMaxFrames || slots > kMaxSlots)
     throw InputError(describe(file, position.what + " claims " + std::to_string(frames) + " frames x " +
                                         std::to_string(slots) + " slots (at most " + std::to_string(kMaxFrames) +
                                         " x " + std::to_string(kMaxSlots) + ")"));
-  const hsize_t rows_per_read = std::clamp<hsize_t>(kCellsPerRead / std::max<hsize_t>(slots, 1), 1, kRowsPerRead);
   auto check_like_position = [&](std::optional<ElementReader>& e) {
     if (e && (e->dims[0] != frames || e->dims[1] != slots))
       throw InputError(describe(file, e->what + " does not have the shape of position/value"));
   };
-  auto ids = open_element(grains.get(), "id", file, false, 2);
-  auto radius = open_element(grains.get(), "radius", file, false, 2);
-  auto position_px = open_element(grains.get(), "position_px", file, false, 3);
-  auto radius_px = open_element(grains.get(), "radius_px", file, false, 2);
-  auto quality = open_element(grains.get(), "quality", file, false, 2);
-  auto velocity = open_element(grains.get(), "velocity_instantaneous", file, false, 3);
-  for (auto* e : {&ids, &radius, &position_px, &radius_px, &quality, &velocity}) check_like_position(*e);
+  g.ids = open_element(grains, "id", file, false, 2);
+  g.radius = open_element(grains, "radius", file, false, 2);
+  g.position_px = open_element(grains, "position_px", file, false, 3);
+  g.radius_px = open_element(grains, "radius_px", file, false, 2);
+  g.quality = open_element(grains, "quality", file, false, 2);
+  g.velocity = open_element(grains, "velocity_instantaneous", file, false, 3);
+  for (auto* e : {&g.ids, &g.radius, &g.position_px, &g.radius_px, &g.quality, &g.velocity}) check_like_position(*e);
+  return g;
+}
 
-  const auto steps = read_steps(grains.get(), frames, file);
-  const auto times = read_step_or_time(grains.get(), "time", frames, file);
-
-  H5Trajectories out;
-  out.parameters = read_parameters(f.get(), file);
+// Every frame's grains, sorted by id, into out (points, pixels, instantaneous
+// velocities), read a bounded block of frames at a time.
+void read_grain_rows(GrainElements& g, const std::vector<std::int64_t>& steps, const std::vector<double>& times,
+                     const std::string& file, H5Trajectories& out) {
   auto& t = out.trajectories;
-  if (out.parameters.is_object() && out.parameters.contains("run"))
-    t.info = run_info_from_json(out.parameters["run"], file + ": parameters/json \"run\"");
-  if (h5::has_attribute(grains.get(), "frame_interval_s")) {
-    t.frame_interval_s = h5::read_double_attribute(grains.get(), "frame_interval_s", file);
-  } else if (frames >= 2 && steps.back() != steps.front()) {
-    t.frame_interval_s = (times.back() - times.front()) /
-                         (static_cast<double>(steps.back()) - static_cast<double>(steps.front()));
-  }
-
+  const ElementReader& position = g.position;
+  auto& ids = g.ids;
+  auto& radius = g.radius;
+  auto& position_px = g.position_px;
+  auto& radius_px = g.radius_px;
+  auto& quality = g.quality;
+  auto& velocity = g.velocity;
+  const hsize_t frames = g.frames, slots = g.slots;
+  const hsize_t rows_per_read = std::clamp<hsize_t>(kCellsPerRead / std::max<hsize_t>(slots, 1), 1, kRowsPerRead);
   struct Row {
     std::int64_t id;
     std::size_t slot;
@@ -194,6 +202,32 @@ H5Trajectories detail::read_trajectories_h5_in_process(const std::filesystem::pa
       }
     }
   }
+}
+
+}  // namespace
+
+H5Trajectories detail::read_trajectories_h5_in_process(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  auto f = open_file(file);
+  if (!h5::exists(f.get(), "particles/grains")) throw InputError(describe(file, "missing group 'particles/grains'"));
+  h5::Handle grains(h5::check(H5Gopen2(f.get(), "particles/grains", H5P_DEFAULT), file, "cannot open 'particles/grains'"));
+  GrainElements g = open_grain_elements(grains.get(), file);
+  const hsize_t frames = g.frames;
+  const auto steps = read_steps(grains.get(), frames, file);
+  const auto times = read_step_or_time(grains.get(), "time", frames, file);
+
+  H5Trajectories out;
+  out.parameters = read_parameters(f.get(), file);
+  auto& t = out.trajectories;
+  if (out.parameters.is_object() && out.parameters.contains("run"))
+    t.info = run_info_from_json(out.parameters["run"], file + ": parameters/json \"run\"");
+  if (h5::has_attribute(grains.get(), "frame_interval_s")) {
+    t.frame_interval_s = h5::read_double_attribute(grains.get(), "frame_interval_s", file);
+  } else if (frames >= 2 && steps.back() != steps.front()) {
+    t.frame_interval_s = (times.back() - times.front()) /
+                         (static_cast<double>(steps.back()) - static_cast<double>(steps.front()));
+  }
+  read_grain_rows(g, steps, times, file, out);
   // Same checks as any Trajectories (sorted, unique (frame, id), one time per
   // frame); the interval is checked only when the file could give one.
   if (!t.points.empty() && t.frame_interval_s > 0) validate(t, file);

@@ -108,7 +108,7 @@ void DumpReader::parse_atoms_header_(const std::string& line) {
   if ((col_vx_ < 0) != (col_vy_ < 0)) fail_("only one of vx, vy in " + quoted_text(line) + "");
 }
 
-bool DumpReader::next(DumpFrame& frame) {
+bool DumpReader::read_block_header_(std::int64_t& step, std::int64_t& n) {
   std::string line;
   // Skip blank lines between blocks; a clean end of file ends the dump.
   do {
@@ -117,7 +117,6 @@ bool DumpReader::next(DumpFrame& frame) {
   if (line.rfind("ITEM: TIMESTEP", 0) != 0) fail_("expected 'ITEM: TIMESTEP' (got " + quoted_text(line) + ")");
 
   if (!getline_(line)) fail_("truncated block " + std::to_string(block_) + ": no timestep value");
-  std::int64_t step = 0;
   {
     const auto f = split(line);
     if (f.size() != 1 || !parse_int(f[0], step) || step < 0) fail_("bad timestep " + quoted_text(line) + "");
@@ -127,7 +126,6 @@ bool DumpReader::next(DumpFrame& frame) {
 
   expect_item_("NUMBER OF ATOMS");
   if (!getline_(line)) fail_("truncated block " + std::to_string(block_) + ": no atom count");
-  std::int64_t n = 0;
   {
     const auto f = split(line);
     if (f.size() != 1 || !parse_int(f[0], n) || n < 0) fail_("bad atom count " + quoted_text(line) + "");
@@ -143,12 +141,15 @@ bool DumpReader::next(DumpFrame& frame) {
   }
 
   parse_atoms_header_(expect_item_("ATOMS"));
+  return true;
+}
 
+void DumpReader::read_atoms_(std::int64_t n, DumpFrame& frame) {
+  const std::int64_t step = frame.step;
+  std::string line;
   const double d = options_.d_mm;
   const double vu = options_.velocity_unit_mm_s();
   const bool vel = has_velocities();
-  frame.step = step;
-  frame.time_s = static_cast<double>(step) * options_.dt * options_.time_unit_s();
   frame.points.clear();
   frame.vx_mm_s.clear();
   frame.vy_mm_s.clear();
@@ -187,22 +188,37 @@ bool DumpReader::next(DumpFrame& frame) {
       frame.vy_mm_s.push_back(-number(col_vy_, "vy") * vu);
     }
   }
-  // Rows sorted by id (dump_modify sort id does it; otherwise sort, velocities alongside).
+}
+
+namespace {
+
+// Rows sorted by id (dump_modify sort id does it; otherwise sort, velocities alongside).
+void sort_by_id(DumpFrame& frame, bool velocities) {
   const auto by_id = [](const TrajectoryPoint& a, const TrajectoryPoint& b) { return a.id < b.id; };
-  if (!std::is_sorted(frame.points.begin(), frame.points.end(), by_id)) {
-    std::vector<std::size_t> order(frame.points.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return frame.points[a].id < frame.points[b].id; });
-    auto permute = [&](auto& v) {
-      auto copy = v;
-      for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
-    };
-    permute(frame.points);
-    if (vel) {
-      permute(frame.vx_mm_s);
-      permute(frame.vy_mm_s);
-    }
+  if (std::is_sorted(frame.points.begin(), frame.points.end(), by_id)) return;
+  std::vector<std::size_t> order(frame.points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return frame.points[a].id < frame.points[b].id; });
+  auto permute = [&](auto& v) {
+    auto copy = v;
+    for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
+  };
+  permute(frame.points);
+  if (velocities) {
+    permute(frame.vx_mm_s);
+    permute(frame.vy_mm_s);
   }
+}
+
+}  // namespace
+
+bool DumpReader::next(DumpFrame& frame) {
+  std::int64_t step = 0, n = 0;
+  if (!read_block_header_(step, n)) return false;
+  frame.step = step;
+  frame.time_s = static_cast<double>(step) * options_.dt * options_.time_unit_s();
+  read_atoms_(n, frame);
+  sort_by_id(frame, has_velocities());
   for (std::size_t k = 1; k < frame.points.size(); ++k)
     if (frame.points[k].id == frame.points[k - 1].id)
       fail_("atom id " + std::to_string(frame.points[k].id) + " twice in block " + std::to_string(block_) +
