@@ -19,11 +19,14 @@ using namespace ptv;
 
 namespace {
 
-// One discharge shared by the tests of this file (a few seconds).
+// One discharge per test process (ctest runs this file's tests in parallel
+// processes, each in a folder of its own).
 const dem::SiloRun& tiny_run() {
   static const auto run = [] {
-    const fs::path work = fs::path(PTV_TEST_TMP) / "dem_summary_run";
+    const fs::path work =
+        fs::path(PTV_TEST_TMP) / "dem_summary" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(work);
+    fs::create_directories(work.parent_path());
     const auto scene = dem::load_scene(std::string(PTV_SOURCE_DIR) + "/sample_data/scenes/campaign_tiny.toml",
                                        {"discharge.max_time_s=1.0"});
     dem::RunControl c;
