@@ -24,6 +24,7 @@ packages=(
   chromium                  # tests/python/test_report.py: the HTML report in a headless browser
   python3-meshio python3-mdanalysis   # tests/python/test_export_readers.py: the .vtu and xyz exports read by their readers
   libexpat1-dev             # .cihx headers through a real XML parser (libptv/io)
+  universal-ctags           # scripts/long-functions.sh: functions over 80 lines
 )
 if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 missing=()

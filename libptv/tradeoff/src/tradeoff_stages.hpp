@@ -8,9 +8,14 @@
 
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/tables.hpp"
-#include "ptv/pipeline/tradeoff.hpp"
+#include "ptv/tradeoff/tradeoff.hpp"
 
-namespace ptv::pipeline::detail {
+namespace ptv::tradeoff::detail {
+
+/// t_c/dt of the velocity stage's silo, and the DEM stage's recording rate
+/// (the paper's camera): used by the stages and named in tradeoff.json.
+inline constexpr double kVelocityStepsPerCollision = 50;
+inline constexpr double kDemStageFps = 500;
 
 /// One finished silo run of the tradeoff stages.
 struct SiloRunResult {
@@ -46,4 +51,4 @@ void mark_pareto_dem(std::vector<TradeoffRow>& rows, std::size_t begin, std::siz
 void plot_velocity_stage(const std::vector<TradeoffRow>& rows, const OutputDir& out);
 void plot_dem_stage(const std::vector<TradeoffRow>& rows, const OutputDir& out);
 
-}  // namespace ptv::pipeline::detail
+}  // namespace ptv::tradeoff::detail
