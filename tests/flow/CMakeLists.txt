@@ -1,6 +1,6 @@
 ptv_add_test(test_flow
   SOURCES test_series.cpp test_flowrate.cpp test_beverloo.cpp test_runs.cpp test_figures.cpp
-  LIBS ptv::flow
+  LIBS ptv::flow ptv::flow_figures ptv::plot
   LABELS unit
   TIMEOUT 120)
 
