@@ -298,6 +298,17 @@ void guided_fit_images(const cv::Mat& image, const DetectParams& p, cv::Mat& fit
     fit_image.setTo(std::numeric_limits<float>::quiet_NaN(), clipped);
 }
 
+// A guided frame's end: overlaps suppressed (timed as `merge`), the frame counted.
+std::vector<Candidate> merge_guided(const std::vector<ModelParticle>& ps, std::size_t n_expected, std::size_t n_refined,
+                                    std::int64_t lost, const Appearance& a, const DetectParams& p, GuidedState& s) {
+  const auto started = Clock::now();
+  const double min_dist = p.min_dist_frac * 2.0 * p.r_min_px;
+  std::vector<Candidate> found = suppress_overlaps(as_candidates(ps, a.radius_px), min_dist, p.max_overlap_frac);
+  s.report.merge_s += seconds_since(started);
+  count_guided_frame(s, n_expected, n_refined, found.size(), lost);
+  return found;
+}
+
 // Splits fitted particles into those kept (plausible, within half a radius of
 // where their track expected them) and the number lost.
 std::int64_t keep_near(std::vector<ModelParticle>& ps, const std::vector<Detection>& expected, const Appearance& a,
@@ -373,11 +384,7 @@ std::vector<Candidate> detect_model_guided_on_edges(const cv::Mat& image, const 
              ps.end());
   }
   s.report.crops_s += seconds_since(started);
-  started = Clock::now();
-  std::vector<Candidate> found = suppress_overlaps(as_candidates(ps, a.radius_px), min_dist, p.max_overlap_frac);
-  s.report.merge_s += seconds_since(started);
-  count_guided_frame(s, expected.size(), n_refined, found.size(), lost);
-  return found;
+  return merge_guided(ps, expected.size(), n_refined, lost, a, p, s);
 }
 
 }  // namespace
@@ -421,12 +428,7 @@ std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vect
     kept = plausible(kept, image.size(), p.min_quality);
   }
   s.report.crops_s += seconds_since(started);
-  started = Clock::now();
-  std::vector<Candidate> found = suppress_overlaps(as_candidates(kept, a.radius_px), min_dist, p.max_overlap_frac);
-  s.report.merge_s += seconds_since(started);
-
-  count_guided_frame(s, expected.size(), n_refined, found.size(), lost);
-  return found;
+  return merge_guided(kept, expected.size(), n_refined, lost, a, p, s);
 }
 
 }  // namespace ptv::imaging::detail

@@ -379,8 +379,7 @@ void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelP
       p.quality = 0;
       continue;
     }
-    const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cab = sab - sa * sb / n;
-    p.quality = va > 0 && vb > 0 ? cab / std::sqrt(va * vb) : 0.0;
+    p.quality = ncc_from_sums(n, sa, sb, saa, sbb, sab);
   }
   if (model_out) *model_out = std::move(model);
 }

@@ -18,6 +18,7 @@
 // per particle, Gauss-Seidel over particles, with Tukey weights so that walls,
 // obstacles and other unmodelled things do not pull.
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -192,6 +193,13 @@ void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
 /// model_image at half resolution (each pixel the template at the centre of
 /// the 2 x 2 full pixels it stands for): the unexplained residual of a guided frame.
 cv::Mat model_image_half(const cv::Size& full, const Appearance& a, const std::vector<ModelParticle>& particles);
+
+/// Normalised cross-correlation of a and b from their sums over n pairs
+/// (sum a, sum b, sum a^2, sum b^2, sum ab); 0 when either does not vary.
+inline double ncc_from_sums(int n, double sa, double sb, double saa, double sbb, double sab) {
+  const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cab = sab - sa * sb / n;
+  return va > 0 && vb > 0 ? cab / std::sqrt(va * vb) : 0.0;
+}
 
 /// model += sum g_k T_k over `particles` (CV_32F; a negative gain takes one out).
 void add_to_model(cv::Mat& model, const Appearance& a, const std::vector<ModelParticle>& particles);

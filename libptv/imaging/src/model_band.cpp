@@ -257,8 +257,7 @@ void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
         p.quality = 0;
         continue;
       }
-      const double va = saa - sa * sa / n, vb = sbb - sb * sb / n, cab = sab - sa * sb / n;
-      p.quality = va > 0 && vb > 0 ? cab / std::sqrt(va * vb) : 0.0;
+      p.quality = ncc_from_sums(n, sa, sb, saa, sbb, sab);
     }
   });
 }
