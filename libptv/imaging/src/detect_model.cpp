@@ -156,15 +156,14 @@ void emit(FrameDetections& result, const std::vector<Candidate>& cands, const ca
             [](const Detection& x, const Detection& y) { return x.y != y.y ? x.y < y.y : x.x < y.x; });
 }
 
-// Where the fitted particles leave a particle's shadow (or light)
-// unexplained: blobs of the residual at half resolution, at least a third of
-// a disk, as boxes (full resolution) padded to hold a template around them.
 /// Unexplained blobs larger than this many disks (or wider than this many
 /// radii at half resolution, i.e. diameters) are not searched.
 constexpr int kMaxBlobDisks = 4;
 
-
-// `half`: the residual at half resolution; `full`: the frame's size.
+// Where the fitted particles leave a particle's shadow (or light)
+// unexplained: blobs of the residual at half resolution (`half`; `full`: the
+// frame's size), at least a third of a disk, as boxes (full resolution)
+// padded to hold a template around them.
 std::vector<cv::Rect> unexplained_boxes_half(const cv::Mat& half, const cv::Size& full, const Appearance& a) {
   std::vector<cv::Rect> boxes;
   const double centre = a.coef.empty() ? 0.0 : a.coef.front();  // the template at the centre; its sign is the polarity
@@ -197,16 +196,22 @@ std::vector<cv::Rect> unexplained_boxes(const cv::Mat& residual, const Appearanc
   return unexplained_boxes_half(half, residual.size(), a);
 }
 
+// The template's correlation peaks in `residual_box` (the residual inside
+// `box`), appended to `out` in frame coordinates.
+void add_seeds_in_box(const cv::Mat& residual_box, const cv::Rect& box, const Appearance& a, double threshold,
+                      double min_dist, std::vector<Candidate>& out) {
+  for (Candidate c : template_seeds(residual_box, a, threshold, min_dist)) {
+    c.x += box.x;
+    c.y += box.y;
+    out.push_back(c);
+  }
+}
+
 // The template's correlation peaks in the boxes of `residual`, in frame coordinates.
 std::vector<Candidate> seeds_in_boxes(const cv::Mat& residual, const std::vector<cv::Rect>& boxes, const Appearance& a,
                                       double threshold, double min_dist) {
   std::vector<Candidate> out;
-  for (const auto& box : boxes)
-    for (Candidate c : template_seeds(residual(box), a, threshold, min_dist)) {
-      c.x += box.x;
-      c.y += box.y;
-      out.push_back(c);
-    }
+  for (const auto& box : boxes) add_seeds_in_box(residual(box), box, a, threshold, min_dist, out);
   return out;
 }
 
@@ -278,11 +283,6 @@ FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const Det
   return result;
 }
 
-// A track-guided frame of the model method: the particles the tracks expect
-// are fitted where they are expected (the joint Gauss-Newton fit of the full
-// detection, started a fraction of a pixel from its answer, so fewer sweeps
-// suffice); new particles are the template's correlation peaks in what the
-// fitted particles leave unexplained; no Hough, no outline.
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -339,12 +339,7 @@ std::vector<Candidate> seeds_in_residual_boxes(const cv::Mat& fit, const std::ve
     for (const auto& q : ps)
       if (q.x > box.x - reach && q.y > box.y - reach && q.x < box.br().x + reach && q.y < box.br().y + reach)
         inside.push_back({q.x - box.x, q.y - box.y, q.g});
-    const cv::Mat residual = fit(box) - model_image(box.size(), a, inside) + a.background;
-    for (Candidate c : template_seeds(residual, a, threshold, min_dist)) {
-      c.x += box.x;
-      c.y += box.y;
-      out.push_back(c);
-    }
+    add_seeds_in_box(fit(box) - model_image(box.size(), a, inside) + a.background, box, a, threshold, min_dist, out);
   }
   return out;
 }
@@ -389,6 +384,10 @@ std::vector<Candidate> detect_model_guided_on_edges(const cv::Mat& image, const 
 
 }  // namespace
 
+// A track-guided frame of the model method: the particles the tracks expect
+// are fitted where they are expected (back-lit on their edge bands, front-lit
+// on their whole windows); new particles are the template's correlation peaks
+// in what the fitted particles leave unexplained; no Hough, no outline.
 std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vector<Detection>& expected,
                                            const DetectParams& p, const Appearance& a, GuidedState& s) {
   if (a.grids.empty()) return detect_model_guided_on_edges(image, expected, p, a, s);

@@ -54,11 +54,6 @@ int tile_weights(const Appearance& a, double x, double y, std::array<std::pair<i
   return 4;
 }
 
-double tukey_weight(double r, double c) {
-  const double u = r / c;
-  return std::abs(u) < 1 ? (1 - u * u) * (1 - u * u) : 0.0;
-}
-
 // The radial part's characteristic radii from its profile K (knots every h).
 void describe_profile(Appearance& a) {
   const int nk = a.n_knots;
@@ -128,25 +123,16 @@ double ParticleTemplate::eval(double dx, double dy, double* gx, double* gy) cons
     return v;
   }
   const double rho = std::sqrt(dx * dx + dy * dy);
-  const double t = rho / A.h;
-  const int nk = A.n_knots;
-  if (t >= nk - 1) {
-    if (gx) *gx = *gy = 0;
-    return 0;
+  if (!gx) return radial_profile(A, rho);
+  double d;  // dT/drho
+  const double v = radial_profile(A, rho, &d);
+  if (rho > 1e-9) {
+    *gx = d * dx / rho;
+    *gy = d * dy / rho;
+  } else {
+    *gx = *gy = 0;
   }
-  const int i = static_cast<int>(t);
-  const double f = t - i;
-  const double* k = A.coef.data();
-  if (gx) {
-    const double d = (k[i + 1] - k[i]) / A.h;  // dT/drho
-    if (rho > 1e-9) {
-      *gx = d * dx / rho;
-      *gy = d * dy / rho;
-    } else {
-      *gx = *gy = 0;
-    }
-  }
-  return k[i] + f * (k[i + 1] - k[i]);
+  return v;
 }
 
 void add_to_model(cv::Mat& model, const Appearance& a, const std::vector<ModelParticle>& particles) {

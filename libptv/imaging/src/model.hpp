@@ -80,6 +80,26 @@ struct Appearance {
   double rmax() const { return h * (n_knots - 1); }
 };
 
+/// The radial profile at rho (px), linear between knots, 0 beyond the
+/// support; `slope` (optional) receives dT/drho (1/px) of that segment.
+inline double radial_profile(const Appearance& a, double rho, double* slope = nullptr) {
+  const double t = rho / a.h;
+  if (t >= a.n_knots - 1) {
+    if (slope) *slope = 0;
+    return 0.0;
+  }
+  const int i = static_cast<int>(t);
+  const double k0 = a.coef[static_cast<std::size_t>(i)], k1 = a.coef[static_cast<std::size_t>(i + 1)];
+  if (slope) *slope = (k1 - k0) / a.h;
+  return k0 + (t - i) * (k1 - k0);
+}
+
+/// Tukey's biweight of residual r at scale c: the fits' robust weights.
+inline double tukey_weight(double r, double c) {
+  const double u = r / c;
+  return std::abs(u) < 1 ? (1 - u * u) * (1 - u * u) : 0.0;
+}
+
 /// One particle's template: the radial profile, or the tile blend of the rendered grids at its position.
 struct ParticleTemplate {
   const Appearance* a = nullptr;

@@ -23,36 +23,6 @@ namespace ptv::imaging::detail {
 
 namespace {
 
-// The radial profile (linear between knots) at rho, px.
-inline double profile_at(const Appearance& a, double rho) {
-  const double t = rho / a.h;
-  const int nk = a.n_knots;
-  if (t >= nk - 1) return 0.0;
-  const int i = static_cast<int>(t);
-  const double f = t - i;
-  return a.coef[static_cast<std::size_t>(i)] + f * (a.coef[static_cast<std::size_t>(i + 1)] - a.coef[static_cast<std::size_t>(i)]);
-}
-
-// The profile and its slope dT/drho (1/px) at rho: linear between knots, as
-// ParticleTemplate::eval.
-inline double profile_and_slope(const Appearance& a, double rho, double& slope) {
-  const double t = rho / a.h;
-  const int nk = a.n_knots;
-  if (t >= nk - 1) {
-    slope = 0;
-    return 0.0;
-  }
-  const int i = static_cast<int>(t);
-  const double k0 = a.coef[static_cast<std::size_t>(i)], k1 = a.coef[static_cast<std::size_t>(i + 1)];
-  slope = (k1 - k0) / a.h;
-  return k0 + (t - i) * (k1 - k0);
-}
-
-inline double tukey(double r, double c) {
-  const double u = r / c;
-  return std::abs(u) < 1 ? (1 - u * u) * (1 - u * u) : 0.0;
-}
-
 // Particles whose templates can reach a sample of particle k: centres closer
 // than rmax + the outermost sample + a margin for the motion during the fit.
 std::vector<std::vector<int>> neighbour_lists(const std::vector<ModelParticle>& ps, double reach) {
@@ -163,7 +133,7 @@ void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, c
         if (j <= n.lo || j >= n.hi) continue;
         const double d2 = (j - n.x) * (j - n.x) + n.dy2;
         if (d2 >= rmax2) continue;
-        const double o = n.g * profile_at(a, std::sqrt(d2));
+        const double o = n.g * radial_profile(a, std::sqrt(d2));
         own -= o;
         shared += std::abs(o);
       }
@@ -216,8 +186,8 @@ void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
                    [&](double dx, double dy, double rho, double own, double shared) {
                      if (shared > shared_max) return;
                      double slope;
-                     const double t = profile_and_slope(a, rho, slope);
-                     const double r = own - p.g * t, w = tukey(r, c);
+                     const double t = radial_profile(a, rho, &slope);
+                     const double r = own - p.g * t, w = tukey_weight(r, c);
                      if (w <= 0 || !(rho > 1e-9)) return;
                      const double jx = -p.g * slope * dx / rho, jy = -p.g * slope * dy / rho;
                      sxx += w * jx * jx, sxy += w * jx * jy, sxv += w * jx * t;
@@ -249,7 +219,7 @@ void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
       double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
       int n = 0;
       for_band(image, a, band, neighbours[k], at, p.x, p.y, [&](double, double, double rho, double own, double) {
-        const double t = profile_at(a, rho);
+        const double t = radial_profile(a, rho);
         sa += own, sb += t, saa += own * own, sbb += t * t, sab += own * t;
         ++n;
       });
@@ -276,7 +246,7 @@ cv::Mat model_image_half(const cv::Size& full, const Appearance& a, const std::v
       const double dy = 2 * i + 0.5 - p.y;
       for (int j = j0; j <= j1; ++j) {
         const double dx = 2 * j + 0.5 - p.x, rho = std::sqrt(dx * dx + dy * dy);
-        if (rho < rmax) row[j] += static_cast<float>(p.g * profile_at(a, rho));
+        if (rho < rmax) row[j] += static_cast<float>(p.g * radial_profile(a, rho));
       }
     }
   }
