@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "../../libptv/imaging/src/guided.hpp"
 #include "../common/tiers.hpp"
@@ -351,6 +352,47 @@ TEST(DetectModelGuided, FindsADiskNoTrackExpectsAndDetectsAfreshAfterAJump) {
   det.detect_guided(s.image, 4, first);
   EXPECT_EQ(det.guided().full_frames, 2);
   EXPECT_EQ(det.guided().guided_frames, 3);
+}
+
+// A cluster of touching disks that no track expects (as when the guided fit
+// loses a group whose motion changed) leaves one unexplained blob of many
+// disks; it is searched because the last full detection explained it. A
+// wall, unexplained at the full detection too, is not.
+TEST(DetectModelGuided, FindsAClusterNoTrackExpectsButNotTheWall) {
+  Scene s;  // a crystal of touching soft-edged disks: their shadows merge
+  synth::LatticeOptions lo;
+  lo.r_px = 12.2;
+  lo.gap_px = 1.0;
+  s.disks = synth::lattice_packing(416, 440, lo);
+  s.image = render(s.disks, 416, 440, 0.01, 1.5);
+  cv::rectangle(s.image, cv::Rect(0, 0, 14, s.image.rows), cv::Scalar(0), cv::FILLED);  // a dark wall strip
+  auto p = model_params();
+  p.full_detect_every = 1000;
+  imaging::Detector det(p);
+  const auto first = det.detect_guided(s.image, 0, {}).detections;
+  std::vector<Detection> expected, missing;
+  for (const auto& d : first) (std::hypot(d.x - 208, d.y - 220) < 45 ? missing : expected).push_back(d);
+  ASSERT_GE(missing.size(), 8u);  // more than kMaxBlobDisks (4) touching disks: one blob
+  const auto d = det.detect_guided(s.image, 1, expected);
+  const auto found_in = [&](const std::vector<Detection>& want, double within_px) {
+    std::size_t n = 0;
+    for (const auto& m : want)
+      for (const auto& x : d.detections)
+        if (std::hypot(x.x - m.x, x.y - m.y) < within_px) {
+          ++n;
+          break;
+        }
+    return n;
+  };
+  EXPECT_EQ(found_in(missing, 0.1), missing.size());
+  EXPECT_GE(det.guided().found_new, static_cast<std::int64_t>(missing.size()));
+  // The rest stay where they were, but for a few half hidden by the wall
+  // (the cluster's neighbours within 0.12 px: they were fitted before it was found).
+  std::vector<Detection> clear_of_wall;
+  for (const auto& e : expected)
+    if (e.x > 14 + 2 * 12.2) clear_of_wall.push_back(e);
+  EXPECT_EQ(found_in(clear_of_wall, 0.25), clear_of_wall.size());
+  for (const auto& x : d.detections) EXPECT_GT(x.x, 14 - 12.2 * 0.5) << "a detection inside the wall at y " << x.y;
 }
 
 // Mode auto on the first frame: the model where the outline misses touching

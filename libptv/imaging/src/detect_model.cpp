@@ -157,31 +157,66 @@ void emit(FrameDetections& result, const std::vector<Candidate>& cands, const ca
 }
 
 /// Unexplained blobs larger than this many disks (or wider than this many
-/// radii at half resolution, i.e. diameters) are not searched.
+/// radii at half resolution, i.e. diameters) are not searched ...
 constexpr int kMaxBlobDisks = 4;
+/// ... unless most of the blob (more than this share of its pixels) was
+/// explained at the last full detection: then it is particles a guided frame
+/// lost together, searched up to this many radii wide (cost).
+constexpr double kMaxStaticShare = 0.5;
+constexpr int kMaxLostBlobRadii = 24;
+
+// The half-resolution residual `half` where it looks like an unexplained
+// particle (255): above half the template's centre level, eroded (slivers
+// along misfit edges and gaps are not particles). Empty without a template.
+cv::Mat unexplained_mask_half(const cv::Mat& half, const Appearance& a) {
+  cv::Mat level, mask;
+  const double centre = a.coef.empty() ? 0.0 : a.coef.front();  // the template at the centre; its sign is the polarity
+  if (!(std::abs(centre) > 0) || a.radius_px <= 0) return mask;
+  half.convertTo(level, CV_32F, 1.0 / centre, -a.background / centre);  // ~1 inside an unexplained particle
+  cv::compare(level, 0.5, mask, cv::CMP_GT);
+  cv::erode(mask, mask, cv::Mat());
+  return mask;
+}
+
+// Pixels of each label of `labels` (n labels) that `static_mask` marks.
+std::vector<int> static_pixels_per_label(const cv::Mat& labels, int n, const cv::Mat& static_mask) {
+  std::vector<int> count(static_cast<std::size_t>(n), 0);
+  if (static_mask.empty() || static_mask.size() != labels.size()) return count;
+  for (int i = 0; i < labels.rows; ++i) {
+    const int* l = labels.ptr<int>(i);
+    const std::uint8_t* m = static_mask.ptr<std::uint8_t>(i);
+    for (int j = 0; j < labels.cols; ++j)
+      if (l[j] > 0 && m[j]) ++count[static_cast<std::size_t>(l[j])];
+  }
+  return count;
+}
 
 // Where the fitted particles leave a particle's shadow (or light)
 // unexplained: blobs of the residual at half resolution (`half`; `full`: the
 // frame's size), at least a third of a disk, as boxes (full resolution)
-// padded to hold a template around them.
-std::vector<cv::Rect> unexplained_boxes_half(const cv::Mat& half, const cv::Size& full, const Appearance& a) {
+// padded to hold a template around them. `static_mask` (optional, half
+// resolution): what the last full detection left unexplained.
+std::vector<cv::Rect> unexplained_boxes_half(const cv::Mat& half, const cv::Size& full, const Appearance& a,
+                                             const cv::Mat& static_mask = cv::Mat()) {
   std::vector<cv::Rect> boxes;
-  const double centre = a.coef.empty() ? 0.0 : a.coef.front();  // the template at the centre; its sign is the polarity
-  if (!(std::abs(centre) > 0) || a.radius_px <= 0) return boxes;
-  cv::Mat level, mask, labels, stats, centroids;
-  half.convertTo(level, CV_32F, 1.0 / centre, -a.background / centre);  // ~1 inside an unexplained particle
-  cv::compare(level, 0.5, mask, cv::CMP_GT);
-  cv::erode(mask, mask, cv::Mat());  // slivers along misfit edges and gaps are not particles
+  const cv::Mat mask = unexplained_mask_half(half, a);
+  if (mask.empty()) return boxes;
+  cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const std::vector<int> static_pixels = static_pixels_per_label(labels, n, static_mask);
   const double min_area = units::pi * 0.25 * a.radius_px * a.radius_px / 3.0;
   const int pad = static_cast<int>(std::ceil(a.rmax())) + 2;
   const cv::Rect frame(0, 0, full.width, full.height);
   for (int k = 1; k < n; ++k) {
-    // Not a few particles: walls, an obstacle, a frame edge (left to the full detections).
     const double area = stats.at<int>(k, cv::CC_STAT_AREA);
-    if (area < min_area || area > kMaxBlobDisks * 3 * min_area ||
-        std::max(stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT)) > kMaxBlobDisks * a.radius_px)
-      continue;
+    const int extent = std::max(stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+    if (area < min_area) continue;
+    // Not a few particles: walls, an obstacle, a frame edge (left to the full
+    // detections), unless it was explained at the last full detection.
+    const bool few = area <= kMaxBlobDisks * 3 * min_area && extent <= kMaxBlobDisks * a.radius_px;
+    const bool lost = !static_mask.empty() && static_pixels[static_cast<std::size_t>(k)] <= kMaxStaticShare * area &&
+                      extent <= kMaxLostBlobRadii * a.radius_px;
+    if (!few && !lost) continue;
     cv::Rect box(2 * stats.at<int>(k, cv::CC_STAT_LEFT) - pad, 2 * stats.at<int>(k, cv::CC_STAT_TOP) - pad,
                  2 * stats.at<int>(k, cv::CC_STAT_WIDTH) + 2 * pad, 2 * stats.at<int>(k, cv::CC_STAT_HEIGHT) + 2 * pad);
     box &= frame;
@@ -190,10 +225,11 @@ std::vector<cv::Rect> unexplained_boxes_half(const cv::Mat& half, const cv::Size
   return boxes;
 }
 
-std::vector<cv::Rect> unexplained_boxes(const cv::Mat& residual, const Appearance& a) {
+std::vector<cv::Rect> unexplained_boxes(const cv::Mat& residual, const Appearance& a,
+                                        const cv::Mat& static_mask = cv::Mat()) {
   cv::Mat half;
   cv::resize(residual, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-  return unexplained_boxes_half(half, residual.size(), a);
+  return unexplained_boxes_half(half, residual.size(), a, static_mask);
 }
 
 // The template's correlation peaks in `residual_box` (the residual inside
@@ -366,7 +402,7 @@ std::vector<Candidate> detect_model_guided_on_edges(const cv::Mat& image, const 
   cv::Mat half;
   cv::resize(fit, half, cv::Size(fit.cols / 2, fit.rows / 2), 0, 0, cv::INTER_AREA);
   half -= model_image_half(image.size(), a, ps) - a.background;
-  const std::vector<cv::Rect> boxes = unexplained_boxes_half(half, image.size(), a);
+  const std::vector<cv::Rect> boxes = unexplained_boxes_half(half, image.size(), a, s.static_unexplained_half);
   add_new(ps, seeds_in_residual_boxes(fit, ps, boxes, a, p.model_seed_threshold, min_dist), min_dist);
   s.report.searched += static_cast<std::int64_t>(boxes.size());
   s.report.search_s += seconds_since(started);
@@ -383,6 +419,20 @@ std::vector<Candidate> detect_model_guided_on_edges(const cv::Mat& image, const 
 }
 
 }  // namespace
+
+void remember_unexplained(const cv::Mat& image, const std::vector<Detection>& found, const DetectParams& p,
+                          const Appearance& a, GuidedState& s) {
+  s.static_unexplained_half.release();
+  if (a.empty()) return;
+  cv::Mat fit, fit_image, half;
+  guided_fit_images(image, p, fit, fit_image);
+  std::vector<ModelParticle> ps;
+  ps.reserve(found.size());
+  for (const auto& d : found) ps.push_back({d.x, d.y, 1.0});
+  cv::resize(fit - model_image(fit.size(), a, ps) + a.background, half, cv::Size(fit.cols / 2, fit.rows / 2), 0, 0,
+             cv::INTER_AREA);
+  s.static_unexplained_half = unexplained_mask_half(half, a);
+}
 
 // A track-guided frame of the model method: the particles the tracks expect
 // are fitted where they are expected (back-lit on their edge bands, front-lit
@@ -415,7 +465,7 @@ std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vect
   // fitted with the others held (they are already fitted).
   const std::size_t n_refined = kept.size();
   const cv::Mat residual = fit - model + a.background;
-  const std::vector<cv::Rect> boxes = unexplained_boxes(residual, a);
+  const std::vector<cv::Rect> boxes = unexplained_boxes(residual, a, s.static_unexplained_half);
   add_new(kept, seeds_in_boxes(residual, boxes, a, p.model_seed_threshold, min_dist), min_dist);
   s.report.searched += static_cast<std::int64_t>(boxes.size());
   s.report.search_s += seconds_since(started);

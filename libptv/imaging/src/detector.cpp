@@ -79,6 +79,7 @@ FrameDetections Detector::detect_model_guided(const cv::Mat& image, std::int64_t
   }
   const auto t0 = std::chrono::steady_clock::now();
   FrameDetections d = detect(image, frame, seeds);
+  detail::remember_unexplained(image, d.detections, params_, *appearance_, s);
   s.frames_since_full = 0;
   s.force_full = false;
   ++s.report.full_frames;

@@ -32,6 +32,11 @@ struct GuidedState {
   std::vector<std::vector<Candidate>> block_found, crop_found;  ///< per work item of a guided frame
   std::vector<std::int64_t> block_lost;
   cv::Mat smooth, half_native, half, particle_like, eroded, labels, stats, centroids;
+  /// Model guided frames: what the particles of the last full detection left
+  /// unexplained (half resolution, 255 = unexplained): walls, an obstacle,
+  /// hardware. A large unexplained blob of a guided frame that is mostly not
+  /// in it is particles the guided fit lost, and is searched.
+  cv::Mat static_unexplained_half;
 };
 
 /// Runs item(0) .. item(n - 1) on the pool's threads (or this one when null),
@@ -76,5 +81,10 @@ struct Appearance;
 /// correlation; crops: the fit of the new ones), s.force_full when many were lost.
 std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vector<Detection>& expected,
                                            const DetectParams& p, const Appearance& a, GuidedState& s);
+
+/// After a full detection of the model method: s.static_unexplained_half,
+/// what `found` leaves unexplained in `image`.
+void remember_unexplained(const cv::Mat& image, const std::vector<Detection>& found, const DetectParams& p,
+                          const Appearance& a, GuidedState& s);
 
 }  // namespace ptv::imaging::detail
