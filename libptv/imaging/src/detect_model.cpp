@@ -17,6 +17,7 @@
 #include "guided.hpp"
 #include "internal.hpp"
 #include "model.hpp"
+#include "ptv/core/order_stats.hpp"
 #include "ptv/core/units.hpp"
 
 namespace ptv::imaging::detail {
@@ -363,6 +364,21 @@ std::int64_t keep_near(std::vector<ModelParticle>& ps, const std::vector<Detecti
   return lost;
 }
 
+/// A guided fit whose band correlates less than this share of the frame's
+/// median is a misfit (a particle whose motion its track mispredicted by
+/// more than the fit could recover, left between two particles: measured
+/// band correlations 0.30-0.4, where 99 % of the right fits give above 0.81
+/// and the median is 1.0 on clean footage): dropped, its place searched.
+constexpr double kGuidedQualityShare = 0.6;
+
+double guided_min_quality(const std::vector<ModelParticle>& ps, double min_quality) {
+  if (ps.empty()) return min_quality;
+  std::vector<double> q;
+  q.reserve(ps.size());
+  for (const auto& x : ps) q.push_back(x.quality);
+  return std::max(min_quality, kGuidedQualityShare * median_high(std::move(q)));
+}
+
 // The template's correlation peaks in each box of the residual `fit` minus the
 // model of `ps` (rendered only in the box), in frame coordinates.
 std::vector<Candidate> seeds_in_residual_boxes(const cv::Mat& fit, const std::vector<ModelParticle>& ps,
@@ -393,7 +409,7 @@ std::vector<Candidate> detect_model_guided_on_edges(const cv::Mat& image, const 
   ps.reserve(expected.size());
   for (const auto& e : expected) ps.push_back({e.x, e.y, 1.0});
   fit_edge_band(fit_image, a, band, ps, edge_band_schedule(), s.pool.get());
-  const std::int64_t lost = keep_near(ps, expected, a, image.size(), p.min_quality, nullptr);
+  const std::int64_t lost = keep_near(ps, expected, a, image.size(), guided_min_quality(ps, p.min_quality), nullptr);
   const std::size_t n_refined = ps.size();
   s.report.refine_s += seconds_since(started);
   started = Clock::now();
