@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -65,14 +67,42 @@ struct Tracked {
 };
 
 /// `method` empty: no flags at all, as a new user runs it (mode auto decides).
-Tracked track(const std::string& kind, const std::string& method) {
+Tracked track_folder(const fs::path& folder, const std::string& method, const std::string& mode = "") {
   pipeline::TrackOptions o;
-  o.input = data(kind);
+  o.input = folder;
+  o.detect.mode = mode;
   o.quiet = true;
   o.detect.method = method;  // the default calibration: 0.26 mm/px, 6.35 mm beads = 24.4 px
   Tracked r;
   r.result = pipeline::track_footage(o, [&](const io::Frame&, const FrameDetections& d) { r.detections.push_back(d); });
   return r;
+}
+
+Tracked track(const std::string& kind, const std::string& method) { return track_folder(data(kind), method); }
+
+/// The frames of `kind` played forward and backward (0 1 2 1 0 1 ...) to n
+/// frames in a temporary folder of links, and the truth renumbered alike: the
+/// motion reverses every other frame, so the tracks' predictions are off by
+/// twice a frame's displacement (up to 13 px above the exit).
+fs::path back_and_forth(const std::string& kind, int n, const PixelTracks& truth, PixelTracks& truth_out) {
+  const fs::path dir = fs::temp_directory_path() / ("ptv_back_and_forth_" + kind + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const int order[] = {0, 1, 2, 1};
+  truth_out.clear();
+  for (int k = 0; k < n; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    char source[32];
+    std::snprintf(source, sizeof source, "frame_%05d.png", order[k % 4]);
+    fs::create_symlink(data(kind) / source, dir / name);
+    for (auto p : truth)
+      if (p.frame == order[k % 4]) {
+        p.frame = k;
+        truth_out.push_back(p);
+      }
+  }
+  return dir;
 }
 
 /// What mode auto decided on the first frame (run.json's tracking_summary.decided).
@@ -182,6 +212,26 @@ TEST(IndependentFootage, BackLitDenseCrystal) {
   const auto outline = score(track("backlit_dense", "outline"), truth, "backlit_dense, outline");
   test::expect_figure("indep_dense_outline_recall", test::fixed_text(100 * outline.recall, 1) + "%");
   test::expect_figure("indep_dense_outline_rmse_px", test::fixed_text(outline.rmse_px, 3));
+}
+
+// The same crystal with the motion reversing every other frame, no flags and
+// mode fast: the guided frames meet tracks that mispredict by up to 13 px
+// above the exit. A group of touching particles lost together is searched
+// (the last full detection explained its place) and a fit left between two
+// particles is a loss whose place is searched, so nothing stays lost.
+TEST(IndependentFootage, BackLitDenseCrystalPlayedBackAndForth) {
+  PixelTracks truth;
+  const fs::path dir = back_and_forth("backlit_dense", 32, read_truth(data("backlit_dense") / "gt.csv"), truth);
+  for (const std::string mode : {"auto", "fast"}) {
+    const Tracked r = track_folder(dir, "", mode);
+    const auto s = score(r, truth, ("backlit_dense back and forth, 32 frames, mode " + mode).c_str());
+    // Guards (measured 2026-12-22: auto recall 1.000, RMSE 0.027 px; fast 1.000, 0.026 px; before
+    // the searches: recall 0.990 and 0.989, RMSE 0.056 and 0.076 px over 64 frames).
+    expect_tiers("recall", s.recall, Better::Higher, {0.995}, 0.999);
+    expect_tiers("precision", s.precision, Better::Higher, {0.995}, 0.999);
+    expect_tiers("rmse_px (clean)", s.rmse_px, Better::Lower, {0.05}, 0.035);
+  }
+  fs::remove_all(dir);
 }
 
 // Back-lit, strongly defocused (edge sigma 2 px + 1.2 px PSF), shot and read noise.
