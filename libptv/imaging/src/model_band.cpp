@@ -92,13 +92,41 @@ struct RowReach {
   double x, dy2, g, lo, hi;
 };
 
+// The columns of image row i that the band at centre x covers: [j0, j1]
+// without the core (|j - x| < inner), as one or two runs.
+struct BandRuns {
+  int n = 0;
+  std::array<std::array<int, 2>, 2> run{};
+};
+
+BandRuns band_runs(double x, double outer, double inner, int cols) {
+  BandRuns r;
+  const int j0 = std::max(0, static_cast<int>(std::ceil(x - outer))),
+            j1 = std::min(cols - 1, static_cast<int>(std::floor(x + outer)));
+  if (j0 > j1) return r;
+  // The first column past the core's left edge: if it is in the core, the
+  // row is split there and resumes past the core's right edge.
+  const int c = std::max(j0, static_cast<int>(std::floor(x - inner)) + 1);
+  if (inner > 0 && c <= j1 && std::abs(c - x) < inner) {
+    if (c > j0) r.run[static_cast<std::size_t>(r.n++)] = {j0, c - 1};
+    const int resume = static_cast<int>(std::floor(x + inner)) + 1;
+    if (resume <= j1) r.run[static_cast<std::size_t>(r.n++)] = {resume, j1};
+  } else {
+    r.run[static_cast<std::size_t>(r.n++)] = {j0, j1};
+  }
+  return r;
+}
+
 // One pass over a particle's edge band at centre (x, y): calls
-// f(dx, dy, rho, own, shared) for each band pixel with a finite value,
-// own the pixel minus the background and the neighbours' templates (at their
-// places in `at`), shared the sum of those templates' magnitudes.
+// f(dx, dy, rho, own, shared) for each band pixel with a finite value, in
+// reading order, own the pixel minus the background and the neighbours'
+// templates (at their places in `at`), shared the sum of those templates'
+// magnitudes. Row by row: the pixels of a run first, then each neighbour
+// that reaches the row subtracted over the columns it reaches (in the
+// neighbours' order, so each pixel's sum is the same as pixel by pixel).
 template <class At, class F>
 void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, const std::vector<int>& neighbours,
-              At&& at, double x, double y, F&& f) {
+              At&& at, double x, double y, std::vector<double>& own_row, std::vector<double>& shared_row, F&& f) {
   const double rmax = a.rmax(), rmax2 = rmax * rmax;
   const double lo2 = band.rho_lo * band.rho_lo, hi2 = band.rho_hi * band.rho_hi;
   const int i0 = std::max(0, static_cast<int>(std::ceil(y - band.rho_hi))),
@@ -116,30 +144,80 @@ void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, c
       reach[static_cast<std::size_t>(n_reach++)] = {n.x, ndy2, n.g, n.x - w, n.x + w};
     }
     const double outer = std::sqrt(hi2 - dy2), inner = dy2 < lo2 ? std::sqrt(lo2 - dy2) : -1.0;
-    const int j0 = std::max(0, static_cast<int>(std::ceil(x - outer))),
-              j1 = std::min(image.cols - 1, static_cast<int>(std::floor(x + outer)));
+    const BandRuns runs = band_runs(x, outer, inner, image.cols);
     const float* row = image.ptr<float>(i);
-    for (int j = j0; j <= j1; ++j) {
-      const double dx = j - x;
-      if (inner > 0 && std::abs(dx) < inner) {
-        j = static_cast<int>(std::floor(x + inner));  // over the core: the loop's ++j lands past it
-        continue;
-      }
-      const double v = row[j];
-      if (!std::isfinite(v)) continue;  // clipped pixel
-      double own = v - a.background, shared = 0;
+    for (int r = 0; r < runs.n; ++r) {
+      const int ja = runs.run[static_cast<std::size_t>(r)][0], jb = runs.run[static_cast<std::size_t>(r)][1];
+      const auto len = static_cast<std::size_t>(jb - ja + 1);
+      own_row.resize(len);
+      shared_row.assign(len, 0.0);
+      for (int j = ja; j <= jb; ++j) own_row[static_cast<std::size_t>(j - ja)] = row[j] - a.background;
       for (int e = 0; e < n_reach; ++e) {
         const RowReach& n = reach[static_cast<std::size_t>(e)];
-        if (j <= n.lo || j >= n.hi) continue;
-        const double d2 = (j - n.x) * (j - n.x) + n.dy2;
-        if (d2 >= rmax2) continue;
-        const double o = n.g * radial_profile(a, std::sqrt(d2));
-        own -= o;
-        shared += std::abs(o);
+        // The columns strictly inside (lo, hi).
+        const int ka = std::max(ja, static_cast<int>(std::floor(n.lo)) + 1),
+                  kb = std::min(jb, static_cast<int>(std::ceil(n.hi)) - 1);
+        for (int j = ka; j <= kb; ++j) {
+          const double d2 = (j - n.x) * (j - n.x) + n.dy2;
+          if (d2 >= rmax2) continue;
+          const double o = n.g * radial_profile(a, std::sqrt(d2));
+          own_row[static_cast<std::size_t>(j - ja)] -= o;
+          shared_row[static_cast<std::size_t>(j - ja)] += std::abs(o);
+        }
       }
-      f(dx, dy, std::sqrt(dx * dx + dy2), own, shared);
+      for (int j = ja; j <= jb; ++j) {
+        const double own = own_row[static_cast<std::size_t>(j - ja)];
+        if (!std::isfinite(own)) continue;  // clipped pixel
+        const double dx = j - x;
+        f(dx, dy, std::sqrt(dx * dx + dy2), own, shared_row[static_cast<std::size_t>(j - ja)]);
+      }
     }
   }
+}
+
+// One step's band pixels, gathered before the sums so that the loop over
+// them has no branch on the neighbours and keeps its sums in registers.
+struct BandSamples {
+  std::vector<double> dx, dy, rho, own;
+  std::vector<double> own_row, shared_row;  // for_band's scratch
+  void clear() { dx.clear(), dy.clear(), rho.clear(), own.clear(); }
+  void add(double x, double y, double r, double o) { dx.push_back(x), dy.push_back(y), rho.push_back(r), own.push_back(o); }
+};
+
+struct NormalSums {
+  double sxx = 0, sxy = 0, sxv = 0, syy = 0, syv = 0, svv = 0, rx = 0, ry = 0, rv = 0;
+};
+
+// The Gauss-Newton normal equations' sums over the samples, Tukey-weighted at
+// scale c, for a particle of gain g.
+NormalSums normal_sums(const BandSamples& b, const Appearance& a, double g, double c) {
+  const std::size_t n = b.dx.size();
+  const double* dxs = b.dx.data();
+  const double* dys = b.dy.data();
+  const double* rhos = b.rho.data();
+  const double* owns = b.own.data();
+  const double* coef = a.coef.data();
+  const double inv_h = 1 / a.h, inv_c = 1 / c, last = a.n_knots - 1;
+  // Written without branches (selects), each sum in its own register.
+  double sxx = 0, sxy = 0, sxv = 0, syy = 0, syv = 0, svv = 0, rx = 0, ry = 0, rv = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rho = rhos[i], dx = dxs[i], dy = dys[i];
+    const double t = rho * inv_h;
+    const bool inside = t < last && rho > 1e-9;  // else the template and its slope are 0 here
+    const double tc = inside ? t : 0.0;
+    const int k = static_cast<int>(tc);
+    const double k0 = coef[k], dk = coef[k + 1] - k0;
+    const double tv = inside ? k0 + (tc - k) * dk : 0.0;
+    const double gs = inside ? -g * dk * inv_h / rho : 0.0;  // d(g T)/d(rho) / rho, sign: the centre moves
+    const double r = owns[i] - g * tv, u = r * inv_c, q = 1 - u * u;
+    const double w = q > 0 ? q * q : 0.0;
+    const double jx = gs * dx, jy = gs * dy;
+    const double wjx = w * jx, wjy = w * jy, wt = w * tv;
+    sxx += wjx * jx, sxy += wjx * jy, sxv += wjx * tv;
+    syy += wjy * jy, syv += wjy * tv, svv += wt * tv;
+    rx += wjx * r, ry += wjy * r, rv += wt * r;
+  }
+  return {sxx, sxy, sxv, syy, syv, svv, rx, ry, rv};
 }
 
 }  // namespace
@@ -176,24 +254,20 @@ void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
         const auto u = static_cast<std::size_t>(q);
         return u / kParticlesPerBlock == b ? ps[u] : last[u];
       };
+      BandSamples samples;
       for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
         ModelParticle p = last[k];
         if (p.fixed || !active[k]) continue;
         double total = 0;
         for (int step = 0; step < f.steps; ++step) {
-          double sxx = 0, sxy = 0, sxv = 0, syy = 0, syv = 0, svv = 0, rx = 0, ry = 0, rv = 0;
-          for_band(image, a, band, neighbours[k], at, p.x, p.y,
+          samples.clear();
+          for_band(image, a, band, neighbours[k], at, p.x, p.y, samples.own_row, samples.shared_row,
                    [&](double dx, double dy, double rho, double own, double shared) {
-                     if (shared > shared_max) return;
-                     double slope;
-                     const double t = radial_profile(a, rho, &slope);
-                     const double r = own - p.g * t, w = tukey_weight(r, c);
-                     if (w <= 0 || !(rho > 1e-9)) return;
-                     const double jx = -p.g * slope * dx / rho, jy = -p.g * slope * dy / rho;
-                     sxx += w * jx * jx, sxy += w * jx * jy, sxv += w * jx * t;
-                     syy += w * jy * jy, syv += w * jy * t, svv += w * t * t;
-                     rx += w * jx * r, ry += w * jy * r, rv += w * t * r;
+                     if (shared <= shared_max) samples.add(dx, dy, rho, own);
                    });
+          const NormalSums sums = normal_sums(samples, a, p.g, c);
+          const double sxx = sums.sxx, sxy = sums.sxy, sxv = sums.sxv, syy = sums.syy, syv = sums.syv, svv = sums.svv,
+                       rx = sums.rx, ry = sums.ry, rv = sums.rv;
           Eigen::Matrix3d N;
           N << sxx * (1 + 1e-3), sxy, sxv, sxy, syy * (1 + 1e-3), syv, sxv, syv, svv * (1 + 1e-3);
           Eigen::Vector3d delta = N.ldlt().solve(Eigen::Vector3d(rx, ry, rv));
@@ -214,11 +288,13 @@ void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
   // Quality: normalised cross-correlation of the band's own values with the template's.
   run_items(pool, n_blocks, [&](std::size_t b) {
     const auto at = [&](int q) -> const ModelParticle& { return ps[static_cast<std::size_t>(q)]; };
+    std::vector<double> own_row, shared_row;
     for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
       ModelParticle& p = ps[k];
       double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
       int n = 0;
-      for_band(image, a, band, neighbours[k], at, p.x, p.y, [&](double, double, double rho, double own, double) {
+      for_band(image, a, band, neighbours[k], at, p.x, p.y, own_row, shared_row,
+               [&](double, double, double rho, double own, double) {
         const double t = radial_profile(a, rho);
         sa += own, sb += t, saa += own * own, sbb += t * t, sab += own * t;
         ++n;
