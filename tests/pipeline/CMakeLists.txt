@@ -4,6 +4,9 @@ ptv_add_test(test_chain SOURCES test_chain.cpp
 # Real footage (no ground truth; counts established by eye): discs.mp4 detected and linked.
 ptv_add_test(test_discs_footage SOURCES test_discs_footage.cpp
              LIBS ptv::io ptv::imaging ptv::tracking ptv::calib opencv_imgcodecs LABELS regression TIMEOUT 120)
+# The same clip as a new user runs it: no flags, nothing about the clip given.
+ptv_add_test(test_real_no_flags SOURCES test_real_no_flags.cpp
+             LIBS ptv::pipeline LABELS regression TIMEOUT 120)
 # Footage from an independent renderer (tests/data/independent): targets and
 # regression guards always (tests/common/tiers.hpp); the known misses asserted as
 # targets in their own entry (label targets, opt-in through -L validation or -L targets).

@@ -376,3 +376,38 @@ TEST(TrackingLink, DuplicateDetectionNeitherSplitsNorDoublesATrack) {
   p.min_track_length = 2;
   EXPECT_EQ(link(frames, p).size(), 9u);
 }
+
+// The radius for beads of a given size when nothing says how far they move:
+// 0.3 diameters, never below the default 6 px.
+TEST(TrackingLink, SearchRadiusFromTheBeadSize) {
+  EXPECT_DOUBLE_EQ(bead_search_radius_px(45.4), 0.3 * 2 * 45.4);
+  EXPECT_DOUBLE_EQ(bead_search_radius_px(12.2), 0.3 * 2 * 12.2);
+  EXPECT_DOUBLE_EQ(bead_search_radius_px(5.0), LinkParams{}.search_radius_px);
+  EXPECT_DOUBLE_EQ(bead_search_radius_px(std::nan("")), LinkParams{}.search_radius_px);
+  EXPECT_DOUBLE_EQ(bead_search_radius_px(-3.0), LinkParams{}.search_radius_px);
+}
+
+// A particle moving 15 px per frame: one track with a 20 px radius set before
+// the first track, broken at every frame with the default 6 px. The radius is
+// refused once a track has started, and when it is not a positive number.
+TEST(TrackingLink, SearchRadiusSetBeforeTheFirstTrackOnly) {
+  std::vector<FrameDetections> frames;
+  for (int f = 0; f < 6; ++f) frames.push_back(frame_of(f, {{10.0 + 15 * f, 50.0}}));
+  Linker narrow{LinkParams{}};
+  for (const auto& f : frames) narrow.add_frame(f);
+  EXPECT_EQ(by_id(narrow.finish()).size(), frames.size());
+
+  Linker wide{LinkParams{}};
+  wide.add_frame(frame_of(0, {}));  // an empty first frame starts no track: still settable
+  EXPECT_THROW(wide.set_search_radius_px(0.0), ConfigError);
+  EXPECT_THROW(wide.set_search_radius_px(std::nan("")), ConfigError);
+  wide.set_search_radius_px(20.0);
+  EXPECT_DOUBLE_EQ(wide.search_radius_px(), 20.0);
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    FrameDetections f = frames[k];
+    f.frame = static_cast<std::int64_t>(k);
+    wide.add_frame(f);
+  }
+  EXPECT_THROW(wide.set_search_radius_px(30.0), std::logic_error);
+  EXPECT_EQ(by_id(wide.finish()).size(), 1u);
+}

@@ -47,12 +47,16 @@ nlohmann::json timing_json(std::chrono::steady_clock::duration read, std::chrono
 }  // namespace
 
 FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
-                                std::int64_t frame, std::vector<PixelTrackPoint>* rows) {
+                                std::int64_t frame, std::vector<PixelTrackPoint>* rows, LinkRadius link_radius) {
   // Where the active tracks expect their particles (those missed within
   // memory too): refined there on track-guided frames (full_detect_every),
   // extra seeds with seed_from_previous.
   auto dets = detector.detect_guided(
       image, frame, detector.uses_expected_positions() ? linker.expected_positions(frame) : std::vector<Detection>{});
+  if (link_radius == LinkRadius::from_beads && linker.tracks_started() == 0 && !dets.detections.empty()) {
+    const auto& p = detector.params();  // the radius range decided on this frame
+    linker.set_search_radius_px(tracking::bead_search_radius_px(0.5 * (p.r_min_px + p.r_max_px)));
+  }
   auto linked = linker.add_frame(dets);
   if (rows) *rows = std::move(linked);
   return dets;
@@ -123,6 +127,7 @@ struct Setup {
   std::unique_ptr<io::FrameSource> source;
   std::string fps_source = "default";
   tracking::LinkParams link_params;
+  LinkRadius link_radius = LinkRadius::as_given;
   RunInfo run;  // with the calibration used (calib::to_physical's info)
   std::unique_ptr<imaging::Detector> detector;
 };
@@ -171,6 +176,9 @@ Setup prepare(const TrackOptions& o) {
   // built-in paper camera's) is the first guess the footage may overrule.
   if (o.calibration.diameter_mm || o.auto_scale) r.detect_params.choose_radius = false;
   s.link_params = tracking::link_params(r.config, r.calibration);
+  if (!r.config.has("link.search_radius_px") && !r.config.has("link.max_speed_mm_s") &&
+      (r.detect_params.choose_radius || r.detect_params.choose_refinement))
+    s.link_radius = LinkRadius::from_beads;
   if (!o.quiet) {
     std::fprintf(stderr, "input: %s\n", info.description.c_str());
     std::fprintf(stderr, "calibration: %s (fps from %s)\n", calib::summary(r.calibration, r.width, r.height).c_str(),
@@ -213,7 +221,7 @@ FrameCounts run_frames(Setup& s, const TrackOptions& o, const FrameCallback& on_
     const auto t0 = Clock::now();
     if (!s.source->next(frame)) break;
     const auto t1 = Clock::now();
-    auto dets = detect_and_link(*s.detector, linker, frame.image, frame.index, on_rows ? &rows : nullptr);
+    auto dets = detect_and_link(*s.detector, linker, frame.image, frame.index, on_rows ? &rows : nullptr, s.link_radius);
     c.detect_link_time += Clock::now() - t1;
     c.read_time += t1 - t0;
     c.detections += static_cast<std::int64_t>(dets.detections.size());
@@ -222,13 +230,18 @@ FrameCounts run_frames(Setup& s, const TrackOptions& o, const FrameCallback& on_
     if (c.frames == 0) {
       c.first_frame = frame.index;
       // What the first frame decided (mode auto, fast): said once, kept in run.json.
-      if (!o.quiet)
+      if (!o.quiet) {
         for (const auto& line : decision_lines(*s.detector)) std::fprintf(stderr, "detect: %s\n", line.c_str());
+        if (s.link_radius == LinkRadius::from_beads && linker.tracks_started() > 0)
+          std::fprintf(stderr, "link: search radius %.3g px (0.3 bead diameters; [link] search_radius_px sets it)\n",
+                       linker.search_radius_px());
+      }
     }
     c.last_frame = frame.index;
     progress.update(++c.frames);
   }
   progress.finish();
+  s.link_params.search_radius_px = linker.search_radius_px();
   // Skipped frames are said, not only counted in run.json.
   for (const auto& k : s.source->skipped())
     std::fprintf(stderr, "warning: skipped frame %lld (%s): %s\n", static_cast<long long>(k.index), k.origin.c_str(),
@@ -260,6 +273,11 @@ void summarise(Setup& s, const TrackOptions& o, const FrameCounts& c, const deta
   if (const auto g = s.detector->guided(); g.guided_frames > 0) r.summary["guided"] = imaging::to_json(g);
   if (const auto& d = s.detector->decisions(); !d.is_null()) r.summary["decided"] = d;
   r.summary["detect_method"] = imaging::to_string(s.detector->params().refinement);
+  const bool radius_in_config = r.config.has("link.search_radius_px") || r.config.has("link.max_speed_mm_s");
+  r.summary["link"] = {{"search_radius_px", s.link_params.search_radius_px},
+                       {"search_radius_from", radius_in_config                         ? r.config.name()
+                                              : s.link_radius == LinkRadius::from_beads ? "the bead radius (0.3 diameters)"
+                                                                                        : "the default"}};
   r.summary["warnings"] = tally.warnings();
   for (const auto& w : r.summary["warnings"]) std::fprintf(stderr, "warning: %s\n", w.get<std::string>().c_str());
   r.parameters = {{"calibration", calib::to_json(r.calibration, r.width, r.height)},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -151,6 +152,19 @@ PixelTracks Linker::finish() {
   return drain_finished();
 }
 
+void Linker::set_search_radius_px(double px) {
+  if (state_->next_id > 0) throw std::logic_error("tracking::Linker: the search radius is set before the first track");
+  LinkParams p = state_->params;
+  p.search_radius_px = px;
+  p.validate("tracking::Linker");
+  state_->params = p;
+}
+
+double bead_search_radius_px(double bead_radius_px) {
+  const double floor = LinkParams{}.search_radius_px;
+  return std::isfinite(bead_radius_px) && bead_radius_px > 0 ? std::max(floor, 0.3 * 2 * bead_radius_px) : floor;
+}
+
 std::vector<Detection> Linker::expected_positions(std::int64_t frame) const {
   const State& s = *state_;
   std::vector<Detection> out;
@@ -172,6 +186,7 @@ std::size_t Linker::rows_held() const {
 }
 
 std::int64_t Linker::tracks_started() const { return state_->next_id; }
+double Linker::search_radius_px() const { return state_->params.search_radius_px; }
 std::size_t Linker::active_tracks() const { return state_->active.size(); }
 
 PixelTracks link(const std::vector<FrameDetections>& frames, const LinkParams& params) {

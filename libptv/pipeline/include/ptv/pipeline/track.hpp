@@ -93,12 +93,19 @@ struct TrackResult {
   } streaming;
 };
 
+/// How the link search radius is chosen: as the config (or the default) says,
+/// or, when the config gives none and the detector decides from the footage
+/// (modes auto, fast), from the bead radius of the first frame
+/// (tracking::bead_search_radius_px), before that frame is linked.
+enum class LinkRadius { as_given, from_beads };
+
 /// One frame of the chain: detect (given the linker's expected positions when
 /// the detector's params use them: seed_from_previous, full_detect_every), then link.
 /// Returns the frame's detections; `rows` (optional) gets the linker's rows of
 /// the frame (Linker::add_frame: provisional w.r.t. min_track_length).
 FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& linker, const cv::Mat& image,
-                                std::int64_t frame, std::vector<PixelTrackPoint>* rows = nullptr);
+                                std::int64_t frame, std::vector<PixelTrackPoint>* rows = nullptr,
+                                LinkRadius link_radius = LinkRadius::as_given);
 
 /// What the detector's first frame decided (modes auto, fast: the radius
 /// range, outline or model), a line each, for stderr; empty when nothing was.

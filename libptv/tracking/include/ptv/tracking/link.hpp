@@ -110,6 +110,13 @@ class Linker {
   /// TrackRows::streamed at most 2 per active track. For memory tests.
   std::size_t rows_held() const;
 
+  /// Sets the search radius (px, positive and finite) before the first track
+  /// starts: for a radius decided from the footage's first frame with
+  /// particles. ConfigError on a bad value; std::logic_error once a track has
+  /// started (every link of a run uses one radius).
+  void set_search_radius_px(double px);
+  double search_radius_px() const;
+
   /// Where each active track (in view or within memory) is expected in `frame`
   /// (> the last frame added): the position the linker itself will search
   /// around (constant velocity when `predict`, else the last position), with
@@ -126,6 +133,13 @@ class Linker {
   struct State;
   std::unique_ptr<State> state_;
 };
+
+/// The search radius for beads of radius `bead_radius_px` (px) when nothing
+/// says how far they move in a frame: 0.3 diameters (ptv tune's floor), at
+/// least the default LinkParams::search_radius_px. A fixed 6 px breaks the
+/// tracks of large beads: on a real clip of r ~ 45 px discs, no flags gave a
+/// median track of 4 frames; 0.3 diameters, 57 of its 60.
+double bead_search_radius_px(double bead_radius_px);
 
 /// Links a whole sequence (frames in increasing frame order).
 PixelTracks link(const std::vector<FrameDetections>& frames, const LinkParams& params);
