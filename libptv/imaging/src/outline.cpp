@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <span>
 
 #include <Eigen/Dense>
@@ -202,110 +203,160 @@ double consensus_radius(const std::vector<RayEdge>& rays, double lo, double hi, 
   return h[best] > 0 ? lo + (best + 0.5) * bin : -1;
 }
 
+// Wide window: a ray may cross several edges of our sign (a neighbour's far
+// side, a ring's second edge); take on each the one nearest the radius most
+// rays agree on.
+void take_consensus_edges(std::vector<RayEdge>& rays, double lo, double hi, double bin) {
+  const double r_star = consensus_radius(rays, lo, hi, bin);
+  if (!(r_star > 0)) return;
+  for (auto& ray : rays) {
+    if (!ray.found) continue;
+    const Peak* pick = &ray.peaks[0];
+    for (int q = 1; q < ray.n_peaks; ++q)
+      if (std::abs(ray.peaks[q].rho - r_star) < std::abs(pick->rho - r_star)) pick = &ray.peaks[q];
+    ray.rho = pick->rho;
+    ray.strength = pick->strength;
+  }
+}
+
+// The rays of one disk's outline fit: their directions and, each round, the
+// edge point each ray found, its strength, its fit weight and whether the fit
+// uses it.
+struct OutlineRays {
+  explicit OutlineRays(int n) : cs(n), sn(n), pts(n), w(n), strength(n), use(n) {
+    for (int k = 0; k < n; ++k) {
+      cs[k] = std::cos(2 * units::pi * k / n);
+      sn[k] = std::sin(2 * units::pi * k / n);
+    }
+  }
+  std::vector<double> cs, sn;
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<double> w, strength;
+  std::vector<char> use;
+};
+
+// Each ray's edge in [lo, hi] px from the centre of `from` (the window needed
+// reaches 2 tolerances past its radius); `wide` (the first round): the
+// candidates collected, the one nearest the consensus radius taken.
+const std::vector<RayEdge>& cast_rays(const cv::Mat& smooth, const CircleFit& from, const OutlineRays& o, double lo,
+                                      double hi, double scale, int edge_sign, bool wide) {
+  thread_local std::vector<RayEdge> rays;  // reused: no allocation per disk
+  const int n = static_cast<int>(o.cs.size());
+  rays.resize(n);
+  for (int k = 0; k < n; ++k)
+    rays[k] = ray_edge(smooth, from.x, from.y, o.cs[k], o.sn[k], lo, hi, std::min(hi, from.r + 2 * scale), edge_sign, wide);
+  if (wide) take_consensus_edges(rays, lo, hi, scale);
+  return rays;
+}
+
+// The rays' edges as outline points (from the centre of `from`) into `o`.
+// Weak edges are not the outline: rays into a contact or a narrow gap see an
+// edge squeezed (and shifted inward) by the neighbour's edge; they are not
+// used, and weights strength^2 favour rays that cross into open background.
+// Returns the typical strength (upper quartile of the edges found), or none
+// when fewer than half the rays lie inside the image or fewer than 6 found an
+// edge. `n_inside`: the rays inside the image.
+std::optional<double> take_edge_points(const std::vector<RayEdge>& edges, const CircleFit& from, double min_strength_frac,
+                                       OutlineRays& o, int& n_inside) {
+  const int n = static_cast<int>(edges.size());
+  n_inside = 0;
+  std::vector<double> found_strengths;
+  for (int k = 0; k < n; ++k) {
+    const RayEdge& e = edges[k];
+    n_inside += e.inside;
+    o.use[k] = e.found;
+    o.strength[k] = e.found ? e.strength : 0;
+    if (e.found) {
+      o.pts[k] = {from.x + e.rho * o.cs[k], from.y + e.rho * o.sn[k]};
+      found_strengths.push_back(e.strength);
+    }
+  }
+  if (n_inside < n / 2 || found_strengths.size() < 6) return std::nullopt;
+  std::sort(found_strengths.begin(), found_strengths.end());
+  const double typical = found_strengths[found_strengths.size() * 3 / 4];
+  for (int k = 0; k < n; ++k) {
+    if (o.use[k] && o.strength[k] < min_strength_frac * typical) o.use[k] = 0;
+    o.w[k] = o.strength[k] * o.strength[k];
+  }
+  return typical;
+}
+
+// The circle through the points in use, fitted again after each of three
+// trims of the rays far from it (neighbours, highlights); ok = false when a
+// fit fails or fewer than 6 rays are kept. `rms`: the last trim's, px.
+CircleFit fit_trimmed(OutlineRays& o, const CircleFit& start, double scale, double outlier_px, double& rms) {
+  const int n = static_cast<int>(o.use.size());
+  CircleFit f = fit_circle(o.pts, o.w, o.use, start);
+  if (!f.ok) return f;
+  std::vector<double> dist(n), scratch(n);
+  for (int trim = 0; trim < 3; ++trim) {
+    for (int k = 0; k < n; ++k)
+      if (o.use[k]) dist[k] = std::abs(std::hypot(o.pts[k].x() - f.x, o.pts[k].y() - f.y) - f.r);
+    const Trim t = mad_trim(dist.data(), o.use.data(), n, 0.3 * scale, outlier_px, scratch.data());
+    rms = t.rms_px;
+    if (t.kept < 6) {
+      f.ok = false;
+      return f;
+    }
+    const CircleFit g = fit_circle(o.pts, o.w, o.use, f);
+    if (!g.ok) return g;
+    f = g;
+  }
+  return f;
+}
+
+// The fitted circle as a detection. Quality: the fraction of rays (inside the
+// image) with a consistent edge (not weak, on the fitted circle), times a
+// penalty for the fit residual (`rel_rms`: rms / scale, px at r ~ 12).
+Candidate outline_candidate(const OutlineRays& o, const CircleFit& f, double typical, double outlier_px, double rel_rms,
+                            int n_inside) {
+  std::vector<double> in_strengths;
+  int consistent = 0;
+  for (std::size_t k = 0; k < o.use.size(); ++k) {
+    if (o.use[k]) in_strengths.push_back(o.strength[k]);
+    if (o.strength[k] >= 0.3 * typical &&
+        std::abs(std::hypot(o.pts[k].x() - f.x, o.pts[k].y() - f.y) - f.r) <= outlier_px)
+      ++consistent;
+  }
+  Candidate c;
+  c.x = f.x;
+  c.y = f.y;
+  c.r = f.r;
+  c.contrast = median_high(std::move(in_strengths));  // the rays in use: >= 6
+  c.quality = (static_cast<double>(consistent) / n_inside) / (1.0 + rel_rms * rel_rms);
+  c.ok = true;
+  return c;
+}
+
 }  // namespace
 
 Candidate refine_outline(const cv::Mat& smooth, const Candidate& seed, int edge_sign, const DetectParams& p) {
   const double rho_a = (1 - p.edge_search_frac) * p.r_min_px, rho_b = (1 + p.edge_search_frac) * p.r_max_px;
-  const int n_rays = p.n_rays;
-  std::vector<double> cs(n_rays), sn(n_rays);
-  for (int k = 0; k < n_rays; ++k) {
-    cs[k] = std::cos(2 * units::pi * k / n_rays);
-    sn[k] = std::sin(2 * units::pi * k / n_rays);
-  }
+  OutlineRays rays(p.n_rays);
   CircleFit cur{seed.x, seed.y, seed.r, true};
   Candidate out = seed;
   out.ok = false;
-  std::vector<Eigen::Vector2d> pts(n_rays);
-  std::vector<double> w(n_rays), strength(n_rays);
-  std::vector<char> use(n_rays);
   // Tolerances (px) are set for the paper's r ~ 12 px and grow with larger
   // disks, whose real outlines are rougher in absolute terms.
   const double scale = std::max(1.0, seed.r / 12.0);
   const double half_windows[3] = {0, 2.5 * scale, 1.5 * scale};  // 0: the full search range
   const double outlier_px = p.edge_outlier_px * scale;
+  // Rounds 2 and 3 re-cast the rays from the fitted centre, narrower.
   for (int round = 0; round < 3; ++round) {
     const double lo = round == 0 ? rho_a : std::max(rho_a, cur.r - half_windows[round]);
     const double hi = round == 0 ? rho_b : std::min(rho_b, cur.r + half_windows[round]);
     if (!(hi > lo + 1.0)) return out;
+    const auto& edges = cast_rays(smooth, cur, rays, lo, hi, scale, edge_sign, round == 0);
     int n_inside = 0;
-    std::vector<double> found_strengths;
-    thread_local std::vector<RayEdge> rays;  // reused: no allocation per disk
-    rays.resize(n_rays);
-    for (int k = 0; k < n_rays; ++k)
-      rays[k] = ray_edge(smooth, cur.x, cur.y, cs[k], sn[k], lo, hi, std::min(hi, cur.r + 2 * scale), edge_sign,
-                         round == 0);
-    if (round == 0) {
-      // Wide window: a ray may cross several edges of our sign (a neighbour's
-      // far side, a ring's second edge); take on each the one nearest the
-      // radius most rays agree on.
-      const double r_star = consensus_radius(rays, lo, hi, scale);
-      if (r_star > 0)
-        for (auto& ray : rays) {
-          if (!ray.found) continue;
-          const Peak* pick = &ray.peaks[0];
-          for (int q = 1; q < ray.n_peaks; ++q)
-            if (std::abs(ray.peaks[q].rho - r_star) < std::abs(pick->rho - r_star)) pick = &ray.peaks[q];
-          ray.rho = pick->rho;
-          ray.strength = pick->strength;
-        }
-    }
-    for (int k = 0; k < n_rays; ++k) {
-      const RayEdge& e = rays[k];
-      n_inside += e.inside;
-      use[k] = e.found;
-      strength[k] = e.found ? e.strength : 0;
-      if (e.found) {
-        pts[k] = {cur.x + e.rho * cs[k], cur.y + e.rho * sn[k]};
-        found_strengths.push_back(e.strength);
-      }
-    }
-    if (n_inside < n_rays / 2 || found_strengths.size() < 6) return out;
-    // Weak edges are not the outline: rays into a contact or a narrow gap
-    // see an edge squeezed (and shifted inward) by the neighbour's edge.
-    // Fit weights strength^2 favour rays that cross into open background.
-    std::sort(found_strengths.begin(), found_strengths.end());
-    const double typical = found_strengths[found_strengths.size() * 3 / 4];
-    for (int k = 0; k < n_rays; ++k) {
-      if (use[k] && strength[k] < p.edge_min_strength_frac * typical) use[k] = 0;
-      w[k] = strength[k] * strength[k];
-    }
-    CircleFit f = fit_circle(pts, w, use, cur);
-    if (!f.ok) return out;
-    // Trim rays far from the circle (neighbours, highlights), twice.
+    const std::optional<double> typical = take_edge_points(edges, cur, p.edge_min_strength_frac, rays, n_inside);
+    if (!typical) return out;
     double rms = 0;
-    int n_in = 0;
-    std::vector<double> dist(n_rays), scratch(n_rays);
-    for (int trim = 0; trim < 3; ++trim) {
-      for (int k = 0; k < n_rays; ++k)
-        if (use[k]) dist[k] = std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r);
-      const Trim t = mad_trim(dist.data(), use.data(), n_rays, 0.3 * scale, outlier_px, scratch.data());
-      n_in = t.kept;
-      rms = t.rms_px;
-      if (n_in < 6) return out;
-      CircleFit g = fit_circle(pts, w, use, f);
-      if (!g.ok) return out;
-      f = g;
-    }
+    const CircleFit f = fit_trimmed(rays, cur, scale, outlier_px, rms);
+    if (!f.ok) return out;
     // The centre may not wander off the seed's disk, and the radius stays in range.
     if (std::hypot(f.x - seed.x, f.y - seed.y) > seed.r || f.r < rho_a || f.r > rho_b) return out;
     cur = f;
-    // Quality: the fraction of rays (inside the image) with a consistent edge
-    // (not weak, on the fitted circle), times a penalty for the fit residual.
-    std::vector<double> in_strengths;
-    int consistent = 0;
-    for (int k = 0; k < n_rays; ++k) {
-      if (use[k]) in_strengths.push_back(strength[k]);
-      if (strength[k] >= 0.3 * typical &&
-          std::abs(std::hypot(pts[k].x() - f.x, pts[k].y() - f.y) - f.r) <= outlier_px)
-        ++consistent;
-    }
-    out.x = f.x;
-    out.y = f.y;
-    out.r = f.r;
-    out.contrast = median_high(std::move(in_strengths));  // the rays in use: >= 6
-    const double rel_rms = rms / scale;  // px at r ~ 12
-    out.quality = (static_cast<double>(consistent) / n_inside) / (1.0 + rel_rms * rel_rms);
-    out.ok = true;
+    out = outline_candidate(rays, f, *typical, outlier_px, rms / scale, n_inside);
   }
   return out;
 }
