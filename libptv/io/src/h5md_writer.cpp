@@ -130,6 +130,121 @@ struct H5mdWriter::Impl {
     buffered = 0;
   }
 
+  // append_frame's checks of the frame as a whole: the writer open, frames
+  // increasing, a finite time, the optional rows given and parallel to the points.
+  void check_frame(const std::string& where, std::int64_t frame, double time_s, std::size_t n,
+                   const std::vector<PixelTrackPoint>* px, const std::vector<double>* vx,
+                   const std::vector<double>* vy) const {
+    if (closed) throw Error(describe(final_path, "append_frame after close()"));
+    if (frame <= last_frame)
+      throw InputError(describe(where, "frames must increase (previous frame " + std::to_string(last_frame) + ")"));
+    if (!std::isfinite(time_s)) throw InputError(describe(where, "time_s is not finite"));
+    if (px && px->size() != n) throw InputError(describe(where, "pixel rows are not parallel to the points"));
+    if (options.with_instantaneous_velocity && (!vx || !vy || vx->size() != n || vy->size() != n))
+      throw InputError(describe(where, "instantaneous velocities missing or not parallel to the points"));
+    if (options.with_pixels && !px) throw InputError(describe(where, "the writer was opened with pixels but none were given"));
+  }
+
+  // Each point's row by id, once each point is checked to belong to the frame
+  // (and its pixel row to the point).
+  static std::unordered_map<std::int64_t, std::size_t> rows_by_id(const std::string& where, std::int64_t frame,
+                                                                 double time_s, const std::vector<TrajectoryPoint>& points,
+                                                                 const std::vector<PixelTrackPoint>* px) {
+    std::unordered_map<std::int64_t, std::size_t> row_of;
+    row_of.reserve(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto& p = points[i];
+      if (p.frame != frame || p.time_s != time_s)
+        throw InputError(describe(where, "point " + std::to_string(i) + " has frame " + std::to_string(p.frame) +
+                                             " / time_s differing from the frame's"));
+      if (p.id < 0) throw InputError(describe(where, "negative id " + std::to_string(p.id)));
+      if (px && ((*px)[i].frame != frame || (*px)[i].particle != p.id))
+        throw InputError(describe(where, "pixel row " + std::to_string(i) + " does not match point (id " + std::to_string(p.id) + ")"));
+      if (!row_of.emplace(p.id, i).second) throw InputError(describe(where, "duplicate id " + std::to_string(p.id)));
+    }
+    return row_of;
+  }
+
+  // Slots: ids still in view keep theirs; ids gone free theirs; new ids take
+  // the lowest free slot, or a new one.
+  void assign_slots(const std::unordered_map<std::int64_t, std::size_t>& row_of, const std::vector<TrajectoryPoint>& points) {
+    for (auto it = slot_of.begin(); it != slot_of.end();) {
+      if (!row_of.count(it->first)) {
+        free_slots.insert(it->second);
+        it = slot_of.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    // New ids in increasing id order, so the slot layout does not depend on row order.
+    std::vector<std::int64_t> arrivals;
+    for (const auto& p : points)
+      if (!slot_of.count(p.id)) arrivals.push_back(p.id);
+    std::sort(arrivals.begin(), arrivals.end());
+    for (auto id : arrivals) {
+      if (!free_slots.empty()) {
+        slot_of[id] = *free_slots.begin();
+        free_slots.erase(free_slots.begin());
+      } else {
+        slot_of[id] = slots++;
+      }
+    }
+  }
+
+  // The frame's rows, one entry per slot (NaN, id -1 where no point has it),
+  // added to the buffer; written out a chunk at a time.
+  void buffer_frame(std::int64_t frame, double time_s, const std::vector<TrajectoryPoint>& points,
+                    const std::vector<PixelTrackPoint>* px, const std::vector<double>* vx,
+                    const std::vector<double>* vy) {
+    const bool with_v = options.with_instantaneous_velocity;
+    const std::size_t S = slots;
+    std::vector<double> pos(2 * S, kNaN), rad(S, kNaN);
+    std::vector<std::int64_t> ids(S, -1);
+    std::vector<double> pos_px, rad_px, quality, vel;
+    if (options.with_pixels) pos_px.assign(2 * S, kNaN), rad_px.assign(S, kNaN), quality.assign(S, kNaN);
+    if (with_v) vel.assign(2 * S, kNaN);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto& p = points[i];
+      const auto s = slot_of.at(p.id);
+      ids[s] = p.id;
+      pos[2 * s] = p.x_mm;
+      pos[2 * s + 1] = p.y_mm;
+      rad[s] = p.r_mm;
+      if (options.with_pixels) {
+        pos_px[2 * s] = (*px)[i].x;
+        pos_px[2 * s + 1] = (*px)[i].y;
+        rad_px[s] = (*px)[i].r;
+        quality[s] = (*px)[i].quality;
+      }
+      if (with_v) {
+        vel[2 * s] = (*vx)[i];
+        vel[2 * s + 1] = (*vy)[i];
+      }
+    }
+    // Buffered rows of one block share a width: write them out before it grows.
+    if (buffered > 0 && S != buffered_slots) flush();
+    buffered_slots = S;
+    auto add = [&](const char* name, const std::vector<double>& row) {
+      auto& rows = elements.at(name).rows;
+      rows.insert(rows.end(), row.begin(), row.end());
+    };
+    add("position", pos);
+    add("radius", rad);
+    auto& id_rows = elements.at("id").id_rows;
+    id_rows.insert(id_rows.end(), ids.begin(), ids.end());
+    if (options.with_pixels) {
+      add("position_px", pos_px);
+      add("radius_px", rad_px);
+      add("quality", quality);
+    }
+    if (with_v) add("velocity_instantaneous", vel);
+    step_rows.push_back(frame);
+    time_rows.push_back(time_s);
+    ++buffered;
+    last_frame = frame;
+    if (buffered == kChunkFrames) flush();
+  }
+
   void abandon() noexcept {
     elements.clear();
     step.reset();
@@ -206,99 +321,9 @@ void H5mdWriter::append_frame(std::int64_t frame, double time_s, const std::vect
                               const std::vector<double>* vy) {
   auto& m = *impl_;
   const std::string where = m.final_path + ": frame " + std::to_string(frame);
-  if (m.closed) throw Error(describe(m.final_path, "append_frame after close()"));
-  if (frame <= m.last_frame)
-    throw InputError(describe(where, "frames must increase (previous frame " + std::to_string(m.last_frame) + ")"));
-  if (!std::isfinite(time_s)) throw InputError(describe(where, "time_s is not finite"));
-  const auto n = points.size();
-  if (px && px->size() != n) throw InputError(describe(where, "pixel rows are not parallel to the points"));
-  const bool with_v = m.options.with_instantaneous_velocity;
-  if (with_v && (!vx || !vy || vx->size() != n || vy->size() != n))
-    throw InputError(describe(where, "instantaneous velocities missing or not parallel to the points"));
-  if (m.options.with_pixels && !px) throw InputError(describe(where, "the writer was opened with pixels but none were given"));
-
-  // Slots: ids still in view keep theirs; ids gone free theirs; new ids take
-  // the lowest free slot, or a new one.
-  std::unordered_map<std::int64_t, std::size_t> row_of;
-  row_of.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& p = points[i];
-    if (p.frame != frame || p.time_s != time_s)
-      throw InputError(describe(where, "point " + std::to_string(i) + " has frame " + std::to_string(p.frame) +
-                                           " / time_s differing from the frame's"));
-    if (p.id < 0) throw InputError(describe(where, "negative id " + std::to_string(p.id)));
-    if (px && ((*px)[i].frame != frame || (*px)[i].particle != p.id))
-      throw InputError(describe(where, "pixel row " + std::to_string(i) + " does not match point (id " + std::to_string(p.id) + ")"));
-    if (!row_of.emplace(p.id, i).second) throw InputError(describe(where, "duplicate id " + std::to_string(p.id)));
-  }
-  for (auto it = m.slot_of.begin(); it != m.slot_of.end();) {
-    if (!row_of.count(it->first)) {
-      m.free_slots.insert(it->second);
-      it = m.slot_of.erase(it);
-    } else {
-      ++it;
-    }
-  }
-  // New ids in increasing id order, so the slot layout does not depend on row order.
-  std::vector<std::int64_t> arrivals;
-  for (const auto& p : points)
-    if (!m.slot_of.count(p.id)) arrivals.push_back(p.id);
-  std::sort(arrivals.begin(), arrivals.end());
-  for (auto id : arrivals) {
-    if (!m.free_slots.empty()) {
-      m.slot_of[id] = *m.free_slots.begin();
-      m.free_slots.erase(m.free_slots.begin());
-    } else {
-      m.slot_of[id] = m.slots++;
-    }
-  }
-
-  const std::size_t S = m.slots;
-  std::vector<double> pos(2 * S, kNaN), rad(S, kNaN);
-  std::vector<std::int64_t> ids(S, -1);
-  std::vector<double> pos_px, rad_px, quality, vel;
-  if (m.options.with_pixels) pos_px.assign(2 * S, kNaN), rad_px.assign(S, kNaN), quality.assign(S, kNaN);
-  if (with_v) vel.assign(2 * S, kNaN);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& p = points[i];
-    const auto s = m.slot_of.at(p.id);
-    ids[s] = p.id;
-    pos[2 * s] = p.x_mm;
-    pos[2 * s + 1] = p.y_mm;
-    rad[s] = p.r_mm;
-    if (m.options.with_pixels) {
-      pos_px[2 * s] = (*px)[i].x;
-      pos_px[2 * s + 1] = (*px)[i].y;
-      rad_px[s] = (*px)[i].r;
-      quality[s] = (*px)[i].quality;
-    }
-    if (with_v) {
-      vel[2 * s] = (*vx)[i];
-      vel[2 * s + 1] = (*vy)[i];
-    }
-  }
-  // Buffered rows of one block share a width: write them out before it grows.
-  if (m.buffered > 0 && S != m.buffered_slots) m.flush();
-  m.buffered_slots = S;
-  auto add = [&](const char* name, const std::vector<double>& row) {
-    auto& rows = m.elements.at(name).rows;
-    rows.insert(rows.end(), row.begin(), row.end());
-  };
-  add("position", pos);
-  add("radius", rad);
-  auto& id_rows = m.elements.at("id").id_rows;
-  id_rows.insert(id_rows.end(), ids.begin(), ids.end());
-  if (m.options.with_pixels) {
-    add("position_px", pos_px);
-    add("radius_px", rad_px);
-    add("quality", quality);
-  }
-  if (with_v) add("velocity_instantaneous", vel);
-  m.step_rows.push_back(frame);
-  m.time_rows.push_back(time_s);
-  ++m.buffered;
-  m.last_frame = frame;
-  if (m.buffered == kChunkFrames) m.flush();
+  m.check_frame(where, frame, time_s, points.size(), px, vx, vy);
+  m.assign_slots(m.rows_by_id(where, frame, time_s, points, px), points);
+  m.buffer_frame(frame, time_s, points, px, vx, vy);
 }
 
 namespace {
