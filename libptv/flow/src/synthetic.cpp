@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "ptv/core/error.hpp"
@@ -21,9 +22,7 @@ double ramp_mass(double q, double tau, double dt) {
   if (tau <= 0) return q * dt;
   return q * (dt - tau * (1 - std::exp(-dt / tau)));
 }
-}  // namespace
-
-SyntheticSeries synthetic_series(const SyntheticSeriesParams& p, std::uint64_t seed) {
+void check_params(const SyntheticSeriesParams& p) {
   require_positive(p.sample_rate_hz, "synthetic.sample_rate_hz");
   require_positive(p.duration_s, "synthetic.duration_s");
   require_non_negative(p.q_g_s, "synthetic.q_g_s");
@@ -35,8 +34,12 @@ SyntheticSeries synthetic_series(const SyntheticSeriesParams& p, std::uint64_t s
     if (i > 0 && p.clogs[i].time_s <= p.clogs[i - 1].time_s + std::max(0.0, p.clogs[i - 1].restart_after_s))
       throw ConfigError("synthetic.clogs[" + std::to_string(i) + "]: clogs must be sorted and after the previous restart");
   }
-  SyntheticSeries out;
-  // Episodes of flow: from the start (and each restart) to the next clog.
+}
+
+// Episodes of flow: from the start (and each restart) to the next clog, each
+// rising from what the ones before discharged; the clog and restart times
+// into `out`.
+std::vector<Episode> flow_episodes(const SyntheticSeriesParams& p, SyntheticSeries& out) {
   std::vector<Episode> eps;
   double start = p.flow_start_s;
   for (const auto& c : p.clogs) {
@@ -55,37 +58,49 @@ SyntheticSeries synthetic_series(const SyntheticSeriesParams& p, std::uint64_t s
     e.mass0 = mass;
     mass += ramp_mass(p.q_g_s, p.ramp_tau_s, std::min(e.end, 1e9) - e.start);
   }
-  // Clogs after the silo emptied did not happen.
-  if (p.total_mass_g > 0) {
-    for (std::size_t k = 0; k < eps.size(); ++k) {
-      const double end_mass = eps[k].mass0 + ramp_mass(p.q_g_s, p.ramp_tau_s, std::min(eps[k].end, 1e9) - eps[k].start);
-      if (end_mass >= p.total_mass_g) {
-        // Solve ramp_mass(dt) = total - mass0 by bisection (monotonic).
-        double lo = 0, hi = std::min(eps[k].end, 1e9) - eps[k].start;
-        for (int it = 0; it < 200; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (eps[k].mass0 + ramp_mass(p.q_g_s, p.ramp_tau_s, mid) < p.total_mass_g ? lo : hi) = mid;
-        }
-        out.empty_time_s = eps[k].start + hi;
-        eps[k].end = out.empty_time_s;
-        eps.resize(k + 1);
-        while (!out.clog_times_s.empty() && out.clog_times_s.back() >= out.empty_time_s) out.clog_times_s.pop_back();
-        while (!out.restart_times_s.empty() && out.restart_times_s.back() >= out.empty_time_s)
-          out.restart_times_s.pop_back();
-        break;
-      }
-    }
-  }
-  auto true_mass = [&](double t) {
-    double m = 0;
-    for (const auto& e : eps) {
-      if (t < e.start) break;
-      m = e.mass0 + ramp_mass(p.q_g_s, p.ramp_tau_s, std::min(t, e.end) - e.start);
-    }
-    if (p.total_mass_g > 0) m = std::min(m, p.total_mass_g);
-    return m;
-  };
+  return eps;
+}
 
+// Clogs after the silo emptied did not happen: the episode that discharges
+// total_mass_g ends then (out.empty_time_s); later episodes, clogs and
+// restarts are dropped.
+void end_when_empty(const SyntheticSeriesParams& p, std::vector<Episode>& eps, SyntheticSeries& out) {
+  if (!(p.total_mass_g > 0)) return;
+  for (std::size_t k = 0; k < eps.size(); ++k) {
+    const double end_mass = eps[k].mass0 + ramp_mass(p.q_g_s, p.ramp_tau_s, std::min(eps[k].end, 1e9) - eps[k].start);
+    if (!(end_mass >= p.total_mass_g)) continue;
+    // Solve ramp_mass(dt) = total - mass0 by bisection (monotonic).
+    double lo = 0, hi = std::min(eps[k].end, 1e9) - eps[k].start;
+    for (int it = 0; it < 200; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (eps[k].mass0 + ramp_mass(p.q_g_s, p.ramp_tau_s, mid) < p.total_mass_g ? lo : hi) = mid;
+    }
+    out.empty_time_s = eps[k].start + hi;
+    eps[k].end = out.empty_time_s;
+    eps.resize(k + 1);
+    while (!out.clog_times_s.empty() && out.clog_times_s.back() >= out.empty_time_s) out.clog_times_s.pop_back();
+    while (!out.restart_times_s.empty() && out.restart_times_s.back() >= out.empty_time_s)
+      out.restart_times_s.pop_back();
+    return;
+  }
+}
+
+// The mass discharged by time t (s), g: at most total_mass_g when it is set.
+double true_mass(const SyntheticSeriesParams& p, const std::vector<Episode>& eps, double t) {
+  double m = 0;
+  for (const auto& e : eps) {
+    if (t < e.start) break;
+    m = e.mass0 + ramp_mass(p.q_g_s, p.ramp_tau_s, std::min(t, e.end) - e.start);
+  }
+  if (p.total_mass_g > 0) m = std::min(m, p.total_mass_g);
+  return m;
+}
+
+// The readings (out.series, out.true_mass_g): the true mass plus offset,
+// drift, white and AR(1) noise, steady ringing and ringing excited at each
+// onset, spikes; clipped at saturation_g.
+void sample_readings(const SyntheticSeriesParams& p, const std::vector<Episode>& eps, std::uint64_t seed,
+                     SyntheticSeries& out) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -98,7 +113,7 @@ SyntheticSeries synthetic_series(const SyntheticSeriesParams& p, std::uint64_t s
   out.true_mass_g.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     t[i] = static_cast<double>(i) * dt;
-    const double truth = true_mass(t[i]);
+    const double truth = true_mass(p, eps, t[i]);
     out.true_mass_g[i] = truth;
     ar = phi * ar + std::sqrt(1 - phi * phi) * p.ar1_noise_g * gauss(rng);
     double v = p.offset_g + truth + p.drift_g_s * t[i] + p.noise_g * gauss(rng) + ar +
@@ -114,6 +129,16 @@ SyntheticSeries synthetic_series(const SyntheticSeriesParams& p, std::uint64_t s
   std::optional<double> sat;
   if (std::isfinite(p.saturation_g)) sat = p.saturation_g;
   out.series = make_series(std::move(t), std::move(m), "synthetic", sat);
+}
+
+}  // namespace
+
+SyntheticSeries synthetic_series(const SyntheticSeriesParams& p, std::uint64_t seed) {
+  check_params(p);
+  SyntheticSeries out;
+  std::vector<Episode> eps = flow_episodes(p, out);
+  end_when_empty(p, eps, out);
+  sample_readings(p, eps, seed, out);
   return out;
 }
 
