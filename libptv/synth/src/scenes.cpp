@@ -110,7 +110,9 @@ std::vector<Disk> dense_packing(int width, int height, double r_px, double phi, 
   return packing_in_rect(-0.5, width - 0.5, -0.5, height - 0.5, r_px, phi, seed, r_spread_px);
 }
 
-std::vector<Disk> lattice_packing(int width, int height, const LatticeOptions& o) {
+namespace {
+
+void check_lattice_options(int width, int height, const LatticeOptions& o) {
   const std::string where = "lattice_packing";
   if (width <= 0 || height <= 0)
     throw ConfigError(describe(where + " frame size", std::to_string(width) + " x " + std::to_string(height)));
@@ -123,78 +125,116 @@ std::vector<Disk> lattice_packing(int width, int height, const LatticeOptions& o
     throw ConfigError(describe(where + " vacancy_frac", "must be in [0, 0.5] (" + std::to_string(o.vacancy_frac) + ")"));
   if (o.faults < 0 || o.faults > 1000)
     throw ConfigError(describe(where + " faults", "must be in 0..1000 (" + std::to_string(o.faults) + ")"));
-  const double r = o.r_px, a = 2.0 * r + o.gap_px;
-  const double jitter = std::min(o.jitter_px, 0.5 * o.gap_px);  // neighbours a apart, each moves <= gap/2
-  const double x0 = -0.5, x1 = width - 0.5, y0 = -0.5, y1 = height - 0.5;
-  std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  struct Grain {
-    double sx, sy, theta, ox, oy;
-    std::vector<int> fault_rows;  // rows j >= each of these slip (cumulative)
-  };
+}
+
+// What every grain of a lattice_packing shares, px.
+struct Lattice {
+  double x0, x1, y0, y1;  // the frame's pixel edges
+  double r, a;            // disk radius; spacing 2 r + gap
+  double jitter;          // largest site displacement
+  double vacancy_frac;
+  int rows;               // rows (and sites per row) each side of a grain's seed that reach across the frame
+};
+
+// A crystal grain: its seed point, orientation, lattice offset, and the rows
+// where a stacking fault slips it.
+struct Grain {
+  double sx, sy, theta, ox, oy;
+  std::vector<int> fault_rows;  // rows j >= each of these slip (cumulative)
+};
+
+// The grains, then the faults each falls to (the random numbers in this order).
+std::vector<Grain> seed_grains(const Lattice& L, const LatticeOptions& o, std::mt19937_64& rng,
+                               std::uniform_real_distribution<double>& u01) {
   std::vector<Grain> grains(static_cast<std::size_t>(o.grains));
   for (auto& g : grains) {
-    g.sx = x0 + (x1 - x0) * u01(rng), g.sy = y0 + (y1 - y0) * u01(rng);
+    g.sx = L.x0 + (L.x1 - L.x0) * u01(rng), g.sy = L.y0 + (L.y1 - L.y0) * u01(rng);
     g.theta = u01(rng) * units::pi / 3.0;  // the lattice repeats every 60 degrees
-    g.ox = a * u01(rng), g.oy = a * u01(rng);
+    g.ox = L.a * u01(rng), g.oy = L.a * u01(rng);
   }
-  const double reach = 0.5 * std::hypot(x1 - x0, y1 - y0) + 2 * a;
-  const int n = static_cast<int>(reach / (a * std::sqrt(3.0) / 2.0)) + 2;
   for (int k = 0; k < o.faults; ++k) {
     auto& g = grains[static_cast<std::size_t>(rng() % grains.size())];
     // A row near the grain's seed, so the fault crosses the grain, not its far edge.
     g.fault_rows.push_back(static_cast<int>(std::lround(6.0 * (u01(rng) - 0.5))));
   }
-  const auto nearest_grain = [&](double x, double y) {
-    std::size_t best = 0;
-    double best_d2 = 1e300;
-    for (std::size_t k = 0; k < grains.size(); ++k) {
-      const double d2 = (x - grains[k].sx) * (x - grains[k].sx) + (y - grains[k].sy) * (y - grains[k].sy);
-      if (d2 < best_d2) best_d2 = d2, best = k;
-    }
-    return best;
-  };
+  return grains;
+}
+
+std::size_t nearest_grain(const std::vector<Grain>& grains, double x, double y) {
+  std::size_t best = 0;
+  double best_d2 = 1e300;
+  for (std::size_t k = 0; k < grains.size(); ++k) {
+    const double d2 = (x - grains[k].sx) * (x - grains[k].sx) + (y - grains[k].sy) * (y - grains[k].sy);
+    if (d2 < best_d2) best_d2 = d2, best = k;
+  }
+  return best;
+}
+
+// The disks of grain gi: its lattice sites in the frame that lie nearer its
+// seed than any other grain's, jittered, vacancies left out.
+std::vector<Disk> grain_disks(const std::vector<Grain>& grains, std::size_t gi, const Lattice& L, std::mt19937_64& rng,
+                              std::uniform_real_distribution<double>& u01) {
   // The half-plane beyond a fault row moves by a/2 along the rows and by
   // (1 - sqrt(3)/2) a across them: the two rows at the fault become square
   // stacked at spacing a (no overlap), the crystal on each side is unchanged.
-  const double slip_across = (1.0 - std::sqrt(3.0) / 2.0) * a;
-  Grid grid(x0 - 2 * a, y0 - 2 * a, x1 + 2 * a, y1 + 2 * a, a);
-  std::vector<Disk> kept;
-  for (std::size_t gi = 0; gi < grains.size(); ++gi) {
-    const Grain& g = grains[gi];
-    const double ux = std::cos(g.theta), uy = std::sin(g.theta);  // along the rows
-    const double wx = -uy, wy = ux;                                 // across them
-    const double cx = g.sx + g.ox, cy = g.sy + g.oy;
-    std::vector<Disk> mine;
-    for (int j = -n; j <= n; ++j) {
-      int slips = 0;
-      for (int fr : g.fault_rows) slips += j >= fr;
-      const double along0 = 0.5 * a * j + 0.5 * a * slips, across = std::sqrt(3.0) / 2.0 * a * j + slip_across * slips;
-      for (int i = -n; i <= n; ++i) {
-        const double along = along0 + a * i;
-        double x = cx + along * ux + across * wx, y = cy + along * uy + across * wy;
-        if (!(x > x0 - r && x < x1 + r && y > y0 - r && y < y1 + r)) continue;
-        if (nearest_grain(x, y) != gi) continue;
-        // Every site draws its random numbers, kept or not, so vacancies do
-        // not shift the jitter of the sites after them.
-        const double ang = 2 * units::pi * u01(rng), rad = jitter * std::sqrt(u01(rng));
-        const bool vacant = u01(rng) < o.vacancy_frac;
-        if (vacant) continue;
-        x += rad * std::cos(ang), y += rad * std::sin(ang);
-        mine.push_back({x, y, r, 0, 0});
-      }
-    }
-    // Grain boundaries: drop a disk that overlaps one of an earlier grain.
-    grid.build(kept);
-    const std::size_t n_before = kept.size();
-    for (const Disk& d : mine) {
-      bool overlaps = false;
-      grid.around(d.x, d.y, [&](int q) {
-        if (static_cast<std::size_t>(q) < n_before && std::hypot(kept[q].x - d.x, kept[q].y - d.y) < 2 * r) overlaps = true;
-      });
-      if (!overlaps) kept.push_back(d);
+  const double a = L.a, r = L.r, slip_across = (1.0 - std::sqrt(3.0) / 2.0) * a;
+  const Grain& g = grains[gi];
+  const double ux = std::cos(g.theta), uy = std::sin(g.theta);  // along the rows
+  const double wx = -uy, wy = ux;                                 // across them
+  const double cx = g.sx + g.ox, cy = g.sy + g.oy;
+  std::vector<Disk> mine;
+  for (int j = -L.rows; j <= L.rows; ++j) {
+    int slips = 0;
+    for (int fr : g.fault_rows) slips += j >= fr;
+    const double along0 = 0.5 * a * j + 0.5 * a * slips, across = std::sqrt(3.0) / 2.0 * a * j + slip_across * slips;
+    for (int i = -L.rows; i <= L.rows; ++i) {
+      const double along = along0 + a * i;
+      double x = cx + along * ux + across * wx, y = cy + along * uy + across * wy;
+      if (!(x > L.x0 - r && x < L.x1 + r && y > L.y0 - r && y < L.y1 + r)) continue;
+      if (nearest_grain(grains, x, y) != gi) continue;
+      // Every site draws its random numbers, kept or not, so vacancies do
+      // not shift the jitter of the sites after them.
+      const double ang = 2 * units::pi * u01(rng), rad = L.jitter * std::sqrt(u01(rng));
+      const bool vacant = u01(rng) < L.vacancy_frac;
+      if (vacant) continue;
+      x += rad * std::cos(ang), y += rad * std::sin(ang);
+      mine.push_back({x, y, r, 0, 0});
     }
   }
+  return mine;
+}
+
+// Grain boundaries: a disk of `mine` joins `kept` unless it overlaps one of an earlier grain.
+void add_clear_of_earlier_grains(const std::vector<Disk>& mine, double r, Grid& grid, std::vector<Disk>& kept) {
+  grid.build(kept);
+  const std::size_t n_before = kept.size();
+  for (const Disk& d : mine) {
+    bool overlaps = false;
+    grid.around(d.x, d.y, [&](int q) {
+      if (static_cast<std::size_t>(q) < n_before && std::hypot(kept[q].x - d.x, kept[q].y - d.y) < 2 * r) overlaps = true;
+    });
+    if (!overlaps) kept.push_back(d);
+  }
+}
+
+}  // namespace
+
+std::vector<Disk> lattice_packing(int width, int height, const LatticeOptions& o) {
+  check_lattice_options(width, height, o);
+  Lattice L;
+  L.r = o.r_px, L.a = 2.0 * L.r + o.gap_px;
+  L.jitter = std::min(o.jitter_px, 0.5 * o.gap_px);  // neighbours a apart, each moves <= gap/2
+  L.x0 = -0.5, L.x1 = width - 0.5, L.y0 = -0.5, L.y1 = height - 0.5;
+  L.vacancy_frac = o.vacancy_frac;
+  const double reach = 0.5 * std::hypot(L.x1 - L.x0, L.y1 - L.y0) + 2 * L.a;
+  L.rows = static_cast<int>(reach / (L.a * std::sqrt(3.0) / 2.0)) + 2;
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const std::vector<Grain> grains = seed_grains(L, o, rng, u01);
+  Grid grid(L.x0 - 2 * L.a, L.y0 - 2 * L.a, L.x1 + 2 * L.a, L.y1 + 2 * L.a, L.a);
+  std::vector<Disk> kept;
+  for (std::size_t gi = 0; gi < grains.size(); ++gi)
+    add_clear_of_earlier_grains(grain_disks(grains, gi, L, rng, u01), L.r, grid, kept);
   std::sort(kept.begin(), kept.end(), [](const Disk& p, const Disk& q) { return p.y != q.y ? p.y < q.y : p.x < q.x; });
   return kept;
 }
