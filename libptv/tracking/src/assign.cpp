@@ -80,13 +80,9 @@ class SubnetSolver {
   long nodes_ = 0;
 };
 
-}  // namespace
-
-std::vector<int> assign(std::vector<Candidate> candidates, int n_tracks, int n_detections, double null_cost_px2,
-                        int max_subnet_tracks, AssignStats* stats) {
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return std::tie(a.d2, a.track, a.detection) < std::tie(b.d2, b.track, b.detection);
-  });
+// Global greedy: each candidate, nearest first (`candidates` sorted), links
+// its track and detection when neither is linked yet.
+std::vector<int> greedy_links(const std::vector<Candidate>& candidates, int n_tracks, int n_detections) {
   std::vector<int> track_to(static_cast<std::size_t>(n_tracks), -1);
   std::vector<int> det_to(static_cast<std::size_t>(n_detections), -1);
   for (const Candidate& c : candidates)
@@ -94,74 +90,102 @@ std::vector<int> assign(std::vector<Candidate> candidates, int n_tracks, int n_d
       track_to[c.track] = c.detection;
       det_to[c.detection] = c.track;
     }
-  if (max_subnet_tracks < 2 || candidates.empty()) return track_to;
+  return track_to;
+}
 
+// A connected conflict subnetwork: tracks and detections joined by candidates.
+struct Subnet {
+  std::vector<const Candidate*> candidates;  // still sorted by distance
+  int n_tracks = 0;
+};
+
+// The subnetworks with at least 2 tracks and 2 detections (greedy is optimal
+// for a star), in the order of their nearest candidate.
+std::vector<Subnet> shared_subnets(const std::vector<Candidate>& candidates, int n_tracks, int n_detections) {
   // Connected components over tracks [0, n_tracks) and detections [n_tracks, ...).
   UnionFind uf(n_tracks + n_detections);
   for (const Candidate& c : candidates) uf.join(c.track, n_tracks + c.detection);
   std::vector<int> n_t(static_cast<std::size_t>(n_tracks + n_detections), 0), n_d(n_t);
   for (int t = 0; t < n_tracks; ++t) ++n_t[uf.find(t)];
   for (int d = 0; d < n_detections; ++d) ++n_d[uf.find(n_tracks + d)];
-
-  // Candidates of each interesting component, still sorted by distance.
   std::vector<int> comp_slot(n_t.size(), -1);
-  std::vector<std::vector<const Candidate*>> comps;
+  std::vector<Subnet> subnets;
   for (const Candidate& c : candidates) {
     const int root = uf.find(c.track);
-    if (n_t[root] < 2 || n_d[root] < 2) continue;  // greedy is optimal for a star
+    if (n_t[root] < 2 || n_d[root] < 2) continue;
     if (comp_slot[root] < 0) {
-      comp_slot[root] = static_cast<int>(comps.size());
-      comps.emplace_back();
+      comp_slot[root] = static_cast<int>(subnets.size());
+      subnets.emplace_back();
+      subnets.back().n_tracks = n_t[root];
     }
-    comps[static_cast<std::size_t>(comp_slot[root])].push_back(&c);
+    subnets[static_cast<std::size_t>(comp_slot[root])].candidates.push_back(&c);
   }
-  for (const auto& comp : comps) {
-    if (stats) ++stats->subnets_seen;
-    const int root = uf.find(comp.front()->track);
-    if (n_t[root] > max_subnet_tracks) continue;
-    // Local numbering; tracks ordered by fewest options first (tighter search).
-    std::vector<int> tracks, dets;
-    for (const Candidate* c : comp) {
-      tracks.push_back(c->track);
-      dets.push_back(c->detection);
-    }
-    std::sort(tracks.begin(), tracks.end());
-    tracks.erase(std::unique(tracks.begin(), tracks.end()), tracks.end());
-    std::sort(dets.begin(), dets.end());
-    dets.erase(std::unique(dets.begin(), dets.end()), dets.end());
-    auto local_det = [&](int d) { return static_cast<int>(std::lower_bound(dets.begin(), dets.end(), d) - dets.begin()); };
-    auto local_track = [&](int t) {
-      return static_cast<std::size_t>(std::lower_bound(tracks.begin(), tracks.end(), t) - tracks.begin());
-    };
-    std::vector<std::vector<SubnetSolver::Option>> options(tracks.size());
-    for (const Candidate* c : comp) options[local_track(c->track)].push_back({c->d2, local_det(c->detection)});
-    std::vector<std::size_t> order(tracks.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return options[a].size() < options[b].size(); });
-    std::vector<std::vector<SubnetSolver::Option>> ordered;
-    for (std::size_t k : order) ordered.push_back(options[k]);
+  return subnets;
+}
 
-    double greedy_cost = 0;
-    for (int t : tracks) {
-      const int d = track_to[t];
-      if (d < 0) {
-        greedy_cost += null_cost_px2;
-        continue;
-      }
-      for (const SubnetSolver::Option& o : options[local_track(t)])
-        if (o.detection == local_det(d)) greedy_cost += o.d2;
+// Re-solves one subnetwork exactly; its links in `track_to` are replaced only
+// when the exact answer is strictly cheaper than greedy's (and the search
+// stayed within its node budget).
+void improve_subnet(const Subnet& subnet, double null_cost_px2, std::vector<int>& track_to, AssignStats* stats) {
+  const auto& comp = subnet.candidates;
+  // Local numbering; tracks ordered by fewest options first (tighter search).
+  std::vector<int> tracks, dets;
+  for (const Candidate* c : comp) {
+    tracks.push_back(c->track);
+    dets.push_back(c->detection);
+  }
+  std::sort(tracks.begin(), tracks.end());
+  tracks.erase(std::unique(tracks.begin(), tracks.end()), tracks.end());
+  std::sort(dets.begin(), dets.end());
+  dets.erase(std::unique(dets.begin(), dets.end()), dets.end());
+  auto local_det = [&](int d) { return static_cast<int>(std::lower_bound(dets.begin(), dets.end(), d) - dets.begin()); };
+  auto local_track = [&](int t) {
+    return static_cast<std::size_t>(std::lower_bound(tracks.begin(), tracks.end(), t) - tracks.begin());
+  };
+  std::vector<std::vector<SubnetSolver::Option>> options(tracks.size());
+  for (const Candidate* c : comp) options[local_track(c->track)].push_back({c->d2, local_det(c->detection)});
+  std::vector<std::size_t> order(tracks.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return options[a].size() < options[b].size(); });
+  std::vector<std::vector<SubnetSolver::Option>> ordered;
+  for (std::size_t k : order) ordered.push_back(options[k]);
+
+  double greedy_cost = 0;
+  for (int t : tracks) {
+    const int d = track_to[t];
+    if (d < 0) {
+      greedy_cost += null_cost_px2;
+      continue;
     }
-    SubnetSolver solver(std::move(ordered), static_cast<int>(dets.size()), null_cost_px2);
-    std::vector<int> best;
-    const bool cheaper = solver.solve(greedy_cost, best);
-    if (stats && !solver.budget_exceeded()) ++stats->subnets_solved;
-    if (!cheaper) continue;  // greedy already optimal (or budget hit: keep greedy)
-    if (stats) ++stats->subnets_changed;
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      const int t = tracks[order[k]];
-      track_to[t] = best[k] < 0 ? -1 : dets[static_cast<std::size_t>(best[k])];
-    }
+    for (const SubnetSolver::Option& o : options[local_track(t)])
+      if (o.detection == local_det(d)) greedy_cost += o.d2;
+  }
+  SubnetSolver solver(std::move(ordered), static_cast<int>(dets.size()), null_cost_px2);
+  std::vector<int> best;
+  const bool cheaper = solver.solve(greedy_cost, best);
+  if (stats && !solver.budget_exceeded()) ++stats->subnets_solved;
+  if (!cheaper) return;  // greedy already optimal (or budget hit: keep greedy)
+  if (stats) ++stats->subnets_changed;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const int t = tracks[order[k]];
+    track_to[t] = best[k] < 0 ? -1 : dets[static_cast<std::size_t>(best[k])];
+  }
+}
+
+}  // namespace
+
+std::vector<int> assign(std::vector<Candidate> candidates, int n_tracks, int n_detections, double null_cost_px2,
+                        int max_subnet_tracks, AssignStats* stats) {
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return std::tie(a.d2, a.track, a.detection) < std::tie(b.d2, b.track, b.detection);
+  });
+  std::vector<int> track_to = greedy_links(candidates, n_tracks, n_detections);
+  if (max_subnet_tracks < 2 || candidates.empty()) return track_to;
+  for (const Subnet& subnet : shared_subnets(candidates, n_tracks, n_detections)) {
+    if (stats) ++stats->subnets_seen;
+    if (subnet.n_tracks > max_subnet_tracks) continue;
+    improve_subnet(subnet, null_cost_px2, track_to, stats);
   }
   return track_to;
 }
