@@ -180,6 +180,80 @@ nlohmann::json appearance_json(const ptv::synth::RenderOptions& o) {
   return j;
 }
 
+// The truth to render and where it came from (render.json "source").
+struct Truth {
+  ptv::PixelTracks tracks;
+  nlohmann::json source;
+};
+
+// Disks of a generated packing, frame f's particle i numbered f * 1e6 + i.
+void add_packing(ptv::PixelTracks& truth, int f, const std::vector<ptv::synth::Disk>& disks) {
+  for (std::size_t i = 0; i < disks.size(); ++i)
+    truth.push_back({f, static_cast<std::int64_t>(f) * 1000000 + static_cast<std::int64_t>(i), disks[i].x, disks[i].y, disks[i].r, 1});
+}
+
+// --scene: dense or lattice packings (independent, one per frame, no motion:
+// detection tests) or a silo-like flow, of disks of radius r px.
+Truth scene_truth(double r) {
+  check_scene_size(r, opt.phi);
+  Truth t;
+  if (opt.scene == "dense") {
+    for (int f = 0; f < opt.n_frames; ++f)
+      add_packing(t.tracks, f, ptv::synth::dense_packing(opt.width, opt.height, r, opt.phi, opt.seed + f));
+  } else if (opt.scene == "lattice") {
+    for (int f = 0; f < opt.n_frames; ++f) {
+      ptv::synth::LatticeOptions lo;
+      lo.r_px = r, lo.gap_px = opt.gap_px, lo.jitter_px = opt.jitter_px, lo.grains = opt.grains;
+      lo.vacancy_frac = opt.vacancy_frac, lo.faults = opt.faults, lo.seed = opt.seed + f;
+      add_packing(t.tracks, f, ptv::synth::lattice_packing(opt.width, opt.height, lo));
+    }
+  } else if (opt.scene == "flow") {
+    t.tracks = ptv::synth::flow_tracks(opt.width, opt.height, r, opt.phi, opt.n_frames, opt.max_speed, opt.seed);
+  } else {
+    throw ptv::ConfigError(ptv::describe("--scene", "expected dense, lattice or flow (" + opt.scene + ")"));
+  }
+  t.source = {{"kind", "scene"}, {"scene", opt.scene}, {"n_frames", opt.n_frames}, {"seed", opt.seed},
+              {"phi", opt.phi},  {"radius_px", r},     {"max_speed_px_per_frame", opt.max_speed}};
+  if (opt.scene == "lattice") {
+    t.source.erase("phi"), t.source.erase("max_speed_px_per_frame");
+    t.source["gap_px"] = opt.gap_px, t.source["jitter_px"] = opt.jitter_px, t.source["grains"] = opt.grains;
+    t.source["vacancy_frac"] = opt.vacancy_frac, t.source["faults"] = opt.faults;
+  }
+  return t;
+}
+
+// TRAJECTORIES: DEM trajectories (.h5, mm, seen through `cal`) or a tracks CSV (px).
+Truth file_truth(const ptv::calib::Calibration& cal) {
+  Truth t;
+  if (ends_with(opt.input, ".h5") || ends_with(opt.input, ".hdf5")) {
+    const auto h5 = ptv::io::read_trajectories_h5(opt.input);
+    t.tracks = ptv::calib::to_pixels(h5.trajectories, cal, opt.width, opt.height);
+    t.source = {{"kind", "trajectories_h5"}, {"path", opt.input}, {"run", ptv::to_json(h5.trajectories.info)}};
+  } else {
+    t.tracks = ptv::io::read_tracks_csv(opt.input).pixels;
+    t.source = {{"kind", "tracks_csv"}, {"path", opt.input}};
+  }
+  return t;
+}
+
+nlohmann::json render_json(const nlohmann::json& source, const ptv::io::FrameSelection& range, std::int64_t first,
+                           std::int64_t last, std::size_t count, std::size_t n_truth_rows,
+                           const ptv::synth::RenderOptions& options, const ptv::calib::Calibration& cal) {
+  return {{"command", "render"},
+          {"source", source},
+          {"width", opt.width},
+          {"height", opt.height},
+          {"frames", {{"first", first}, {"last", last}, {"count", count}, {"step", range.step}}},
+          {"n_truth_rows", n_truth_rows},
+          {"noise_seed", opt.seed},
+          {"coverage", options.supersample == 0 ? "exact" : std::to_string(options.supersample) + "x" +
+                                                                  std::to_string(options.supersample) + " subpixels"},
+          {"appearance", appearance_json(options)},
+          {"obstacle_circles_px", opt.obstacle_circles},
+          {"truth_position", "frame time = mid-exposure"},
+          {"calibration", ptv::calib::to_json(cal, opt.width, opt.height)}};
+}
+
 void run() {
   opt.seed = parse_seed(opt.seed_text);
   const auto size = ptv::cli::parse_frame_size(opt.frame_size_px).value_or(std::array<int, 2>{832, 880});
@@ -191,54 +265,15 @@ void run() {
   const auto options = render_options();
   const ptv::io::FrameSelection range = ptv::io::parse_frame_selection(opt.frames, "--frames");
 
-  nlohmann::json source;
-  ptv::PixelTracks truth;
-  if (!opt.scene.empty()) {
-    const double r = opt.radius_px ? ptv::require_positive(*opt.radius_px, "--radius-px")
-                                   : cal.diameter_mm / 2.0 / cal.mm_per_px;
-    check_scene_size(r, opt.phi);
-    if (opt.scene == "dense") {
-      // Independent packings, one per frame (no motion): detection tests.
-      for (int f = 0; f < opt.n_frames; ++f) {
-        const auto disks = ptv::synth::dense_packing(opt.width, opt.height, r, opt.phi, opt.seed + f);
-        for (std::size_t i = 0; i < disks.size(); ++i)
-          truth.push_back({f, static_cast<std::int64_t>(f) * 1000000 + static_cast<std::int64_t>(i), disks[i].x, disks[i].y, disks[i].r, 1});
-      }
-    } else if (opt.scene == "lattice") {
-      // Independent crystals, one per frame (no motion): dense-packing detection tests.
-      for (int f = 0; f < opt.n_frames; ++f) {
-        ptv::synth::LatticeOptions lo;
-        lo.r_px = r, lo.gap_px = opt.gap_px, lo.jitter_px = opt.jitter_px, lo.grains = opt.grains;
-        lo.vacancy_frac = opt.vacancy_frac, lo.faults = opt.faults, lo.seed = opt.seed + f;
-        const auto disks = ptv::synth::lattice_packing(opt.width, opt.height, lo);
-        for (std::size_t i = 0; i < disks.size(); ++i)
-          truth.push_back({f, static_cast<std::int64_t>(f) * 1000000 + static_cast<std::int64_t>(i), disks[i].x, disks[i].y, disks[i].r, 1});
-      }
-    } else if (opt.scene == "flow") {
-      truth = ptv::synth::flow_tracks(opt.width, opt.height, r, opt.phi, opt.n_frames, opt.max_speed, opt.seed);
-    } else {
-      throw ptv::ConfigError(ptv::describe("--scene", "expected dense, lattice or flow (" + opt.scene + ")"));
-    }
-    source = {{"kind", "scene"}, {"scene", opt.scene}, {"n_frames", opt.n_frames}, {"seed", opt.seed},
-              {"phi", opt.phi},  {"radius_px", r},     {"max_speed_px_per_frame", opt.max_speed}};
-    if (opt.scene == "lattice") {
-      source.erase("phi"), source.erase("max_speed_px_per_frame");
-      source["gap_px"] = opt.gap_px, source["jitter_px"] = opt.jitter_px, source["grains"] = opt.grains;
-      source["vacancy_frac"] = opt.vacancy_frac, source["faults"] = opt.faults;
-    }
-  } else if (ends_with(opt.input, ".h5") || ends_with(opt.input, ".hdf5")) {
-    const auto h5 = ptv::io::read_trajectories_h5(opt.input);
-    truth = ptv::calib::to_pixels(h5.trajectories, cal, opt.width, opt.height);
-    source = {{"kind", "trajectories_h5"}, {"path", opt.input}, {"run", ptv::to_json(h5.trajectories.info)}};
-  } else {
-    truth = ptv::io::read_tracks_csv(opt.input).pixels;
-    source = {{"kind", "tracks_csv"}, {"path", opt.input}};
-  }
-  if (truth.empty()) throw ptv::InputError(ptv::describe(opt.input.empty() ? "scene" : opt.input, "no particles to render"));
+  const Truth truth = opt.scene.empty() ? file_truth(cal)
+                      : scene_truth(opt.radius_px ? ptv::require_positive(*opt.radius_px, "--radius-px")
+                                                  : cal.diameter_mm / 2.0 / cal.mm_per_px);
+  if (truth.tracks.empty())
+    throw ptv::InputError(ptv::describe(opt.input.empty() ? "scene" : opt.input, "no particles to render"));
 
   // Velocities (for motion blur) come from all frames, before the frame selection.
   std::vector<std::int64_t> frames;
-  const auto disks = ptv::synth::disks_by_frame(truth, &frames);
+  const auto disks = ptv::synth::disks_by_frame(truth.tracks, &frames);
   std::vector<std::size_t> selected;
   for (std::size_t k = 0; k < frames.size(); ++k)
     if (selected_frame(range, frames[k])) selected.push_back(k);
@@ -246,7 +281,7 @@ void run() {
   std::set<std::int64_t> chosen;
   for (auto k : selected) chosen.insert(frames[k]);
   ptv::PixelTracks kept;
-  for (const auto& p : truth)
+  for (const auto& p : truth.tracks)
     if (chosen.count(p.frame)) kept.push_back(p);
 
   std::printf("%s\n", ptv::calib::summary(cal, opt.width, opt.height).c_str());
@@ -261,20 +296,8 @@ void run() {
   }
   progress.finish();
   ptv::synth::write_truth_csv(kept, out.file("truth.csv"));
-  nlohmann::json meta = {{"command", "render"},
-                         {"source", source},
-                         {"width", opt.width},
-                         {"height", opt.height},
-                         {"frames", {{"first", frames[selected.front()]}, {"last", frames[selected.back()]},
-                                     {"count", selected.size()}, {"step", range.step}}},
-                         {"n_truth_rows", kept.size()},
-                         {"noise_seed", opt.seed},
-                         {"coverage", options.supersample == 0 ? "exact" : std::to_string(options.supersample) + "x" +
-                                                                                 std::to_string(options.supersample) + " subpixels"},
-                         {"appearance", appearance_json(options)},
-                         {"obstacle_circles_px", opt.obstacle_circles},
-                         {"truth_position", "frame time = mid-exposure"},
-                         {"calibration", ptv::calib::to_json(cal, opt.width, opt.height)}};
+  const nlohmann::json meta = render_json(truth.source, range, frames[selected.front()], frames[selected.back()],
+                                          selected.size(), kept.size(), options, cal);
   ptv::write_text_atomic(out.file("render.json"), ptv::json_text(meta, 2) + "\n");
   out.commit();
   std::printf("rendered %zu frames (%zu particles-frames) into %s\n", selected.size(), kept.size(),

@@ -70,7 +70,8 @@ void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, 
   h5.close();
 }
 
-void simulate() {
+// The scene file with --set, --seed and --max-time-s applied.
+ptv::dem::Scene scene_from_flags() {
   using namespace ptv;
   dem::Scene scene = dem::load_scene(opt.scene, opt.sets);
   if (opt.seed) scene.seed = *opt.seed;
@@ -84,62 +85,52 @@ void simulate() {
     }
     if (opt.seed) scene.seed = *opt.seed;
   }
-  ptv::check_thread_count(opt.threads, "--threads");
-  const fs::path outdir = output_folder_path(opt.out.outdir);  // "-o run/" names run, not run/.partial
-  const fs::path work = outdir.string() + ".partial";
-  const fs::path checkpoint = work / "checkpoint.bin";
+  return scene;
+}
 
+void print_start(const ptv::dem::Scene& scene, const fs::path& work) {
   std::printf("ptv simulate %s (seed %llu)\n", opt.scene.c_str(), static_cast<unsigned long long>(scene.seed));
   for (const auto& s : opt.sets) std::printf("--set %s\n", s.c_str());
-  std::printf("%s", dem::describe_effects(scene).c_str());
+  std::printf("%s", ptv::dem::describe_effects(scene).c_str());
   if (opt.threads > 1)
     std::printf("threads: %d for the force loop (deterministic for this count; another count differs by "
                 "round-off)\n",
                 opt.threads);
   std::printf("state of the run: %s (removed when the run ends)\n", work.string().c_str());
   std::fflush(stdout);
+}
 
-  OutputDir out(outdir, opt.out.overwrite, {opt.scene});  // refuses an existing OUTDIR before any work
-  dem::RunControl control;
-  control.work_dir = work;
-  control.progress = !opt.out.quiet;
-  control.threads = opt.threads;
-  std::unique_ptr<dem::SiloRun> run;
+// The run resumed from its checkpoint (--resume), or started afresh (an
+// interrupted run's state replaced only with --overwrite).
+std::unique_ptr<ptv::dem::SiloRun> start_or_resume(const ptv::dem::Scene& scene, const ptv::dem::RunControl& control) {
+  using namespace ptv;
+  const fs::path& work = control.work_dir;
+  const fs::path checkpoint = work / "checkpoint.bin";
   if (opt.resume) {
     if (!fs::exists(checkpoint))
       throw InputError(describe(checkpoint.string(),
                                 fs::exists(work) ? "no checkpoint to resume (the run was stopped before its first "
                                                    "checkpoint): start again with --overwrite"
                                                  : "no interrupted run to resume (--resume)"));
-    run = dem::SiloRun::resume(scene, control);
+    auto run = dem::SiloRun::resume(scene, control);
     std::printf("resuming at step %lld (t = %.4g sqrt(d/g))\n", static_cast<long long>(run->world().step),
                 run->world().time);
-  } else {
-    if (fs::exists(work)) {
-      if (!opt.out.overwrite)
-        throw ConfigError(describe(
-            work.string(), fs::exists(checkpoint)
-                               ? "an interrupted run is there: --resume to continue it, --overwrite to start again"
-                               : "an interrupted run is there, stopped before its first checkpoint "
-                                 "(output.checkpoint_every_steps): --overwrite to start again"));
-      fs::remove_all(work);
-    }
-    run = std::make_unique<dem::SiloRun>(scene, control);
+    return run;
   }
-  run->run();
-  const dem::RunResult& r = run->result();
-  const RunInfo info = dem::run_info(scene, opt.threads);
-  const nlohmann::json summary = dem::summarise(*run);
+  if (fs::exists(work)) {
+    if (!opt.out.overwrite)
+      throw ConfigError(describe(
+          work.string(), fs::exists(checkpoint)
+                             ? "an interrupted run is there: --resume to continue it, --overwrite to start again"
+                             : "an interrupted run is there, stopped before its first checkpoint "
+                               "(output.checkpoint_every_steps): --overwrite to start again"));
+    fs::remove_all(work);
+  }
+  return std::make_unique<dem::SiloRun>(scene, control);
+}
 
-  write_trajectories(*run, info, out.file("trajectories.h5"));
-  write_text_atomic(out.file("loadcell.csv"), dem::loadcell_csv(r));
-  write_text_atomic(out.file("exit_counts.csv"), dem::exit_counts_csv(r));
-  write_text_atomic(out.file("summary.json"), ptv::json_text(summary, 2) + "\n");
-  nlohmann::json runj{{"run", to_json(info)}, {"scene", scene.as_json}, {"set", scene.overrides}};
-  write_text_atomic(out.file("run.json"), ptv::json_text(runj, 2) + "\n");
-  out.commit();
-  fs::remove_all(work);
-
+void print_end(const ptv::dem::RunResult& r, const nlohmann::json& summary, const ptv::dem::Scene& scene,
+               const fs::path& outdir) {
   auto num = [](const nlohmann::json& v) {
     if (v.is_null()) return std::string("undefined");
     char buf[40];
@@ -158,6 +149,36 @@ void simulate() {
               summary["exit_px"][0].get<double>(), summary["exit_px"][1].get<double>(),
               summary["camera"]["width_px"].get<int>(), summary["camera"]["height_px"].get<int>(),
               summary["camera"]["mm_per_px"].get<double>(), outdir.string().c_str());
+}
+
+void simulate() {
+  using namespace ptv;
+  const dem::Scene scene = scene_from_flags();
+  ptv::check_thread_count(opt.threads, "--threads");
+  const fs::path outdir = output_folder_path(opt.out.outdir);  // "-o run/" names run, not run/.partial
+  const fs::path work = outdir.string() + ".partial";
+  print_start(scene, work);
+
+  OutputDir out(outdir, opt.out.overwrite, {opt.scene});  // refuses an existing OUTDIR before any work
+  dem::RunControl control;
+  control.work_dir = work;
+  control.progress = !opt.out.quiet;
+  control.threads = opt.threads;
+  const std::unique_ptr<dem::SiloRun> run = start_or_resume(scene, control);
+  run->run();
+  const dem::RunResult& r = run->result();
+  const RunInfo info = dem::run_info(scene, opt.threads);
+  const nlohmann::json summary = dem::summarise(*run);
+
+  write_trajectories(*run, info, out.file("trajectories.h5"));
+  write_text_atomic(out.file("loadcell.csv"), dem::loadcell_csv(r));
+  write_text_atomic(out.file("exit_counts.csv"), dem::exit_counts_csv(r));
+  write_text_atomic(out.file("summary.json"), ptv::json_text(summary, 2) + "\n");
+  nlohmann::json runj{{"run", to_json(info)}, {"scene", scene.as_json}, {"set", scene.overrides}};
+  write_text_atomic(out.file("run.json"), ptv::json_text(runj, 2) + "\n");
+  out.commit();
+  fs::remove_all(work);
+  print_end(r, summary, scene, outdir);
 }
 
 ptv::cli::Registrar reg{{"simulate", "Run the embedded DEM of a scene (pour, settle, discharge, clogs)",
