@@ -8,7 +8,7 @@
 
 #include "cli.hpp"
 #include "ptv/analysis/figures.hpp"
-#include "ptv/analysis/series.hpp"
+#include "ptv/analysis/run_series.hpp"
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 

@@ -14,7 +14,7 @@
 
 #include "ptv/flow/figures.hpp"
 #include "ptv/flow/flowrate.hpp"
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 
 namespace {
 

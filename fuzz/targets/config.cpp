@@ -8,7 +8,7 @@
 #include "ptv/core/config.hpp"
 #include "ptv/flow/beverloo.hpp"
 #include "ptv/flow/flowrate.hpp"
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 #include "ptv/flow/synthetic.hpp"
 #include "ptv/imaging/detect.hpp"
 #include "ptv/pipeline/track.hpp"

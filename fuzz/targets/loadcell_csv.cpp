@@ -2,7 +2,7 @@
 // the flow-rate analysis on short series (bounded time per input).
 #include "../common.hpp"
 #include "ptv/flow/flowrate.hpp"
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = ptv::fuzz::write_scratch("series.csv", data, size);

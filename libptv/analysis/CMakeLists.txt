@@ -8,8 +8,8 @@ add_library(ptv_analysis
   src/params.cpp
   src/time_window.cpp
   src/field.cpp
-  src/export.cpp
-  src/series.cpp
+  src/named_arrays.cpp
+  src/run_series.cpp
   src/observables.cpp
   src/order.cpp
   src/alternation.cpp
@@ -20,7 +20,7 @@ target_include_directories(ptv_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(ptv_analysis PUBLIC ptv::core Eigen3::Eigen PRIVATE ptv_warnings)
 
 # The figures of the statistics, fields and series (figures.hpp).
-add_library(ptv_analysis_figures src/figures.cpp src/series_figures.cpp)
+add_library(ptv_analysis_figures src/figures.cpp src/run_series_figures.cpp)
 add_library(ptv::analysis_figures ALIAS ptv_analysis_figures)
 target_include_directories(ptv_analysis_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)  # (the same headers; for the install rules)
 target_link_libraries(ptv_analysis_figures PUBLIC ptv::analysis ptv::plot PRIVATE ptv_warnings)

@@ -2,7 +2,7 @@
 # Depends on core and Eigen only (no OpenCV, no HDF5); its figures are the
 # second target below (+ plot).
 add_library(ptv_flow
-  src/series.cpp
+  src/mass_series.cpp
   src/robust_fit.cpp
   src/flowrate.cpp
   src/synthetic.cpp

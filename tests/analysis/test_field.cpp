@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "ptv/analysis/export.hpp"
+#include "ptv/analysis/named_arrays.hpp"
 #include "ptv/analysis/field.hpp"
 #include "ptv/core/units.hpp"
 

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "helpers.hpp"
-#include "ptv/analysis/export.hpp"
+#include "ptv/analysis/named_arrays.hpp"
 #include "ptv/analysis/observables.hpp"
 #include "ptv/analysis/region_stats.hpp"
 #include "ptv/core/error.hpp"

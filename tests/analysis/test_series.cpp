@@ -1,7 +1,7 @@
 // Series over runs: reading stats.json objects, the table, the no-obstacle level.
 #include <gtest/gtest.h>
 
-#include "ptv/analysis/series.hpp"
+#include "ptv/analysis/run_series.hpp"
 #include "ptv/core/error.hpp"
 
 using namespace ptv::analysis;

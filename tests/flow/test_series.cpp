@@ -6,7 +6,7 @@
 #include <string>
 
 #include "ptv/core/error.hpp"
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 
 using namespace ptv::flow;
 namespace fs = std::filesystem;

@@ -12,7 +12,7 @@
 #include "ptv/core/error.hpp"
 #include "ptv/core/output_dir.hpp"
 #include "ptv/core/tables.hpp"
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 #include "ptv/imaging/detect.hpp"
 #include "ptv/io/tracks_csv.hpp"
 #include "ptv/lammps/dump.hpp"

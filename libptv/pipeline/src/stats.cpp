@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "ptv/analysis/export.hpp"
+#include "ptv/analysis/named_arrays.hpp"
 #include "ptv/analysis/observables.hpp"
 #include "ptv/analysis/velocity.hpp"
 #include "ptv/core/error.hpp"

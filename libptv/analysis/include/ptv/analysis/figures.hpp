@@ -15,7 +15,7 @@
 #include "ptv/analysis/field.hpp"
 #include "ptv/core/cell_outline.hpp"
 #include "ptv/analysis/region_stats.hpp"
-#include "ptv/analysis/series.hpp"
+#include "ptv/analysis/run_series.hpp"
 
 namespace ptv::analysis {
 

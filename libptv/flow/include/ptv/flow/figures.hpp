@@ -10,7 +10,7 @@
 #include "ptv/flow/beverloo.hpp"
 #include "ptv/flow/flowrate.hpp"
 #include "ptv/flow/runs.hpp"
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 
 namespace ptv::flow {
 

@@ -29,7 +29,7 @@
 #include "ptv/core/config.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/flow/robust_fit.hpp"
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 
 namespace ptv::flow {
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "ptv/core/config.hpp"
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 
 namespace ptv::flow {
 

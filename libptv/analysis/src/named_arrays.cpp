@@ -1,4 +1,4 @@
-#include "ptv/analysis/export.hpp"
+#include "ptv/analysis/named_arrays.hpp"
 
 #include "ptv/analysis/observables.hpp"
 

@@ -1,4 +1,4 @@
-#include "ptv/flow/series.hpp"
+#include "ptv/flow/mass_series.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "ptv/analysis/series.hpp"
+#include "ptv/analysis/run_series.hpp"
 
 #include <algorithm>
 #include <sstream>
