@@ -32,7 +32,7 @@ DetectParams default_params() {
 }
 
 struct Case {
-  synth::Appearance look;
+  synth::RenderedAppearance look;
   DetectParams params = default_params();
   const calib::Masks* masks = nullptr;
   double r_spread_px = 0.0;
@@ -61,8 +61,8 @@ synth::DetectionScore run(const Case& c, const char* name, int n_frames = 3) {
   return s;
 }
 
-synth::Appearance front_lit() {
-  synth::Appearance a;
+synth::RenderedAppearance front_lit() {
+  synth::RenderedAppearance a;
   a.lighting = synth::Lighting::FrontLitSpecular;
   a.background = 0.3;
   a.disk = 0.55;

@@ -51,7 +51,7 @@ struct Expected {
 };
 
 struct Footage {
-  synth::Appearance look;
+  synth::RenderedAppearance look;
   synth::LatticeOptions lattice;
 };
 
@@ -118,7 +118,7 @@ constexpr double kRmseClean = 0.05, kRmseNoisy = 0.15, kRmseFrontLit = 0.15, kRm
 // Guard of a recall or precision measured at 1.
 constexpr double kAllFound = 0.997;
 
-Footage back_lit_crystal() { return {synth::Appearance{}, crystal(200)}; }
+Footage back_lit_crystal() { return {synth::RenderedAppearance{}, crystal(200)}; }
 
 Footage point_lit_crystal(std::array<double, 3> light_px) {
   Footage f{synth::default_appearance(synth::Lighting::FrontLitPointLight), crystal(300)};
@@ -135,13 +135,13 @@ constexpr std::array<double, 3> kLightOverCameraCentre{416, 440, 1500};
 constexpr std::array<double, 3> kLightUpperLeft{-300, -300, 600};
 
 Footage noisy_crystal() {
-  Footage f{synth::Appearance{}, crystal(500)};
+  Footage f{synth::RenderedAppearance{}, crystal(500)};
   f.look.noise_sigma = 0.03;  // 7.7 grey levels at 8 bit
   return f;
 }
 
 Footage defocused_crystal() {
-  Footage f{synth::Appearance{}, crystal(400)};
+  Footage f{synth::RenderedAppearance{}, crystal(400)};
   f.look.blur_sigma_px = 2.0;
   return f;
 }

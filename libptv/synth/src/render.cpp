@@ -30,7 +30,7 @@ struct Layer {
 
 /// Layers from the outline inward. Each is nested inside the previous one, so
 /// the premultiplied intensity of a pixel is v1 c1 + sum_k (v_k - v_{k-1}) c_k.
-std::vector<Layer> appearance_layers(double r, const Appearance& a) {
+std::vector<Layer> appearance_layers(double r, const RenderedAppearance& a) {
   std::vector<Layer> layers;
   if (a.lighting == Lighting::FrontLitPointLight) return layers;  // shaded per subpixel instead
   if (a.lighting == Lighting::BackLit) {
@@ -62,7 +62,7 @@ std::vector<Layer> appearance_layers(double r, const Appearance& a) {
 /// Orthographic camera: the view direction is +z everywhere. Lambert diffuse
 /// + Blinn-Phong specular (half vector of light and view), as for a polished
 /// steel bead with a little diffuse scatter.
-double point_light_shade(double x, double y, double cx, double cy, double r, const Appearance& a, double min_ndoth) {
+double point_light_shade(double x, double y, double cx, double cy, double r, const RenderedAppearance& a, double min_ndoth) {
   const double dx = x - cx, dy = y - cy;
   const double nz2 = std::max(0.0, 1.0 - (dx * dx + dy * dy) / (r * r));
   const double nx = dx / r, ny = dy / r, nz = std::sqrt(nz2);
@@ -89,7 +89,7 @@ double point_light_shade(double x, double y, double cx, double cy, double r, con
 /// cost is); a pixel the outline only grazes (no centre inside) takes the
 /// shading of the outline point nearest to the pixel centre (nz = 0 there,
 /// the darkest rim).
-std::vector<double> point_light_premult(double cx, double cy, double r, const Appearance& a, const std::vector<double>& cov,
+std::vector<double> point_light_premult(double cx, double cy, double r, const RenderedAppearance& a, const std::vector<double>& cov,
                                         int col0, int row0, int cols, int rows, int ss_edge, int ss_inside) {
   std::vector<double> out(cov.size(), 0.0);
   const double r2 = r * r;
@@ -158,7 +158,7 @@ void accumulate(cv::Mat& coverage, cv::Mat& premult_sum, const std::vector<doubl
 /// Adds one disk's coverage (of its outline) and premultiplied intensity
 /// into the frame-sized sums; the block is clipped to the frame.
 void draw_disk(cv::Mat& coverage, cv::Mat& premult_sum, const Disk& d, const RenderOptions& o) {
-  const Appearance& a = o.appearance;
+  const RenderedAppearance& a = o.appearance;
   const auto layers = appearance_layers(d.r, a);
   // Motion blur: average the coverage over sub-positions spread symmetrically
   // about the frame-time position (the truth), spaced <= 0.25 px.
@@ -249,7 +249,7 @@ void draw_obstacle(cv::Mat& canvas, const Obstacle& ob, const RenderOptions& o) 
 
 /// Illumination factor 1 + g (s - 1/2), s in [0, 1] the position along the
 /// gradient direction between the frame's extreme pixel centres.
-void apply_gradient(cv::Mat& canvas, const Appearance& a) {
+void apply_gradient(cv::Mat& canvas, const RenderedAppearance& a) {
   if (a.gradient == 0.0) return;
   const double ux = std::cos(a.gradient_angle_rad), uy = std::sin(a.gradient_angle_rad);
   double smin = 1e300, smax = -1e300;
@@ -273,8 +273,8 @@ std::uint64_t mix(std::uint64_t z) {
 
 }  // namespace
 
-Appearance default_appearance(Lighting lighting) {
-  Appearance a;
+RenderedAppearance default_appearance(Lighting lighting) {
+  RenderedAppearance a;
   a.lighting = lighting;
   if (lighting == Lighting::FrontLitSpecular) a.background = 0.25, a.disk = 0.55, a.rim = 0.08, a.highlight = 0.95;
   if (lighting == Lighting::FrontLitPointLight) a.background = 0.1;
@@ -293,7 +293,7 @@ void validate(const RenderOptions& o) {
                                                      std::to_string(kMaxPixels) + " px a frame)"));
   if (o.supersample < 0 || o.supersample > 64)
     throw ConfigError(describe("render option supersample", "must be 0 (exact) or 1..64 (" + std::to_string(o.supersample) + ")"));
-  const Appearance& a = o.appearance;
+  const RenderedAppearance& a = o.appearance;
   require_unit(a.background, "background");
   require_unit(a.disk, "disk");
   require_unit(a.rim, "rim");
@@ -338,7 +338,7 @@ void validate(const RenderOptions& o) {
 
 cv::Mat render_frame(const std::vector<Disk>& disks, const RenderOptions& o, std::int64_t frame_index) {
   validate(o);
-  const Appearance& a = o.appearance;
+  const RenderedAppearance& a = o.appearance;
   cv::Mat canvas(o.height, o.width, CV_64F, cv::Scalar(a.background));
   for (const auto& ob : o.obstacles) draw_obstacle(canvas, ob, o);
   // Disks do not overlap, so their coverages add exactly, also in the pixels

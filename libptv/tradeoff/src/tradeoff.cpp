@@ -89,7 +89,7 @@ struct Footage {
   std::vector<std::int64_t> numbers;  ///< frame numbers (the truth's)
 };
 
-synth::Appearance appearance_for(synth::Lighting lighting, double noise_sigma) {
+synth::RenderedAppearance appearance_for(synth::Lighting lighting, double noise_sigma) {
   auto a = synth::default_appearance(lighting);
   a.noise_sigma = noise_sigma;
   return a;

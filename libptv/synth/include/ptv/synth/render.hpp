@@ -34,8 +34,10 @@ enum class Lighting {
   FrontLitPointLight,
 };
 
-/// Grey levels and optics. Intensities are in [0, 1] (scaled to the bit depth on output).
-struct Appearance {
+/// How rendered footage looks: lighting, grey levels, optics, noise (the
+/// appearance drawn, not imaging's appearance learned from footage).
+/// Intensities are in [0, 1] (scaled to the bit depth on output).
+struct RenderedAppearance {
   Lighting lighting = Lighting::BackLit;
   double background = 0.85;  ///< background intensity, [0,1]
   double disk = 0.15;        ///< disk body intensity, [0,1] (back-lit: darker than background)
@@ -76,7 +78,7 @@ struct Obstacle {
 struct RenderOptions {
   int width = 832;   ///< frame width, px
   int height = 880;  ///< frame height, px
-  Appearance appearance;
+  RenderedAppearance appearance;
   std::vector<Obstacle> obstacles;
   /// 0 (default): exact analytic area coverage; n > 0: n x n subpixel samples
   /// per pixel instead (n >= 4 for accurate centres). Polygon obstacles always
@@ -95,13 +97,13 @@ struct Disk {
 };
 
 /// The appearance a lighting starts from (`ptv render --lighting`, ptv.render):
-/// BackLit is Appearance{}; FrontLitSpecular is grey steel (0.55) with a dark
+/// BackLit is RenderedAppearance{}; FrontLitSpecular is grey steel (0.55) with a dark
 /// rim (0.08) and a highlight (0.95) on a dark background (0.25);
 /// FrontLitPointLight is a light 1500 px above the 832 x 880 frame's centre,
 /// ambient 0.05, diffuse 0.3, specular 0.6 (a highlight facing the light peaks
 /// at 0.95, unsaturated), shininess 40 on a dark background (0.1), so the rim
 /// ends near the background level.
-Appearance default_appearance(Lighting lighting);
+RenderedAppearance default_appearance(Lighting lighting);
 
 /// Throws ConfigError naming the field when an option is out of range.
 void validate(const RenderOptions& options);
