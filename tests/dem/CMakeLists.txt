@@ -1,4 +1,4 @@
-ptv_add_test(test_dem_unit SOURCES test_collision.cpp test_contact_search.cpp test_threads.cpp test_scene.cpp test_reference_forces.cpp
+ptv_add_test(test_dem_unit SOURCES test_collision.cpp test_contact_search.cpp test_threads.cpp test_pair_loop.cpp test_scene.cpp test_reference_forces.cpp
              LIBS ptv::dem LABELS unit)
 ptv_add_test(test_dem_silo SOURCES test_silo.cpp LIBS ptv::dem LABELS accuracy TIMEOUT 300)
 if(TARGET ptv_analysis)

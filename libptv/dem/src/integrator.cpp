@@ -9,6 +9,7 @@
 #include <ostream>
 
 #include "cell_grid.hpp"
+#include "contact_batch.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/dem/collision.hpp"
 #include "ptv/core/error.hpp"
@@ -104,38 +105,19 @@ class Engine final : public Integrator {
     }
     auto& g = world_.grains;
     if (inv_mass_.size() != g.size()) update_inverse_masses();
-    const double dt = options_.dt;
+    if (threads_ > 1) {
+      run_threaded(steps);
+      return;
+    }
     const std::size_t n = g.size();
-    const double half_skin_sq = 0.25 * options_.skin * options_.skin;
     for (std::int64_t s = 0; s < steps; ++s) {
-      // First half kick and drift.
-      bool moved_far = false;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double h = 0.5 * dt * inv_mass_[i];
-        g.vx[i] += h * g.fx[i];
-        g.vy[i] += h * g.fy[i];
-        g.x[i] += dt * g.vx[i];
-        g.y[i] += dt * g.vy[i];
-        const double ddx = g.x[i] - x0_[i], ddy = g.y[i] - y0_[i];
-        // NaN compares false, so a NaN position also triggers the rebuild that reports it.
-        if (!(ddx * ddx + ddy * ddy <= half_skin_sq)) moved_far = true;
-      }
-      if constexpr (kFriction) {
-        for (std::size_t i = 0; i < n; ++i) g.omega[i] += 0.5 * dt * g.torque[i] * inv_inertia(i);
-      }
-      world_.time += dt;
+      const bool moved_far = kick_and_drift(0, n);
+      world_.time += options_.dt;
       ++world_.step;
       if (moved_far || need_rebuild_) rebuild();
       compute_forces(true);
-      for (std::size_t i = 0; i < n; ++i) {
-        const double h = 0.5 * dt * inv_mass_[i];
-        g.vx[i] += h * g.fx[i];
-        g.vy[i] += h * g.fy[i];
-      }
-      if constexpr (kFriction) {
-        for (std::size_t i = 0; i < n; ++i) g.omega[i] += 0.5 * dt * g.torque[i] * inv_inertia(i);
-      }
-      if (options_.check_every > 0 && world_.step % options_.check_every == 0) check_velocities();
+      kick(0, n);
+      if (check_due()) check_velocities();
     }
   }
 
@@ -163,6 +145,7 @@ class Engine final : public Integrator {
       compact_list(grain_list_, remove, new_index, true);
       compact_list(fixed_list_, remove, new_index, false);
       update_wall_band();
+      if (threads_ > 1) update_ranges();
     }
   }
 
@@ -212,6 +195,7 @@ class Engine final : public Integrator {
     read_vec(in, x0_);
     read_vec(in, y0_);
     update_wall_band();
+    if (threads_ > 1) update_ranges();
   }
 
  private:
@@ -226,6 +210,45 @@ class Engine final : public Integrator {
       inv_inertia_[i] = 1.0 / (0.4 * g.mass[i] * g.radius[i] * g.radius[i]);
     }
   }
+
+  /// First half kick and drift of grains [a, z); true when one of them has
+  /// moved more than skin/2 since the last rebuild (or is NaN).
+  bool kick_and_drift(std::size_t a, std::size_t z) {
+    auto& g = world_.grains;
+    const double dt = options_.dt;
+    const double half_skin_sq = 0.25 * options_.skin * options_.skin;
+    bool moved_far = false;
+    for (std::size_t i = a; i < z; ++i) {
+      const double h = 0.5 * dt * inv_mass_[i];
+      g.vx[i] += h * g.fx[i];
+      g.vy[i] += h * g.fy[i];
+      g.x[i] += dt * g.vx[i];
+      g.y[i] += dt * g.vy[i];
+      const double ddx = g.x[i] - x0_[i], ddy = g.y[i] - y0_[i];
+      // NaN compares false, so a NaN position also triggers the rebuild that reports it.
+      if (!(ddx * ddx + ddy * ddy <= half_skin_sq)) moved_far = true;
+    }
+    if constexpr (kFriction) {
+      for (std::size_t i = a; i < z; ++i) g.omega[i] += 0.5 * dt * g.torque[i] * inv_inertia(i);
+    }
+    return moved_far;
+  }
+
+  /// Second half kick of grains [a, z).
+  void kick(std::size_t a, std::size_t z) {
+    auto& g = world_.grains;
+    const double dt = options_.dt;
+    for (std::size_t i = a; i < z; ++i) {
+      const double h = 0.5 * dt * inv_mass_[i];
+      g.vx[i] += h * g.fx[i];
+      g.vy[i] += h * g.fy[i];
+    }
+    if constexpr (kFriction) {
+      for (std::size_t i = a; i < z; ++i) g.omega[i] += 0.5 * dt * g.torque[i] * inv_inertia(i);
+    }
+  }
+
+  bool check_due() const { return options_.check_every > 0 && world_.step % options_.check_every == 0; }
 
   [[noreturn]] void fail(const std::string& what, std::size_t i, double value) const {
     char buf[512];
@@ -315,6 +338,7 @@ class Engine final : public Integrator {
     x0_ = g.x;
     y0_ = g.y;
     update_wall_band();
+    if (threads_ > 1) update_ranges();
     built_ = true;
     need_rebuild_ = false;
     ++rebuilds_;
@@ -383,15 +407,30 @@ class Engine final : public Integrator {
 
   // Grain-grain forces of the pairs (i, j) with i in [i_begin, i_end), added
   // to fx, fy, tq (per grain; the grains' own arrays, or a thread's buffer).
-  // The forces on grain i are summed in locals: its list holds only partners
-  // j > i, so nothing else writes them during its loop, and the sums are
-  // those of adding into fx[i] directly, in the same order. Raw restrict
-  // pointers: the arrays never overlap, which lets the compiler keep values
-  // in registers across the stores.
-  void grain_pair_forces(std::size_t i_begin, std::size_t i_end, double dt, bool update_history,
-                         double* __restrict fx, double* __restrict fy, double* __restrict tq) {
+  // Block by block: the block's touching contacts gathered into columns
+  // (gather_contacts), their forces computed in one vectorised loop
+  // (contact_forces_batch, the same contact_force), then added to the grains
+  // in list order (add_batch_forces): the same sums, in the same order, as
+  // one contact at a time.
+  void grain_pair_forces(std::size_t i_begin, std::size_t i_end, double dt, bool update_history, double* fx,
+                         double* fy, double* tq, detail::ContactBatch& batch) {
+    const auto& start = grain_list_.start;
+    for (std::size_t a = i_begin; a < i_end;) {
+      std::size_t z = a + 1;  // grains [a, z): at most kRows entries, or one grain
+      while (z < i_end && static_cast<std::size_t>(start[z + 1] - start[a]) <= detail::ContactBatch::kRows) ++z;
+      batch.reserve(static_cast<std::size_t>(start[z] - start[a]));
+      gather_contacts(a, z, batch);
+      detail::contact_forces_batch(Normal{}, Friction{}, batch, params_, params_.mu_grain, dt);
+      add_batch_forces(batch, update_history, fx, fy, tq);
+      a = z;
+    }
+  }
+
+  /// The touching grain pairs of grains [a, z) into the batch's rows, in list
+  /// order; the history of the entries not touching is zeroed (it starts from
+  /// zero at the next contact).
+  void gather_contacts(std::size_t a, std::size_t z, detail::ContactBatch& b) {
     auto& g = world_.grains;
-    double scratch[2];  // saved history when only refreshing
     const auto& gl = grain_list_;
     const double* __restrict x = g.x.data();
     const double* __restrict y = g.y.data();
@@ -400,92 +439,186 @@ class Engine final : public Integrator {
     const double* __restrict om = kFriction ? g.omega.data() : nullptr;
     const double* __restrict rad = g.radius.data();
     const std::int32_t* __restrict partner = gl.partner.data();
-    const double* __restrict meff = gl.meff.data();
-    const double* __restrict reff = gl.reff.data();
-    double* __restrict shear_all = kFriction ? grain_list_.shear.data() : nullptr;
-    for (std::size_t i = i_begin; i < i_end; ++i) {
+    double* __restrict shear = kFriction ? grain_list_.shear.data() : nullptr;
+    std::size_t k = 0;
+    for (std::size_t i = a; i < z; ++i) {
       const double xi = x[i], yi = y[i], ri = rad[i], vxi = vx[i], vyi = vy[i];
       const double wi = kFriction ? ri * om[i] : 0.0;
-      double fxi = fx[i], fyi = fy[i], ti = kFriction ? tq[i] : 0.0;
       for (std::int32_t e = gl.start[i]; e < gl.start[i + 1]; ++e) {
         const std::int32_t j = partner[e];
-        ContactGeometry c;
-        c.dx = xi - x[j];
-        c.dy = yi - y[j];
-        c.rsq = c.dx * c.dx + c.dy * c.dy;
-        c.radsum = ri + rad[j];
-        double* shear = kFriction ? &shear_all[2 * e] : nullptr;
-        if (c.rsq >= c.radsum * c.radsum) {
-          if constexpr (kFriction) shear[0] = shear[1] = 0.0;  // history starts from zero at the next contact
+        const double dx = xi - x[j], dy = yi - y[j];
+        const double rsq = dx * dx + dy * dy, radsum = ri + rad[j];
+        if (rsq >= radsum * radsum) {
+          if constexpr (kFriction) shear[2 * e] = shear[2 * e + 1] = 0.0;
           continue;
         }
-        c.vrx = vxi - vx[j];
-        c.vry = vyi - vy[j];
-        c.meff = meff[e];
-        c.reff = reff[e];
-        c.mu = params_.mu_grain;
+        b.entry[k] = e;
+        b.dx[k] = dx;
+        b.dy[k] = dy;
+        b.rsq[k] = rsq;
+        b.radsum[k] = radsum;
+        b.vrx[k] = vxi - vx[j];
+        b.vry[k] = vyi - vy[j];
+        b.meff[k] = gl.meff[e];
+        b.reff[k] = gl.reff[e];
         if constexpr (kFriction) {
-          c.wsum = wi + rad[j] * om[j];
-          if (!update_history) { scratch[0] = shear[0]; scratch[1] = shear[1]; shear = scratch; }
+          b.wsum[k] = wi + rad[j] * om[j];
+          b.shear0[k] = shear[2 * e];
+          b.shear1[k] = shear[2 * e + 1];
         }
-        const ContactForce cf = contact_force<Normal, Friction>(c, params_, dt, shear);
-        check_overlap(cf.delta, i);
-        fxi += cf.fx; fyi += cf.fy;
-        fx[j] -= cf.fx; fy[j] -= cf.fy;
-        if constexpr (kFriction) {
-          ti -= ri * cf.tor;
-          tq[j] -= rad[j] * cf.tor;
-        }
+        ++k;
       }
-      fx[i] = fxi;
-      fy[i] = fyi;
-      if constexpr (kFriction) tq[i] = ti;
+    }
+    b.size = k;
+  }
+
+  /// The rows' forces added to grains i (+) and j (-) in row (= list) order,
+  /// each row's overlap checked, its history stored when update_history.
+  void add_batch_forces(const detail::ContactBatch& b, bool update_history, double* __restrict fx,
+                        double* __restrict fy, double* __restrict tq) {
+    const auto& gl = grain_list_;
+    const double* __restrict rad = world_.grains.radius.data();
+    double* __restrict shear = kFriction ? grain_list_.shear.data() : nullptr;
+    for (std::size_t k = 0; k < b.size; ++k) {
+      const std::int32_t e = b.entry[k];
+      const auto i = static_cast<std::size_t>(gl.owner[e]);
+      const std::int32_t j = gl.partner[e];
+      check_overlap(b.delta[k], i);
+      fx[i] += b.fx[k];
+      fy[i] += b.fy[k];
+      fx[j] -= b.fx[k];
+      fy[j] -= b.fy[k];
+      if constexpr (kFriction) {
+        if (update_history) {
+          shear[2 * e] = b.shear0[k];
+          shear[2 * e + 1] = b.shear1[k];
+        }
+        tq[i] -= rad[i] * b.tor[k];
+        tq[j] -= rad[j] * b.tor[k];
+      }
     }
   }
 
-  // All forces on threads_ threads, deterministic for a given count: a
-  // static partition of the grains into ranges holding equal shares of the
-  // grain-list entries; task t (one per thread) adds the forces of range t's
-  // pairs, fixed-sphere and wall contacts into buffer t (a pair (i, j) may
-  // touch a grain j of a later range), and the buffers are added to the
-  // grains in range order. Summed in another order than on one thread:
-  // results differ from one thread's by round-off only. No atomics, no locks.
-  void threaded_forces(double dt, bool update_history) {
-    auto& g = world_.grains;
-    const std::size_t n = g.size();
+  // The steps on threads_ threads, deterministic for a given count. The
+  // grains are split into ranges holding equal shares of the grain-list
+  // entries (update_ranges); task t integrates range t and computes the
+  // forces of range t's pairs, fixed-sphere and wall contacts into buffer t
+  // (a pair (i, j) may reach a grain j of a later range, up to reach_[t]).
+  // Two team runs per step: (1) grain k's force summed from the buffers that
+  // reach it, in range order, its second half kick (of the step before) and
+  // the first half kick and drift; (2) the forces. Only a list rebuild is
+  // serial. Summed in another order than on one thread: results differ from
+  // one thread's by round-off only. No atomics, no locks.
+  void run_threaded(std::int64_t steps) {
+    bool kick_due = false;  // the previous step's second half kick is still to do
+    for (std::int64_t s = 0; s < steps; ++s) {
+      team([&](int t) {
+        const std::size_t a = range_begin_[t], z = range_begin_[t + 1];
+        if (kick_due) {
+          sum_task_forces(t);
+          kick(a, z);
+        }
+        moved_[t] = kick_and_drift(a, z) ? 1 : 0;
+      });
+      world_.time += options_.dt;
+      ++world_.step;
+      if (std::any_of(moved_.begin(), moved_.end(), [](std::uint8_t m) { return m != 0; }) || need_rebuild_)
+        rebuild();
+      team([&](int t) { task_forces(t, options_.dt, true); });
+      kick_due = true;
+      if (check_due() || s + 1 == steps) {
+        team([&](int t) {
+          sum_task_forces(t);
+          kick(range_begin_[t], range_begin_[t + 1]);
+        });
+        kick_due = false;
+        if (check_due()) check_velocities();
+      }
+    }
+    forces_valid_ = true;
+  }
+
+  /// Runs task(t) for every range on the team; rethrows the failure of the
+  /// first range that failed, as one thread would have met it first.
+  template <class Task>
+  void team(const Task& task) {
+    const auto nt = static_cast<std::size_t>(threads_);
+    errors_.assign(nt, nullptr);
+    pool_->run([&](int t) {
+      try {
+        task(t);
+      } catch (...) {
+        errors_[static_cast<std::size_t>(t)] = std::current_exception();
+      }
+    });
+    for (const auto& e : errors_)
+      if (e) std::rethrow_exception(e);
+  }
+
+  /// The ranges of the threads (equal shares of the grain-list entries) and
+  /// how far each range's pairs reach; after every change of the list.
+  void update_ranges() {
+    const std::size_t n = world_.grains.size();
     const int nt = threads_;
     const auto& start = grain_list_.start;
-    std::vector<std::size_t> begin(static_cast<std::size_t>(nt) + 1, n);
-    begin[0] = 0;
+    range_begin_.assign(static_cast<std::size_t>(nt) + 1, n);
+    range_begin_[0] = 0;
     for (int t = 1; t < nt; ++t) {
       const auto share = static_cast<std::int32_t>(static_cast<std::int64_t>(start[n]) * t / nt);
       const auto first = std::lower_bound(start.begin(), start.begin() + static_cast<std::ptrdiff_t>(n), share);
-      begin[t] = static_cast<std::size_t>(first - start.begin());
+      range_begin_[t] = static_cast<std::size_t>(first - start.begin());
     }
+    reach_.assign(static_cast<std::size_t>(nt), 0);
+    for (int t = 0; t < nt; ++t) {
+      std::size_t hi = range_begin_[t + 1];
+      for (auto e = start[range_begin_[t]]; e < start[range_begin_[t + 1]]; ++e)
+        hi = std::max(hi, static_cast<std::size_t>(grain_list_.partner[e]) + 1);
+      reach_[t] = hi;
+    }
+    moved_.assign(static_cast<std::size_t>(nt), 0);
     thread_forces_.resize(static_cast<std::size_t>(nt));
-    std::vector<std::exception_ptr> error(static_cast<std::size_t>(nt));
-    if (!pool_ || pool_->size() != nt) pool_ = std::make_unique<ThreadPool>(nt, "the DEM force loop");
-    pool_->run([&](int t) {
-      try {
-        auto& b = thread_forces_[static_cast<std::size_t>(t)];
-        b.fx.assign(n, 0.0);
-        b.fy.assign(n, 0.0);
-        if constexpr (kFriction) b.tq.assign(n, 0.0);
-        double* tq = kFriction ? b.tq.data() : nullptr;
-        grain_pair_forces(begin[t], begin[t + 1], dt, update_history, b.fx.data(), b.fy.data(), tq);
-        fixed_and_wall_forces(begin[t], begin[t + 1], dt, update_history, b.fx.data(), b.fy.data(), tq);
-      } catch (...) {
-        error[static_cast<std::size_t>(t)] = std::current_exception();
+    batches_.resize(static_cast<std::size_t>(nt));
+    for (auto& b : thread_forces_) {
+      b.fx.resize(n);
+      b.fy.resize(n);
+      if constexpr (kFriction) b.tq.resize(n);
+    }
+  }
+
+  /// Task t: the forces of range t's contacts into buffer t, over the grains
+  /// [range_begin_[t], reach_[t]) it can touch.
+  void task_forces(int t, double dt, bool update_history) {
+    const std::size_t a = range_begin_[t], z = range_begin_[t + 1], hi = reach_[t];
+    auto& b = thread_forces_[static_cast<std::size_t>(t)];
+    std::fill(b.fx.begin() + static_cast<std::ptrdiff_t>(a), b.fx.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
+    std::fill(b.fy.begin() + static_cast<std::ptrdiff_t>(a), b.fy.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
+    double* tq = nullptr;
+    if constexpr (kFriction) {
+      std::fill(b.tq.begin() + static_cast<std::ptrdiff_t>(a), b.tq.begin() + static_cast<std::ptrdiff_t>(hi), 0.0);
+      tq = b.tq.data();
+    }
+    grain_pair_forces(a, z, dt, update_history, b.fx.data(), b.fy.data(), tq, batches_[static_cast<std::size_t>(t)]);
+    fixed_and_wall_forces(a, z, dt, update_history, b.fx.data(), b.fy.data(), tq);
+  }
+
+  /// The forces on range t's grains: gravity plus the buffers of the ranges
+  /// s <= t that reach them, added in range order.
+  void sum_task_forces(int t) {
+    auto& g = world_.grains;
+    const double gravity = world_.gravity;
+    for (std::size_t k = range_begin_[t]; k < range_begin_[t + 1]; ++k) {
+      double fx = 0, fy = -g.mass[k] * gravity, tq = 0;
+      for (int s = 0; s <= t; ++s) {
+        const auto& b = thread_forces_[static_cast<std::size_t>(s)];
+        if (k >= reach_[s]) continue;
+        fx += b.fx[k];
+        fy += b.fy[k];
+        if constexpr (kFriction) tq += b.tq[k];
       }
-    });
-    for (const auto& e : error)  // the failure of the first range, as on one thread
-      if (e) std::rethrow_exception(e);
-    for (const auto& b : thread_forces_)
-      for (std::size_t k = 0; k < n; ++k) {
-        g.fx[k] += b.fx[k];
-        g.fy[k] += b.fy[k];
-        if constexpr (kFriction) g.torque[k] += b.tq[k];
-      }
+      g.fx[k] = fx;
+      g.fy[k] = fy;
+      if constexpr (kFriction) g.torque[k] = tq;
+    }
   }
 
   // One contact of grain i with a body at rest (a fixed sphere or a flat wall):
@@ -564,19 +697,22 @@ class Engine final : public Integrator {
     auto& g = world_.grains;
     const std::size_t n = g.size();
     const double dt = update_history ? options_.dt : 0.0;
+    if (threads_ > 1 && n > 0) {
+      team([&](int t) { task_forces(t, dt, update_history); });
+      team([&](int t) { sum_task_forces(t); });
+      forces_valid_ = true;
+      return;
+    }
     const double gravity = world_.gravity;
     for (std::size_t i = 0; i < n; ++i) {
       g.fx[i] = 0;
       g.fy[i] = -g.mass[i] * gravity;
     }
     if constexpr (kFriction) std::fill(g.torque.begin(), g.torque.end(), 0.0);
-    if (threads_ == 1 || n == 0) {
-      double* tq = kFriction ? g.torque.data() : nullptr;
-      grain_pair_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), tq);
-      fixed_and_wall_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), tq);
-    } else {
-      threaded_forces(dt, update_history);
-    }
+    double* tq = kFriction ? g.torque.data() : nullptr;
+    batches_.resize(1);
+    grain_pair_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), tq, batches_[0]);
+    fixed_and_wall_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), tq);
     forces_valid_ = true;
   }
 
@@ -587,7 +723,12 @@ class Engine final : public Integrator {
   struct ThreadForces {
     std::vector<double> fx, fy, tq;      ///< per grain, m g and m g d
   };
-  std::vector<ThreadForces> thread_forces_;
+  std::vector<ThreadForces> thread_forces_;   ///< per range (update_ranges)
+  std::vector<std::size_t> range_begin_;      ///< range t: grains [range_begin_[t], range_begin_[t + 1])
+  std::vector<std::size_t> reach_;            ///< range t's pairs touch grains < reach_[t]
+  std::vector<std::uint8_t> moved_;           ///< per range: a grain moved more than skin/2
+  std::vector<std::exception_ptr> errors_;    ///< per range, of the last team run
+  std::vector<detail::ContactBatch> batches_;  ///< the pair loop's columns, one per thread
   std::unique_ptr<ThreadPool> pool_;  ///< made at the first threaded step
   std::vector<double> x0_, y0_;     ///< positions at the last rebuild
   std::vector<double> inv_mass_, inv_inertia_;

@@ -100,7 +100,7 @@ template <class Normal, class Friction>
   const double factor = Normal::factor(delta, c.reff);
   // ccel = normal force / r, so that F_n = ccel * (dx, dy).
   double ccel = (p.kn * delta * rinv - c.meff * p.gn * vnnr * rsqinv) * factor;
-  if (p.limit_damping && ccel < 0) ccel = 0;
+  ccel = (p.limit_damping & (ccel < 0)) ? 0.0 : ccel;
   out.fx = c.dx * ccel;
   out.fy = c.dy * ccel;
   out.fn_mag = std::fabs(ccel * r);
@@ -115,7 +115,7 @@ template <class Normal, class Friction>
     shear[0] += vtr1 * dt;
     shear[1] += vtr2 * dt;
     // LAMMPS tests |shear| != 0 before the projection; only that test is needed.
-    const bool has_shear = shear[0] != 0.0 || shear[1] != 0.0;
+    const bool has_shear = (shear[0] != 0.0) | (shear[1] != 0.0);
     // Keep the history in the current contact plane.
     const double rsht = (shear[0] * c.dx + shear[1] * c.dy) * rsqinv;
     shear[0] -= rsht * c.dx;
@@ -125,18 +125,18 @@ template <class Normal, class Friction>
     double fs2 = -factor * (p.kt * shear[1] + damp_t * vtr2);
     const double fs_sq = fs1 * fs1 + fs2 * fs2;
     const double fn = c.mu * out.fn_mag;
-    if (fs_sq > fn * fn) {  // |F_t| > mu |F_n|, without a square root on the sticking path
-      if (has_shear) {
-        const double s = fn / std::sqrt(fs_sq);
-        const double a = damp_t / p.kt;
-        shear[0] = s * (shear[0] + a * vtr1) - a * vtr1;
-        shear[1] = s * (shear[1] + a * vtr2) - a * vtr2;
-        fs1 *= s;
-        fs2 *= s;
-      } else {
-        fs1 = fs2 = 0.0;
-      }
-    }
+    // Coulomb cap when |F_t| > mu |F_n|, as selects rather than branches so
+    // that a loop over contacts vectorises (contact_batch.cpp); s and the
+    // capped history are used only when slipping (fs_sq > 0 then).
+    const bool slip = fs_sq > fn * fn;
+    const double s = fn / std::sqrt(fs_sq);
+    const double a = damp_t / p.kt;
+    const double capped0 = s * (shear[0] + a * vtr1) - a * vtr1;
+    const double capped1 = s * (shear[1] + a * vtr2) - a * vtr2;
+    shear[0] = (slip & has_shear) ? capped0 : shear[0];
+    shear[1] = (slip & has_shear) ? capped1 : shear[1];
+    fs1 = slip ? (has_shear ? fs1 * s : 0.0) : fs1;
+    fs2 = slip ? (has_shear ? fs2 * s : 0.0) : fs2;
     out.fx += fs1;
     out.fy += fs2;
     out.tor = rinv * (c.dx * fs2 - c.dy * fs1);
