@@ -25,6 +25,7 @@ packages=(
   python3-meshio python3-mdanalysis   # tests/python/test_export_readers.py: the .vtu and xyz exports read by their readers
   libexpat1-dev             # .cihx headers through a real XML parser (libptv/io)
   universal-ctags           # scripts/long-functions.sh: functions over 80 lines
+  lammps openmpi-bin        # bench/dem_vs_lammps (lmp; mpirun for LAMMPS on 2 ranks) and the DemVsLammps validation
 )
 if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
 missing=()

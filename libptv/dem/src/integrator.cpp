@@ -212,25 +212,34 @@ class Engine final : public Integrator {
   }
 
   /// First half kick and drift of grains [a, z); true when one of them has
-  /// moved more than skin/2 since the last rebuild (or is NaN).
+  /// moved more than skin/2 since the last rebuild (or is NaN). Restrict
+  /// pointers (the arrays never overlap) let the loops vectorise, lane by
+  /// lane the same operations.
   bool kick_and_drift(std::size_t a, std::size_t z) {
     auto& g = world_.grains;
     const double dt = options_.dt;
     const double half_skin_sq = 0.25 * options_.skin * options_.skin;
+    double* __restrict x = g.x.data();
+    double* __restrict y = g.y.data();
+    double* __restrict vx = g.vx.data();
+    double* __restrict vy = g.vy.data();
+    const double* __restrict fx = g.fx.data();
+    const double* __restrict fy = g.fy.data();
+    const double* __restrict inv_mass = inv_mass_.data();
+    const double* __restrict x0 = x0_.data();
+    const double* __restrict y0 = y0_.data();
     bool moved_far = false;
     for (std::size_t i = a; i < z; ++i) {
-      const double h = 0.5 * dt * inv_mass_[i];
-      g.vx[i] += h * g.fx[i];
-      g.vy[i] += h * g.fy[i];
-      g.x[i] += dt * g.vx[i];
-      g.y[i] += dt * g.vy[i];
-      const double ddx = g.x[i] - x0_[i], ddy = g.y[i] - y0_[i];
+      const double h = 0.5 * dt * inv_mass[i];
+      vx[i] += h * fx[i];
+      vy[i] += h * fy[i];
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+      const double ddx = x[i] - x0[i], ddy = y[i] - y0[i];
       // NaN compares false, so a NaN position also triggers the rebuild that reports it.
-      if (!(ddx * ddx + ddy * ddy <= half_skin_sq)) moved_far = true;
+      moved_far |= !(ddx * ddx + ddy * ddy <= half_skin_sq);
     }
-    if constexpr (kFriction) {
-      for (std::size_t i = a; i < z; ++i) g.omega[i] += 0.5 * dt * g.torque[i] * inv_inertia(i);
-    }
+    if constexpr (kFriction) spin_kick(a, z);
     return moved_far;
   }
 
@@ -238,14 +247,27 @@ class Engine final : public Integrator {
   void kick(std::size_t a, std::size_t z) {
     auto& g = world_.grains;
     const double dt = options_.dt;
+    double* __restrict vx = g.vx.data();
+    double* __restrict vy = g.vy.data();
+    const double* __restrict fx = g.fx.data();
+    const double* __restrict fy = g.fy.data();
+    const double* __restrict inv_mass = inv_mass_.data();
     for (std::size_t i = a; i < z; ++i) {
-      const double h = 0.5 * dt * inv_mass_[i];
-      g.vx[i] += h * g.fx[i];
-      g.vy[i] += h * g.fy[i];
+      const double h = 0.5 * dt * inv_mass[i];
+      vx[i] += h * fx[i];
+      vy[i] += h * fy[i];
     }
-    if constexpr (kFriction) {
-      for (std::size_t i = a; i < z; ++i) g.omega[i] += 0.5 * dt * g.torque[i] * inv_inertia(i);
-    }
+    if constexpr (kFriction) spin_kick(a, z);
+  }
+
+  /// Half kick of the spins of grains [a, z).
+  void spin_kick(std::size_t a, std::size_t z) {
+    auto& g = world_.grains;
+    const double dt = options_.dt;
+    double* __restrict om = g.omega.data();
+    const double* __restrict tq = g.torque.data();
+    const double* __restrict inv_inertia = inv_inertia_.data();
+    for (std::size_t i = a; i < z; ++i) om[i] += 0.5 * dt * tq[i] * inv_inertia[i];
   }
 
   bool check_due() const { return options_.check_every > 0 && world_.step % options_.check_every == 0; }
@@ -440,11 +462,27 @@ class Engine final : public Integrator {
     const double* __restrict rad = g.radius.data();
     const std::int32_t* __restrict partner = gl.partner.data();
     double* __restrict shear = kFriction ? grain_list_.shear.data() : nullptr;
+    const double* __restrict meff = gl.meff.data();
+    const double* __restrict reff = gl.reff.data();
+    // The rows' columns as restrict pointers: no store below can change them.
+    std::int32_t* __restrict row_entry = b.entry.data();
+    double* __restrict rdx = b.dx.data();
+    double* __restrict rdy = b.dy.data();
+    double* __restrict rrsq = b.rsq.data();
+    double* __restrict rradsum = b.radsum.data();
+    double* __restrict rvrx = b.vrx.data();
+    double* __restrict rvry = b.vry.data();
+    double* __restrict rwsum = b.wsum.data();
+    double* __restrict rmeff = b.meff.data();
+    double* __restrict rreff = b.reff.data();
+    double* __restrict rs0 = b.shear0.data();
+    double* __restrict rs1 = b.shear1.data();
     std::size_t k = 0;
     for (std::size_t i = a; i < z; ++i) {
       const double xi = x[i], yi = y[i], ri = rad[i], vxi = vx[i], vyi = vy[i];
       const double wi = kFriction ? ri * om[i] : 0.0;
-      for (std::int32_t e = gl.start[i]; e < gl.start[i + 1]; ++e) {
+      const std::int32_t e_end = gl.start[i + 1];
+      for (std::int32_t e = gl.start[i]; e < e_end; ++e) {
         const std::int32_t j = partner[e];
         const double dx = xi - x[j], dy = yi - y[j];
         const double rsq = dx * dx + dy * dy, radsum = ri + rad[j];
@@ -452,19 +490,19 @@ class Engine final : public Integrator {
           if constexpr (kFriction) shear[2 * e] = shear[2 * e + 1] = 0.0;
           continue;
         }
-        b.entry[k] = e;
-        b.dx[k] = dx;
-        b.dy[k] = dy;
-        b.rsq[k] = rsq;
-        b.radsum[k] = radsum;
-        b.vrx[k] = vxi - vx[j];
-        b.vry[k] = vyi - vy[j];
-        b.meff[k] = gl.meff[e];
-        b.reff[k] = gl.reff[e];
+        row_entry[k] = e;
+        rdx[k] = dx;
+        rdy[k] = dy;
+        rrsq[k] = rsq;
+        rradsum[k] = radsum;
+        rvrx[k] = vxi - vx[j];
+        rvry[k] = vyi - vy[j];
+        rmeff[k] = meff[e];
+        rreff[k] = reff[e];
         if constexpr (kFriction) {
-          b.wsum[k] = wi + rad[j] * om[j];
-          b.shear0[k] = shear[2 * e];
-          b.shear1[k] = shear[2 * e + 1];
+          rwsum[k] = wi + rad[j] * om[j];
+          rs0[k] = shear[2 * e];
+          rs1[k] = shear[2 * e + 1];
         }
         ++k;
       }
@@ -474,28 +512,47 @@ class Engine final : public Integrator {
 
   /// The rows' forces added to grains i (+) and j (-) in row (= list) order,
   /// each row's overlap checked, its history stored when update_history.
+  /// The rows of one grain i are consecutive and their partners are all
+  /// j > i: grain i's sums are kept in registers across its rows (nothing
+  /// else writes them meanwhile), the same sums as adding into fx[i].
   void add_batch_forces(const detail::ContactBatch& b, bool update_history, double* __restrict fx,
                         double* __restrict fy, double* __restrict tq) {
     const auto& gl = grain_list_;
     const double* __restrict rad = world_.grains.radius.data();
+    const std::int32_t* __restrict owner = gl.owner.data();
+    const std::int32_t* __restrict partner = gl.partner.data();
     double* __restrict shear = kFriction ? grain_list_.shear.data() : nullptr;
-    for (std::size_t k = 0; k < b.size; ++k) {
-      const std::int32_t e = b.entry[k];
-      const auto i = static_cast<std::size_t>(gl.owner[e]);
-      const std::int32_t j = gl.partner[e];
-      check_overlap(b.delta[k], i);
-      fx[i] += b.fx[k];
-      fy[i] += b.fy[k];
-      fx[j] -= b.fx[k];
-      fy[j] -= b.fy[k];
-      if constexpr (kFriction) {
-        if (update_history) {
-          shear[2 * e] = b.shear0[k];
-          shear[2 * e + 1] = b.shear1[k];
+    const std::int32_t* __restrict row_entry = b.entry.data();
+    const double* __restrict rfx = b.fx.data();
+    const double* __restrict rfy = b.fy.data();
+    const double* __restrict rtor = b.tor.data();
+    const double* __restrict rdelta = b.delta.data();
+    const double* __restrict rs0 = b.shear0.data();
+    const double* __restrict rs1 = b.shear1.data();
+    for (std::size_t k = 0; k < b.size;) {
+      const auto i = static_cast<std::size_t>(owner[row_entry[k]]);
+      const double ri = rad[i];
+      double fxi = fx[i], fyi = fy[i], ti = kFriction ? tq[i] : 0.0;
+      for (; k < b.size && static_cast<std::size_t>(owner[row_entry[k]]) == i; ++k) {
+        const std::int32_t e = row_entry[k];
+        const std::int32_t j = partner[e];
+        check_overlap(rdelta[k], i);
+        fxi += rfx[k];
+        fyi += rfy[k];
+        fx[j] -= rfx[k];
+        fy[j] -= rfy[k];
+        if constexpr (kFriction) {
+          if (update_history) {
+            shear[2 * e] = rs0[k];
+            shear[2 * e + 1] = rs1[k];
+          }
+          ti -= ri * rtor[k];
+          tq[j] -= rad[j] * rtor[k];
         }
-        tq[i] -= rad[i] * b.tor[k];
-        tq[j] -= rad[j] * b.tor[k];
       }
+      fx[i] = fxi;
+      fy[i] = fyi;
+      if constexpr (kFriction) tq[i] = ti;
     }
   }
 
