@@ -12,31 +12,24 @@
 // chosen at run time).
 #include <cstddef>
 #include <cstdint>
-#include <vector>
 
 #include "ptv/dem/contact.hpp"
 
 namespace ptv::dem::detail {
 
 struct ContactBatch {
-  /// Rows a block holds at most (a grain with more contacts gets a block of its
-  /// own): the columns of one block stay in the L1 cache.
+  /// Rows of one block: its columns stay in the L1 cache. Fixed arrays, so
+  /// that every column is at a constant offset from the batch (one register
+  /// for all of them in the loops that fill and read them).
   static constexpr std::size_t kRows = 128;
-  std::size_t size = 0;               ///< rows in use
-  std::vector<std::int32_t> entry;    ///< neighbour-list entry of each row
+  std::size_t size = 0;                   ///< rows in use
+  alignas(64) std::int32_t entry[kRows];  ///< neighbour-list entry of each row
   // Inputs (ContactGeometry's fields, d, sqrt(g d), m) and the shear history
   // (updated in place by contact_forces_batch).
-  std::vector<double> dx, dy, rsq, radsum, vrx, vry, wsum, meff, reff, shear0, shear1;
+  alignas(64) double dx[kRows], dy[kRows], rsq[kRows], radsum[kRows], vrx[kRows], vry[kRows], wsum[kRows];
+  alignas(64) double meff[kRows], reff[kRows], shear0[kRows], shear1[kRows];
   // Outputs: force on grain i (m g), torque factor tor (ContactForce::tor), overlap (d).
-  std::vector<double> fx, fy, tor, delta;
-
-  /// Room for `rows` rows (never shrinks).
-  void reserve(std::size_t rows) {
-    if (entry.size() >= rows) return;
-    entry.resize(rows);
-    for (auto* v : {&dx, &dy, &rsq, &radsum, &vrx, &vry, &wsum, &meff, &reff, &shear0, &shear1, &fx, &fy, &tor, &delta})
-      v->resize(rows);
-  }
+  alignas(64) double fx[kRows], fy[kRows], tor[kRows], delta[kRows];
 };
 
 /// contact_force<Normal, Friction> of every row (all touching, r < radsum) with

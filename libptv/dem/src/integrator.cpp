@@ -429,29 +429,27 @@ class Engine final : public Integrator {
 
   // Grain-grain forces of the pairs (i, j) with i in [i_begin, i_end), added
   // to fx, fy, tq (per grain; the grains' own arrays, or a thread's buffer).
-  // Block by block: the block's touching contacts gathered into columns
-  // (gather_contacts), their forces computed in one vectorised loop
-  // (contact_forces_batch, the same contact_force), then added to the grains
-  // in list order (add_batch_forces): the same sums, in the same order, as
-  // one contact at a time.
+  // Block by block of list entries: the block's touching contacts gathered
+  // into columns (gather_contacts), their forces computed in one vectorised
+  // loop (contact_forces_batch, the same contact_force), then added to the
+  // grains in list order (add_batch_forces): the same sums, in the same
+  // order, as one contact at a time.
   void grain_pair_forces(std::size_t i_begin, std::size_t i_end, double dt, bool update_history, double* fx,
                          double* fy, double* tq, detail::ContactBatch& batch) {
     const auto& start = grain_list_.start;
-    for (std::size_t a = i_begin; a < i_end;) {
-      std::size_t z = a + 1;  // grains [a, z): at most kRows entries, or one grain
-      while (z < i_end && static_cast<std::size_t>(start[z + 1] - start[a]) <= detail::ContactBatch::kRows) ++z;
-      batch.reserve(static_cast<std::size_t>(start[z] - start[a]));
-      gather_contacts(a, z, batch);
+    const std::int32_t e_end = start[i_end];
+    constexpr auto kRows = static_cast<std::int32_t>(detail::ContactBatch::kRows);
+    for (std::int32_t e0 = start[i_begin]; e0 < e_end; e0 += kRows) {
+      gather_contacts(e0, std::min(e0 + kRows, e_end), batch);
       detail::contact_forces_batch(Normal{}, Friction{}, batch, params_, params_.mu_grain, dt);
       add_batch_forces(batch, update_history, fx, fy, tq);
-      a = z;
     }
   }
 
-  /// The touching grain pairs of grains [a, z) into the batch's rows, in list
-  /// order; the history of the entries not touching is zeroed (it starts from
-  /// zero at the next contact).
-  void gather_contacts(std::size_t a, std::size_t z, detail::ContactBatch& b) {
+  /// The touching grain pairs of list entries [e0, e1) into the batch's
+  /// rows, in list order; the history of the entries not touching is zeroed
+  /// (it starts from zero at the next contact).
+  void gather_contacts(std::int32_t e0, std::int32_t e1, detail::ContactBatch& b) {
     auto& g = world_.grains;
     const auto& gl = grain_list_;
     const double* __restrict x = g.x.data();
@@ -461,28 +459,16 @@ class Engine final : public Integrator {
     const double* __restrict om = kFriction ? g.omega.data() : nullptr;
     const double* __restrict rad = g.radius.data();
     const std::int32_t* __restrict partner = gl.partner.data();
-    double* __restrict shear = kFriction ? grain_list_.shear.data() : nullptr;
     const double* __restrict meff = gl.meff.data();
     const double* __restrict reff = gl.reff.data();
-    // The rows' columns as restrict pointers: no store below can change them.
-    std::int32_t* __restrict row_entry = b.entry.data();
-    double* __restrict rdx = b.dx.data();
-    double* __restrict rdy = b.dy.data();
-    double* __restrict rrsq = b.rsq.data();
-    double* __restrict rradsum = b.radsum.data();
-    double* __restrict rvrx = b.vrx.data();
-    double* __restrict rvry = b.vry.data();
-    double* __restrict rwsum = b.wsum.data();
-    double* __restrict rmeff = b.meff.data();
-    double* __restrict rreff = b.reff.data();
-    double* __restrict rs0 = b.shear0.data();
-    double* __restrict rs1 = b.shear1.data();
+    double* __restrict shear = kFriction ? grain_list_.shear.data() : nullptr;
     std::size_t k = 0;
-    for (std::size_t i = a; i < z; ++i) {
+    for (std::int32_t e = e0; e < e1;) {
+      const auto i = static_cast<std::size_t>(gl.owner[e]);
       const double xi = x[i], yi = y[i], ri = rad[i], vxi = vx[i], vyi = vy[i];
       const double wi = kFriction ? ri * om[i] : 0.0;
-      const std::int32_t e_end = gl.start[i + 1];
-      for (std::int32_t e = gl.start[i]; e < e_end; ++e) {
+      const std::int32_t seg_end = std::min(gl.start[i + 1], e1);  // grain i's entries in this block
+      for (; e < seg_end; ++e) {
         const std::int32_t j = partner[e];
         const double dx = xi - x[j], dy = yi - y[j];
         const double rsq = dx * dx + dy * dy, radsum = ri + rad[j];
@@ -490,19 +476,19 @@ class Engine final : public Integrator {
           if constexpr (kFriction) shear[2 * e] = shear[2 * e + 1] = 0.0;
           continue;
         }
-        row_entry[k] = e;
-        rdx[k] = dx;
-        rdy[k] = dy;
-        rrsq[k] = rsq;
-        rradsum[k] = radsum;
-        rvrx[k] = vxi - vx[j];
-        rvry[k] = vyi - vy[j];
-        rmeff[k] = meff[e];
-        rreff[k] = reff[e];
+        b.entry[k] = e;
+        b.dx[k] = dx;
+        b.dy[k] = dy;
+        b.rsq[k] = rsq;
+        b.radsum[k] = radsum;
+        b.vrx[k] = vxi - vx[j];
+        b.vry[k] = vyi - vy[j];
+        b.meff[k] = meff[e];
+        b.reff[k] = reff[e];
         if constexpr (kFriction) {
-          rwsum[k] = wi + rad[j] * om[j];
-          rs0[k] = shear[2 * e];
-          rs1[k] = shear[2 * e + 1];
+          b.wsum[k] = wi + rad[j] * om[j];
+          b.shear0[k] = shear[2 * e];
+          b.shear1[k] = shear[2 * e + 1];
         }
         ++k;
       }
@@ -514,7 +500,8 @@ class Engine final : public Integrator {
   /// each row's overlap checked, its history stored when update_history.
   /// The rows of one grain i are consecutive and their partners are all
   /// j > i: grain i's sums are kept in registers across its rows (nothing
-  /// else writes them meanwhile), the same sums as adding into fx[i].
+  /// else writes them meanwhile), the same sums as adding into fx[i] (a grain
+  /// whose entries span two blocks continues from fx[i] in the next).
   void add_batch_forces(const detail::ContactBatch& b, bool update_history, double* __restrict fx,
                         double* __restrict fy, double* __restrict tq) {
     const auto& gl = grain_list_;
@@ -522,32 +509,25 @@ class Engine final : public Integrator {
     const std::int32_t* __restrict owner = gl.owner.data();
     const std::int32_t* __restrict partner = gl.partner.data();
     double* __restrict shear = kFriction ? grain_list_.shear.data() : nullptr;
-    const std::int32_t* __restrict row_entry = b.entry.data();
-    const double* __restrict rfx = b.fx.data();
-    const double* __restrict rfy = b.fy.data();
-    const double* __restrict rtor = b.tor.data();
-    const double* __restrict rdelta = b.delta.data();
-    const double* __restrict rs0 = b.shear0.data();
-    const double* __restrict rs1 = b.shear1.data();
     for (std::size_t k = 0; k < b.size;) {
-      const auto i = static_cast<std::size_t>(owner[row_entry[k]]);
+      const auto i = static_cast<std::size_t>(owner[b.entry[k]]);
       const double ri = rad[i];
       double fxi = fx[i], fyi = fy[i], ti = kFriction ? tq[i] : 0.0;
-      for (; k < b.size && static_cast<std::size_t>(owner[row_entry[k]]) == i; ++k) {
-        const std::int32_t e = row_entry[k];
+      for (; k < b.size && static_cast<std::size_t>(owner[b.entry[k]]) == i; ++k) {
+        const std::int32_t e = b.entry[k];
         const std::int32_t j = partner[e];
-        check_overlap(rdelta[k], i);
-        fxi += rfx[k];
-        fyi += rfy[k];
-        fx[j] -= rfx[k];
-        fy[j] -= rfy[k];
+        check_overlap(b.delta[k], i);
+        fxi += b.fx[k];
+        fyi += b.fy[k];
+        fx[j] -= b.fx[k];
+        fy[j] -= b.fy[k];
         if constexpr (kFriction) {
           if (update_history) {
-            shear[2 * e] = rs0[k];
-            shear[2 * e + 1] = rs1[k];
+            shear[2 * e] = b.shear0[k];
+            shear[2 * e + 1] = b.shear1[k];
           }
-          ti -= ri * rtor[k];
-          tq[j] -= rad[j] * rtor[k];
+          ti -= ri * b.tor[k];
+          tq[j] -= rad[j] * b.tor[k];
         }
       }
       fx[i] = fxi;
@@ -767,7 +747,7 @@ class Engine final : public Integrator {
     }
     if constexpr (kFriction) std::fill(g.torque.begin(), g.torque.end(), 0.0);
     double* tq = kFriction ? g.torque.data() : nullptr;
-    batches_.resize(1);
+    if (batches_.empty()) batches_.resize(1);
     grain_pair_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), tq, batches_[0]);
     fixed_and_wall_forces(0, n, dt, update_history, g.fx.data(), g.fy.data(), tq);
     forces_valid_ = true;
