@@ -48,6 +48,11 @@ struct NeighborList {
   void load(std::istream& in) { read_vec(in, start); read_vec(in, partner); read_vec(in, shear); }
 };
 
+/// One thread's share of a list search: partners of its grains, in order.
+struct FoundPartners {
+  std::vector<std::int32_t> grains, fixed, buf;
+};
+
 /// Copies the history of pairs present in both lists (both segments sorted by partner).
 void carry_history(const NeighborList& old_list, NeighborList& new_list, std::size_t n_old) {
   const std::size_t n = new_list.start.size() - 1;
@@ -296,6 +301,41 @@ class Engine final : public Integrator {
     }
   }
 
+  /// Partners of grains [a, z): grains j > i within R_i + R_j + skin, and
+  /// (when `fixed`) active fixed spheres likewise, each grain's sorted, appended
+  /// to out; grain i's counts into list.start[i + 1] and flist.start[i + 1].
+  void find_partners(std::size_t a, std::size_t z, bool fixed, NeighborList& list, NeighborList& flist,
+                     FoundPartners& out) {
+    const auto& g = world_.grains;
+    const auto& f = world_.fixed;
+    const double skin = options_.skin;
+    out.grains.clear();
+    out.fixed.clear();
+    auto& buf = out.buf;
+    for (std::size_t i = a; i < z; ++i) {
+      buf.clear();
+      grid_.for_each_near(g.x[i], g.y[i], [&](std::int32_t j) {
+        if (j <= static_cast<std::int32_t>(i)) return;
+        const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
+        const double cut = g.radius[i] + g.radius[j] + skin;
+        if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
+      });
+      std::sort(buf.begin(), buf.end());
+      out.grains.insert(out.grains.end(), buf.begin(), buf.end());
+      list.start[i + 1] = static_cast<std::int32_t>(buf.size());
+      if (!fixed) continue;
+      buf.clear();
+      fixed_grid_.for_each_near(g.x[i], g.y[i], [&](std::int32_t j) {
+        const double dx = g.x[i] - f.x[j], dy = g.y[i] - f.y[j];
+        const double cut = g.radius[i] + f.radius[j] + skin;
+        if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
+      });
+      std::sort(buf.begin(), buf.end());
+      out.fixed.insert(out.fixed.end(), buf.begin(), buf.end());
+      flist.start[i + 1] = static_cast<std::int32_t>(buf.size());
+    }
+  }
+
   void rebuild() {
     auto& g = world_.grains;
     const std::size_t n = g.size();
@@ -304,45 +344,38 @@ class Engine final : public Integrator {
     const double skin = options_.skin;
     double rmax = 0;
     for (double r : g.radius) rmax = std::max(rmax, r);
-    // Grain pairs: half list, partners sorted.
-    NeighborList list;
+    // Grain pairs (half list) and grain / fixed-sphere pairs, partners
+    // sorted; on the threads, each a range of grains (the lists do not depend
+    // on the split).
+    NeighborList list, flist;
     list.start.assign(n + 1, 0);
-    if (n > 0) {
-      grid_.build(g.x, g.y, 2 * rmax + skin);
-      std::vector<std::int32_t> buf;
-      for (std::size_t i = 0; i < n; ++i) {
-        buf.clear();
-        grid_.for_each_near(g.x[i], g.y[i], [&](std::int32_t j) {
-          if (j <= static_cast<std::int32_t>(i)) return;
-          const double dx = g.x[i] - g.x[j], dy = g.y[i] - g.y[j];
-          const double cut = g.radius[i] + g.radius[j] + skin;
-          if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
-        });
-        std::sort(buf.begin(), buf.end());
-        list.partner.insert(list.partner.end(), buf.begin(), buf.end());
-        list.start[i + 1] = static_cast<std::int32_t>(list.partner.size());
-      }
-    }
-    // Grain / fixed-sphere pairs.
-    NeighborList flist;
     flist.start.assign(n + 1, 0);
     const auto& f = world_.fixed;
-    if (f.size() > 0 && n > 0) {
+    if (n > 0) grid_.build(g.x, g.y, 2 * rmax + skin);
+    const bool fixed = f.size() > 0 && n > 0;
+    if (fixed) {
       double fmax = 0;
       for (double r : f.radius) fmax = std::max(fmax, r);
       fixed_grid_.build(f.x, f.y, rmax + fmax + skin, &f.active);
-      std::vector<std::int32_t> buf;
-      for (std::size_t i = 0; i < n; ++i) {
-        buf.clear();
-        fixed_grid_.for_each_near(g.x[i], g.y[i], [&](std::int32_t j) {
-          const double dx = g.x[i] - f.x[j], dy = g.y[i] - f.y[j];
-          const double cut = g.radius[i] + f.radius[j] + skin;
-          if (dx * dx + dy * dy < cut * cut) buf.push_back(j);
-        });
-        std::sort(buf.begin(), buf.end());
-        flist.partner.insert(flist.partner.end(), buf.begin(), buf.end());
-        flist.start[i + 1] = static_cast<std::int32_t>(flist.partner.size());
-      }
+    }
+    const int nt = threads_ > 1 && n > 0 ? threads_ : 1;
+    found_.resize(static_cast<std::size_t>(nt));
+    auto search = [&](int t) {
+      find_partners(n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt),
+                    n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt), fixed, list, flist,
+                    found_[static_cast<std::size_t>(t)]);
+    };
+    if (nt > 1)
+      team(search);
+    else
+      search(0);
+    for (std::size_t i = 0; i < n; ++i) {
+      list.start[i + 1] += list.start[i];
+      flist.start[i + 1] += flist.start[i];
+    }
+    for (const auto& fd : found_) {
+      list.partner.insert(list.partner.end(), fd.grains.begin(), fd.grains.end());
+      flist.partner.insert(flist.partner.end(), fd.fixed.begin(), fd.fixed.end());
     }
     if constexpr (kFriction) {
       list.shear.assign(2 * list.partner.size(), 0.0);
@@ -765,7 +798,8 @@ class Engine final : public Integrator {
   std::vector<std::size_t> reach_;            ///< range t's pairs touch grains < reach_[t]
   std::vector<std::uint8_t> moved_;           ///< per range: a grain moved more than skin/2
   std::vector<std::exception_ptr> errors_;    ///< per range, of the last team run
-  std::vector<detail::ContactBatch> batches_;  ///< the pair loop's columns, one per thread
+  std::vector<detail::ContactBatch> batches_;
+  std::vector<FoundPartners> found_;  ///< the list search's results, one per thread  ///< the pair loop's columns, one per thread
   std::unique_ptr<ThreadPool> pool_;  ///< made at the first threaded step
   std::vector<double> x0_, y0_;     ///< positions at the last rebuild
   std::vector<double> inv_mass_, inv_inertia_;
