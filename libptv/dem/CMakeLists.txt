@@ -4,6 +4,7 @@ add_library(ptv_dem
   src/world.cpp
   src/integrator.cpp
   src/contact_batch.cpp
+  src/verlet_kernels.cpp
   src/collision.cpp
   src/scene.cpp
   src/silo.cpp

@@ -10,6 +10,7 @@
 
 #include "cell_grid.hpp"
 #include "contact_batch.hpp"
+#include "verlet_kernels.hpp"
 #include "ptv/core/units.hpp"
 #include "ptv/dem/collision.hpp"
 #include "ptv/core/error.hpp"
@@ -217,62 +218,23 @@ class Engine final : public Integrator {
   }
 
   /// First half kick and drift of grains [a, z); true when one of them has
-  /// moved more than skin/2 since the last rebuild (or is NaN). Restrict
-  /// pointers (the arrays never overlap) let the loops vectorise, lane by
-  /// lane the same operations.
+  /// moved more than skin/2 since the last rebuild (or is NaN).
   bool kick_and_drift(std::size_t a, std::size_t z) {
-    auto& g = world_.grains;
-    const double dt = options_.dt;
-    const double half_skin_sq = 0.25 * options_.skin * options_.skin;
-    double* __restrict x = g.x.data();
-    double* __restrict y = g.y.data();
-    double* __restrict vx = g.vx.data();
-    double* __restrict vy = g.vy.data();
-    const double* __restrict fx = g.fx.data();
-    const double* __restrict fy = g.fy.data();
-    const double* __restrict inv_mass = inv_mass_.data();
-    const double* __restrict x0 = x0_.data();
-    const double* __restrict y0 = y0_.data();
-    bool moved_far = false;
-    for (std::size_t i = a; i < z; ++i) {
-      const double h = 0.5 * dt * inv_mass[i];
-      vx[i] += h * fx[i];
-      vy[i] += h * fy[i];
-      x[i] += dt * vx[i];
-      y[i] += dt * vy[i];
-      const double ddx = x[i] - x0[i], ddy = y[i] - y0[i];
-      // NaN compares false, so a NaN position also triggers the rebuild that reports it.
-      moved_far |= !(ddx * ddx + ddy * ddy <= half_skin_sq);
-    }
-    if constexpr (kFriction) spin_kick(a, z);
-    return moved_far;
+    return detail::kick_and_drift(verlet_arrays(), a, z, options_.dt, 0.25 * options_.skin * options_.skin);
   }
 
   /// Second half kick of grains [a, z).
-  void kick(std::size_t a, std::size_t z) {
-    auto& g = world_.grains;
-    const double dt = options_.dt;
-    double* __restrict vx = g.vx.data();
-    double* __restrict vy = g.vy.data();
-    const double* __restrict fx = g.fx.data();
-    const double* __restrict fy = g.fy.data();
-    const double* __restrict inv_mass = inv_mass_.data();
-    for (std::size_t i = a; i < z; ++i) {
-      const double h = 0.5 * dt * inv_mass[i];
-      vx[i] += h * fx[i];
-      vy[i] += h * fy[i];
-    }
-    if constexpr (kFriction) spin_kick(a, z);
-  }
+  void kick(std::size_t a, std::size_t z) { detail::kick(verlet_arrays(), a, z, options_.dt); }
 
-  /// Half kick of the spins of grains [a, z).
-  void spin_kick(std::size_t a, std::size_t z) {
+  detail::VerletArrays verlet_arrays() {
     auto& g = world_.grains;
-    const double dt = options_.dt;
-    double* __restrict om = g.omega.data();
-    const double* __restrict tq = g.torque.data();
-    const double* __restrict inv_inertia = inv_inertia_.data();
-    for (std::size_t i = a; i < z; ++i) om[i] += 0.5 * dt * tq[i] * inv_inertia[i];
+    return {g.x.data(),      g.y.data(),
+            g.vx.data(),     g.vy.data(),
+            kFriction ? g.omega.data() : nullptr,
+            g.fx.data(),     g.fy.data(),
+            kFriction ? g.torque.data() : nullptr,
+            inv_mass_.data(), kFriction ? inv_inertia_.data() : nullptr,
+            x0_.data(),      y0_.data()};
   }
 
   bool check_due() const { return options_.check_every > 0 && world_.step % options_.check_every == 0; }
