@@ -33,7 +33,8 @@ struct IntegratorOptions {
   double t_c = 0;
   double reference_speed = 3;  ///< impact speed (sqrt(g d)) of the Hertz t_c when t_c = 0
   int check_every = 50;        ///< steps between NaN / speed checks
-  /// Threads of the grain-grain force loop (>= 1). Results are deterministic
+  /// Threads of the force loop, the integration and the list search (>= 1;
+  /// docs/dem.md "Two threads"). Results are deterministic
   /// for a given count; different counts differ by round-off only (the
   /// forces are summed in another order); 1 is the serial loop.
   int threads = 1;
