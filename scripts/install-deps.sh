@@ -6,7 +6,9 @@
 # python3-pip, python3-setuptools and python3-wheel for the offline install its test does.
 # The API reference (`--target docs`) needs doxygen, not
 # installed here because the default build does not make it.
-#   --fuzz   also clang and libFuzzer, for scripts/fuzz.sh
+#   --fuzz    also clang and libFuzzer, for scripts/fuzz.sh
+#   --lammps  also LAMMPS and Open MPI, for bench/dem_vs_lammps (lmp; mpirun for 2 ranks) and
+#             the DemVsLammps validation; the build and the default tests do not need them
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -25,9 +27,14 @@ packages=(
   python3-meshio python3-mdanalysis   # tests/python/test_export_readers.py: the .vtu and xyz exports read by their readers
   libexpat1-dev             # .cihx headers through a real XML parser (libptv/io)
   universal-ctags           # scripts/long-functions.sh: functions over 80 lines
-  lammps openmpi-bin        # bench/dem_vs_lammps (lmp; mpirun for LAMMPS on 2 ranks) and the DemVsLammps validation
 )
-if [ "${1:-}" = "--fuzz" ]; then packages+=(clang-14 libclang-rt-14-dev); fi
+for flag in "$@"; do
+  case "$flag" in
+    --fuzz) packages+=(clang-14 libclang-rt-14-dev) ;;
+    --lammps) packages+=(lammps openmpi-bin) ;;
+    *) echo "install-deps: unknown option '$flag' (--fuzz, --lammps)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
