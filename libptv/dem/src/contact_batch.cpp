@@ -1,5 +1,6 @@
 // The vectorisable loop over a block's contacts (contact_batch.hpp).
 #include "contact_batch.hpp"
+#include "vector_clones.hpp"
 
 namespace ptv::dem::detail {
 namespace {
@@ -41,14 +42,6 @@ template <class Normal, class Friction>
 }
 
 }  // namespace
-
-// One copy per instruction set, chosen at load time (GCC function
-// multi-versioning); all give the same bits (no FMA: -ffp-contract=off).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define PTV_DEM_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define PTV_DEM_VECTOR_CLONES
-#endif
 
 PTV_DEM_VECTOR_CLONES void contact_forces_batch(HookeNormal, Frictionless, ContactBatch& b, const ContactParams& p,
                                                 double mu, double dt) {

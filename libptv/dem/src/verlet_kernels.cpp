@@ -1,5 +1,6 @@
 // Half kicks and drift (verlet_kernels.hpp).
 #include "verlet_kernels.hpp"
+#include "vector_clones.hpp"
 
 namespace ptv::dem::detail {
 namespace {
@@ -14,12 +15,6 @@ namespace {
 }
 
 }  // namespace
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define PTV_DEM_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define PTV_DEM_VECTOR_CLONES
-#endif
 
 PTV_DEM_VECTOR_CLONES bool kick_and_drift(const VerletArrays& v, std::size_t a, std::size_t z, double dt,
                                           double half_skin_sq) {
