@@ -221,116 +221,166 @@ ShadedParams initial_shaded(const cv::Mat& image, const std::vector<Candidate>& 
   return s;
 }
 
-ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& ps, const std::vector<int>& subset,
-                        const cv::Mat& others, const ShadedParams& start, bool fix_radius, int iterations) {
-  const double r0 = start.radius;
-  // Residual windows: pixels within R + 2 px of each subset sphere's centre
-  // (fixed pixel sets; the centres move inside them).
-  const std::size_t m = subset.size();
-  std::vector<Window> windows(m);
-  std::vector<std::vector<double>> target(m);  // image minus the other spheres' light
-  for (std::size_t q = 0; q < m; ++q)
-    cut_window(image, others, ps[static_cast<std::size_t>(subset[q])], r0 + 2.0, windows[q], target[q]);
-  // Unknowns: the shading parameters, then per subset sphere (ex, ey, g): its
-  // centre's offset from where its window was cut, and its gain. Fitting the
-  // centres together with the shading avoids a slow zig-zag between the two
-  // (centres biased by the old shading, shading adapted to biased centres).
-  constexpr int P = ShadedParams::kCount;
-  struct Local {
-    double ex = 0, ey = 0, g = 1;
-  };
-  std::vector<Local> local(m);
-  for (std::size_t q = 0; q < m; ++q) local[q].g = ps[static_cast<std::size_t>(subset[q])].g;
-  auto window_residual = [&](const ShadedParams& s, std::size_t q, const Local& l, std::vector<double>& r) {
-    const auto& p = ps[static_cast<std::size_t>(subset[q])];
+namespace {
+
+// One subset sphere's unknowns in the shading fit: its centre's offset from
+// where its window was cut, and its gain.
+struct LocalPose {
+  double ex = 0, ey = 0, g = 1;
+};
+
+// The shading fit's data: a residual window per subset sphere (pixels within
+// R + 2 px of its centre, fixed pixel sets; the centres move inside them) and
+// there the image minus the other spheres' light.
+struct ShadedProblem {
+  std::vector<Window> windows;
+  std::vector<std::vector<double>> target;
+  std::vector<std::size_t> offset;  // first residual of each window; offset.back() = all
+  std::vector<double> cx, cy;       // where each window was cut, px
+
+  ShadedProblem(const cv::Mat& image, const std::vector<ModelParticle>& ps, const std::vector<int>& subset,
+                const cv::Mat& others, double reach) {
+    const std::size_t m = subset.size();
+    windows.resize(m);
+    target.resize(m);
+    offset.assign(m + 1, 0);
+    for (std::size_t q = 0; q < m; ++q) {
+      const auto& p = ps[static_cast<std::size_t>(subset[q])];
+      cut_window(image, others, p, reach, windows[q], target[q]);
+      cx.push_back(p.x);
+      cy.push_back(p.y);
+      offset[q + 1] = offset[q] + windows[q].pixel.size();
+    }
+  }
+  std::size_t spheres() const { return windows.size(); }
+  int rows() const { return static_cast<int>(offset.back()); }
+
+  // Image minus model over window q, the sphere at offset l.
+  void window_residual(const ShadedParams& s, std::size_t q, const LocalPose& l, std::vector<double>& r) const {
     Window w = windows[q];
     for (std::size_t e = 0; e < w.du.size(); ++e) {
       w.du[e] -= l.ex;
       w.dv[e] -= l.ey;
     }
     std::vector<double> vals;
-    render_window(s, p.x + l.ex, p.y + l.ey, w, vals);
+    render_window(s, cx[q] + l.ex, cy[q] + l.ey, w, vals);
     r.resize(vals.size());
     for (std::size_t e = 0; e < vals.size(); ++e) r[e] = target[q][e] - s.background - l.g * vals[e];
-  };
-  std::vector<std::size_t> offset(m + 1, 0);
-  for (std::size_t q = 0; q < m; ++q) offset[q + 1] = offset[q] + windows[q].pixel.size();
-  const int n = static_cast<int>(offset[m]);
-  auto residuals = [&](const ShadedParams& s, const std::vector<Local>& L, Eigen::VectorXd& r) {
-    r.resize(n);
+  }
+  void residuals(const ShadedParams& s, const std::vector<LocalPose>& L, Eigen::VectorXd& r) const {
+    r.resize(rows());
     std::vector<double> rq;
-    for (std::size_t q = 0; q < m; ++q) {
+    for (std::size_t q = 0; q < spheres(); ++q) {
       window_residual(s, q, L[q], rq);
       for (std::size_t e = 0; e < rq.size(); ++e) r[static_cast<Eigen::Index>(offset[q] + e)] = rq[e];
     }
-  };
+  }
+};
+
+constexpr int kShading = ShadedParams::kCount;
+
+// Numeric Jacobian of the residuals in the shading parameters (every window
+// depends on them); a held radius gets a zero column.
+Eigen::MatrixXd shading_jacobian(const ShadedProblem& pr, const ShadedParams& cur, const std::vector<LocalPose>& local,
+                                 const Eigen::VectorXd& r, bool fix_radius) {
+  const auto base = cur.to_array();
+  const double scale[kShading] = {100, 100, 100, 0.05, 0.05, 0.05, 5, 0.05, 0.2, 0.05, 0.05, 0.01};
+  Eigen::MatrixXd Jg(pr.rows(), kShading);
+  for (int c = 0; c < kShading; ++c) {
+    if (fix_radius && c == kRadius) {
+      Jg.col(c).setZero();
+      continue;
+    }
+    auto v = base;
+    const double step = 1e-3 * std::max(std::abs(v[c]), scale[c] * 10);
+    v[c] += step;
+    Eigen::VectorXd rc;
+    pr.residuals(ShadedParams::from_array(v), local, rc);
+    Jg.col(c) = (rc - r) / step;
+  }
+  return Jg;
+}
+
+// Normal equations of the joint step, block-arrow: [G  B; B^T  D] with the
+// shading first and D block diagonal (3 x 3 per sphere: its own window only).
+void joint_normal_equations(const ShadedProblem& pr, const ShadedParams& cur, const std::vector<LocalPose>& local,
+                            const Eigen::VectorXd& r, const Eigen::MatrixXd& Jg, bool fix_radius, Eigen::MatrixXd& N,
+                            Eigen::VectorXd& rhs) {
+  const int nu = kShading + 3 * static_cast<int>(pr.spheres());
+  N = Eigen::MatrixXd::Zero(nu, nu);
+  rhs = Eigen::VectorXd::Zero(nu);
+  N.topLeftCorner(kShading, kShading) = Jg.transpose() * Jg;
+  if (fix_radius) N(kRadius, kRadius) = 1.0;  // held: its step solves to 0
+  rhs.head(kShading) = -Jg.transpose() * r;
+  std::vector<double> rp;
+  for (std::size_t q = 0; q < pr.spheres(); ++q) {
+    const auto b0 = static_cast<Eigen::Index>(pr.offset[q]);
+    const auto len = static_cast<Eigen::Index>(pr.windows[q].pixel.size());
+    Eigen::MatrixXd Jl(len, 3);
+    for (int c = 0; c < 3; ++c) {
+      LocalPose l = local[q];
+      const double step = c < 2 ? 1e-3 : 1e-4;
+      (c == 0 ? l.ex : c == 1 ? l.ey : l.g) += step;
+      pr.window_residual(cur, q, l, rp);
+      for (Eigen::Index e = 0; e < len; ++e) Jl(e, c) = (rp[static_cast<std::size_t>(e)] - r[b0 + e]) / step;
+    }
+    const int u = kShading + 3 * static_cast<int>(q);
+    N.block(u, u, 3, 3) = Jl.transpose() * Jl;
+    N.block(0, u, kShading, 3) = Jg.middleRows(b0, len).transpose() * Jl;
+    N.block(u, 0, 3, kShading) = N.block(0, u, kShading, 3).transpose();
+    rhs.segment(u, 3) = -Jl.transpose() * r.segment(b0, len);
+  }
+}
+
+// The state a trial step `delta` leads to (parameters kept physical, centres
+// within 2 px of where their windows were cut).
+void apply_step(const Eigen::VectorXd& delta, double r0, const ShadedParams& cur, const std::vector<LocalPose>& local,
+                ShadedParams& trial, std::vector<LocalPose>& trial_local) {
+  auto v = cur.to_array();
+  for (int c = 0; c < kShading; ++c) v[c] += delta[c];
+  trial = clamp_params(ShadedParams::from_array(v), r0);
+  trial_local = local;
+  for (std::size_t q = 0; q < local.size(); ++q) {
+    const int u = kShading + 3 * static_cast<int>(q);
+    trial_local[q].ex = std::clamp(local[q].ex + delta[u], -2.0, 2.0);
+    trial_local[q].ey = std::clamp(local[q].ey + delta[u + 1], -2.0, 2.0);
+    trial_local[q].g = std::clamp(local[q].g + delta[u + 2], 0.2, 5.0);
+  }
+}
+
+}  // namespace
+
+ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& ps, const std::vector<int>& subset,
+                        const cv::Mat& others, const ShadedParams& start, bool fix_radius, int iterations) {
+  const double r0 = start.radius;
+  const ShadedProblem pr(image, ps, subset, others, r0 + 2.0);
+  // Unknowns: the shading parameters, then each subset sphere's pose. Fitting
+  // the centres together with the shading avoids a slow zig-zag between the
+  // two (centres biased by the old shading, shading adapted to biased centres).
+  std::vector<LocalPose> local(pr.spheres());
+  for (std::size_t q = 0; q < local.size(); ++q) local[q].g = ps[static_cast<std::size_t>(subset[q])].g;
   ShadedParams cur = clamp_params(start, r0);
   Eigen::VectorXd r, r_try;
-  residuals(cur, local, r);
+  pr.residuals(cur, local, r);
   double cost = r.squaredNorm();
   double lambda = 1e-2;
-  const int nu = P + 3 * static_cast<int>(m);
+  Eigen::MatrixXd N;
+  Eigen::VectorXd rhs;
   for (int it = 0; it < iterations; ++it) {
-    // Numeric Jacobian: global columns need every window, local ones only their own.
-    const auto base = cur.to_array();
-    const double scale[P] = {100, 100, 100, 0.05, 0.05, 0.05, 5, 0.05, 0.2, 0.05, 0.05, 0.01};
-    Eigen::MatrixXd Jg(n, P);
-    for (int c = 0; c < P; ++c) {
-      if (fix_radius && c == kRadius) {
-        Jg.col(c).setZero();
-        continue;
-      }
-      auto v = base;
-      const double step = 1e-3 * std::max(std::abs(v[c]), scale[c] * 10);
-      v[c] += step;
-      Eigen::VectorXd rc;
-      residuals(ShadedParams::from_array(v), local, rc);
-      Jg.col(c) = (rc - r) / step;
-    }
-    // Normal equations, block-arrow: [G  B; B^T  D] with D block diagonal (3 x 3).
-    Eigen::MatrixXd N = Eigen::MatrixXd::Zero(nu, nu);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nu);
-    N.topLeftCorner(P, P) = Jg.transpose() * Jg;
-    if (fix_radius) N(kRadius, kRadius) = 1.0;  // held: its step solves to 0
-    rhs.head(P) = -Jg.transpose() * r;
-    std::vector<double> rq, rp;
-    for (std::size_t q = 0; q < m; ++q) {
-      const auto b0 = static_cast<Eigen::Index>(offset[q]);
-      const auto len = static_cast<Eigen::Index>(windows[q].pixel.size());
-      Eigen::MatrixXd Jl(len, 3);
-      for (int c = 0; c < 3; ++c) {
-        Local l = local[q];
-        const double step = c < 2 ? 1e-3 : 1e-4;
-        (c == 0 ? l.ex : c == 1 ? l.ey : l.g) += step;
-        window_residual(cur, q, l, rp);
-        for (Eigen::Index e = 0; e < len; ++e) Jl(e, c) = (rp[static_cast<std::size_t>(e)] - r[b0 + e]) / step;
-      }
-      const int u = P + 3 * static_cast<int>(q);
-      N.block(u, u, 3, 3) = Jl.transpose() * Jl;
-      N.block(0, u, P, 3) = Jg.middleRows(b0, len).transpose() * Jl;
-      N.block(u, 0, 3, P) = N.block(0, u, P, 3).transpose();
-      rhs.segment(u, 3) = -Jl.transpose() * r.segment(b0, len);
-    }
+    joint_normal_equations(pr, cur, local, r, shading_jacobian(pr, cur, local, r, fix_radius), fix_radius, N, rhs);
     // Lambda / 3 on success (not below 1e-6), x 4 on failure, 6 tries.
     constexpr LmSchedule kSchedule{.down = 3, .min_lambda = 1e-6, .up = 4, .max_tries = 6, .diagonal_floor = 1e-12};
     const bool improved = lm_iteration(N, rhs, lambda, kSchedule, [&](const Eigen::VectorXd& delta) {
       if (!delta.allFinite()) return LmStep::stop;
-      auto v = base;
-      for (int c = 0; c < P; ++c) v[c] += delta[c];
-      const ShadedParams trial = clamp_params(ShadedParams::from_array(v), r0);
-      std::vector<Local> trial_local = local;
-      for (std::size_t q = 0; q < m; ++q) {
-        const int u = P + 3 * static_cast<int>(q);
-        trial_local[q].ex = std::clamp(local[q].ex + delta[u], -2.0, 2.0);
-        trial_local[q].ey = std::clamp(local[q].ey + delta[u + 1], -2.0, 2.0);
-        trial_local[q].g = std::clamp(local[q].g + delta[u + 2], 0.2, 5.0);
-      }
-      residuals(trial, trial_local, r_try);
+      ShadedParams trial;
+      std::vector<LocalPose> trial_local;
+      apply_step(delta, r0, cur, local, trial, trial_local);
+      pr.residuals(trial, trial_local, r_try);
       const double c_try = r_try.squaredNorm();
       if (!(c_try < cost)) return LmStep::rejected;
       const double gain = (cost - c_try) / cost;
       cur = trial;
-      local = trial_local;
+      local = std::move(trial_local);
       r = r_try;
       cost = c_try;
       if (gain < 1e-7) it = iterations;  // converged
@@ -338,7 +388,7 @@ ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& ps, co
     });
     if (!improved) break;
   }
-  for (std::size_t q = 0; q < m; ++q) {
+  for (std::size_t q = 0; q < local.size(); ++q) {
     auto& p = ps[static_cast<std::size_t>(subset[q])];
     p.x += local[q].ex;
     p.y += local[q].ey;
