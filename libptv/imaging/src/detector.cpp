@@ -338,6 +338,8 @@ AppearanceReport Detector::appearance() const {
                      {"shininess", s.shininess},
                      {"rim", s.rim},
                      {"rim_power", s.rim_power},
+                     {"rim_diffuse", s.rim_diffuse},
+                     {"rim_diffuse_power", s.rim_diffuse_power},
                      {"blur_px", s.blur}});
   }
   return r;

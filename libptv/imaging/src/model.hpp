@@ -39,8 +39,15 @@ struct AppearanceOptions {
 };
 
 /// Front-lit sphere, shaded (see shaded.cpp): inside the disk of radius R the
-/// grey level is  rim(n_z) (ambient + diffuse max(0, n.l)) + specular max(0, n.h)^shininess,
-/// rim(n_z) = 1 - rim (1 - n_z)^rim_power a darkening towards the limb, n the surface normal, l the unit
+/// grey level is
+///   (1 - rim (1 - n_z)^rim_power) ambient
+///   + (1 - rim_diffuse (1 - n_z)^rim_diffuse_power) diffuse max(0, n.l)
+///   + specular max(0, n.h)^shininess,
+/// two darkenings towards the limb (n_z -> 0), each with its own strength and
+/// profile: the ambient light and the diffuse reflection of the light fade
+/// differently towards a real sphere's rim, and since the diffuse term is
+/// lopsided (brighter towards the light) a shared profile tilts the sphere's
+/// image and with it the fitted centre. n the surface normal, l the unit
 /// vector to a point light at (light_x, light_y, light_z) px (z towards the
 /// camera, image plane at 0), h the half vector of l and the view direction;
 /// outside it the background. Then a Gaussian blur and the pixel's box.
@@ -51,7 +58,8 @@ struct ShadedParams {
   double radius = 12;      ///< px
   double blur = 0.7;       ///< Gaussian sigma, px
   double background = 0.1;
-  static constexpr int kCount = 12;
+  double rim_diffuse = 0.5, rim_diffuse_power = 2;  ///< the diffuse term's own darkening (as rim, rim_power)
+  static constexpr int kCount = 14;
   std::array<double, kCount> to_array() const;
   static ShadedParams from_array(const std::array<double, kCount>& v);
 };

@@ -23,7 +23,7 @@
 namespace ptv::imaging::detail {
 
 std::array<double, ShadedParams::kCount> ShadedParams::to_array() const {
-  return {light_x, light_y, light_z, ambient, diffuse, specular, shininess, rim, rim_power, radius, blur, background};
+  return {light_x, light_y, light_z, ambient, diffuse, specular, shininess, rim, rim_power, radius, blur, background, rim_diffuse, rim_diffuse_power};
 }
 
 ShadedParams ShadedParams::from_array(const std::array<double, kCount>& v) {
@@ -40,6 +40,8 @@ ShadedParams ShadedParams::from_array(const std::array<double, kCount>& v) {
   s.radius = v[9];
   s.blur = v[10];
   s.background = v[11];
+  s.rim_diffuse = v[12];
+  s.rim_diffuse_power = v[13];
   return s;
 }
 
@@ -58,6 +60,8 @@ ShadedParams clamp_params(ShadedParams s, double r0) {
   s.rim_power = std::clamp(s.rim_power, 0.2, 12.0);
   s.radius = std::clamp(s.radius, 0.7 * r0, 1.3 * r0);
   s.blur = std::clamp(s.blur, 0.05, 4.0);
+  s.rim_diffuse = std::clamp(s.rim_diffuse, 0.0, 1.0);
+  s.rim_diffuse_power = std::clamp(s.rim_diffuse_power, 0.2, 12.0);
   return s;
 }
 
@@ -82,8 +86,9 @@ double surface(const ShadedParams& s, const Light& L, double ux, double uy) {
   const double nz = std::sqrt(std::max(0.0, 1.0 - nx * nx - ny * ny));
   const double ndl = std::max(0.0, nx * L.lx + ny * L.ly + nz * L.lz);
   const double ndh = std::max(0.0, nx * L.hx + ny * L.hy + nz * L.hz);
-  const double rim = 1.0 - s.rim * std::pow(1.0 - nz, s.rim_power);
-  return rim * (s.ambient + s.diffuse * ndl) + s.specular * std::pow(ndh, s.shininess);
+  const double ambient = (1.0 - s.rim * std::pow(1.0 - nz, s.rim_power)) * s.ambient;
+  const double diffuse = (1.0 - s.rim_diffuse * std::pow(1.0 - nz, s.rim_diffuse_power)) * s.diffuse * ndl;
+  return ambient + diffuse + s.specular * std::pow(ndh, s.shininess);
 }
 
 // The sphere minus the background on a lattice of spacing h centred on the
@@ -284,7 +289,7 @@ constexpr int kShading = ShadedParams::kCount;
 Eigen::MatrixXd shading_jacobian(const ShadedProblem& pr, const ShadedParams& cur, const std::vector<LocalPose>& local,
                                  const Eigen::VectorXd& r, bool fix_radius) {
   const auto base = cur.to_array();
-  const double scale[kShading] = {100, 100, 100, 0.05, 0.05, 0.05, 5, 0.05, 0.2, 0.05, 0.05, 0.01};
+  const double scale[kShading] = {100, 100, 100, 0.05, 0.05, 0.05, 5, 0.05, 0.2, 0.05, 0.05, 0.01, 0.05, 0.2};
   Eigen::MatrixXd Jg(pr.rows(), kShading);
   for (int c = 0; c < kShading; ++c) {
     if (fix_radius && c == kRadius) {
