@@ -209,16 +209,14 @@ TEST(IndependentFootage, FrontLitShadedSteel) {
   EXPECT_EQ(decided_method(model), "model");
   const auto s = score(model, truth, "frontlit_specular, no flags (model decided)");
   // Guards (measured 2026-12-22 with the ambient and diffuse terms darkened towards the limb
-  // each by its own profile, the ambient one fading to the background level: recall 1.000,
-  // RMSE 0.0705 px, bias (-0.017, -0.034) px; with one shared profile fading to zero it was
-  // RMSE 0.162 px, bias (-0.048, -0.132) px). RMSE guarded at 1.3x; |bias_x| at 0.025 px,
-  // |bias_y| at 0.045 px (the bias left points toward the light, docs/imaging.md).
-  // Recall and precision have no target here.
+  // each by its own profile: recall 1.000, RMSE 0.0608 px, bias (-0.010, -0.011) px; with one
+  // shared profile it was RMSE 0.162 px, bias (-0.048, -0.132) px). RMSE guarded at 1.3x; the
+  // biases at 0.025 px. Recall and precision have no target here.
   EXPECT_GE(s.recall, 0.995) << "recall (regression guard)";
   EXPECT_GE(s.precision, 0.995) << "precision (regression guard)";
-  expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.15}, 0.092);
+  expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.15}, 0.08);
   expect_tiers("|bias_x_px|", std::abs(s.bias_x_px), Better::Lower, {0.05}, 0.025);
-  expect_tiers("|bias_y_px|", std::abs(s.bias_y_px), Better::Lower, {0.05}, 0.045);
+  expect_tiers("|bias_y_px|", std::abs(s.bias_y_px), Better::Lower, {0.05}, 0.025);
   test::expect_figure("indep_frontlit_rmse_px", test::fixed_text(s.rmse_px, 3));
   test::expect_figure("indep_frontlit_bias_x_px", test::fixed_text(s.bias_x_px, 2));
   test::expect_figure("indep_frontlit_bias_y_px", test::fixed_text(s.bias_y_px, 2));

@@ -40,16 +40,15 @@ struct AppearanceOptions {
 
 /// Front-lit sphere, shaded (see shaded.cpp): inside the disk of radius R the
 /// grey level is
-///   background + (1 - rim (1 - n_z)^rim_power) (ambient - background)
+///   (1 - rim (1 - n_z)^rim_power) ambient
 ///   + (1 - rim_diffuse (1 - n_z)^rim_diffuse_power) diffuse max(0, n.l)
 ///   + specular max(0, n.h)^shininess,
 /// two darkenings towards the limb (n_z -> 0), each with its own strength and
 /// profile: the ambient light and the diffuse reflection of the light fade
 /// differently towards a real sphere's rim, and since the diffuse term is
 /// lopsided (brighter towards the light) a shared profile tilts the sphere's
-/// image and with it the fitted centre. The ambient part fades to the
-/// background level (rim <= 1), not to zero: a zero would be the frame's
-/// black level, which moves with noise and exposure. n the surface normal, l the unit
+/// image and with it the fitted centre. Both fade to zero, the frame's black
+/// level (which noise moves: docs/imaging.md). n the surface normal, l the unit
 /// vector to a point light at (light_x, light_y, light_z) px (z towards the
 /// camera, image plane at 0), h the half vector of l and the view direction;
 /// outside it the background. Then a Gaussian blur and the pixel's box.

@@ -86,9 +86,10 @@ double surface(const ShadedParams& s, const Light& L, double ux, double uy) {
   const double nz = std::sqrt(std::max(0.0, 1.0 - nx * nx - ny * ny));
   const double ndl = std::max(0.0, nx * L.lx + ny * L.ly + nz * L.lz);
   const double ndh = std::max(0.0, nx * L.hx + ny * L.hy + nz * L.hz);
-  // The ambient light fades to the background level, not to zero: zero is the
-  // frame's black level (the stretch's 1st percentile), which noise moves.
-  const double ambient = s.background + (1.0 - s.rim * std::pow(1.0 - nz, s.rim_power)) * (s.ambient - s.background);
+  // Both fade to zero, the frame's black level (the stretch's 1st percentile):
+  // a rim may be darker than the gaps (fading to the background level instead
+  // held the radius against noise, but could not draw such rims; docs/imaging.md).
+  const double ambient = (1.0 - s.rim * std::pow(1.0 - nz, s.rim_power)) * s.ambient;
   const double diffuse = (1.0 - s.rim_diffuse * std::pow(1.0 - nz, s.rim_diffuse_power)) * s.diffuse * ndl;
   return ambient + diffuse + s.specular * std::pow(ndh, s.shininess);
 }
