@@ -54,8 +54,14 @@ FrameDetections detect_and_link(imaging::Detector& detector, tracking::Linker& l
   auto dets = detector.detect_guided(
       image, frame, detector.uses_expected_positions() ? linker.expected_positions(frame) : std::vector<Detection>{});
   if (link_radius == LinkRadius::from_beads && linker.tracks_started() == 0 && !dets.detections.empty()) {
-    const auto& p = detector.params();  // the radius range decided on this frame
-    linker.set_search_radius_px(tracking::bead_search_radius_px(0.5 * (p.r_min_px + p.r_max_px)));
+    // The median radius found on this first frame: the bead size itself, where
+    // the decided radius range's midpoint leans to whichever end is wider.
+    std::vector<double> radii;
+    for (const auto& d : dets.detections)
+      if (std::isfinite(d.r) && d.r > 0) radii.push_back(d.r);
+    const auto& p = detector.params();
+    const double bead_r = radii.empty() ? 0.5 * (p.r_min_px + p.r_max_px) : median(std::move(radii));
+    linker.set_search_radius_px(tracking::bead_search_radius_px(bead_r));
   }
   auto linked = linker.add_frame(dets);
   if (rows) *rows = std::move(linked);
