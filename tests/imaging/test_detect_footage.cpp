@@ -176,11 +176,12 @@ TEST(DetectFootage, PointLitCrystalOutline) {
          {{Target::missed(kBias), 0.50}}});
 }
 TEST(DetectFootage, PointLitCrystalModel) {
-  // Measured: recall 1, precision 1, rmse 0.1298 px (1.3x is past the target:
-  // the guard is the target), bias (+0.086, +0.091) px.
+  // Measured: recall 1, precision 1, rmse 0.0282 px, bias (-0.015, -0.017) px
+  // (0.0756 px, bias (+0.050, +0.055) while the shading fit pushed against its
+  // bounds and stalled; guards 1.3x).
   check(run(point_lit_crystal(kLightOverCameraCentre), Refinement::Model, "point-lit crystal"),
-        {{{{kRate}, kAllFound}}, {{{kRate}, kAllFound}}, {{{kRmseFrontLit}, kRmseFrontLit}},
-         {{Target::missed(kBias), 0.11}}});
+        {{{{kRate}, kAllFound}}, {{{kRate}, kAllFound}}, {{{kRmseFrontLit}, 0.037}},
+         {{{kBias}, 0.022}}});
 }
 TEST(DetectFootage, PointLitFromUpperLeftOutline) {
   // Measured: recall 0.9973 (one disk of 369 missed; guard 0.996: 1.5x the

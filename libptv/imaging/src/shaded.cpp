@@ -10,6 +10,7 @@
 // radius, blur, background), then every sphere's centre is fitted with it.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <Eigen/Dense>
@@ -49,20 +50,20 @@ namespace {
 
 constexpr int kRadius = 9;  // index of ShadedParams::radius in to_array()
 
-// Keeps parameters physical (and the fit away from degenerate corners).
-ShadedParams clamp_params(ShadedParams s, double r0) {
-  s.light_z = std::max(s.light_z, 10.0);
-  s.ambient = std::max(s.ambient, 0.0);
-  s.diffuse = std::max(s.diffuse, 0.0);
-  s.specular = std::max(s.specular, 0.0);
-  s.shininess = std::clamp(s.shininess, 1.0, 1000.0);
-  s.rim = std::clamp(s.rim, 0.0, 1.0);
-  s.rim_power = std::clamp(s.rim_power, 0.2, 12.0);
-  s.radius = std::clamp(s.radius, 0.7 * r0, 1.3 * r0);
-  s.blur = std::clamp(s.blur, 0.05, 4.0);
-  s.rim_diffuse = std::clamp(s.rim_diffuse, 0.0, 1.0);
-  s.rim_diffuse_power = std::clamp(s.rim_diffuse_power, 0.2, 12.0);
-  return s;
+// The bounds that keep the parameters physical (and the fit away from
+// degenerate corners), by index of to_array(); the radius's are r0 x these.
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::array<double, ShadedParams::kCount> kLower = {-kInf, -kInf, 10.0, 0.0, 0.0, 0.0, 1.0,
+                                                             0.0, 0.2, 0.7, 0.05, -kInf, 0.0, 0.2};
+constexpr std::array<double, ShadedParams::kCount> kUpper = {kInf, kInf, kInf, kInf, kInf, kInf, 1000.0,
+                                                             1.0, 12.0, 1.3, 4.0, kInf, 1.0, 12.0};
+double lower_bound(int c, double r0) { return c == kRadius ? kLower[c] * r0 : kLower[c]; }
+double upper_bound(int c, double r0) { return c == kRadius ? kUpper[c] * r0 : kUpper[c]; }
+
+ShadedParams clamp_params(const ShadedParams& s, double r0) {
+  auto v = s.to_array();
+  for (int c = 0; c < ShadedParams::kCount; ++c) v[c] = std::clamp(v[c], lower_bound(c, r0), upper_bound(c, r0));
+  return ShadedParams::from_array(v);
 }
 
 struct Light {
@@ -80,40 +81,95 @@ Light light_at(const ShadedParams& s, double cx, double cy) {
   return {lx, ly, lz, hx / hn, hy / hn, hz / hn};
 }
 
-// Grey level of the sphere surface at offset (ux, uy) from its centre (inside).
-double surface(const ShadedParams& s, const Light& L, double ux, double uy) {
-  const double nx = ux / s.radius, ny = uy / s.radius;
-  const double nz = std::sqrt(std::max(0.0, 1.0 - nx * nx - ny * ny));
-  const double ndl = std::max(0.0, nx * L.lx + ny * L.ly + nz * L.lz);
-  const double ndh = std::max(0.0, nx * L.hx + ny * L.hy + nz * L.hz);
-  // Both fade to zero, the frame's black level (the stretch's 1st percentile):
-  // a rim may be darker than the gaps (fading to the background level instead
-  // held the radius against noise, but could not draw such rims; docs/imaging.md).
-  const double ambient = (1.0 - s.rim * std::pow(1.0 - nz, s.rim_power)) * s.ambient;
-  const double diffuse = (1.0 - s.rim_diffuse * std::pow(1.0 - nz, s.rim_diffuse_power)) * s.diffuse * ndl;
-  return ambient + diffuse + s.specular * std::pow(ndh, s.shininess);
+// The shading's terms at each sample of a lattice of spacing h centred on the
+// sphere (n x n samples, n odd), those the parameters multiply: with nz the
+// normal's z, A = (1 - nz)^rim_power, B = (1 - nz)^rim_diffuse_power, ndl = n.l,
+// C = (n.h)^shininess, the sphere minus the background is
+//   in * ((ambient - background) (1 - rim A) + diffuse (1 - rim_diffuse B) ndl + specular C).
+// Kept apart so that the fit's derivatives in the linear parameters and the
+// exponents need no new powers (d/dp x^p = x^p ln x); the logs are kept too.
+// The ambient body fades to the background at the limb, the diffuse term to
+// zero (the frame's black level, the stretch's 1st percentile): with the
+// bounds held (hold_at_bounds) this fits both renderers' rims (docs/imaging.md).
+struct SurfaceTerms {
+  int n = 0;
+  std::vector<int> inside;  // lattice index i * n + j of the samples inside the disk
+  std::vector<double> nx, ny, nz, A, B, ndl, C, ln_rim, ln_ndh;  // per inside sample
+};
+
+// The light-dependent terms (ndl, C, ln_ndh) of t's samples for the light L.
+void light_terms(const ShadedParams& s, const Light& L, SurfaceTerms& t) {
+  const std::size_t m = t.inside.size();
+  t.ndl.resize(m);
+  t.C.resize(m);
+  t.ln_ndh.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    t.ndl[k] = std::max(0.0, t.nx[k] * L.lx + t.ny[k] * L.ly + t.nz[k] * L.lz);
+    const double ndh = std::max(0.0, t.nx[k] * L.hx + t.ny[k] * L.hy + t.nz[k] * L.hz);
+    t.ln_ndh[k] = ndh > 0 ? std::log(ndh) : 0.0;
+    t.C[k] = ndh > 0 ? std::exp(s.shininess * t.ln_ndh[k]) : 0.0;
+  }
 }
 
-// The sphere minus the background on a lattice of spacing h centred on the
-// sphere (n x n samples, n odd): point samples, Gaussian blur, then the
-// pixel's 1 x 1 box (trapezoidal over 1/h samples).
-cv::Mat render_lattice(const ShadedParams& s, const Light& L, double h, int n) {
-  cv::Mat f(n, n, CV_32F);
+SurfaceTerms surface_terms(const ShadedParams& s, const Light& L, double h, int n) {
+  SurfaceTerms t;
+  t.n = n;
   const double o = 0.5 * (n - 1), r2 = s.radius * s.radius;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       const double ux = (j - o) * h, uy = (i - o) * h;
-      f.at<float>(i, j) =
-          ux * ux + uy * uy < r2 ? static_cast<float>(surface(s, L, ux, uy) - s.background) : 0.0f;
+      if (!(ux * ux + uy * uy < r2)) continue;
+      const double nx = ux / s.radius, ny = uy / s.radius;
+      const double nz = std::sqrt(std::max(0.0, 1.0 - nx * nx - ny * ny));
+      const double ln_rim = 1.0 - nz > 0 ? std::log(1.0 - nz) : 0.0;
+      t.inside.push_back(i * n + j);
+      t.nx.push_back(nx);
+      t.ny.push_back(ny);
+      t.nz.push_back(nz);
+      t.ln_rim.push_back(ln_rim);
+      t.A.push_back(1.0 - nz > 0 ? std::exp(s.rim_power * ln_rim) : 0.0);
+      t.B.push_back(1.0 - nz > 0 ? std::exp(s.rim_diffuse_power * ln_rim) : 0.0);
     }
+  light_terms(s, L, t);
+  return t;
+}
+
+// The lattice with value(k) at the inside samples, 0 elsewhere.
+template <class Value>
+cv::Mat lattice_of(const SurfaceTerms& t, Value value) {
+  cv::Mat f(t.n, t.n, CV_32F, cv::Scalar(0));
+  auto* out = f.ptr<float>();
+  for (std::size_t k = 0; k < t.inside.size(); ++k) out[t.inside[k]] = static_cast<float>(value(k));
+  return f;
+}
+
+// The sphere minus the background at the lattice's samples (before blur).
+cv::Mat sphere_lattice(const ShadedParams& s, const SurfaceTerms& t) {
+  return lattice_of(t, [&](std::size_t k) {
+    const double ambient = (1.0 - s.rim * t.A[k]) * (s.ambient - s.background) + s.background;
+    const double diffuse = (1.0 - s.rim_diffuse * t.B[k]) * s.diffuse * t.ndl[k];
+    return ambient + diffuse + s.specular * t.C[k] - s.background;
+  });
+}
+
+// What the camera makes of a lattice: Gaussian blur, then the pixel's 1 x 1
+// box (trapezoidal over 1/h samples). Both linear: a derivative lattice goes
+// through them as the lattice does.
+cv::Mat blur_and_box(const cv::Mat& f, double blur, double h) {
   cv::Mat g;
-  cv::GaussianBlur(f, g, cv::Size(), s.blur / h, s.blur / h, cv::BORDER_CONSTANT);
+  cv::GaussianBlur(f, g, cv::Size(), blur / h, blur / h, cv::BORDER_CONSTANT);
   const int m = std::max(1, static_cast<int>(std::lround(1.0 / h)));
   cv::Mat box(1, m + 1, CV_32F, cv::Scalar(1.0f / m));
   box.at<float>(0, 0) = box.at<float>(0, m) = 0.5f / m;
   cv::Mat out;
   cv::sepFilter2D(g, out, CV_32F, box, box, cv::Point(-1, -1), 0, cv::BORDER_CONSTANT);
   return out;
+}
+
+// The sphere minus the background on a lattice of spacing h centred on the
+// sphere (n x n samples, n odd), as the camera sees it.
+cv::Mat render_lattice(const ShadedParams& s, const Light& L, double h, int n) {
+  return blur_and_box(sphere_lattice(s, surface_terms(s, L, h, n)), s.blur, h);
 }
 
 // One sphere's contribution (minus background) at the pixels of its window,
@@ -123,16 +179,21 @@ struct Window {
   std::vector<double> du, dv;  // offset of the pixel from the window's reference centre
 };
 
-void render_window(const ShadedParams& s, double cx, double cy, const Window& w, std::vector<double>& out) {
-  // A lattice at h = 1/4 px around the sphere, sampled at the pixels.
-  constexpr double h = 0.25;
+// A lattice at h = 1/4 px around the sphere, reaching past its window by the blur.
+constexpr double kLatticeH = 0.25;
+int lattice_samples(const ShadedParams& s) {
   const double reach = s.radius + 3.0 * s.blur + 2.0;
-  const int n = 2 * static_cast<int>(std::ceil(reach / h)) + 1;
-  const cv::Mat lat = render_lattice(s, light_at(s, cx, cy), h, n);
+  return 2 * static_cast<int>(std::ceil(reach / kLatticeH)) + 1;
+}
+
+// The lattice `lat` (centred on the sphere) sampled bilinearly at the window's
+// pixels, the sphere moved by (ex, ey) from where the window was cut.
+void sample_window(const cv::Mat& lat, const Window& w, double ex, double ey, std::vector<double>& out) {
+  const int n = lat.rows;
   const double o = 0.5 * (n - 1);
   out.resize(w.pixel.size());
   for (std::size_t q = 0; q < w.pixel.size(); ++q) {
-    const double fx = w.du[q] / h + o, fy = w.dv[q] / h + o;
+    const double fx = (w.du[q] - ex) / kLatticeH + o, fy = (w.dv[q] - ey) / kLatticeH + o;
     if (!(fx >= 0 && fy >= 0 && fx < n - 1 && fy < n - 1)) {
       out[q] = 0;
       continue;
@@ -142,6 +203,12 @@ void render_window(const ShadedParams& s, double cx, double cy, const Window& w,
     out[q] = (1 - ay) * ((1 - ax) * lat.at<float>(i, j) + ax * lat.at<float>(i, j + 1)) +
              ay * ((1 - ax) * lat.at<float>(i + 1, j) + ax * lat.at<float>(i + 1, j + 1));
   }
+}
+
+// The sphere whose window was cut at (cx, cy), moved by (ex, ey), at the window's pixels.
+void render_window(const ShadedParams& s, double cx, double cy, double ex, double ey, const Window& w,
+                   std::vector<double>& out) {
+  sample_window(render_lattice(s, light_at(s, cx + ex, cy + ey), kLatticeH, lattice_samples(s)), w, ex, ey, out);
 }
 
 // The pixels within `reach` of p's centre (finite ones), and there the image
@@ -265,13 +332,8 @@ struct ShadedProblem {
 
   // Image minus model over window q, the sphere at offset l.
   void window_residual(const ShadedParams& s, std::size_t q, const LocalPose& l, std::vector<double>& r) const {
-    Window w = windows[q];
-    for (std::size_t e = 0; e < w.du.size(); ++e) {
-      w.du[e] -= l.ex;
-      w.dv[e] -= l.ey;
-    }
     std::vector<double> vals;
-    render_window(s, cx[q] + l.ex, cy[q] + l.ey, w, vals);
+    render_window(s, cx[q], cy[q], l.ex, l.ey, windows[q], vals);
     r.resize(vals.size());
     for (std::size_t e = 0; e < vals.size(); ++e) r[e] = target[q][e] - s.background - l.g * vals[e];
   }
@@ -287,56 +349,118 @@ struct ShadedProblem {
 
 constexpr int kShading = ShadedParams::kCount;
 
-// Numeric Jacobian of the residuals in the shading parameters (every window
-// depends on them); a held radius gets a zero column.
-Eigen::MatrixXd shading_jacobian(const ShadedProblem& pr, const ShadedParams& cur, const std::vector<LocalPose>& local,
-                                 const Eigen::VectorXd& r, bool fix_radius) {
+// Sphere q's rows of the Jacobian of the residuals (target - background - g
+// vals): Jg in the shading parameters, Jl in its own pose (ex, ey, g). The
+// linear parameters and the exponents are differentiated through the surface
+// terms (the blur and the pixel box are linear); the light, the radius and the
+// blur by a forward difference; the centre by sampling the same lattice moved
+// (the light's direction turns with the centre by ~1e-3 px / its distance:
+// neglected); the gain exactly. A held radius gets a zero column.
+void sphere_jacobian(const ShadedProblem& pr, const ShadedParams& cur, std::size_t q, const LocalPose& l,
+                     bool fix_radius, Eigen::MatrixXd& Jg, Eigen::MatrixXd& Jl) {
+  const Window& w = pr.windows[q];
+  const int n = lattice_samples(cur);
+  const Light light = light_at(cur, pr.cx[q] + l.ex, pr.cy[q] + l.ey);
+  const SurfaceTerms t = surface_terms(cur, light, kLatticeH, n);
+  const cv::Mat f = sphere_lattice(cur, t);
+  std::vector<double> vals, d;
+  sample_window(blur_and_box(f, cur.blur, kLatticeH), w, l.ex, l.ey, vals);
+  const auto len = static_cast<Eigen::Index>(vals.size());
+  Jg.setZero(len, kShading);
+  Jl.resize(len, 3);
+  const auto column = [&](int c, double scale) {
+    for (Eigen::Index e = 0; e < len; ++e) Jg(e, c) = -l.g * scale * d[static_cast<std::size_t>(e)];
+  };
+  const auto through_terms = [&](int c, auto value) {
+    sample_window(blur_and_box(lattice_of(t, value), cur.blur, kLatticeH), w, l.ex, l.ey, d);
+    column(c, 1.0);
+  };
+  const auto& s = cur;
+  through_terms(3, [&](std::size_t k) { return 1.0 - s.rim * t.A[k]; });                                  // ambient
+  through_terms(4, [&](std::size_t k) { return (1.0 - s.rim_diffuse * t.B[k]) * t.ndl[k]; });            // diffuse
+  through_terms(5, [&](std::size_t k) { return t.C[k]; });                                                // specular
+  through_terms(6, [&](std::size_t k) { return s.specular * t.C[k] * t.ln_ndh[k]; });                     // shininess
+  const double body = s.ambient - s.background;
+  through_terms(7, [&](std::size_t k) { return -body * t.A[k]; });                                         // rim
+  through_terms(8, [&](std::size_t k) { return -body * s.rim * t.A[k] * t.ln_rim[k]; });                  // rim_power
+  through_terms(11, [&](std::size_t k) { return -(1.0 - s.rim * t.A[k]); });                               // background
+  for (Eigen::Index e = 0; e < len; ++e) Jg(e, 11) -= 1.0;  // ... and the residual's own - background
+  through_terms(12, [&](std::size_t k) { return -s.diffuse * t.B[k] * t.ndl[k]; });                       // rim_diffuse
+  through_terms(13, [&](std::size_t k) { return -s.diffuse * s.rim_diffuse * t.B[k] * t.ln_rim[k] * t.ndl[k]; });
+  // Forward differences: light (0-2), radius (9), blur (10).
   const auto base = cur.to_array();
   const double scale[kShading] = {100, 100, 100, 0.05, 0.05, 0.05, 5, 0.05, 0.2, 0.05, 0.05, 0.01, 0.05, 0.2};
-  Eigen::MatrixXd Jg(pr.rows(), kShading);
-  for (int c = 0; c < kShading; ++c) {
-    if (fix_radius && c == kRadius) {
-      Jg.col(c).setZero();
-      continue;
-    }
+  for (int c : {0, 1, 2, 9, 10}) {
+    if (fix_radius && c == kRadius) continue;
     auto v = base;
     const double step = 1e-3 * std::max(std::abs(v[c]), scale[c] * 10);
     v[c] += step;
-    Eigen::VectorXd rc;
-    pr.residuals(ShadedParams::from_array(v), local, rc);
-    Jg.col(c) = (rc - r) / step;
+    const ShadedParams moved = ShadedParams::from_array(v);
+    cv::Mat lat;
+    if (c <= 2) {
+      SurfaceTerms lit = t;
+      light_terms(moved, light_at(moved, pr.cx[q] + l.ex, pr.cy[q] + l.ey), lit);
+      lat = blur_and_box(sphere_lattice(moved, lit), moved.blur, kLatticeH);
+    } else if (c == 10 && lattice_samples(moved) == n) {
+      lat = blur_and_box(f, moved.blur, kLatticeH);
+    } else {
+      lat = render_lattice(moved, light_at(moved, pr.cx[q] + l.ex, pr.cy[q] + l.ey), kLatticeH, lattice_samples(moved));
+    }
+    sample_window(lat, w, l.ex, l.ey, d);
+    for (std::size_t e = 0; e < d.size(); ++e) d[e] = (d[e] - vals[e]) / step;
+    column(c, 1.0);
   }
-  return Jg;
+  // The pose: the lattice moved, and the gain.
+  const cv::Mat lat = blur_and_box(f, cur.blur, kLatticeH);
+  constexpr double kShift = 1e-3;
+  for (int c = 0; c < 2; ++c) {
+    const double ex = l.ex + (c == 0 ? kShift : 0.0), ey = l.ey + (c == 1 ? kShift : 0.0);
+    render_window(cur, pr.cx[q], pr.cy[q], ex, ey, w, d);
+    for (Eigen::Index e = 0; e < len; ++e)
+      Jl(e, c) = -l.g * (d[static_cast<std::size_t>(e)] - vals[static_cast<std::size_t>(e)]) / kShift;
+  }
+  for (Eigen::Index e = 0; e < len; ++e) Jl(e, 2) = -vals[static_cast<std::size_t>(e)];
 }
 
 // Normal equations of the joint step, block-arrow: [G  B; B^T  D] with the
 // shading first and D block diagonal (3 x 3 per sphere: its own window only).
 void joint_normal_equations(const ShadedProblem& pr, const ShadedParams& cur, const std::vector<LocalPose>& local,
-                            const Eigen::VectorXd& r, const Eigen::MatrixXd& Jg, bool fix_radius, Eigen::MatrixXd& N,
-                            Eigen::VectorXd& rhs) {
+                            const Eigen::VectorXd& r, bool fix_radius, Eigen::MatrixXd& N, Eigen::VectorXd& rhs) {
   const int nu = kShading + 3 * static_cast<int>(pr.spheres());
   N = Eigen::MatrixXd::Zero(nu, nu);
   rhs = Eigen::VectorXd::Zero(nu);
-  N.topLeftCorner(kShading, kShading) = Jg.transpose() * Jg;
-  if (fix_radius) N(kRadius, kRadius) = 1.0;  // held: its step solves to 0
-  rhs.head(kShading) = -Jg.transpose() * r;
-  std::vector<double> rp;
+  Eigen::MatrixXd Jg, Jl;
   for (std::size_t q = 0; q < pr.spheres(); ++q) {
+    sphere_jacobian(pr, cur, q, local[q], fix_radius, Jg, Jl);
     const auto b0 = static_cast<Eigen::Index>(pr.offset[q]);
-    const auto len = static_cast<Eigen::Index>(pr.windows[q].pixel.size());
-    Eigen::MatrixXd Jl(len, 3);
-    for (int c = 0; c < 3; ++c) {
-      LocalPose l = local[q];
-      const double step = c < 2 ? 1e-3 : 1e-4;
-      (c == 0 ? l.ex : c == 1 ? l.ey : l.g) += step;
-      pr.window_residual(cur, q, l, rp);
-      for (Eigen::Index e = 0; e < len; ++e) Jl(e, c) = (rp[static_cast<std::size_t>(e)] - r[b0 + e]) / step;
-    }
+    const auto len = Jg.rows();
+    const auto rq = r.segment(b0, len);
+    N.topLeftCorner(kShading, kShading) += Jg.transpose() * Jg;
+    rhs.head(kShading) -= Jg.transpose() * rq;
     const int u = kShading + 3 * static_cast<int>(q);
     N.block(u, u, 3, 3) = Jl.transpose() * Jl;
-    N.block(0, u, kShading, 3) = Jg.middleRows(b0, len).transpose() * Jl;
+    N.block(0, u, kShading, 3) = Jg.transpose() * Jl;
     N.block(u, 0, 3, kShading) = N.block(0, u, kShading, 3).transpose();
-    rhs.segment(u, 3) = -Jl.transpose() * r.segment(b0, len);
+    rhs.segment(u, 3) = -Jl.transpose() * rq;
+  }
+  if (fix_radius) N(kRadius, kRadius) = 1.0;  // held: its step solves to 0
+}
+
+// Holds each shading parameter that sits on a bound the descent direction
+// (rhs = -J^T r) pushes it past: its step solves to 0. Without this the steps
+// are clamped after the solve, each trial then differs from the step the
+// normal equations predicted, and the damping grows until the fit stalls
+// (seen with the rim, its power and the blur on their bounds).
+void hold_at_bounds(const ShadedParams& cur, double r0, Eigen::MatrixXd& N, Eigen::VectorXd& rhs) {
+  const auto v = cur.to_array();
+  for (int c = 0; c < kShading; ++c) {
+    const bool pushed_down = v[c] <= lower_bound(c, r0) && rhs[c] < 0;
+    const bool pushed_up = v[c] >= upper_bound(c, r0) && rhs[c] > 0;
+    if (!pushed_down && !pushed_up) continue;
+    N.row(c).setZero();
+    N.col(c).setZero();
+    N(c, c) = 1.0;
+    rhs[c] = 0.0;
   }
 }
 
@@ -375,7 +499,8 @@ ShadedParams fit_shaded(const cv::Mat& image, std::vector<ModelParticle>& ps, co
   Eigen::MatrixXd N;
   Eigen::VectorXd rhs;
   for (int it = 0; it < iterations; ++it) {
-    joint_normal_equations(pr, cur, local, r, shading_jacobian(pr, cur, local, r, fix_radius), fix_radius, N, rhs);
+    joint_normal_equations(pr, cur, local, r, fix_radius, N, rhs);
+    hold_at_bounds(cur, r0, N, rhs);
     // Lambda / 3 on success (not below 1e-6), x 4 on failure, 6 tries.
     constexpr LmSchedule kSchedule{.down = 3, .min_lambda = 1e-6, .up = 4, .max_tries = 6, .diagonal_floor = 1e-12};
     const bool improved = lm_iteration(N, rhs, lambda, kSchedule, [&](const Eigen::VectorXd& delta) {
