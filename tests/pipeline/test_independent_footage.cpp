@@ -105,6 +105,32 @@ fs::path back_and_forth(const std::string& kind, int n, const PixelTracks& truth
   return dir;
 }
 
+/// The frames of `kind` with Gaussian read noise of `sigma_dn` added (seeded,
+/// so every run sees the same noise), rounded and clipped to 8 bits; clipped
+/// pixels of the original (255) and their 1 px surroundings stay 255, as a
+/// camera's saturated highlight would. In a temporary folder.
+fs::path with_noise(const std::string& kind, double sigma_dn) {
+  const fs::path dir = fs::temp_directory_path() / ("ptv_noisy_" + kind + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  cv::RNG rng(20261222);
+  for (int k = 0; k < 3; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", k);
+    const cv::Mat frame = cv::imread((data(kind) / name).string(), cv::IMREAD_GRAYSCALE);
+    cv::Mat clipped;
+    cv::dilate(frame >= 255, clipped, cv::Mat::ones(3, 3, CV_8U));
+    cv::Mat f, noise(frame.size(), CV_32F);
+    frame.convertTo(f, CV_32F);
+    rng.fill(noise, cv::RNG::NORMAL, 0, sigma_dn);
+    cv::Mat out;
+    cv::Mat(f + noise).convertTo(out, CV_8U);
+    out.setTo(255, clipped);
+    cv::imwrite((dir / name).string(), out);
+  }
+  return dir;
+}
+
 /// What mode auto decided on the first frame (run.json's tracking_summary.decided).
 std::string decided_method(const Tracked& r) {
   const auto& d = r.result.summary.at("decided");
@@ -258,10 +284,11 @@ TEST(IndependentFootage, FrontLitShadedSteel) {
   const Tracked model = track("frontlit_specular", "");
   EXPECT_EQ(decided_method(model), "model");
   const auto s = score(model, truth, "frontlit_specular, no flags (model decided)");
-  // Guards (measured 2026-12-22 with the ambient and diffuse terms darkened towards the limb
-  // each by its own profile: recall 1.000, RMSE 0.0608 px, bias (-0.010, -0.011) px; with one
-  // shared profile it was RMSE 0.162 px, bias (-0.048, -0.132) px). RMSE guarded at 1.3x; the
-  // biases at 0.025 px. Recall and precision have no target here.
+  // Guards (measured 2026-12-22, the shading fit holding its bounds, the ambient body fading to
+  // the background at the limb: recall 1.000, RMSE 0.0590 px, bias (-0.013, -0.020) px; while
+  // the fit stalled on its bounds 0.0608 px, (-0.010, -0.011) px, and with one shared rim
+  // profile 0.162 px, (-0.048, -0.132) px). RMSE guarded at 1.3x; the biases at 0.025 px.
+  // Recall and precision have no target here.
   EXPECT_GE(s.recall, 0.995) << "recall (regression guard)";
   EXPECT_GE(s.precision, 0.995) << "precision (regression guard)";
   expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.15}, 0.08);
@@ -272,4 +299,25 @@ TEST(IndependentFootage, FrontLitShadedSteel) {
   test::expect_figure("indep_frontlit_bias_y_px", test::fixed_text(s.bias_y_px, 2));
   EXPECT_GE(matched_on_frame0(model, truth), hough_best_matched("frontlit_specular", truth));
   score(track("frontlit_specular", "outline"), truth, "frontlit_specular, outline");
+}
+
+// The same steel with 6 DN of Gaussian noise added: the "noisy" front-lit
+// case, no flags.
+TEST(IndependentFootage, FrontLitShadedSteelNoisy) {
+  const auto truth = read_truth(data("frontlit_specular") / "gt.csv");
+  const fs::path dir = with_noise("frontlit_specular", 6.0);
+  const Tracked model = track_folder(dir, "");
+  fs::remove_all(dir);
+  EXPECT_EQ(decided_method(model), "model");
+  const auto s = score(model, truth, "frontlit_specular + 6 DN noise, no flags (model decided)");
+  // Guards (measured 2026-12-22: RMSE 0.0629 px, bias (-0.015, -0.022) px; before the
+  // shading fit held its bounds 0.104 px, +0.08 px on y; the fit holding them but the
+  // decision's bound at 0.05 r chose the outline, 0.63 px, (-0.16, -0.55) px). RMSE guarded
+  // at 1.3x, the biases at 0.025 px as the clean case.
+  EXPECT_GE(s.recall, 0.995) << "recall (regression guard)";
+  EXPECT_GE(s.precision, 0.995) << "precision (regression guard)";
+  expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.15}, 0.082);
+  expect_tiers("|bias_x_px|", std::abs(s.bias_x_px), Better::Lower, {0.05}, 0.025);
+  expect_tiers("|bias_y_px|", std::abs(s.bias_y_px), Better::Lower, {0.05}, 0.025);
+  test::expect_figure("indep_frontlit_noisy_rmse_px", test::fixed_text(s.rmse_px, 3));
 }

@@ -101,6 +101,11 @@ constexpr double kMaxRmsDifferencePx = 0.1;
 /// ... but less than this many radii: further apart, the two fit different
 /// things (a ring's inner and outer edge), and neither is evidence for the other.
 constexpr double kMaxShiftRadii = 0.05;
+/// ... and for the shaded (front-lit) model: there the outline follows the lit
+/// side of the rim, off the centre by a share of r that grows with the light's
+/// obliqueness and with noise (independent front-lit steel, r = 12.2 px: 0.47 px
+/// rms clean, 0.67 px with 6 DN of noise, the outline's bias (-0.12, -0.45) px).
+constexpr double kMaxShiftRadiiShaded = 0.1;
 /// The model is not tried on larger disks: its cost grows as r^2 (a front-lit
 /// r = 73 px photo took 10 min to learn), and the outline is sub-pixel there.
 constexpr double kMaxModelRadiusPx = 32;
@@ -230,6 +235,7 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
     if (try_model) model = detail::detect_model(image, frame, pm, masks_, {}, &learned);
     const std::size_t no = outline.detections.size(), nm = model.detections.size();
     const Agreement ag = agreement(outline.detections, model.detections, 0.5 * (p.r_min_px + p.r_max_px));
+    const double max_shift_px = (learned.has_shaded ? kMaxShiftRadiiShaded : kMaxShiftRadii) * r_nominal;
     const std::size_t more = std::max(kMoreDisksMin, static_cast<std::size_t>(kMoreDisksFrac * static_cast<double>(no)));
     std::string reason;
     bool use_model = false;
@@ -247,11 +253,11 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
       use_model = true;
       reason = format("model: it finds %.0f disks where the outline finds %.0f", static_cast<double>(nm),
                       static_cast<double>(no));
-    } else if (ag.rms_px > kMaxRmsDifferencePx && ag.rms_px < kMaxShiftRadii * r_nominal) {
+    } else if (ag.rms_px > kMaxRmsDifferencePx && ag.rms_px < max_shift_px) {
       use_model = true;
       reason = format("model: it places the %.0f disks both find %.3g px rms from the outline's (more than %.2g px)",
                       static_cast<double>(ag.matched), ag.rms_px, kMaxRmsDifferencePx);
-    } else if (ag.rms_px >= kMaxShiftRadii * r_nominal) {
+    } else if (ag.rms_px >= max_shift_px) {
       reason = format("outline: the model places the %.0f disks both find %.3g px rms from the outline's, too far "
                       "to be the same outline (the two fit different things; give `method` to choose)",
                       static_cast<double>(ag.matched), ag.rms_px);
