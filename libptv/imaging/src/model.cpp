@@ -263,29 +263,33 @@ Appearance learn_appearance(const cv::Mat& image, const std::vector<Candidate>& 
   return a;
 }
 
-void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& ps, const FitSchedule& f,
-                   cv::Mat* model_out) {
-  if (a.empty() || ps.empty()) {
-    if (model_out) *model_out = model_image(image.size(), a, ps);
-    return;
-  }
-  cv::Mat model = model_image(image.size(), a, ps);
-  const double rmax = a.rmax();
-  double c = f.first_robust_scale * a.contrast;
-  const cv::Size size = image.size();
-  std::vector<double> moved(ps.size(), 1.0);
+namespace {
+
+// Gauss-Newton over one particle's window at a time (fit_particles), in the
+// model image of all the particles: `model` holds each at its current place.
+struct WindowFit {
+  WindowFit(const cv::Mat& frame, cv::Mat& model_image_of_all, const Appearance& appearance)
+      : image(frame), model(model_image_of_all), a(appearance), rmax(appearance.rmax()) {}
+  const cv::Mat& image;
+  cv::Mat& model;
+  const Appearance& a;
+  double rmax;
+  double c = 0;  // Tukey scale of the current sweep
   // The template's values over the particle's window, in for_window's order:
   // taking the particle out of the model image needs no second evaluation.
   std::vector<double> values, next_values;
+
   // Normal equations of one Gauss-Newton step over the particle's window at
-  // its current place, the model image holding it there; `values` filled.
-  // J = (-g dT/dx, -g dT/dy, T): the symmetric 3 x 3 sums accumulated as scalars.
-  const auto normal_equations = [&](const ModelParticle& p, const ParticleTemplate& t, Eigen::Matrix3d& JtJ,
-                                    Eigen::Vector3d& Jtr, std::vector<double>& vals, bool add_to_model) {
+  // its current place, the model image holding it there (added first when
+  // add_to_model); `vals` filled. J = (-g dT/dx, -g dT/dy, T): the symmetric
+  // 3 x 3 sums accumulated as scalars.
+  void normal_equations(const ModelParticle& p, Eigen::Matrix3d& JtJ, Eigen::Vector3d& Jtr, std::vector<double>& vals,
+                        bool add_to_model) {
+    const ParticleTemplate t = particle_template(a, p.x, p.y);
     double sxx = 0, sxy = 0, sxv = 0, syy = 0, syv = 0, svv = 0, rx = 0, ry = 0, rv = 0;
     vals.clear();
     const double g = p.g;
-    for_window(size, p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
+    for_window(image.size(), p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
       double gx, gy;
       const double v = t.eval(dx, dy, &gx, &gy);
       vals.push_back(v);
@@ -308,49 +312,52 @@ void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelP
     });
     JtJ << sxx, sxy, sxv, sxy, syy, syv, sxv, syv, svv;
     Jtr << rx, ry, rv;
-  };
-  Eigen::Matrix3d JtJ;
-  Eigen::Vector3d Jtr;
-  for (int sweep = 0; sweep < f.sweeps; ++sweep) {
-    c = (sweep == 0 ? f.first_robust_scale : f.robust_scale) * a.contrast;
-    for (std::size_t k = 0; k < ps.size(); ++k) {
-      ModelParticle& p = ps[k];
-      if (p.fixed || moved[k] < f.converged_px) continue;  // converged particles stay
-      double total_move = 0;
-      normal_equations(p, particle_template(a, p.x, p.y), JtJ, Jtr, values, false);
-      for (int step = 0; step < f.steps; ++step) {
-        for (int d = 0; d < 3; ++d) JtJ(d, d) *= 1.0 + 1e-3;  // Levenberg damping
-        Eigen::Vector3d delta = JtJ.ldlt().solve(Jtr);
-        if (!delta.allFinite()) break;
-        const double len = std::hypot(delta[0], delta[1]);
-        if (len > 1.0) delta *= 1.0 / len;  // at most 1 px per step
-        ModelParticle next = p;
-        next.x += delta[0];
-        next.y += delta[1];
-        next.g = std::clamp(p.g + delta[2], 0.05, 20.0);
-        // Replace this particle's contribution in the model image: out with
-        // the cached values, in at the new place while the next step's normal
-        // equations are gathered there.
-        std::size_t q = 0;
-        for_window(size, p.x, p.y, rmax, [&](int i, int j, double, double) {
-          model.at<float>(i, j) -= static_cast<float>(p.g * values[q++]);
-        });
-        normal_equations(next, particle_template(a, next.x, next.y), JtJ, Jtr, next_values, true);
-        std::swap(values, next_values);
-        p = next;
-        total_move += std::min(len, 1.0);
-        if (len < 1e-3) break;
-      }
-      moved[k] = total_move;
-    }
   }
-  // Quality: normalised cross-correlation of the particle's window (image minus
-  // the neighbours' model) with its own template.
+
+  // Up to f.steps damped steps of particle p, the model image kept in step;
+  // returns how far it moved (px, each step counted up to 1 px).
+  double fit(ModelParticle& p, const FitSchedule& f) {
+    Eigen::Matrix3d JtJ;
+    Eigen::Vector3d Jtr;
+    double total_move = 0;
+    normal_equations(p, JtJ, Jtr, values, false);
+    for (int step = 0; step < f.steps; ++step) {
+      for (int d = 0; d < 3; ++d) JtJ(d, d) *= 1.0 + 1e-3;  // Levenberg damping
+      Eigen::Vector3d delta = JtJ.ldlt().solve(Jtr);
+      if (!delta.allFinite()) break;
+      const double len = std::hypot(delta[0], delta[1]);
+      if (len > 1.0) delta *= 1.0 / len;  // at most 1 px per step
+      ModelParticle next = p;
+      next.x += delta[0];
+      next.y += delta[1];
+      next.g = std::clamp(p.g + delta[2], 0.05, 20.0);
+      // Replace this particle's contribution in the model image: out with
+      // the cached values, in at the new place while the next step's normal
+      // equations are gathered there.
+      std::size_t q = 0;
+      for_window(image.size(), p.x, p.y, rmax, [&](int i, int j, double, double) {
+        model.at<float>(i, j) -= static_cast<float>(p.g * values[q++]);
+      });
+      normal_equations(next, JtJ, Jtr, next_values, true);
+      std::swap(values, next_values);
+      p = next;
+      total_move += std::min(len, 1.0);
+      if (len < 1e-3) break;
+    }
+    return total_move;
+  }
+};
+
+// Each particle's quality: normalised cross-correlation of its window (image
+// minus the neighbours' model) with its own template.
+void correlate_with_templates(const cv::Mat& image, const cv::Mat& model, const Appearance& a,
+                              std::vector<ModelParticle>& ps) {
+  const double rmax = a.rmax();
   for (auto& p : ps) {
     const ParticleTemplate t = particle_template(a, p.x, p.y);
     double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
     int n = 0;
-    for_window(size, p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
+    for_window(image.size(), p.x, p.y, rmax, [&](int i, int j, double dx, double dy) {
       const double v = t.eval(dx, dy);
       const double own = image.at<float>(i, j) - model.at<float>(i, j) + p.g * v;
       if (!std::isfinite(own)) return;
@@ -367,44 +374,75 @@ void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelP
     }
     p.quality = ncc_from_sums(n, sa, sb, saa, sbb, sab);
   }
+}
+
+}  // namespace
+
+void fit_particles(const cv::Mat& image, const Appearance& a, std::vector<ModelParticle>& ps, const FitSchedule& f,
+                   cv::Mat* model_out) {
+  if (a.empty() || ps.empty()) {
+    if (model_out) *model_out = model_image(image.size(), a, ps);
+    return;
+  }
+  cv::Mat model = model_image(image.size(), a, ps);
+  WindowFit fit(image, model, a);
+  std::vector<double> moved(ps.size(), 1.0);
+  for (int sweep = 0; sweep < f.sweeps; ++sweep) {
+    fit.c = (sweep == 0 ? f.first_robust_scale : f.robust_scale) * a.contrast;
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      if (ps[k].fixed || moved[k] < f.converged_px) continue;  // converged particles stay
+      moved[k] = fit.fit(ps[k], f);
+    }
+  }
+  correlate_with_templates(image, model, a, ps);
   if (model_out) *model_out = std::move(model);
 }
 
-std::vector<Candidate> template_seeds(const cv::Mat& image, const Appearance& a, double threshold, double min_dist) {
-  std::vector<Candidate> out;
-  if (a.empty()) return out;
-  // Normalised cross-correlation with the radial part over a circular window
-  // (the disk and its edge): a square patch would reach into the neighbours'
-  // disks in a dense packing and lower the score of every true centre.
-  const double reach = std::min(a.rmax(), a.radius_px + 0.5 * a.edge_width_px + 1.0);
-  const int half = std::max(2, static_cast<int>(std::ceil(reach)));
-  if (image.rows <= 2 * half + 1 || image.cols <= 2 * half + 1) return out;
+namespace {
+
+// The radial profile over a circular window of radius `reach` (px) in a
+// (2 half + 1)^2 patch, made zero-mean inside the window (sum(T' I) then needs
+// no mean of I); `mask` 1 inside. var_t <= 0: a flat profile, no template.
+struct CircularTemplate {
+  cv::Mat mask, tmpl;
+  double n = 0, var_t = 0;  // pixels inside; sum of (T - mean T)^2 over them
+};
+
+CircularTemplate circular_template(const Appearance& a, double reach, int half) {
   Appearance a0 = a;  // the radial profile alone (a rendered appearance keeps one for this)
   a0.grids.clear();
   const ParticleTemplate radial = particle_template(a0, 0, 0);
-  cv::Mat mask(2 * half + 1, 2 * half + 1, CV_32F, cv::Scalar(0)), tmpl = mask.clone();
-  double n = 0, st = 0, stt = 0;
-  for (int i = 0; i < mask.rows; ++i)
-    for (int j = 0; j < mask.cols; ++j) {
+  CircularTemplate c;
+  c.mask = cv::Mat(2 * half + 1, 2 * half + 1, CV_32F, cv::Scalar(0));
+  c.tmpl = c.mask.clone();
+  double st = 0, stt = 0;
+  for (int i = 0; i < c.mask.rows; ++i)
+    for (int j = 0; j < c.mask.cols; ++j) {
       if (std::hypot(j - half, i - half) > reach) continue;
       const double v = radial.eval(j - half, i - half);
-      mask.at<float>(i, j) = 1.0f;
-      tmpl.at<float>(i, j) = static_cast<float>(v);
-      n += 1;
+      c.mask.at<float>(i, j) = 1.0f;
+      c.tmpl.at<float>(i, j) = static_cast<float>(v);
+      c.n += 1;
       st += v;
       stt += v * v;
     }
-  const double mean_t = st / n, var_t = stt - st * st / n;
-  if (!(var_t > 0)) return out;
-  // Zero-mean template inside the window: sum(T' I) needs no mean of I.
-  for (int i = 0; i < mask.rows; ++i)
-    for (int j = 0; j < mask.cols; ++j)
-      if (mask.at<float>(i, j) > 0) tmpl.at<float>(i, j) -= static_cast<float>(mean_t);
+  const double mean_t = st / c.n;
+  c.var_t = stt - st * st / c.n;
+  if (!(c.var_t > 0)) return c;
+  for (int i = 0; i < c.mask.rows; ++i)
+    for (int j = 0; j < c.mask.cols; ++j)
+      if (c.mask.at<float>(i, j) > 0) c.tmpl.at<float>(i, j) -= static_cast<float>(mean_t);
+  return c;
+}
+
+// Normalised cross-correlation of `image` with the template at every pixel at
+// least `half` from the border (0 elsewhere, and where the image is flat).
+cv::Mat correlation_image(const cv::Mat& image, const CircularTemplate& t, int half) {
   cv::Mat sti, si, sii, sq;
-  cv::filter2D(image, sti, CV_32F, tmpl, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
-  cv::filter2D(image, si, CV_32F, mask, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(image, sti, CV_32F, t.tmpl, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(image, si, CV_32F, t.mask, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
   cv::multiply(image, image, sq);
-  cv::filter2D(sq, sii, CV_32F, mask, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
+  cv::filter2D(sq, sii, CV_32F, t.mask, cv::Point(-1, -1), 0, cv::BORDER_REPLICATE);
   cv::Mat ncc(image.size(), CV_32F, cv::Scalar(0));
   for (int i = half; i < image.rows - half; ++i) {
     const float* a1 = sti.ptr<float>(i);
@@ -412,16 +450,23 @@ std::vector<Candidate> template_seeds(const cv::Mat& image, const Appearance& a,
     const float* c1 = sii.ptr<float>(i);
     float* o = ncc.ptr<float>(i);
     for (int j = half; j < image.cols - half; ++j) {
-      const double var_i = c1[j] - static_cast<double>(b1[j]) * b1[j] / n;
-      o[j] = var_i > 1e-12 ? static_cast<float>(a1[j] / std::sqrt(var_i * var_t)) : 0.0f;
+      const double var_i = c1[j] - static_cast<double>(b1[j]) * b1[j] / t.n;
+      o[j] = var_i > 1e-12 ? static_cast<float>(a1[j] / std::sqrt(var_i * t.var_t)) : 0.0f;
     }
   }
+  return ncc;
+}
+
+struct Peak {
+  double x, y, v;
+};
+
+// The local maxima of `ncc` (over a square of half side min_dist / 2) at or
+// above threshold, at sub-pixel places, strongest first.
+std::vector<Peak> correlation_peaks(const cv::Mat& ncc, double threshold, double min_dist) {
   const int q = std::max(1, static_cast<int>(std::floor(0.5 * min_dist)));
   cv::Mat peaks;
   cv::dilate(ncc, peaks, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * q + 1, 2 * q + 1)));
-  struct Peak {
-    double x, y, v;
-  };
   std::vector<Peak> found;
   for (int i = 1; i + 1 < ncc.rows; ++i) {
     const float* row = ncc.ptr<float>(i);
@@ -437,7 +482,23 @@ std::vector<Candidate> template_seeds(const cv::Mat& image, const Appearance& a,
     }
   }
   std::sort(found.begin(), found.end(), [](const Peak& x, const Peak& y) { return x.v > y.v; });
-  for (const auto& pk : found) {
+  return found;
+}
+
+}  // namespace
+
+std::vector<Candidate> template_seeds(const cv::Mat& image, const Appearance& a, double threshold, double min_dist) {
+  std::vector<Candidate> out;
+  if (a.empty()) return out;
+  // Normalised cross-correlation with the radial part over a circular window
+  // (the disk and its edge): a square patch would reach into the neighbours'
+  // disks in a dense packing and lower the score of every true centre.
+  const double reach = std::min(a.rmax(), a.radius_px + 0.5 * a.edge_width_px + 1.0);
+  const int half = std::max(2, static_cast<int>(std::ceil(reach)));
+  if (image.rows <= 2 * half + 1 || image.cols <= 2 * half + 1) return out;
+  const CircularTemplate t = circular_template(a, reach, half);
+  if (!(t.var_t > 0)) return out;
+  for (const auto& pk : correlation_peaks(correlation_image(image, t, half), threshold, min_dist)) {
     const bool near = std::any_of(out.begin(), out.end(), [&](const Candidate& c) {
       return std::hypot(c.x - pk.x, c.y - pk.y) < min_dist;
     });
