@@ -228,16 +228,9 @@ void guided_image(const cv::Mat& image, GuidedState& s) { cv::GaussianBlur(image
 
 namespace {
 
-template <class T>
-Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_sign, const DetectParams& p,
-                         double level_scale, double window_px) {
-  const int n = p.n_rays;
-  if (n > kMaxRays) {
-    Candidate none = expected;
-    none.ok = false;
-    return none;
-  }
-  // The rays' directions, computed once per thread and ray count.
+// The rays' directions (cos, sin interleaved) for n rays, computed once per
+// thread and ray count.
+const double* ray_directions(int n) {
   thread_local std::vector<double> directions;
   if (static_cast<int>(directions.size()) != 2 * n) {
     directions.resize(2 * static_cast<std::size_t>(n));
@@ -246,62 +239,136 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
       directions[2 * k + 1] = std::sin(2 * units::pi * k / n);
     }
   }
-  const double* const dir = directions.data();
-  // Per ray: edge point (px), weight, edge strength, distance to the fitted
-  // circle, used; res: scratch for ranks. Not zeroed: written before read.
+  return directions.data();
+}
+
+// What refine_near_in's rays found, per ray: edge point (px), weight, edge
+// strength, distance to the fitted circle, used; res: scratch for ranks. Not
+// zeroed: written before read.
+struct RayEdges {
   std::array<double, kMaxRays> px, py, w, strength, dist, res;
   std::array<char, kMaxRays> use;
+};
+
+// The rays of one disk: n directions from its centre, the edge of sign
+// edge_sign at least min_strength (grey levels per px) sought along each;
+// strengths are kept as grey levels x level_scale per px.
+struct RayFan {
+  int n;
+  const double* dir;
+  int edge_sign;
+  double min_strength, level_scale, min_strength_frac;
+};
+
+// One round's edges from the centre (cx, cy), searched in [lo, hi] px; rays
+// whose edge is weaker than min_strength_frac of the upper quartile (`typical`)
+// are not used, the others weighted by strength^2. False when fewer than half
+// the rays lie inside the frame or fewer than 6 find an edge.
+template <class T>
+bool find_edges(const View<T>& view, const RayFan& fan, double cx, double cy, double lo, double hi, RayEdges& r,
+                int& n_inside, double& typical) {
+  const int n = fan.n;
+  const int n_samples = std::min(kMaxSamples, static_cast<int>(std::ceil((hi - lo) / kStep)) + 5);
+  n_inside = 0;
+  int n_found = 0;
+  for (int k = 0; k < n; ++k) {
+    const double c = fan.dir[2 * k], s = fan.dir[2 * k + 1];
+    const Edge e = ray_edge_near(view, cx, cy, c, s, lo, hi, n_samples, fan.edge_sign, fan.min_strength);
+    n_inside += e.inside;
+    r.use[k] = e.found;
+    r.strength[k] = e.found ? e.strength * fan.level_scale : 0;
+    if (e.found) {
+      r.px[k] = cx + e.rho * c;
+      r.py[k] = cy + e.rho * s;
+      r.res[n_found++] = r.strength[k];
+    }
+  }
+  if (n_inside < n / 2 || n_found < 6) return false;
+  typical = select_in_place(r.res.data(), n_found, n_found * 3 / 4);  // the upper quartile of the edge strengths
+  for (int k = 0; k < n; ++k) {
+    if (r.use[k] && r.strength[k] < fan.min_strength_frac * typical) r.use[k] = 0;
+    r.w[k] = r.strength[k] * r.strength[k];
+  }
+  return true;
+}
+
+// |distance to the circle (x, y, r) - r| of every used ray, in r.dist and
+// r.res (packed); returns how many.
+int circle_distances(RayEdges& e, int n, double x, double y, double r) {
+  int m = 0;
+  for (int k = 0; k < n; ++k)
+    if (e.use[k])
+      e.res[m++] = e.dist[k] =
+          std::abs(std::sqrt((e.px[k] - x) * (e.px[k] - x) + (e.py[k] - y) * (e.py[k] - y)) - r);
+  return m;
+}
+
+// The circle (fx, fy, fr) through the used edge points, centred on (ox, oy)
+// for conditioning, then the rays far from it (contacts, neighbours) trimmed
+// and the circle refitted, twice, as refine_outline; rms: the last trim's
+// (px). False when a fit fails or fewer than 6 points stay.
+bool fit_trimmed_circle(RayEdges& e, int n, double ox, double oy, double scale, double outlier_px, double& fx,
+                        double& fy, double& fr, double& rms) {
+  if (!kasa_fit(e.px.data(), e.py.data(), e.w.data(), e.use.data(), n, ox, oy, fx, fy, fr)) return false;
+  for (int trim = 0; trim < 2; ++trim) {
+    if (circle_distances(e, n, fx, fy, fr) < 6) return false;
+    const Trim t = mad_trim(e.dist.data(), e.use.data(), n, 0.3 * scale, outlier_px, e.res.data());
+    rms = t.rms_px;
+    if (t.kept < 6) return false;
+    if (!kasa_fit(e.px.data(), e.py.data(), e.w.data(), e.use.data(), n, fx, fy, fx, fy, fr)) return false;
+  }
+  return true;
+}
+
+// The refined disk from the final circle: its contrast, the median edge
+// strength of the used rays; its quality, the share of the rays inside the
+// frame whose edge is strong (>= 0.3 typical) and on the circle (within
+// outlier_px), lowered by the fit's rms relative to `scale`.
+Candidate refined_disk(RayEdges& e, int n, int n_inside, double fx, double fy, double fr, double typical,
+                       double outlier_px, double rms, double scale, const Candidate& expected) {
+  int consistent = 0, m = 0;
+  for (int k = 0; k < n; ++k) {
+    if (e.use[k]) e.res[m++] = e.strength[k];
+    // Rays without an edge have strength 0 and px, py of an earlier round: not counted.
+    if (e.strength[k] > 0 && e.strength[k] >= 0.3 * typical &&
+        std::abs(std::sqrt((e.px[k] - fx) * (e.px[k] - fx) + (e.py[k] - fy) * (e.py[k] - fy)) - fr) <= outlier_px)
+      ++consistent;
+  }
   Candidate out = expected;
-  out.ok = false;
+  out.x = fx;
+  out.y = fy;
+  out.r = fr;
+  out.contrast = median_high_in_place(std::span<double>(e.res.data(), static_cast<std::size_t>(m)));
+  const double rel_rms = rms / scale;
+  out.quality = (static_cast<double>(consistent) / n_inside) / (1.0 + rel_rms * rel_rms);
+  out.ok = true;
+  return out;
+}
+
+template <class T>
+Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_sign, const DetectParams& p,
+                         double level_scale, double window_px) {
+  Candidate lost = expected;
+  lost.ok = false;
+  const int n = p.n_rays;
+  if (n > kMaxRays) return lost;
+  // An edge weaker than 0.2% of the full scale per px is no edge (a flat
+  // patch's rounding); real outlines are ~100x stronger. Grey levels per px.
+  const RayFan fan{n, ray_directions(n), edge_sign, kMinEdgeOfFullScale / level_scale, level_scale,
+                   p.edge_min_strength_frac};
+  RayEdges edges;
   const double rho_a = (1 - p.edge_search_frac) * p.r_min_px, rho_b = (1 + p.edge_search_frac) * p.r_max_px;
   const double scale = std::max(1.0, expected.r / 12.0);
   const double half_window = window_px * scale, outlier_px = p.edge_outlier_px * scale;
   double cx = expected.x, cy = expected.y, cr = std::clamp(expected.r, p.r_min_px, p.r_max_px);
   double fx = cx, fy = cy, fr = cr, rms = 0, typical = 0;
   const View<T> view = view_of<T>(f);
-  // An edge weaker than 0.2% of the full scale per px is no edge (a flat
-  // patch's rounding); real outlines are ~100x stronger. Grey levels per px.
-  const double min_strength = kMinEdgeOfFullScale / level_scale;
-  // |distance to the fitted circle - radius| of every used ray.
-  auto distances = [&](double x, double y, double r) {
-    int m = 0;
-    for (int k = 0; k < n; ++k)
-      if (use[k]) res[m++] = dist[k] = std::abs(std::sqrt((px[k] - x) * (px[k] - x) + (py[k] - y) * (py[k] - y)) - r);
-    return m;
-  };
   int n_inside = 0;
   for (int round = 0; round < 2; ++round) {
     const double lo = std::max(rho_a, cr - half_window), hi = std::min(rho_b, cr + half_window);
-    if (!(hi > lo + 1.0)) return out;
-    const int n_samples = std::min(kMaxSamples, static_cast<int>(std::ceil((hi - lo) / kStep)) + 5);
-    n_inside = 0;
-    int n_found = 0;
-    for (int k = 0; k < n; ++k) {
-      const Edge e = ray_edge_near(view, cx, cy, dir[2 * k], dir[2 * k + 1], lo, hi, n_samples, edge_sign, min_strength);
-      n_inside += e.inside;
-      use[k] = e.found;
-      strength[k] = e.found ? e.strength * level_scale : 0;
-      if (e.found) {
-        px[k] = cx + e.rho * dir[2 * k];
-        py[k] = cy + e.rho * dir[2 * k + 1];
-        res[n_found++] = strength[k];
-      }
-    }
-    if (n_inside < n / 2 || n_found < 6) return out;
-    typical = select_in_place(res.data(), n_found, n_found * 3 / 4);  // the upper quartile of the edge strengths
-    for (int k = 0; k < n; ++k) {
-      if (use[k] && strength[k] < p.edge_min_strength_frac * typical) use[k] = 0;
-      w[k] = strength[k] * strength[k];
-    }
-    if (!kasa_fit(px.data(), py.data(), w.data(), use.data(), n, cx, cy, fx, fy, fr)) return out;
-    // Trim rays far from the circle (contacts, neighbours), twice, as refine_outline.
-    for (int trim = 0; trim < 2; ++trim) {
-      if (distances(fx, fy, fr) < 6) return out;
-      const Trim t = mad_trim(dist.data(), use.data(), n, 0.3 * scale, outlier_px, res.data());
-      rms = t.rms_px;
-      if (t.kept < 6) return out;
-      if (!kasa_fit(px.data(), py.data(), w.data(), use.data(), n, fx, fy, fx, fy, fr)) return out;
-    }
+    if (!(hi > lo + 1.0)) return lost;
+    if (!find_edges(view, fan, cx, cy, lo, hi, edges, n_inside, typical)) return lost;
+    if (!fit_trimmed_circle(edges, n, cx, cy, scale, outlier_px, fx, fy, fr, rms)) return lost;
     const double moved = std::sqrt((fx - cx) * (fx - cx) + (fy - cy) * (fy - cy));
     cx = fx;
     cy = fy;
@@ -311,23 +378,10 @@ Candidate refine_near_in(const cv::Mat& f, const Candidate& expected, int edge_s
     if (moved < 1.0) break;
   }
   // The centre may not wander off the expected disk; the radius stays in range.
-  if ((fx - expected.x) * (fx - expected.x) + (fy - expected.y) * (fy - expected.y) > 0.25 * expected.r * expected.r || fr < rho_a || fr > rho_b) return out;
-  int consistent = 0, m = 0;
-  for (int k = 0; k < n; ++k) {
-    if (use[k]) res[m++] = strength[k];
-    // Rays without an edge have strength 0 and px, py of an earlier round: not counted.
-    if (strength[k] > 0 && strength[k] >= 0.3 * typical &&
-        std::abs(std::sqrt((px[k] - fx) * (px[k] - fx) + (py[k] - fy) * (py[k] - fy)) - fr) <= outlier_px)
-      ++consistent;
-  }
-  out.x = fx;
-  out.y = fy;
-  out.r = fr;
-  out.contrast = median_high_in_place(std::span<double>(res.data(), static_cast<std::size_t>(m)));
-  const double rel_rms = rms / scale;
-  out.quality = (static_cast<double>(consistent) / n_inside) / (1.0 + rel_rms * rel_rms);
-  out.ok = true;
-  return out;
+  if ((fx - expected.x) * (fx - expected.x) + (fy - expected.y) * (fy - expected.y) > 0.25 * expected.r * expected.r ||
+      fr < rho_a || fr > rho_b)
+    return lost;
+  return refined_disk(edges, n, n_inside, fx, fy, fr, typical, outlier_px, rms, scale, expected);
 }
 
 }  // namespace
@@ -445,16 +499,16 @@ namespace {
 
 constexpr std::size_t kDisksPerBlock = 64;  // refinement work items: small enough to balance 2 threads
 
-}  // namespace
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
-std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vector<Detection>& expected,
-                                           const DetectParams& p, GuidedState& s) {
-  using Clock = std::chrono::steady_clock;
-  const auto seconds_since = [](Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); };
-  auto started = Clock::now();
-  guided_image(image, s);
-  // Work items: the particle-like mask's half-resolution frame (for the
-  // search below), and the expected disks in blocks, joined in block order.
+// The expected disks refined near their expected places (weak-contrast fits
+// are texture or gaps, not disks, as the full pass judges them; `lost` counts
+// them), and meanwhile s.particle_like from the frame. Work items: the
+// particle-like mask's half-resolution frame, and the expected disks in
+// blocks, joined in block order.
+std::vector<Candidate> refine_expected(const cv::Mat& image, const std::vector<Detection>& expected,
+                                       const DetectParams& p, GuidedState& s, std::int64_t& lost) {
   const std::size_t n_blocks = (expected.size() + kDisksPerBlock - 1) / kDisksPerBlock;
   s.block_found.resize(n_blocks);
   s.block_lost.assign(n_blocks, 0);
@@ -476,7 +530,6 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
       c.y = e.y;
       c.r = std::clamp(e.r, p.r_min_px, p.r_max_px);
       const Candidate r = refine_near(s.smooth, c, s.edge_sign, p, 1.0 / s.full_scale, s.narrow_first);
-      // Weak-contrast fits are texture or gaps, not disks (as the full pass).
       if (r.ok && r.quality >= p.min_quality && r.contrast >= 0.25 * s.reference_contrast)
         out.push_back(r);
       else
@@ -485,15 +538,19 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
   });
   std::vector<Candidate> found;
   found.reserve(expected.size() + 16);
-  std::int64_t lost = 0;
+  lost = 0;
   for (std::size_t b = 0; b < n_blocks; ++b) {
     found.insert(found.end(), s.block_found[b].begin(), s.block_found[b].end());
     lost += s.block_lost[b];
   }
-  s.report.refine_s += seconds_since(started);
-  started = Clock::now();
+  return found;
+}
 
-  // Particle-like pixels no refined disk explains: new or lost particles.
+// Particle-like pixels no refined disk explains (new or lost particles), as
+// boxes (full resolution) around blobs of at least a third of a disk, padded
+// to hold the full detection of a disk at their edge.
+std::vector<cv::Rect> unexplained_blob_boxes(const cv::Size& frame, const std::vector<Candidate>& found,
+                                             const DetectParams& p, GuidedState& s) {
   for (const auto& c : found) clear_disk(s.particle_like, (c.x - 0.5) / 2, (c.y - 0.5) / 2, (c.r + 1.5) / 2);
   cv::erode(s.particle_like, s.eroded, cv::Mat());  // slivers along refined outlines are not particles
   // Half-resolution px: a third of a disk (eroded). A grain less than about
@@ -501,29 +558,31 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
   // tried again in the next frames as it comes in.
   const double min_area = 0.35 * units::pi * 0.25 * p.r_min_px * p.r_min_px;
   std::vector<cv::Rect> boxes;
+  if (cv::countNonZero(s.eroded) < min_area) return boxes;
   const int pad = static_cast<int>(std::ceil(p.r_max_px + 4));
-  if (cv::countNonZero(s.eroded) >= min_area) {
-    const int n = cv::connectedComponentsWithStats(s.eroded, s.labels, s.stats, s.centroids, 8, CV_32S);
-    // Full-resolution px: a blob whose centroid is this close to the frame's
-    // border is a grain with its centre outside or at the edge (a half disk's
-    // centroid lies 0.42 r from its cut): not fittable yet, tried again as it
-    // comes in.
-    const double border = 0.5 * p.r_min_px;
-    for (int k = 1; k < n; ++k) {
-      if (s.stats.at<int>(k, cv::CC_STAT_AREA) < min_area) continue;
-      const double bx = 2 * s.centroids.at<double>(k, 0) + 0.5, by = 2 * s.centroids.at<double>(k, 1) + 0.5;
-      if (bx < border || by < border || bx > image.cols - 1 - border || by > image.rows - 1 - border) continue;
-      cv::Rect box(2 * s.stats.at<int>(k, cv::CC_STAT_LEFT) - pad, 2 * s.stats.at<int>(k, cv::CC_STAT_TOP) - pad,
-                   2 * s.stats.at<int>(k, cv::CC_STAT_WIDTH) + 2 * pad, 2 * s.stats.at<int>(k, cv::CC_STAT_HEIGHT) + 2 * pad);
-      box &= cv::Rect(0, 0, image.cols, image.rows);
-      if (box.width < 2 * p.r_max_px + 4 || box.height < 2 * p.r_max_px + 4) continue;
-      boxes.push_back(box);
-    }
+  const int n = cv::connectedComponentsWithStats(s.eroded, s.labels, s.stats, s.centroids, 8, CV_32S);
+  // Full-resolution px: a blob whose centroid is this close to the frame's
+  // border is a grain with its centre outside or at the edge (a half disk's
+  // centroid lies 0.42 r from its cut): not fittable yet, tried again as it
+  // comes in.
+  const double border = 0.5 * p.r_min_px;
+  for (int k = 1; k < n; ++k) {
+    if (s.stats.at<int>(k, cv::CC_STAT_AREA) < min_area) continue;
+    const double bx = 2 * s.centroids.at<double>(k, 0) + 0.5, by = 2 * s.centroids.at<double>(k, 1) + 0.5;
+    if (bx < border || by < border || bx > frame.width - 1 - border || by > frame.height - 1 - border) continue;
+    cv::Rect box(2 * s.stats.at<int>(k, cv::CC_STAT_LEFT) - pad, 2 * s.stats.at<int>(k, cv::CC_STAT_TOP) - pad,
+                 2 * s.stats.at<int>(k, cv::CC_STAT_WIDTH) + 2 * pad, 2 * s.stats.at<int>(k, cv::CC_STAT_HEIGHT) + 2 * pad);
+    box &= cv::Rect(0, 0, frame.width, frame.height);
+    if (box.width < 2 * p.r_max_px + 4 || box.height < 2 * p.r_max_px + 4) continue;
+    boxes.push_back(box);
   }
-  s.report.search_s += seconds_since(started);
-  started = Clock::now();
+  return boxes;
+}
 
-  // Each blob's crop gets the full detection (same decisions as the full pass).
+// Each box's crop gets the full detection (same decisions as the full pass);
+// its disks are appended to `found` in frame coordinates, in box order.
+void detect_in_crops(const cv::Mat& image, const std::vector<cv::Rect>& boxes, const DetectParams& p, GuidedState& s,
+                     std::vector<Candidate>& found) {
   DetectParams pc = p;
   pc.normalise_background = false;  // too small a crop to estimate the illumination
   pc.second_pass = false;
@@ -541,9 +600,27 @@ std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vect
       c.y += boxes[k].y;
     }
   });
-  s.report.searched += static_cast<std::int64_t>(boxes.size());
-  const std::size_t n_refined = found.size();
   for (std::size_t k = 0; k < boxes.size(); ++k) found.insert(found.end(), s.crop_found[k].begin(), s.crop_found[k].end());
+}
+
+}  // namespace
+
+std::vector<Candidate> detect_guided_frame(const cv::Mat& image, const std::vector<Detection>& expected,
+                                           const DetectParams& p, GuidedState& s) {
+  auto started = Clock::now();
+  guided_image(image, s);
+  std::int64_t lost = 0;
+  std::vector<Candidate> found = refine_expected(image, expected, p, s, lost);
+  s.report.refine_s += seconds_since(started);
+  started = Clock::now();
+
+  const std::vector<cv::Rect> boxes = unexplained_blob_boxes(image.size(), found, p, s);
+  s.report.search_s += seconds_since(started);
+  started = Clock::now();
+
+  const std::size_t n_refined = found.size();
+  detect_in_crops(image, boxes, p, s, found);
+  s.report.searched += static_cast<std::int64_t>(boxes.size());
   s.report.crops_s += seconds_since(started);
   started = Clock::now();
 
