@@ -189,6 +189,92 @@ std::string format(const char* fmt, double a, double b = 0, double c = 0, double
   return line;
 }
 
+// What decide() weighs between the two fits on its frame.
+struct FitComparison {
+  double r_nominal = 0;          ///< px, the middle of the radius range
+  bool model_tried = false;
+  bool learned = false;          ///< the model learned an appearance
+  Unexplained unexplained;       ///< by the outline's disks
+  std::size_t outline_disks = 0, model_disks = 0;
+  Agreement agreement;           ///< of the disks both find
+};
+
+// Model or outline, and why (one line): the model where it finds more disks,
+// or places the same ones differently but not so far that it fits another thing.
+bool prefer_model(const FitComparison& c, std::string& reason) {
+  const Unexplained& u = c.unexplained;
+  const Agreement& ag = c.agreement;
+  const double no = static_cast<double>(c.outline_disks), nm = static_cast<double>(c.model_disks);
+  const std::size_t more = std::max(kMoreDisksMin, static_cast<std::size_t>(kMoreDisksFrac * no));
+  if (c.r_nominal > kMaxModelRadiusPx) {
+    reason = format("outline: disks of r = %.3g px are too large for the model (tried up to %.3g px)", c.r_nominal,
+                    kMaxModelRadiusPx);
+  } else if (!c.model_tried) {
+    reason = format("outline: its disks explain the frame (%.2g %% of the particle-like pixels outside them; the "
+                    "model is tried above %.2g %%)",
+                    100 * u.share, 100 * kMaxUnexplainedShare);
+    if (u.bright) reason += "; bright particles, but mode fast does not try the shaded model";
+  } else if (!c.learned) {
+    reason = "outline: no appearance could be learned (too few confident disks)";
+  } else if (c.model_disks >= c.outline_disks + more) {
+    reason = format("model: it finds %.0f disks where the outline finds %.0f", nm, no);
+    return true;
+  } else if (ag.rms_px > kMaxRmsDifferencePx && ag.rms_px < kMaxShiftRadii * c.r_nominal) {
+    reason = format("model: it places the %.0f disks both find %.3g px rms from the outline's (more than %.2g px)",
+                    static_cast<double>(ag.matched), ag.rms_px, kMaxRmsDifferencePx);
+    return true;
+  } else if (ag.rms_px >= kMaxShiftRadii * c.r_nominal) {
+    reason = format("outline: the model places the %.0f disks both find %.3g px rms from the outline's, too far "
+                    "to be the same outline (the two fit different things; give `method` to choose)",
+                    static_cast<double>(ag.matched), ag.rms_px);
+  } else {
+    reason = format("outline: the model finds %.0f disks to its %.0f and places them within %.3g px rms", nm, no,
+                    ag.rms_px);
+  }
+  return false;
+}
+
+// The refinement decide() chooses on this frame, with its decision record and
+// line (p.refinement set; `learned` keeps the model's appearance if chosen).
+// False when the frame has too few disks to decide on and it is not the last try.
+bool choose_refinement(const cv::Mat& image, std::int64_t frame, const calib::Masks* masks, bool last_try,
+                       DetectParams& p, detail::Appearance& learned, nlohmann::json& decision, std::string& line) {
+  // Both fits on this frame; the model's appearance, if chosen, is kept.
+  DetectParams po = p, pm = p;
+  po.refinement = Refinement::Outline;
+  pm.refinement = Refinement::Model;
+  const FrameDetections outline = imaging::detect(image, frame, po, masks);
+  if (outline.detections.size() < 10 && !last_try) return false;
+  // The model is tried only where the outline leaves particle-like pixels
+  // unexplained (missed disks: crystals, soft edges) or the particles are
+  // bright (front-lit steel, whose outline a rim or a highlight can bias).
+  FitComparison c;
+  c.unexplained = unexplained(image, outline.detections);
+  c.r_nominal = 0.5 * (p.r_min_px + p.r_max_px);
+  c.model_tried = c.r_nominal <= kMaxModelRadiusPx &&
+                  (c.unexplained.share > kMaxUnexplainedShare || (c.unexplained.bright && p.choose_shaded_model));
+  FrameDetections model;
+  if (c.model_tried) model = detail::detect_model(image, frame, pm, masks, {}, &learned);
+  c.learned = !learned.empty();
+  c.outline_disks = outline.detections.size();
+  c.model_disks = model.detections.size();
+  c.agreement = agreement(outline.detections, model.detections, 0.5 * (p.r_min_px + p.r_max_px));
+  std::string reason;
+  const bool use_model = prefer_model(c, reason);
+  p.refinement = use_model ? Refinement::Model : Refinement::Outline;
+  if (!use_model) learned = detail::Appearance{};
+  decision = {{"chosen", to_string(p.refinement)},
+              {"unexplained_share", c.unexplained.share},
+              {"model_tried", c.model_tried},
+              {"outline_detections", c.outline_disks},
+              {"model_detections", c.model_disks},
+              {"matched", c.agreement.matched},
+              {"rms_difference_px", c.agreement.rms_px},
+              {"reason", reason}};
+  line = "method: " + reason;
+  return true;
+}
+
 }  // namespace
 
 void Detector::decide(const cv::Mat& image, std::int64_t frame) {
@@ -213,63 +299,9 @@ void Detector::decide(const cv::Mat& image, std::int64_t frame) {
   }
   detail::Appearance learned;
   if (p.choose_refinement) {
-    // Both fits on this frame; the model's appearance, if chosen, is kept.
-    DetectParams po = p, pm = p;
-    po.refinement = Refinement::Outline;
-    pm.refinement = Refinement::Model;
-    const FrameDetections outline = imaging::detect(image, frame, po, masks_);
-    if (outline.detections.size() < 10 && !last_try) return;
-    // The model is tried only where the outline leaves particle-like pixels
-    // unexplained (missed disks: crystals, soft edges) or the particles are
-    // bright (front-lit steel, whose outline a rim or a highlight can bias).
-    const Unexplained u = unexplained(image, outline.detections);
-    const double r_nominal = 0.5 * (p.r_min_px + p.r_max_px);
-    const bool try_model =
-        r_nominal <= kMaxModelRadiusPx && (u.share > kMaxUnexplainedShare || (u.bright && p.choose_shaded_model));
-    FrameDetections model;
-    if (try_model) model = detail::detect_model(image, frame, pm, masks_, {}, &learned);
-    const std::size_t no = outline.detections.size(), nm = model.detections.size();
-    const Agreement ag = agreement(outline.detections, model.detections, 0.5 * (p.r_min_px + p.r_max_px));
-    const std::size_t more = std::max(kMoreDisksMin, static_cast<std::size_t>(kMoreDisksFrac * static_cast<double>(no)));
-    std::string reason;
-    bool use_model = false;
-    if (r_nominal > kMaxModelRadiusPx) {
-      reason = format("outline: disks of r = %.3g px are too large for the model (tried up to %.3g px)", r_nominal,
-                      kMaxModelRadiusPx);
-    } else if (!try_model) {
-      reason = format("outline: its disks explain the frame (%.2g %% of the particle-like pixels outside them; the "
-                      "model is tried above %.2g %%)",
-                      100 * u.share, 100 * kMaxUnexplainedShare);
-      if (u.bright) reason += "; bright particles, but mode fast does not try the shaded model";
-    } else if (learned.empty()) {
-      reason = "outline: no appearance could be learned (too few confident disks)";
-    } else if (nm >= no + more) {
-      use_model = true;
-      reason = format("model: it finds %.0f disks where the outline finds %.0f", static_cast<double>(nm),
-                      static_cast<double>(no));
-    } else if (ag.rms_px > kMaxRmsDifferencePx && ag.rms_px < kMaxShiftRadii * r_nominal) {
-      use_model = true;
-      reason = format("model: it places the %.0f disks both find %.3g px rms from the outline's (more than %.2g px)",
-                      static_cast<double>(ag.matched), ag.rms_px, kMaxRmsDifferencePx);
-    } else if (ag.rms_px >= kMaxShiftRadii * r_nominal) {
-      reason = format("outline: the model places the %.0f disks both find %.3g px rms from the outline's, too far "
-                      "to be the same outline (the two fit different things; give `method` to choose)",
-                      static_cast<double>(ag.matched), ag.rms_px);
-    } else {
-      reason = format("outline: the model finds %.0f disks to its %.0f and places them within %.3g px rms",
-                      static_cast<double>(nm), static_cast<double>(no), ag.rms_px);
-    }
-    p.refinement = use_model ? Refinement::Model : Refinement::Outline;
-    if (!use_model) learned = detail::Appearance{};
-    decisions["refinement"] = {{"chosen", to_string(p.refinement)},
-                               {"unexplained_share", u.share},
-                               {"model_tried", try_model},
-                               {"outline_detections", no},
-                               {"model_detections", nm},
-                               {"matched", ag.matched},
-                               {"rms_difference_px", ag.rms_px},
-                               {"reason", reason}};
-    lines.push_back("method: " + reason);
+    std::string line;
+    if (!choose_refinement(image, frame, masks_, last_try, p, learned, decisions["refinement"], line)) return;
+    lines.push_back(line);
   }
   decided_ = true;
   params_ = p;
