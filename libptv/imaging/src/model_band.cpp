@@ -220,13 +220,69 @@ NormalSums normal_sums(const BandSamples& b, const Appearance& a, double g, doub
   return {sxx, sxy, sxv, syy, syv, svv, rx, ry, rv};
 }
 
+// One particle's damped Gauss-Newton steps on its edge band (`at`: the
+// neighbours' places it sees), at most f.max_step_px a step; pixels the
+// neighbours' templates reach by more than shared_max are left out. Returns
+// how far it moved (px).
+template <class At>
+double fit_on_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, const std::vector<int>& neighbours,
+                   At&& at, double c, double shared_max, const FitSchedule& f, BandSamples& samples, ModelParticle& p) {
+  double total = 0;
+  for (int step = 0; step < f.steps; ++step) {
+    samples.clear();
+    for_band(image, a, band, neighbours, at, p.x, p.y, samples.own_row, samples.shared_row,
+             [&](double dx, double dy, double rho, double own, double shared) {
+               if (shared <= shared_max) samples.add(dx, dy, rho, own);
+             });
+    const NormalSums m = normal_sums(samples, a, p.g, c);
+    Eigen::Matrix3d N;
+    N << m.sxx * (1 + 1e-3), m.sxy, m.sxv, m.sxy, m.syy * (1 + 1e-3), m.syv, m.sxv, m.syv, m.svv * (1 + 1e-3);
+    Eigen::Vector3d delta = N.ldlt().solve(Eigen::Vector3d(m.rx, m.ry, m.rv));
+    if (!delta.allFinite()) break;
+    const double len = std::hypot(delta[0], delta[1]);
+    if (len > f.max_step_px) delta *= f.max_step_px / len;
+    p.x += delta[0];
+    p.y += delta[1];
+    p.g = std::clamp(p.g + delta[2], 0.05, 20.0);
+    total += std::min(len, f.max_step_px);
+    if (len < 1e-3) break;
+  }
+  return total;
+}
+
+// Each particle's quality: normalised cross-correlation of its band's own
+// values (the neighbours at their fitted places taken out) with its template's.
+void band_quality(const cv::Mat& image, const Appearance& a, const EdgeBand& band,
+                  const std::vector<std::vector<int>>& neighbours, std::vector<ModelParticle>& ps, ThreadPool* pool) {
+  const std::size_t n_blocks = (ps.size() + kParticlesPerBlock - 1) / kParticlesPerBlock;
+  run_items(pool, n_blocks, [&](std::size_t b) {
+    const auto at = [&](int q) -> const ModelParticle& { return ps[static_cast<std::size_t>(q)]; };
+    std::vector<double> own_row, shared_row;
+    for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
+      ModelParticle& p = ps[k];
+      double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+      int n = 0;
+      for_band(image, a, band, neighbours[k], at, p.x, p.y, own_row, shared_row,
+               [&](double, double, double rho, double own, double) {
+        const double t = radial_profile(a, rho);
+        sa += own, sb += t, saa += own * own, sbb += t * t, sab += own * t;
+        ++n;
+      });
+      if (n < 8) {
+        p.quality = 0;
+        continue;
+      }
+      p.quality = ncc_from_sums(n, sa, sb, saa, sbb, sab);
+    }
+  });
+}
+
 }  // namespace
 
 void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, std::vector<ModelParticle>& ps,
                    const FitSchedule& f, ThreadPool* pool) {
   if (ps.empty() || band.empty()) return;
-  const double rmax = a.rmax();
-  const std::vector<std::vector<int>> neighbours = neighbour_lists(ps, rmax + band.rho_hi + 2.0);
+  const std::vector<std::vector<int>> neighbours = neighbour_lists(ps, a.rmax() + band.rho_hi + 2.0);
   std::vector<double> moved(ps.size(), 1.0);
   std::vector<ModelParticle> last = ps;
   // A particle is fitted again while it still moves.
@@ -258,54 +314,12 @@ void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
       for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
         ModelParticle p = last[k];
         if (p.fixed || !active[k]) continue;
-        double total = 0;
-        for (int step = 0; step < f.steps; ++step) {
-          samples.clear();
-          for_band(image, a, band, neighbours[k], at, p.x, p.y, samples.own_row, samples.shared_row,
-                   [&](double dx, double dy, double rho, double own, double shared) {
-                     if (shared <= shared_max) samples.add(dx, dy, rho, own);
-                   });
-          const NormalSums sums = normal_sums(samples, a, p.g, c);
-          const double sxx = sums.sxx, sxy = sums.sxy, sxv = sums.sxv, syy = sums.syy, syv = sums.syv, svv = sums.svv,
-                       rx = sums.rx, ry = sums.ry, rv = sums.rv;
-          Eigen::Matrix3d N;
-          N << sxx * (1 + 1e-3), sxy, sxv, sxy, syy * (1 + 1e-3), syv, sxv, syv, svv * (1 + 1e-3);
-          Eigen::Vector3d delta = N.ldlt().solve(Eigen::Vector3d(rx, ry, rv));
-          if (!delta.allFinite()) break;
-          const double len = std::hypot(delta[0], delta[1]);
-          if (len > f.max_step_px) delta *= f.max_step_px / len;
-          p.x += delta[0];
-          p.y += delta[1];
-          p.g = std::clamp(p.g + delta[2], 0.05, 20.0);
-          total += std::min(len, f.max_step_px);
-          if (len < 1e-3) break;
-        }
-        moved[k] = total;
+        moved[k] = fit_on_band(image, a, band, neighbours[k], at, c, shared_max, f, samples, p);
         ps[k] = p;
       }
     });
   }
-  // Quality: normalised cross-correlation of the band's own values with the template's.
-  run_items(pool, n_blocks, [&](std::size_t b) {
-    const auto at = [&](int q) -> const ModelParticle& { return ps[static_cast<std::size_t>(q)]; };
-    std::vector<double> own_row, shared_row;
-    for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
-      ModelParticle& p = ps[k];
-      double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-      int n = 0;
-      for_band(image, a, band, neighbours[k], at, p.x, p.y, own_row, shared_row,
-               [&](double, double, double rho, double own, double) {
-        const double t = radial_profile(a, rho);
-        sa += own, sb += t, saa += own * own, sbb += t * t, sab += own * t;
-        ++n;
-      });
-      if (n < 8) {
-        p.quality = 0;
-        continue;
-      }
-      p.quality = ncc_from_sums(n, sa, sb, saa, sbb, sab);
-    }
-  });
+  band_quality(image, a, band, neighbours, ps, pool);
 }
 
 cv::Mat model_image_half(const cv::Size& full, const Appearance& a, const std::vector<ModelParticle>& ps) {
