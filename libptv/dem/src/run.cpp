@@ -20,6 +20,30 @@ constexpr double kLoadcellInterval_s = 0.01;  // 100 samples/s
 double wall_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+// Load cell: the cumulative discharged mass (g) at 100 samples/s, sampled up to time t (s).
+void sample_loadcell(RunResult& r, double t, double grain_mass_g) {
+  while (static_cast<double>(r.loadcell.size()) * kLoadcellInterval_s <= t) {
+    const double ts = static_cast<double>(r.loadcell.size()) * kLoadcellInterval_s;
+    const auto out = std::upper_bound(r.exit_times_s.begin(), r.exit_times_s.end(), ts) - r.exit_times_s.begin();
+    r.loadcell.push_back({ts, static_cast<double>(out) * grain_mass_g});
+  }
+}
+
+// The discharge's progress line at time t (s).
+std::string discharge_line(double t, const RunResult& r, std::int64_t n_left) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "t = %.2f s, %.3g grain-steps/s, %lld left, %zu clogs", t,
+                r.wall_s > 0 ? r.grain_steps / r.wall_s : 0.0, static_cast<long long>(n_left), r.clogs.size());
+  return buf;
+}
+
+// Whether any grain lies above the opening (|x - axis| < half the exit's width, d).
+bool any_grain_above_exit(const World& world, const SiloGeometry& geometry) {
+  for (std::size_t i = 0; i < world.grains.size(); ++i)
+    if (std::fabs(world.grains.x[i] - geometry.x_axis) < geometry.exit_half_width) return true;
+  return false;
+}
 }  // namespace
 
 SiloRun::SiloRun(const Scene& scene, const RunControl& control)
@@ -75,24 +99,12 @@ bool SiloRun::run() {
     remove_exited();
     record_frame();
     const double t = now_s();
-    // Load cell: cumulative discharged mass at 100 samples/s.
-    while (static_cast<double>(result_.loadcell.size()) * kLoadcellInterval_s <= t) {
-      const double ts = static_cast<double>(result_.loadcell.size()) * kLoadcellInterval_s;
-      const auto out = std::upper_bound(result_.exit_times_s.begin(), result_.exit_times_s.end(), ts) -
-                       result_.exit_times_s.begin();
-      result_.loadcell.push_back({ts, static_cast<double>(out) * scene_.grain_mass_g()});
-    }
+    sample_loadcell(result_, t, scene_.grain_mass_g());
     const auto n_left = static_cast<std::int64_t>(world_.grains.size());
     const double min_left = scene_.min_grains_fraction * static_cast<double>(n0);
     if (!window_open_ && t >= window_start_s_ && static_cast<double>(n_left) >= min_left) window_open_ = true;
     if (window_open_ && static_cast<double>(n_left) < min_left) close_window(t);
-    {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "t = %.2f s, %.3g grain-steps/s, %lld left, %zu clogs", t,
-                    result_.wall_s > 0 ? result_.grain_steps / result_.wall_s : 0.0, static_cast<long long>(n_left),
-                    result_.clogs.size());
-      progress.update(n0 - n_left, buf);
-    }
+    progress.update(n0 - n_left, discharge_line(t, result_, n_left));
     if (n_left == 0) {
       result_.end_reason = "all grains discharged";
       phase_ = Phase::done;
@@ -102,10 +114,7 @@ bool SiloRun::run() {
     } else if (t - last_exit_s_ >= scene_.clog_no_outflow_s) {
       const double ke = integ_->kinetic_energy() / static_cast<double>(n_left);
       // No grain above the opening: the rest lies beside the exit, the silo is empty (not a clog).
-      bool above_exit = false;
-      for (std::size_t i = 0; i < world_.grains.size() && !above_exit; ++i)
-        above_exit = std::fabs(world_.grains.x[i] - geometry_.x_axis) < geometry_.exit_half_width;
-      if (!above_exit) {
+      if (!any_grain_above_exit(world_, geometry_)) {
         result_.end_reason = "discharged (the remaining grains rest beside the exit)";
         phase_ = Phase::done;
       } else if (static_cast<double>(n_left) < min_left) {
