@@ -89,18 +89,33 @@ struct Appearance {
   double rmax() const { return h * (n_knots - 1); }
 };
 
-/// The radial profile at rho (px), linear between knots, 0 beyond the
-/// support; `slope` (optional) receives dT/drho (1/px) of that segment.
-inline double radial_profile(const Appearance& a, double rho, double* slope = nullptr) {
-  const double t = rho / a.h;
-  if (t >= a.n_knots - 1) {
-    if (slope) *slope = 0;
-    return 0.0;
+/// The radial profile's lookup, for the loops that evaluate it per pixel:
+/// T(rho) linear between the knots around rho (px), and its slope dT/drho
+/// (1/px), both 0 from the last knot on; selects, no branch. Needs n_knots >= 2.
+struct RadialLookup {
+  const double* coef;
+  double inv_h;  ///< 1 / the knots' spacing, 1/px
+  double last;   ///< index of the last knot
+  explicit RadialLookup(const Appearance& a) : coef(a.coef.data()), inv_h(1 / a.h), last(a.n_knots - 1) {}
+  double value(double rho, double& slope) const {
+    const double t = rho * inv_h;
+    const bool inside = t < last;
+    const double tc = inside ? t : 0.0;
+    const int k = static_cast<int>(tc);
+    const double k0 = coef[k], dk = coef[k + 1] - k0;
+    slope = inside ? dk * inv_h : 0.0;
+    return inside ? k0 + (tc - k) * dk : 0.0;
   }
-  const int i = static_cast<int>(t);
-  const double k0 = a.coef[static_cast<std::size_t>(i)], k1 = a.coef[static_cast<std::size_t>(i + 1)];
-  if (slope) *slope = (k1 - k0) / a.h;
-  return k0 + (t - i) * (k1 - k0);
+};
+
+/// The radial profile at rho (px), linear between knots, 0 beyond the
+/// support (and for an appearance without knots); `slope` (optional)
+/// receives dT/drho (1/px) of that segment.
+inline double radial_profile(const Appearance& a, double rho, double* slope = nullptr) {
+  double d = 0;
+  const double v = a.n_knots >= 2 ? RadialLookup(a).value(rho, d) : 0.0;
+  if (slope) *slope = d;
+  return v;
 }
 
 /// Tukey's biweight of residual r at scale c: the fits' robust weights.

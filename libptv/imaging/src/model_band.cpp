@@ -128,6 +128,7 @@ template <class At, class F>
 void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, const std::vector<int>& neighbours,
               At&& at, double x, double y, std::vector<double>& own_row, std::vector<double>& shared_row, F&& f) {
   const double rmax = a.rmax(), rmax2 = rmax * rmax;
+  const RadialLookup profile(a);
   const double lo2 = band.rho_lo * band.rho_lo, hi2 = band.rho_hi * band.rho_hi;
   const int i0 = std::max(0, static_cast<int>(std::ceil(y - band.rho_hi))),
             i1 = std::min(image.rows - 1, static_cast<int>(std::floor(y + band.rho_hi)));
@@ -160,7 +161,8 @@ void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, c
         for (int j = ka; j <= kb; ++j) {
           const double d2 = (j - n.x) * (j - n.x) + n.dy2;
           if (d2 >= rmax2) continue;
-          const double o = n.g * radial_profile(a, std::sqrt(d2));
+          double slope;
+          const double o = n.g * profile.value(std::sqrt(d2), slope);
           own_row[static_cast<std::size_t>(j - ja)] -= o;
           shared_row[static_cast<std::size_t>(j - ja)] += std::abs(o);
         }
@@ -196,19 +198,17 @@ NormalSums normal_sums(const BandSamples& b, const Appearance& a, double g, doub
   const double* dys = b.dy.data();
   const double* rhos = b.rho.data();
   const double* owns = b.own.data();
-  const double* coef = a.coef.data();
-  const double inv_h = 1 / a.h, inv_c = 1 / c, last = a.n_knots - 1;
+  const RadialLookup profile(a);
+  const double inv_c = 1 / c;
   // Written without branches (selects), each sum in its own register.
   double sxx = 0, sxy = 0, sxv = 0, syy = 0, syv = 0, svv = 0, rx = 0, ry = 0, rv = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = rhos[i], dx = dxs[i], dy = dys[i];
-    const double t = rho * inv_h;
-    const bool inside = t < last && rho > 1e-9;  // else the template and its slope are 0 here
-    const double tc = inside ? t : 0.0;
-    const int k = static_cast<int>(tc);
-    const double k0 = coef[k], dk = coef[k + 1] - k0;
-    const double tv = inside ? k0 + (tc - k) * dk : 0.0;
-    const double gs = inside ? -g * dk * inv_h / rho : 0.0;  // d(g T)/d(rho) / rho, sign: the centre moves
+    double slope;
+    const double value = profile.value(rho, slope);
+    const bool off_centre = rho > 1e-9;  // at the centre the slope has no direction: template and slope taken as 0
+    const double tv = off_centre ? value : 0.0;
+    const double gs = off_centre ? -g * slope / rho : 0.0;  // d(g T)/d(rho) / rho, sign: the centre moves
     const double r = owns[i] - g * tv, u = r * inv_c, q = 1 - u * u;
     const double w = q > 0 ? q * q : 0.0;
     const double jx = gs * dx, jy = gs * dy;
