@@ -255,10 +255,11 @@ std::vector<Candidate> seeds_in_boxes(const cv::Mat& residual, const std::vector
 }  // namespace
 
 FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks,
-                             const std::vector<Detection>& extra_seeds, Appearance* carried) {
+                             const std::vector<Detection>& extra_seeds, Appearance* carried, cv::Mat* prepared_fit) {
   FrameDetections result;
   result.frame = frame;
   const Prepared prep = prepare(image, p);
+  if (prepared_fit) *prepared_fit = prep.fit;
   const OutlineStage outline = outline_stage(prep, p, extra_seeds);
   // Fits skip clipped pixels (NaN); seeding correlates the image as it is.
   cv::Mat fit_image = prep.fit.clone();
@@ -436,12 +437,11 @@ std::vector<Candidate> detect_model_guided_on_edges(const cv::Mat& image, const 
 
 }  // namespace
 
-void remember_unexplained(const cv::Mat& image, const std::vector<Detection>& found, const DetectParams& p,
-                          const Appearance& a, GuidedState& s) {
+void remember_unexplained(const cv::Mat& fit, const std::vector<Detection>& found, const Appearance& a,
+                          GuidedState& s) {
   s.static_unexplained_half.release();
   if (a.empty()) return;
-  cv::Mat fit, fit_image, half;
-  guided_fit_images(image, p, fit, fit_image);
+  cv::Mat half;
   std::vector<ModelParticle> ps;
   ps.reserve(found.size());
   for (const auto& d : found) ps.push_back({d.x, d.y, 1.0});

@@ -33,12 +33,18 @@ Detector& Detector::operator=(Detector&&) noexcept = default;
 FrameDetections Detector::detect(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& extra_seeds) {
   if (!decided_) decide(image, frame);
   if (params_.refinement != Refinement::Model) return imaging::detect(image, frame, params_, masks_, extra_seeds);
+  return detect_with_model(image, frame, extra_seeds, nullptr);
+}
+
+FrameDetections Detector::detect_with_model(const cv::Mat& image, std::int64_t frame,
+                                            const std::vector<Detection>& extra_seeds, cv::Mat* prepared_fit) {
   if (params_.model_relearn_frames > 0 && frames_since_learning_ >= params_.model_relearn_frames) {
     *appearance_ = detail::Appearance{};
     frames_since_learning_ = 0;
   }
   const bool had = !appearance_->empty();
-  FrameDetections d = detail::detect_model(image, frame, params_, masks_, extra_seeds, appearance_.get());
+  FrameDetections d =
+      detail::detect_model(image, frame, params_, masks_, extra_seeds, appearance_.get(), prepared_fit);
   if (!had && !appearance_->empty()) learned_on_ = frame;
   if (!appearance_->empty()) ++frames_since_learning_;
   return d;
@@ -78,8 +84,9 @@ FrameDetections Detector::detect_model_guided(const cv::Mat& image, std::int64_t
                                        masks_);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  FrameDetections d = detect(image, frame, seeds);
-  detail::remember_unexplained(image, d.detections, params_, *appearance_, s);
+  cv::Mat fitted;  // the full detection's prepared image: what its particles leave unexplained is remembered
+  FrameDetections d = detect_with_model(image, frame, seeds, &fitted);
+  detail::remember_unexplained(fitted, d.detections, *appearance_, s);
   s.frames_since_full = 0;
   s.force_full = false;
   ++s.report.full_frames;

@@ -83,8 +83,9 @@ std::vector<Candidate> detect_model_guided(const cv::Mat& image, const std::vect
                                            const DetectParams& p, const Appearance& a, GuidedState& s);
 
 /// After a full detection of the model method: s.static_unexplained_half,
-/// what `found` leaves unexplained in `image`.
-void remember_unexplained(const cv::Mat& image, const std::vector<Detection>& found, const DetectParams& p,
-                          const Appearance& a, GuidedState& s);
+/// what `found` leaves unexplained in `fit`, the image that detection fitted
+/// (detect_model's prepared_fit).
+void remember_unexplained(const cv::Mat& fit, const std::vector<Detection>& found, const Appearance& a,
+                          GuidedState& s);
 
 }  // namespace ptv::imaging::detail

@@ -73,9 +73,12 @@ std::vector<Candidate> suppress_overlaps(std::vector<Candidate> cands, double mi
 
 struct Appearance;
 /// detect() for Refinement::Model (detect_model.cpp). `appearance`: learned
-/// earlier in the sequence (kept and updated), or nullptr: learned from this frame.
+/// earlier in the sequence (kept and updated), or nullptr: learned from this
+/// frame. `prepared_fit`, if given, receives the image the particles were
+/// fitted to (prepare()'s `fit`).
 FrameDetections detect_model(const cv::Mat& image, std::int64_t frame, const DetectParams& p, const calib::Masks* masks,
-                             const std::vector<Detection>& extra_seeds, Appearance* appearance);
+                             const std::vector<Detection>& extra_seeds, Appearance* appearance,
+                             cv::Mat* prepared_fit = nullptr);
 
 /// Input checks + conversion to CV_32F, stretched so the 1st percentile maps
 /// to 0 and the 99th to 1 (independent of bit depth and exposure).

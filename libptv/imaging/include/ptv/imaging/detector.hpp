@@ -108,6 +108,9 @@ class Detector {
   bool model_guided_frames() const;  ///< full_detect_every > 1 with method model
   FrameDetections detect_model_guided(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& expected,
                                       const std::vector<Detection>& seeds);
+  /// detect() of method model; `prepared_fit`, if given, receives the image it fitted.
+  FrameDetections detect_with_model(const cv::Mat& image, std::int64_t frame, const std::vector<Detection>& extra_seeds,
+                                    cv::Mat* prepared_fit);
   DetectParams params_;
   const calib::Masks* masks_ = nullptr;
   std::unique_ptr<detail::Appearance> appearance_;
