@@ -204,20 +204,25 @@ std::vector<cv::Rect> unexplained_boxes_half(const cv::Mat& half, const cv::Size
   if (mask.empty()) return boxes;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  const std::vector<int> static_pixels = static_pixels_per_label(labels, n, static_mask);
   const double min_area = units::pi * 0.25 * a.radius_px * a.radius_px / 3.0;
+  const auto area = [&](int k) { return static_cast<double>(stats.at<int>(k, cv::CC_STAT_AREA)); };
+  const auto extent = [&](int k) { return std::max(stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT)); };
+  // More than a few particles: walls, an obstacle, a frame edge (left to the
+  // full detections), unless it was explained at the last full detection.
+  const auto few = [&](int k) { return area(k) <= kMaxBlobDisks * 3 * min_area && extent(k) <= kMaxBlobDisks * a.radius_px; };
+  const auto may_be_lost = [&](int k) { return !static_mask.empty() && extent(k) <= kMaxLostBlobRadii * a.radius_px; };
+  // The pixels static_mask marks in each blob: a pass over the frame, made
+  // only when a blob larger than a few disks asks for them.
+  bool count_static = false;
+  for (int k = 1; k < n && !count_static; ++k) count_static = area(k) >= min_area && !few(k) && may_be_lost(k);
+  const std::vector<int> static_pixels =
+      count_static ? static_pixels_per_label(labels, n, static_mask) : std::vector<int>(static_cast<std::size_t>(n), 0);
   const int pad = static_cast<int>(std::ceil(a.rmax())) + 2;
   const cv::Rect frame(0, 0, full.width, full.height);
   for (int k = 1; k < n; ++k) {
-    const double area = stats.at<int>(k, cv::CC_STAT_AREA);
-    const int extent = std::max(stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
-    if (area < min_area) continue;
-    // Not a few particles: walls, an obstacle, a frame edge (left to the full
-    // detections), unless it was explained at the last full detection.
-    const bool few = area <= kMaxBlobDisks * 3 * min_area && extent <= kMaxBlobDisks * a.radius_px;
-    const bool lost = !static_mask.empty() && static_pixels[static_cast<std::size_t>(k)] <= kMaxStaticShare * area &&
-                      extent <= kMaxLostBlobRadii * a.radius_px;
-    if (!few && !lost) continue;
+    if (area(k) < min_area) continue;
+    const bool lost = may_be_lost(k) && static_pixels[static_cast<std::size_t>(k)] <= kMaxStaticShare * area(k);
+    if (!few(k) && !lost) continue;
     cv::Rect box(2 * stats.at<int>(k, cv::CC_STAT_LEFT) - pad, 2 * stats.at<int>(k, cv::CC_STAT_TOP) - pad,
                  2 * stats.at<int>(k, cv::CC_STAT_WIDTH) + 2 * pad, 2 * stats.at<int>(k, cv::CC_STAT_HEIGHT) + 2 * pad);
     box &= frame;
