@@ -124,11 +124,18 @@ BandRuns band_runs(double x, double outer, double inner, int cols) {
 // magnitudes. Row by row: the pixels of a run first, then each neighbour
 // that reaches the row subtracted over the columns it reaches (in the
 // neighbours' order, so each pixel's sum is the same as pixel by pixel).
+// for_band's scratch: one run's own and shared values.
+struct RowScratch {
+  std::vector<double> own, shared;
+};
+
 template <class At, class F>
 void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, const std::vector<int>& neighbours,
-              At&& at, double x, double y, std::vector<double>& own_row, std::vector<double>& shared_row, F&& f) {
+              At&& at, double x, double y, RowScratch& rows, F&& f) {
   const double rmax = a.rmax(), rmax2 = rmax * rmax;
   const RadialLookup profile(a);
+  std::vector<double>& own_row = rows.own;
+  std::vector<double>& shared_row = rows.shared;
   const double lo2 = band.rho_lo * band.rho_lo, hi2 = band.rho_hi * band.rho_hi;
   const int i0 = std::max(0, static_cast<int>(std::ceil(y - band.rho_hi))),
             i1 = std::min(image.rows - 1, static_cast<int>(std::floor(y + band.rho_hi)));
@@ -181,7 +188,7 @@ void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, c
 // them has no branch on the neighbours and keeps its sums in registers.
 struct BandSamples {
   std::vector<double> dx, dy, rho, own;
-  std::vector<double> own_row, shared_row;  // for_band's scratch
+  RowScratch rows;  // for_band's
   void clear() { dx.clear(), dy.clear(), rho.clear(), own.clear(); }
   void add(double x, double y, double r, double o) { dx.push_back(x), dy.push_back(y), rho.push_back(r), own.push_back(o); }
 };
@@ -230,7 +237,7 @@ double fit_on_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
   double total = 0;
   for (int step = 0; step < f.steps; ++step) {
     samples.clear();
-    for_band(image, a, band, neighbours, at, p.x, p.y, samples.own_row, samples.shared_row,
+    for_band(image, a, band, neighbours, at, p.x, p.y, samples.rows,
              [&](double dx, double dy, double rho, double own, double shared) {
                if (shared <= shared_max) samples.add(dx, dy, rho, own);
              });
@@ -257,13 +264,12 @@ void band_quality(const cv::Mat& image, const Appearance& a, const EdgeBand& ban
   const std::size_t n_blocks = (ps.size() + kParticlesPerBlock - 1) / kParticlesPerBlock;
   run_items(pool, n_blocks, [&](std::size_t b) {
     const auto at = [&](int q) -> const ModelParticle& { return ps[static_cast<std::size_t>(q)]; };
-    std::vector<double> own_row, shared_row;
+    RowScratch rows;
     for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
       ModelParticle& p = ps[k];
       double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
       int n = 0;
-      for_band(image, a, band, neighbours[k], at, p.x, p.y, own_row, shared_row,
-               [&](double, double, double rho, double own, double) {
+      for_band(image, a, band, neighbours[k], at, p.x, p.y, rows, [&](double, double, double rho, double own, double) {
         const double t = radial_profile(a, rho);
         sa += own, sb += t, saa += own * own, sbb += t * t, sab += own * t;
         ++n;
