@@ -49,7 +49,7 @@ void write_trajectories(const ptv::dem::SiloRun& run, const ptv::RunInfo& info, 
   ho.creator = "libptv dem (ptv simulate)";
   ho.frame_interval_s = r.frame_interval_s;
   ho.with_instantaneous_velocity = scene.instantaneous_velocity;
-  ho.box_mm = {scene.box_width * scene.diameter_mm, scene.box_height * scene.diameter_mm};
+  ho.box_mm = {scene.box_width_d * scene.diameter_mm, scene.box_height_d * scene.diameter_mm};
   io::H5mdWriter h5(file, ho);
   h5.set_parameters(dem::trajectories_parameters(run, info));
   // Streamed frame by frame: a long run's log need not fit in memory.

@@ -37,7 +37,7 @@ World dense_packing(bool obstacle, int n_grains) {
   int id = 0;
   for (int r = 0; id < n_grains; ++r) {
     const double y = 1.0 + 0.5 + r * row;
-    for (double x = 0.5 + 0.5 * (r % 2); x <= s.box_width - 0.5 && id < n_grains; x += pitch) {
+    for (double x = 0.5 + 0.5 * (r % 2); x <= s.box_width_d - 0.5 && id < n_grains; x += pitch) {
       bool free = true;
       for (std::size_t k = 0; k < w.fixed.size(); ++k)
         if (w.fixed.kind[k] == FixedSpheres::obstacle && std::hypot(x - w.fixed.x[k], y - w.fixed.y[k]) < 1.0)

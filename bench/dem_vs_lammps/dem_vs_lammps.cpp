@@ -65,7 +65,7 @@ void write_lammps_data(const fs::path& path, const World& w, const SiloGeometry&
   for (std::size_t k = 0; k < w.fixed.size(); ++k) n_fixed += w.fixed.active[k] ? 1 : 0;
   out << "LAMMPS data file: settled packing from libptv's DEM (" << s.source << "), exit closed\n\n"
       << w.grains.size() + n_fixed << " atoms\n3 atom types\n\n"
-      << -s.box_width / 2 << " " << s.box_width / 2 << " xlo xhi\n-4 " << s.box_height << " ylo yhi\n"
+      << -s.box_width_d / 2 << " " << s.box_width_d / 2 << " xlo xhi\n-4 " << s.box_height_d << " ylo yhi\n"
       << "-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n";
   char buf[256];
   // density 6/pi: mass 1 for d = 1 if LAMMPS uses the sphere volume; the input sets mass 1 anyway.
@@ -101,7 +101,7 @@ int prepare(const Scene& s, const fs::path& dir) {
   World w = build_silo(s, rng);
   const SiloGeometry g = silo_geometry(s);
   auto integ = make_integrator(w, s.contact, integrator_options(s));
-  const auto chunk = std::max<std::int64_t>(1, std::llround(0.5 / s.dt));
+  const auto chunk = std::max<std::int64_t>(1, std::llround(0.5 / s.dt_sqrt_d_g));
   const double n = static_cast<double>(w.grains.size());
   double ke = 0;
   for (;;) {
@@ -109,14 +109,15 @@ int prepare(const Scene& s, const fs::path& dir) {
     ke = integ->kinetic_energy() / n;
     if (std::fmod(w.time + 1e-9, 5.0) < 0.5)
       std::fprintf(stderr, "settling: t = %.1f sqrt(d/g), KE/grain = %.3g\n", w.time, ke);
-    if ((w.time >= s.fill_min_time && ke < s.settle_ke_per_grain) || w.time >= s.fill_max_time) break;
+    const bool settled = w.time >= s.fill_min_time_sqrt_d_g && ke < s.settle_ke_per_grain_mgd;
+    if (settled || w.time >= s.fill_max_time_sqrt_d_g) break;
   }
   double top = 0;
   for (double y : w.grains.y) top = std::max(top, y - g.y_floor_surface);
   std::printf("settled (exit closed): %zu grains, t = %.2f sqrt(d/g) (%lld steps of dt %g), KE/grain %.3g m g d, "
               "top grain centre %.2f d above the floor\n",
-              w.grains.size(), w.time, static_cast<long long>(w.step), s.dt, ke, top);
-  if (top + 0.5 > s.box_height) throw std::runtime_error("bed higher than the LAMMPS box");
+              w.grains.size(), w.time, static_cast<long long>(w.step), s.dt_sqrt_d_g, ke, top);
+  if (top + 0.5 > s.box_height_d) throw std::runtime_error("bed higher than the LAMMPS box");
   {
     std::ofstream st(dir / "settled.state", std::ios::binary);
     save_world(st, w);
@@ -183,9 +184,9 @@ int discharge(const Scene& s, const fs::path& dir, std::int64_t steps, std::int6
     std::vector<std::uint8_t> gone(w.grains.size(), 0);
     bool any = false;
     for (std::size_t i = 0; i < w.grains.size(); ++i)
-      if (w.grains.y[i] < -s.removal_depth) gone[i] = 1, any = true;
+      if (w.grains.y[i] < -s.removal_depth_d) gone[i] = 1, any = true;
     if (any) integ->remove_grains(gone);
-    dump_block(out, w, g, done, s.box_width, s.box_height);
+    dump_block(out, w, g, done, s.box_width_d, s.box_height_d);
     if (done + every > steps) break;
     integ->run(every);
   }

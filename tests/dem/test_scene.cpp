@@ -75,7 +75,7 @@ TEST(DemScene, SetOverridesKeysOfTheFile) {
   EXPECT_EQ(s.obstacle, ObstacleShape::circle);
   EXPECT_DOUBLE_EQ(s.obstacle_height_mm, 30.0);
   EXPECT_DOUBLE_EQ(s.exit_width_mm, 30.0);
-  EXPECT_DOUBLE_EQ(s.obstacle_size, 4.0);
+  EXPECT_DOUBLE_EQ(s.obstacle_size_d, 4.0);
   EXPECT_FALSE(s.contact.friction);
   EXPECT_EQ(s.seed, 7u);
   EXPECT_EQ(s.exit_spheres, 3);  // exit.spheres_removed of the file still wins over the width

@@ -82,7 +82,7 @@ TEST(DemScene, DerivedValuesFollowTheRules) {
   const Scene s = scene_from_config(ptv::Config::parse("[contact]\nkn = 2e5\n", "soft.toml"));
   EXPECT_NEAR(s.contact.gn, 29.32, 0.01);  // 1850 (1e-3)^0.6
   EXPECT_EQ(s.exit_spheres, 4);            // round(25 / 6.35)
-  EXPECT_NEAR(s.dt, s.t_c / 50, 1e-15);    // dt = t_c / N
+  EXPECT_NEAR(s.dt_sqrt_d_g, s.t_c_sqrt_d_g / 50, 1e-15);    // dt = t_c / N
   EXPECT_NEAR(s.t_unit_s(), 0.025446, 1e-5);
   EXPECT_NEAR(s.grain_mass_g(), 1.0725, 1e-3);
 }
@@ -284,7 +284,7 @@ TEST(DemFill, LatticeFillsFromTheFloorAroundTheObstacleWithoutOverlap) {
   EXPECT_EQ(pour.fill_method, FillMethod::pour);
   const Scene s = lattice_scene({"fill.method=lattice"});
   ASSERT_EQ(s.fill_method, FillMethod::lattice);
-  EXPECT_DOUBLE_EQ(s.lattice_spacing, 1.1);
+  EXPECT_DOUBLE_EQ(s.lattice_spacing_d, 1.1);
   std::mt19937_64 rng(s.seed);
   const World w = build_silo(s, rng);
   ASSERT_EQ(static_cast<int>(w.grains.size()), s.n_grains);
@@ -296,7 +296,7 @@ TEST(DemFill, LatticeFillsFromTheFloorAroundTheObstacleWithoutOverlap) {
     const double x = w.grains.x[i], y = w.grains.y[i];
     y_min = std::min(y_min, y);
     EXPECT_GE(x, 0.5) << i;
-    EXPECT_LE(x, s.box_width - 0.5) << i;
+    EXPECT_LE(x, s.box_width_d - 0.5) << i;
     for (std::size_t k = 0; k < w.fixed.size(); ++k)
       EXPECT_GE(std::hypot(x - w.fixed.x[k], y - w.fixed.y[k]), 1.0) << "grain " << i << " overlaps fixed sphere " << k;
     for (std::size_t j = i + 1; j < w.grains.size(); ++j)
@@ -304,7 +304,7 @@ TEST(DemFill, LatticeFillsFromTheFloorAroundTheObstacleWithoutOverlap) {
     below_obstacle += y < g.obstacle_bottom - 0.5;
     beside_obstacle += y > g.obstacle_bottom && y < g.obstacle_top && std::fabs(x - g.x_axis) > g.obstacle_half_width;
   }
-  EXPECT_NEAR(y_min, g.y_floor_surface + 0.6, s.jitter + 1e-12);  // first row 0.1 d above the floor
+  EXPECT_NEAR(y_min, g.y_floor_surface + 0.6, s.jitter_d + 1e-12);  // first row 0.1 d above the floor
   // Rows at y = 1.6 and 2.7 d lie wholly below the bar's lowest point (4 d): 2 full rows of 10.
   EXPECT_EQ(below_obstacle, 20);
   EXPECT_GT(beside_obstacle, 0);
@@ -323,6 +323,6 @@ TEST(DemFill, LatticeFillSettlesThenOpens) {
   SiloRun run(s, c);
   ASSERT_TRUE(run.run());
   EXPECT_TRUE(run.result().settled);
-  EXPECT_LT(run.result().fill_time, s.fill_max_time);
-  EXPECT_LT(run.result().settle_ke_per_grain, s.settle_ke_per_grain);
+  EXPECT_LT(run.result().fill_time, s.fill_max_time_sqrt_d_g);
+  EXPECT_LT(run.result().settle_ke_per_grain, s.settle_ke_per_grain_mgd);
 }

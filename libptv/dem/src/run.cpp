@@ -69,11 +69,11 @@ std::unique_ptr<SiloRun> SiloRun::resume(const Scene& scene, const RunControl& c
 
 IntegratorOptions integrator_options(const Scene& scene, int threads) {
   IntegratorOptions o;
-  o.dt = scene.dt;
-  o.skin = scene.skin;
-  o.max_overlap = scene.max_overlap;
-  o.max_speed = scene.max_speed;
-  o.t_c = scene.t_c;
+  o.dt = scene.dt_sqrt_d_g;
+  o.skin = scene.skin_d;
+  o.max_overlap = scene.max_overlap_d;
+  o.max_speed = scene.max_speed_sqrt_g_d;
+  o.t_c = scene.t_c_sqrt_d_g;
   o.threads = threads;
   return o;
 }
@@ -121,7 +121,7 @@ bool SiloRun::run() {
         // The flow window has closed: grains left on the heaps and on the obstacle are not a clog.
         result_.end_reason = "discharged down to fewer than discharge.min_grains_fraction of the grains; flow stopped";
         phase_ = Phase::done;
-      } else if (ke < scene_.clog_ke_per_grain || t - last_exit_s_ >= 4 * scene_.clog_no_outflow_s) {
+      } else if (ke < scene_.clog_ke_per_grain_mgd || t - last_exit_s_ >= 4 * scene_.clog_no_outflow_s) {
         ClogEvent c;
         c.time_s = t;
         c.last_exit_s = last_exit_s_;
@@ -152,9 +152,9 @@ bool SiloRun::run() {
 }
 
 void SiloRun::fill_phase() {
-  const auto chunk = std::max<std::int64_t>(1, std::llround(0.5 / scene_.dt));
+  const auto chunk = std::max<std::int64_t>(1, std::llround(0.5 / scene_.dt_sqrt_d_g));
   const auto n = static_cast<double>(world_.grains.size());
-  Progress progress("dem fill", std::llround(scene_.fill_max_time / 0.5), "chunks", control_.progress, 2.0);
+  Progress progress("dem fill", std::llround(scene_.fill_max_time_sqrt_d_g / 0.5), "chunks", control_.progress, 2.0);
   while (phase_ == Phase::fill) {
     const double w0 = wall_now();
     integ_->run(chunk);
@@ -164,11 +164,11 @@ void SiloRun::fill_phase() {
     const double ke = integ_->kinetic_energy() / n;
     char buf[160];
     std::snprintf(buf, sizeof buf, "t = %.1f sqrt(d/g), KE/grain = %.3g (settled below %.3g), %.3g grain-steps/s",
-                  world_.time, ke, scene_.settle_ke_per_grain,
+                  world_.time, ke, scene_.settle_ke_per_grain_mgd,
                   result_.wall_s > 0 ? result_.grain_steps / result_.wall_s : 0.0);
     progress.update(std::llround(world_.time / 0.5), buf);
-    const bool settled = world_.time >= scene_.fill_min_time && ke < scene_.settle_ke_per_grain;
-    if (settled || world_.time >= scene_.fill_max_time) {
+    const bool settled = world_.time >= scene_.fill_min_time_sqrt_d_g && ke < scene_.settle_ke_per_grain_mgd;
+    if (settled || world_.time >= scene_.fill_max_time_sqrt_d_g) {
       result_.settled = settled;
       result_.fill_time = world_.time;
       result_.settle_ke_per_grain = ke;
@@ -187,8 +187,8 @@ void SiloRun::open_exit() {
   last_exit_s_ = 0;
   window_start_s_ = scene_.skip_initial_s;
   const double frame_time = 1.0 / scene_.fps / scene_.t_unit_s();  // sqrt(d/g)
-  result_.frame_steps = std::max<std::int64_t>(1, std::llround(frame_time / scene_.dt));
-  result_.frame_interval_s = static_cast<double>(result_.frame_steps) * scene_.dt * scene_.t_unit_s();
+  result_.frame_steps = std::max<std::int64_t>(1, std::llround(frame_time / scene_.dt_sqrt_d_g));
+  result_.frame_interval_s = static_cast<double>(result_.frame_steps) * scene_.dt_sqrt_d_g * scene_.t_unit_s();
   phase_ = Phase::discharge;
   record_frame();
 }
@@ -204,7 +204,7 @@ void SiloRun::remove_exited() {
   bool any = false;
   const double t = now_s();
   for (std::size_t i = 0; i < g.size(); ++i)
-    if (g.y[i] < -scene_.removal_depth) {
+    if (g.y[i] < -scene_.removal_depth_d) {
       out[i] = 1;
       any = true;
       result_.exit_times_s.push_back(t);
@@ -231,9 +231,9 @@ void SiloRun::kick() {
   std::uniform_real_distribution<double> u(-0.25, 0.25);
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double dx = g.x[i] - geometry_.x_axis, dy = g.y[i] - geometry_.y_floor_surface;
-    if (dx * dx + dy * dy < scene_.kick_radius * scene_.kick_radius) {
-      g.vy[i] = scene_.kick_speed;
-      g.vx[i] += u(rng_) * scene_.kick_speed;
+    if (dx * dx + dy * dy < scene_.kick_radius_d * scene_.kick_radius_d) {
+      g.vy[i] = scene_.kick_speed_sqrt_g_d;
+      g.vx[i] += u(rng_) * scene_.kick_speed_sqrt_g_d;
     }
   }
   ++kicks_;
@@ -295,7 +295,7 @@ void SiloRun::save_checkpoint() const {
   o.write(kMagic, sizeof kMagic);
   write_pod(o, scene_.seed);
   write_pod(o, static_cast<std::int64_t>(scene_.n_grains));
-  write_pod(o, scene_.dt);
+  write_pod(o, scene_.dt_sqrt_d_g);
   write_pod(o, scene_.contact.kn);
   write_str(o, scene_.as_json.dump());
   write_pod(o, static_cast<std::uint8_t>(phase_));
@@ -345,7 +345,7 @@ void SiloRun::load_checkpoint() {
   const auto n = read_pod<std::int64_t>(in);
   const auto dt = read_pod<double>(in);
   const auto kn = read_pod<double>(in);
-  if (seed != scene_.seed || n != scene_.n_grains || dt != scene_.dt || kn != scene_.contact.kn)
+  if (seed != scene_.seed || n != scene_.n_grains || dt != scene_.dt_sqrt_d_g || kn != scene_.contact.kn)
     throw InputError(describe(checkpoint_path().string(),
                               "checkpoint was written for a different scene (seed, grains.count, dt or kn differ)"));
   const auto saved_scene = nlohmann::json::parse(read_str(in), nullptr, false);

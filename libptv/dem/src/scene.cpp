@@ -84,8 +84,8 @@ void read_geometry(const Config& c, Scene& s) {
     check(*v >= 0, c.where("seed"), "must be >= 0 (" + std::to_string(*v) + ")");
     s.seed = static_cast<std::uint64_t>(*v);
   }
-  s.box_width = c.get_positive("box.width", s.box_width);
-  s.box_height = c.get_positive("box.height", s.box_height);
+  s.box_width_d = c.get_positive("box.width", s.box_width_d);
+  s.box_height_d = c.get_positive("box.height", s.box_height_d);
   for (const char* k : {"box.width", "box.height"})
     if (c.has(k))
       check(*c.get_double(k) <= kMaxBox_d, c.where(k), "must be at most 1e4 d (" + num(*c.get_double(k)) + ")");
@@ -106,10 +106,10 @@ void read_geometry(const Config& c, Scene& s) {
   check(s.exit_spheres > 0, c.where("exit.width_mm"), "rounds to 0 removed spheres (" + std::to_string(s.exit_width_mm) + " mm)");
   s.obstacle = parse_shape(c.get_string("obstacle.shape", "none"), c.where("obstacle.shape"));
   s.obstacle_height_mm = c.get_positive("obstacle.height_mm", s.obstacle_height_mm);
-  s.obstacle_size = c.get_positive("obstacle.size", s.obstacle_size);
+  s.obstacle_size_d = c.get_positive("obstacle.size", s.obstacle_size_d);
   // In sphere diameters, rounded to a count of outline spheres: 4294967297 wrapped to one, 1e308 to none.
-  check(s.obstacle_size >= 1 && s.obstacle_size <= kMaxBox_d, c.where("obstacle.size"),
-        "must be in [1, 1e4] d (" + num(s.obstacle_size) + ")");
+  check(s.obstacle_size_d >= 1 && s.obstacle_size_d <= kMaxBox_d, c.where("obstacle.size"),
+        "must be in [1, 1e4] d (" + num(s.obstacle_size_d) + ")");
 }
 
 // The contact law and its constants.
@@ -143,41 +143,42 @@ void read_contact(const Config& c, Scene& s) {
 
 // Time step, fill, discharge, clogs and unclog kicks.
 void read_time_fill_discharge(const Config& c, Scene& s) {
-  if (c.has("time.dt")) s.dt = c.get_positive("time.dt", 0.0);
+  if (c.has("time.dt")) s.dt_sqrt_d_g = c.get_positive("time.dt", 0.0);
   s.steps_per_collision = c.get_positive("time.steps_per_collision", s.steps_per_collision);
-  s.reference_speed = c.get_positive("time.reference_speed", s.reference_speed);
+  s.reference_speed_sqrt_g_d = c.get_positive("time.reference_speed", s.reference_speed_sqrt_g_d);
 
   const std::string fill = c.get_string("fill.method", "pour");
   if (fill == "lattice") s.fill_method = FillMethod::lattice;
   else if (fill != "pour")
     throw ConfigError(c.where("fill.method") + ": must be \"pour\" or \"lattice\", got \"" + fill + "\"");
   // LAMMPS's fill of the reference runs: a 1.1 d square lattice.
-  s.lattice_spacing =
-      c.get_positive("fill.lattice_spacing", s.fill_method == FillMethod::lattice ? 1.1 : s.lattice_spacing);
-  s.jitter = c.get_double("fill.jitter", s.jitter);
-  require_non_negative(s.jitter, c.where("fill.jitter"));
-  s.settle_ke_per_grain = c.get_positive("fill.settle_ke_per_grain", s.settle_ke_per_grain);
-  s.fill_min_time = c.get_double("fill.min_time", s.fill_min_time);
-  require_non_negative(s.fill_min_time, c.where("fill.min_time"));
-  s.fill_max_time = c.get_positive("fill.max_time", s.fill_max_time);
+  s.lattice_spacing_d =
+      c.get_positive("fill.lattice_spacing", s.fill_method == FillMethod::lattice ? 1.1 : s.lattice_spacing_d);
+  s.jitter_d = c.get_double("fill.jitter", s.jitter_d);
+  require_non_negative(s.jitter_d, c.where("fill.jitter"));
+  s.settle_ke_per_grain_mgd = c.get_positive("fill.settle_ke_per_grain", s.settle_ke_per_grain_mgd);
+  s.fill_min_time_sqrt_d_g = c.get_double("fill.min_time", s.fill_min_time_sqrt_d_g);
+  require_non_negative(s.fill_min_time_sqrt_d_g, c.where("fill.min_time"));
+  s.fill_max_time_sqrt_d_g = c.get_positive("fill.max_time", s.fill_max_time_sqrt_d_g);
   // The fill runs until settled or fill.max_time: bound both (1e9 sqrt(d/g) was an ETA of 1.9e7 s).
-  check(s.fill_max_time <= kMaxFillTime, c.where("fill.max_time"), "must be at most 1e5 sqrt(d/g) (" + num(s.fill_max_time) + ")");
-  check(s.fill_min_time <= s.fill_max_time, c.where("fill.min_time"),
-        num(s.fill_min_time) + " is above fill.max_time = " + num(s.fill_max_time));
-  check(s.settle_ke_per_grain >= kMinSettleKe, c.where("fill.settle_ke_per_grain"),
-        "must be at least 1e-12 m g d (" + num(s.settle_ke_per_grain) + "): below round-off, the fill never settles");
+  check(s.fill_max_time_sqrt_d_g <= kMaxFillTime, c.where("fill.max_time"),
+        "must be at most 1e5 sqrt(d/g) (" + num(s.fill_max_time_sqrt_d_g) + ")");
+  check(s.fill_min_time_sqrt_d_g <= s.fill_max_time_sqrt_d_g, c.where("fill.min_time"),
+        num(s.fill_min_time_sqrt_d_g) + " is above fill.max_time = " + num(s.fill_max_time_sqrt_d_g));
+  check(s.settle_ke_per_grain_mgd >= kMinSettleKe, c.where("fill.settle_ke_per_grain"),
+        "must be at least 1e-12 m g d (" + num(s.settle_ke_per_grain_mgd) + "): below round-off, the fill never settles");
   s.max_time_s = c.get_positive("discharge.max_time_s", s.max_time_s);
-  s.removal_depth = c.get_positive("discharge.removal_depth", s.removal_depth);
+  s.removal_depth_d = c.get_positive("discharge.removal_depth", s.removal_depth_d);
   s.skip_initial_s = c.get_double("discharge.skip_initial_s", s.skip_initial_s);
   require_non_negative(s.skip_initial_s, c.where("discharge.skip_initial_s"));
   s.min_grains_fraction = c.get_double("discharge.min_grains_fraction", s.min_grains_fraction);
   check(s.min_grains_fraction >= 0 && s.min_grains_fraction < 1, c.where("discharge.min_grains_fraction"),
         "must be in [0, 1)");
   s.clog_no_outflow_s = c.get_positive("clog.no_outflow_s", s.clog_no_outflow_s);
-  s.clog_ke_per_grain = c.get_positive("clog.ke_per_grain", s.clog_ke_per_grain);
+  s.clog_ke_per_grain_mgd = c.get_positive("clog.ke_per_grain", s.clog_ke_per_grain_mgd);
   s.unclog = c.get_bool("unclog.enabled", s.unclog);
-  s.kick_radius = c.get_positive("unclog.radius", s.kick_radius);
-  s.kick_speed = c.get_positive("unclog.speed", s.kick_speed);
+  s.kick_radius_d = c.get_positive("unclog.radius", s.kick_radius_d);
+  s.kick_speed_sqrt_g_d = c.get_positive("unclog.speed", s.kick_speed_sqrt_g_d);
   if (auto v = c.get_int_in("unclog.max_kicks", 0, 1000000000)) s.max_kicks = static_cast<int>(*v);
 }
 
@@ -197,9 +198,9 @@ void read_output(const Config& c, Scene& s) {
       check(*n > 0 && *n <= 100000, c.where(k), "must be in 1..100000 px (" + std::to_string(*n) + ")");
       *v = static_cast<int>(*n);
     }
-  s.skin = c.get_positive("stability.skin", s.skin);
-  s.max_overlap = c.get_positive("stability.max_overlap", s.max_overlap);
-  s.max_speed = c.get_positive("stability.max_speed", s.max_speed);
+  s.skin_d = c.get_positive("stability.skin", s.skin_d);
+  s.max_overlap_d = c.get_positive("stability.max_overlap", s.max_overlap_d);
+  s.max_speed_sqrt_g_d = c.get_positive("stability.max_speed", s.max_speed_sqrt_g_d);
 }
 
 }  // namespace
@@ -279,42 +280,43 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
 
 void finalize_scene(Scene& s, const std::string& where) {
   auto key = [&](const char* k) { return where + ": key '" + k + "'"; };
-  check(s.box_width >= s.exit_spheres + 2, key("box.width"),
-        "box of " + std::to_string(s.box_width) + " d cannot hold an exit of " + std::to_string(s.exit_spheres) + " spheres");
-  check(s.lattice_spacing - 2 * s.jitter > 1.0, key("fill.lattice_spacing"),
+  check(s.box_width_d >= s.exit_spheres + 2, key("box.width"),
+        "box of " + std::to_string(s.box_width_d) + " d cannot hold an exit of " + std::to_string(s.exit_spheres) + " spheres");
+  check(s.lattice_spacing_d - 2 * s.jitter_d > 1.0, key("fill.lattice_spacing"),
         "spacing - 2 jitter must exceed 1 d so that the initial grains do not overlap");
   const SiloGeometry g = silo_geometry(s);
   if (s.obstacle != ObstacleShape::none) {
-    check(g.obstacle_half_width <= 0.5 * s.box_width - 1, key("obstacle.size"),
-          "obstacle of " + std::to_string(s.obstacle_size) + " d does not fit in the box");
-    check(g.obstacle_top + 2 < g.y_floor_surface + s.box_height, key("obstacle.height_mm"),
+    check(g.obstacle_half_width <= 0.5 * s.box_width_d - 1, key("obstacle.size"),
+          "obstacle of " + std::to_string(s.obstacle_size_d) + " d does not fit in the box");
+    check(g.obstacle_top + 2 < g.y_floor_surface + s.box_height_d, key("obstacle.height_mm"),
           "obstacle above the box top (L = " + std::to_string(s.obstacle_height_mm) + " mm)");
   }
   const std::int64_t cap = hexagonal_capacity(s);
   if (s.n_grains > cap) {
     // Height needed: rows of ~box_width grains at sqrt(3)/2 pitch.
-    const double need = (static_cast<double>(s.n_grains) / (s.box_width - 0.5) + 1) * 0.8660254 + 1;
+    const double need = (static_cast<double>(s.n_grains) / (s.box_width_d - 0.5) + 1) * 0.8660254 + 1;
     char buf[400];
     std::snprintf(buf, sizeof buf,
                   "%d grains do not fit: a %.4g d x %.4g d box holds at most %lld in hexagonal packing; raise "
                   "box.height to at least ~%.0f d (the paper's 48 d holds ~1840, the settled bed of 1900 is ~53 d)",
-                  s.n_grains, s.box_width, s.box_height, static_cast<long long>(cap), std::ceil(need));
+                  s.n_grains, s.box_width_d, s.box_height_d, static_cast<long long>(cap), std::ceil(need));
     throw ConfigError(where + ": key 'grains.count': " + buf);
   }
   // Collision time at the reference speed (grain-grain, m_eff = 1/2, R_eff = 1/4).
-  s.t_c = two_body_collision(s.contact.law, s.contact.kn, s.contact.gn, 0.5, 0.25, s.reference_speed).t_c;
-  if (s.dt <= 0) s.dt = s.t_c / s.steps_per_collision;
-  check(s.t_c / s.dt >= kMinStepsPerCollision * (1 - 1e-12), key("time.dt"),
-        "dt = " + std::to_string(s.dt) + " is more than t_c/5 (t_c = " + std::to_string(s.t_c) +
-            " at v = " + std::to_string(s.reference_speed) + "): the contacts cannot be resolved; reduce dt");
+  s.t_c_sqrt_d_g =
+      two_body_collision(s.contact.law, s.contact.kn, s.contact.gn, 0.5, 0.25, s.reference_speed_sqrt_g_d).t_c;
+  if (s.dt_sqrt_d_g <= 0) s.dt_sqrt_d_g = s.t_c_sqrt_d_g / s.steps_per_collision;
+  check(s.t_c_sqrt_d_g / s.dt_sqrt_d_g >= kMinStepsPerCollision * (1 - 1e-12), key("time.dt"),
+        "dt = " + std::to_string(s.dt_sqrt_d_g) + " is more than t_c/5 (t_c = " + std::to_string(s.t_c_sqrt_d_g) +
+            " at v = " + std::to_string(s.reference_speed_sqrt_g_d) + "): the contacts cannot be resolved; reduce dt");
   // Derived sizes: the discharge's step count and the frame interval.
   char buf[400];
-  const double step_s = s.dt * s.t_unit_s();
+  const double step_s = s.dt_sqrt_d_g * s.t_unit_s();
   const double steps = s.max_time_s / step_s;
   std::snprintf(buf, sizeof buf,
                 "%.4g s of discharge at dt = %.4g sqrt(d/g) = %.4g s (d = %.4g mm) is %.3g steps, more than 1e10: "
                 "shorten the discharge or check grains.diameter_mm and time.dt",
-                s.max_time_s, s.dt, step_s, s.diameter_mm, steps);
+                s.max_time_s, s.dt_sqrt_d_g, step_s, s.diameter_mm, steps);
   check(steps <= kMaxDischargeSteps, key("discharge.max_time_s"), buf);
   std::snprintf(buf, sizeof buf,
                 "one frame every %.4g s is longer than clog.no_outflow_s = %.4g s: the discharge is checked once per "
@@ -328,15 +330,16 @@ void finalize_scene(Scene& s, const std::string& where) {
 
 std::string describe_effects(const Scene& s) {
   std::ostringstream o;
-  const double tc_ref = two_body_collision(s.contact.law, s.kn_reference, s.gn_reference, 0.5, 0.25, s.reference_speed).t_c;
-  const double e = two_body_collision(s.contact.law, s.contact.kn, s.contact.gn, 0.5, 0.25, s.reference_speed).e;
+  const double tc_ref =
+      two_body_collision(s.contact.law, s.kn_reference, s.gn_reference, 0.5, 0.25, s.reference_speed_sqrt_g_d).t_c;
+  const double e = two_body_collision(s.contact.law, s.contact.kn, s.contact.gn, 0.5, 0.25, s.reference_speed_sqrt_g_d).e;
   char buf[512];
   std::snprintf(buf, sizeof buf, "law: %s (LAMMPS gran/%s/history), kn = %.4g, kt = %.4g, gn = %.4g%s, gt = %.4g\n",
                 s.contact.law == Law::hertz ? "hertz" : "hooke", s.contact.law == Law::hertz ? "hertz" : "hooke",
                 s.contact.kn, s.contact.kt, s.contact.gn, s.gn_from_softening ? " (softened)" : "", s.contact.gt);
   o << buf;
   std::snprintf(buf, sizeof buf, "  paper's stiff values: kn = %.4g, gn = %.4g (t_c = %.4g), restitution here e = %.4f at v = %g\n",
-                s.kn_reference, s.gn_reference, tc_ref, e, s.reference_speed);
+                s.kn_reference, s.gn_reference, tc_ref, e, s.reference_speed_sqrt_g_d);
   o << buf;
   if (s.contact.friction)
     std::snprintf(buf, sizeof buf, "friction: on (mu grain %.3g, wall %.3g, fixed spheres %.3g), tangential history on, rotation on\n",
@@ -346,24 +349,25 @@ std::string describe_effects(const Scene& s) {
   o << buf;
   const SiloGeometry g = silo_geometry(s);
   std::snprintf(buf, sizeof buf, "walls: flat side walls at x = 0 and %.4g d (%.1f mm); floor of fixed spheres, exit %d spheres = %.4g mm\n",
-                s.box_width, s.box_width * s.diameter_mm, s.exit_spheres, s.exit_spheres * s.diameter_mm);
+                s.box_width_d, s.box_width_d * s.diameter_mm, s.exit_spheres, s.exit_spheres * s.diameter_mm);
   o << buf;
   if (s.obstacle == ObstacleShape::none) {
     o << "obstacle: none (no obstacle contacts)\n";
   } else {
     std::snprintf(buf, sizeof buf, "obstacle: %s, size %.3g d (%.1f mm), L = %.4g mm = %.4g d (spheres from y = %.4g to %.4g d)\n",
-                  to_string(s.obstacle), s.obstacle_size, s.obstacle_size * s.diameter_mm, s.obstacle_height_mm,
+                  to_string(s.obstacle), s.obstacle_size_d, s.obstacle_size_d * s.diameter_mm, s.obstacle_height_mm,
                   s.obstacle_height_d(), g.obstacle_bottom, g.obstacle_top);
     o << buf;
   }
-  std::snprintf(buf, sizeof buf, "time step: dt = %.4g sqrt(d/g) = %.4g s, t_c = %.4g at v = %g, t_c/dt = %.1f\n", s.dt,
-                s.dt * s.t_unit_s(), s.t_c, s.reference_speed, s.t_c / s.dt);
+  std::snprintf(buf, sizeof buf, "time step: dt = %.4g sqrt(d/g) = %.4g s, t_c = %.4g at v = %g, t_c/dt = %.1f\n",
+                s.dt_sqrt_d_g, s.dt_sqrt_d_g * s.t_unit_s(), s.t_c_sqrt_d_g, s.reference_speed_sqrt_g_d,
+                s.t_c_sqrt_d_g / s.dt_sqrt_d_g);
   o << buf;
   std::snprintf(buf, sizeof buf, "grains: %d, d = %.4g mm, m = %.4g g; box %.4g x %.4g d; unclog kicks %s\n", s.n_grains,
-                s.diameter_mm, s.grain_mass_g(), s.box_width, s.box_height, s.unclog ? "on" : "off (run ends at the first clog)");
+                s.diameter_mm, s.grain_mass_g(), s.box_width_d, s.box_height_d, s.unclog ? "on" : "off (run ends at the first clog)");
   o << buf;
   std::snprintf(buf, sizeof buf, "fill: %s (%.3g d square lattice %s), settled with the exit closed\n",
-                to_string(s.fill_method), s.lattice_spacing,
+                to_string(s.fill_method), s.lattice_spacing_d,
                 s.fill_method == FillMethod::lattice ? "from the floor, around and below the obstacle"
                                                      : "above the obstacle, poured in");
   o << buf;

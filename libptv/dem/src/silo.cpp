@@ -13,7 +13,7 @@ constexpr double kRowPitch = 0.86602540378443864676;  // sqrt(3)/2
 
 SiloGeometry silo_geometry(const Scene& s) {
   SiloGeometry g;
-  g.x_axis = s.box_width / 2;
+  g.x_axis = s.box_width_d / 2;
   g.y_floor_surface = 1.0;
   g.exit_half_width = 0.5 * s.exit_spheres;
   if (s.obstacle != ObstacleShape::none) {
@@ -33,11 +33,11 @@ SiloGeometry silo_geometry(const Scene& s) {
 std::vector<std::array<double, 2>> obstacle_centres(const Scene& s, const SiloGeometry& g) {
   std::vector<std::array<double, 2>> out;
   const double y0 = g.y_floor_surface + s.obstacle_height_d() + 0.5;  // centre of the lowest spheres
-  const int n = static_cast<int>(std::lround(s.obstacle_size));
+  const int n = static_cast<int>(std::lround(s.obstacle_size_d));
   switch (s.obstacle) {
     case ObstacleShape::none: break;
     case ObstacleShape::circle: {
-      const double rc = 0.5 * (s.obstacle_size - 1.0);  // outline centres; outer diameter = size
+      const double rc = 0.5 * (s.obstacle_size_d - 1.0);  // outline centres; outer diameter = size
       const int m = static_cast<int>(std::lround(2 * units::pi * rc));
       const double yc = y0 + rc;
       for (int k = 0; k < m; ++k) {
@@ -67,8 +67,8 @@ std::int64_t hexagonal_capacity(const Scene& s) {
   std::int64_t count = 0;
   for (int row = 0;; ++row) {
     const double y = g.y_floor_surface + 0.5 + row * kRowPitch;
-    if (y > g.y_floor_surface + s.box_height - 0.5) break;
-    for (double x = 0.5 + 0.5 * (row % 2); x <= s.box_width - 0.5 + 1e-9; x += 1.0) {
+    if (y > g.y_floor_surface + s.box_height_d - 0.5) break;
+    for (double x = 0.5 + 0.5 * (row % 2); x <= s.box_width_d - 0.5 + 1e-9; x += 1.0) {
       bool free = true;
       for (const auto& c : obs)
         if (std::hypot(x - c[0], y - c[1]) < 1.0 - 1e-9) { free = false; break; }
@@ -83,14 +83,14 @@ World build_silo(const Scene& s, std::mt19937_64& rng) {
   World w;
   w.walls.enabled = true;
   w.walls.x_left = 0;
-  w.walls.x_right = s.box_width;
+  w.walls.x_right = s.box_width_d;
   // Floor: unit spheres centred on y = 0.5. With an even number of exit
   // spheres the axis falls between two spheres, with an odd number on one.
   const double offset = (s.exit_spheres % 2 == 0) ? 0.5 : 0.0;
   const int kmax = static_cast<int>(std::floor(g.x_axis - 0.5 - offset + 1e-9));
   for (int k = -kmax - (offset > 0 ? 1 : 0); k <= kmax; ++k) {
     const double x = g.x_axis + offset + k;
-    if (x < 0.5 - 1e-9 || x > s.box_width - 0.5 + 1e-9) continue;
+    if (x < 0.5 - 1e-9 || x > s.box_width_d - 0.5 + 1e-9) continue;
     const bool in_exit = std::fabs(x - g.x_axis) < g.exit_half_width;
     w.fixed.add(x, 0.5, 0.5, in_exit ? FixedSpheres::plug : FixedSpheres::floor);
   }
@@ -98,13 +98,13 @@ World build_silo(const Scene& s, std::mt19937_64& rng) {
 
   // Square lattice, jittered: above the obstacle (pour), or from just above
   // the floor with the sites the obstacle covers left empty (lattice).
-  const double a = s.lattice_spacing, jit = s.jitter;
+  const double a = s.lattice_spacing_d, jit = s.jitter_d;
   std::uniform_real_distribution<double> u(-jit, jit);
   const bool from_floor = s.fill_method == FillMethod::lattice;
   const double y_start = from_floor ? g.y_floor_surface + 0.5 + (a - 1.0)
                                     : std::max(g.y_floor_surface, g.obstacle_top) + 0.5 + a;
-  const int per_row = static_cast<int>(std::floor((s.box_width - 1.0 - 2 * jit) / a)) + 1;
-  const double x_first = 0.5 * (s.box_width - (per_row - 1) * a);
+  const int per_row = static_cast<int>(std::floor((s.box_width_d - 1.0 - 2 * jit) / a)) + 1;
+  const double x_first = 0.5 * (s.box_width_d - (per_row - 1) * a);
   const auto obstacle = from_floor ? obstacle_centres(s, g) : std::vector<std::array<double, 2>>{};
   // A jittered grain moves by < sqrt(2) jit: clear of the obstacle's unit spheres by a - 1.
   const double clearance = 1.0 + std::max(a - 1.0, 2 * jit);

@@ -41,9 +41,9 @@ RunInfo run_info(const Scene& s, int threads) {
                 {"mu_fixed", s.contact.mu_fixed},
                 {"kn_reference", s.kn_reference},
                 {"gn_reference", s.gn_reference},
-                {"dt", s.dt},
-                {"t_c", s.t_c},
-                {"reference_speed", s.reference_speed},
+                {"dt", s.dt_sqrt_d_g},
+                {"t_c", s.t_c_sqrt_d_g},
+                {"reference_speed", s.reference_speed_sqrt_g_d},
                 {"n_grains", s.n_grains},
                 {"diameter_mm", s.diameter_mm},
                 {"threads", threads},
@@ -129,12 +129,12 @@ void add_numerics(nlohmann::json& s, const Scene& scene, const RunResult& r, con
   s["gn"] = scene.contact.gn;
   s["kn_reference"] = scene.kn_reference;
   s["gn_reference"] = scene.gn_reference;
-  s["dt"] = scene.dt;
-  s["dt_s"] = scene.dt * scene.t_unit_s();
-  s["t_c"] = scene.t_c;
-  s["t_c_over_dt"] = scene.t_c / scene.dt;
+  s["dt"] = scene.dt_sqrt_d_g;
+  s["dt_s"] = scene.dt_sqrt_d_g * scene.t_unit_s();
+  s["t_c"] = scene.t_c_sqrt_d_g;
+  s["t_c_over_dt"] = scene.t_c_sqrt_d_g / scene.dt_sqrt_d_g;
   s["restitution"] =
-      two_body_collision(scene.contact.law, scene.contact.kn, scene.contact.gn, 0.5, 0.25, scene.reference_speed).e;
+      two_body_collision(scene.contact.law, scene.contact.kn, scene.contact.gn, 0.5, 0.25, scene.reference_speed_sqrt_g_d).e;
   s["softening_note"] = "statistics of a run at kn = " + number(scene.contact.kn) + " (paper: " +
                         number(scene.kn_reference) + "); Tgx falls with stiffer kn";
   s["frame_interval_s"] = r.frame_interval_s;
@@ -245,7 +245,7 @@ CellOutline cell_outline(const Scene& s) {
   const auto g = silo_geometry(s);
   const double d = s.diameter_mm;
   CellOutline c;
-  c.walls_x_mm = std::array<double, 2>{-g.x_axis * d, (s.box_width - g.x_axis) * d};
+  c.walls_x_mm = std::array<double, 2>{-g.x_axis * d, (s.box_width_d - g.x_axis) * d};
   c.exit_width_mm = 2 * g.exit_half_width * d;
   for (const auto& p : obstacle_centres(s, g))
     c.obstacle_circles_mm.push_back({(p[0] - g.x_axis) * d, -(p[1] - g.y_floor_surface) * d, 0.5 * d});

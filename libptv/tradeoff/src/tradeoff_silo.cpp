@@ -82,8 +82,8 @@ SiloRunResult run_silo(const TradeoffSilo& silo, double kn, double steps_per_col
 
   const dem::RunResult& res = run.result();
   r.kn = scene.contact.kn;
-  r.dt_s = scene.dt * scene.t_unit_s();
-  r.t_c_over_dt = scene.t_c / scene.dt;
+  r.dt_s = scene.dt_sqrt_d_g * scene.t_unit_s();
+  r.t_c_over_dt = scene.t_c_sqrt_d_g / scene.dt_sqrt_d_g;
   r.simulated_s = run.world().time * scene.t_unit_s();  // the world's clock starts with the fill
   r.grain_steps = res.grain_steps;
   r.frames = res.frames;

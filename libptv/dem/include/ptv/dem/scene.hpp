@@ -4,6 +4,14 @@
 // Scene files are TOML with lengths in grain diameters d (mm where the key
 // says so); every key, unit and default is listed in docs/dem.md. Deep checks
 // happen once, in validate_scene(), with messages naming file, key and value.
+//
+// Scene's fields name their unit by a suffix (the file's keys stay as
+// docs/dem.md lists them): _mm, _s, _px, _kg_m3 physical; the DEM's own units
+// (docs/dem.md, "Units"): _d a length in grain diameters d, _sqrt_d_g a time
+// in sqrt(d/g), _sqrt_g_d a speed in sqrt(g d), _mgd an energy in m g d.
+// Counts, fractions, the frame rate (fps) and switches have none;
+// kn_reference and gn_reference are in ContactParams' units (contact.hpp),
+// which depend on the contact law.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -32,8 +40,8 @@ struct Scene {
   std::uint64_t seed = 1;
 
   // [box]
-  double box_width = 34;   ///< d, between the flat side walls
-  double box_height = 76;  ///< d, above the floor surface; the settled bed must fit
+  double box_width_d = 34;   ///< between the flat side walls
+  double box_height_d = 76;  ///< above the floor surface; the settled bed must fit
 
   // [grains]
   int n_grains = 1900;
@@ -47,7 +55,7 @@ struct Scene {
   // [obstacle]
   ObstacleShape obstacle = ObstacleShape::none;
   double obstacle_height_mm = 45;  ///< L: floor surface -> obstacle's lowest point, mm
-  double obstacle_size = 8;        ///< d (circle diameter, triangle side, bar length)
+  double obstacle_size_d = 8;      ///< circle diameter, triangle side, bar length
 
   // [contact]
   ContactParams contact;           ///< law, kn, kt, gn, gt, friction, mu's
@@ -56,33 +64,33 @@ struct Scene {
   bool gn_from_softening = false;  ///< gn was derived from the softening rule
 
   // [time]
-  double dt = 0;                   ///< sqrt(d/g); 0 -> t_c / steps_per_collision
+  double dt_sqrt_d_g = 0;          ///< 0 -> t_c / steps_per_collision
   double steps_per_collision = 50; ///< N in dt = t_c / N
-  double reference_speed = 3;      ///< impact speed (sqrt(g d)) at which the Hertz t_c is taken
-  double t_c = 0;                  ///< derived: collision time at reference_speed, grain-grain
+  double reference_speed_sqrt_g_d = 3;  ///< impact speed at which the Hertz t_c is taken
+  double t_c_sqrt_d_g = 0;         ///< derived: collision time at reference_speed, grain-grain
 
   // [fill]
   FillMethod fill_method = FillMethod::pour;
-  double lattice_spacing = 1.05;   ///< d, of the initial loose lattice (method lattice: 1.1 by default)
-  double jitter = 0.02;            ///< d, uniform random offset of each lattice site
-  double settle_ke_per_grain = 1e-4;  ///< m g d: settled when mean kinetic energy drops below
-  double fill_min_time = 10;       ///< sqrt(d/g)
-  double fill_max_time = 400;      ///< sqrt(d/g); open anyway after this (reported)
+  double lattice_spacing_d = 1.05; ///< of the initial loose lattice (method lattice: 1.1 by default)
+  double jitter_d = 0.02;          ///< uniform random offset of each lattice site
+  double settle_ke_per_grain_mgd = 1e-4;  ///< settled when mean kinetic energy drops below
+  double fill_min_time_sqrt_d_g = 10;
+  double fill_max_time_sqrt_d_g = 400;  ///< open anyway after this (reported)
 
   // [discharge]
   double max_time_s = 120;         ///< physical seconds after opening
-  double removal_depth = 1;        ///< d below the floor spheres' bottom: grain removed and counted
+  double removal_depth_d = 1;      ///< below the floor spheres' bottom: grain removed and counted
   double skip_initial_s = 0.5;     ///< s after opening (and after a kick) excluded from flow windows
   double min_grains_fraction = 0.3;///< flow window closes when fewer grains than this fraction remain
 
   // [clog]
   double clog_no_outflow_s = 0.5;  ///< s without an exit ...
-  double clog_ke_per_grain = 1e-4; ///< ... and mean kinetic energy below this (m g d) -> clog
+  double clog_ke_per_grain_mgd = 1e-4;  ///< ... and mean kinetic energy below this -> clog
 
   // [unclog]
   bool unclog = false;             ///< false: the run ends at the first clog (paper's protocol)
-  double kick_radius = 5;          ///< d around the exit centre
-  double kick_speed = 1.5;         ///< sqrt(g d), upward
+  double kick_radius_d = 5;        ///< around the exit centre
+  double kick_speed_sqrt_g_d = 1.5;  ///< upward
   int max_kicks = 200;
 
   // [output]
@@ -92,9 +100,9 @@ struct Scene {
   std::int64_t checkpoint_every_steps = 1000000;
 
   // [stability]
-  double skin = 0.3;               ///< d, Verlet skin
-  double max_overlap = 0.2;        ///< d
-  double max_speed = 50;           ///< sqrt(g d)
+  double skin_d = 0.3;             ///< Verlet skin
+  double max_overlap_d = 0.2;
+  double max_speed_sqrt_g_d = 50;
 
   // [camera] the nominal camera the DEM is seen through (`ptv render`, pixel exit position)
   double camera_mm_per_px = 0.26;  ///< mm per pixel (the paper's)
