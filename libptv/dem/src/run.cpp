@@ -20,6 +20,30 @@ constexpr double kLoadcellInterval_s = 0.01;  // 100 samples/s
 double wall_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+// Load cell: the cumulative discharged mass (g) at 100 samples/s, sampled up to time t (s).
+void sample_loadcell(RunResult& r, double t, double grain_mass_g) {
+  while (static_cast<double>(r.loadcell.size()) * kLoadcellInterval_s <= t) {
+    const double ts = static_cast<double>(r.loadcell.size()) * kLoadcellInterval_s;
+    const auto out = std::upper_bound(r.exit_times_s.begin(), r.exit_times_s.end(), ts) - r.exit_times_s.begin();
+    r.loadcell.push_back({ts, static_cast<double>(out) * grain_mass_g});
+  }
+}
+
+// The discharge's progress line at time t (s).
+std::string discharge_line(double t, const RunResult& r, std::int64_t n_left) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "t = %.2f s, %.3g grain-steps/s, %lld left, %zu clogs", t,
+                r.wall_s > 0 ? r.grain_steps / r.wall_s : 0.0, static_cast<long long>(n_left), r.clogs.size());
+  return buf;
+}
+
+// Whether any grain lies above the opening (|x - axis| < half the exit's width, d).
+bool any_grain_above_exit(const World& world, const SiloGeometry& geometry) {
+  for (std::size_t i = 0; i < world.grains.size(); ++i)
+    if (std::fabs(world.grains.x[i] - geometry.x_axis) < geometry.exit_half_width) return true;
+  return false;
+}
 }  // namespace
 
 SiloRun::SiloRun(const Scene& scene, const RunControl& control)
@@ -45,11 +69,11 @@ std::unique_ptr<SiloRun> SiloRun::resume(const Scene& scene, const RunControl& c
 
 IntegratorOptions integrator_options(const Scene& scene, int threads) {
   IntegratorOptions o;
-  o.dt = scene.dt;
-  o.skin = scene.skin;
-  o.max_overlap = scene.max_overlap;
-  o.max_speed = scene.max_speed;
-  o.t_c = scene.t_c;
+  o.dt = scene.dt_sqrt_d_g;
+  o.skin = scene.skin_d;
+  o.max_overlap = scene.max_overlap_d;
+  o.max_speed = scene.max_speed_sqrt_g_d;
+  o.t_c = scene.t_c_sqrt_d_g;
   o.threads = threads;
   return o;
 }
@@ -75,24 +99,12 @@ bool SiloRun::run() {
     remove_exited();
     record_frame();
     const double t = now_s();
-    // Load cell: cumulative discharged mass at 100 samples/s.
-    while (static_cast<double>(result_.loadcell.size()) * kLoadcellInterval_s <= t) {
-      const double ts = static_cast<double>(result_.loadcell.size()) * kLoadcellInterval_s;
-      const auto out = std::upper_bound(result_.exit_times_s.begin(), result_.exit_times_s.end(), ts) -
-                       result_.exit_times_s.begin();
-      result_.loadcell.push_back({ts, static_cast<double>(out) * scene_.grain_mass_g()});
-    }
+    sample_loadcell(result_, t, scene_.grain_mass_g());
     const auto n_left = static_cast<std::int64_t>(world_.grains.size());
     const double min_left = scene_.min_grains_fraction * static_cast<double>(n0);
     if (!window_open_ && t >= window_start_s_ && static_cast<double>(n_left) >= min_left) window_open_ = true;
     if (window_open_ && static_cast<double>(n_left) < min_left) close_window(t);
-    {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "t = %.2f s, %.3g grain-steps/s, %lld left, %zu clogs", t,
-                    result_.wall_s > 0 ? result_.grain_steps / result_.wall_s : 0.0, static_cast<long long>(n_left),
-                    result_.clogs.size());
-      progress.update(n0 - n_left, buf);
-    }
+    progress.update(n0 - n_left, discharge_line(t, result_, n_left));
     if (n_left == 0) {
       result_.end_reason = "all grains discharged";
       phase_ = Phase::done;
@@ -102,17 +114,14 @@ bool SiloRun::run() {
     } else if (t - last_exit_s_ >= scene_.clog_no_outflow_s) {
       const double ke = integ_->kinetic_energy() / static_cast<double>(n_left);
       // No grain above the opening: the rest lies beside the exit, the silo is empty (not a clog).
-      bool above_exit = false;
-      for (std::size_t i = 0; i < world_.grains.size() && !above_exit; ++i)
-        above_exit = std::fabs(world_.grains.x[i] - geometry_.x_axis) < geometry_.exit_half_width;
-      if (!above_exit) {
+      if (!any_grain_above_exit(world_, geometry_)) {
         result_.end_reason = "discharged (the remaining grains rest beside the exit)";
         phase_ = Phase::done;
       } else if (static_cast<double>(n_left) < min_left) {
         // The flow window has closed: grains left on the heaps and on the obstacle are not a clog.
         result_.end_reason = "discharged down to fewer than discharge.min_grains_fraction of the grains; flow stopped";
         phase_ = Phase::done;
-      } else if (ke < scene_.clog_ke_per_grain || t - last_exit_s_ >= 4 * scene_.clog_no_outflow_s) {
+      } else if (ke < scene_.clog_ke_per_grain_mgd || t - last_exit_s_ >= 4 * scene_.clog_no_outflow_s) {
         ClogEvent c;
         c.time_s = t;
         c.last_exit_s = last_exit_s_;
@@ -143,9 +152,9 @@ bool SiloRun::run() {
 }
 
 void SiloRun::fill_phase() {
-  const auto chunk = std::max<std::int64_t>(1, std::llround(0.5 / scene_.dt));
+  const auto chunk = std::max<std::int64_t>(1, std::llround(0.5 / scene_.dt_sqrt_d_g));
   const auto n = static_cast<double>(world_.grains.size());
-  Progress progress("dem fill", std::llround(scene_.fill_max_time / 0.5), "chunks", control_.progress, 2.0);
+  Progress progress("dem fill", std::llround(scene_.fill_max_time_sqrt_d_g / 0.5), "chunks", control_.progress, 2.0);
   while (phase_ == Phase::fill) {
     const double w0 = wall_now();
     integ_->run(chunk);
@@ -155,11 +164,11 @@ void SiloRun::fill_phase() {
     const double ke = integ_->kinetic_energy() / n;
     char buf[160];
     std::snprintf(buf, sizeof buf, "t = %.1f sqrt(d/g), KE/grain = %.3g (settled below %.3g), %.3g grain-steps/s",
-                  world_.time, ke, scene_.settle_ke_per_grain,
+                  world_.time, ke, scene_.settle_ke_per_grain_mgd,
                   result_.wall_s > 0 ? result_.grain_steps / result_.wall_s : 0.0);
     progress.update(std::llround(world_.time / 0.5), buf);
-    const bool settled = world_.time >= scene_.fill_min_time && ke < scene_.settle_ke_per_grain;
-    if (settled || world_.time >= scene_.fill_max_time) {
+    const bool settled = world_.time >= scene_.fill_min_time_sqrt_d_g && ke < scene_.settle_ke_per_grain_mgd;
+    if (settled || world_.time >= scene_.fill_max_time_sqrt_d_g) {
       result_.settled = settled;
       result_.fill_time = world_.time;
       result_.settle_ke_per_grain = ke;
@@ -178,8 +187,8 @@ void SiloRun::open_exit() {
   last_exit_s_ = 0;
   window_start_s_ = scene_.skip_initial_s;
   const double frame_time = 1.0 / scene_.fps / scene_.t_unit_s();  // sqrt(d/g)
-  result_.frame_steps = std::max<std::int64_t>(1, std::llround(frame_time / scene_.dt));
-  result_.frame_interval_s = static_cast<double>(result_.frame_steps) * scene_.dt * scene_.t_unit_s();
+  result_.frame_steps = std::max<std::int64_t>(1, std::llround(frame_time / scene_.dt_sqrt_d_g));
+  result_.frame_interval_s = static_cast<double>(result_.frame_steps) * scene_.dt_sqrt_d_g * scene_.t_unit_s();
   phase_ = Phase::discharge;
   record_frame();
 }
@@ -195,7 +204,7 @@ void SiloRun::remove_exited() {
   bool any = false;
   const double t = now_s();
   for (std::size_t i = 0; i < g.size(); ++i)
-    if (g.y[i] < -scene_.removal_depth) {
+    if (g.y[i] < -scene_.removal_depth_d) {
       out[i] = 1;
       any = true;
       result_.exit_times_s.push_back(t);
@@ -222,9 +231,9 @@ void SiloRun::kick() {
   std::uniform_real_distribution<double> u(-0.25, 0.25);
   for (std::size_t i = 0; i < g.size(); ++i) {
     const double dx = g.x[i] - geometry_.x_axis, dy = g.y[i] - geometry_.y_floor_surface;
-    if (dx * dx + dy * dy < scene_.kick_radius * scene_.kick_radius) {
-      g.vy[i] = scene_.kick_speed;
-      g.vx[i] += u(rng_) * scene_.kick_speed;
+    if (dx * dx + dy * dy < scene_.kick_radius_d * scene_.kick_radius_d) {
+      g.vy[i] = scene_.kick_speed_sqrt_g_d;
+      g.vx[i] += u(rng_) * scene_.kick_speed_sqrt_g_d;
     }
   }
   ++kicks_;
@@ -286,7 +295,7 @@ void SiloRun::save_checkpoint() const {
   o.write(kMagic, sizeof kMagic);
   write_pod(o, scene_.seed);
   write_pod(o, static_cast<std::int64_t>(scene_.n_grains));
-  write_pod(o, scene_.dt);
+  write_pod(o, scene_.dt_sqrt_d_g);
   write_pod(o, scene_.contact.kn);
   write_str(o, scene_.as_json.dump());
   write_pod(o, static_cast<std::uint8_t>(phase_));
@@ -336,7 +345,7 @@ void SiloRun::load_checkpoint() {
   const auto n = read_pod<std::int64_t>(in);
   const auto dt = read_pod<double>(in);
   const auto kn = read_pod<double>(in);
-  if (seed != scene_.seed || n != scene_.n_grains || dt != scene_.dt || kn != scene_.contact.kn)
+  if (seed != scene_.seed || n != scene_.n_grains || dt != scene_.dt_sqrt_d_g || kn != scene_.contact.kn)
     throw InputError(describe(checkpoint_path().string(),
                               "checkpoint was written for a different scene (seed, grains.count, dt or kn differ)"));
   const auto saved_scene = nlohmann::json::parse(read_str(in), nullptr, false);

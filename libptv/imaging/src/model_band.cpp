@@ -124,10 +124,18 @@ BandRuns band_runs(double x, double outer, double inner, int cols) {
 // magnitudes. Row by row: the pixels of a run first, then each neighbour
 // that reaches the row subtracted over the columns it reaches (in the
 // neighbours' order, so each pixel's sum is the same as pixel by pixel).
+// for_band's scratch: one run's own and shared values.
+struct RowScratch {
+  std::vector<double> own, shared;
+};
+
 template <class At, class F>
 void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, const std::vector<int>& neighbours,
-              At&& at, double x, double y, std::vector<double>& own_row, std::vector<double>& shared_row, F&& f) {
+              At&& at, double x, double y, RowScratch& rows, F&& f) {
   const double rmax = a.rmax(), rmax2 = rmax * rmax;
+  const RadialLookup profile(a);
+  std::vector<double>& own_row = rows.own;
+  std::vector<double>& shared_row = rows.shared;
   const double lo2 = band.rho_lo * band.rho_lo, hi2 = band.rho_hi * band.rho_hi;
   const int i0 = std::max(0, static_cast<int>(std::ceil(y - band.rho_hi))),
             i1 = std::min(image.rows - 1, static_cast<int>(std::floor(y + band.rho_hi)));
@@ -160,7 +168,8 @@ void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, c
         for (int j = ka; j <= kb; ++j) {
           const double d2 = (j - n.x) * (j - n.x) + n.dy2;
           if (d2 >= rmax2) continue;
-          const double o = n.g * radial_profile(a, std::sqrt(d2));
+          double slope;
+          const double o = n.g * profile.value(std::sqrt(d2), slope);
           own_row[static_cast<std::size_t>(j - ja)] -= o;
           shared_row[static_cast<std::size_t>(j - ja)] += std::abs(o);
         }
@@ -179,7 +188,7 @@ void for_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, c
 // them has no branch on the neighbours and keeps its sums in registers.
 struct BandSamples {
   std::vector<double> dx, dy, rho, own;
-  std::vector<double> own_row, shared_row;  // for_band's scratch
+  RowScratch rows;  // for_band's
   void clear() { dx.clear(), dy.clear(), rho.clear(), own.clear(); }
   void add(double x, double y, double r, double o) { dx.push_back(x), dy.push_back(y), rho.push_back(r), own.push_back(o); }
 };
@@ -196,19 +205,17 @@ NormalSums normal_sums(const BandSamples& b, const Appearance& a, double g, doub
   const double* dys = b.dy.data();
   const double* rhos = b.rho.data();
   const double* owns = b.own.data();
-  const double* coef = a.coef.data();
-  const double inv_h = 1 / a.h, inv_c = 1 / c, last = a.n_knots - 1;
+  const RadialLookup profile(a);
+  const double inv_c = 1 / c;
   // Written without branches (selects), each sum in its own register.
   double sxx = 0, sxy = 0, sxv = 0, syy = 0, syv = 0, svv = 0, rx = 0, ry = 0, rv = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double rho = rhos[i], dx = dxs[i], dy = dys[i];
-    const double t = rho * inv_h;
-    const bool inside = t < last && rho > 1e-9;  // else the template and its slope are 0 here
-    const double tc = inside ? t : 0.0;
-    const int k = static_cast<int>(tc);
-    const double k0 = coef[k], dk = coef[k + 1] - k0;
-    const double tv = inside ? k0 + (tc - k) * dk : 0.0;
-    const double gs = inside ? -g * dk * inv_h / rho : 0.0;  // d(g T)/d(rho) / rho, sign: the centre moves
+    double slope;
+    const double value = profile.value(rho, slope);
+    const bool off_centre = rho > 1e-9;  // at the centre the slope has no direction: template and slope taken as 0
+    const double tv = off_centre ? value : 0.0;
+    const double gs = off_centre ? -g * slope / rho : 0.0;  // d(g T)/d(rho) / rho, sign: the centre moves
     const double r = owns[i] - g * tv, u = r * inv_c, q = 1 - u * u;
     const double w = q > 0 ? q * q : 0.0;
     const double jx = gs * dx, jy = gs * dy;
@@ -220,13 +227,68 @@ NormalSums normal_sums(const BandSamples& b, const Appearance& a, double g, doub
   return {sxx, sxy, sxv, syy, syv, svv, rx, ry, rv};
 }
 
+// One particle's damped Gauss-Newton steps on its edge band (`at`: the
+// neighbours' places it sees), at most f.max_step_px a step; pixels the
+// neighbours' templates reach by more than shared_max are left out. Returns
+// how far it moved (px).
+template <class At>
+double fit_on_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, const std::vector<int>& neighbours,
+                   At&& at, double c, double shared_max, const FitSchedule& f, BandSamples& samples, ModelParticle& p) {
+  double total = 0;
+  for (int step = 0; step < f.steps; ++step) {
+    samples.clear();
+    for_band(image, a, band, neighbours, at, p.x, p.y, samples.rows,
+             [&](double dx, double dy, double rho, double own, double shared) {
+               if (shared <= shared_max) samples.add(dx, dy, rho, own);
+             });
+    const NormalSums m = normal_sums(samples, a, p.g, c);
+    Eigen::Matrix3d N;
+    N << m.sxx * (1 + 1e-3), m.sxy, m.sxv, m.sxy, m.syy * (1 + 1e-3), m.syv, m.sxv, m.syv, m.svv * (1 + 1e-3);
+    Eigen::Vector3d delta = N.ldlt().solve(Eigen::Vector3d(m.rx, m.ry, m.rv));
+    if (!delta.allFinite()) break;
+    const double len = std::hypot(delta[0], delta[1]);
+    if (len > f.max_step_px) delta *= f.max_step_px / len;
+    p.x += delta[0];
+    p.y += delta[1];
+    p.g = std::clamp(p.g + delta[2], 0.05, 20.0);
+    total += std::min(len, f.max_step_px);
+    if (len < 1e-3) break;
+  }
+  return total;
+}
+
+// Each particle's quality: normalised cross-correlation of its band's own
+// values (the neighbours at their fitted places taken out) with its template's.
+void band_quality(const cv::Mat& image, const Appearance& a, const EdgeBand& band,
+                  const std::vector<std::vector<int>>& neighbours, std::vector<ModelParticle>& ps, ThreadPool* pool) {
+  const std::size_t n_blocks = (ps.size() + kParticlesPerBlock - 1) / kParticlesPerBlock;
+  run_items(pool, n_blocks, [&](std::size_t b) {
+    const auto at = [&](int q) -> const ModelParticle& { return ps[static_cast<std::size_t>(q)]; };
+    RowScratch rows;
+    for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
+      ModelParticle& p = ps[k];
+      double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+      int n = 0;
+      for_band(image, a, band, neighbours[k], at, p.x, p.y, rows, [&](double, double, double rho, double own, double) {
+        const double t = radial_profile(a, rho);
+        sa += own, sb += t, saa += own * own, sbb += t * t, sab += own * t;
+        ++n;
+      });
+      if (n < 8) {
+        p.quality = 0;
+        continue;
+      }
+      p.quality = ncc_from_sums(n, sa, sb, saa, sbb, sab);
+    }
+  });
+}
+
 }  // namespace
 
 void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& band, std::vector<ModelParticle>& ps,
                    const FitSchedule& f, ThreadPool* pool) {
   if (ps.empty() || band.empty()) return;
-  const double rmax = a.rmax();
-  const std::vector<std::vector<int>> neighbours = neighbour_lists(ps, rmax + band.rho_hi + 2.0);
+  const std::vector<std::vector<int>> neighbours = neighbour_lists(ps, a.rmax() + band.rho_hi + 2.0);
   std::vector<double> moved(ps.size(), 1.0);
   std::vector<ModelParticle> last = ps;
   // A particle is fitted again while it still moves.
@@ -258,54 +320,12 @@ void fit_edge_band(const cv::Mat& image, const Appearance& a, const EdgeBand& ba
       for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
         ModelParticle p = last[k];
         if (p.fixed || !active[k]) continue;
-        double total = 0;
-        for (int step = 0; step < f.steps; ++step) {
-          samples.clear();
-          for_band(image, a, band, neighbours[k], at, p.x, p.y, samples.own_row, samples.shared_row,
-                   [&](double dx, double dy, double rho, double own, double shared) {
-                     if (shared <= shared_max) samples.add(dx, dy, rho, own);
-                   });
-          const NormalSums sums = normal_sums(samples, a, p.g, c);
-          const double sxx = sums.sxx, sxy = sums.sxy, sxv = sums.sxv, syy = sums.syy, syv = sums.syv, svv = sums.svv,
-                       rx = sums.rx, ry = sums.ry, rv = sums.rv;
-          Eigen::Matrix3d N;
-          N << sxx * (1 + 1e-3), sxy, sxv, sxy, syy * (1 + 1e-3), syv, sxv, syv, svv * (1 + 1e-3);
-          Eigen::Vector3d delta = N.ldlt().solve(Eigen::Vector3d(rx, ry, rv));
-          if (!delta.allFinite()) break;
-          const double len = std::hypot(delta[0], delta[1]);
-          if (len > f.max_step_px) delta *= f.max_step_px / len;
-          p.x += delta[0];
-          p.y += delta[1];
-          p.g = std::clamp(p.g + delta[2], 0.05, 20.0);
-          total += std::min(len, f.max_step_px);
-          if (len < 1e-3) break;
-        }
-        moved[k] = total;
+        moved[k] = fit_on_band(image, a, band, neighbours[k], at, c, shared_max, f, samples, p);
         ps[k] = p;
       }
     });
   }
-  // Quality: normalised cross-correlation of the band's own values with the template's.
-  run_items(pool, n_blocks, [&](std::size_t b) {
-    const auto at = [&](int q) -> const ModelParticle& { return ps[static_cast<std::size_t>(q)]; };
-    std::vector<double> own_row, shared_row;
-    for (std::size_t k = b * kParticlesPerBlock; k < std::min(ps.size(), (b + 1) * kParticlesPerBlock); ++k) {
-      ModelParticle& p = ps[k];
-      double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-      int n = 0;
-      for_band(image, a, band, neighbours[k], at, p.x, p.y, own_row, shared_row,
-               [&](double, double, double rho, double own, double) {
-        const double t = radial_profile(a, rho);
-        sa += own, sb += t, saa += own * own, sbb += t * t, sab += own * t;
-        ++n;
-      });
-      if (n < 8) {
-        p.quality = 0;
-        continue;
-      }
-      p.quality = ncc_from_sums(n, sa, sb, saa, sbb, sab);
-    }
-  });
+  band_quality(image, a, band, neighbours, ps, pool);
 }
 
 cv::Mat model_image_half(const cv::Size& full, const Appearance& a, const std::vector<ModelParticle>& ps) {
