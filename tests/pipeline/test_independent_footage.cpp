@@ -277,6 +277,16 @@ TEST(IndependentFootage, BackLitStronglyDefocused) {
   test::expect_figure("indep_soft_outline_rmse_px", test::fixed_text(outline.rmse_px, 2));
 }
 
+// The front-lit tiers: RMSE target 0.15 px and bias 0.05 px per axis (the issue's),
+// guards rmse_guard_px and 0.025 px; recall and precision only guarded (no target here).
+static void expect_front_lit_tiers(const synth::DetectionScore& s, double rmse_guard_px) {
+  EXPECT_GE(s.recall, 0.995) << "recall (regression guard)";
+  EXPECT_GE(s.precision, 0.995) << "precision (regression guard)";
+  expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.15}, rmse_guard_px);
+  expect_tiers("|bias_x_px|", std::abs(s.bias_x_px), Better::Lower, {0.05}, 0.025);
+  expect_tiers("|bias_y_px|", std::abs(s.bias_y_px), Better::Lower, {0.05}, 0.025);
+}
+
 // Front-lit steel: shaded body, dark rim, highlight displaced towards a point
 // light (so the offset varies over the field), shot noise, vignetting.
 TEST(IndependentFootage, FrontLitShadedSteel) {
@@ -289,11 +299,7 @@ TEST(IndependentFootage, FrontLitShadedSteel) {
   // the fit stalled on its bounds 0.0608 px, (-0.010, -0.011) px, and with one shared rim
   // profile 0.162 px, (-0.048, -0.132) px). RMSE guarded at 1.3x; the biases at 0.025 px.
   // Recall and precision have no target here.
-  EXPECT_GE(s.recall, 0.995) << "recall (regression guard)";
-  EXPECT_GE(s.precision, 0.995) << "precision (regression guard)";
-  expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.15}, 0.08);
-  expect_tiers("|bias_x_px|", std::abs(s.bias_x_px), Better::Lower, {0.05}, 0.025);
-  expect_tiers("|bias_y_px|", std::abs(s.bias_y_px), Better::Lower, {0.05}, 0.025);
+  expect_front_lit_tiers(s, 0.08);
   test::expect_figure("indep_frontlit_rmse_px", test::fixed_text(s.rmse_px, 3));
   test::expect_figure("indep_frontlit_bias_x_px", test::fixed_text(s.bias_x_px, 2));
   test::expect_figure("indep_frontlit_bias_y_px", test::fixed_text(s.bias_y_px, 2));
@@ -314,10 +320,6 @@ TEST(IndependentFootage, FrontLitShadedSteelNoisy) {
   // shading fit held its bounds 0.104 px, +0.08 px on y; the fit holding them but the
   // decision's bound at 0.05 r chose the outline, 0.63 px, (-0.16, -0.55) px). RMSE guarded
   // at 1.3x, the biases at 0.025 px as the clean case.
-  EXPECT_GE(s.recall, 0.995) << "recall (regression guard)";
-  EXPECT_GE(s.precision, 0.995) << "precision (regression guard)";
-  expect_tiers("rmse_px", s.rmse_px, Better::Lower, {0.15}, 0.082);
-  expect_tiers("|bias_x_px|", std::abs(s.bias_x_px), Better::Lower, {0.05}, 0.025);
-  expect_tiers("|bias_y_px|", std::abs(s.bias_y_px), Better::Lower, {0.05}, 0.025);
+  expect_front_lit_tiers(s, 0.082);
   test::expect_figure("indep_frontlit_noisy_rmse_px", test::fixed_text(s.rmse_px, 3));
 }
