@@ -380,6 +380,17 @@ TEST(H5md, ReadErrorsNameFileAndDataset) {
   EXPECT_NE(m.find("absent.h5"), std::string::npos) << m;
 }
 
+// A file on which libhdf5 loops for good (found by fuzzing, issue 23): the
+// reader's process is stopped at its CPU limit (10 s + 1 s per MB) and the
+// file is refused, naming it, instead of the command waiting until Ctrl-C.
+TEST(H5md, FileLibhdf5LoopsOnIsRefusedAtTheCpuLimit) {
+  const std::filesystem::path file =
+      std::filesystem::path(PTV_SOURCE_DIR) / "fuzz/regressions/h5md/libhdf5-loops-for-good-in-its-global-heap";
+  const auto m = message_of<InputError>([&] { (void)h5_outline(file); });
+  EXPECT_NE(m.find("libhdf5-loops-for-good-in-its-global-heap"), std::string::npos) << m;
+  EXPECT_NE(m.find("did not finish reading this file within 10 s of CPU"), std::string::npos) << m;
+}
+
 TEST(H5md, NonFiniteTrajectoriesAreRefused) {
   auto f = make_fixture();
   f.t.points[3].x_mm = std::nan("");

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -78,6 +80,16 @@ struct Cursor {
   [[noreturn]] void fail() const { throw InputError(describe(file, "internal: truncated result from the HDF5 reader process")); }
 };
 
+// CPU seconds the reader process may spend on `file`: 10 s, and 1 s per MB
+// beyond (a 300 MB tracks.h5 of a long discharge reads in a few seconds). A corrupt
+// file can send libhdf5 round a loop for good (a global heap, found by fuzzing):
+// past this the child gets SIGXCPU and the file is refused.
+rlim_t cpu_limit_s(const std::string& file) {
+  struct stat st {};
+  const double mb = ::stat(file.c_str(), &st) == 0 ? static_cast<double>(st.st_size) / 1e6 : 0.0;
+  return static_cast<rlim_t>(10.0 + mb);
+}
+
 }  // namespace
 
 std::string run_isolated(const std::string& file, const std::function<std::string()>& work) {
@@ -88,6 +100,7 @@ std::string run_isolated(const std::string& file, const std::function<std::strin
   int fds[2];
   if (::pipe(fds) != 0) throw InputError(describe(file, std::string("cannot create a pipe: ") + std::strerror(errno)));
   std::fflush(nullptr);  // the child must not flush the parent's buffered output a second time
+  const rlim_t limit_s = cpu_limit_s(file);
   const pid_t child = ::fork();
   if (child < 0) {
     ::close(fds[0]);
@@ -96,6 +109,8 @@ std::string run_isolated(const std::string& file, const std::function<std::strin
   }
   if (child == 0) {
     ::close(fds[0]);
+    const struct rlimit cpu {limit_s, limit_s + 5};  // soft: SIGXCPU; hard: SIGKILL 5 s later
+    ::setrlimit(RLIMIT_CPU, &cpu);
     std::string reply(1, 'R');  // result, E(rror) or (unexpected) X, then the bytes
     try {
       reply += work();
@@ -112,6 +127,10 @@ std::string run_isolated(const std::string& file, const std::function<std::strin
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
+  if (WIFSIGNALED(status) && (WTERMSIG(status) == SIGXCPU || WTERMSIG(status) == SIGKILL))
+    throw InputError(describe(file, "the HDF5 library did not finish reading this file within " +
+                                        std::to_string(limit_s) +
+                                        " s of CPU (10 s + 1 s per MB): the file is corrupt (libhdf5 loops on it)"));
   if (WIFSIGNALED(status))
     throw InputError(describe(file, "the HDF5 library crashed reading this file (signal " +
                                         std::to_string(WTERMSIG(status)) + ", " + strsignal(WTERMSIG(status)) +
