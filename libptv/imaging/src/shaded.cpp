@@ -352,10 +352,10 @@ constexpr int kShading = ShadedParams::kCount;
 // Sphere q's rows of the Jacobian of the residuals (target - background - g
 // vals): Jg in the shading parameters, Jl in its own pose (ex, ey, g). The
 // linear parameters and the exponents are differentiated through the surface
-// terms (the blur and the pixel box are linear); the light, the radius and the
-// blur by a forward difference; the centre by sampling the same lattice moved
-// (the light's direction turns with the centre by ~1e-3 px / its distance:
-// neglected); the gain exactly. A held radius gets a zero column.
+// terms (the blur and the pixel box are linear); the light, the radius, the
+// blur and the centre by a forward difference (the centre's with the sphere
+// rendered again where it moved, the light's direction turning with it); the
+// gain exactly. A held radius gets a zero column.
 void sphere_jacobian(const ShadedProblem& pr, const ShadedParams& cur, std::size_t q, const LocalPose& l,
                      bool fix_radius, Eigen::MatrixXd& Jg, Eigen::MatrixXd& Jl) {
   const Window& w = pr.windows[q];
@@ -368,12 +368,12 @@ void sphere_jacobian(const ShadedProblem& pr, const ShadedParams& cur, std::size
   const auto len = static_cast<Eigen::Index>(vals.size());
   Jg.setZero(len, kShading);
   Jl.resize(len, 3);
-  const auto column = [&](int c, double scale) {
-    for (Eigen::Index e = 0; e < len; ++e) Jg(e, c) = -l.g * scale * d[static_cast<std::size_t>(e)];
+  const auto column = [&](int c) {
+    for (Eigen::Index e = 0; e < len; ++e) Jg(e, c) = -l.g * d[static_cast<std::size_t>(e)];
   };
   const auto through_terms = [&](int c, auto value) {
     sample_window(blur_and_box(lattice_of(t, value), cur.blur, kLatticeH), w, l.ex, l.ey, d);
-    column(c, 1.0);
+    column(c);
   };
   const auto& s = cur;
   through_terms(3, [&](std::size_t k) { return 1.0 - s.rim * t.A[k]; });                                  // ambient
@@ -408,10 +408,9 @@ void sphere_jacobian(const ShadedProblem& pr, const ShadedParams& cur, std::size
     }
     sample_window(lat, w, l.ex, l.ey, d);
     for (std::size_t e = 0; e < d.size(); ++e) d[e] = (d[e] - vals[e]) / step;
-    column(c, 1.0);
+    column(c);
   }
-  // The pose: the lattice moved, and the gain.
-  const cv::Mat lat = blur_and_box(f, cur.blur, kLatticeH);
+  // The pose: the sphere rendered moved, and the gain.
   constexpr double kShift = 1e-3;
   for (int c = 0; c < 2; ++c) {
     const double ex = l.ex + (c == 0 ? kShift : 0.0), ey = l.ey + (c == 1 ? kShift : 0.0);
